@@ -1,0 +1,91 @@
+# Roll-rig controller: model library, host tools, firmware, tests.
+#
+#   make            host tools (build/host/rollsim)
+#   make demo       the paper's cases into out/
+#   make test       every test, once plain and once under ASan+UBSan
+#   make clean
+#
+# Objects go under build/<variant>/obj/ mirroring the source tree; each
+# folder's rules live in its own *.mk fragment, included below.
+
+.DEFAULT_GOAL := all
+.SUFFIXES:
+.DELETE_ON_ERROR:
+
+CC := gcc
+WARN := -Wall -Wextra -Werror -Wdouble-promotion -Wshadow
+# -ffp-contract=off and -fno-math-errno: the host build gives the same bits
+# as the board for + - * / and sqrt (README, "Bit-identity").
+HOST_CFLAGS := -std=c11 $(WARN) -O2 -g -fno-math-errno -ffp-contract=off -MMD -MP
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+LDLIBS := -lm
+
+# Host variants: plain, sanitized, and the float64 model for reference.
+VARIANTS := host asan
+build/host/%: VARIANT_FLAGS :=
+build/asan/%: VARIANT_FLAGS := $(SAN_FLAGS)
+
+MODEL_SRCS := $(wildcard model/*.c)
+
+# $(call objs,VARIANT,SOURCES)
+objs = $(patsubst %.c,build/$(1)/obj/%.o,$(2))
+
+# Compile rules, one set per variant: the object tree, and the float64 model
+# with its global symbols suffixed _f64 so that one program can link both
+# precisions (tests/support/trajectory.h).
+define compile_rules
+build/$(1)/obj/%.o: %.c
+	@mkdir -p $$(@D)
+	$$(CC) $$(HOST_CFLAGS) $$(VARIANT_FLAGS) $$(INCLUDES) -c $$< -o $$@
+
+build/$(1)/f64/%.o: %.c
+	@mkdir -p $$(@D)
+	$$(CC) $$(HOST_CFLAGS) $$(VARIANT_FLAGS) $$(INCLUDES) -DMODEL_REAL_DOUBLE -c $$< -o $$@.tmp.o
+	nm --defined-only -g $$@.tmp.o | awk 'NF == 3 { print $$$$3 " " $$$$3 "_f64" }' > $$@.syms
+	objcopy --redefine-syms=$$@.syms $$@.tmp.o $$@
+	@rm -f $$@.tmp.o $$@.syms
+endef
+$(foreach v,$(VARIANTS),$(eval $(call compile_rules,$(v))))
+
+# $(call f64objs,VARIANT,SOURCES)
+f64objs = $(patsubst %.c,build/$(1)/f64/%.o,$(2))
+
+INCLUDES := -Imodel -Ihal -Ifirmware -Ihost-sim -Itests
+
+# Fragments add programs and tests:
+#   HOST_PROGRAMS += name   with name_SRCS (linked into build/VARIANT/name)
+#   TESTS += name           with name_SRCS and optionally name_F64_SRCS
+#   TEST_SCRIPTS += path    shell tests run after the programs are built
+HOST_PROGRAMS :=
+TESTS :=
+TEST_SCRIPTS :=
+include $(sort $(wildcard */*.mk))
+
+# $(call host_link,VARIANT,OUTPUT,NAME): link build/VARIANT/OUTPUT from
+# NAME_SRCS (and NAME_F64_SRCS, compiled as the float64 model).
+define host_link
+build/$(1)/$(2): $(call objs,$(1),$($(3)_SRCS)) $(call f64objs,$(1),$($(3)_F64_SRCS))
+	@mkdir -p $$(@D)
+	$$(CC) $$(VARIANT_FLAGS) -o $$@ $$^ $$(LDLIBS)
+endef
+$(foreach v,$(VARIANTS),$(foreach p,$(HOST_PROGRAMS),$(eval $(call host_link,$(v),$(p),$(p)))))
+$(foreach v,$(VARIANTS),$(foreach t,$(TESTS),$(eval $(call host_link,$(v),tests/$(t),$(t)))))
+
+.PHONY: all host demo test test-host test-asan clean
+all: host
+host: $(addprefix build/host/,$(HOST_PROGRAMS))
+
+test_bins = $(addprefix build/$(1)/tests/,$(TESTS))
+# Shell tests run once against each variant's programs (BUILD=build/VARIANT).
+test_scripts = $(foreach s,$(TEST_SCRIPTS),"env BUILD=build/$(1) $(s)")
+
+# Every test program and shell test of both variants in one tally.
+test: $(foreach v,$(VARIANTS),$(call test_bins,$(v)) $(addprefix build/$(v)/,$(HOST_PROGRAMS))) \
+      $(TEST_EXTRA_DEPS)
+	@tests/run-tests.sh $(foreach v,$(VARIANTS),$(call test_bins,$(v)) $(call test_scripts,$(v))) \
+	    $(TEST_EXTRA_RUNS)
+
+clean:
+	rm -rf build out
+
+-include $(shell find build -name '*.d' 2>/dev/null)

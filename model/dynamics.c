@@ -1,0 +1,125 @@
+/* State equations (43) and the two integrators. */
+#include <math.h>
+
+#include "model.h"
+#include "rmath.h"
+
+int model_init(model_state *s, const model_params *p, double dt_s, model_integrator integrator,
+               real_t phi0)
+{
+    const int err = model_params_validate(p, dt_s);
+    if (err != MODEL_OK) {
+        return err;
+    }
+    if (integrator != MODEL_INTEGRATOR_EULER && integrator != MODEL_INTEGRATOR_RK4) {
+        return MODEL_EINTEGRATOR;
+    }
+    if (!rm_isfinite(phi0)) {
+        return MODEL_ENONFINITE;
+    }
+    const model_rig *r = &p->rig;
+    const real_t sigma = r->sigma0_rad - r->dalpha_rad;
+    const real_t dynamic_pressure = REAL_C(0.5) * r->rho_kgpm3 * r->u_inf_mps * r->u_inf_mps;
+    s->params = p;
+    s->integrator = integrator;
+    s->k.dt = (real_t)dt_s;
+    s->k.c = (real_t)(3.14159265358979323846 / p->T_s);
+    s->k.Q = dynamic_pressure * r->s_w_m2 * r->b_w_m / r->I_w_kgm2;
+    s->k.b = r->f_c_kgm2ps / r->I_w_kgm2;
+    s->k.inv_I_w = REAL_C(1.0) / r->I_w_kgm2;
+    s->k.tan_sigma = rm_sin(sigma) / rm_cos(sigma);
+    s->k.delay_steps = (uint32_t)floor(p->T_s / dt_s + 0.5);
+    s->x.x1 = REAL_C(0.0);
+    s->x.x2 = REAL_C(0.0);
+    s->x.phi = phi0;
+    s->x.phidot = REAL_C(0.0);
+    s->step = 0u;
+    delay_line_reset(&s->history, REAL_C(0.0));
+    model_evaluate(p, s->k.tan_sigma, phi0, REAL_C(0.0), REAL_C(0.0), &s->out);
+    return MODEL_OK;
+}
+
+double model_time(const model_state *s)
+{
+    return (double)s->step * (double)s->k.dt;
+}
+
+void model_derivative(const model_state *s, const model_x *x, real_t p_delayed, real_t u_Nm,
+                      const model_eval *ev, model_x *dx)
+{
+    const model_consts *k = &s->k;
+    const real_t torque = u_Nm + model_effect_torque(&s->params->effects, x->phi, x->phidot);
+    dx->x1 = k->c * x->x2;
+    dx->x2 = -k->c * x->x1 + s->params->rig.l_ref_s * x->phidot + p_delayed;
+    dx->phi = x->phidot;
+    dx->phidot = k->Q * ev->cl - k->b * x->phidot + torque * k->inv_I_w;
+}
+
+/* x + h dx */
+static model_x advance(const model_x *x, real_t h, const model_x *dx)
+{
+    const model_x y = {x->x1 + h * dx->x1, x->x2 + h * dx->x2, x->phi + h * dx->phi,
+                       x->phidot + h * dx->phidot};
+    return y;
+}
+
+static void evaluate_at(const model_state *s, const model_x *x, model_eval *ev)
+{
+    model_evaluate(s->params, s->k.tan_sigma, x->phi, x->phidot, x->x1, ev);
+}
+
+static void step_euler(model_state *s, real_t u_Nm)
+{
+    const real_t p_delayed = delay_line_at(&s->history, s->k.delay_steps);
+    model_x dx;
+    model_derivative(s, &s->x, p_delayed, u_Nm, &s->out, &dx);
+    s->x = advance(&s->x, s->k.dt, &dx);
+}
+
+/*
+ * Classical RK4. The delayed rate at the half step, p(t + dt/2 - T), falls
+ * midway between two stored samples; the four-point cubic through the
+ * samples around it keeps the interpolation error O(dt^4).
+ */
+static void step_rk4(model_state *s, real_t u_Nm)
+{
+    const uint32_t n = s->k.delay_steps;
+    const model_delay_line *h = &s->history;
+    const real_t p_now = delay_line_at(h, n);
+    const real_t p_end = delay_line_at(h, n - 1u);
+    const real_t p_half = (REAL_C(9.0) * (p_now + p_end) - delay_line_at(h, n + 1u) -
+                           delay_line_at(h, n - 2u)) * REAL_C(0.0625);
+    const real_t dt = s->k.dt;
+    const real_t half = REAL_C(0.5) * dt;
+    model_x k1, k2, k3, k4;
+    model_eval ev;
+
+    model_derivative(s, &s->x, p_now, u_Nm, &s->out, &k1);
+    model_x y = advance(&s->x, half, &k1);
+    evaluate_at(s, &y, &ev);
+    model_derivative(s, &y, p_half, u_Nm, &ev, &k2);
+    y = advance(&s->x, half, &k2);
+    evaluate_at(s, &y, &ev);
+    model_derivative(s, &y, p_half, u_Nm, &ev, &k3);
+    y = advance(&s->x, dt, &k3);
+    evaluate_at(s, &y, &ev);
+    model_derivative(s, &y, p_end, u_Nm, &ev, &k4);
+
+    const real_t sixth = dt / REAL_C(6.0);
+    s->x.x1 += sixth * (k1.x1 + REAL_C(2.0) * (k2.x1 + k3.x1) + k4.x1);
+    s->x.x2 += sixth * (k1.x2 + REAL_C(2.0) * (k2.x2 + k3.x2) + k4.x2);
+    s->x.phi += sixth * (k1.phi + REAL_C(2.0) * (k2.phi + k3.phi) + k4.phi);
+    s->x.phidot += sixth * (k1.phidot + REAL_C(2.0) * (k2.phidot + k3.phidot) + k4.phidot);
+}
+
+void model_step(model_state *s, real_t u_Nm)
+{
+    if (s->integrator == MODEL_INTEGRATOR_RK4) {
+        step_rk4(s, u_Nm);
+    } else {
+        step_euler(s, u_Nm);
+    }
+    delay_line_push(&s->history, s->params->rig.l_ref_s * s->x.phidot);
+    s->step++;
+    evaluate_at(s, &s->x, &s->out);
+}
