@@ -1,0 +1,31 @@
+/*
+ * The control application, independent of the chip. The board's main.c,
+ * the emulator image and the host tests all drive it through these calls
+ * and reach the hardware only through hal/.
+ */
+#ifndef FIRMWARE_APP_H
+#define FIRMWARE_APP_H
+
+#include <stdbool.h>
+
+#include "app_state.h"
+
+/* Reset *a to the safe state (servo off, shadow idle, default parameter
+ * set, default configuration). Context: main, before the tick starts. */
+void app_init(app *a);
+
+/* One control period: encoder, estimate, model, prediction, servo,
+ * telemetry enqueue. Never blocks. Context: control-timer interrupt (the
+ * only interrupt that uses the FPU). */
+void app_control_tick(app *a);
+
+/* Commands in, telemetry out, bookkeeping; returns quickly.
+ * Context: main loop. */
+void app_background(app *a);
+
+/* The loop is healthy: ticks are arriving on time and no fault latched that
+ * forbids running. The main loop refreshes the watchdog only when true.
+ * Context: main loop. */
+bool app_healthy(const app *a);
+
+#endif

@@ -1,0 +1,40 @@
+/* rollsim: the host tools of the roll rig, one subcommand each. */
+#include <stdio.h>
+#include <string.h>
+
+#include "commands.h"
+
+typedef struct {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} command;
+
+static const command commands[] = {
+    {"simulate", cmd_simulate, "simulate one release of the model, CSV and SVG out"},
+    {"demo", cmd_demo, "the paper's cases: CSVs, plots and report.md"},
+};
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: rollsim COMMAND [options]   (rollsim COMMAND --help for its options)\n\n");
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; ++i) {
+        fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        usage(argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; ++i) {
+        if (strcmp(argv[1], commands[i].name) == 0) {
+            return commands[i].run(argc - 1, argv + 1);
+        }
+    }
+    fprintf(stderr, "rollsim: unknown command '%s'\n", argv[1]);
+    usage(stderr);
+    return 2;
+}
