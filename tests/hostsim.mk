@@ -1,0 +1,5 @@
+# Tests of the host tools' readers, writers and plots, and of rollsim itself.
+HOST_IO_SRCS := host-sim/numtext.c host-sim/atomic_file.c
+
+TESTS += test_riglog
+test_riglog_SRCS := tests/test_riglog.c host-sim/riglog.c $(HOST_IO_SRCS) tests/harness.c
