@@ -6,6 +6,8 @@
 #ifndef HOST_SIM_PARAMFILE_H
 #define HOST_SIM_PARAMFILE_H
 
+#include <stddef.h>
+
 #include "model.h"
 
 #define PARAMFILE_ERR_LEN 512

@@ -35,6 +35,7 @@
 
 #include "atomic_file.h"
 #include "numtext.h"
+#include "textlines.h"
 
 #define RIGLOG_MAX_LINE 65536u
 #define RIGLOG_MAX_COLUMNS 256u
@@ -80,60 +81,23 @@ static int fail(parser *p, size_t line, const char *fmt, ...)
     return -1;
 }
 
-/* A field's text fit for a message: at most 32 bytes, non-printables as '?'. */
-static const char *quote(const char *s, size_t len, char out[40])
-{
-    const size_t n = len > 32 ? 32 : len;
-    for (size_t i = 0; i < n; ++i) {
-        const unsigned char c = (unsigned char)s[i];
-        out[i] = (c >= 0x20 && c < 0x7f) ? (char)c : '?';
-    }
-    if (len > n) {
-        memcpy(out + n, "...", 4);
-    } else {
-        out[n] = '\0';
-    }
-    return out;
-}
-
-static int is_blank(char c)
-{
-    return c == ' ' || c == '\t';
-}
-
-static void trim(const char **s, size_t *len)
-{
-    while (*len > 0 && is_blank(**s)) {
-        ++*s;
-        --*len;
-    }
-    while (*len > 0 && is_blank((*s)[*len - 1])) {
-        --*len;
-    }
-}
-
-static int equals(const char *s, size_t len, const char *word)
-{
-    return strlen(word) == len && memcmp(s, word, len) == 0;
-}
-
 static int check_magic(parser *p, const char *s, size_t len)
 {
     if (len >= 3 && memcmp(s, "\xEF\xBB\xBF", 3) == 0) {
         s += 3;
         len -= 3;
     }
-    trim(&s, &len);
+    text_trim(&s, &len);
     static const char prefix[] = "# rollrig-log ";
     const size_t plen = sizeof prefix - 1;
-    char q[40];
+    char q[TEXT_EXCERPT_LEN];
     if (len < plen || memcmp(s, prefix, plen) != 0) {
         return fail(p, p->line, "not a rig log: the first line must be '# rollrig-log 1', not '%s'",
-                    quote(s, len, q));
+                    text_excerpt(s, len, q));
     }
-    if (!equals(s + plen, len - plen, "1")) {
+    if (!text_equals(s + plen, len - plen, "1")) {
         return fail(p, p->line, "rollrig-log version '%s' is not supported (this reader knows 1)",
-                    quote(s + plen, len - plen, q));
+                    text_excerpt(s + plen, len - plen, q));
     }
     p->phase = PREAMBLE;
     return 0;
@@ -141,10 +105,10 @@ static int check_magic(parser *p, const char *s, size_t len)
 
 static int metadata_number(parser *p, const char *key, const char *v, size_t vlen, double *out)
 {
-    char q[40];
+    char q[TEXT_EXCERPT_LEN];
     const int e = parse_number(v, vlen, out);
     if (e != NUMPARSE_OK) {
-        return fail(p, p->line, "metadata %s: '%s' is %s", key, quote(v, vlen, q),
+        return fail(p, p->line, "metadata %s: '%s' is %s", key, text_excerpt(v, vlen, q),
                     numparse_reason(e));
     }
     return 0;
@@ -160,10 +124,10 @@ static int metadata(parser *p, const char *s, size_t len)
     size_t klen = (size_t)(eq - s);
     const char *v = eq + 1;
     size_t vlen = len - klen - 1;
-    trim(&key, &klen);
-    trim(&v, &vlen);
+    text_trim(&key, &klen);
+    text_trim(&v, &vlen);
     double x;
-    if (equals(key, klen, "sample_hz")) {
+    if (text_equals(key, klen, "sample_hz")) {
         if (!isnan(p->sample_hz)) {
             return fail(p, p->line, "metadata sample_hz given twice");
         }
@@ -174,7 +138,7 @@ static int metadata(parser *p, const char *s, size_t len)
             return fail(p, p->line, "metadata sample_hz must be positive");
         }
         p->sample_hz = x;
-    } else if (equals(key, klen, "encoder_cpr")) {
+    } else if (text_equals(key, klen, "encoder_cpr")) {
         if (p->encoder_cpr != 0) {
             return fail(p, p->line, "metadata encoder_cpr given twice");
         }
@@ -185,7 +149,7 @@ static int metadata(parser *p, const char *s, size_t len)
             return fail(p, p->line, "metadata encoder_cpr must be a whole number from 1 to 2^31-1");
         }
         p->encoder_cpr = (long)x;
-    } else if (equals(key, klen, "sigma0_rad") || equals(key, klen, "u_inf_mps")) {
+    } else if (text_equals(key, klen, "sigma0_rad") || text_equals(key, klen, "u_inf_mps")) {
         const int sigma = key[0] == 's';
         double *dst = sigma ? &p->sigma0_rad : &p->u_inf_mps;
         if (!isnan(*dst)) {
@@ -204,7 +168,7 @@ static int header(parser *p, const char *s, size_t len)
     size_t lens[RIGLOG_MAX_COLUMNS];
     size_t n = 0;
     size_t start = 0;
-    char q[40];
+    char q[TEXT_EXCERPT_LEN];
     for (size_t i = 0; i <= len; ++i) {
         if (i < len && s[i] != ',') {
             continue;
@@ -214,24 +178,24 @@ static int header(parser *p, const char *s, size_t len)
         }
         const char *name = s + start;
         size_t nlen = i - start;
-        trim(&name, &nlen);
+        text_trim(&name, &nlen);
         if (nlen == 0) {
             return fail(p, p->line, "column %zu of the header has no name", n + 1);
         }
         for (size_t j = 0; j < n; ++j) {
             if (lens[j] == nlen && memcmp(names[j], name, nlen) == 0) {
-                return fail(p, p->line, "column '%s' appears twice", quote(name, nlen, q));
+                return fail(p, p->line, "column '%s' appears twice", text_excerpt(name, nlen, q));
             }
         }
         names[n] = name;
         lens[n] = nlen;
-        if (equals(name, nlen, "t_s")) {
+        if (text_equals(name, nlen, "t_s")) {
             p->col_t = (long)n;
-        } else if (equals(name, nlen, "phi_rad")) {
+        } else if (text_equals(name, nlen, "phi_rad")) {
             p->col_phi = (long)n;
-        } else if (equals(name, nlen, "enc_counts")) {
+        } else if (text_equals(name, nlen, "enc_counts")) {
             p->col_enc = (long)n;
-        } else if (equals(name, nlen, "u_Nm")) {
+        } else if (text_equals(name, nlen, "u_Nm")) {
             p->col_u = (long)n;
         }
         ++n;
@@ -282,13 +246,13 @@ static int grow(parser *p)
 
 static int field_number(parser *p, const char *column, const char *s, size_t len, double *out)
 {
-    char q[40];
+    char q[TEXT_EXCERPT_LEN];
     if (len == 0) {
         return fail(p, p->line, "%s is empty", column);
     }
     const int e = parse_number(s, len, out);
     if (e != NUMPARSE_OK) {
-        return fail(p, p->line, "%s: '%s' is %s", column, quote(s, len, q), numparse_reason(e));
+        return fail(p, p->line, "%s: '%s' is %s", column, text_excerpt(s, len, q), numparse_reason(e));
     }
     return 0;
 }
@@ -311,7 +275,7 @@ static int row(parser *p, const char *s, size_t len)
         if (column < p->n_columns) {
             const char *f = s + start;
             size_t flen = i - start;
-            trim(&f, &flen);
+            text_trim(&f, &flen);
             const long c = (long)column;
             if (c == p->col_t && field_number(p, "t_s", f, flen, &p->t[p->n]) != 0) {
                 return -1;
@@ -325,9 +289,9 @@ static int row(parser *p, const char *s, size_t len)
                     return -1;
                 }
                 if (counts != floor(counts) || fabs(counts) > 9007199254740992.0) {
-                    char q[40];
+                    char q[TEXT_EXCERPT_LEN];
                     return fail(p, p->line, "enc_counts: '%s' is not a whole number",
-                                quote(f, flen, q));
+                                text_excerpt(f, flen, q));
                 }
                 p->angle[p->n] = counts;
             }
@@ -347,12 +311,10 @@ static int row(parser *p, const char *s, size_t len)
     return 0;
 }
 
+/* One line, without its "\n" or "\r\n". */
 static int feed_line(parser *p, const char *s, size_t len)
 {
     p->line++;
-    if (len > 0 && s[len - 1] == '\r') {
-        --len;
-    }
     if (len > RIGLOG_MAX_LINE) {
         return fail(p, p->line, "line longer than %u bytes", RIGLOG_MAX_LINE);
     }
@@ -364,7 +326,7 @@ static int feed_line(parser *p, const char *s, size_t len)
     }
     const char *content = s;
     size_t clen = len;
-    trim(&content, &clen);
+    text_trim(&content, &clen);
     if (p->phase == PREAMBLE) {
         if (clen == 0) {
             return 0;
@@ -560,11 +522,10 @@ int riglog_parse(const char *name, const char *text, size_t len, riglog *log,
     log_clear(log);
     size_t pos = 0;
     int rc = 0;
-    while (rc == 0 && pos < len) {
-        const char *nl = memchr(text + pos, '\n', len - pos);
-        const size_t end = nl != NULL ? (size_t)(nl - text) : len;
-        rc = feed_line(&p, text + pos, end - pos);
-        pos = end + 1;
+    const char *line;
+    size_t line_len;
+    while (rc == 0 && text_next_line(text, len, &pos, &line, &line_len)) {
+        rc = feed_line(&p, line, line_len);
     }
     if (rc == 0) {
         rc = finish(&p, log);
@@ -573,8 +534,22 @@ int riglog_parse(const char *name, const char *text, size_t len, riglog *log,
     return rc;
 }
 
+/* A line gathered by the file reader; overlong: it did not fit the buffer. */
+static int feed_gathered(parser *p, const char *line, size_t len, int overlong)
+{
+    if (overlong) {
+        p->line++;
+        return fail(p, p->line, "line longer than %u bytes", RIGLOG_MAX_LINE);
+    }
+    if (len > 0 && line[len - 1] == '\r') {
+        --len;
+    }
+    return feed_line(p, line, len);
+}
+
 int riglog_read(const char *path, riglog *log, char err[RIGLOG_ERR_LEN])
 {
+    enum { CHUNK = 65536 };
     parser p;
     parser_init(&p, path, err);
     log_clear(log);
@@ -582,33 +557,26 @@ int riglog_read(const char *path, riglog *log, char err[RIGLOG_ERR_LEN])
     if (f == NULL) {
         return fail(&p, 0, "cannot open: %s", strerror(errno));
     }
-    /* One line at most RIGLOG_MAX_LINE + "\r" long, plus one byte to see
-     * that a longer line is longer. */
+    /* The longest line, its '\r', and one byte more to see it is longer. */
     const size_t line_cap = RIGLOG_MAX_LINE + 2;
     char *line = malloc(line_cap);
-    char *chunk = malloc(65536);
+    char *chunk = malloc(CHUNK);
     int rc = (line == NULL || chunk == NULL) ? fail(&p, 0, "out of memory") : 0;
     size_t line_len = 0;
     int overlong = 0;
-    while (rc == 0) {
-        const size_t got = fread(chunk, 1, 65536, f);
-        if (got == 0) {
-            break;
-        }
+    size_t got;
+    while (rc == 0 && (got = fread(chunk, 1, CHUNK, f)) > 0) {
         size_t pos = 0;
         while (rc == 0 && pos < got) {
             const char *nl = memchr(chunk + pos, '\n', got - pos);
             const size_t end = nl != NULL ? (size_t)(nl - chunk) : got;
-            const size_t piece = end - pos;
             const size_t room = line_cap - line_len;
-            const size_t take = piece < room ? piece : room;
+            const size_t take = end - pos < room ? end - pos : room;
             memcpy(line + line_len, chunk + pos, take);
             line_len += take;
-            overlong |= take < piece;
-            if (nl != NULL) {
-                rc = overlong ? (p.line++, fail(&p, p.line, "line longer than %u bytes",
-                                                RIGLOG_MAX_LINE))
-                              : feed_line(&p, line, line_len);
+            overlong |= take < end - pos;
+            if (nl != NULL || overlong) {
+                rc = feed_gathered(&p, line, line_len, overlong);
                 line_len = 0;
             }
             pos = end + 1;
@@ -618,8 +586,7 @@ int riglog_read(const char *path, riglog *log, char err[RIGLOG_ERR_LEN])
         rc = fail(&p, 0, "read error: %s", strerror(errno));
     }
     if (rc == 0 && (line_len > 0 || overlong)) {
-        rc = overlong ? (p.line++, fail(&p, p.line, "line longer than %u bytes", RIGLOG_MAX_LINE))
-                      : feed_line(&p, line, line_len);
+        rc = feed_gathered(&p, line, line_len, overlong);
     }
     if (rc == 0) {
         rc = finish(&p, log);

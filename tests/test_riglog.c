@@ -408,6 +408,17 @@ static void test_file_reader_matches_parser(void)
     free(text);
     unlink(path);
 
+    /* a line longer than the reader's buffer, spanning chunks */
+    f = fopen(path, "wb");
+    fputs("# rollrig-log 1\nt_s,phi_rad\n0,", f);
+    for (int i = 0; i < 200000; ++i) {
+        fputc('1', f);
+    }
+    fclose(f);
+    CHECK_EQ_INT(riglog_read(path, &a, err), -1);
+    CHECK(strstr(err, ":3: line longer than 65536 bytes") != NULL);
+    unlink(path);
+
     CHECK_EQ_INT(riglog_read("/nonexistent/log.csv", &a, err), -1);
     CHECK(strstr(err, "/nonexistent/log.csv: cannot open") == err);
 }
