@@ -30,7 +30,8 @@ typedef struct {
     size_t n_panels;
 } svg_figure;
 
-/* Write fig to path (atomically); 0 or -1 (errno set). */
+/* Write fig to path (atomically); 0 or -1 (errno set: EINVAL for a figure
+ * without panels, or with more than 64 panels or 64 series in a panel). */
 int svg_write(const char *path, const svg_figure *fig);
 
 #endif
