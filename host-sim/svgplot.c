@@ -1,7 +1,7 @@
 /*
  * SVG line plots: stacked panels sharing the x axis. Each panel gets a frame,
  * a grid at "nice" ticks (1, 2 or 5 times a power of ten) with labels, a
- * y label, and a legend; the figure gets a title and the x label under the
+ * y label, and a legend beside it; the figure gets a title and the x label under the
  * bottom panel. Non-finite samples break a line rather than reaching the
  * file; long series are thinned to the minimum and maximum of each pixel
  * column, which draws the same picture with a bounded file size.
@@ -15,14 +15,14 @@
 
 #include "atomic_file.h"
 
-#define WIDTH 960.0
 #define MARGIN_LEFT 90.0
-#define MARGIN_RIGHT 30.0
+#define MARGIN_RIGHT 20.0
+#define LEGEND_GAP 14.0
 #define MARGIN_TOP 56.0
 #define MARGIN_BOTTOM 60.0
 #define PANEL_HEIGHT 250.0
 #define PANEL_GAP 28.0
-#define PLOT_WIDTH (WIDTH - MARGIN_LEFT - MARGIN_RIGHT)
+#define PLOT_WIDTH 840.0
 #define TARGET_TICKS 6.0
 /* Bounds that keep a figure readable (and its colour table on the stack). */
 #define MAX_PANELS 64u
@@ -250,7 +250,11 @@ static void draw_points(FILE *f, const frame *fr, const svg_series *s, const cha
     fputs("</g>\n", f);
 }
 
-static void draw_legend(FILE *f, const frame *fr, const svg_panel *panel, const char **colors)
+typedef struct {
+    double x, y, w, h; /* pixels; w == 0: no legend */
+} box;
+
+static box legend_size(const svg_panel *panel)
 {
     size_t labelled = 0, longest = 0;
     for (size_t k = 0; k < panel->n_series; ++k) {
@@ -260,33 +264,60 @@ static void draw_legend(FILE *f, const frame *fr, const svg_panel *panel, const 
             longest = len > longest ? len : longest;
         }
     }
-    if (labelled == 0) {
+    box b = {0.0, 0.0, 0.0, 0.0};
+    if (labelled > 0) {
+        b.w = 48.0 + 6.6 * (double)longest;
+        b.h = 8.0 + 20.0 * (double)labelled;
+    }
+    return b;
+}
+
+/* The legend sits right of its panel, top aligned, never over the data. */
+static box place_legend(const frame *fr, const svg_panel *panel)
+{
+    box b = legend_size(panel);
+    b.x = MARGIN_LEFT + PLOT_WIDTH + LEGEND_GAP;
+    b.y = fr->top;
+    return b;
+}
+
+/* The canvas width: the plot and the widest legend. */
+static double canvas_width(const svg_figure *fig)
+{
+    double widest = 0.0;
+    for (size_t p = 0; p < fig->n_panels; ++p) {
+        widest = fmax(widest, legend_size(&fig->panels[p]).w);
+    }
+    return MARGIN_LEFT + PLOT_WIDTH + (widest > 0.0 ? LEGEND_GAP + widest : 0.0) + MARGIN_RIGHT;
+}
+
+static void draw_legend(FILE *f, const box *b, const svg_panel *panel, const char **colors)
+{
+    if (b->w == 0.0) {
         return;
     }
-    const double w = 46.0 + 7.2 * (double)longest, h = 8.0 + 20.0 * (double)labelled;
-    const double x0 = MARGIN_LEFT + PLOT_WIDTH - w - 8.0, y0 = fr->top + 8.0;
     fprintf(f,
             "<g class=\"legend\" font-size=\"13\">\n<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
             "height=\"%.2f\" fill=\"#ffffff\" fill-opacity=\"0.85\" stroke=\"#999999\"/>\n",
-            x0, y0, w, h);
+            b->x, b->y, b->w, b->h);
     size_t row = 0;
     for (size_t k = 0; k < panel->n_series; ++k) {
         const svg_series *s = &panel->series[k];
         if (s->label == NULL) {
             continue;
         }
-        const double y = y0 + 18.0 + 20.0 * (double)row++;
+        const double y = b->y + 18.0 + 20.0 * (double)row++;
         if (panel->points) {
             fputs("<circle fill=\"", f);
             put_escaped(f, colors[k]);
-            fprintf(f, "\" cx=\"%.2f\" cy=\"%.2f\" r=\"3\"/>\n", x0 + 20.0, y - 4.0);
+            fprintf(f, "\" cx=\"%.2f\" cy=\"%.2f\" r=\"3\"/>\n", b->x + 20.0, y - 4.0);
         } else {
-            fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" ", x0 + 8.0, y - 4.0,
-                    x0 + 34.0, y - 4.0);
+            fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" ", b->x + 8.0,
+                    y - 4.0, b->x + 34.0, y - 4.0);
             style(f, colors[k], s->dashed);
             fputs("/>\n", f);
         }
-        fprintf(f, "<text x=\"%.2f\" y=\"%.2f\">", x0 + 40.0, y);
+        fprintf(f, "<text x=\"%.2f\" y=\"%.2f\">", b->x + 40.0, y);
         put_escaped(f, s->label);
         fputs("</text>\n", f);
     }
@@ -315,6 +346,7 @@ static int valid(const svg_figure *fig)
 
 static void write_figure(FILE *f, const svg_figure *fig)
 {
+    const double width = canvas_width(fig);
     const double height = MARGIN_TOP + (double)fig->n_panels * PANEL_HEIGHT +
                           (double)(fig->n_panels - 1) * PANEL_GAP + MARGIN_BOTTOM;
     fprintf(f,
@@ -322,7 +354,7 @@ static void write_figure(FILE *f, const svg_figure *fig)
             "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
             "viewBox=\"0 0 %.0f %.0f\" font-family=\"sans-serif\">\n"
             "<rect width=\"100%%\" height=\"100%%\" fill=\"#ffffff\"/>\n",
-            WIDTH, height, WIDTH, height);
+            width, height, width, height);
     fprintf(f, "<text x=\"%.2f\" y=\"32\" font-size=\"18\" text-anchor=\"middle\">",
             MARGIN_LEFT + 0.5 * PLOT_WIDTH);
     put_escaped(f, fig->title);
@@ -343,6 +375,7 @@ static void write_figure(FILE *f, const svg_figure *fig)
             data_range(&panel->series[k], 0, &y_lo, &y_hi);
         }
         frame fr = {x, make_axis(y_lo, y_hi), MARGIN_TOP + (double)p * (PANEL_HEIGHT + PANEL_GAP)};
+        const box legend = place_legend(&fr, panel);
         const int bottom_panel = p + 1 == fig->n_panels;
         fprintf(f, "<g class=\"panel\">\n");
         draw_grid(f, &fr, bottom_panel, panel->ylabel);
@@ -357,7 +390,7 @@ static void write_figure(FILE *f, const svg_figure *fig)
                 draw_line(f, &fr, s, c);
             }
         }
-        draw_legend(f, &fr, panel, colors);
+        draw_legend(f, &legend, panel, colors);
         fprintf(f, "</g>\n");
         if (bottom_panel) {
             fprintf(f, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"14\" text-anchor=\"middle\">",
