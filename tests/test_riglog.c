@@ -423,6 +423,75 @@ static void test_file_reader_matches_parser(void)
     CHECK(strstr(err, "/nonexistent/log.csv: cannot open") == err);
 }
 
+/* Mutated logs (bytes flipped, inserted, deleted, cut short): each parse
+ * either succeeds with finite samples on a regular grid or fails with a
+ * "mem:" message; ASan checks that no byte outside the input is read. */
+static void test_mutations(void)
+{
+    const char *seed = "# rollrig-log 1\n# sample_hz=1000\n# encoder_cpr=16384\n"
+                       "t_s,enc_counts,u_Nm,extra\n0.000,-2920,0,a\n0.001,-2919,0.5,b\n"
+                       "0.002,-2918,1e-3,c\n0.003,-2917,-2,d\n";
+    const char alphabet[] = "0123456789.,-+eE#=\n\r \t\0xnaif_";
+    const size_t seed_len = strlen(seed);
+    unsigned state = 12345u;
+    int accepted = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        char buf[512];
+        size_t len = seed_len;
+        memcpy(buf, seed, len);
+        const int edits = 1 + trial % 4;
+        for (int e = 0; e < edits; ++e) {
+            state = state * 1103515245u + 12345u;
+            const size_t at = (state >> 8) % (len + 1);
+            const char c = alphabet[(state >> 20) % (sizeof alphabet - 1)];
+            switch ((state >> 4) % 4) {
+            case 0:
+                if (at < len) {
+                    buf[at] = c;
+                }
+                break;
+            case 1:
+                if (len < sizeof buf) {
+                    memmove(buf + at + 1, buf + at, len - at);
+                    buf[at] = c;
+                    ++len;
+                }
+                break;
+            case 2:
+                if (at < len) {
+                    memmove(buf + at, buf + at + 1, len - at - 1);
+                    --len;
+                }
+                break;
+            default:
+                len = at;
+            }
+        }
+        char *exact = malloc(len ? len : 1);
+        memcpy(exact, buf, len);
+        riglog log;
+        char err[RIGLOG_ERR_LEN] = "";
+        const int rc = riglog_parse("mem", exact, len, &log, err);
+        free(exact);
+        if (rc == 0) {
+            ++accepted;
+            int sane = log.n > 0 && log.sample_hz > 0.0;
+            for (size_t i = 0; i < log.n; ++i) {
+                sane &= isfinite(log.t_s[i]) && isfinite(log.phi_rad[i]) && isfinite(log.u_Nm[i]);
+                sane &= i == 0 || log.t_s[i] > log.t_s[i - 1];
+            }
+            if (!CHECK(sane)) {
+                break;
+            }
+            riglog_free(&log);
+        } else if (!CHECK(strncmp(err, "mem", 3) == 0 && strlen(err) > 5)) {
+            break;
+        }
+    }
+    /* the mutations must leave some logs valid, or this tests only rejection */
+    CHECK(accepted > 100);
+}
+
 static void remove_tmpdir(void)
 {
     char path[128];
@@ -452,6 +521,7 @@ int main(void)
     RUN_TEST(test_round_trip_counts);
     RUN_TEST(test_write_errors);
     RUN_TEST(test_file_reader_matches_parser);
+    RUN_TEST(test_mutations);
     remove_tmpdir();
     return harness_finish("test_riglog");
 }
