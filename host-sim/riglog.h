@@ -36,11 +36,14 @@ int riglog_parse(const char *name, const char *text, size_t len, riglog *log,
 /*
  * Write *log to path through a temporary file renamed into place. With
  * encoder_cpr > 0 the angle is written as enc_counts (rounded), else as
- * phi_rad. Returns 0 or -1 with err set.
+ * phi_rad. Returns 0 or -1 with err set (no samples, sample_hz not
+ * positive, a non-finite sample, or an I/O error; nothing is left behind).
  */
 int riglog_write(const char *path, const riglog *log, char err[RIGLOG_ERR_LEN]);
 
-/* Allocate the arrays for n samples, zeroed; 0 or -1 (out of memory). */
+/* Allocate the arrays for n samples, zeroed; 0 or -1 (out of memory).
+ * The metadata starts cleared (sample_hz 0, encoder_cpr 0, sigma0_rad and
+ * u_inf_mps NAN): set sample_hz before riglog_write. */
 int riglog_alloc(riglog *log, size_t n);
 
 void riglog_free(riglog *log);

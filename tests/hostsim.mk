@@ -15,3 +15,6 @@ TEST_SCRIPTS += tests/sim_cli.sh
 TESTS += test_release_stats
 test_release_stats_SRCS := tests/test_release_stats.c host-sim/release_stats.c \
     host-sim/model_errors.c $(MODEL_SRCS) tests/harness.c
+
+TESTS += test_atomic_file
+test_atomic_file_SRCS := tests/test_atomic_file.c host-sim/atomic_file.c tests/harness.c
