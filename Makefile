@@ -30,9 +30,8 @@ MODEL_SRCS := $(wildcard model/*.c)
 # $(call objs,VARIANT,SOURCES)
 objs = $(patsubst %.c,build/$(1)/obj/%.o,$(2))
 
-# Compile rules, one set per variant: the object tree, and the float64 model
-# with its global symbols suffixed _f64 so that one program can link both
-# precisions (tests/support/trajectory.h).
+# Compile rules, one set per variant: the object tree, and the same sources
+# built as the float64 model.
 define compile_rules
 build/$(1)/obj/%.o: %.c
 	@mkdir -p $$(@D)
@@ -40,10 +39,7 @@ build/$(1)/obj/%.o: %.c
 
 build/$(1)/f64/%.o: %.c
 	@mkdir -p $$(@D)
-	$$(CC) $$(HOST_CFLAGS) $$(VARIANT_FLAGS) $$(INCLUDES) -DMODEL_REAL_DOUBLE -c $$< -o $$@.tmp.o
-	nm --defined-only -g $$@.tmp.o | awk 'NF == 3 { print $$$$3 " " $$$$3 "_f64" }' > $$@.syms
-	objcopy --redefine-syms=$$@.syms $$@.tmp.o $$@
-	@rm -f $$@.tmp.o $$@.syms
+	$$(CC) $$(HOST_CFLAGS) $$(VARIANT_FLAGS) $$(INCLUDES) -DMODEL_REAL_DOUBLE -c $$< -o $$@
 endef
 $(foreach v,$(VARIANTS),$(eval $(call compile_rules,$(v))))
 
@@ -62,11 +58,21 @@ TEST_SCRIPTS :=
 include $(sort $(wildcard */*.mk))
 
 # $(call host_link,VARIANT,OUTPUT,NAME): link build/VARIANT/OUTPUT from
-# NAME_SRCS (and NAME_F64_SRCS, compiled as the float64 model).
+# NAME_SRCS and, when NAME_F64_SRCS is set, one relocatable object made of
+# those sources built as the float64 model, every global symbol it defines
+# suffixed _f64 so that one program can hold both precisions
+# (tests/support/trajectory.h).
 define host_link
-build/$(1)/$(2): $(call objs,$(1),$($(3)_SRCS)) $(call f64objs,$(1),$($(3)_F64_SRCS))
+build/$(1)/$(2): $(call objs,$(1),$($(3)_SRCS)) $(if $($(3)_F64_SRCS),build/$(1)/$(2).f64.o)
 	@mkdir -p $$(@D)
 	$$(CC) $$(VARIANT_FLAGS) -o $$@ $$^ $$(LDLIBS)
+
+build/$(1)/$(2).f64.o: $(call f64objs,$(1),$($(3)_F64_SRCS))
+	@mkdir -p $$(@D)
+	ld -r -o $$@.tmp.o $$^
+	nm --defined-only -g $$@.tmp.o | awk 'NF == 3 { print $$$$3 " " $$$$3 "_f64" }' > $$@.syms
+	objcopy --redefine-syms=$$@.syms $$@.tmp.o $$@
+	@rm -f $$@.tmp.o $$@.syms
 endef
 $(foreach v,$(VARIANTS),$(foreach p,$(HOST_PROGRAMS),$(eval $(call host_link,$(v),$(p),$(p)))))
 $(foreach v,$(VARIANTS),$(foreach t,$(TESTS),$(eval $(call host_link,$(v),tests/$(t),$(t)))))

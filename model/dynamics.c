@@ -77,18 +77,37 @@ static void step_euler(model_state *s, real_t u_Nm)
 }
 
 /*
- * Classical RK4. The delayed rate at the half step, p(t + dt/2 - T), falls
- * midway between two stored samples; the four-point cubic through the
- * samples around it keeps the interpolation error O(dt^4).
+ * The delayed reduced rate at the half step, p(t + dt/2 - T), which falls
+ * midway between the samples at ages n and n - 1. The rate has a kink at
+ * the release (zero before it, Q C_l l_ref slope after), so a stencil that
+ * straddles the release would make an O(dt) error there and cut RK4 to
+ * second order: before the release the value is the rest value, zero; on
+ * the first interval after it a one-sided quadratic through the samples at
+ * and after the release; further on the centred four-point cubic. Each
+ * keeps the interpolation error at O(dt^3) or better.
  */
-static void step_rk4(model_state *s, real_t u_Nm)
+static real_t delayed_rate_half_step(const model_state *s)
 {
     const uint32_t n = s->k.delay_steps;
     const model_delay_line *h = &s->history;
-    const real_t p_now = delay_line_at(h, n);
-    const real_t p_end = delay_line_at(h, n - 1u);
-    const real_t p_half = (REAL_C(9.0) * (p_now + p_end) - delay_line_at(h, n + 1u) -
-                           delay_line_at(h, n - 2u)) * REAL_C(0.0625);
+    if (s->step < n) {
+        return REAL_C(0.0);
+    }
+    if (s->step == n) {
+        return (REAL_C(3.0) * delay_line_at(h, n) + REAL_C(6.0) * delay_line_at(h, n - 1u) -
+                delay_line_at(h, n - 2u)) * REAL_C(0.125);
+    }
+    return (REAL_C(9.0) * (delay_line_at(h, n) + delay_line_at(h, n - 1u)) -
+            delay_line_at(h, n + 1u) - delay_line_at(h, n - 2u)) * REAL_C(0.0625);
+}
+
+/* Classical RK4; the delayed rate at the stages from the delay line. */
+static void step_rk4(model_state *s, real_t u_Nm)
+{
+    const uint32_t n = s->k.delay_steps;
+    const real_t p_now = delay_line_at(&s->history, n);
+    const real_t p_end = delay_line_at(&s->history, n - 1u);
+    const real_t p_half = delayed_rate_half_step(s);
     const real_t dt = s->k.dt;
     const real_t half = REAL_C(0.5) * dt;
     model_x k1, k2, k3, k4;

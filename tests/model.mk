@@ -3,3 +3,25 @@ HARNESS := tests/harness.c
 
 TESTS += test_rmath
 test_rmath_SRCS := tests/test_rmath.c model/rmath.c $(HARNESS)
+
+TESTS += test_model_reference
+test_model_reference_SRCS := tests/test_model_reference.c tests/support/reference_model.c \
+    $(MODEL_SRCS) $(HARNESS)
+
+TESTS += test_validation
+test_validation_SRCS := tests/test_validation.c $(MODEL_SRCS) $(HARNESS)
+
+TESTS += test_delay_line
+test_delay_line_SRCS := tests/test_delay_line.c $(MODEL_SRCS) $(HARNESS)
+
+TRAJECTORY := tests/support/trajectory.c tests/support/trajectory_alloc.c
+
+TESTS += test_integrators
+test_integrators_SRCS := tests/test_integrators.c $(TRAJECTORY) $(MODEL_SRCS) $(HARNESS)
+test_integrators_F64_SRCS := tests/support/trajectory.c $(MODEL_SRCS)
+
+TESTS += test_niriss
+test_niriss_SRCS := tests/test_niriss.c tests/support/trajectory_alloc.c $(HARNESS)
+test_niriss_F64_SRCS := tests/support/trajectory.c $(MODEL_SRCS)
+
+TEST_SCRIPTS += tests/model_purity.sh

@@ -1,0 +1,110 @@
+#include "reference_model.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Table 2. */
+static const double lambda0 = 0.436, sigma0 = 0.523, dalpha = 0.090, b_w = 0.933, s_w = 0.18,
+                    u_inf = 91.0, rho = 1.2, I_w = 0.0305, f_c = 0.124;
+
+int reference_preset_get(const char *name, reference_preset *p)
+{
+    static const struct {
+        const char *name;
+        int order;
+        double T;
+        double e[7];
+    } table[] = {
+        {"linear_ic1", 1, 0.10, {-0.0011, -874.6448, -94.7339}},
+        {"linear_ic2", 1, 0.10, {-125.1045, -553.5100, -33.8574}},
+        {"poly5_ic1", 5, 0.11, {0.0013, -832.4707, 44.9291, -176.9133, 53.6139, -6.8358, 0.2501}},
+        {"poly5_ic2", 5, 0.12, {-67.1664, -823.8778, 9.5932, -113.1062, 28.7747, -1.2848, -0.2416}},
+    };
+    for (size_t i = 0; i < sizeof table / sizeof table[0]; ++i) {
+        if (strcmp(name, table[i].name) == 0) {
+            memset(p, 0, sizeof *p);
+            p->order = table[i].order;
+            p->T = table[i].T;
+            for (int j = 0; j < table[i].order + 2; ++j) {
+                p->e[j] = table[i].e[j] * 1e-5; /* MODEL.md, deviation 2 */
+            }
+            return 0;
+        }
+    }
+    return -1;
+}
+
+static double breakdown(double alpha, double Lambda)
+{
+    const double A = 1.1 * sin(alpha) * sin(Lambda);
+    const double B = 4.0 * A;
+    const double Gc = 0.8 * cos(4.0 * (Lambda - 20.0 / 57.3));
+    const double G = 5.11 * (Lambda + 2.65 / 57.3) * (alpha - 3.5 / 57.3);
+    const double D = B * B + 4.0 * A * ((G - B + A) - Gc);
+    if (D >= 0.0) {
+        return (B - sqrt(D)) / (2.0 * A);
+    }
+    return (B + sqrt(-D)) / (2.0 * A);
+}
+
+static double sweep_change(double phi)
+{
+    return atan(tan(sigma0 - dalpha) * sin(phi));
+}
+
+static double incidence(double phi)
+{
+    return atan(cos(phi) * tan(sigma0 - dalpha));
+}
+
+void reference_static(double phi, double *xs_r, double *xs_l)
+{
+    *xs_r = breakdown(incidence(phi), lambda0 + sweep_change(phi));
+    *xs_l = breakdown(incidence(phi), lambda0 - sweep_change(phi));
+}
+
+int reference_euler(const reference_preset *p, double phi0, double dt, size_t n, double *phi,
+                    double *phidot)
+{
+    const long delay = lround(p->T / dt);
+    if (fabs(p->T / dt - (double)delay) > 1e-9 * (double)delay || delay < 1) {
+        return -1;
+    }
+    const double tan_l0 = tan(lambda0);
+    const double l_ref = tan_l0 * sqrt(s_w / tan_l0) / u_inf;
+    const double Q = 0.5 * rho * u_inf * u_inf * s_w * b_w / I_w;
+    const double b = f_c / I_w;
+    const double c = acos(-1.0) / p->T;
+    /* rate[k] is the reduced rate at step k; before release it is zero. */
+    double *rate = calloc(n + 1, sizeof *rate);
+    if (rate == NULL) {
+        return -1;
+    }
+    double x1 = 0.0, x2 = 0.0;
+    phi[0] = phi0;
+    phidot[0] = 0.0;
+    for (size_t k = 0; k < n; ++k) {
+        const double f = phi[k], w = phidot[k];
+        rate[k] = l_ref * w;
+        const double delayed = (long)k >= delay ? rate[k - (size_t)delay] : 0.0;
+        double xs_r, xs_l;
+        reference_static(f, &xs_r, &xs_l);
+        const double tan_alpha = tan(incidence(f));
+        const double kq = 0.91 / tan_alpha, a = 1.65 / tan_alpha;
+        const double xr = xs_r + xs_r * kq * rate[k] + a * x1;
+        const double xl = xs_l - xs_l * kq * rate[k] - a * x1;
+        double cl = p->e[0] + p->e[1] * f;
+        for (int i = 1; i <= p->order; ++i) {
+            cl += p->e[i + 1] * (pow(xl, i) - pow(xr, i));
+        }
+        const double dx1 = c * x2;
+        const double dx2 = -c * x1 + rate[k] + delayed;
+        x1 += dt * dx1;
+        x2 += dt * dx2;
+        phi[k + 1] = f + dt * w;
+        phidot[k + 1] = w + dt * (Q * cl - b * w);
+    }
+    free(rate);
+    return 0;
+}
