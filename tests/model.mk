@@ -25,3 +25,4 @@ test_niriss_SRCS := tests/test_niriss.c tests/support/trajectory_alloc.c $(HARNE
 test_niriss_F64_SRCS := tests/support/trajectory.c $(MODEL_SRCS)
 
 TEST_SCRIPTS += tests/model_purity.sh
+

@@ -18,13 +18,13 @@ static void fields(trajectory *tr, double **out[FIELD_COUNT])
 
 int trajectory_alloc(trajectory *tr, size_t n)
 {
-    double **f[FIELD_COUNT];
-    fields(tr, f);
+    double **field[FIELD_COUNT];
+    fields(tr, field);
     tr->n = n;
     int ok = 1;
     for (size_t i = 0; i < FIELD_COUNT; ++i) {
-        *f[i] = calloc(n, sizeof(double));
-        ok = ok && *f[i] != NULL;
+        *field[i] = calloc(n, sizeof(double));
+        ok = ok && *field[i] != NULL;
     }
     if (!ok) {
         trajectory_free(tr);
@@ -35,10 +35,10 @@ int trajectory_alloc(trajectory *tr, size_t n)
 
 void trajectory_free(trajectory *tr)
 {
-    double **f[FIELD_COUNT];
-    fields(tr, f);
-    for (size_t i = 0; i < FIELD_COUNT; ++i) {
-        free(*f[i]);
-        *f[i] = NULL;
+    double **field[FIELD_COUNT];
+    fields(tr, field);
+    for (double ***each = field; each < field + FIELD_COUNT; ++each) {
+        free(**each);
+        **each = NULL;
     }
 }
