@@ -26,3 +26,7 @@ test_niriss_F64_SRCS := tests/support/trajectory.c $(MODEL_SRCS)
 
 TEST_SCRIPTS += tests/model_purity.sh
 
+# End to end through rollsim (host-sim/host-sim.mk builds it).
+TESTS += test_simulate_reference
+test_simulate_reference_SRCS := tests/test_simulate_reference.c tests/support/reference_model.c \
+    $(HARNESS)
