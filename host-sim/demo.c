@@ -344,8 +344,10 @@ static void put_report(FILE *f, const demo_result *r)
             "  (linear interpolation between 1 ms samples) over the whole run.\n"
             "- Peaks: the first local extrema of phi after release, at 1 ms resolution.\n"
             "- Integrators: forward Euler at 0.2 ms (the paper's) against RK4 at 1 ms at\n"
-            "  common times. MODEL.md: Euler at 0.2 ms is itself up to 0.025 rad off the\n"
-            "  converged solution of IC 1 over 3 s; RK4 at 1 ms is within about 1e-6.\n",
+            "  common times. Against the converged float64 solution of IC 1 over 3 s\n"
+            "  (tests/test_integrators), float32 Euler at 0.2 ms is off by up to 0.026 rad\n"
+            "  and float32 RK4 at 1 ms by about 1.5e-4 rad, under one 16384-count encoder\n"
+            "  step (3.8e-4 rad).\n",
             DEMO_TAIL);
 }
 
