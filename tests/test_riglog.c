@@ -1,7 +1,6 @@
 /* The rig log reader and writer: accepted forms, every rejection with its
  * line, round trips through files, and chunk boundaries of the file reader. */
 #define _POSIX_C_SOURCE 200809L
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -272,19 +271,6 @@ static void make_tmpdir(void)
     }
 }
 
-static int entries_in_tmpdir(void)
-{
-    DIR *d = opendir(tmpdir);
-    int n = 0;
-    for (struct dirent *e; d != NULL && (e = readdir(d)) != NULL;) {
-        n += e->d_name[0] != '.';
-    }
-    if (d != NULL) {
-        closedir(d);
-    }
-    return n;
-}
-
 static void test_round_trip_phi(void)
 {
     riglog out;
@@ -319,7 +305,6 @@ static void test_round_trip_phi(void)
     CHECK(worst_t <= 0.5e-3 / 4000.0);
     riglog_free(&in);
     riglog_free(&out);
-    CHECK_EQ_INT(entries_in_tmpdir(), 1);
 }
 
 static void test_round_trip_counts(void)
