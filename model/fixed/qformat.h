@@ -1,0 +1,84 @@
+/*
+ * Fixed-point number types and primitive operations of the fixed-point
+ * model (model/fixed/), for cores without an FPU.
+ *
+ * Names follow CMSIS-DSP: q31_t is a signed 32-bit value in Qm.n (m integer
+ * bits, n fractional bits, m + n = 31), q63_t its 64-bit accumulator. A
+ * variable name ending in _qN carries N fractional bits: phi_q28 is Q3.28,
+ * its value phi_q28 / 2^28. N may exceed 31 for small quantities (x1_q34 is
+ * a q31_t with 34 fractional bits, range +-1/8).
+ *
+ * Arithmetic rules, kept by every function of the fixed-point model:
+ * - A product is formed exactly in 64 bits (|a b| <= 2^62 for 32-bit a, b),
+ *   then rounded to nearest, ties toward +infinity, by adding half an LSB
+ *   before the right shift (q_round_shift), then saturated (q_sat).
+ * - Right shifts of negative values are arithmetic: implementation-defined
+ *   in C11, defined so by GCC ("Integers implementation"), the only
+ *   compiler of this project. Negative values are never shifted left
+ *   (undefined): scaling up is a multiplication by a power of two.
+ * - Every conversion to a narrower type saturates.
+ *
+ * Context: pure functions, any context (no FPU, no state).
+ */
+#ifndef MODEL_FIXED_QFORMAT_H
+#define MODEL_FIXED_QFORMAT_H
+
+#include <stdint.h>
+
+typedef int32_t q31_t;
+typedef int64_t q63_t;
+
+/* A literal x in Q(31-n).n, rounded to nearest; folded by the compiler, so
+ * no floating-point code is ever emitted for it. Only for literals. */
+#define Q_LIT(x, n) ((q31_t)((x) * (double)(1LL << (n)) + ((x) < 0.0 ? -0.5 : 0.5)))
+
+/* Saturate to the q31_t range. */
+static inline q31_t q_sat(q63_t x)
+{
+    if (x > INT32_MAX) {
+        return INT32_MAX;
+    }
+    if (x < INT32_MIN) {
+        return INT32_MIN;
+    }
+    return (q31_t)x;
+}
+
+/* x / 2^n rounded to nearest (ties up); 1 <= n <= 62, |x| < 2^62. */
+static inline q63_t q_round_shift(q63_t x, unsigned n)
+{
+    return (x + ((q63_t)1 << (n - 1u))) >> n;
+}
+
+/* a b / 2^n, rounded and saturated; 1 <= n <= 62. */
+static inline q31_t q_mul(q31_t a, q31_t b, unsigned n)
+{
+    return q_sat(q_round_shift((q63_t)a * b, n));
+}
+
+/*
+ * A constant derived from the parameters at load time, stored as a mantissa
+ * and a shift chosen for the full 31-bit precision of the mantissa whatever
+ * the constant's magnitude (block floating point with the exponent fixed at
+ * load). q_scale_apply(x, c) = x mant / 2^shift: the constant's value and
+ * the change of Q format from x to the result are both folded into it
+ * (q_scale_make).
+ */
+typedef struct {
+    q31_t mant;
+    uint32_t shift; /* 1 .. 62 */
+} q_scale;
+
+/* x c, in the result format c was made for, rounded, not saturated. */
+static inline q63_t q_scale_apply64(q31_t x, q_scale c)
+{
+    return q_round_shift((q63_t)x * c.mant, c.shift);
+}
+
+/* x c, in the result format c was made for, rounded and saturated. */
+static inline q31_t q_scale_apply(q31_t x, q_scale c)
+{
+    return q_sat(q_scale_apply64(x, c));
+}
+
+#endif
