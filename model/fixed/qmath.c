@@ -15,6 +15,8 @@
 #define PI_6_Q30 Q_LIT(0.52359877559829887, 30)
 #define SQRT3_Q30 Q_LIT(1.7320508075688772, 30)
 #define SQRT3_Q29 Q_LIT(1.7320508075688772, 29)
+#define PI_Q28 Q_LIT(3.1415926535897932, 28)
+#define TWO_PI_Q28 Q_LIT(6.2831853071795865, 28)
 #define TAN_PI_12_Q30 Q_LIT(0.26794919243112270, 30)
 
 static unsigned clz32(uint32_t x)
@@ -90,6 +92,17 @@ q31_t q_cos_q28(q31_t x_q28)
     case 2u: return -cos_poly_q30(r);
     default: return sin_q30_of_reduced(r);
     }
+}
+
+q31_t q_angle_wrap_q28(q63_t x_q28)
+{
+    if (x_q28 > PI_Q28) {
+        return q_sat(x_q28 - TWO_PI_Q28);
+    }
+    if (x_q28 < -PI_Q28) {
+        return q_sat(x_q28 + TWO_PI_Q28);
+    }
+    return (q31_t)x_q28;
 }
 
 /* atan u, |u| <= tan(pi/12) + eps, Q30 in and out: u + u w (a1 + w (a2 + ...)),

@@ -40,6 +40,10 @@ q31_t q_cos_q28(q31_t x_q28);
 /* atan(t) in Q3.28 of t in Q3.28; odd: q_atan_q28(-t) == -q_atan_q28(t). */
 q31_t q_atan_q28(q31_t t_q28);
 
+/* x (an angle in Q3.28 held in 64 bits, |x| < 8 + 2 pi) moved by one turn
+ * towards zero when it lies outside [-pi, pi], so that it fits Q3.28. */
+q31_t q_angle_wrap_q28(q63_t x_q28);
+
 /* sqrt(x) rounded to an integer, for any x (fractional bits halve: the
  * root of a Q54 value is in Q27). */
 uint32_t q_sqrt_u64(uint64_t x);

@@ -1,0 +1,150 @@
+/*
+ * Load time: validate the float parameters and convert them, once, into
+ * the fixed-point constants of model_q_consts. The derived constants are
+ * computed in double from IEEE + - * / only, then rounded to nearest and
+ * range-checked, so the constants, like the step, have the same bits on
+ * the board and on the host.
+ */
+#include <math.h>
+
+#include "model_q.h"
+#include "qmath.h"
+
+#define PI 3.14159265358979323846
+/* Accumulator of C_l (model_q.h) and the least shift of its terms: 16
+ * terms below 2^58 each cannot overflow the 64-bit sum. */
+#define CL_ACC_FRAC 40
+#define CL_TERM_MIN_SHIFT 4u
+
+static double round_half_away(double x)
+{
+    return x < 0.0 ? -floor(0.5 - x) : floor(x + 0.5);
+}
+
+/* v in Q(31-frac).frac; false (and *out saturated) when it does not fit. */
+static bool to_q(double v, int frac, q31_t *out)
+{
+    const double scaled = round_half_away(ldexp(v, frac));
+    if (scaled > (double)INT32_MAX) {
+        *out = INT32_MAX;
+        return false;
+    }
+    if (scaled < (double)INT32_MIN) {
+        *out = INT32_MIN;
+        return false;
+    }
+    *out = (q31_t)scaled;
+    return true;
+}
+
+/*
+ * The q_scale multiplying a value with in_frac fractional bits by `value`
+ * into a result with out_frac fractional bits: the largest shift (at most
+ * 62, at least min_shift) whose mantissa fits 31 bits. False when even
+ * min_shift does not make it fit.
+ */
+static bool make_scale(double value, int in_frac, int out_frac, unsigned min_shift, q_scale *c)
+{
+    const double target = ldexp(value, out_frac - in_frac);
+    unsigned shift = 62u;
+    while (shift > min_shift && fabs(round_half_away(ldexp(target, (int)shift))) > (double)INT32_MAX) {
+        --shift;
+    }
+    c->shift = shift;
+    return to_q(target, (int)shift, &c->mant);
+}
+
+static bool convert_effects(const model_effects *f, model_q_effects *q)
+{
+    bool ok = true;
+    q->has_coulomb = f->coulomb_Nm != 0.0f;
+    ok = ok && make_scale((double)f->coulomb_Nm, 30, MODEL_Q_TORQUE_FRAC, 1u, &q->coulomb);
+    ok = ok && to_q((double)f->stiction_band_radps, MODEL_Q_RATE_FRAC, &q->band_q24);
+    const double band = (double)q->band_q24 / (double)(1 << MODEL_Q_RATE_FRAC);
+    ok = ok && make_scale(band > 0.0 ? 1.0 / band : 0.0, MODEL_Q_RATE_FRAC, 30, 1u, &q->inv_band);
+    q->has_quad = f->quad_damping_Nms2 != 0.0f;
+    ok = ok && make_scale((double)f->quad_damping_Nms2, MODEL_Q_RATE_FRAC, MODEL_Q_TORQUE_FRAC, 1u,
+                          &q->quad);
+    q->has_imbalance = f->imbalance_Nm != 0.0f;
+    ok = ok && make_scale((double)f->imbalance_Nm, 30, MODEL_Q_TORQUE_FRAC, 1u, &q->imbalance);
+    const double phase = remainder((double)f->imbalance_phase_rad, 2.0 * PI);
+    ok = ok && to_q(phase, MODEL_Q_ANGLE_FRAC, &q->imbalance_phase_q28);
+    return ok;
+}
+
+/* The rolling-moment coefficients: e0 at 2^-40, and one scale per power,
+ * whose argument format is Q(k i).(31 - k i) with k = 4 for X_vb (Q4.27)
+ * and k = 3 for phi (Q3.28). */
+static bool convert_rolling_moment(const model_params *p, model_q_consts *k)
+{
+    const bool vortex = p->form == MODEL_CL_VORTEX;
+    const int int_bits = vortex ? 31 - MODEL_Q_X_FRAC : 31 - MODEL_Q_ANGLE_FRAC;
+    const uint32_t first_power = vortex ? 2u : 1u; /* index in e[] of the coefficient of x^1 */
+    const double e0 = round_half_away(ldexp((double)p->e[0], CL_ACC_FRAC));
+    bool ok = fabs(e0) < ldexp(1.0, 58);
+    k->cl_e0_q40 = ok ? (q63_t)e0 : 0;
+    k->form = p->form;
+    k->order = p->order;
+    ok = ok && make_scale(vortex ? (double)p->e[1] : 0.0, MODEL_Q_ANGLE_FRAC, CL_ACC_FRAC,
+                          CL_TERM_MIN_SHIFT, &k->cl_phi);
+    for (uint32_t i = 0u; i < MODEL_MAX_ORDER; ++i) {
+        const double e = i < p->order ? (double)p->e[first_power + i] : 0.0;
+        ok = ok && make_scale(e, 31 - int_bits * (int)(i + 1u), CL_ACC_FRAC, CL_TERM_MIN_SHIFT,
+                              &k->cl_power[i]);
+    }
+    return ok;
+}
+
+static bool convert_envelope(const model_params *p, model_q_consts *k)
+{
+    k->has_envelope = p->has_envelope;
+    if (!p->has_envelope) {
+        return true;
+    }
+    /* An envelope wider than Q4.27 saturates to it: X_vb cannot leave it
+     * without being flagged saturated anyway. */
+    (void)to_q((double)p->envelope_r.min, MODEL_Q_X_FRAC, &k->envelope_r_min_q27);
+    (void)to_q((double)p->envelope_r.max, MODEL_Q_X_FRAC, &k->envelope_r_max_q27);
+    (void)to_q((double)p->envelope_l.min, MODEL_Q_X_FRAC, &k->envelope_l_min_q27);
+    (void)to_q((double)p->envelope_l.max, MODEL_Q_X_FRAC, &k->envelope_l_max_q27);
+    return true;
+}
+
+int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
+{
+    const int err = model_params_validate(p, dt_s);
+    if (err != MODEL_OK) {
+        return err;
+    }
+    const double steps = floor(p->T_s / dt_s + 0.5);
+    if (steps + 2.0 > (double)MODEL_Q_DELAY_CAPACITY) {
+        return MODEL_EDELAY_CAPACITY;
+    }
+    k->delay_steps = (uint32_t)steps;
+
+    const model_rig *r = &p->rig;
+    q31_t sigma_q28;
+    bool ok = to_q((double)r->sigma0_rad - (double)r->dalpha_rad, MODEL_Q_ANGLE_FRAC, &sigma_q28);
+    /* tan(sigma) from the fixed-point functions: integer, so bit-identical. */
+    k->tan_sigma_q28 = q_div(q_sin_q28(sigma_q28), 30u, q_cos_q28(sigma_q28), 30u, 28u);
+    ok = ok && k->tan_sigma_q28 < INT32_MAX;
+    ok = ok && to_q((double)r->lambda0_rad, MODEL_Q_ANGLE_FRAC, &k->lambda0_q28);
+
+    const double l_ref = (double)r->l_ref_s;
+    const double I_w = (double)r->I_w_kgm2;
+    const double u_inf = (double)r->u_inf_mps;
+    const double Q = 0.5 * (double)r->rho_kgpm3 * u_inf * u_inf * (double)r->s_w_m2 *
+                     (double)r->b_w_m / I_w;
+    ok = ok && make_scale(l_ref, MODEL_Q_RATE_FRAC, MODEL_Q_P_FRAC, 1u, &k->lref);
+    ok = ok && make_scale(dt_s * PI / p->T_s, MODEL_Q_VORTEX_FRAC, MODEL_Q_VORTEX_FRAC, 1u, &k->dt_c);
+    ok = ok && make_scale(dt_s * l_ref, MODEL_Q_RATE_FRAC, MODEL_Q_VORTEX_FRAC, 1u, &k->dt_lref);
+    ok = ok && make_scale(dt_s, MODEL_Q_P_FRAC, MODEL_Q_VORTEX_FRAC, 1u, &k->dt_p);
+    ok = ok && make_scale(dt_s, MODEL_Q_RATE_FRAC, MODEL_Q_ANGLE_FRAC, 1u, &k->dt_rate);
+    ok = ok && make_scale(dt_s * Q, MODEL_Q_CL_FRAC, MODEL_Q_RATE_FRAC, 1u, &k->dt_Q);
+    ok = ok && make_scale(dt_s * (double)r->f_c_kgm2ps / I_w, MODEL_Q_RATE_FRAC, MODEL_Q_RATE_FRAC,
+                          1u, &k->dt_b);
+    ok = ok && make_scale(dt_s / I_w, MODEL_Q_TORQUE_FRAC, MODEL_Q_RATE_FRAC, 1u, &k->dt_inv_I);
+    ok = ok && convert_rolling_moment(p, k) && convert_envelope(p, k) &&
+         convert_effects(&p->effects, &k->effects);
+    return ok ? MODEL_OK : MODEL_Q_ERANGE;
+}

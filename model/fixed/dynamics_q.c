@@ -1,0 +1,166 @@
+/*
+ * State equations (43) and the two integrators in fixed point, with the
+ * semantics of model/dynamics.c: history zero, x1 = x2 = 0 at release,
+ * p = l_ref phidot pushed after each step, the delayed sample at age
+ * n = T / dt, and RK4's half-step delayed rate from the four-point cubic.
+ *
+ * Every derivative is formed directly as an increment dt f(x) in the
+ * format of its state (the constants carry dt, model_q_consts), so the
+ * stages y = x + k/2 and the final sum need no other scaling.
+ */
+#include <math.h>
+
+#include "model_q.h"
+
+/* 1/6 in Q31, for the RK4 sum (k1 + 2 k2 + 2 k3 + k4) / 6. */
+#define ONE_SIXTH_Q31 Q_LIT(1.0 / 6.0, 31)
+
+static void delay_line_reset_q(model_q_delay_line *d)
+{
+    for (uint32_t i = 0u; i < MODEL_Q_DELAY_CAPACITY; ++i) {
+        d->sample_q31[i] = 0;
+    }
+    d->newest = 0u;
+}
+
+static void delay_line_push_q(model_q_delay_line *d, q31_t p_q31)
+{
+    d->newest = (d->newest + 1u) & (MODEL_Q_DELAY_CAPACITY - 1u);
+    d->sample_q31[d->newest] = p_q31;
+}
+
+/* The sample pushed `age` pushes ago (age 0 is the newest). */
+static q31_t delay_line_at_q(const model_q_delay_line *d, uint32_t age)
+{
+    return d->sample_q31[(d->newest - age) & (MODEL_Q_DELAY_CAPACITY - 1u)];
+}
+
+int model_q_init(model_q_state *s, const model_params *p, double dt_s,
+                 model_integrator integrator, real_t phi0_rad)
+{
+    const int err = model_q_consts_make(p, dt_s, &s->k);
+    if (err != MODEL_OK) {
+        return err;
+    }
+    if (integrator != MODEL_INTEGRATOR_EULER && integrator != MODEL_INTEGRATOR_RK4) {
+        return MODEL_EINTEGRATOR;
+    }
+    if (!isfinite(phi0_rad)) {
+        return MODEL_ENONFINITE;
+    }
+    const double phi0_q28 = (double)phi0_rad * (double)(1 << MODEL_Q_ANGLE_FRAC);
+    if (!(phi0_q28 < (double)INT32_MAX && phi0_q28 > (double)INT32_MIN)) {
+        return MODEL_Q_ERANGE;
+    }
+    s->integrator = integrator;
+    s->x.x1_q34 = 0;
+    s->x.x2_q34 = 0;
+    s->x.phi_q28 = (q31_t)(phi0_q28 < 0.0 ? phi0_q28 - 0.5 : phi0_q28 + 0.5);
+    s->x.phidot_q24 = 0;
+    s->step = 0u;
+    delay_line_reset_q(&s->history);
+    model_q_evaluate(&s->k, s->x.phi_q28, 0, 0, &s->out);
+    return MODEL_OK;
+}
+
+/* dt f(x): the increment of every state over one step at the slope of x. */
+static void increment(const model_q_consts *k, const model_q_x *x, q31_t p_delayed_q31,
+                      q31_t u_q24, const model_q_eval *ev, model_q_x *dx)
+{
+    const q31_t torque_q24 =
+        q_sat((q63_t)u_q24 + model_q_effect_torque(&k->effects, x->phi_q28, x->phidot_q24));
+    dx->x1_q34 = q_scale_apply(x->x2_q34, k->dt_c);
+    dx->x2_q34 = q_sat(-q_scale_apply64(x->x1_q34, k->dt_c) +
+                       q_scale_apply64(x->phidot_q24, k->dt_lref) +
+                       q_scale_apply64(p_delayed_q31, k->dt_p));
+    dx->phi_q28 = q_scale_apply(x->phidot_q24, k->dt_rate);
+    dx->phidot_q24 = q_sat(q_scale_apply64(ev->cl_q29, k->dt_Q) -
+                           q_scale_apply64(x->phidot_q24, k->dt_b) +
+                           q_scale_apply64(torque_q24, k->dt_inv_I));
+}
+
+/* x + dx / 2^halvings, rounded and saturated (halvings 0 or 1). */
+static q31_t advance1(q31_t x, q31_t dx, unsigned halvings, uint32_t *flags)
+{
+    const q63_t y = (q63_t)x + (halvings == 0u ? (q63_t)dx : q_round_shift(dx, halvings));
+    const q31_t sat = q_sat(y);
+    if (sat != y) {
+        *flags |= MODEL_Q_FLAG_SATURATED;
+    }
+    return sat;
+}
+
+static model_q_x advance(const model_q_x *x, const model_q_x *dx, unsigned halvings,
+                         uint32_t *flags)
+{
+    const model_q_x y = {advance1(x->x1_q34, dx->x1_q34, halvings, flags),
+                         advance1(x->x2_q34, dx->x2_q34, halvings, flags),
+                         advance1(x->phi_q28, dx->phi_q28, halvings, flags),
+                         advance1(x->phidot_q24, dx->phidot_q24, halvings, flags)};
+    return y;
+}
+
+static void evaluate_at(const model_q_consts *k, const model_q_x *x, model_q_eval *ev)
+{
+    model_q_evaluate(k, x->phi_q28, x->phidot_q24, x->x1_q34, ev);
+}
+
+static uint32_t step_euler(model_q_state *s, q31_t u_q24)
+{
+    uint32_t flags = 0u;
+    const q31_t p_delayed_q31 = delay_line_at_q(&s->history, s->k.delay_steps);
+    model_q_x dx;
+    increment(&s->k, &s->x, p_delayed_q31, u_q24, &s->out, &dx);
+    s->x = advance(&s->x, &dx, 0u, &flags);
+    return flags;
+}
+
+/* x + (k1 + 2 k2 + 2 k3 + k4) / 6: |sum| < 6 2^31, times 1/6 < 2^62. */
+static q31_t rk4_combine(q31_t x, q31_t k1, q31_t k2, q31_t k3, q31_t k4, uint32_t *flags)
+{
+    const q63_t sum = (q63_t)k1 + 2 * ((q63_t)k2 + k3) + k4;
+    return advance1(x, q_sat(q_round_shift(sum * ONE_SIXTH_Q31, 31u)), 0u, flags);
+}
+
+static uint32_t step_rk4(model_q_state *s, q31_t u_q24)
+{
+    const uint32_t n = s->k.delay_steps;
+    const model_q_delay_line *h = &s->history;
+    const q31_t p_now = delay_line_at_q(h, n);
+    const q31_t p_end = delay_line_at_q(h, n - 1u);
+    const q63_t cubic_x16 = 9 * ((q63_t)p_now + p_end) - delay_line_at_q(h, n + 1u) -
+                            delay_line_at_q(h, n - 2u);
+    const q31_t p_half = q_sat(q_round_shift(cubic_x16, 4u));
+    uint32_t flags = 0u;
+    model_q_x k1, k2, k3, k4;
+    model_q_eval ev;
+
+    increment(&s->k, &s->x, p_now, u_q24, &s->out, &k1);
+    model_q_x y = advance(&s->x, &k1, 1u, &flags);
+    evaluate_at(&s->k, &y, &ev);
+    increment(&s->k, &y, p_half, u_q24, &ev, &k2);
+    y = advance(&s->x, &k2, 1u, &flags);
+    evaluate_at(&s->k, &y, &ev);
+    increment(&s->k, &y, p_half, u_q24, &ev, &k3);
+    y = advance(&s->x, &k3, 0u, &flags);
+    evaluate_at(&s->k, &y, &ev);
+    increment(&s->k, &y, p_end, u_q24, &ev, &k4);
+
+    model_q_x *x = &s->x;
+    x->x1_q34 = rk4_combine(x->x1_q34, k1.x1_q34, k2.x1_q34, k3.x1_q34, k4.x1_q34, &flags);
+    x->x2_q34 = rk4_combine(x->x2_q34, k1.x2_q34, k2.x2_q34, k3.x2_q34, k4.x2_q34, &flags);
+    x->phi_q28 = rk4_combine(x->phi_q28, k1.phi_q28, k2.phi_q28, k3.phi_q28, k4.phi_q28, &flags);
+    x->phidot_q24 = rk4_combine(x->phidot_q24, k1.phidot_q24, k2.phidot_q24, k3.phidot_q24,
+                                k4.phidot_q24, &flags);
+    return flags;
+}
+
+void model_q_step(model_q_state *s, q31_t u_q24)
+{
+    const uint32_t flags =
+        s->integrator == MODEL_INTEGRATOR_RK4 ? step_rk4(s, u_q24) : step_euler(s, u_q24);
+    delay_line_push_q(&s->history, q_scale_apply(s->x.phidot_q24, s->k.lref));
+    s->step++;
+    evaluate_at(&s->k, &s->x, &s->out);
+    s->out.flags |= flags;
+}

@@ -1,0 +1,196 @@
+/*
+ * The roll model of model.h in fixed point, for cores without an FPU
+ * (Cortex-M3, M0+): the same equations, integrators and delay-line
+ * semantics as model/aero.c and model/dynamics.c, in integer arithmetic.
+ *
+ * Selected at build time: a firmware for an FPU-less part links
+ * the sources of model/fixed/ and calls model_q_* where the M4F build calls model_*.
+ * The names differ because the state's numbers do (q31_t, not real_t), so
+ * the host can link both and compare them. Everything that does not depend
+ * on the number format is shared, not copied: the parameters stay a
+ * model_params (float, from model/params.c: presets, parameter files,
+ * identification), validated by model_params_validate(), and converted
+ * once, at model_q_init(), into the constants below. Only init touches
+ * floating point (soft-float on the M3); model_q_step and model_q_evaluate
+ * are integer-only (tests/test_fixed_m3.sh checks the M3 call graph).
+ *
+ * Q formats (CMSIS-DSP names: q31_t in Qm.n, name suffix _qN = N
+ * fractional bits; "in:out" for a load-time q_scale constant):
+ *
+ *   quantity                        format      range           LSB
+ *   phi, alpha, d, Lambda, angles   Q3.28       +-8 rad         3.7e-9 rad
+ *   phidot                          Q7.24       +-128 rad/s     6.0e-8 rad/s
+ *   x1, x2                          Q-3.34      +-0.125         5.8e-11
+ *   p = l_ref phidot, delay line    Q0.31       +-1             4.7e-10
+ *   u, effect torques               Q7.24       +-128 N m       6.0e-8 N m
+ *   sin, cos                        Q1.30       +-2             9.3e-10
+ *   tan(sigma), tan(alpha)          Q3.28       +-8
+ *   1/tan(alpha), k_q, a            Q7.24       +-128
+ *   k_q p                           Q4.27       +-16
+ *   A = 1.1 sin(alpha) sin(Lambda)  Q1.30       +-2
+ *   G, V = G + A - Gc               q63_t Q55   +-256
+ *   |V| / |A|                       uint64 Q54  < 256
+ *   X_s, X_vb                       Q4.27       +-16            7.5e-9
+ *   X_vb^i (i = 1..7)               Q(4i).(31-4i): X^5 in Q20.11, never overflows
+ *   phi^i  (static form)            Q(3i).(31-3i)
+ *   C_l accumulator                 q63_t Q40
+ *   C_l                             Q2.29       +-4             1.9e-9
+ *   increments dt f(x) (RK4 k_i)    the format of their state
+ *
+ * Dynamic range of the rolling moment. The fifth-order C_l sums terms
+ * e_{i+1} X^i of up to 0.3 (X_vbr reaches 7 at phi = -1.12: X^5 ~ 1.7e4
+ * times e_6 = 2.5e-6) that cancel to C_l ~ 0.01. Each power gets its own
+ * format, four integer bits more per order, so no power can overflow
+ * while |X| < 16; each coefficient gets its own exponent at load (a
+ * q_scale: 31 significant bits whatever its size, 2.5e-6 or 8e-3), and
+ * the products are summed exactly in 64 bits at 2^-40. The coarse LSB of a
+ * high power (X^5: 4.9e-4) is multiplied by the small coefficient that goes
+ * with it (2.5e-6): 1.2e-9 in C_l.
+ *
+ * Dynamic range of X_s. With B = 4A the quadratic (17)/(18) reduces
+ * exactly to X_s = 2 - sign(V) sqrt(|V| / |A|), V = G + A - Gc (D = 4 A V):
+ * no cancellation between B and sqrt(|D|), no division of a difference
+ * by a small A (Lambda_r -> 0 at phi = -1.1, where X_sr ~ 6.7). V is kept
+ * in 64 bits; the ratio and its root in 64 bits too.
+ *
+ * Supported domain: the validated parameters with tan(sigma) < 8 and each
+ * converted constant inside its format (else MODEL_Q_ERANGE at init), and
+ * states inside the table's ranges. A value that leaves its format is
+ * saturated, never wrapped, and flagged MODEL_Q_FLAG_SATURATED (the bit of
+ * MODEL_FLAG_NONFINITE: what a float result would be, a saturated one is).
+ *
+ * Context: as model.h; reentrant on distinct states, no FPU needed, so the
+ * control interrupt may call model_q_step without saving FPU state.
+ */
+#ifndef MODEL_FIXED_MODEL_Q_H
+#define MODEL_FIXED_MODEL_Q_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "model.h"
+#include "qformat.h"
+
+/* Delay-line capacity in samples, a power of two: T = 0.25 s at 0.5 ms
+ * needs 502, so the M3 board default fits in 4 kB of RAM. */
+#ifndef MODEL_Q_DELAY_CAPACITY
+#define MODEL_Q_DELAY_CAPACITY 1024u
+#endif
+_Static_assert((MODEL_Q_DELAY_CAPACITY & (MODEL_Q_DELAY_CAPACITY - 1u)) == 0u,
+               "MODEL_Q_DELAY_CAPACITY must be a power of two");
+
+/* A valid parameter set whose fixed-point constant does not fit its format
+ * (table above); beside enum model_error. */
+#define MODEL_Q_ERANGE (-32)
+
+/* Fractional bits of the API's formats. */
+#define MODEL_Q_ANGLE_FRAC 28  /* phi, alpha, d: Q3.28 */
+#define MODEL_Q_RATE_FRAC 24   /* phidot: Q7.24 */
+#define MODEL_Q_VORTEX_FRAC 34 /* x1, x2 */
+#define MODEL_Q_P_FRAC 31      /* reduced rate p */
+#define MODEL_Q_TORQUE_FRAC 24 /* u: Q7.24 N m */
+#define MODEL_Q_X_FRAC 27      /* X_s, X_vb: Q4.27 */
+#define MODEL_Q_CL_FRAC 29     /* C_l: Q2.29 */
+
+/* Bits of model_q_eval.flags: MODEL_FLAG_ENVELOPE_R/L as in model.h, and */
+#define MODEL_Q_FLAG_SATURATED MODEL_FLAG_NONFINITE
+
+typedef struct {
+    q31_t alpha_q28;
+    q31_t d_q28;
+    q31_t xs_r_q27;
+    q31_t xs_l_q27;
+    q31_t xvb_r_q27;
+    q31_t xvb_l_q27;
+    q31_t cl_q29;
+    uint32_t flags;
+} model_q_eval;
+
+typedef struct {
+    q31_t x1_q34;
+    q31_t x2_q34;
+    q31_t phi_q28;
+    q31_t phidot_q24;
+} model_q_x;
+
+typedef struct {
+    q31_t sample_q31[MODEL_Q_DELAY_CAPACITY];
+    uint32_t newest;
+} model_q_delay_line;
+
+/* The added effects (model_effects) converted; a zero effect is skipped. */
+typedef struct {
+    bool has_coulomb;
+    q_scale coulomb;       /* direction Q1.30 -> torque Q7.24 */
+    q31_t band_q24;        /* stiction band; 0: a pure sign */
+    q_scale inv_band;      /* phidot Q7.24 -> direction Q1.30 */
+    bool has_quad;
+    q_scale quad;          /* phidot Q7.24 -> c_2 phidot Q7.24 */
+    bool has_imbalance;
+    q_scale imbalance;     /* sin Q1.30 -> torque Q7.24 */
+    q31_t imbalance_phase_q28; /* reduced to [-pi, pi] */
+} model_q_effects;
+
+/* Everything derived from model_params and dt, converted once. */
+typedef struct {
+    /* aerodynamics */
+    q31_t tan_sigma_q28;
+    q31_t lambda0_q28;
+    q_scale lref;                 /* phidot Q7.24 -> p Q0.31 */
+    model_cl_form form;
+    uint32_t order;
+    q63_t cl_e0_q40;
+    q_scale cl_phi;               /* vortex form: e1, phi Q3.28 -> Q40 */
+    q_scale cl_power[MODEL_MAX_ORDER]; /* coefficient of the power i + 1 -> Q40 */
+    bool has_envelope;
+    q31_t envelope_r_min_q27, envelope_r_max_q27;
+    q31_t envelope_l_min_q27, envelope_l_max_q27;
+    /* dynamics: every constant times dt, giving increments dt f(x) */
+    q_scale dt_c;     /* x Q34 -> Q34: dt pi / T */
+    q_scale dt_lref;  /* phidot Q7.24 -> x2 Q34: dt l_ref */
+    q_scale dt_p;     /* p Q0.31 -> x2 Q34: dt */
+    q_scale dt_rate;  /* phidot Q7.24 -> phi Q3.28: dt */
+    q_scale dt_Q;     /* C_l Q2.29 -> phidot Q7.24: dt q s_w b_w / I_w */
+    q_scale dt_b;     /* phidot Q7.24 -> Q7.24: dt f_c / I_w */
+    q_scale dt_inv_I; /* torque Q7.24 -> phidot Q7.24: dt / I_w */
+    uint32_t delay_steps; /* n = round(T / dt) */
+    model_q_effects effects;
+} model_q_consts;
+
+typedef struct {
+    model_q_consts k;
+    model_integrator integrator;
+    model_q_x x;
+    uint32_t step;             /* steps since model_q_init */
+    model_q_eval out;          /* evaluation at x */
+    model_q_delay_line history; /* p = l_ref phidot in Q0.31, one per step */
+} model_q_state;
+
+/*
+ * Validate p (model_params_validate) and convert it for step dt_s into *k.
+ * Returns 0, a negative enum model_error, or MODEL_Q_ERANGE. Uses floating
+ * point: call it at load time, not in the control path.
+ */
+int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k);
+
+/*
+ * As model_init: convert p (not kept: the constants are copied into *s),
+ * and start the release from rest at phi0_rad. Returns 0, a negative enum
+ * model_error, or MODEL_Q_ERANGE (phi0 outside Q3.28 too); on error *s is
+ * unusable. Uses floating point (load time).
+ */
+int model_q_init(model_q_state *s, const model_params *p, double dt_s,
+                 model_integrator integrator, real_t phi0_rad);
+
+/* Advance one step dt with servo torque u_q24 (N m, Q7.24) held over the
+ * step; s->out is the evaluation at the new state. Integer only. */
+void model_q_step(model_q_state *s, q31_t u_q24);
+
+/* The aerodynamic evaluation at (phi, phidot, x1), as model_evaluate. */
+void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, q31_t x1_q34,
+                      model_q_eval *out);
+
+/* The torque of the added effects at (phi, phidot), N m in Q7.24. */
+q31_t model_q_effect_torque(const model_q_effects *fx, q31_t phi_q28, q31_t phidot_q24);
+
+#endif

@@ -1,0 +1,30 @@
+/*
+ * The float64 model as a reference for the fixed-point tests. The
+ * functions are compiled with -DMODEL_REAL_DOUBLE (test_fixed_model_F64_SRCS),
+ * hence their _f64 suffix; the interface uses only plain C types, so the
+ * test itself can include model.h in float.
+ */
+#ifndef TESTS_TEST_FIXED_REFERENCE_H
+#define TESTS_TEST_FIXED_REFERENCE_H
+
+#include <stdint.h>
+
+/* A parameter set: a preset with optional changes. */
+typedef struct {
+    const char *preset;
+    int static_form;    /* 1: eq. (50) with e0 .. e3 below instead of the preset's */
+    double static_e[4];
+    double coulomb_Nm, stiction_band_radps, quad_damping_Nms2, imbalance_Nm, imbalance_phase_rad;
+} fixed_ref_case;
+
+/* Run the float64 model from phi0 for `steps` steps of dt (integrator as
+ * model_integrator), u = 0, recording phi, X_vbr, X_vbl after each step.
+ * Returns model_init's result. */
+int fixed_ref_trajectory_f64(const fixed_ref_case *c, double dt_s, int integrator, double phi0,
+                             uint32_t steps, double *phi, double *xvb_r, double *xvb_l);
+
+/* model_evaluate at (phi, phidot, x1): alpha, X_sr, X_sl, X_vbr, X_vbl, C_l. */
+void fixed_ref_evaluate_f64(const fixed_ref_case *c, double phi, double phidot, double x1,
+                            double out[6]);
+
+#endif
