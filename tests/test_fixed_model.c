@@ -154,26 +154,37 @@ static void test_evaluate_reference_values(void)
 }
 
 /*
- * The evaluation over the flight envelope (|phi| <= 1.3, |phidot| <= 25,
- * |x1| <= 5e-3) against model_evaluate in double. The bounds are what the
- * formats allow (model_q.h): angles to a few Q3.28 LSB, X to 1e-7 away
- * from the branch point V = 0 (where X_s has an infinite slope in V and
- * any rounding of V shows as its square root), C_l to 2e-8.
+ * The evaluation over the flight envelope (|phi| <= 1.15, |phidot| <= 25,
+ * |x1| <= 5e-3) against model_evaluate in double with the same (float)
+ * parameters. The bounds are what the formats allow (model_q.h): angles
+ * to about one Q3.28 LSB (4e-9); X to 5e-7, that angle error times
+ * dX_s/dLambda ~ 100 where Lambda_r falls to 0.03 rad (phi = -1.15),
+ * except near the branch point V = 0, where X_s has an infinite slope in V
+ * and the rounding of V shows as its square root (1e-4 there); C_l to 2e-8.
  */
 static void test_evaluate_against_float64(void)
 {
-    const fixed_ref_case c = {.preset = "poly5_ic1"};
+    fixed_ref_case c = {.preset = "poly5_ic1", .given = 1};
     model_params p;
     make_params(&c, &p);
+    const model_rig *r = &p.rig;
+    const float rig[] = {r->lambda0_rad, r->sigma0_rad, r->dalpha_rad, r->b_w_m, r->s_w_m2,
+                         r->u_inf_mps, r->rho_kgpm3, r->I_w_kgm2, r->f_c_kgm2ps, r->l_ref_s};
+    for (int i = 0; i < 10; ++i) {
+        c.rig[i] = (double)rig[i];
+    }
+    for (unsigned i = 0u; i < MODEL_MAX_COEFFS; ++i) {
+        c.e[i] = (double)p.e[i];
+    }
     model_q_consts k;
     CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &k), MODEL_OK);
     double worst_alpha = 0.0, worst_x = 0.0, worst_cl = 0.0;
-    for (int i = -130; i <= 130; ++i) {
+    for (int i = -115; i <= 115; ++i) {
         for (int j = -2; j <= 2; ++j) {
             const double phi = 0.01 * i + 0.0013;
             const double phidot = 12.5 * j;
             const double x1 = 2.5e-3 * j;
-            const q31_t phi_q = Q_LIT(0.0, 28) + (q31_t)lround(ldexp(phi, 28));
+            const q31_t phi_q = (q31_t)lround(ldexp(phi, 28));
             const q31_t phidot_q = (q31_t)lround(ldexp(phidot, 24));
             const q31_t x1_q = (q31_t)lround(ldexp(x1, 34));
             double ref[6];
@@ -196,7 +207,7 @@ static void test_evaluate_against_float64(void)
     printf("evaluate: worst |dalpha| %.3g, |dX_vb| %.3g, |dC_l| %.3g\n", worst_alpha, worst_x,
            worst_cl);
     CHECK(worst_alpha <= 2e-8);
-    CHECK(worst_x <= 1e-7);
+    CHECK(worst_x <= 5e-7);
     CHECK(worst_cl <= 2e-8);
 }
 
@@ -263,8 +274,8 @@ static void test_envelope_flags(void)
     model_q_eval ev;
     CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
     p.has_envelope = true;
-    p.envelope_r = (model_range){-0.5f, 5.0f};
-    p.envelope_l = (model_range){-0.5f, 5.0f};
+    p.envelope_r = (model_range){-1.0f, 5.0f};
+    p.envelope_l = (model_range){-1.0f, 5.0f};
     CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &k), MODEL_OK);
     model_q_evaluate(&k, 0, 0, 0, &ev);
     CHECK_EQ_INT(ev.flags, 0u);

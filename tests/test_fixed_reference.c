@@ -20,6 +20,17 @@ static int make_params(const fixed_ref_case *c, model_params *p)
             p->e[i] = c->static_e[i];
         }
     }
+    if (c->given) {
+        model_rig *r = &p->rig;
+        real_t *rig[] = {&r->lambda0_rad, &r->sigma0_rad, &r->dalpha_rad, &r->b_w_m, &r->s_w_m2,
+                         &r->u_inf_mps, &r->rho_kgpm3, &r->I_w_kgm2, &r->f_c_kgm2ps, &r->l_ref_s};
+        for (int i = 0; i < 10; ++i) {
+            *rig[i] = c->rig[i];
+        }
+        for (unsigned i = 0u; i < MODEL_MAX_COEFFS; ++i) {
+            p->e[i] = c->e[i];
+        }
+    }
     p->effects.coulomb_Nm = c->coulomb_Nm;
     p->effects.stiction_band_radps = c->stiction_band_radps;
     p->effects.quad_damping_Nms2 = c->quad_damping_Nms2;

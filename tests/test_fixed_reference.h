@@ -15,6 +15,12 @@ typedef struct {
     int static_form;    /* 1: eq. (50) with e0 .. e3 below instead of the preset's */
     double static_e[4];
     double coulomb_Nm, stiction_band_radps, quad_damping_Nms2, imbalance_Nm, imbalance_phase_rad;
+    /* 1: the rig constants (model_rig's order) and e[] below instead of the
+     * preset's, e.g. the float values the fixed-point model converts, so
+     * that a comparison sees the arithmetic and not the parameters' rounding */
+    int given;
+    double rig[10];
+    double e[9];
 } fixed_ref_case;
 
 /* Run the float64 model from phi0 for `steps` steps of dt (integrator as

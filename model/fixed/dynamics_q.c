@@ -122,15 +122,34 @@ static q31_t rk4_combine(q31_t x, q31_t k1, q31_t k2, q31_t k3, q31_t k4, uint32
     return advance1(x, q_sat(q_round_shift(sum * ONE_SIXTH_Q31, 31u)), 0u, flags);
 }
 
-static uint32_t step_rk4(model_q_state *s, q31_t u_q24)
+/*
+ * p(t + dt/2 - T), as model/dynamics.c: the rest value before the release,
+ * the one-sided quadratic on the first interval after it (the rate has a
+ * kink there), the centred four-point cubic further on. Weights in
+ * sixteenths, summed exactly in 64 bits, rounded once.
+ */
+static q31_t delayed_rate_half_step_q31(const model_q_state *s)
 {
     const uint32_t n = s->k.delay_steps;
     const model_q_delay_line *h = &s->history;
-    const q31_t p_now = delay_line_at_q(h, n);
-    const q31_t p_end = delay_line_at_q(h, n - 1u);
-    const q63_t cubic_x16 = 9 * ((q63_t)p_now + p_end) - delay_line_at_q(h, n + 1u) -
-                            delay_line_at_q(h, n - 2u);
-    const q31_t p_half = q_sat(q_round_shift(cubic_x16, 4u));
+    if (s->step < n) {
+        return 0;
+    }
+    const q63_t p_now = delay_line_at_q(h, n);
+    const q63_t p_end = delay_line_at_q(h, n - 1u);
+    const q63_t p_after = delay_line_at_q(h, n - 2u);
+    const q63_t sixteenths = s->step == n ? 6 * p_now + 12 * p_end - 2 * p_after
+                                          : 9 * (p_now + p_end) - delay_line_at_q(h, n + 1u) -
+                                                p_after;
+    return q_sat(q_round_shift(sixteenths, 4u));
+}
+
+static uint32_t step_rk4(model_q_state *s, q31_t u_q24)
+{
+    const uint32_t n = s->k.delay_steps;
+    const q31_t p_now = delay_line_at_q(&s->history, n);
+    const q31_t p_end = delay_line_at_q(&s->history, n - 1u);
+    const q31_t p_half = delayed_rate_half_step_q31(s);
     uint32_t flags = 0u;
     model_q_x k1, k2, k3, k4;
     model_q_eval ev;
