@@ -12,3 +12,45 @@ FIXED_MODEL_SRCS := $(wildcard model/fixed/*.c) model/params.c model/rmath.c
 TESTS += test_fixed_model
 test_fixed_model_SRCS := tests/test_fixed_model.c $(FIXED_MODEL_SRCS) tests/harness.c
 test_fixed_model_F64_SRCS := $(MODEL_SRCS) tests/test_fixed_reference.c
+
+# The release hash on the host, to compare with the Cortex-M3 image.
+FIXED_HASH_HOST := build/host/fixed/hash_host
+FIXED_HASH_SRCS := bench/fixed/hash_host.c bench/fixed/release_hash.c $(FIXED_MODEL_SRCS)
+$(FIXED_HASH_HOST): $(call objs,host,$(FIXED_HASH_SRCS))
+	@mkdir -p $(@D)
+	$(CC) -o $@ $^ $(LDLIBS)
+
+# A Cortex-M3 without FPU (soft-float ABI): the fixed-point model, and the
+# float32 model for comparison, in a bare-metal bench image for QEMU
+# netduino2 (bench/fixed/). The control path must call no soft-float
+# function: make check-fixed-softfloat, and tests/test_fixed_m3.sh.
+M3_CC := arm-none-eabi-gcc
+M3_CFLAGS := -std=c11 $(WARN) -O2 -g -mcpu=cortex-m3 -mthumb -mfloat-abi=soft \
+    -ffunction-sections -fdata-sections -ffp-contract=off -fno-math-errno \
+    -DMODEL_Q_DELAY_CAPACITY=512u -DMODEL_DELAY_CAPACITY=512u
+M3_DIR := build/m3
+M3_ELF := $(M3_DIR)/bench_fixed.elf
+M3_SRCS := bench/fixed/startup.c bench/fixed/semihost.c bench/fixed/bench_fixed.c \
+    bench/fixed/release_hash.c $(sort $(FIXED_MODEL_SRCS) $(MODEL_SRCS))
+M3_OBJS := $(patsubst %.c,$(M3_DIR)/obj/%.o,$(M3_SRCS))
+
+$(M3_DIR)/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(M3_CC) $(M3_CFLAGS) $(INCLUDES) -MMD -MP -c $< -o $@
+
+$(M3_ELF): $(M3_OBJS) bench/fixed/link.ld
+	$(M3_CC) $(M3_CFLAGS) -nostartfiles -T bench/fixed/link.ld -Wl,--gc-sections \
+	    -Wl,-Map=$(M3_DIR)/bench_fixed.map -o $@ $(M3_OBJS) -lm -lc -lgcc
+
+.PHONY: m3-fixed check-fixed-softfloat bench-fixed
+m3-fixed: $(M3_ELF)
+
+check-fixed-softfloat: $(M3_ELF)
+	bench/fixed/softfloat-calls.sh $(M3_ELF) model_q_step
+
+# Instructions per fixed-point step on the M3 (and float32 soft-float).
+bench-fixed: $(M3_ELF)
+	@bench/fixed/run-qemu.sh $(M3_ELF) | grep -v '^hash '
+
+TEST_EXTRA_DEPS += $(M3_ELF) $(FIXED_HASH_HOST)
+TEST_EXTRA_RUNS += "env M3_ELF=$(M3_ELF) HASH_HOST=$(FIXED_HASH_HOST) tests/test_fixed_m3.sh"

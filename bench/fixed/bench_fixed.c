@@ -1,0 +1,177 @@
+/*
+ * Instructions per control step on an emulated Cortex-M3 without FPU:
+ * the fixed-point model, and the float32 model in soft-float beside it.
+ *
+ * QEMU runs the image with -icount shift=0, so virtual time advances 1 ns
+ * per guest instruction, and SysTick on the core clock (CLKSOURCE = 1)
+ * counts virtual time: deterministic counts, whatever the host does. The
+ * ticks per instruction are calibrated with a block of NOPs, so the
+ * figures do not depend on the clock QEMU gives the core. Each step is
+ * timed alone (a run of float32 steps would overflow the 24-bit counter);
+ * the cost of an empty timed call is subtracted.
+ */
+#include <stddef.h>
+#include <stdint.h>
+
+#include "fixed/model_q.h"
+#include "model.h"
+#include "release_hash.h"
+#include "semihost.h"
+
+#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
+#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
+#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
+#define SYST_COUNT_MASK 0x00FFFFFFu
+#define SYST_ENABLE_CORE_CLOCK 0x5u /* ENABLE | CLKSOURCE, no interrupt */
+
+#define NOPS 20000u
+#define STEPS 3000u
+#define DT_S 1e-3
+
+static model_q_state fixed_state;
+static model_state float_state;
+static model_params float_params;
+
+static uint32_t ticks_between(uint32_t start, uint32_t end)
+{
+    return (start - end) & SYST_COUNT_MASK; /* SysTick counts down */
+}
+
+__attribute__((noinline)) static void nop_block(void)
+{
+    __asm volatile(".rept 20000\n\tnop\n\t.endr");
+}
+
+__attribute__((noinline)) static void empty_call(void *state)
+{
+    __asm volatile("" : : "r"(state) : "memory");
+}
+
+typedef struct {
+    uint64_t sum; /* ticks over all steps, timing overhead removed */
+    uint32_t min, max;
+} step_ticks;
+
+/* Ticks of one timed empty call, to subtract from each timed step. */
+static uint32_t timing_overhead(void)
+{
+    const uint32_t t0 = SYST_CVR;
+    empty_call(&fixed_state);
+    return ticks_between(t0, SYST_CVR);
+}
+
+static void record(step_ticks *t, uint32_t ticks, uint32_t overhead)
+{
+    const uint32_t net = ticks > overhead ? ticks - overhead : 0u;
+    t->sum += net;
+    t->min = net < t->min ? net : t->min;
+    t->max = net > t->max ? net : t->max;
+}
+
+static step_ticks time_fixed_steps(void)
+{
+    const uint32_t overhead = timing_overhead();
+    step_ticks t = {0u, UINT32_MAX, 0u};
+    for (uint32_t i = 0u; i < STEPS; ++i) {
+        const uint32_t t0 = SYST_CVR;
+        model_q_step(&fixed_state, 0);
+        record(&t, ticks_between(t0, SYST_CVR), overhead);
+    }
+    return t;
+}
+
+static step_ticks time_float_steps(void)
+{
+    const uint32_t overhead = timing_overhead();
+    step_ticks t = {0u, UINT32_MAX, 0u};
+    for (uint32_t i = 0u; i < STEPS; ++i) {
+        const uint32_t t0 = SYST_CVR;
+        model_step(&float_state, REAL_C(0.0));
+        record(&t, ticks_between(t0, SYST_CVR), overhead);
+    }
+    return t;
+}
+
+/* ticks * NOPS / calibration, with one decimal. */
+static void put_instructions(uint64_t ticks, uint32_t divisor, uint32_t calibration)
+{
+    const uint64_t tenths =
+        (ticks * NOPS * 10u + (uint64_t)calibration * divisor / 2u) / ((uint64_t)calibration * divisor);
+    sh_put_u32((uint32_t)(tenths / 10u));
+    sh_puts(".");
+    sh_put_u32((uint32_t)(tenths % 10u));
+}
+
+static void report(const char *label, const char *preset, model_integrator integrator,
+                   step_ticks t, uint32_t calibration)
+{
+    sh_puts(label);
+    sh_puts(" ");
+    sh_puts(preset);
+    sh_puts(integrator == MODEL_INTEGRATOR_RK4 ? " rk4" : " euler");
+    sh_puts(": instructions/step mean ");
+    put_instructions(t.sum, STEPS, calibration);
+    sh_puts(" min ");
+    put_instructions(t.min, 1u, calibration);
+    sh_puts(" max ");
+    put_instructions(t.max, 1u, calibration);
+    sh_puts("\n");
+}
+
+int bench_main(void)
+{
+    SYST_RVR = SYST_COUNT_MASK;
+    SYST_CVR = 0u;
+    SYST_CSR = SYST_ENABLE_CORE_CLOCK;
+    uint32_t t0 = SYST_CVR;
+    nop_block();
+    const uint32_t calibration = ticks_between(t0, SYST_CVR) - timing_overhead();
+    sh_puts("m3: calibration ");
+    sh_put_u32(NOPS);
+    sh_puts(" NOPs = ");
+    sh_put_u32(calibration);
+    sh_puts(" SysTick ticks\n");
+
+    for (uint32_t i = 0u; model_preset_name(i) != NULL; ++i) {
+        const char *preset = model_preset_name(i);
+        for (int rk4 = 0; rk4 <= 1; ++rk4) {
+            const model_integrator integrator = rk4 ? MODEL_INTEGRATOR_RK4 : MODEL_INTEGRATOR_EULER;
+            model_params p;
+            if (model_preset(preset, &p) != MODEL_OK ||
+                model_q_init(&fixed_state, &p, DT_S, integrator, release_angle(preset)) != MODEL_OK) {
+                sh_puts("m3: model_q_init failed\n");
+                return 1;
+            }
+            report("fixed-q31", preset, integrator, time_fixed_steps(), calibration);
+        }
+    }
+    for (int rk4 = 0; rk4 <= 1; ++rk4) {
+        const model_integrator integrator = rk4 ? MODEL_INTEGRATOR_RK4 : MODEL_INTEGRATOR_EULER;
+        if (model_preset("poly5_ic1", &float_params) != MODEL_OK ||
+            model_init(&float_state, &float_params, DT_S, integrator, REAL_C(-1.12)) != MODEL_OK) {
+            sh_puts("m3: model_init failed\n");
+            return 1;
+        }
+        report("float32-softfp", "poly5_ic1", integrator, time_float_steps(), calibration);
+    }
+    for (uint32_t i = 0u; model_preset_name(i) != NULL; ++i) {
+        for (int rk4 = 0; rk4 <= 1; ++rk4) {
+            uint32_t hash = 0u;
+            const model_integrator integrator = rk4 ? MODEL_INTEGRATOR_RK4 : MODEL_INTEGRATOR_EULER;
+            if (release_hash(&fixed_state, model_preset_name(i), integrator, DT_S, STEPS, &hash) != 0) {
+                return 1;
+            }
+            sh_puts("hash ");
+            sh_puts(model_preset_name(i));
+            sh_puts(rk4 ? " rk4 " : " euler ");
+            sh_put_hex32(hash);
+            sh_puts("\n");
+        }
+    }
+    sh_puts("m3: sizeof(model_q_state) ");
+    sh_put_u32((uint32_t)sizeof(model_q_state));
+    sh_puts(" bytes (MODEL_Q_DELAY_CAPACITY ");
+    sh_put_u32(MODEL_Q_DELAY_CAPACITY);
+    sh_puts(")\n");
+    return 0;
+}

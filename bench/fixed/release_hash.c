@@ -1,0 +1,44 @@
+#include <string.h>
+
+#include "release_hash.h"
+
+#define FNV_OFFSET 2166136261u
+#define FNV_PRIME 16777619u
+
+static uint32_t fold(uint32_t hash, uint32_t word)
+{
+    for (unsigned i = 0u; i < 4u; ++i) {
+        hash = (hash ^ ((word >> (8u * i)) & 0xFFu)) * FNV_PRIME;
+    }
+    return hash;
+}
+
+real_t release_angle(const char *preset)
+{
+    return preset[strlen(preset) - 1u] == '1' ? REAL_C(-1.12) : REAL_C(-0.89);
+}
+
+int release_hash(model_q_state *s, const char *preset, model_integrator integrator, double dt_s,
+                 uint32_t steps, uint32_t *hash)
+{
+    model_params p;
+    int err = model_preset(preset, &p);
+    if (err == MODEL_OK) {
+        err = model_q_init(s, &p, dt_s, integrator, release_angle(preset));
+    }
+    if (err != MODEL_OK) {
+        return err;
+    }
+    uint32_t h = FNV_OFFSET;
+    for (uint32_t i = 0u; i < steps; ++i) {
+        model_q_step(s, 0);
+        const q31_t words[] = {s->x.x1_q34,     s->x.x2_q34,      s->x.phi_q28,
+                               s->x.phidot_q24, s->out.xvb_r_q27, s->out.xvb_l_q27,
+                               s->out.cl_q29,   (q31_t)s->out.flags};
+        for (unsigned w = 0u; w < sizeof words / sizeof words[0]; ++w) {
+            h = fold(h, (uint32_t)words[w]);
+        }
+    }
+    *hash = h;
+    return MODEL_OK;
+}

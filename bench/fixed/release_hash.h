@@ -1,0 +1,24 @@
+/*
+ * A release of the fixed-point model folded into one 32-bit hash (FNV-1a
+ * over every state, evaluation and flag word of every step), so that the
+ * Cortex-M3 image and the host can show they compute the same bits.
+ */
+#ifndef BENCH_FIXED_RELEASE_HASH_H
+#define BENCH_FIXED_RELEASE_HASH_H
+
+#include <stdint.h>
+
+#include "fixed/model_q.h"
+
+/* The release angle of a preset: -1.12 for IC 1, -0.89 for IC 2. */
+real_t release_angle(const char *preset);
+
+/*
+ * Release `preset` from its release angle for `steps` steps of dt_s with
+ * the integrator, u = 0, in the caller's *s. Returns 0 and the hash in
+ * *hash, or the negative error of model_preset/model_q_init.
+ */
+int release_hash(model_q_state *s, const char *preset, model_integrator integrator, double dt_s,
+                 uint32_t steps, uint32_t *hash);
+
+#endif
