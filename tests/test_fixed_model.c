@@ -133,14 +133,20 @@ static void test_static_form_within_two_counts(void)
     check_release(&c, MODEL_INTEGRATOR_RK4, -1.0);
 }
 
+/* The constants of a preset at the 1 ms step. */
+static void preset_consts(const char *preset, model_q_consts *k)
+{
+    model_params p;
+    CHECK_EQ_INT(model_preset(preset, &p), MODEL_OK);
+    CHECK_EQ_INT(model_q_consts_make(&p, DT_S, k), MODEL_OK);
+}
+
 /* MODEL.md, "Reference values". */
 static void test_evaluate_reference_values(void)
 {
-    model_params p;
     model_q_consts k;
     model_q_eval ev;
-    CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
-    CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &k), MODEL_OK);
+    preset_consts("poly5_ic1", &k);
     model_q_evaluate(&k, 0, 0, 0, &ev);
     CHECK_NEAR(from_q(ev.xs_r_q27, 27), 0.642233, 2e-6);
     CHECK_NEAR(from_q(ev.xs_l_q27, 27), 0.642233, 2e-6);
@@ -243,8 +249,8 @@ static void test_saturation_flagged(void)
     model_params p;
     model_q_consts k;
     model_q_eval ev;
+    preset_consts("poly5_ic1", &k);
     CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
-    CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &k), MODEL_OK);
     /* phi = pi/2: tan(alpha) = 0, k_q and a infinite */
     model_q_evaluate(&k, Q_LIT(1.5707963267948966, 28), Q_LIT(20.0, 24), Q_LIT(0.01, 34), &ev);
     CHECK((ev.flags & MODEL_Q_FLAG_SATURATED) != 0u);

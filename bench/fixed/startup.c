@@ -8,7 +8,8 @@
 
 #include "semihost.h"
 
-extern uint32_t __data_start, __data_end, __data_load, __bss_start, __bss_end, __stack_top;
+/* Linker-script symbols (bench/fixed/link.ld): addresses, not objects. */
+extern uint32_t __data_start[], __data_end[], __data_load[], __bss_start[], __bss_end[], __stack_top[];
 
 int bench_main(void);
 void reset_handler(void);
@@ -20,7 +21,7 @@ static void fault_handler(void)
 }
 
 __attribute__((section(".isr_vector"), used)) static void (*const vectors[])(void) = {
-    (void (*)(void))&__stack_top, /* initial stack pointer */
+    (void (*)(void))__stack_top, /* initial stack pointer */
     reset_handler,
     fault_handler, /* NMI */
     fault_handler, /* HardFault */
@@ -31,7 +32,7 @@ __attribute__((section(".isr_vector"), used)) static void (*const vectors[])(voi
 
 void reset_handler(void)
 {
-    memcpy(&__data_start, &__data_load, (size_t)((char *)&__data_end - (char *)&__data_start));
-    memset(&__bss_start, 0, (size_t)((char *)&__bss_end - (char *)&__bss_start));
+    memcpy(__data_start, __data_load, (size_t)((uintptr_t)__data_end - (uintptr_t)__data_start));
+    memset(__bss_start, 0, (size_t)((uintptr_t)__bss_end - (uintptr_t)__bss_start));
     sh_exit(bench_main());
 }

@@ -123,12 +123,5 @@ void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, 
             flags |= MODEL_FLAG_ENVELOPE_L;
         }
     }
-    out->alpha_q28 = alpha_q28;
-    out->d_q28 = d_q28;
-    out->xs_r_q27 = xs_r_q27;
-    out->xs_l_q27 = xs_l_q27;
-    out->xvb_r_q27 = xvb_r_q27;
-    out->xvb_l_q27 = xvb_l_q27;
-    out->cl_q29 = cl_q29;
-    out->flags = flags;
+    *out = (model_q_eval){alpha_q28, d_q28, xs_r_q27, xs_l_q27, xvb_r_q27, xvb_l_q27, cl_q29, flags};
 }
