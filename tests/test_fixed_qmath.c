@@ -56,6 +56,20 @@ static void test_sin_cos_exact_points(void)
     CHECK(q_sin_q28(INT32_MAX) <= (1 << 30) && q_sin_q28(INT32_MAX) >= -(1 << 30));
 }
 
+static void test_angle_wrap(void)
+{
+    const double pi = 3.14159265358979323846;
+    const double angles[] = {0.0, 3.0, -3.0, 3.2, -3.2, 7.9 + 2.0 * pi, -7.9 - 2.0 * pi, 10.0};
+    for (unsigned i = 0u; i < sizeof angles / sizeof angles[0]; ++i) {
+        const q63_t x = (q63_t)llround(ldexp(angles[i], 28));
+        const double wrapped = q_to_double(q_angle_wrap_q28(x), 28);
+        /* the same angle, within one LSB of 2 pi's rounding */
+        CHECK_NEAR(remainder(wrapped - angles[i], 2.0 * pi), 0.0, 4e-9);
+        CHECK(fabs(wrapped) <= fabs(angles[i]));
+        CHECK(fabs(angles[i]) > pi || wrapped == angles[i]);
+    }
+}
+
 static double atan_q28_of_q28(double t)
 {
     return atan(t);
@@ -144,6 +158,7 @@ int main(void)
     RUN_TEST(test_sin_bound);
     RUN_TEST(test_cos_bound);
     RUN_TEST(test_sin_cos_exact_points);
+    RUN_TEST(test_angle_wrap);
     RUN_TEST(test_atan_bound);
     RUN_TEST(test_atan_odd);
     RUN_TEST(test_sqrt_bound);

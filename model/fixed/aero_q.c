@@ -6,8 +6,8 @@
 #include "model_q.h"
 #include "qmath.h"
 
-/* Constants of eqs. (12)-(16), the paper's degrees-over-57.3 form. */
-#define LAMBDA_E_Q28 Q_LIT(20.0 / 57.3, 28)
+/* Constants of eqs. (12)-(16), the paper's degrees-over-57.3 form
+ * (Lambda_e = 20/57.3 is folded into model_q_consts). */
 #define LAMBDA_OFFSET_Q28 Q_LIT(2.65 / 57.3, 28)
 #define ALPHA_OFFSET_Q28 Q_LIT(3.5 / 57.3, 28)
 #define K_A_Q30 Q_LIT(1.1, 30)
@@ -31,16 +31,15 @@ static q31_t sat_noting(q63_t x, uint32_t *flags)
 }
 
 /*
- * X_s of one side with sweep Lambda. With B = 4 A, eqs. (15)-(18) give
- * D = 4 A V with V = G + A - Gc, and both branches become
+ * X_s of one side with sweep Lambda, given sin(alpha), sin(Lambda) and
+ * cos 4 (Lambda - Lambda_e). With B = 4 A, eqs. (15)-(18) give D = 4 A V
+ * with V = G + A - Gc, and both branches become
  * X_s = 2 - sign(V) sqrt(|V| / |A|) (model_q.h).
  */
-static q31_t static_breakdown_q27(q31_t alpha_q28, q31_t lambda_q28, uint32_t *flags)
+static q31_t static_breakdown_q27(q31_t alpha_q28, q31_t lambda_q28, q31_t sin_alpha_q30,
+                                  q31_t sin_lambda_q30, q31_t cos4_q30, uint32_t *flags)
 {
-    const q31_t A_q30 = q_mul(K_A_Q30, q_mul(q_sin_q28(alpha_q28), q_sin_q28(lambda_q28), 30u), 30u);
-    /* 4 (Lambda - Lambda_e) reaches 14 rad on the validated domain
-     * (Lambda < pi): one turn back keeps it in Q3.28. */
-    const q31_t cos4_q30 = q_cos_q28(q_angle_wrap_q28(((q63_t)lambda_q28 - LAMBDA_E_Q28) * 4));
+    const q31_t A_q30 = q_mul(K_A_Q30, q_mul(sin_alpha_q30, sin_lambda_q30, 30u), 30u);
     const q31_t sweep_q27 = q_mul(q_sat((q63_t)lambda_q28 + LAMBDA_OFFSET_Q28), K_G_Q28, 29u);
     const q63_t G_q55 = (q63_t)sweep_q27 * q_sat((q63_t)alpha_q28 - ALPHA_OFFSET_Q28);
     const q63_t Gc_q55 = q_round_shift((q63_t)cos4_q30 * K_GC_Q30, 5u);
@@ -92,12 +91,28 @@ void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, 
                       model_q_eval *out)
 {
     uint32_t flags = 0u;
-    const q31_t tan_alpha_q28 = q_mul(q_cos_q28(phi_q28), k->tan_sigma_q28, 30u);
+    q31_t sin_phi_q30, cos_phi_q30;
+    q_sincos_q28(phi_q28, &sin_phi_q30, &cos_phi_q30);
+    const q31_t tan_alpha_q28 = q_mul(cos_phi_q30, k->tan_sigma_q28, 30u);
     const q31_t alpha_q28 = q_atan_q28(tan_alpha_q28);
-    const q31_t d_q28 = q_atan_q28(q_mul(k->tan_sigma_q28, q_sin_q28(phi_q28), 30u));
-    /* |d| < pi/2 and 0 < lambda0 < pi/2: the sweeps fit Q3.28. */
-    const q31_t xs_r_q27 = static_breakdown_q27(alpha_q28, k->lambda0_q28 + d_q28, &flags);
-    const q31_t xs_l_q27 = static_breakdown_q27(alpha_q28, k->lambda0_q28 - d_q28, &flags);
+    const q31_t d_q28 = q_atan_q28(q_mul(k->tan_sigma_q28, sin_phi_q30, 30u));
+    const q31_t sin_alpha_q30 = q_sin_q28(alpha_q28);
+    /* Both sides from sin d, cos d and sin 4d, cos 4d by angle addition:
+     * Lambda = lambda0 +- d, 4 (Lambda - Lambda_e) = 4 (lambda0 - Lambda_e) +- 4d.
+     * |d| < pi/2: 4d fits Q3.28, and so do the sweeps (0 < lambda0 < pi/2). */
+    q31_t sin_d_q30, cos_d_q30, sin_4d_q30, cos_4d_q30;
+    q_sincos_q28(d_q28, &sin_d_q30, &cos_d_q30);
+    q_sincos_q28(d_q28 * 4, &sin_4d_q30, &cos_4d_q30);
+    const q63_t sc_q60 = (q63_t)k->sin_lambda0_q30 * cos_d_q30;
+    const q63_t cs_q60 = (q63_t)k->cos_lambda0_q30 * sin_d_q30;
+    const q63_t cc_q60 = (q63_t)k->cos_4lambda0_e_q30 * cos_4d_q30;
+    const q63_t ss_q60 = (q63_t)k->sin_4lambda0_e_q30 * sin_4d_q30;
+    const q31_t xs_r_q27 = static_breakdown_q27(
+        alpha_q28, k->lambda0_q28 + d_q28, sin_alpha_q30, q_sat(q_round_shift(sc_q60 + cs_q60, 30u)),
+        q_sat(q_round_shift(cc_q60 - ss_q60, 30u)), &flags);
+    const q31_t xs_l_q27 = static_breakdown_q27(
+        alpha_q28, k->lambda0_q28 - d_q28, sin_alpha_q30, q_sat(q_round_shift(sc_q60 - cs_q60, 30u)),
+        q_sat(q_round_shift(cc_q60 + ss_q60, 30u)), &flags);
 
     const q31_t inv_tan_q24 = q_div(ONE_Q28, 28u, tan_alpha_q28, 28u, 24u);
     const q31_t k_q_q24 = q_mul(inv_tan_q24, K_KQ_Q30, 30u);

@@ -15,6 +15,8 @@
  * terms below 2^58 each cannot overflow the 64-bit sum. */
 #define CL_ACC_FRAC 40
 #define CL_TERM_MIN_SHIFT 4u
+/* Lambda_e of eq. (14). */
+#define LAMBDA_E_Q28 Q_LIT(20.0 / 57.3, 28)
 
 static double round_half_away(double x)
 {
@@ -129,6 +131,10 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
     k->tan_sigma_q28 = q_div(q_sin_q28(sigma_q28), 30u, q_cos_q28(sigma_q28), 30u, 28u);
     ok = ok && k->tan_sigma_q28 < INT32_MAX;
     ok = ok && to_q((double)r->lambda0_rad, MODEL_Q_ANGLE_FRAC, &k->lambda0_q28);
+    q_sincos_q28(k->lambda0_q28, &k->sin_lambda0_q30, &k->cos_lambda0_q30);
+    /* 0 < lambda0 < pi/2: |4 (lambda0 - Lambda_e)| < 7.7 fits Q3.28 */
+    q_sincos_q28((k->lambda0_q28 - LAMBDA_E_Q28) * 4, &k->sin_4lambda0_e_q30,
+                 &k->cos_4lambda0_e_q30);
 
     const double l_ref = (double)r->l_ref_s;
     const double I_w = (double)r->I_w_kgm2;

@@ -136,6 +136,9 @@ typedef struct {
     /* aerodynamics */
     q31_t tan_sigma_q28;
     q31_t lambda0_q28;
+    q31_t sin_lambda0_q30, cos_lambda0_q30;
+    /* 4 (lambda0 - Lambda_e): cos 4 (Lambda - Lambda_e) by angle addition */
+    q31_t sin_4lambda0_e_q30, cos_4lambda0_e_q30;
     q_scale lref;                 /* phidot Q7.24 -> p Q0.31 */
     model_cl_form form;
     uint32_t order;

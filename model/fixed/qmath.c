@@ -70,27 +70,17 @@ static q31_t sin_q30_of_reduced(q31_t r_q31)
     return (q31_t)q_round_shift(sin_poly_q31(r_q31), 1u);
 }
 
-q31_t q_sin_q28(q31_t x_q28)
+void q_sincos_q28(q31_t x_q28, q31_t *sin_q30, q31_t *cos_q30)
 {
     q31_t r;
     const uint32_t quadrant = (uint32_t)reduce_quarter_turns(x_q28, &r) & 3u;
+    const q31_t s = sin_q30_of_reduced(r);
+    const q31_t c = cos_poly_q30(r);
     switch (quadrant) {
-    case 0u: return sin_q30_of_reduced(r);
-    case 1u: return cos_poly_q30(r);
-    case 2u: return -sin_q30_of_reduced(r);
-    default: return -cos_poly_q30(r);
-    }
-}
-
-q31_t q_cos_q28(q31_t x_q28)
-{
-    q31_t r;
-    const uint32_t quadrant = (uint32_t)reduce_quarter_turns(x_q28, &r) & 3u;
-    switch (quadrant) {
-    case 0u: return cos_poly_q30(r);
-    case 1u: return -sin_q30_of_reduced(r);
-    case 2u: return -cos_poly_q30(r);
-    default: return sin_q30_of_reduced(r);
+    case 0u: *sin_q30 = s; *cos_q30 = c; break;
+    case 1u: *sin_q30 = c; *cos_q30 = -s; break;
+    case 2u: *sin_q30 = -s; *cos_q30 = -c; break;
+    default: *sin_q30 = -c; *cos_q30 = s; break;
     }
 }
 
@@ -103,6 +93,20 @@ q31_t q_angle_wrap_q28(q63_t x_q28)
         return q_sat(x_q28 + TWO_PI_Q28);
     }
     return (q31_t)x_q28;
+}
+
+q31_t q_sin_q28(q31_t x_q28)
+{
+    q31_t s, c;
+    q_sincos_q28(x_q28, &s, &c);
+    return s;
+}
+
+q31_t q_cos_q28(q31_t x_q28)
+{
+    q31_t s, c;
+    q_sincos_q28(x_q28, &s, &c);
+    return c;
 }
 
 /* atan u, |u| <= tan(pi/12) + eps, Q30 in and out: u + u w (a1 + w (a2 + ...)),

@@ -4,7 +4,8 @@
  *
  * Error bounds (tests/test_fixed_qmath.c measures them against the C
  * library in double over the whole stated domain):
- *   q_sin_q28, q_cos_q28   |x| < 8 rad (all of Q3.28)    |err| <= 2.0e-9
+ *   q_sin_q28, q_cos_q28,  |x| < 8 rad (all of Q3.28)    |err| <= 2.0e-9
+ *   q_sincos_q28
  *   q_atan_q28             all of Q3.28                   |err| <= 4.0e-9
  *   q_sqrt_u64             all of uint64                  |err| <= 2^-29 sqrt(x) + 1
  *   q_div_u64              quotient below 2^62            |err| <= 2^-28 relative + 1 LSB
@@ -36,6 +37,8 @@
 /* sin(x) and cos(x) in Q1.30 of an angle x in Q3.28. */
 q31_t q_sin_q28(q31_t x_q28);
 q31_t q_cos_q28(q31_t x_q28);
+/* Both, from one reduction. */
+void q_sincos_q28(q31_t x_q28, q31_t *sin_q30, q31_t *cos_q30);
 
 /* atan(t) in Q3.28 of t in Q3.28; odd: q_atan_q28(-t) == -q_atan_q28(t). */
 q31_t q_atan_q28(q31_t t_q28);
