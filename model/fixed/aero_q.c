@@ -87,19 +87,19 @@ static bool outside(q31_t x, q31_t min, q31_t max)
     return x < min || x > max;
 }
 
-void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, q31_t x1_q34,
-                      model_q_eval *out)
+/* What each side's X_s needs of its sweep Lambda = lambda0 +- d. */
+typedef struct {
+    q31_t sin_lambda_q30;
+    q31_t cos4_q30; /* cos 4 (Lambda - Lambda_e) */
+} side_trig;
+
+/*
+ * Both sides from sin d, cos d and sin 4d, cos 4d by angle addition
+ * (4 (Lambda - Lambda_e) = 4 (lambda0 - Lambda_e) +- 4d, the lambda0 part
+ * converted at load). |d| < pi/2, so 4d fits Q3.28.
+ */
+static void side_trig_of(const model_q_consts *k, q31_t d_q28, side_trig *right, side_trig *left)
 {
-    uint32_t flags = 0u;
-    q31_t sin_phi_q30, cos_phi_q30;
-    q_sincos_q28(phi_q28, &sin_phi_q30, &cos_phi_q30);
-    const q31_t tan_alpha_q28 = q_mul(cos_phi_q30, k->tan_sigma_q28, 30u);
-    const q31_t alpha_q28 = q_atan_q28(tan_alpha_q28);
-    const q31_t d_q28 = q_atan_q28(q_mul(k->tan_sigma_q28, sin_phi_q30, 30u));
-    const q31_t sin_alpha_q30 = q_sin_q28(alpha_q28);
-    /* Both sides from sin d, cos d and sin 4d, cos 4d by angle addition:
-     * Lambda = lambda0 +- d, 4 (Lambda - Lambda_e) = 4 (lambda0 - Lambda_e) +- 4d.
-     * |d| < pi/2: 4d fits Q3.28, and so do the sweeps (0 < lambda0 < pi/2). */
     q31_t sin_d_q30, cos_d_q30, sin_4d_q30, cos_4d_q30;
     q_sincos_q28(d_q28, &sin_d_q30, &cos_d_q30);
     q_sincos_q28(d_q28 * 4, &sin_4d_q30, &cos_4d_q30);
@@ -107,36 +107,58 @@ void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, 
     const q63_t cs_q60 = (q63_t)k->cos_lambda0_q30 * sin_d_q30;
     const q63_t cc_q60 = (q63_t)k->cos_4lambda0_e_q30 * cos_4d_q30;
     const q63_t ss_q60 = (q63_t)k->sin_4lambda0_e_q30 * sin_4d_q30;
-    const q31_t xs_r_q27 = static_breakdown_q27(
-        alpha_q28, k->lambda0_q28 + d_q28, sin_alpha_q30, q_sat(q_round_shift(sc_q60 + cs_q60, 30u)),
-        q_sat(q_round_shift(cc_q60 - ss_q60, 30u)), &flags);
-    const q31_t xs_l_q27 = static_breakdown_q27(
-        alpha_q28, k->lambda0_q28 - d_q28, sin_alpha_q30, q_sat(q_round_shift(sc_q60 - cs_q60, 30u)),
-        q_sat(q_round_shift(cc_q60 + ss_q60, 30u)), &flags);
+    right->sin_lambda_q30 = q_sat(q_round_shift(sc_q60 + cs_q60, 30u));
+    right->cos4_q30 = q_sat(q_round_shift(cc_q60 - ss_q60, 30u));
+    left->sin_lambda_q30 = q_sat(q_round_shift(sc_q60 - cs_q60, 30u));
+    left->cos4_q30 = q_sat(q_round_shift(cc_q60 + ss_q60, 30u));
+}
 
+/* Eqs. (41)-(42): X_vb of both sides from X_s, k_q p and a x1. */
+static void vortex_breakdown(const model_q_consts *k, q31_t tan_alpha_q28, q31_t phidot_q24,
+                             q31_t x1_q34, model_q_eval *ev)
+{
     const q31_t inv_tan_q24 = q_div(ONE_Q28, 28u, tan_alpha_q28, 28u, 24u);
     const q31_t k_q_q24 = q_mul(inv_tan_q24, K_KQ_Q30, 30u);
     const q31_t a_q24 = q_mul(inv_tan_q24, K_A1_Q30, 30u);
     if (inv_tan_q24 == INT32_MAX || inv_tan_q24 == -INT32_MAX || a_q24 == INT32_MAX ||
         a_q24 == INT32_MIN) {
-        flags |= MODEL_Q_FLAG_SATURATED;
+        ev->flags |= MODEL_Q_FLAG_SATURATED;
     }
     const q31_t p_q31 = q_scale_apply(phidot_q24, k->lref);
     const q31_t quasi_q27 = q_mul(k_q_q24, p_q31, 28u);
     const q63_t a_x1_q27 = q_round_shift((q63_t)a_q24 * x1_q34, 31u);
-    const q63_t xs_r_quasi_q27 = q_round_shift((q63_t)xs_r_q27 * quasi_q27, 27u);
-    const q63_t xs_l_quasi_q27 = q_round_shift((q63_t)xs_l_q27 * quasi_q27, 27u);
-    const q31_t xvb_r_q27 = sat_noting(xs_r_q27 + xs_r_quasi_q27 + a_x1_q27, &flags);
-    const q31_t xvb_l_q27 = sat_noting(xs_l_q27 - xs_l_quasi_q27 - a_x1_q27, &flags);
-    const q31_t cl_q29 = rolling_moment_q29(k, phi_q28, xvb_r_q27, xvb_l_q27, &flags);
+    const q63_t r_quasi_q27 = q_round_shift((q63_t)ev->xs_r_q27 * quasi_q27, 27u);
+    const q63_t l_quasi_q27 = q_round_shift((q63_t)ev->xs_l_q27 * quasi_q27, 27u);
+    ev->xvb_r_q27 = sat_noting(ev->xs_r_q27 + r_quasi_q27 + a_x1_q27, &ev->flags);
+    ev->xvb_l_q27 = sat_noting(ev->xs_l_q27 - l_quasi_q27 - a_x1_q27, &ev->flags);
+}
 
+void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, q31_t x1_q34,
+                      model_q_eval *out)
+{
+    model_q_eval ev = {0};
+    q31_t sin_phi_q30, cos_phi_q30;
+    q_sincos_q28(phi_q28, &sin_phi_q30, &cos_phi_q30);
+    const q31_t tan_alpha_q28 = q_mul(cos_phi_q30, k->tan_sigma_q28, 30u);
+    ev.alpha_q28 = q_atan_q28(tan_alpha_q28);
+    ev.d_q28 = q_atan_q28(q_mul(k->tan_sigma_q28, sin_phi_q30, 30u));
+    const q31_t sin_alpha_q30 = q_sin_q28(ev.alpha_q28);
+    side_trig right, left;
+    side_trig_of(k, ev.d_q28, &right, &left);
+    /* 0 < lambda0 < pi/2 and |d| < pi/2: the sweeps fit Q3.28. */
+    ev.xs_r_q27 = static_breakdown_q27(ev.alpha_q28, k->lambda0_q28 + ev.d_q28, sin_alpha_q30,
+                                       right.sin_lambda_q30, right.cos4_q30, &ev.flags);
+    ev.xs_l_q27 = static_breakdown_q27(ev.alpha_q28, k->lambda0_q28 - ev.d_q28, sin_alpha_q30,
+                                       left.sin_lambda_q30, left.cos4_q30, &ev.flags);
+    vortex_breakdown(k, tan_alpha_q28, phidot_q24, x1_q34, &ev);
+    ev.cl_q29 = rolling_moment_q29(k, phi_q28, ev.xvb_r_q27, ev.xvb_l_q27, &ev.flags);
     if (k->has_envelope) {
-        if (outside(xvb_r_q27, k->envelope_r_min_q27, k->envelope_r_max_q27)) {
-            flags |= MODEL_FLAG_ENVELOPE_R;
+        if (outside(ev.xvb_r_q27, k->envelope_r_min_q27, k->envelope_r_max_q27)) {
+            ev.flags |= MODEL_FLAG_ENVELOPE_R;
         }
-        if (outside(xvb_l_q27, k->envelope_l_min_q27, k->envelope_l_max_q27)) {
-            flags |= MODEL_FLAG_ENVELOPE_L;
+        if (outside(ev.xvb_l_q27, k->envelope_l_min_q27, k->envelope_l_max_q27)) {
+            ev.flags |= MODEL_FLAG_ENVELOPE_L;
         }
     }
-    *out = (model_q_eval){alpha_q28, d_q28, xs_r_q27, xs_l_q27, xvb_r_q27, xvb_l_q27, cl_q29, flags};
+    *out = ev;
 }
