@@ -50,14 +50,20 @@
  * Dynamic range of X_s. With B = 4A the quadratic (17)/(18) reduces
  * exactly to X_s = 2 - sign(V) sqrt(|V| / |A|), V = G + A - Gc (D = 4 A V):
  * no cancellation between B and sqrt(|D|), no division of a difference
- * by a small A (Lambda_r -> 0 at phi = -1.1, where X_sr ~ 6.7). V is kept
- * in 64 bits; the ratio and its root in 64 bits too.
+ * by a small A (Lambda_r -> 0 at phi = -1.1, where X_sr ~ 6.7). V and the
+ * ratio are kept in 64 bits, the root rounded once into Q4.27. Near V = 0
+ * (X_s = 2, the branch point of eqs. 17/18) the root of the rounding of V
+ * shows: about 1e-4 in X_s, over a few steps per crossing.
  *
  * Supported domain: the validated parameters with tan(sigma) < 8 and each
  * converted constant inside its format (else MODEL_Q_ERANGE at init), and
  * states inside the table's ranges. A value that leaves its format is
  * saturated, never wrapped, and flagged MODEL_Q_FLAG_SATURATED (the bit of
  * MODEL_FLAG_NONFINITE: what a float result would be, a saturated one is).
+ *
+ * Trigonometry per evaluation: one sincos each of phi, d and 4d (both
+ * sides' sin(Lambda) and cos 4 (Lambda - Lambda_e) by angle addition with
+ * the lambda0 terms converted at load), sin(alpha), two atans.
  *
  * Context: as model.h; reentrant on distinct states, no FPU needed, so the
  * control interrupt may call model_q_step without saving FPU state.
