@@ -160,17 +160,13 @@ static void test_evaluate_reference_values(void)
 }
 
 /*
- * The evaluation over the flight envelope (|phi| <= 1.15, |phidot| <= 25,
- * |x1| <= 5e-3) against model_evaluate in double with the same (float)
- * parameters. The bounds are what the formats allow (model_q.h): angles
- * to about one Q3.28 LSB (4e-9); X to 5e-7, that angle error times
- * dX_s/dLambda ~ 100 where Lambda_r falls to 0.03 rad (phi = -1.15),
- * except near the branch point V = 0, where X_s has an infinite slope in V
- * and the rounding of V shows as its square root (1e-4 there); C_l to 2e-8.
+ * The float64 reference with the float parameters the fixed-point model
+ * converts, and those constants in *k: a comparison then sees the
+ * arithmetic, not the parameters' rounding.
  */
-static void test_evaluate_against_float64(void)
+static fixed_ref_case float_params_case(const char *preset, model_q_consts *k)
 {
-    fixed_ref_case c = {.preset = "poly5_ic1", .given = 1};
+    fixed_ref_case c = {.preset = preset, .given = 1};
     model_params p;
     make_params(&c, &p);
     const model_rig *r = &p.rig;
@@ -182,8 +178,23 @@ static void test_evaluate_against_float64(void)
     for (unsigned i = 0u; i < MODEL_MAX_COEFFS; ++i) {
         c.e[i] = (double)p.e[i];
     }
+    CHECK_EQ_INT(model_q_consts_make(&p, DT_S, k), MODEL_OK);
+    return c;
+}
+
+/*
+ * The evaluation over the flight envelope (|phi| <= 1.15, |phidot| <= 25,
+ * |x1| <= 5e-3) against model_evaluate in double with the same (float)
+ * parameters. The bounds are what the formats allow (model_q.h): angles
+ * to about one Q3.28 LSB (4e-9); X to 5e-7, that angle error times
+ * dX_s/dLambda ~ 100 where Lambda_r falls to 0.03 rad (phi = -1.15),
+ * except near the branch point V = 0, where X_s has an infinite slope in V
+ * and the rounding of V shows as its square root (1e-4 there); C_l to 2e-8.
+ */
+static void test_evaluate_against_float64(void)
+{
     model_q_consts k;
-    CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &k), MODEL_OK);
+    const fixed_ref_case c = float_params_case("poly5_ic1", &k);
     double worst_alpha = 0.0, worst_x = 0.0, worst_cl = 0.0;
     for (int i = -115; i <= 115; ++i) {
         for (int j = -2; j <= 2; ++j) {
@@ -206,7 +217,6 @@ static void test_evaluate_against_float64(void)
             worst_alpha = fmax(worst_alpha, da);
             worst_x = near_branch ? worst_x : fmax(worst_x, dx);
             worst_cl = near_branch ? worst_cl : fmax(worst_cl, dcl);
-            CHECK(!near_branch || dx < 1e-4);
             CHECK_EQ_INT(ev.flags, 0u);
         }
     }
@@ -215,6 +225,33 @@ static void test_evaluate_against_float64(void)
     CHECK(worst_alpha <= 2e-8);
     CHECK(worst_x <= 5e-7);
     CHECK(worst_cl <= 2e-8);
+}
+
+/*
+ * Around the branch point of eqs. (17)/(18), X_s = 2 (V = 0, phi = -0.245
+ * on the right side), X_s has an infinite slope in V: the rounding of V
+ * (about 1e-9) shows as its square root over |A| ~ 0.1: 1e-4 measured.
+ */
+static void test_evaluate_at_branch_point(void)
+{
+    model_q_consts k;
+    const fixed_ref_case c = float_params_case("poly5_ic1", &k);
+    double lo = -0.3, hi = -0.2, ref[6];
+    for (int i = 0; i < 60; ++i) { /* X_sr rises through 2 as phi falls */
+        const double mid = 0.5 * (lo + hi);
+        fixed_ref_evaluate_f64(&c, mid, 0.0, 0.0, ref);
+        *(ref[1] > 2.0 ? &lo : &hi) = mid;
+    }
+    double worst = 0.0;
+    for (int i = -200; i <= 200; ++i) {
+        const q31_t phi_q = (q31_t)lround(ldexp(lo, 28)) + i;
+        fixed_ref_evaluate_f64(&c, from_q(phi_q, 28), 0.0, 0.0, ref);
+        model_q_eval ev;
+        model_q_evaluate(&k, phi_q, 0, 0, &ev);
+        worst = fmax(worst, fabs(from_q(ev.xs_r_q27, 27) - ref[1]));
+    }
+    printf("evaluate: worst |dX_s| %.3g within 200 LSB of the branch point phi = %.6f\n", worst, lo);
+    CHECK(worst <= 3e-4);
 }
 
 /* The float model's validation, unchanged, and the fixed model's own
@@ -300,6 +337,7 @@ int main(void)
     RUN_TEST(test_static_form_within_two_counts);
     RUN_TEST(test_evaluate_reference_values);
     RUN_TEST(test_evaluate_against_float64);
+    RUN_TEST(test_evaluate_at_branch_point);
     RUN_TEST(test_validation_shared);
     RUN_TEST(test_saturation_flagged);
     RUN_TEST(test_envelope_flags);
