@@ -50,7 +50,8 @@ check-fixed-softfloat: $(M3_ELF)
 
 # Instructions per fixed-point step on the M3 (and float32 soft-float).
 bench-fixed: $(M3_ELF)
-	@bench/fixed/run-qemu.sh $(M3_ELF) | grep -v '^hash '
+	@out=$$(bench/fixed/run-qemu.sh $(M3_ELF)); status=$$?; \
+	    printf '%s\n' "$$out" | grep -v '^hash '; exit $$status
 
 TEST_EXTRA_DEPS += $(M3_ELF) $(FIXED_HASH_HOST)
 TEST_EXTRA_RUNS += "env M3_ELF=$(M3_ELF) HASH_HOST=$(FIXED_HASH_HOST) tests/test_fixed_m3.sh"
