@@ -14,7 +14,7 @@ report() { # name, offending lines (empty: pass)
         printf '%s\n' "$2" | sed 's/^/    /'
     fi
 }
-set -- "$BUILD"/obj/model/*.o
+set -- "$BUILD"/obj/model/*.o "$BUILD"/obj/model/fixed/*.o
 if [ ! -f "$1" ]; then
     echo "no objects under $BUILD/obj/model"
     echo "model_purity: 0/1 tests ok"
@@ -31,10 +31,10 @@ if [ "$BUILD" = build/host ]; then
 fi
 std='assert|complex|ctype|errno|fenv|float|inttypes|iso646|limits|locale|math|setjmp|signal|stdalign|stdarg|stdatomic|stdbool|stddef|stdint|stdio|stdlib|stdnoreturn|string|tgmath|threads|time|uchar|wchar|wctype'
 report "non-standard system headers in model/" \
-    "$(grep -nE '^#include <' model/*.c model/*.h | grep -vE "<($std)\\.h>")"
+    "$(grep -nE '^#include <' model/*.c model/*.h model/fixed/*.c model/fixed/*.h | grep -vE "<($std)\\.h>")"
 vla=""
-for f in model/*.c; do
-    vla="$vla$(gcc -std=c11 -Wvla -fsyntax-only -Imodel "$f" 2>&1)"
+for f in model/*.c model/fixed/*.c; do
+    vla="$vla$(gcc -std=c11 -Wvla -fsyntax-only -Imodel -Imodel/fixed "$f" 2>&1)"
 done
 report "variable-length arrays in model/" "$vla"
 echo "model_purity: $passed/$((passed + failed)) tests ok"
