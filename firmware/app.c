@@ -1,0 +1,559 @@
+/*
+ * The control application: the tick (estimate, prediction, servo,
+ * telemetry) and the main-loop side (commands, replies, health).
+ */
+#include "app.h"
+
+#include <string.h>
+
+#include "hal.h"
+#include "lookahead.h"
+#include "param_keys.h"
+#include "rmath.h"
+#include "telemetry.h"
+#include "text_out.h"
+
+#define TWO_PI_F 6.28318530717958647692f
+#define DEFAULT_HORIZON_S 0.05
+#define DEFAULT_STRIDE 5u
+/* Above anything the rig reaches (about 30 rad/s after a release from
+ * -1.12 rad): 100 rad/s is 261 counts per 1 ms tick. */
+#define DEFAULT_MAX_RATE_RADPS 100.0f
+#define DEFAULT_RATE_BANDWIDTH_RADPS 150.0f
+#define DEFAULT_TORQUE_LIMIT_NM 5.0f
+#define DEFAULT_FULL_SCALE_NM 5.0f
+#define DEFAULT_SYSCLK_HZ 168000000u
+/* Ticks missing for this many periods make the loop unhealthy. */
+#define HEALTH_TIMEOUT_PERIODS 4u
+
+/* ---- tick side -------------------------------------------------------- */
+
+/* (Re)start everything that depends on the active parameter set: the
+ * estimate from rest, the release detector, an idle shadow, an empty
+ * look-ahead ring, servo off. Context: tick, or app_init before it runs. */
+static void restart_estimate(app *a, uint32_t horizon_steps, uint32_t stride)
+{
+    const model_params *p = &a->params[a->active_slot];
+    servo_stop_I(&a->servo);
+    release_init_I(&a->release, &a->cfg.release);
+    predictor_init(&a->pred, horizon_steps, stride);
+    if (estimator_init(&a->est, p, a->cfg.dt_s, a->cfg.rate_bandwidth_radps) != MODEL_OK ||
+        model_lookahead_check(&a->est.main, horizon_steps, stride) != MODEL_LOOKAHEAD_OK) {
+        a->faults |= APP_FAULT_PARAMS;
+    }
+}
+
+/* Take main's request, if one is new. Returns true for a commanded
+ * release (applied after this tick's measurement). Context: tick. */
+static bool take_request(app *a)
+{
+    const uint32_t seq = a->request_seq;
+    if (seq == a->ack_seq) {
+        return false;
+    }
+    const app_request *r = &a->request;
+    bool release = false;
+    switch (r->kind) {
+    case APP_REQ_SERVO:
+        if (r->servo.mode == SERVO_OFF || a->faults != 0u) {
+            servo_stop_I(&a->servo);
+        } else {
+            servo_start_I(&a->servo, &r->servo);
+        }
+        break;
+    case APP_REQ_RELEASE:
+        release = true;
+        break;
+    case APP_REQ_RESET: {
+        const uint32_t jumps = a->enc.jumps;
+        encoder_init_I(&a->enc, a->enc.max_step_counts);
+        a->enc.jumps = jumps;
+        a->faults = 0u;
+        restart_estimate(a, a->pred.horizon_steps, a->pred.stride);
+        break;
+    }
+    case APP_REQ_PARAMS:
+        a->active_slot = r->slot;
+        a->faults &= ~APP_FAULT_PARAMS;
+        restart_estimate(a, a->pred.horizon_steps, a->pred.stride);
+        break;
+    case APP_REQ_LOOKAHEAD:
+        a->pred.stride = r->stride;
+        predictor_flush_I(&a->pred, r->horizon_steps);
+        break;
+    case APP_REQ_DECIMATE:
+        a->decimation = r->decimation;
+        break;
+    default:
+        break;
+    }
+    a->ack_seq = seq;
+    return release;
+}
+
+static bool state_finite(const model_state *s)
+{
+    return rm_isfinite(s->x.x1) && rm_isfinite(s->x.x2) && rm_isfinite(s->x.phi) &&
+           rm_isfinite(s->x.phidot) && (s->out.flags & MODEL_FLAG_NONFINITE) == 0u;
+}
+
+static void send_telemetry(app *a, int32_t position, const prediction *pr, float torque,
+                           uint32_t flags)
+{
+    const model_state *est = &a->est.main;
+    if (a->tlm_drop_pending) {
+        flags |= TLM_FLAG_TLM_DROPPED;
+    }
+    const uint32_t period_us = 1000000u / a->cfg.control_hz * a->decimation;
+    const tlm_record r = {
+        .servo_mode = (uint8_t)a->servo.cmd.mode,
+        .period_us = (uint16_t)(period_us > 65535u ? 65535u : period_us),
+        .seq = a->tlm_seq,
+        .tick = a->tick,
+        .enc_position = position,
+        .phi_meas = (float)position * a->rad_per_count,
+        .rate = est->x.phidot,
+        .x1 = est->x.x1,
+        .x2 = est->x.x2,
+        .phi_pred = pr->phi_pred,
+        .xvb_r = pr->xvb_r,
+        .xvb_l = pr->xvb_l,
+        .cl = pr->cl,
+        .innovation = pr->innovation,
+        .lookahead = pr->lookahead,
+        .lookahead_err = pr->lookahead_err,
+        .torque_Nm = torque,
+        .flags = flags,
+    };
+    uint8_t wire[TLM_WIRE_MAX];
+    const size_t n = tlm_encode_record_I(&r, wire);
+    a->tlm_seq++;
+    if (hal_uart_write_I(wire, n) == n) {
+        a->counters.tlm_sent++;
+        a->tlm_drop_pending = false;
+    } else {
+        /* A partial frame is closed by the next frame's leading zero. */
+        a->counters.tlm_dropped++;
+        a->tlm_drop_pending = true;
+    }
+}
+
+void app_control_tick(app *a)
+{
+    const uint32_t start_cycles = hal_cycles_I();
+    const bool release_commanded = take_request(a);
+
+    const bool accepted = encoder_update_I(&a->enc, hal_encoder_count_I());
+    if (a->enc.fault) {
+        a->faults |= APP_FAULT_ENCODER;
+    }
+    const int32_t position = a->enc.position;
+    const float phi_meas = (float)position * a->rad_per_count;
+    estimator_update_I(&a->est, accepted, phi_meas);
+    const model_state *est = &a->est.main;
+    if (!state_finite(est)) {
+        a->faults |= APP_FAULT_ESTIMATE;
+    }
+
+    uint32_t flags = 0u;
+    int32_t rest_position = position;
+    uint32_t onset_ticks = 1u;
+    const bool detected = accepted && release_update_I(&a->release, position, &rest_position,
+                                                       &onset_ticks);
+    if (detected || release_commanded) {
+        const float phi0 = detected ? (float)rest_position * a->rad_per_count : phi_meas;
+        const uint32_t catch_up = detected ? onset_ticks - 1u : 0u;
+        if (predictor_start_shadow_I(&a->pred, &a->params[a->active_slot], a->cfg.dt_s, phi0,
+                                     catch_up, a->torque_prev_Nm) == MODEL_OK) {
+            a->counters.releases++;
+            flags |= TLM_FLAG_RELEASE;
+        }
+    }
+
+    float torque = 0.0f;
+    if (a->faults != 0u) {
+        servo_stop_I(&a->servo);
+    } else {
+        torque = servo_torque_I(&a->servo, est);
+    }
+
+    const bool shadow_was_ok = !a->pred.shadow_fault;
+    prediction pr;
+    predictor_update_I(&a->pred, est, a->tick, accepted, phi_meas, a->torque_prev_Nm, torque, &pr);
+    if (shadow_was_ok && a->pred.shadow_fault) {
+        a->counters.shadow_faults++;
+    }
+    if (pr.lookahead_matured) {
+        a->counters.lookahead_matured++;
+    }
+
+    if (a->servo.cmd.mode == SERVO_OFF) {
+        hal_servo_off_I();
+    } else {
+        hal_servo_set_I(servo_duty(&a->servo, torque));
+    }
+
+    flags |= a->pred.shadow_active ? TLM_FLAG_SHADOW_ACTIVE : 0u;
+    flags |= pr.lookahead_matured ? TLM_FLAG_LOOKAHEAD_ERR : 0u;
+    flags |= accepted ? 0u : TLM_FLAG_ENCODER_JUMP;
+    flags |= a->servo.saturated && a->servo.cmd.mode != SERVO_OFF ? TLM_FLAG_SATURATED : 0u;
+    flags |= (est->out.flags & (MODEL_FLAG_ENVELOPE_R | MODEL_FLAG_ENVELOPE_L)) != 0u
+                 ? TLM_FLAG_ENVELOPE
+                 : 0u;
+    flags |= a->faults != 0u ? TLM_FLAG_FAULT : 0u;
+    flags |= a->pred.shadow_fault ? TLM_FLAG_SHADOW_FAULT : 0u;
+    if (a->tick % a->decimation == 0u) {
+        send_telemetry(a, position, &pr, torque, flags);
+    }
+
+    a->torque_prev_Nm = torque;
+    a->counters.enc_jumps = a->enc.jumps;
+    a->tick++;
+    a->counters.ticks = a->tick;
+    const uint32_t cycles = hal_cycles_I() - start_cycles;
+    if (cycles > a->counters.cycles_max) {
+        a->counters.cycles_max = cycles;
+    }
+    if (cycles > a->cfg.sysclk_hz / a->cfg.control_hz) {
+        a->counters.overruns++;
+    }
+}
+
+/* ---- main side -------------------------------------------------------- */
+
+void app_init(app *a)
+{
+    memset(a, 0, sizeof *a);
+    app_config *c = &a->cfg;
+    c->control_hz = APP_CONTROL_HZ;
+    c->dt_s = 1.0 / (double)APP_CONTROL_HZ;
+    c->counts_per_rev = 16384u;
+    c->max_rate_radps = DEFAULT_MAX_RATE_RADPS;
+    c->rate_bandwidth_radps = DEFAULT_RATE_BANDWIDTH_RADPS;
+    c->torque_limit_Nm = DEFAULT_TORQUE_LIMIT_NM;
+    c->full_scale_Nm = DEFAULT_FULL_SCALE_NM;
+    c->sysclk_hz = DEFAULT_SYSCLK_HZ;
+    release_config_default(&c->release, c->control_hz);
+
+    (void)model_preset(APP_DEFAULT_PRESET, &a->params[0]);
+    a->params[1] = a->params[0];
+    a->staging = a->params[0];
+    a->active_slot = 0u;
+    a->rad_per_count = TWO_PI_F / (float)c->counts_per_rev;
+    encoder_init_I(&a->enc, encoder_max_step(c->max_rate_radps, c->counts_per_rev, c->control_hz));
+    servo_init(&a->servo, (float)c->dt_s, c->torque_limit_Nm, c->full_scale_Nm);
+    const uint32_t horizon = (uint32_t)(DEFAULT_HORIZON_S * (double)c->control_hz + 0.5);
+    restart_estimate(a, horizon, DEFAULT_STRIDE);
+    a->decimation = 1u;
+    a->armed.mode = SERVO_OFF;
+    line_buffer_init(&a->rx);
+    a->main_seen_tick_cycles = hal_cycles_I();
+}
+
+void app_snapshot_take(const app *a, app_snapshot *s)
+{
+    const uint32_t saved = hal_critical_enter_I();
+    s->counters = a->counters;
+    s->faults = a->faults;
+    s->mode = a->servo.cmd.mode;
+    s->shadow_active = a->pred.shadow_active;
+    s->active_slot = a->active_slot;
+    s->horizon_steps = a->pred.horizon_steps;
+    s->stride = a->pred.stride;
+    s->decimation = a->decimation;
+    s->phi_rad = a->est.main.x.phi;
+    s->rate_radps = a->est.main.x.phidot;
+    hal_critical_exit_I(saved);
+}
+
+static bool request_pending(const app *a)
+{
+    const uint32_t ack = a->ack_seq;
+    return ack != a->request_seq;
+}
+
+static void post(app *a, const app_request *r)
+{
+    const uint32_t saved = hal_critical_enter_I();
+    a->request = *r;
+    a->request_seq++;
+    hal_critical_exit_I(saved);
+}
+
+static void send_reply(app *a, const text_out *t)
+{
+    uint8_t wire[TLM_WIRE_MAX];
+    const size_t n = tlm_encode_reply(a->reply_seq++, t->buf, t->len, wire);
+    const uint32_t saved = hal_critical_enter_I();
+    const size_t queued = hal_uart_write_I(wire, n);
+    hal_critical_exit_I(saved);
+    if (queued != n) {
+        a->main_reply_drops++;
+    }
+}
+
+/* "err CODE NAME: what", and " detail" when detail is not 0. */
+static void reply_error_detail(app *a, int code, const char *what, int32_t detail)
+{
+    text_out t;
+    text_init(&t);
+    text_str(&t, "err ");
+    text_int(&t, code);
+    text_str(&t, " ");
+    text_str(&t, command_error_name(code));
+    text_str(&t, ": ");
+    text_str(&t, what);
+    if (detail != 0) {
+        text_str(&t, " ");
+        text_int(&t, detail);
+    }
+    send_reply(a, &t);
+    a->main_cmd_errors++;
+}
+
+static void reply_error(app *a, int code, const char *what)
+{
+    reply_error_detail(a, code, what, 0);
+}
+
+static void reply_ok(app *a, const char *what)
+{
+    text_out t;
+    text_init(&t);
+    text_str(&t, "ok ");
+    text_str(&t, what);
+    send_reply(a, &t);
+    a->main_cmd_ok++;
+}
+
+static const char *mode_name(servo_mode m)
+{
+    static const char *const names[] = {"off", "step", "chirp", "prbs", "hold"};
+    return (unsigned)m < sizeof names / sizeof names[0] ? names[m] : "?";
+}
+
+static void reply_status(app *a)
+{
+    app_snapshot s;
+    app_snapshot_take(a, &s);
+    text_out t;
+    text_init(&t);
+    text_str(&t, "ok status mode=");
+    text_str(&t, mode_name(s.mode));
+    text_str(&t, " armed=");
+    text_str(&t, mode_name(a->armed.mode));
+    text_str(&t, " faults=");
+    text_hex(&t, s.faults);
+    text_field_uint(&t, "shadow", s.shadow_active ? 1u : 0u);
+    text_field_uint(&t, "slot", s.active_slot);
+    text_field_uint(&t, "hz", a->cfg.control_hz);
+    text_field_uint(&t, "horizon", s.horizon_steps);
+    text_field_uint(&t, "stride", s.stride);
+    text_field_uint(&t, "decimate", s.decimation);
+    text_str(&t, " phi=");
+    text_float_bits(&t, s.phi_rad);
+    text_str(&t, " rate=");
+    text_float_bits(&t, s.rate_radps);
+    send_reply(a, &t);
+    a->main_cmd_ok++;
+}
+
+static void reply_counters(app *a)
+{
+    app_snapshot s;
+    app_snapshot_take(a, &s);
+    const app_counters *c = &s.counters;
+    text_out t;
+    text_init(&t);
+    text_str(&t, "ok counters");
+    text_field_uint(&t, "ticks", c->ticks);
+    text_field_uint(&t, "sent", c->tlm_sent);
+    text_field_uint(&t, "dropped", c->tlm_dropped);
+    text_field_uint(&t, "jumps", c->enc_jumps);
+    text_field_uint(&t, "releases", c->releases);
+    text_field_uint(&t, "matured", c->lookahead_matured);
+    text_field_uint(&t, "shadow_faults", c->shadow_faults);
+    text_field_uint(&t, "overruns", c->overruns);
+    text_field_uint(&t, "cycles_max", c->cycles_max);
+    text_field_uint(&t, "cmd_ok", a->main_cmd_ok);
+    text_field_uint(&t, "cmd_err", a->main_cmd_errors);
+    text_field_uint(&t, "rx_overflows", hal_uart_rx_overflows());
+    text_field_uint(&t, "reply_drops", a->main_reply_drops);
+    send_reply(a, &t);
+    a->main_cmd_ok++;
+}
+
+static void do_commit(app *a)
+{
+    app_snapshot s;
+    app_snapshot_take(a, &s);
+    if (s.mode != SERVO_OFF) {
+        reply_error(a, CMD_EBUSY, "commit: servo running");
+        return;
+    }
+    const int err = model_params_validate(&a->staging, a->cfg.dt_s);
+    if (err != MODEL_OK) {
+        reply_error_detail(a, CMD_EPARAMS, "commit: model_params_validate", err);
+        return;
+    }
+    const double steps = a->staging.T_s / a->cfg.dt_s;
+    if ((double)(s.horizon_steps + 1u) > steps + 0.5) {
+        reply_error(a, CMD_EPARAMS, "commit: T shorter than the look-ahead horizon");
+        return;
+    }
+    const uint32_t slot = 1u - s.active_slot;
+    a->params[slot] = a->staging;
+    const app_request r = {.kind = APP_REQ_PARAMS, .slot = slot};
+    post(a, &r);
+    reply_ok(a, "commit");
+}
+
+static void do_lookahead(app *a, const command *c)
+{
+    app_snapshot s;
+    app_snapshot_take(a, &s);
+    const double exact = c->value * (double)a->cfg.control_hz;
+    const uint32_t steps = (uint32_t)(exact + 0.5);
+    const uint32_t stride = c->count != 0u ? c->count : s.stride;
+    const model_params *p = &a->params[s.active_slot];
+    const double delay_steps = p->T_s / a->cfg.dt_s;
+    const double off = exact - (double)steps;
+    if (off > 1e-6 || off < -1e-6 || steps == 0u || steps >= PREDICTOR_RING ||
+        steps % stride != 0u || (double)(steps + 1u) > delay_steps + 0.5) {
+        reply_error(a, CMD_ERANGE,
+                    "lookahead: H must be whole ticks, a multiple of the stride, below T");
+        return;
+    }
+    const app_request r = {.kind = APP_REQ_LOOKAHEAD, .horizon_steps = steps, .stride = stride};
+    post(a, &r);
+    reply_ok(a, "lookahead");
+}
+
+static void execute(app *a, const command *c)
+{
+    switch (c->kind) {
+    case CMD_MODE:
+        a->armed = c->servo;
+        reply_ok(a, "mode");
+        return;
+    case CMD_START: {
+        app_snapshot s;
+        app_snapshot_take(a, &s);
+        if (s.faults != 0u) {
+            reply_error(a, CMD_EFAULT, "start: fault latched, reset first");
+            return;
+        }
+        const app_request r = {.kind = APP_REQ_SERVO, .servo = a->armed};
+        post(a, &r);
+        reply_ok(a, "start");
+        return;
+    }
+    case CMD_STOP: {
+        const app_request r = {.kind = APP_REQ_SERVO, .servo = {.mode = SERVO_OFF}};
+        post(a, &r);
+        reply_ok(a, "stop");
+        return;
+    }
+    case CMD_RELEASE: {
+        const app_request r = {.kind = APP_REQ_RELEASE};
+        post(a, &r);
+        reply_ok(a, "release");
+        return;
+    }
+    case CMD_RESET: {
+        const app_request r = {.kind = APP_REQ_RESET};
+        post(a, &r);
+        reply_ok(a, "reset");
+        return;
+    }
+    case CMD_PRESET:
+        if (model_preset(c->name, &a->staging) != MODEL_OK) {
+            reply_error(a, CMD_EUNKNOWN, "preset: no such preset");
+            return;
+        }
+        reply_ok(a, "preset");
+        return;
+    case CMD_PARAM: {
+        const int err = param_key_set(&a->staging, c->name, c->name_len, c->value);
+        if (err == PARAM_KEY_EUNKNOWN) {
+            reply_error(a, CMD_EKEY, "param: no such key");
+        } else if (err != PARAM_KEY_OK) {
+            reply_error(a, CMD_ERANGE, "param: value out of range");
+        } else {
+            reply_ok(a, "param");
+        }
+        return;
+    }
+    case CMD_COMMIT:
+        do_commit(a);
+        return;
+    case CMD_LOOKAHEAD:
+        do_lookahead(a, c);
+        return;
+    case CMD_DECIMATE: {
+        const app_request r = {.kind = APP_REQ_DECIMATE, .decimation = c->count};
+        post(a, &r);
+        reply_ok(a, "decimate");
+        return;
+    }
+    case CMD_STATUS:
+        reply_status(a);
+        return;
+    case CMD_COUNTERS:
+    default:
+        reply_counters(a);
+        return;
+    }
+}
+
+static void handle_line(app *a, int status)
+{
+    if (status != CMD_OK) {
+        reply_error(a, status, "line rejected");
+        return;
+    }
+    const command_limits lim = {.torque_limit_Nm = a->cfg.torque_limit_Nm,
+                                .control_hz = (float)a->cfg.control_hz};
+    command c;
+    const int err = command_parse(a->rx.buf, a->rx.len, &lim, &c);
+    if (err != CMD_OK) {
+        reply_error(a, err, "command rejected");
+        return;
+    }
+    execute(a, &c);
+}
+
+/* Bytes handled per call: keeps app_background short. */
+#define BACKGROUND_BYTES 64u
+
+void app_background(app *a)
+{
+    const uint32_t tick = a->tick;
+    if (tick != a->main_seen_tick) {
+        a->main_seen_tick = tick;
+        a->main_seen_tick_cycles = hal_cycles_I();
+    }
+    for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
+        /* One request in flight: the next line waits for the tick. */
+        if (request_pending(a)) {
+            return;
+        }
+        uint8_t byte;
+        if (hal_uart_read(&byte, 1u) != 1u) {
+            return;
+        }
+        int status;
+        if (line_buffer_push(&a->rx, byte, &status)) {
+            handle_line(a, status);
+            line_buffer_clear(&a->rx);
+        }
+    }
+}
+
+bool app_healthy(const app *a)
+{
+    const uint32_t faults = a->faults;
+    const uint32_t since = hal_cycles_I() - a->main_seen_tick_cycles;
+    const uint32_t timeout = a->cfg.sysclk_hz / a->cfg.control_hz * HEALTH_TIMEOUT_PERIODS;
+    return faults == 0u && since < timeout;
+}

@@ -1,0 +1,136 @@
+/*
+ * The control application's state: one struct, owned by main.c (a static
+ * on the board, a local in host tests), nothing else global.
+ *
+ * Who writes what (the developers' guide: one writer per variable):
+ *   cfg, params[slot != active]      main, only while no request is pending
+ *   request, request_seq, main_*     main loop (app_background)
+ *   everything under "tick"          control tick (app_control_tick)
+ *   ack_seq                          control tick
+ * Main posts a request by filling `request` and then bumping request_seq
+ * inside a critical section; the tick takes it at its start when
+ * request_seq != ack_seq and answers by setting ack_seq. Main reads
+ * tick-owned values only through app_snapshot (critical section), or a
+ * single aligned word read once into a local.
+ */
+#ifndef FIRMWARE_APP_STATE_H
+#define FIRMWARE_APP_STATE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "encoder.h"
+#include "estimator.h"
+#include "fw_commands.h"
+#include "model.h"
+#include "predictor.h"
+#include "release.h"
+#include "servo.h"
+
+/* Control rate; the board may build with another (-DAPP_CONTROL_HZ=...). */
+#ifndef APP_CONTROL_HZ
+#define APP_CONTROL_HZ 1000u
+#endif
+#define APP_DEFAULT_PRESET "poly5_ic1"
+
+/* Latched faults: each holds the servo off until `reset`. */
+#define APP_FAULT_ENCODER    (1u << 0) /* ENCODER_FAULT_RUN rejected readings in a row */
+#define APP_FAULT_ESTIMATE   (1u << 1) /* the estimate went non-finite */
+#define APP_FAULT_PARAMS     (1u << 2) /* the active parameter set failed model_init */
+
+typedef struct {
+    uint32_t control_hz;        /* the board starts hal_tick at this rate */
+    double dt_s;                /* 1 / control_hz */
+    uint32_t counts_per_rev;    /* after x4 decoding */
+    float max_rate_radps;       /* fastest roll the rig can make: jump limit */
+    float rate_bandwidth_radps; /* estimator.h */
+    float torque_limit_Nm;      /* servo saturation */
+    float full_scale_Nm;        /* torque at full PWM duty */
+    uint32_t sysclk_hz;         /* for the health check's tick timeout */
+    release_config release;
+} app_config;
+
+typedef enum {
+    APP_REQ_SERVO = 1,     /* start `servo` (mode off: stop) */
+    APP_REQ_RELEASE = 2,   /* start the shadow now */
+    APP_REQ_RESET = 3,     /* clear faults, restart estimate, servo off */
+    APP_REQ_PARAMS = 4,    /* switch to params[slot], restart estimate */
+    APP_REQ_LOOKAHEAD = 5, /* horizon_steps, stride */
+    APP_REQ_DECIMATE = 6,  /* decimation */
+} app_request_kind;
+
+typedef struct {
+    app_request_kind kind;
+    servo_command servo;
+    uint32_t slot;
+    uint32_t horizon_steps;
+    uint32_t stride;
+    uint32_t decimation;
+} app_request;
+
+/* Counters the tick keeps; main copies them in a critical section. */
+typedef struct {
+    uint32_t ticks;
+    uint32_t tlm_sent;
+    uint32_t tlm_dropped;
+    uint32_t enc_jumps;
+    uint32_t releases;
+    uint32_t lookahead_matured;
+    uint32_t shadow_faults;
+    uint32_t overruns;       /* ticks longer than the control period */
+    uint32_t cycles_max;     /* longest tick, core cycles */
+} app_counters;
+
+/* A consistent copy of what main may report. */
+typedef struct {
+    app_counters counters;
+    uint32_t faults;
+    servo_mode mode;
+    bool shadow_active;
+    uint32_t active_slot;
+    uint32_t horizon_steps;
+    uint32_t stride;
+    uint32_t decimation;
+    float phi_rad;
+    float rate_radps;
+} app_snapshot;
+
+typedef struct app {
+    app_config cfg;
+    model_params params[2];
+
+    /* tick */
+    uint32_t active_slot;
+    encoder enc;
+    estimator est;
+    release_detector release;
+    predictor pred;
+    servo servo;
+    float rad_per_count;
+    float torque_prev_Nm;   /* applied over the period now ending */
+    uint32_t tick;
+    uint32_t tlm_seq;
+    uint32_t decimation;
+    bool tlm_drop_pending;
+    uint32_t faults;
+    app_counters counters;
+    uint32_t ack_seq;
+
+    /* main */
+    app_request request;
+    uint32_t request_seq;
+    line_buffer rx;
+    model_params staging;
+    servo_command armed;
+    uint16_t reply_seq;
+    uint32_t main_cmd_ok;
+    uint32_t main_cmd_errors;
+    uint32_t main_reply_drops;
+    uint32_t main_seen_tick;
+    uint32_t main_seen_tick_cycles;
+} app;
+
+/* Copy the tick-owned values main reports. Context: main loop. */
+void app_snapshot_take(const app *a, app_snapshot *s);
+
+#endif

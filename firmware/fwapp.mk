@@ -1,0 +1,9 @@
+# The chip-independent control application (firmware/app.c and its parts).
+#   FW_CODEC_SRCS  the telemetry wire format: one source for board and host
+#   FW_APP_SRCS    what a board image links besides model/ and its HAL
+#   HAL_HOST_SRCS  the fake HAL for host tests and fw_replay
+FW_CODEC_SRCS := firmware/telemetry.c firmware/cobs.c firmware/crc32.c
+FW_APP_SRCS := firmware/app.c firmware/encoder.c firmware/estimator.c firmware/release.c \
+    firmware/predictor.c firmware/servo.c firmware/commands.c firmware/param_keys.c \
+    firmware/text_out.c $(FW_CODEC_SRCS)
+HAL_HOST_SRCS := hal/host/hal_fake.c

@@ -1,0 +1,111 @@
+#include "param_keys.h"
+
+#include <string.h>
+
+typedef enum { KEY_REAL, KEY_ORDER, KEY_FORM, KEY_T, KEY_BOOL } key_type;
+
+typedef struct {
+    const char *name;
+    key_type type;
+    size_t offset;
+} param_key;
+
+#define REAL_KEY(name, field) {name, KEY_REAL, offsetof(model_params, field)}
+
+static const param_key keys[] = {
+    {"form", KEY_FORM, offsetof(model_params, form)},
+    {"order", KEY_ORDER, offsetof(model_params, order)},
+    {"T_s", KEY_T, offsetof(model_params, T_s)},
+    REAL_KEY("e0", e[0]),
+    REAL_KEY("e1", e[1]),
+    REAL_KEY("e2", e[2]),
+    REAL_KEY("e3", e[3]),
+    REAL_KEY("e4", e[4]),
+    REAL_KEY("e5", e[5]),
+    REAL_KEY("e6", e[6]),
+    REAL_KEY("e7", e[7]),
+    REAL_KEY("e8", e[8]),
+    REAL_KEY("lambda0_rad", rig.lambda0_rad),
+    REAL_KEY("sigma0_rad", rig.sigma0_rad),
+    REAL_KEY("dalpha_rad", rig.dalpha_rad),
+    REAL_KEY("b_w_m", rig.b_w_m),
+    REAL_KEY("s_w_m2", rig.s_w_m2),
+    REAL_KEY("u_inf_mps", rig.u_inf_mps),
+    REAL_KEY("rho_kgpm3", rig.rho_kgpm3),
+    REAL_KEY("I_w_kgm2", rig.I_w_kgm2),
+    REAL_KEY("f_c_kgm2ps", rig.f_c_kgm2ps),
+    REAL_KEY("l_ref_s", rig.l_ref_s),
+    {"has_envelope", KEY_BOOL, offsetof(model_params, has_envelope)},
+    REAL_KEY("envelope_r_min", envelope_r.min),
+    REAL_KEY("envelope_r_max", envelope_r.max),
+    REAL_KEY("envelope_l_min", envelope_l.min),
+    REAL_KEY("envelope_l_max", envelope_l.max),
+    REAL_KEY("coulomb_Nm", effects.coulomb_Nm),
+    REAL_KEY("stiction_band_radps", effects.stiction_band_radps),
+    REAL_KEY("quad_damping_Nms2", effects.quad_damping_Nms2),
+    REAL_KEY("imbalance_Nm", effects.imbalance_Nm),
+    REAL_KEY("imbalance_phase_rad", effects.imbalance_phase_rad),
+    REAL_KEY("encoder_offset_rad", effects.encoder_offset_rad),
+    REAL_KEY("measurement_delay_s", effects.measurement_delay_s),
+};
+
+_Static_assert(MODEL_MAX_COEFFS == 9u, "one e key per coefficient");
+
+static bool is_integer(double v, double lo, double hi)
+{
+    return v >= lo && v <= hi && (double)(long)v == v;
+}
+
+int param_key_set(model_params *p, const char *key, size_t len, double value)
+{
+    /* NaN and infinities never pass: -DBL_MAX .. DBL_MAX. */
+    if (!(value >= -1.7976931348623157e308 && value <= 1.7976931348623157e308)) {
+        return PARAM_KEY_ERANGE;
+    }
+    for (size_t i = 0u; i < sizeof keys / sizeof keys[0]; ++i) {
+        const param_key *k = &keys[i];
+        if (strlen(k->name) != len || memcmp(k->name, key, len) != 0) {
+            continue;
+        }
+        unsigned char *field = (unsigned char *)p + k->offset;
+        switch (k->type) {
+        case KEY_REAL: {
+            const real_t v = (real_t)value;
+            if (!(v >= -REAL_C(3.4e38) && v <= REAL_C(3.4e38))) {
+                return PARAM_KEY_ERANGE;
+            }
+            memcpy(field, &v, sizeof v);
+            return PARAM_KEY_OK;
+        }
+        case KEY_T:
+            memcpy(field, &value, sizeof value);
+            return PARAM_KEY_OK;
+        case KEY_ORDER: {
+            if (!is_integer(value, 1.0, (double)MODEL_MAX_ORDER)) {
+                return PARAM_KEY_ERANGE;
+            }
+            const uint32_t order = (uint32_t)value;
+            memcpy(field, &order, sizeof order);
+            return PARAM_KEY_OK;
+        }
+        case KEY_FORM: {
+            if (!is_integer(value, 0.0, 1.0)) {
+                return PARAM_KEY_ERANGE;
+            }
+            const model_cl_form form = value == 0.0 ? MODEL_CL_VORTEX : MODEL_CL_STATIC;
+            memcpy(field, &form, sizeof form);
+            return PARAM_KEY_OK;
+        }
+        case KEY_BOOL:
+        default: {
+            if (!is_integer(value, 0.0, 1.0)) {
+                return PARAM_KEY_ERANGE;
+            }
+            const bool b = value != 0.0;
+            memcpy(field, &b, sizeof b);
+            return PARAM_KEY_OK;
+        }
+        }
+    }
+    return PARAM_KEY_EUNKNOWN;
+}

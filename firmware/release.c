@@ -1,0 +1,54 @@
+#include "release.h"
+
+void release_config_default(release_config *c, uint32_t control_hz)
+{
+    c->rest_band = 2u;
+    c->release_counts = 8u;
+    c->rest_ticks = control_hz / 10u;
+}
+
+void release_init_I(release_detector *d, const release_config *c)
+{
+    d->cfg = *c;
+    d->reference = 0;
+    d->rest_run = 0u;
+    d->since_in_band = 0u;
+    d->primed = false;
+}
+
+bool release_update_I(release_detector *d, int32_t position, int32_t *rest_position,
+                      uint32_t *onset_ticks)
+{
+    if (!d->primed) {
+        d->primed = true;
+        d->reference = position;
+        d->rest_run = 1u;
+        d->since_in_band = 0u;
+        return false;
+    }
+    const int32_t offset = position - d->reference;
+    const uint32_t distance = (uint32_t)(offset < 0 ? -offset : offset);
+    const bool armed = d->rest_run >= d->cfg.rest_ticks;
+    if (distance <= d->cfg.rest_band) {
+        if (d->rest_run < UINT32_MAX) {
+            d->rest_run++;
+        }
+        d->since_in_band = 0u;
+        return false;
+    }
+    d->since_in_band++;
+    if (armed && distance > d->cfg.release_counts) {
+        *rest_position = d->reference;
+        *onset_ticks = d->since_in_band;
+        d->reference = position;
+        d->rest_run = 0u;
+        return true;
+    }
+    if (!armed) {
+        /* Not a long enough rest: start a new one here. */
+        d->reference = position;
+        d->rest_run = 1u;
+        d->since_in_band = 0u;
+    }
+    return false;
+}

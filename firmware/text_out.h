@@ -1,0 +1,31 @@
+/*
+ * Bounded text building for command replies, without printf (not linked
+ * into the firmware): what does not fit is cut off and `truncated` says so.
+ * Floats are written as their bits (0x3f800000), exact and what the
+ * command parser reads back. Context: main loop.
+ */
+#ifndef FIRMWARE_TEXT_OUT_H
+#define FIRMWARE_TEXT_OUT_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#define TEXT_OUT_MAX 200u
+
+typedef struct {
+    char buf[TEXT_OUT_MAX];
+    size_t len;
+    bool truncated;
+} text_out;
+
+void text_init(text_out *t);
+void text_str(text_out *t, const char *s);
+void text_uint(text_out *t, uint32_t v);
+void text_int(text_out *t, int32_t v);
+void text_hex(text_out *t, uint32_t v);  /* 0x and 8 digits */
+void text_float_bits(text_out *t, float f);
+/* " key=value" */
+void text_field_uint(text_out *t, const char *key, uint32_t v);
+
+#endif
