@@ -1,4 +1,4 @@
-/* The host fakes behind hal/*.h: state in file statics, host tests only. */
+/* The host fakes behind the hal/ headers: state in file statics, host tests only. */
 #include "hal_fake.h"
 
 #include <stdlib.h>
