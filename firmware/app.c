@@ -149,25 +149,32 @@ void app_control_tick(app *a)
     }
     const int32_t position = a->enc.position;
     const float phi_meas = (float)position * a->rad_per_count;
-    estimator_update_I(&a->est, accepted, phi_meas);
+
+    int32_t rest_position = position;
+    uint32_t onset_ticks = 0u;
+    const bool detected = accepted && release_update_I(&a->release, position, &rest_position,
+                                                       &onset_ticks);
+    const bool held = release_holding_I(&a->release) && !detected;
+    estimator_update_I(&a->est, accepted, phi_meas, a->torque_prev_Nm, !held);
+
+    uint32_t flags = 0u;
+    if (detected || release_commanded) {
+        const float phi0 = detected ? (float)rest_position * a->rad_per_count : phi_meas;
+        if (predictor_start_shadow_I(&a->pred, &a->params[a->active_slot], a->cfg.dt_s, phi0,
+                                     detected ? onset_ticks : 0u,
+                                     a->torque_prev_Nm) == MODEL_OK) {
+            a->counters.releases++;
+            flags |= TLM_FLAG_RELEASE;
+            if (detected) {
+                /* The caught-up model knows the motion the filter has only
+                 * begun to see. */
+                estimator_adopt_I(&a->est, &a->pred.shadow.x);
+            }
+        }
+    }
     const model_state *est = &a->est.main;
     if (!state_finite(est)) {
         a->faults |= APP_FAULT_ESTIMATE;
-    }
-
-    uint32_t flags = 0u;
-    int32_t rest_position = position;
-    uint32_t onset_ticks = 1u;
-    const bool detected = accepted && release_update_I(&a->release, position, &rest_position,
-                                                       &onset_ticks);
-    if (detected || release_commanded) {
-        const float phi0 = detected ? (float)rest_position * a->rad_per_count : phi_meas;
-        const uint32_t catch_up = detected ? onset_ticks - 1u : 0u;
-        if (predictor_start_shadow_I(&a->pred, &a->params[a->active_slot], a->cfg.dt_s, phi0,
-                                     catch_up, a->torque_prev_Nm) == MODEL_OK) {
-            a->counters.releases++;
-            flags |= TLM_FLAG_RELEASE;
-        }
     }
 
     float torque = 0.0f;

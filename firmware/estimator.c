@@ -61,7 +61,15 @@ static void advance_vortex_states(estimator *e, float rate0, float rate1)
     s->x.x2 += sixth * (k1.x2 + REAL_C(2.0) * (k2.x2 + k3.x2) + k4.x2);
 }
 
-void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad)
+void estimator_adopt_I(estimator *e, const model_x *x)
+{
+    model_state *s = &e->main;
+    s->x = *x;
+    model_evaluate(s->params, s->k.tan_sigma, s->x.phi, s->x.phidot, s->x.x1, &s->out);
+}
+
+void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad, float u_Nm,
+                        bool free)
 {
     model_state *s = &e->main;
     if (!e->primed) {
@@ -74,13 +82,23 @@ void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad)
         model_evaluate(s->params, s->k.tan_sigma, s->x.phi, s->x.phidot, s->x.x1, &s->out);
         return;
     }
+    /* Predict with the model's acceleration at the estimate (constant over
+     * the tick), then correct with the encoder. */
+    float accel = 0.0f;
+    if (free) {
+        model_x dx;
+        model_derivative(s, &s->x, delay_line_at(&s->history, s->k.delay_steps), u_Nm, &s->out,
+                         &dx);
+        accel = dx.phidot;
+    }
+    const float dt = e->dt;
     const float rate0 = s->x.phidot;
-    float phi = s->x.phi + e->dt * rate0;
-    float rate = rate0;
+    float phi = s->x.phi + dt * rate0 + 0.5f * dt * dt * accel;
+    float rate = rate0 + dt * accel;
     if (have_measurement) {
         const float residual = phi_meas_rad - phi;
         phi += e->alpha * residual;
-        rate += e->beta / e->dt * residual;
+        rate += e->beta / dt * residual;
     }
     advance_vortex_states(e, rate0, rate);
     s->x.phi = phi;

@@ -1,17 +1,24 @@
 /*
  * State estimate from the encoder alone.
  *
- * Angle and rate: an alpha-beta tracking filter, the steady-state Kalman
- * filter of a constant-rate target. Differencing the encoder would turn one
- * count (3.8e-4 rad) into 0.38 rad/s of noise at 1 kHz; the filter's gains
- * put both poles of its error dynamics at z = exp(-w dt) (critically damped,
- * bandwidth w), which low-passes the quantization above w. It is a type-2
- * loop: a constant rate and a constant angular acceleration are tracked
- * with zero steady-state rate error, so the rate has no first-order lag; the
- * transfer from the true rate, (2 w s + w^2) / (s + w)^2, has a group delay
- * of 0 at DC and an amplitude gain of 1.0004 at 2.4 Hz for w = 150 rad/s
- * (the rig's roll mode), rising to +2 dB near w. Its price is a rate error
- * that follows the jerk, (2/w^2 * d3phi/dt3) once settled.
+ * Angle and rate: a model-aided alpha-beta filter. Each tick predicts the
+ * angle and rate with the model's own acceleration at the estimate
+ * (Q C_l - b phidot + torque / I_w, model_derivative), then corrects both
+ * with the encoder residual. Differencing the encoder would turn one count
+ * (3.8e-4 rad) into 0.38 rad/s of noise at 1 kHz; the gains put both poles
+ * of the error dynamics at z = exp(-w dt) (critically damped, bandwidth w),
+ * so quantization above w is filtered out. A plain alpha-beta filter
+ * (constant-rate prediction) would lag: its rate is the true rate through
+ * w^2 / (s + w)^2, a delay of 2 / w (13 ms at w = 150 rad/s, 3.4 rad/s of
+ * error at the 255 rad/s^2 of a release from -1.12 rad). With the model's
+ * acceleration in the prediction, motion that follows the model is tracked
+ * with no lag, and only the model's error da is seen through the filter:
+ * a rate error of 2 da / w once settled. While the wing is held at rest
+ * (before a release) the model's moment is taken by the holder, not the
+ * wing: the caller says so (`free` false) and the prediction is the plain
+ * constant-rate one. At a release the caller hands over the shadow model's
+ * caught-up state (estimator_adopt_I), so the estimate starts on the
+ * motion instead of chasing it.
  *
  * x1, x2: the model's own vortex-state equations (x1' = c x2,
  * x2' = -c x1 + p(t) + p(t - T)) driven by the estimated rate through
@@ -44,11 +51,17 @@ typedef struct {
  * enum model_error. Context: any, not concurrently with the tick. */
 int estimator_init(estimator *e, const model_params *p, double dt_s, float bandwidth_radps);
 
+/* Take x as the estimate now (a release: the shadow's state). */
+void estimator_adopt_I(estimator *e, const model_x *x);
+
 /*
- * One tick: with have_measurement, correct with phi_meas_rad; without (the
- * encoder reading was rejected), coast on the predicted angle. Then advance
+ * One tick: predict over the period just ended, in which the servo applied
+ * u_Nm (with the model's acceleration when free, else at constant rate);
+ * with have_measurement, correct with phi_meas_rad; without (the
+ * encoder reading was rejected), coast on the prediction. Then advance
  * x1, x2 and push the rate into the history.
  */
-void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad);
+void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad, float u_Nm,
+                        bool free);
 
 #endif

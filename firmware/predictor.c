@@ -6,6 +6,7 @@
 void predictor_init(predictor *pr, uint32_t horizon_steps, uint32_t stride)
 {
     pr->shadow_active = false;
+    pr->shadow_fresh = false;
     pr->shadow_fault = false;
     pr->stride = stride;
     predictor_flush_I(pr, horizon_steps);
@@ -31,6 +32,7 @@ int predictor_start_shadow_I(predictor *pr, const model_params *p, double dt_s, 
         model_step(&pr->shadow, u_Nm);
     }
     pr->shadow_active = true;
+    pr->shadow_fresh = true;
     pr->shadow_fault = false;
     return MODEL_OK;
 }
@@ -46,7 +48,11 @@ static void update_shadow(predictor *pr, bool have_measurement, float phi_meas, 
     if (!pr->shadow_active) {
         return;
     }
-    model_step(&pr->shadow, u_prev_Nm);
+    if (pr->shadow_fresh) {
+        pr->shadow_fresh = false;
+    } else {
+        model_step(&pr->shadow, u_prev_Nm);
+    }
     const model_eval *ev = &pr->shadow.out;
     if ((ev->flags & MODEL_FLAG_NONFINITE) != 0u || !rm_isfinite(pr->shadow.x.phi)) {
         pr->shadow_active = false;

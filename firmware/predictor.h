@@ -6,7 +6,8 @@
  * and driven by the same servo torque. Each tick it gives the predicted
  * angle, both breakdown locations, C_l, and the innovation (measured minus
  * predicted). A detected release is caught up by the detector's onset ticks
- * (at most PREDICTOR_MAX_CATCH_UP model steps in one tick).
+ * (at most PREDICTOR_MAX_CATCH_UP model steps in one tick), so that the
+ * shadow's state is the state of the tick it starts in.
  *
  * Look-ahead: each tick predicts phi(t + H) from the current estimated
  * state (model/lookahead.h) and files it in a ring; when tick t + H comes,
@@ -38,6 +39,7 @@ typedef struct {
 typedef struct {
     model_state shadow;
     bool shadow_active;
+    bool shadow_fresh;       /* started this tick: already at this tick's time */
     bool shadow_fault;       /* the shadow went non-finite and stopped */
     uint32_t horizon_steps;  /* H / dt */
     uint32_t stride;         /* look-ahead integration step, control steps */
@@ -63,8 +65,8 @@ typedef struct {
  */
 void predictor_init(predictor *pr, uint32_t horizon_steps, uint32_t stride);
 
-/* Start the shadow at phi0 at rest, then take catch_up steps with
- * torque u_Nm. Returns 0 or a negative enum model_error. */
+/* Start the shadow at phi0 at rest catch_up ticks ago, and bring it to
+ * now with torque u_Nm. Returns 0 or a negative enum model_error. */
 int predictor_start_shadow_I(predictor *pr, const model_params *p, double dt_s, float phi0,
                              uint32_t catch_up, float u_Nm);
 

@@ -1,11 +1,12 @@
 /*
  * Release detection from the encoder: the wing is "at rest" while its
  * position stays within rest_band counts of a reference for rest_ticks in a
- * row; a rest that long arms the detector, and the first position more than
- * release_counts from the reference is the release. The motion began after
- * the last tick still within the band, so the detector also reports how
- * many ticks ago that was: the shadow model catches up by that many steps
- * instead of starting late by the detection delay.
+ * row; a rest that long arms the detector (the wing is held), and the
+ * first position more than release_counts from the reference is the
+ * release. The detector also reports how many ticks ago the motion began
+ * (from the growth of the last two offsets, see release.c), so that the
+ * shadow model catches up by that many steps instead of starting late by
+ * the detection delay.
  *
  * Defaults (1 kHz, 16384 counts/rev): band 2 counts (encoder and mount
  * jitter), 100 ms of rest, release at 8 counts = 3.1e-3 rad. From rest at
@@ -30,8 +31,12 @@ typedef struct {
     int32_t reference;       /* position the rest is measured from */
     uint32_t rest_run;       /* ticks within the band */
     uint32_t since_in_band;  /* ticks since the last one within the band */
+    uint32_t last_distance;  /* |position - reference| of the previous tick */
     bool primed;
 } release_detector;
+
+/* The wing has been at rest long enough to be held (armed). */
+bool release_holding_I(const release_detector *d);
 
 void release_config_default(release_config *c, uint32_t control_hz);
 

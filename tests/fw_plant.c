@@ -1,0 +1,99 @@
+#include "fw_plant.h"
+
+#include <math.h>
+
+#include "host/hal_fake.h"
+
+int fw_plant_init(fw_plant *pl, const char *preset, uint32_t control_hz, uint32_t substeps,
+                  float phi0, uint32_t hold_ticks)
+{
+    int err = model_preset(preset, &pl->p);
+    if (err != MODEL_OK) {
+        return err;
+    }
+    pl->substeps = substeps;
+    pl->hold_ticks = hold_ticks;
+    pl->u_Nm = 0.0f;
+    return model_init(&pl->s, &pl->p, 1.0 / ((double)control_hz * substeps), MODEL_INTEGRATOR_RK4,
+                      phi0);
+}
+
+void fw_plant_step(fw_plant *pl)
+{
+    if (pl->hold_ticks > 0u) {
+        pl->hold_ticks--;
+        return;
+    }
+    for (uint32_t i = 0u; i < pl->substeps; ++i) {
+        model_step(&pl->s, pl->u_Nm);
+    }
+}
+
+int32_t fw_plant_counts(const fw_plant *pl)
+{
+    return (int32_t)lround((double)pl->s.x.phi * FW_PLANT_CPR / (2.0 * 3.14159265358979323846));
+}
+
+void fw_plant_loop_tick(fw_plant *pl, app *a)
+{
+    hal_fake_encoder_set_position(fw_plant_counts(pl));
+    app_control_tick(a);
+    app_background(a);
+    pl->u_Nm = (float)hal_fake_servo_duty() / (float)HAL_SERVO_DUTY_MAX * a->cfg.full_scale_Nm;
+    fw_plant_step(pl);
+}
+
+static size_t decode_tx(tlm_record *out, size_t cap, size_t *replies, size_t *bad_frames,
+                        tlm_reply *last_reply)
+{
+    size_t len;
+    const uint8_t *tx = hal_fake_uart_tx(&len);
+    tlm_stream s;
+    tlm_stream_init(&s);
+    size_t n = 0u, r = 0u, bad = 0u;
+    for (size_t i = 0u; i < len; ++i) {
+        tlm_frame_kind kind;
+        tlm_record rec;
+        tlm_reply reply;
+        uint64_t start;
+        if (!tlm_stream_push(&s, tx[i], &kind, &rec, &reply, &start)) {
+            continue;
+        }
+        if (kind == TLM_FRAME_RECORD) {
+            if (n < cap) {
+                out[n] = rec;
+            }
+            n++;
+        } else if (kind == TLM_FRAME_REPLY) {
+            r++;
+            *last_reply = reply;
+        } else {
+            bad++;
+        }
+    }
+    if (replies != NULL) {
+        *replies = r;
+    }
+    if (bad_frames != NULL) {
+        *bad_frames = bad;
+    }
+    return n < cap ? n : cap;
+}
+
+size_t fw_decode_tx(tlm_record *out, size_t cap, size_t *replies, size_t *bad_frames)
+{
+    tlm_reply last = {0};
+    return decode_tx(out, cap, replies, bad_frames, &last);
+}
+
+void fw_last_reply(char *text, size_t cap)
+{
+    tlm_reply last = {0};
+    tlm_record none;
+    decode_tx(&none, 0u, NULL, NULL, &last);
+    const size_t n = last.len < cap - 1u ? last.len : cap - 1u;
+    for (size_t i = 0u; i < n; ++i) {
+        text[i] = last.text[i];
+    }
+    text[n] = '\0';
+}
