@@ -151,9 +151,9 @@ void app_control_tick(app *a)
     const float phi_meas = (float)position * a->rad_per_count;
 
     int32_t rest_position = position;
-    uint32_t onset_ticks = 0u;
+    uint32_t ticks_out = 0u;
     const bool detected = accepted && release_update_I(&a->release, position, &rest_position,
-                                                       &onset_ticks);
+                                                       &ticks_out);
     const bool held = release_holding_I(&a->release) && !detected;
     estimator_update_I(&a->est, accepted, phi_meas, a->torque_prev_Nm, !held);
 
@@ -161,8 +161,7 @@ void app_control_tick(app *a)
     if (detected || release_commanded) {
         const float phi0 = detected ? (float)rest_position * a->rad_per_count : phi_meas;
         if (predictor_start_shadow_I(&a->pred, &a->params[a->active_slot], a->cfg.dt_s, phi0,
-                                     detected ? onset_ticks : 0u,
-                                     a->torque_prev_Nm) == MODEL_OK) {
+                                     phi_meas, ticks_out, a->torque_prev_Nm) == MODEL_OK) {
             a->counters.releases++;
             flags |= TLM_FLAG_RELEASE;
             if (detected) {

@@ -19,17 +19,45 @@ void predictor_flush_I(predictor *pr, uint32_t horizon_steps)
     pr->ring_count = 0u;
 }
 
-int predictor_start_shadow_I(predictor *pr, const model_params *p, double dt_s, float phi0,
-                             uint32_t catch_up, float u_Nm)
+/* Time since the release, in control steps. */
+static float release_age_steps(const model_state *s, float moved, float u_Nm, uint32_t fallback)
 {
-    const int err = model_init(&pr->shadow, p, dt_s, MODEL_INTEGRATOR_RK4, phi0);
+    model_x dx;
+    model_derivative(s, &s->x, REAL_C(0.0), u_Nm, &s->out, &dx);
+    const float a0 = dx.phidot;
+    if (moved == 0.0f) {
+        return 0.0f;
+    }
+    if (!(a0 * moved > 0.0f)) {
+        return (float)fallback;
+    }
+    return rm_sqrt(2.0f * moved / a0) / s->k.dt;
+}
+
+int predictor_start_shadow_I(predictor *pr, const model_params *p, double dt_s, float phi0,
+                             float phi_now, uint32_t fallback_ticks, float u_Nm)
+{
+    model_state *s = &pr->shadow;
+    const int err = model_init(s, p, dt_s, MODEL_INTEGRATOR_RK4, phi0);
     if (err != MODEL_OK) {
         pr->shadow_active = false;
         return err;
     }
-    const uint32_t steps = catch_up < PREDICTOR_MAX_CATCH_UP ? catch_up : PREDICTOR_MAX_CATCH_UP;
+    float age = release_age_steps(s, phi_now - phi0, u_Nm, fallback_ticks);
+    if (!(age <= (float)PREDICTOR_MAX_CATCH_UP)) {
+        age = (float)PREDICTOR_MAX_CATCH_UP;
+    }
+    const uint32_t steps = (uint32_t)age;
+    const float fraction = (age - (float)steps) * s->k.dt;
+    if (fraction > 0.0f) {
+        model_x dx;
+        model_derivative(s, &s->x, REAL_C(0.0), u_Nm, &s->out, &dx);
+        s->x.phi += 0.5f * dx.phidot * fraction * fraction;
+        s->x.phidot = dx.phidot * fraction;
+        model_evaluate(p, s->k.tan_sigma, s->x.phi, s->x.phidot, s->x.x1, &s->out);
+    }
     for (uint32_t i = 0u; i < steps; ++i) {
-        model_step(&pr->shadow, u_Nm);
+        model_step(s, u_Nm);
     }
     pr->shadow_active = true;
     pr->shadow_fresh = true;

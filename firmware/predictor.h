@@ -5,9 +5,19 @@
  * parallel with the wing, started at the measured release angle at rest,
  * and driven by the same servo torque. Each tick it gives the predicted
  * angle, both breakdown locations, C_l, and the innovation (measured minus
- * predicted). A detected release is caught up by the detector's onset ticks
- * (at most PREDICTOR_MAX_CATCH_UP model steps in one tick), so that the
- * shadow's state is the state of the tick it starts in.
+ * predicted).
+ *
+ * A release is detected a few ticks after the wing began to move. Released
+ * from rest, the wing leaves phi0 as a0 tau^2 / 2, with a0 the model's
+ * acceleration at rest at phi0; the angle moved since, |phi - phi0|, then
+ * dates the release: tau = sqrt(2 |phi - phi0| / |a0|), to a fraction of a
+ * tick (the detection offset is 8 counts or more, so half a count of
+ * quantization is at most 3 % of it, 1.5 % of tau). The shadow starts at
+ * rest at phi0 at t - tau and is brought to now: the fraction of a tick
+ * from the second-order start phi0 + a0 s^2 / 2, then whole model steps
+ * (at most PREDICTOR_MAX_CATCH_UP). When a0 does not point the way the wing
+ * went (the model disagrees), the detector's count of ticks out of the
+ * band is used instead.
  *
  * Look-ahead: each tick predicts phi(t + H) from the current estimated
  * state (model/lookahead.h) and files it in a ring; when tick t + H comes,
@@ -65,10 +75,14 @@ typedef struct {
  */
 void predictor_init(predictor *pr, uint32_t horizon_steps, uint32_t stride);
 
-/* Start the shadow at phi0 at rest catch_up ticks ago, and bring it to
- * now with torque u_Nm. Returns 0 or a negative enum model_error. */
+/*
+ * Start the shadow: released from rest at phi0 (held until then), the wing
+ * is at phi_now; fallback_ticks dates the release when the model cannot.
+ * Torque u_Nm since. Use phi_now == phi0 for "released now". Returns 0 or a
+ * negative enum model_error.
+ */
 int predictor_start_shadow_I(predictor *pr, const model_params *p, double dt_s, float phi0,
-                             uint32_t catch_up, float u_Nm);
+                             float phi_now, uint32_t fallback_ticks, float u_Nm);
 
 void predictor_stop_shadow_I(predictor *pr);
 

@@ -3,14 +3,13 @@
  * position stays within rest_band counts of a reference for rest_ticks in a
  * row; a rest that long arms the detector (the wing is held), and the
  * first position more than release_counts from the reference is the
- * release. The detector also reports how many ticks ago the motion began
- * (from the growth of the last two offsets, see release.c), so that the
- * shadow model catches up by that many steps instead of starting late by
- * the detection delay.
+ * release. The detector reports the rest angle and how many ticks the wing
+ * has been out of the band; the predictor dates the release more finely.
  *
  * Defaults (1 kHz, 16384 counts/rev): band 2 counts (encoder and mount
- * jitter), 100 ms of rest, release at 8 counts = 3.1e-3 rad. From rest at
- * phi = -1.12 rad the wing needs about 5 ms to move 8 counts.
+ * jitter), 100 ms of rest, release at 8 counts = 3.1e-3 rad reached within
+ * 30 ms of leaving the band. From rest at phi = -1.12 rad the wing needs
+ * 3 ms to move 8 counts; from -0.2 rad, 8 ms.
  *
  * Context: control tick (I).
  */
@@ -24,6 +23,9 @@ typedef struct {
     uint16_t rest_band;      /* counts */
     uint16_t release_counts; /* counts from the rest reference */
     uint32_t rest_ticks;     /* rest needed to arm */
+    uint32_t window_ticks;   /* a release passes release_counts within this
+                                many ticks of leaving the band; slower is
+                                drift, and a new rest starts there */
 } release_config;
 
 typedef struct {
@@ -31,7 +33,6 @@ typedef struct {
     int32_t reference;       /* position the rest is measured from */
     uint32_t rest_run;       /* ticks within the band */
     uint32_t since_in_band;  /* ticks since the last one within the band */
-    uint32_t last_distance;  /* |position - reference| of the previous tick */
     bool primed;
 } release_detector;
 
@@ -45,9 +46,9 @@ void release_init_I(release_detector *d, const release_config *c);
 /*
  * Feed this tick's position. Returns true on the tick the release is
  * detected (then re-arms only after a new rest); *rest_position is the
- * reference and *onset_ticks how many ticks ago the motion began.
+ * reference and *ticks_out how many ticks the wing has been out of the band.
  */
 bool release_update_I(release_detector *d, int32_t position, int32_t *rest_position,
-                      uint32_t *onset_ticks);
+                      uint32_t *ticks_out);
 
 #endif

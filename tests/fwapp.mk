@@ -4,3 +4,9 @@ test_fw_encoder_SRCS := tests/test_fw_encoder.c firmware/encoder.c tests/harness
 
 TESTS += test_fw_telemetry
 test_fw_telemetry_SRCS := tests/test_fw_telemetry.c $(FW_CODEC_SRCS) tests/harness.c
+
+# The app through the fake HAL, with the model as the plant.
+FW_HOST_TEST_SRCS := $(FW_APP_SRCS) $(HAL_HOST_SRCS) $(MODEL_SRCS) tests/fw_plant.c tests/harness.c
+
+TESTS += test_fw_predictor
+test_fw_predictor_SRCS := tests/test_fw_predictor.c $(FW_HOST_TEST_SRCS)

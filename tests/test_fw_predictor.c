@@ -1,0 +1,259 @@
+/*
+ * Release detection, shadow prediction and look-ahead, on logs the model
+ * makes itself (tests/fw_plant.h: RK4 at 1/8 of the control step, an ideal
+ * 16384-count encoder), run through the app and the fake HAL.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "app.h"
+#include "fw_plant.h"
+#include "harness.h"
+#include "host/hal_fake.h"
+#include "lookahead.h"
+
+#define HZ 1000u
+#define HOLD_TICKS 300u
+#define RUN_TICKS 3300u
+#define COUNT_RAD (6.283185307179586 / FW_PLANT_CPR)
+
+static app a;
+static fw_plant plant;
+static tlm_record frames[RUN_TICKS + 16u];
+
+/* Hold at phi0 for HOLD_TICKS, release, run; returns the frames. */
+static size_t run_release(const char *preset, float phi0, uint32_t ticks)
+{
+    hal_fake_reset();
+    app_init(&a);
+    CHECK_EQ_INT(fw_plant_init(&plant, preset, HZ, 8u, phi0, HOLD_TICKS), 0);
+    for (uint32_t k = 0u; k < ticks; ++k) {
+        fw_plant_loop_tick(&plant, &a);
+    }
+    return fw_decode_tx(frames, sizeof frames / sizeof frames[0], NULL, NULL);
+}
+
+static int release_tick(size_t n)
+{
+    for (size_t i = 0u; i < n; ++i) {
+        if ((frames[i].flags & TLM_FLAG_RELEASE) != 0u) {
+            return (int)frames[i].tick;
+        }
+    }
+    return -1;
+}
+
+/* The wing moves from tick HOLD_TICKS + 1 on; the detector sees it once,
+ * within the time it takes to move 8 counts, and dates the onset. */
+static void test_release_detected_once(void)
+{
+    const float angles[] = {-1.12f, -0.5f, 0.8f};
+    for (size_t i = 0u; i < sizeof angles / sizeof angles[0]; ++i) {
+        const size_t n = run_release("poly5_ic1", angles[i], 1000u);
+        CHECK_EQ_INT(n, 1000);
+        CHECK_EQ_INT(a.counters.releases, 1);
+        const int tick = release_tick(n);
+        printf("  release from %.2f rad detected at tick %d (moving from %u)\n",
+               (double)angles[i], tick, HOLD_TICKS + 1u);
+        CHECK(tick > (int)HOLD_TICKS && tick <= (int)HOLD_TICKS + 12);
+        /* The shadow started at the release: its step count is the ticks
+         * since then, to one tick. */
+        CHECK_NEAR((double)a.pred.shadow.step, 999.0 - HOLD_TICKS, 1.0);
+    }
+}
+
+static void run_scripted(const int32_t *positions, size_t n)
+{
+    hal_fake_reset();
+    app_init(&a);
+    for (size_t k = 0u; k < n; ++k) {
+        hal_fake_encoder_set_position(positions[k]);
+        app_control_tick(&a);
+    }
+}
+
+/* Jitter of up to 2 counts, and a creep of 1 count every 50 ms, are not
+ * releases. */
+static void test_no_release_from_jitter_or_creep(void)
+{
+    static int32_t pos[3000];
+    for (size_t k = 0u; k < 3000u; ++k) {
+        const int32_t jitter[] = {0, 1, 2, 1, 0, -1, -2, -1};
+        pos[k] = -2920 + jitter[k % 8u];
+    }
+    run_scripted(pos, 3000u);
+    CHECK_EQ_INT(a.counters.releases, 0);
+    CHECK(!a.pred.shadow_active);
+    for (size_t k = 0u; k < 3000u; ++k) {
+        pos[k] = 100 + (int32_t)(k / 50u);
+    }
+    run_scripted(pos, 3000u);
+    CHECK_EQ_INT(a.counters.releases, 0);
+    /* The same 60 counts in 30 ms after a rest is a release. */
+    for (size_t k = 0u; k < 3000u; ++k) {
+        pos[k] = k < 200u ? 100 : 100 + (int32_t)((k - 200u) * (k - 200u) / 15u);
+    }
+    run_scripted(pos, 300u);
+    CHECK_EQ_INT(a.counters.releases, 1);
+}
+
+static void test_commanded_release_starts_at_measured_angle(void)
+{
+    hal_fake_reset();
+    app_init(&a);
+    hal_fake_encoder_set_position(-1000);
+    for (int k = 0; k < 20; ++k) {
+        app_control_tick(&a);
+    }
+    CHECK(!a.pred.shadow_active);
+    hal_fake_uart_inject_str("release\n");
+    app_background(&a);
+    hal_fake_uart_tx_clear();
+    app_control_tick(&a);
+    CHECK(a.pred.shadow_active);
+    tlm_record r;
+    CHECK_EQ_INT(fw_decode_tx(&r, 1u, NULL, NULL), 1);
+    CHECK((r.flags & TLM_FLAG_RELEASE) != 0u);
+    CHECK(r.phi_pred == r.phi_meas);
+    CHECK_NEAR(r.phi_meas, -1000.0 * COUNT_RAD, 1e-6);
+    CHECK(r.innovation == 0.0f);
+}
+
+/*
+ * On a log of the model's own release the shadow follows it. What is left:
+ * the release time, dated from an offset of about 9 counts read to half a
+ * count from a rest angle itself known to half a count: up to 0.15 ms, and
+ * at the peak rate of 20 rad/s that is 3e-3 rad; then the encoder's half
+ * count, and RK4 at 1 ms against RK4 at 0.125 ms (1e-5 rad). Bound:
+ * 4e-3 rad over 3 s (measured 1.5e-3, 2.6e-3, 4.3e-4 for the three
+ * releases below), and within two counts once the motion has decayed
+ * (after 2 s).
+ */
+static void test_shadow_innovation_bounded(void)
+{
+    const struct {
+        const char *preset;
+        float phi0;
+    } cases[] = {{"poly5_ic1", -1.12f}, {"poly5_ic1", 0.9f}, {"poly5_ic1", -0.6f}};
+    for (size_t c = 0u; c < sizeof cases / sizeof cases[0]; ++c) {
+        const size_t n = run_release(cases[c].preset, cases[c].phi0, RUN_TICKS);
+        double worst = 0.0, worst_late = 0.0;
+        size_t active = 0u;
+        for (size_t i = 0u; i < n; ++i) {
+            if ((frames[i].flags & TLM_FLAG_SHADOW_ACTIVE) != 0u) {
+                active++;
+                const double e = fabs((double)frames[i].innovation);
+                worst = fmax(worst, e);
+                if (frames[i].tick > HOLD_TICKS + 2000u) {
+                    worst_late = fmax(worst_late, e);
+                }
+            }
+        }
+        printf("  shadow from %.2f rad: max |innovation| %.3g rad over %zu ticks, %.3g after 2 s\n",
+               (double)cases[c].phi0, worst, active, worst_late);
+        CHECK(active > 2990u);
+        CHECK(worst <= 4e-3);
+        CHECK(worst_late <= 2.0 * COUNT_RAD);
+        /* The innovation is what it says: measured minus predicted. */
+        const tlm_record *last = &frames[n - 1u];
+        CHECK(last->innovation == last->phi_meas - last->phi_pred);
+    }
+}
+
+/* Each matured error is the measured angle of its tick minus the
+ * prediction made H ticks earlier, bit for bit. */
+static void test_lookahead_error_is_measured_minus_predicted(void)
+{
+    const size_t n = run_release("poly5_ic1", -1.12f, RUN_TICKS);
+    const uint32_t h = a.pred.horizon_steps;
+    CHECK_EQ_INT(h, 50);
+    size_t matured = 0u;
+    bool exact = true;
+    for (size_t i = 0u; i < n; ++i) {
+        if ((frames[i].flags & TLM_FLAG_LOOKAHEAD_ERR) == 0u) {
+            continue;
+        }
+        matured++;
+        exact &= i >= h && frames[i - h].tick + h == frames[i].tick &&
+                 frames[i].lookahead_err == frames[i].phi_meas - frames[i - h].lookahead;
+    }
+    CHECK(exact);
+    CHECK_EQ_INT(matured, n - h);
+    CHECK_EQ_INT(a.counters.lookahead_matured, n - h);
+    /* The first H ticks have nothing due. */
+    CHECK((frames[h - 1u].flags & TLM_FLAG_LOOKAHEAD_ERR) == 0u);
+}
+
+/*
+ * How good a 50 ms look-ahead is on the model's own motion, from 50 ms
+ * after the release on (the estimate has then settled): its error is the
+ * estimate's error carried over H, mostly the rate's. Measured 4.8e-3 rad
+ * worst, 8e-4 rms; bound 1e-2 rad worst, 2e-3 rms.
+ */
+static void test_lookahead_accuracy_on_model_log(void)
+{
+    const size_t n = run_release("poly5_ic1", -1.12f, RUN_TICKS);
+    double worst = 0.0, sum = 0.0;
+    size_t count = 0u;
+    for (size_t i = HOLD_TICKS + 100u; i < n; ++i) {
+        if ((frames[i].flags & TLM_FLAG_LOOKAHEAD_ERR) != 0u) {
+            const double e = (double)frames[i].lookahead_err;
+            worst = fmax(worst, fabs(e));
+            sum += e * e;
+            count++;
+        }
+    }
+    const double rms = sqrt(sum / (double)count);
+    printf("  look-ahead 50 ms: max |error| %.3g rad, rms %.3g rad\n", worst, rms);
+    CHECK(worst <= 1e-2);
+    CHECK(rms <= 2e-3);
+}
+
+/* With stride 1 the look-ahead is model_step's RK4 on the same history:
+ * bit-identical; with stride 5 (the default) within 1e-3 rad over 50 ms. */
+static void test_lookahead_matches_model_steps(void)
+{
+    model_params p;
+    static model_state s, ahead;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &p), 0);
+    CHECK_EQ_INT(model_init(&s, &p, 1e-3, MODEL_INTEGRATOR_RK4, -1.12f), 0);
+    CHECK_EQ_INT(model_lookahead_check(&s, 50u, 1u), 0);
+    CHECK_EQ_INT(model_lookahead_check(&s, 50u, 3u), MODEL_LOOKAHEAD_ESTRIDE);
+    CHECK_EQ_INT(model_lookahead_check(&s, 50u, 0u), MODEL_LOOKAHEAD_ESTRIDE);
+    CHECK_EQ_INT(model_lookahead_check(&s, 110u, 1u), MODEL_LOOKAHEAD_EHORIZON);
+    CHECK_EQ_INT(model_lookahead_check(&s, 109u, 1u), 0);
+    CHECK_EQ_INT(model_lookahead_check(&s, 0u, 1u), MODEL_LOOKAHEAD_EHORIZON);
+    bool identical = true;
+    double worst_stride5 = 0.0;
+    for (int k = 0; k < 3000; ++k) {
+        model_step(&s, 0.0f);
+        if (k % 97 != 0) {
+            continue;
+        }
+        model_x one, five;
+        model_lookahead(&s, &s.x, 0.0f, 50u, 1u, &one);
+        model_lookahead(&s, &s.x, 0.0f, 50u, 5u, &five);
+        ahead = s;
+        for (int j = 0; j < 50; ++j) {
+            model_step(&ahead, 0.0f);
+        }
+        identical &= memcmp(&one, &ahead.x, sizeof one) == 0;
+        worst_stride5 = fmax(worst_stride5, fabs((double)five.phi - (double)ahead.x.phi));
+    }
+    CHECK(identical);
+    printf("  look-ahead stride 5 vs 50 model steps: %.3g rad\n", worst_stride5);
+    CHECK(worst_stride5 <= 1e-3);
+}
+
+int main(void)
+{
+    RUN_TEST(test_release_detected_once);
+    RUN_TEST(test_no_release_from_jitter_or_creep);
+    RUN_TEST(test_commanded_release_starts_at_measured_angle);
+    RUN_TEST(test_shadow_innovation_bounded);
+    RUN_TEST(test_lookahead_error_is_measured_minus_predicted);
+    RUN_TEST(test_lookahead_accuracy_on_model_log);
+    RUN_TEST(test_lookahead_matches_model_steps);
+    return harness_finish("test_fw_predictor");
+}
