@@ -152,9 +152,12 @@ void app_control_tick(app *a)
 
     int32_t rest_position = position;
     uint32_t ticks_out = 0u;
-    const bool detected = accepted && release_update_I(&a->release, position, &rest_position,
-                                                       &ticks_out);
-    const bool held = release_holding_I(&a->release) && !detected;
+    /* With the servo on, the wing is not held but driven: no release to
+     * detect, and the model (with the servo torque) applies. */
+    const bool servo_off = a->servo.cmd.mode == SERVO_OFF;
+    const bool detected = accepted && servo_off &&
+                          release_update_I(&a->release, position, &rest_position, &ticks_out);
+    const bool held = servo_off && release_holding_I(&a->release) && !detected;
     estimator_update_I(&a->est, accepted, phi_meas, a->torque_prev_Nm, !held);
 
     uint32_t flags = 0u;

@@ -19,6 +19,7 @@ void servo_start_I(servo *s, const servo_command *cmd)
     s->cmd = *cmd;
     s->ticks = 0u;
     s->phase = 0.0f;
+    s->integral = 0.0f;
     s->lfsr = PRBS_SEED;
     s->saturated = false;
 }
@@ -59,7 +60,8 @@ static float hold(const servo *s, const model_state *est)
 {
     const model_x *x = &est->x;
     const float w = s->cmd.bandwidth_radps;
-    const float v = -w * w * (x->phi - s->cmd.setpoint_rad) - 2.0f * w * x->phidot;
+    const float e = x->phi - s->cmd.setpoint_rad;
+    const float v = -3.0f * w * w * e - 3.0f * w * x->phidot - w * w * w * s->integral;
     const float effects = model_effect_torque(&est->params->effects, x->phi, x->phidot);
     return est->params->rig.I_w_kgm2 * (v - est->k.Q * est->out.cl + est->k.b * x->phidot) -
            effects;
@@ -93,6 +95,9 @@ float servo_torque_I(servo *s, const model_state *est)
     }
     s->ticks++;
     s->saturated = !(u <= s->torque_limit_Nm && u >= -s->torque_limit_Nm);
+    if (s->cmd.mode == SERVO_HOLD && !s->saturated) {
+        s->integral += (est->x.phi - s->cmd.setpoint_rad) * s->dt;
+    }
     if (!rm_isfinite(u)) {
         servo_stop_I(s);
         return 0.0f;

@@ -9,13 +9,17 @@
  *        (period 511 bits), one bit per bit_ticks, for duration, then off.
  * hold   closed loop, roll angle held at setpoint by feedback
  *        linearisation on the model: the torque that cancels the modelled
- *        aerodynamic and friction moments and leaves the critically damped
- *        error dynamics e'' + 2 w e' + w^2 e = 0,
+ *        aerodynamic and friction moments, leaving phi'' = v, and a PID
+ *        on that double integrator with a triple pole at -w:
  *          u = I_w (v - Q C_l(x_hat) + b phidot_hat) - u_effects,
- *          v = -w^2 (phi_hat - setpoint) - 2 w phidot_hat,
- *        saturated to +-torque_limit. With the model right and the
- *        estimate good the angle error decays as (1 + w t) e^{-w t};
- *        saturation only slows the start.
+ *          v = -3 w^2 e - 3 w phidot_hat - w^3 integral(e),
+ *          e = phi_hat - setpoint,
+ *        saturated to +-torque_limit. With the model right the error
+ *        decays as (1 + w t + (w t)^2 / 2) e^{-w t}. The integral is there
+ *        because the model is never exactly right: a moment error dM
+ *        would leave e = dM / (3 I_w w^2) (more, through the estimate's
+ *        rate bias, estimator.h) with a PD law; the integral removes it.
+ *        It is frozen while the torque is saturated (no wind-up).
  *
  * An open-loop profile ends in off: an identification run cannot leave the
  * motor driven. Context: control tick (I), except servo_init (any, not
@@ -54,6 +58,7 @@ typedef struct {
     float full_scale_Nm;    /* torque at HAL_SERVO_DUTY_MAX */
     uint32_t ticks;         /* since the mode started */
     float phase;            /* chirp, wrapped to [-pi, pi) */
+    float integral;         /* hold: integral of the angle error, rad s */
     uint16_t lfsr;          /* prbs */
     bool saturated;         /* the last command hit the limit */
 } servo;

@@ -10,3 +10,6 @@ FW_HOST_TEST_SRCS := $(FW_APP_SRCS) $(HAL_HOST_SRCS) $(MODEL_SRCS) tests/fw_plan
 
 TESTS += test_fw_predictor
 test_fw_predictor_SRCS := tests/test_fw_predictor.c $(FW_HOST_TEST_SRCS)
+
+TESTS += test_fw_servo
+test_fw_servo_SRCS := tests/test_fw_servo.c $(FW_HOST_TEST_SRCS)
