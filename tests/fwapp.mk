@@ -16,3 +16,6 @@ test_fw_servo_SRCS := tests/test_fw_servo.c $(FW_HOST_TEST_SRCS)
 
 TESTS += test_fw_commands
 test_fw_commands_SRCS := tests/test_fw_commands.c $(FW_HOST_TEST_SRCS)
+
+TESTS += test_fw_app
+test_fw_app_SRCS := tests/test_fw_app.c $(FW_HOST_TEST_SRCS)

@@ -1,0 +1,197 @@
+/* The app as a whole through the fake HAL: telemetry stream, drops,
+ * encoder faults, model faults, health. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "app.h"
+#include "fw_plant.h"
+#include "harness.h"
+#include "host/hal_fake.h"
+
+static app a;
+static tlm_record frames[4096];
+
+static void start(void)
+{
+    hal_fake_reset();
+    app_init(&a);
+    hal_fake_encoder_set_position(-2920);
+}
+
+static void ticks(int n)
+{
+    for (int k = 0; k < n; ++k) {
+        app_control_tick(&a);
+        app_background(&a);
+    }
+}
+
+static void send(const char *line)
+{
+    hal_fake_uart_inject_str(line);
+    for (int k = 0; k < 3; ++k) {
+        app_background(&a);
+        app_control_tick(&a);
+    }
+}
+
+static void test_boot_state(void)
+{
+    start();
+    CHECK_EQ_INT(a.cfg.control_hz, 1000);
+    CHECK_EQ_INT(a.est.main.k.delay_steps, 110);
+    CHECK_EQ_INT(a.params[0].order, 5);
+    CHECK_EQ_INT(a.pred.horizon_steps, 50);
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_OFF);
+    CHECK_EQ_INT(a.faults, 0);
+    ticks(1);
+    CHECK(!hal_fake_servo_enabled());
+}
+
+static void test_frames_in_sequence(void)
+{
+    start();
+    ticks(500);
+    const size_t n = fw_decode_tx(frames, 4096u, NULL, NULL);
+    CHECK_EQ_INT(n, 500);
+    bool in_order = true;
+    for (size_t i = 0u; i < n; ++i) {
+        in_order &= frames[i].seq == i && frames[i].tick == i && frames[i].period_us == 1000u &&
+                    frames[i].enc_position == -2920;
+    }
+    CHECK(in_order);
+    CHECK_NEAR(frames[0].phi_meas, -2920.0 * 6.283185307179586 / 16384.0, 1e-6);
+    CHECK_EQ_INT(a.counters.tlm_sent, 500);
+    /* decimate 5: one frame in five, seq still counts frames. */
+    send("decimate 5\n");
+    hal_fake_uart_tx_clear();
+    ticks(100);
+    const size_t m = fw_decode_tx(frames, 4096u, NULL, NULL);
+    CHECK_EQ_INT(m, 20);
+    CHECK(frames[1].seq == frames[0].seq + 1u && frames[1].tick == frames[0].tick + 5u);
+    CHECK_EQ_INT(frames[0].period_us, 5000);
+}
+
+/* A full transmit ring drops whole frames (or a tail): counted, a gap in
+ * seq, flagged in the next frame sent, and the stream resynchronises. */
+static void test_drops_when_ring_full(void)
+{
+    start();
+    hal_fake_uart_tx_room(200u); /* less than three frames */
+    for (int k = 0; k < 10; ++k) {
+        app_control_tick(&a);
+    }
+    hal_fake_uart_drain();
+    for (int k = 0; k < 10; ++k) {
+        app_control_tick(&a);
+        hal_fake_uart_drain();
+    }
+    size_t bad = 0u;
+    const size_t n = fw_decode_tx(frames, 4096u, NULL, &bad);
+    CHECK_EQ_INT(a.counters.tlm_dropped, 8);
+    CHECK_EQ_INT(a.counters.tlm_sent, 12);
+    CHECK_EQ_INT(n, 12);
+    CHECK_EQ_INT(bad, 1); /* the third frame, cut short */
+    CHECK_EQ_INT(frames[2].seq, 10);
+    CHECK((frames[2].flags & TLM_FLAG_TLM_DROPPED) != 0u);
+    CHECK((frames[3].flags & TLM_FLAG_TLM_DROPPED) == 0u);
+}
+
+/* A glitch is rejected and counted, not fed to the estimate; a jump that
+ * persists latches the encoder fault: servo off, fault flag, start
+ * refused, until reset. */
+static void test_encoder_faults(void)
+{
+    start();
+    ticks(10);
+    send("mode hold -1.1\n");
+    send("start\n");
+    CHECK(hal_fake_servo_enabled());
+    hal_fake_uart_tx_clear();
+    hal_fake_encoder_glitch(5000);
+    ticks(1);
+    CHECK_EQ_INT(a.counters.enc_jumps, 1);
+    CHECK_EQ_INT(a.enc.position, -2920);
+    CHECK(hal_fake_servo_enabled());
+    CHECK_EQ_INT(fw_decode_tx(frames, 4096u, NULL, NULL), 1);
+    CHECK((frames[0].flags & TLM_FLAG_ENCODER_JUMP) != 0u);
+    CHECK_NEAR(frames[0].phi_meas, -2920.0 * 6.283185307179586 / 16384.0, 1e-6);
+    /* Persisting: the wing "moved" 3000 counts in a tick. */
+    hal_fake_encoder_set_position(80);
+    ticks((int)ENCODER_FAULT_RUN);
+    CHECK((a.faults & APP_FAULT_ENCODER) != 0u);
+    CHECK(!hal_fake_servo_enabled());
+    CHECK_EQ_INT(hal_fake_servo_duty(), 0);
+    CHECK(!app_healthy(&a));
+    send("start\n");
+    CHECK(!hal_fake_servo_enabled());
+    char reply[TLM_REPLY_TEXT_MAX + 1];
+    fw_last_reply(reply, sizeof reply);
+    CHECK(strncmp(reply, "err -10 fault", 13) == 0);
+    send("reset\n");
+    CHECK_EQ_INT(a.faults, 0);
+    CHECK_EQ_INT(a.enc.position, 80);
+    CHECK(app_healthy(&a));
+}
+
+/* A parameter set that validates but makes C_l overflow: the estimate goes
+ * non-finite, the fault latches and the servo is off within the tick. */
+static void test_nonfinite_model_is_a_fault(void)
+{
+    start();
+    hal_fake_encoder_set_position(800); /* 0.3 rad: X_vbl - X_vbr = 2.3 */
+    ticks(5);
+    send("param e2 3e38\n");
+    send("commit\n");
+    CHECK_EQ_INT(a.active_slot, 1);
+    send("mode step 1 1\n");
+    send("start\n");
+    ticks(2);
+    CHECK((a.faults & APP_FAULT_ESTIMATE) != 0u);
+    CHECK(!hal_fake_servo_enabled());
+    hal_fake_uart_tx_clear();
+    ticks(1);
+    CHECK_EQ_INT(fw_decode_tx(frames, 4u, NULL, NULL), 1);
+    CHECK((frames[0].flags & TLM_FLAG_FAULT) != 0u);
+    CHECK(frames[0].torque_Nm == 0.0f);
+}
+
+/* Healthy while ticks arrive; not once they stop for four periods. */
+static void test_health_follows_ticks(void)
+{
+    start();
+    ticks(5);
+    CHECK(app_healthy(&a));
+    hal_fake_cycles_advance(3u * 168000u);
+    CHECK(app_healthy(&a));
+    hal_fake_cycles_advance(2u * 168000u);
+    CHECK(!app_healthy(&a));
+    ticks(1);
+    CHECK(app_healthy(&a));
+}
+
+/* A tick longer than the period is counted (the fake's cycle counter
+ * advances 200000 per read: longer than 168000). */
+static void test_overrun_counted(void)
+{
+    start();
+    ticks(3);
+    CHECK_EQ_INT(a.counters.overruns, 0);
+    hal_fake_cycles_per_call(200000u);
+    ticks(2);
+    CHECK_EQ_INT(a.counters.overruns, 2);
+    CHECK(a.counters.cycles_max >= 200000u);
+}
+
+int main(void)
+{
+    RUN_TEST(test_boot_state);
+    RUN_TEST(test_frames_in_sequence);
+    RUN_TEST(test_drops_when_ring_full);
+    RUN_TEST(test_encoder_faults);
+    RUN_TEST(test_nonfinite_model_is_a_fault);
+    RUN_TEST(test_health_follows_ticks);
+    RUN_TEST(test_overrun_counted);
+    return harness_finish("test_fw_app");
+}
