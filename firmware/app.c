@@ -104,7 +104,7 @@ static void send_telemetry(app *a, int32_t position, const prediction *pr, float
     if (a->tlm_drop_pending) {
         flags |= TLM_FLAG_TLM_DROPPED;
     }
-    const uint32_t period_us = 1000000u / a->cfg.control_hz * a->decimation;
+    const uint32_t period_us = 1000000u / a->cfg.control_hz;
     const tlm_record r = {
         .servo_mode = (uint8_t)a->servo.cmd.mode,
         .period_us = (uint16_t)(period_us > 65535u ? 65535u : period_us),
@@ -157,7 +157,7 @@ void app_control_tick(app *a)
     const bool servo_off = a->servo.cmd.mode == SERVO_OFF;
     const bool detected = accepted && servo_off &&
                           release_update_I(&a->release, position, &rest_position, &ticks_out);
-    const bool held = servo_off && release_holding_I(&a->release) && !detected;
+    const bool held = servo_off && release_at_rest_I(&a->release);
     estimator_update_I(&a->est, accepted, phi_meas, a->torque_prev_Nm, !held);
 
     uint32_t flags = 0u;

@@ -7,3 +7,11 @@ FW_APP_SRCS := firmware/app.c firmware/encoder.c firmware/estimator.c firmware/r
     firmware/predictor.c firmware/servo.c firmware/commands.c firmware/param_keys.c \
     firmware/text_out.c $(FW_CODEC_SRCS)
 HAL_HOST_SRCS := hal/host/hal_fake.c
+
+# rollsim decode: the telemetry codec compiled into the host tool.
+rollsim_SRCS += host-sim/decode.c $(FW_CODEC_SRCS)
+
+# fw_replay: the application on a rig log through the fake HAL (README).
+HOST_PROGRAMS += fw_replay
+fw_replay_SRCS += hal/host/fw_replay.c $(FW_APP_SRCS) $(HAL_HOST_SRCS) $(MODEL_SRCS) \
+    host-sim/riglog.c $(HOST_IO_SRCS)

@@ -14,6 +14,8 @@ void release_init_I(release_detector *d, const release_config *c)
     d->reference = 0;
     d->rest_run = 0u;
     d->since_in_band = 0u;
+    d->in_band = false;
+    d->settled = false;
     d->primed = false;
 }
 
@@ -22,6 +24,8 @@ bool release_update_I(release_detector *d, int32_t position, int32_t *rest_posit
 {
     if (!d->primed) {
         d->primed = true;
+        d->in_band = true;
+        d->settled = true;
         d->reference = position;
         d->rest_run = 1u;
         d->since_in_band = 0u;
@@ -30,14 +34,17 @@ bool release_update_I(release_detector *d, int32_t position, int32_t *rest_posit
     const int32_t offset = position - d->reference;
     const uint32_t distance = (uint32_t)(offset < 0 ? -offset : offset);
     const bool armed = d->rest_run >= d->cfg.rest_ticks;
-    if (distance <= d->cfg.rest_band) {
+    d->in_band = distance <= d->cfg.rest_band;
+    if (d->in_band) {
         if (d->rest_run < UINT32_MAX) {
             d->rest_run++;
         }
+        d->settled |= d->rest_run >= d->cfg.rest_ticks;
         d->since_in_band = 0u;
         return false;
     }
     d->since_in_band++;
+    d->settled = false;
     if (armed && distance > d->cfg.release_counts) {
         *rest_position = d->reference;
         *ticks_out = d->since_in_band;
@@ -55,7 +62,7 @@ bool release_update_I(release_detector *d, int32_t position, int32_t *rest_posit
     return false;
 }
 
-bool release_holding_I(const release_detector *d)
+bool release_at_rest_I(const release_detector *d)
 {
-    return d->primed && d->rest_run >= d->cfg.rest_ticks;
+    return d->primed && d->in_band && d->settled;
 }

@@ -33,11 +33,15 @@ typedef struct {
     int32_t reference;       /* position the rest is measured from */
     uint32_t rest_run;       /* ticks within the band */
     uint32_t since_in_band;  /* ticks since the last one within the band */
+    bool in_band;            /* the last position was within the band */
+    bool settled;            /* at rest since boot, or for rest_ticks */
     bool primed;
 } release_detector;
 
-/* The wing has been at rest long enough to be held (armed). */
-bool release_holding_I(const release_detector *d);
+/* The wing is held: at rest since the detector started, or for rest_ticks
+ * since it last moved, and still within the band. (Passing through a turn
+ * of a swing is not rest.) */
+bool release_at_rest_I(const release_detector *d);
 
 void release_config_default(release_config *c, uint32_t control_hz);
 

@@ -12,7 +12,7 @@
  *   off size field
  *     0  1   type = 'T'
  *     1  1   servo mode (servo_mode)
- *     2  2   sample period, us (control period x decimation)
+ *     2  2   control period, us (frames may come every N ticks: decimate)
  *     4  4   seq: frames attempted since boot (a gap = frames dropped)
  *     8  4   tick index
  *    12  4   encoder position, counts (int32)

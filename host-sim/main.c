@@ -13,6 +13,7 @@ typedef struct {
 static const command commands[] = {
     {"simulate", cmd_simulate, "simulate one release of the model, CSV and SVG out"},
     {"demo", cmd_demo, "the paper's cases: CSVs, plots and report.md"},
+    {"decode", cmd_decode, "board telemetry to a rig-log CSV with the on-board predictions"},
 };
 
 static void usage(FILE *f)

@@ -47,6 +47,13 @@ static void test_boot_state(void)
     CHECK_EQ_INT(a.faults, 0);
     ticks(1);
     CHECK(!hal_fake_servo_enabled());
+    /* Held at -1.12 rad from boot: the model's moment is the holder's, the
+     * estimate does not drift (it did, at 0.7 rad/s, when the model's
+     * acceleration was applied before the detector had seen 100 ms of
+     * rest). */
+    ticks(150);
+    CHECK(a.est.main.x.phidot == 0.0f);
+    CHECK(a.est.main.x.x1 == 0.0f);
 }
 
 static void test_frames_in_sequence(void)
@@ -70,7 +77,7 @@ static void test_frames_in_sequence(void)
     const size_t m = fw_decode_tx(frames, 4096u, NULL, NULL);
     CHECK_EQ_INT(m, 20);
     CHECK(frames[1].seq == frames[0].seq + 1u && frames[1].tick == frames[0].tick + 5u);
-    CHECK_EQ_INT(frames[0].period_us, 5000);
+    CHECK_EQ_INT(frames[0].period_us, 1000);
 }
 
 /* A full transmit ring drops whole frames (or a tail): counted, a gap in
