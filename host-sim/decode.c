@@ -179,6 +179,11 @@ static int pass(const decode_options *o, decode_stats *st, FILE *out)
             last_tick = rec.tick;
         }
     }
+    if (report && (s.len > 0u || s.overflow)) {
+        st->resyncs++;
+        defect(st, o->in_path, (unsigned long long)s.frame_start,
+               "the file ends inside a frame: skipped");
+    }
     const bool failed = ferror(in) != 0;
     fclose(in);
     if (failed) {

@@ -19,3 +19,5 @@ test_fw_commands_SRCS := tests/test_fw_commands.c $(FW_HOST_TEST_SRCS)
 
 TESTS += test_fw_app
 test_fw_app_SRCS := tests/test_fw_app.c $(FW_HOST_TEST_SRCS)
+
+TEST_SCRIPTS += tests/fw_decode.sh

@@ -1,0 +1,111 @@
+#!/bin/sh
+# fw_replay and rollsim decode end to end: a model-made rig log through the
+# control application on the host, its telemetry decoded back into a rig
+# log; then the decoder on damaged streams (garbage, a flipped byte, a
+# repeated frame, a cut end) and on bad input.
+BUILD=${BUILD:-build/host}
+ROLLSIM=$BUILD/rollsim
+REPLAY=$BUILD/fw_replay
+work=$(mktemp -d "${TMPDIR:-/tmp}/fw_decode.XXXXXX") || exit 1
+trap 'rm -rf "$work"' EXIT INT TERM
+
+passed=0
+total=0
+result() { # result STATUS DESCRIPTION
+    total=$((total + 1))
+    if [ "$1" -eq 0 ]; then passed=$((passed + 1)); else echo "  FAIL: $2"; fi
+}
+rows() { grep -v '^#' "$1" | sed 1d | wc -l; }
+
+# A 3 s release of poly5_ic1 from -1.12 rad, as a rig log.
+"$ROLLSIM" simulate --preset poly5_ic1 --phi0 -1.12 --t-end 3 --out "$work/sim.csv"
+{ printf '# rollrig-log 1\n# sample_hz=1000\n'; cat "$work/sim.csv"; } >"$work/log.csv"
+printf '# t_s command\n0.5 status\n2.9 counters\n' >"$work/cmds.txt"
+
+"$REPLAY" "$work/log.csv" "$work/tlm.bin" --hold 0.3 --commands "$work/cmds.txt"
+result $? "fw_replay runs the log (0.3 s held at rest first)"
+
+"$ROLLSIM" decode "$work/tlm.bin" --out "$work/dec.csv" --replies >"$work/replies.txt" 2>"$work/err.txt"
+result $? "decode of a clean stream exits 0"
+[ "$(rows "$work/dec.csv")" -eq 3301 ]
+result $? "one row per tick: 300 held + 3001 logged"
+grep -q '^# rollrig-log 1$' "$work/dec.csv" && grep -q '^# sample_hz=1000$' "$work/dec.csv" &&
+    grep -q '^# encoder_cpr=16384$' "$work/dec.csv" &&
+    grep -q '^t_s,enc_counts,u_Nm,tick,seq,servo_mode,phi_meas_rad,rate_radps,x1,x2,phi_pred_rad,xvb_r,xvb_l,cl,innovation_rad,lookahead_rad,lookahead_err_rad,flags$' "$work/dec.csv"
+result $? "rig-log metadata and header"
+grep -q '^reply 0: ok status mode=off' "$work/replies.txt" &&
+    grep -q '^reply 1: ok counters ticks=3200 ' "$work/replies.txt"
+result $? "the command replies are in the stream, in order"
+grep -q '0 dropped, 0 duplicated, 0 CRC failures, 0 resyncs' "$work/err.txt"
+result $? "decode reports a clean stream"
+
+# The CSV is a rig log the host tools read (rollsim simulate --input uses
+# the same reader as identify and trace).
+"$ROLLSIM" simulate --preset poly5_ic1 --input "$work/dec.csv" --out "$work/resim.csv" 2>"$work/resim.err"
+result $? "the decoded CSV reads back as a rig log"
+
+# The release is flagged once (flags bit 1) and the shadow follows the log:
+# |innovation| within the 4e-3 rad of tests/test_fw_predictor.c.
+awk -F, '!/^#/ && NR > 6 { if (int($18 / 2) % 2 == 1) releases++;
+    v = $15 + 0; if (v < 0) v = -v; if (v > worst) worst = v }
+    END { exit !(releases == 1 && worst <= 4e-3) }' "$work/dec.csv"
+result $? "one release, and the shadow's innovation within 4e-3 rad"
+
+# Garbage between frames: 300 bytes at offset 100000 (mid-frame).
+head -c 100000 "$work/tlm.bin" >"$work/garbage.bin"
+head -c 300 /dev/urandom >>"$work/garbage.bin"
+tail -c +100001 "$work/tlm.bin" >>"$work/garbage.bin"
+"$ROLLSIM" decode "$work/garbage.bin" --out "$work/garbage.csv" 2>"$work/garbage.err"
+status=$?
+n=$(rows "$work/garbage.csv")
+[ $status -eq 1 ] && [ "$n" -ge 3295 ] && [ "$n" -le 3300 ] && grep -q 'resynchronised' "$work/garbage.err"
+result $? "garbage: exit 1, resynchronised, the rest of the stream kept ($n rows)"
+
+# One data byte changed inside a frame (offset 5005: in a run of 8 data
+# bytes after the code byte 0x09 at 5003): a CRC failure, that frame dropped.
+cp "$work/tlm.bin" "$work/flip.bin"
+printf '\125' | dd of="$work/flip.bin" bs=1 seek=5005 conv=notrunc 2>/dev/null
+"$ROLLSIM" decode "$work/flip.bin" --out "$work/flip.csv" 2>"$work/flip.err"
+status=$?
+[ $status -eq 1 ] && grep -q ', 1 dropped, 0 duplicated, 1 CRC failures, 1 resyncs' "$work/flip.err" &&
+    [ "$(rows "$work/flip.csv")" -eq 3300 ]
+result $? "a flipped byte: one CRC failure, one frame dropped, exit 1"
+
+# A frame sent twice (the first 75 bytes are frame 0): counted, written once.
+head -c 75 "$work/tlm.bin" >"$work/frame0.bin"
+{ cat "$work/tlm.bin" "$work/frame0.bin"; } >"$work/dup.bin"
+"$ROLLSIM" decode "$work/dup.bin" --out "$work/dup.csv" 2>"$work/dup.err"
+[ $? -eq 1 ] && grep -q ', 0 dropped, 1 duplicated,' "$work/dup.err" && [ "$(rows "$work/dup.csv")" -eq 3301 ]
+result $? "a repeated frame: counted as duplicated, written once"
+
+# A capture cut mid-frame.
+size=$(wc -c <"$work/tlm.bin")
+head -c $((size - 30)) "$work/tlm.bin" >"$work/cut.bin"
+"$ROLLSIM" decode "$work/cut.bin" --out "$work/cut.csv" 2>"$work/cut.err"
+[ $? -eq 1 ] && grep -q 'ends inside a frame' "$work/cut.err" && [ "$(rows "$work/cut.csv")" -eq 3300 ]
+result $? "a cut end: reported, the complete frames kept"
+
+# Bad input: nothing written, exit 2.
+"$ROLLSIM" decode "$work/none.bin" --out "$work/none.csv" 2>/dev/null
+[ $? -eq 2 ] && [ ! -e "$work/none.csv" ]
+result $? "a missing input: exit 2, no output"
+head -c 5000 /dev/urandom | tr -d '\000' >"$work/noise.bin"
+"$ROLLSIM" decode "$work/noise.bin" --out "$work/noise.csv" 2>"$work/noise.err"
+[ $? -eq 2 ] && [ ! -e "$work/noise.csv" ] && grep -q 'no telemetry frame' "$work/noise.err"
+result $? "noise only: exit 2, no output"
+"$ROLLSIM" decode "$work/tlm.bin" --out "$work/no/such/dir.csv" 2>/dev/null
+[ $? -eq 2 ]
+result $? "an unwritable output: exit 2"
+"$ROLLSIM" decode "$work/tlm.bin" 2>/dev/null
+[ $? -eq 2 ]
+result $? "no --out: usage, exit 2"
+"$REPLAY" "$work/sim.csv" "$work/x.bin" 2>"$work/replay.err"
+[ $? -eq 1 ] && [ ! -e "$work/x.bin" ] && grep -q 'not a rig log' "$work/replay.err"
+result $? "fw_replay refuses a file that is not a rig log"
+printf '1.0 status\n0.5 status\n' >"$work/badcmds.txt"
+"$REPLAY" "$work/log.csv" "$work/x.bin" --commands "$work/badcmds.txt" 2>"$work/replay.err"
+[ $? -eq 1 ] && grep -q 'badcmds.txt:2:' "$work/replay.err"
+result $? "fw_replay refuses commands out of time order, with file and line"
+
+echo "fw_decode: $passed/$total tests ok"
+[ $passed -eq $total ]
