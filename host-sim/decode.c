@@ -20,6 +20,9 @@
 #include "telemetry.h"
 
 #define DEFECTS_SHOWN 10
+/* Frames kept to look back from a release to the wing's last still frame:
+ * longer than the release detector's 30 ms window at 1 kHz. */
+#define RECENT 64u
 #define ENCODER_CPR 16384
 
 typedef struct {
@@ -34,23 +37,36 @@ typedef struct {
     uint16_t period_us;
     uint32_t decimation;          /* ticks between consecutive frames */
     bool period_changed;
+    /* --from-release: the run from the first release to the next */
+    bool have_release;
+    uint32_t release_start_tick;  /* the wing's last still frame before it */
+    bool have_run_end;
+    uint32_t run_end_tick;        /* the next release, not included */
+    uint32_t recent_tick[RECENT];
+    int32_t recent_enc[RECENT];
+    unsigned recent_n;
 } decode_stats;
 
 typedef struct {
     const char *in_path;
     const char *out_path;
     bool print_replies;
+    bool from_release;
 } decode_options;
 
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: rollsim decode IN.bin --out OUT.csv [--replies]\n"
+            "usage: rollsim decode IN.bin --out OUT.csv [--replies] [--from-release]\n"
             "\n"
             "  IN.bin        telemetry bytes as the board sent them (UART capture)\n"
             "  --out FILE    rig-log CSV: t_s,enc_counts,u_Nm and the on-board columns\n"
             "                (README, \"Telemetry\"); written atomically\n"
             "  --replies     print the command replies found in the stream\n"
+            "  --from-release  only the first release: from the wing's last still frame\n"
+            "                before the board flagged it (t_s = 0 there, the log's first\n"
+            "                angle the release angle) up to the next release: the run\n"
+            "                identify and trace expect\n"
             "\n"
             "Exit status: 0 a clean stream; 1 the stream had defects (resyncs, CRC\n"
             "failures, dropped or duplicated frames: counted on stderr, the CSV holds\n"
@@ -83,10 +99,10 @@ static const char *frame_defect(tlm_frame_kind kind)
     }
 }
 
-static void write_row(FILE *out, const tlm_record *r, uint16_t period_us)
+static void write_row(FILE *out, const tlm_record *r, uint16_t period_us, uint32_t tick0)
 {
     char t[NUMTEXT_LEN];
-    format_double((double)r->tick * (double)period_us * 1e-6, t);
+    format_double((double)(r->tick - tick0) * (double)period_us / 1e6, t);
     const float values[] = {r->torque_Nm, r->phi_meas,   r->rate,      r->x1,
                             r->x2,        r->phi_pred,   r->xvb_r,     r->xvb_l,
                             r->cl,        r->innovation, r->lookahead, r->lookahead_err};
@@ -101,6 +117,46 @@ static void write_row(FILE *out, const tlm_record *r, uint16_t period_us)
         }
     }
     fprintf(out, ",%lu\n", (unsigned long)r->flags);
+}
+
+/* The last frame before the newest in which the wing had not moved since
+ * the frame before it: where the release began. */
+static uint32_t last_still_tick(const decode_stats *st)
+{
+    const unsigned n = st->recent_n < RECENT ? st->recent_n : RECENT;
+    for (unsigned back = 1u; back + 1u < n; ++back) {
+        const unsigned i = (st->recent_n - 1u - back) % RECENT;
+        const unsigned before = (st->recent_n - 2u - back) % RECENT;
+        if (st->recent_enc[i] == st->recent_enc[before]) {
+            return st->recent_tick[i];
+        }
+    }
+    return st->recent_tick[(st->recent_n - n) % RECENT];
+}
+
+static void note_release(decode_stats *st, const tlm_record *r)
+{
+    st->recent_tick[st->recent_n % RECENT] = r->tick;
+    st->recent_enc[st->recent_n % RECENT] = r->enc_position;
+    st->recent_n++;
+    if ((r->flags & TLM_FLAG_RELEASE) == 0u) {
+        return;
+    }
+    if (!st->have_release) {
+        st->have_release = true;
+        st->release_start_tick = last_still_tick(st);
+    } else if (!st->have_run_end) {
+        st->have_run_end = true;
+        st->run_end_tick = r->tick;
+    }
+}
+
+static bool in_run(const decode_options *o, const decode_stats *st, uint32_t tick)
+{
+    if (!o->from_release) {
+        return true;
+    }
+    return tick >= st->release_start_tick && (!st->have_run_end || tick < st->run_end_tick);
 }
 
 /*
@@ -170,8 +226,9 @@ static int pass(const decode_options *o, decode_stats *st, FILE *out)
                 } else if (rec.period_us != st->period_us) {
                     st->period_changed = true;
                 }
-            } else {
-                write_row(out, &rec, st->period_us);
+                note_release(st, &rec);
+            } else if (in_run(o, st, rec.tick)) {
+                write_row(out, &rec, st->period_us, o->from_release ? st->release_start_tick : 0u);
                 st->written++;
             }
             have_last = true;
@@ -200,6 +257,8 @@ static int parse_args(int argc, char **argv, decode_options *o)
             o->out_path = argv[++i];
         } else if (strcmp(argv[i], "--replies") == 0) {
             o->print_replies = true;
+        } else if (strcmp(argv[i], "--from-release") == 0) {
+            o->from_release = true;
         } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             usage(stdout);
             return 1;
@@ -238,6 +297,11 @@ int cmd_decode(int argc, char **argv)
     if (st.period_us == 0u || st.period_changed) {
         fprintf(stderr, "rollsim decode: %s: the control period is %s: no time column\n",
                 o.in_path, st.period_changed ? "not the same in every frame" : "zero");
+        return 2;
+    }
+    if (o.from_release && !st.have_release) {
+        fprintf(stderr, "rollsim decode: %s: --from-release: no release flagged in the stream\n",
+                o.in_path);
         return 2;
     }
     const uint32_t decimation = st.decimation == 0u ? 1u : st.decimation;

@@ -51,6 +51,21 @@ awk -F, '!/^#/ && NR > 6 { if (int($18 / 2) % 2 == 1) releases++;
     END { exit !(releases == 1 && worst <= 4e-3) }' "$work/dec.csv"
 result $? "one release, and the shadow's innovation within 4e-3 rad"
 
+# --from-release: the run identify and trace expect, t_s = 0 at the last
+# still frame before the release, every encoder count that of the original
+# log (its phi_rad rounded to counts, as fw_replay fed them).
+"$ROLLSIM" decode "$work/tlm.bin" --out "$work/run.csv" --from-release 2>/dev/null
+result $? "decode --from-release exits 0"
+grep -v '^#' "$work/run.csv" | sed 1d | cut -d, -f1,2 >"$work/run_counts.txt"
+sed 1d "$work/sim.csv" | awk -F, '{ c = $2 * 16384 / 6.283185307179586;
+    printf "%s,%d\n", $1, (c < 0 ? -int(-c + 0.5) : int(c + 0.5)) }' >"$work/sim_counts.txt"
+cmp -s "$work/run_counts.txt" "$work/sim_counts.txt"
+result $? "--from-release: 3001 rows, t_s from 0, the original log's counts"
+"$REPLAY" "$work/log.csv" "$work/norelease.bin" 2>/dev/null
+"$ROLLSIM" decode "$work/norelease.bin" --out "$work/norelease.csv" --from-release 2>"$work/nr.err"
+[ $? -eq 2 ] && [ ! -e "$work/norelease.csv" ] && grep -q 'no release' "$work/nr.err"
+result $? "--from-release without a release (log not held first): exit 2, no output"
+
 # Garbage between frames: 300 bytes at offset 100000 (mid-frame).
 head -c 100000 "$work/tlm.bin" >"$work/garbage.bin"
 head -c 300 /dev/urandom >>"$work/garbage.bin"
