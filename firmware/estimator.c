@@ -1,6 +1,6 @@
 #include "estimator.h"
 
-#include "rmath.h"
+#include "lookahead.h"
 
 int estimator_init(estimator *e, const model_params *p, double dt_s, float bandwidth_radps)
 {
@@ -34,8 +34,7 @@ static void advance_vortex_states(estimator *e, float rate0, float rate1)
     const model_delay_line *h = &s->history;
     const real_t p_start = delay_line_at(h, n);
     const real_t p_end = delay_line_at(h, n - 1u);
-    const real_t p_half = (REAL_C(9.0) * (p_start + p_end) - delay_line_at(h, n + 1u) -
-                           delay_line_at(h, n - 2u)) * REAL_C(0.0625);
+    const real_t p_half = model_delay_midpoint(h, n);
     const real_t rate_half = REAL_C(0.5) * (rate0 + rate1);
     const real_t dt = s->k.dt;
     const real_t half = REAL_C(0.5) * dt;

@@ -11,9 +11,7 @@ int model_lookahead_check(const model_state *s, uint32_t horizon_steps, uint32_t
     return MODEL_LOOKAHEAD_OK;
 }
 
-/* p at the midpoint between the samples of age `age` and `age - 1`: the
- * four-point cubic, as model_step's RK4 does it. */
-static real_t midpoint(const model_delay_line *h, uint32_t age)
+real_t model_delay_midpoint(const model_delay_line *h, uint32_t age)
 {
     return (REAL_C(9.0) * (delay_line_at(h, age) + delay_line_at(h, age - 1u)) -
             delay_line_at(h, age + 1u) - delay_line_at(h, age - 2u)) *
@@ -49,7 +47,7 @@ void model_lookahead(const model_state *s, const model_x *x0, real_t u_Nm, uint3
         const real_t p_start = delay_line_at(hist, age);
         const real_t p_end = delay_line_at(hist, age - stride);
         const real_t p_half = (stride % 2u == 0u) ? delay_line_at(hist, age - stride / 2u)
-                                                  : midpoint(hist, age - stride / 2u);
+                                                  : model_delay_midpoint(hist, age - stride / 2u);
         model_x k1, k2, k3, k4;
         derivative_at(s, &x, p_start, u_Nm, &k1);
         model_x y = advance(&x, half, &k1);

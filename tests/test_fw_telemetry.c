@@ -121,6 +121,16 @@ static void feed(tlm_stream *s, const uint8_t *bytes, size_t n, tally *t)
     }
 }
 
+/* A fresh decoder over bytes[0..n). */
+static tally decode_all(const uint8_t *bytes, size_t n)
+{
+    tlm_stream s;
+    tlm_stream_init(&s);
+    tally t = {0};
+    feed(&s, bytes, n, &t);
+    return t;
+}
+
 static void test_record_round_trip_bit_exact(void)
 {
     uint8_t wire[TLM_WIRE_MAX];
@@ -130,10 +140,7 @@ static void test_record_round_trip_bit_exact(void)
     CHECK_EQ_INT(wire[0], 0);
     CHECK_EQ_INT(wire[n - 1u], 0);
     CHECK(memchr(wire + 1, 0, n - 2u) == NULL);
-    tlm_stream s;
-    tlm_stream_init(&s);
-    tally t = {0};
-    feed(&s, wire, n, &t);
+    const tally t = decode_all(wire, n);
     CHECK_EQ_INT(t.records, 1);
     CHECK(records_equal(&t.last, &r));
     /* NaN and infinities are carried as bits too. */
@@ -141,9 +148,9 @@ static void test_record_round_trip_bit_exact(void)
     const uint32_t nan_bits = 0x7fc00123u;
     memcpy(&odd.cl, &nan_bits, sizeof odd.cl);
     odd.innovation = -1.0f / 0.0f;
-    feed(&s, wire, tlm_encode_record_I(&odd, wire), &t);
-    CHECK_EQ_INT(t.records, 2);
-    CHECK(records_equal(&t.last, &odd));
+    const tally t2 = decode_all(wire, tlm_encode_record_I(&odd, wire));
+    CHECK_EQ_INT(t2.records, 1);
+    CHECK(records_equal(&t2.last, &odd));
 }
 
 static void test_reply_round_trip(void)
@@ -151,10 +158,7 @@ static void test_reply_round_trip(void)
     uint8_t wire[TLM_WIRE_MAX];
     const char *text = "ok status mode=off";
     const size_t n = tlm_encode_reply(7u, text, strlen(text), wire);
-    tlm_stream s;
-    tlm_stream_init(&s);
-    tally t = {0};
-    feed(&s, wire, n, &t);
+    const tally t = decode_all(wire, n);
     CHECK_EQ_INT(t.replies, 1);
     CHECK_EQ_INT(t.last_reply.seq, 7);
     CHECK_EQ_INT(t.last_reply.len, strlen(text));
@@ -176,10 +180,7 @@ static void test_resync_after_garbage(void)
         const tlm_record r = sample_record((uint32_t)round);
         n += tlm_encode_record_I(&r, stream + n);
     }
-    tlm_stream s;
-    tlm_stream_init(&s);
-    tally t = {0};
-    feed(&s, stream, n, &t);
+    const tally t = decode_all(stream, n);
     CHECK_EQ_INT(t.records, 3);
     CHECK_EQ_INT(t.last.seq, 2);
     CHECK(t.bad_cobs + t.bad_crc + t.bad_other >= 3);
@@ -202,11 +203,7 @@ static void test_corruption_fails_crc(void)
                 continue;
             }
             tried++;
-            tlm_stream s;
-            tlm_stream_init(&s);
-            tally t = {0};
-            feed(&s, copy, n, &t);
-            detected += t.records == 0;
+            detected += decode_all(copy, n).records == 0;
         }
     }
     CHECK(tried > 500);
@@ -224,10 +221,7 @@ static void test_truncated_frame_costs_one(void)
     n += second / 2u; /* the ring filled: only half was queued */
     r.seq = 3u;
     n += tlm_encode_record_I(&r, stream + n);
-    tlm_stream s;
-    tlm_stream_init(&s);
-    tally t = {0};
-    feed(&s, stream, n, &t);
+    const tally t = decode_all(stream, n);
     CHECK_EQ_INT(t.records, 2);
     CHECK_EQ_INT(t.last.seq, 3);
 }
