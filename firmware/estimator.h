@@ -7,9 +7,11 @@
  * with the encoder residual. Differencing the encoder would turn one count
  * (3.8e-4 rad) into 0.38 rad/s of noise at 1 kHz; the gains put both poles
  * of the error dynamics at z = exp(-w dt) (critically damped, bandwidth w),
- * so quantization above w is filtered out. A plain alpha-beta filter
- * (constant-rate prediction) would lag: its rate is the true rate through
- * w^2 / (s + w)^2, a delay of 2 / w (13 ms at w = 150 rad/s, 3.4 rad/s of
+ * so quantization above w is filtered out (measured at a steady 2 rad/s:
+ * 0.0026 rad/s rms against 0.18 rad/s for differencing). A plain
+ * alpha-beta filter (constant-rate prediction) would lag: its rate is the
+ * true rate through w^2 / (s + w)^2, a delay of 2 / w (discretely
+ * dt (alpha / beta - 1/2) = 12.9 ms at w = 150 rad/s, 1 kHz; 3.3 rad/s of
  * error at the 255 rad/s^2 of a release from -1.12 rad). With the model's
  * acceleration in the prediction, motion that follows the model is tracked
  * with no lag, and only the model's error da is seen through the filter:

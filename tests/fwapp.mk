@@ -21,3 +21,6 @@ TESTS += test_fw_app
 test_fw_app_SRCS := tests/test_fw_app.c $(FW_HOST_TEST_SRCS)
 
 TEST_SCRIPTS += tests/fw_decode.sh
+
+TESTS += test_fw_estimator
+test_fw_estimator_SRCS := tests/test_fw_estimator.c $(FW_HOST_TEST_SRCS)
