@@ -8,8 +8,10 @@
  *
  * Defaults (1 kHz, 16384 counts/rev): band 2 counts (encoder and mount
  * jitter), 100 ms of rest, release at 8 counts = 3.1e-3 rad reached within
- * 30 ms of leaving the band. From rest at phi = -1.12 rad the wing needs
- * 3 ms to move 8 counts; from -0.2 rad, 8 ms.
+ * 30 ms of leaving the band. Measured on the model's releases
+ * (tests/test_fw_predictor.c): detected 3 ms after the motion began from
+ * -1.12 rad, 5 ms from -0.5 and from 0.8 rad. The app feeds the detector
+ * only while the servo is off: a driven wing is not released.
  *
  * Context: control tick (I).
  */
