@@ -17,6 +17,10 @@ void servo_init(servo *s, float dt, float torque_limit_Nm, float full_scale_Nm)
 void servo_start_I(servo *s, const servo_command *cmd)
 {
     s->cmd = *cmd;
+    /* The parser never gives 0; a zero here must not divide. */
+    if (s->cmd.bit_ticks == 0u) {
+        s->cmd.bit_ticks = 1u;
+    }
     s->ticks = 0u;
     s->phase = 0.0f;
     s->integral = 0.0f;
