@@ -2,7 +2,8 @@
 
 #include <string.h>
 
-typedef enum { KEY_REAL, KEY_ORDER, KEY_FORM, KEY_T, KEY_BOOL } key_type;
+/* KEY_ENVELOPE: a real that also marks the envelope as identified. */
+typedef enum { KEY_REAL, KEY_ENVELOPE, KEY_ORDER, KEY_FORM, KEY_T, KEY_BOOL } key_type;
 
 typedef struct {
     const char *name;
@@ -13,7 +14,7 @@ typedef struct {
 #define REAL_KEY(name, field) {name, KEY_REAL, offsetof(model_params, field)}
 
 static const param_key keys[] = {
-    {"form", KEY_FORM, offsetof(model_params, form)},
+    {"structure", KEY_FORM, offsetof(model_params, form)},
     {"order", KEY_ORDER, offsetof(model_params, order)},
     {"T_s", KEY_T, offsetof(model_params, T_s)},
     REAL_KEY("e0", e[0]),
@@ -36,17 +37,17 @@ static const param_key keys[] = {
     REAL_KEY("f_c_kgm2ps", rig.f_c_kgm2ps),
     REAL_KEY("l_ref_s", rig.l_ref_s),
     {"has_envelope", KEY_BOOL, offsetof(model_params, has_envelope)},
-    REAL_KEY("envelope_r_min", envelope_r.min),
-    REAL_KEY("envelope_r_max", envelope_r.max),
-    REAL_KEY("envelope_l_min", envelope_l.min),
-    REAL_KEY("envelope_l_max", envelope_l.max),
-    REAL_KEY("coulomb_Nm", effects.coulomb_Nm),
-    REAL_KEY("stiction_band_radps", effects.stiction_band_radps),
-    REAL_KEY("quad_damping_Nms2", effects.quad_damping_Nms2),
-    REAL_KEY("imbalance_Nm", effects.imbalance_Nm),
-    REAL_KEY("imbalance_phase_rad", effects.imbalance_phase_rad),
-    REAL_KEY("encoder_offset_rad", effects.encoder_offset_rad),
-    REAL_KEY("measurement_delay_s", effects.measurement_delay_s),
+    {"envelope_xvbr_min", KEY_ENVELOPE, offsetof(model_params, envelope_r.min)},
+    {"envelope_xvbr_max", KEY_ENVELOPE, offsetof(model_params, envelope_r.max)},
+    {"envelope_xvbl_min", KEY_ENVELOPE, offsetof(model_params, envelope_l.min)},
+    {"envelope_xvbl_max", KEY_ENVELOPE, offsetof(model_params, envelope_l.max)},
+    REAL_KEY("effect.coulomb_Nm", effects.coulomb_Nm),
+    REAL_KEY("effect.stiction_band_radps", effects.stiction_band_radps),
+    REAL_KEY("effect.quad_damping_Nms2", effects.quad_damping_Nms2),
+    REAL_KEY("effect.imbalance_Nm", effects.imbalance_Nm),
+    REAL_KEY("effect.imbalance_phase_rad", effects.imbalance_phase_rad),
+    REAL_KEY("effect.encoder_offset_rad", effects.encoder_offset_rad),
+    REAL_KEY("effect.measurement_delay_s", effects.measurement_delay_s),
 };
 
 _Static_assert(MODEL_MAX_COEFFS == 9u, "one e key per coefficient");
@@ -69,12 +70,16 @@ int param_key_set(model_params *p, const char *key, size_t len, double value)
         }
         unsigned char *field = (unsigned char *)p + k->offset;
         switch (k->type) {
-        case KEY_REAL: {
+        case KEY_REAL:
+        case KEY_ENVELOPE: {
             const real_t v = (real_t)value;
             if (!(v >= -REAL_C(3.4e38) && v <= REAL_C(3.4e38))) {
                 return PARAM_KEY_ERANGE;
             }
             memcpy(field, &v, sizeof v);
+            if (k->type == KEY_ENVELOPE) {
+                p->has_envelope = true;
+            }
             return PARAM_KEY_OK;
         }
         case KEY_T:
