@@ -26,7 +26,7 @@
 /* Ticks missing for this many periods make the loop unhealthy. */
 #define HEALTH_TIMEOUT_PERIODS 4u
 
-/* ---- tick side -------------------------------------------------------- */
+/* ---- tick side: everything here runs in the control tick (I) ---------- */
 
 /* (Re)start everything that depends on the active parameter set: the
  * estimate from rest, the release detector, an idle shadow, an empty
@@ -228,7 +228,7 @@ void app_control_tick(app *a)
     }
 }
 
-/* ---- main side -------------------------------------------------------- */
+/* ---- main side: everything here runs in the main loop ------------------ */
 
 void app_init(app *a)
 {
