@@ -76,10 +76,15 @@ n=$(rows "$work/garbage.csv")
 [ $status -eq 1 ] && [ "$n" -ge 3295 ] && [ "$n" -le 3300 ] && grep -q 'resynchronised' "$work/garbage.err"
 result $? "garbage: exit 1, resynchronised, the rest of the stream kept ($n rows)"
 
-# One data byte changed inside a frame (offset 5005: in a run of 8 data
-# bytes after the code byte 0x09 at 5003): a CRC failure, that frame dropped.
+# One data byte changed inside a frame: a CRC failure, that frame dropped.
+# A COBS code byte of a 72-byte payload is at most 0x49, so the first byte
+# above that from offset 5000 on is data; it is changed to another such.
+at=$(od -A d -t u1 -v -j 5000 -N 200 "$work/tlm.bin" |
+    awk '{ for (i = 2; i <= NF; ++i) if ($i > 73 && $i < 255) { print $1 + i - 2, $i; exit } }')
+offset=${at% *}
+value=${at#* }
 cp "$work/tlm.bin" "$work/flip.bin"
-printf '\125' | dd of="$work/flip.bin" bs=1 seek=5005 conv=notrunc 2>/dev/null
+printf "$(printf '\\%03o' $((value + 1)))" | dd of="$work/flip.bin" bs=1 seek="$offset" conv=notrunc 2>/dev/null
 "$ROLLSIM" decode "$work/flip.bin" --out "$work/flip.csv" 2>"$work/flip.err"
 status=$?
 [ $status -eq 1 ] && grep -q ', 1 dropped, 0 duplicated, 1 CRC failures, 1 resyncs' "$work/flip.err" &&
