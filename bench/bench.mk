@@ -1,0 +1,50 @@
+# make bench: host throughput, board instruction counts, accuracy per cost,
+# memory (README, "Performance"). Not part of make test.
+
+ARM_CC := arm-none-eabi-gcc
+# The board's flags (firmware/README): hard-float M4F, no contraction, the
+# firmware's delay-line capacity.
+ARM_CFLAGS := -std=c11 $(WARN) -O2 -g -mcpu=cortex-m4 -mthumb -mfloat-abi=hard \
+    -mfpu=fpv4-sp-d16 -ffp-contract=off -fno-math-errno -ffunction-sections -fdata-sections \
+    -fstack-usage -fcallgraph-info=su -DMODEL_DELAY_CAPACITY=512u
+BENCH_ARM := build/bench-arm
+BENCH_BOARD_SRCS := bench/board/startup.c bench/board/semihost.c bench/board/bench_board.c \
+    $(MODEL_SRCS)
+BENCH_BOARD_OBJS := $(patsubst %.c,$(BENCH_ARM)/obj/%.o,$(BENCH_BOARD_SRCS))
+
+$(BENCH_ARM)/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_CFLAGS) -Imodel -Ibench/board -MMD -MP -c $< -o $@
+
+$(BENCH_ARM)/bench_board.elf: $(BENCH_BOARD_OBJS) bench/board/link.ld
+	$(ARM_CC) $(ARM_CFLAGS) -nostartfiles -T bench/board/link.ld -Wl,--gc-sections \
+	    -Wl,-Map=$(BENCH_ARM)/bench_board.map -o $@ $(BENCH_BOARD_OBJS) -lm -lc -lgcc
+
+# The float64 model as ONE relocatable object whose globals all get the _f64
+# suffix. The root Makefile's _F64_SRCS renames each object's own
+# definitions only, so a call from one f64 object into another (dynamics.c
+# into aero.c) would still bind to the float32 function; linking the set
+# with ld -r first resolves those calls before the renaming.
+# $(call f64_model_rules,VARIANT,NAME,SOURCES) defines build/VARIANT/f64model/NAME.o
+define f64_model_rules
+build/$(1)/f64model/$(2).o: $(patsubst %.c,build/$(1)/f64raw/%.o,$(3))
+	@mkdir -p $$(@D)
+	ld -r -o $$@.tmp.o $$^
+	nm --defined-only -g $$@.tmp.o | awk 'NF == 3 { print $$$$3 " " $$$$3 "_f64" }' > $$@.syms
+	objcopy --redefine-syms=$$@.syms $$@.tmp.o $$@
+	@rm -f $$@.tmp.o $$@.syms
+endef
+$(foreach v,$(VARIANTS),$(eval build/$(v)/f64raw/%.o: %.c ; @mkdir -p $$(@D) && \
+    $$(CC) $$(HOST_CFLAGS) $$(VARIANT_FLAGS) $$(INCLUDES) -DMODEL_REAL_DOUBLE -c $$< -o $$@))
+
+BENCH_HOST := build/host/bench/bench_host
+bench_host_SRCS := bench/bench_host.c bench/convolution.c bench/release_run.c $(MODEL_SRCS)
+$(eval $(call f64_model_rules,host,release_run,bench/release_run.c $(MODEL_SRCS)))
+
+$(BENCH_HOST): $(call objs,host,$(bench_host_SRCS)) build/host/f64model/release_run.o
+	@mkdir -p $(@D)
+	$(CC) -o $@ $^ $(LDLIBS)
+
+.PHONY: bench
+bench: $(BENCH_HOST) $(BENCH_ARM)/bench_board.elf host
+	@bench/run-bench.sh $(BENCH_HOST) $(BENCH_ARM)

@@ -1,0 +1,224 @@
+/*
+ * Host half of make bench: model steps per second for each integrator
+ * against the convolution form, and accuracy per cost.
+ *
+ *   bench_host [--board-euler INSNS] [--board-rk4 INSNS]
+ *
+ * The board's instructions per step (poly5_ic1, from bench_board under
+ * QEMU) turn steps per simulated second into instructions per simulated
+ * second; without them that column is left out.
+ */
+#define _POSIX_C_SOURCE 199309L /* clock_gettime */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "convolution.h"
+#include "model.h"
+#include "release_run.h"
+
+#define SIM_SECONDS 3.0
+#define MIN_TIMED_SECONDS 0.15
+#define ROUNDS 3
+
+typedef enum { RUN_EULER, RUN_RK4, RUN_CONV_TABLE, RUN_CONV_SINE } run_kind;
+
+static const char *const run_names[] = {"state-space Euler", "state-space RK4",
+                                        "convolution, tabulated kernel",
+                                        "convolution, sine per sample"};
+
+static int run(run_kind kind, const char *preset, double dt, uint32_t steps, double *phi)
+{
+    const double phi0 = release_angle(preset);
+    switch (kind) {
+    case RUN_EULER: return release_run(preset, phi0, dt, MODEL_INTEGRATOR_EULER, steps, phi);
+    case RUN_RK4: return release_run(preset, phi0, dt, MODEL_INTEGRATOR_RK4, steps, phi);
+    case RUN_CONV_TABLE: return conv_run(preset, phi0, dt, CONV_KERNEL_TABLE, steps, phi);
+    default: return conv_run(preset, phi0, dt, CONV_KERNEL_SINE, steps, phi);
+    }
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static uint32_t steps_for(double seconds, double dt)
+{
+    return (uint32_t)floor(seconds / dt + 0.5);
+}
+
+/* Best of ROUNDS rounds, each repeating the 3 s release for at least
+ * MIN_TIMED_SECONDS. */
+static double steps_per_second(run_kind kind, const char *preset, double dt)
+{
+    const uint32_t steps = steps_for(SIM_SECONDS, dt);
+    double *phi = malloc((steps + 1u) * sizeof *phi);
+    double best = 0.0;
+    for (int round = 0; phi != NULL && round < ROUNDS; ++round) {
+        const double t0 = now_s();
+        double elapsed = 0.0;
+        uint64_t done = 0u;
+        while (elapsed < MIN_TIMED_SECONDS) {
+            if (run(kind, preset, dt, steps, phi) != 0) {
+                free(phi);
+                return 0.0;
+            }
+            done += steps;
+            elapsed = now_s() - t0;
+        }
+        const double rate = (double)done / elapsed;
+        best = rate > best ? rate : best;
+    }
+    free(phi);
+    return best;
+}
+
+static void bench_throughput(void)
+{
+    const char *preset = "poly5_ic1";
+    const double dts[] = {0.0002, 0.001};
+    printf("host: steps per second, %s from %.2f rad, 3 s release, best of %d\n", preset,
+           release_angle(preset), ROUNDS);
+    for (size_t i = 0; i < sizeof dts / sizeof dts[0]; ++i) {
+        double rate[4];
+        for (int kind = RUN_EULER; kind <= RUN_CONV_SINE; ++kind) {
+            rate[kind] = steps_per_second((run_kind)kind, preset, dts[i]);
+        }
+        for (int kind = RUN_EULER; kind <= RUN_CONV_SINE; ++kind) {
+            printf("host:   dt %.1f ms  %-30s %12.0f steps/s  %7.1fx conv(tabulated)  %7.1fx "
+                   "conv(sine)\n",
+                   dts[i] * 1e3, run_names[kind], rate[kind], rate[kind] / rate[RUN_CONV_TABLE],
+                   rate[kind] / rate[RUN_CONV_SINE]);
+        }
+    }
+}
+
+static double max_abs_diff(const double *a, size_t stride_a, const double *b, size_t stride_b,
+                           size_t n)
+{
+    double worst = 0.0;
+    for (size_t k = 0; k < n; ++k) {
+        const double d = fabs(a[k * stride_a] - b[k * stride_b]);
+        worst = d > worst || isnan(d) ? d : worst;
+    }
+    return worst;
+}
+
+/* The paper's derivation: a x1 equals the convolution integral. */
+static void bench_crosscheck(void)
+{
+    const double dt = 0.0002;
+    const uint32_t steps = steps_for(SIM_SECONDS, dt);
+    double *ss = malloc((steps + 1u) * sizeof *ss);
+    double *conv = malloc((steps + 1u) * sizeof *conv);
+    if (ss != NULL && conv != NULL && run(RUN_EULER, "poly5_ic1", dt, steps, ss) == 0 &&
+        run(RUN_CONV_TABLE, "poly5_ic1", dt, steps, conv) == 0) {
+        printf("host: state-space vs convolution form, Euler 0.2 ms, poly5_ic1: max |dphi| = %.2e "
+               "rad over 3 s\n",
+               max_abs_diff(ss, 1u, conv, 1u, steps + 1u));
+    }
+    free(ss);
+    free(conv);
+}
+
+typedef struct {
+    int integrator;
+    double dt;
+} accuracy_case;
+
+static const accuracy_case accuracy_cases[] = {
+    {MODEL_INTEGRATOR_EULER, 0.00005}, {MODEL_INTEGRATOR_EULER, 0.0001},
+    {MODEL_INTEGRATOR_EULER, 0.0002},  {MODEL_INTEGRATOR_EULER, 0.0005},
+    {MODEL_INTEGRATOR_EULER, 0.001},   {MODEL_INTEGRATOR_RK4, 0.00025},
+    {MODEL_INTEGRATOR_RK4, 0.0005},    {MODEL_INTEGRATOR_RK4, 0.001},
+    {MODEL_INTEGRATOR_RK4, 0.002},
+};
+#define ACCURACY_CASES (sizeof accuracy_cases / sizeof accuracy_cases[0])
+#define REF_DT 0.000025
+
+static void bench_accuracy(double euler_insns, double rk4_insns)
+{
+    const uint32_t ref_steps = steps_for(SIM_SECONDS, REF_DT);
+    double *ref = malloc((ref_steps + 1u) * sizeof *ref);
+    double *half = malloc((ref_steps / 2u + 1u) * sizeof *half);
+    double *phi = malloc((ref_steps + 1u) * sizeof *phi);
+    if (ref == NULL || half == NULL || phi == NULL) {
+        free(ref);
+        free(half);
+        free(phi);
+        return;
+    }
+    printf("accuracy: max |phi - phi_converged| over 3 s, float32 model; converged = float64 RK4 "
+           "at %.3f ms\n",
+           REF_DT * 1e3);
+    double errors[4][ACCURACY_CASES];
+    const char *presets[4];
+    for (uint32_t i = 0; i < 4u; ++i) {
+        const char *preset = model_preset_name(i);
+        presets[i] = preset;
+        const double phi0 = release_angle(preset);
+        release_run_f64(preset, phi0, REF_DT, MODEL_INTEGRATOR_RK4, ref_steps, ref);
+        release_run_f64(preset, phi0, 2.0 * REF_DT, MODEL_INTEGRATOR_RK4, ref_steps / 2u, half);
+        /* Richardson: RK4 error scales as dt^4, so the reference is off by
+         * about |ref(dt) - ref(2 dt)| / 15. */
+        printf("accuracy:   %-10s converged solution error (Richardson) %.1e rad\n", preset,
+               max_abs_diff(ref, 2u, half, 1u, ref_steps / 2u + 1u) / 15.0);
+        for (size_t c = 0; c < ACCURACY_CASES; ++c) {
+            const double dt = accuracy_cases[c].dt;
+            const uint32_t steps = steps_for(SIM_SECONDS, dt);
+            const size_t stride = (size_t)floor(dt / REF_DT + 0.5);
+            errors[i][c] = release_run(preset, phi0, dt, accuracy_cases[c].integrator, steps, phi) == 0
+                               ? max_abs_diff(phi, 1u, ref, stride, steps + 1u)
+                               : (double)NAN;
+        }
+    }
+    printf("accuracy: %-6s %8s", "integ", "dt ms");
+    for (int i = 0; i < 4; ++i) {
+        printf(" %11s", presets[i]);
+    }
+    printf(" %14s\n", "insns/sim s");
+    for (size_t c = 0; c < ACCURACY_CASES; ++c) {
+        const int euler = accuracy_cases[c].integrator == MODEL_INTEGRATOR_EULER;
+        printf("accuracy: %-6s %8.3f", euler ? "euler" : "rk4", accuracy_cases[c].dt * 1e3);
+        for (int i = 0; i < 4; ++i) {
+            printf(" %11.2e", errors[i][c]);
+        }
+        const double insns = euler ? euler_insns : rk4_insns;
+        if (insns > 0.0) {
+            printf(" %14.3e\n", insns / accuracy_cases[c].dt);
+        } else {
+            printf(" %14s\n", "(no board)");
+        }
+    }
+    printf("accuracy: one encoder count = %.2e rad\n", 2.0 * 3.14159265358979323846 / 16384.0);
+    free(ref);
+    free(half);
+    free(phi);
+}
+
+int main(int argc, char **argv)
+{
+    double euler_insns = 0.0;
+    double rk4_insns = 0.0;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        if (strcmp(argv[i], "--board-euler") == 0) {
+            euler_insns = atof(argv[i + 1]);
+        } else if (strcmp(argv[i], "--board-rk4") == 0) {
+            rk4_insns = atof(argv[i + 1]);
+        } else {
+            fprintf(stderr, "bench_host: unknown option '%s'\n", argv[i]);
+            return 2;
+        }
+    }
+    bench_throughput();
+    bench_crosscheck();
+    bench_accuracy(euler_insns, rk4_insns);
+    printf("host: sizeof(model_state) %zu bytes (MODEL_DELAY_CAPACITY %u)\n", sizeof(model_state),
+           (unsigned)MODEL_DELAY_CAPACITY);
+    return 0;
+}

@@ -1,0 +1,184 @@
+/*
+ * Instructions per model step on the emulated Cortex-M4F.
+ *
+ * QEMU runs this image with -icount shift=0: virtual time advances exactly
+ * 1 ns per guest instruction, and SysTick on the core clock (CLKSOURCE=1)
+ * counts virtual time. Ticks per instruction are calibrated first with a
+ * block of 50,000 NOPs, so the figures do not depend on the clock QEMU gives
+ * SysTick. Each count is the loop total minus the same loop around an empty
+ * call, divided by the number of steps.
+ */
+#include <stdint.h>
+#include <string.h>
+
+#include "model.h"
+#include "semihost.h"
+
+#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
+#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
+#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
+#define SYST_MASK 0x00FFFFFFu
+#define SYST_ENABLE_CORE_CLOCK 0x5u
+
+#define CALIBRATION_NOPS 50000u
+#define STEPS 3000u
+#define DT_S 0.001
+#define STACK_PAINT 0xA5A5A5A5u
+
+extern uint32_t _stack_limit;
+
+static void counter_start(void)
+{
+    SYST_RVR = SYST_MASK;
+    SYST_CVR = 0u;
+    SYST_CSR = SYST_ENABLE_CORE_CLOCK;
+}
+
+static inline uint32_t ticks_now(void)
+{
+    return SYST_CVR;
+}
+
+/* SysTick counts down; runs must stay below 2^24 ticks. */
+static inline uint32_t ticks_since(uint32_t start)
+{
+    return (start - ticks_now()) & SYST_MASK;
+}
+
+__attribute__((noinline)) static void nop_block(void)
+{
+    __asm volatile(".rept 50000\n\tnop\n\t.endr");
+}
+
+__attribute__((noinline)) static void empty_step(model_state *s, real_t u)
+{
+    __asm volatile("" : : "r"(s), "r"(u) : "memory");
+}
+
+/* Ticks per CALIBRATION_NOPS instructions. */
+static uint32_t calibrate(void)
+{
+    uint32_t t0 = ticks_now();
+    const uint32_t empty = ticks_since(t0);
+    t0 = ticks_now();
+    nop_block();
+    const uint32_t with_nops = ticks_since(t0);
+    /* nop_block also runs its bl and bx lr: two more instructions, small
+     * enough against 50,000 to ignore. */
+    return with_nops - empty;
+}
+
+static model_state state;
+static model_params params;
+
+typedef void (*step_fn)(model_state *, real_t);
+
+static uint32_t run_steps(step_fn step, uint32_t n)
+{
+    const uint32_t t0 = ticks_now();
+    for (uint32_t i = 0u; i < n; ++i) {
+        step(&state, REAL_C(0.0));
+    }
+    return ticks_since(t0);
+}
+
+static uintptr_t stack_pointer(void)
+{
+    uintptr_t sp;
+    __asm volatile("mov %0, sp" : "=r"(sp));
+    return sp;
+}
+
+/* Paint the free stack below the caller's frame; return the painted top. */
+__attribute__((noinline)) static uintptr_t paint_stack(void)
+{
+    uint32_t *top = (uint32_t *)(stack_pointer() - 64u);
+    for (uint32_t *w = &_stack_limit; w < top; ++w) {
+        *w = STACK_PAINT;
+    }
+    return (uintptr_t)top;
+}
+
+static uintptr_t lowest_touched(void)
+{
+    const uint32_t *w = &_stack_limit;
+    while (*w == STACK_PAINT) {
+        ++w;
+    }
+    return (uintptr_t)w;
+}
+
+static int measure(const char *preset, model_integrator integrator, uint32_t calib,
+                   uint32_t *stack_bytes)
+{
+    if (model_preset(preset, &params) != MODEL_OK) {
+        return -1;
+    }
+    /* Release angles of the paper's two initial conditions. */
+    const real_t phi0 = preset[strlen(preset) - 1u] == '1' ? REAL_C(-1.12) : REAL_C(-0.89);
+    if (model_init(&state, &params, DT_S, integrator, phi0) != MODEL_OK) {
+        return -1;
+    }
+    const uint32_t empty = run_steps(empty_step, STEPS);
+    paint_stack();
+    const uintptr_t sp_at_call = stack_pointer();
+    uint32_t worst = 0u;
+    for (uint32_t i = 0u; i < STEPS; ++i) {
+        const uint32_t t0 = ticks_now();
+        model_step(&state, REAL_C(0.0));
+        const uint32_t t = ticks_since(t0);
+        worst = t > worst ? t : worst;
+    }
+    const uintptr_t low = lowest_touched();
+    *stack_bytes = (uint32_t)(sp_at_call - low);
+    if (model_init(&state, &params, DT_S, integrator, phi0) != MODEL_OK) {
+        return -1;
+    }
+    const uint32_t loop = run_steps(model_step, STEPS);
+    semihost_write("board: ");
+    semihost_write(preset);
+    semihost_write(integrator == MODEL_INTEGRATOR_EULER ? " euler" : " rk4");
+    semihost_write(" insns/step mean ");
+    semihost_write_ratio((uint64_t)(loop - empty) * CALIBRATION_NOPS, (uint64_t)calib * STEPS);
+    semihost_write(" max ");
+    semihost_write_ratio((uint64_t)worst * CALIBRATION_NOPS, calib);
+    semihost_write(" stack ");
+    semihost_write_u32(*stack_bytes);
+    semihost_write("\n");
+    return 0;
+}
+
+int bench_main(void)
+{
+    counter_start();
+    const uint32_t calib = calibrate();
+    semihost_write("board: calibration ");
+    semihost_write_u32(CALIBRATION_NOPS);
+    semihost_write(" nops = ");
+    semihost_write_u32(calib);
+    semihost_write(" SysTick ticks (");
+    semihost_write_ratio((uint64_t)calib * 1000u, CALIBRATION_NOPS);
+    semihost_write(" per 1000 instructions)\n");
+    uint32_t worst_stack = 0u;
+    for (uint32_t i = 0u; model_preset_name(i) != NULL; ++i) {
+        for (uint32_t k = 0u; k < 2u; ++k) {
+            uint32_t stack = 0u;
+            const model_integrator integ = k == 0u ? MODEL_INTEGRATOR_EULER : MODEL_INTEGRATOR_RK4;
+            if (measure(model_preset_name(i), integ, calib, &stack) != 0) {
+                semihost_write("board: model_init failed\n");
+                return 1;
+            }
+            worst_stack = stack > worst_stack ? stack : worst_stack;
+        }
+    }
+    semihost_write("board: sizeof(model_state) ");
+    semihost_write_u32((uint32_t)sizeof(model_state));
+    semihost_write(" bytes, delay line ");
+    semihost_write_u32((uint32_t)sizeof(model_delay_line));
+    semihost_write(" bytes (MODEL_DELAY_CAPACITY ");
+    semihost_write_u32(MODEL_DELAY_CAPACITY);
+    semihost_write(")\nboard: measured stack of model_step ");
+    semihost_write_u32(worst_stack);
+    semihost_write(" bytes (painted high-water mark)\n");
+    return 0;
+}

@@ -1,0 +1,53 @@
+#!/bin/sh
+# make bench: run the board image under QEMU, then the host bench with the
+# board's counts, then the memory and identification figures.
+#   bench/run-bench.sh HOST_BENCH ARM_BUILD_DIR
+host_bench=$1
+arm_dir=$2
+elf=$arm_dir/bench_board.elf
+
+echo "machine: $(uname -m), $(sed -n 's/^model name[^:]*: //p' /proc/cpuinfo | head -n 1)," \
+    "$(nproc) cores; $(arm-none-eabi-gcc --version | head -n 1); $(qemu-system-arm --version | head -n 1)"
+
+board_out=
+if command -v qemu-system-arm >/dev/null 2>&1; then
+    # -icount shift=0: 1 ns of virtual time per instruction, deterministic.
+    # Semihosting output goes to a file chardev (it bypasses stdout).
+    out_file=$arm_dir/bench_board.out
+    rm -f "$out_file"
+    timeout 120 qemu-system-arm -M netduinoplus2 -icount shift=0 \
+        -semihosting-config enable=on,target=native,chardev=semihost \
+        -chardev file,id=semihost,path="$out_file" -nographic -monitor none -serial null \
+        -kernel "$elf"
+    status=$?
+    board_out=$(tr -d '\r' < "$out_file")
+    printf '%s\n' "$board_out"
+    [ "$status" -eq 0 ] || echo "board: QEMU run failed (exit status $status)"
+else
+    echo "board: qemu-system-arm not installed: no instruction counts"
+fi
+mean_of() {
+    printf '%s\n' "$board_out" | sed -n "s/^board: poly5_ic1 $1 insns\/step mean \([0-9.]*\).*/\1/p"
+}
+euler=$(mean_of euler)
+rk4=$(mean_of rk4)
+
+"$host_bench" ${euler:+--board-euler $euler} ${rk4:+--board-rk4 $rk4} || exit 1
+
+echo "memory: static worst-case stack of model_step (-fstack-usage, -fcallgraph-info):"
+printf '  '
+awk -v root=model_step -f bench/stack_depth.awk "$arm_dir"/obj/model/*.ci
+if [ -f build/fw/roll.elf ]; then
+    echo "memory: firmware image (arm-none-eabi-size build/fw/roll.elf):"
+    arm-none-eabi-size build/fw/roll.elf
+else
+    echo "memory: build/fw/roll.elf absent: no firmware flash/RAM figures"
+fi
+
+rollsim=build/host/rollsim
+if [ -x "$rollsim" ] && "$rollsim" --help 2>/dev/null | grep -q '^ *identify ' &&
+    "$rollsim" --help 2>/dev/null | grep -q '^ *trace '; then
+    echo "ident: identify and trace exist; timing not wired in yet"
+else
+    echo "ident: rollsim identify/trace absent: no identification wall times"
+fi
