@@ -39,7 +39,7 @@ $(foreach v,$(VARIANTS),$(eval build/$(v)/f64raw/%.o: %.c ; @mkdir -p $$(@D) && 
 
 BENCH_HOST := build/host/bench/bench_host
 bench_host_SRCS := bench/bench_host.c bench/convolution.c bench/release_run.c $(MODEL_SRCS)
-$(eval $(call f64_model_rules,host,release_run,bench/release_run.c $(MODEL_SRCS)))
+$(foreach v,$(VARIANTS),$(eval $(call f64_model_rules,$(v),release_run,bench/release_run.c $(MODEL_SRCS))))
 
 $(BENCH_HOST): $(call objs,host,$(bench_host_SRCS)) build/host/f64model/release_run.o
 	@mkdir -p $(@D)

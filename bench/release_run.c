@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "model.h"
+#include "rmath.h"
 
 #define RELEASE_ENOMEM (-100)
 
@@ -36,4 +37,24 @@ int release_run(const char *preset, double phi0, double dt_s, int integrator, ui
     }
     free(s);
     return err;
+}
+
+int release_evaluate(const char *preset, double phi, double phidot, double x1, release_eval *out)
+{
+    model_params p;
+    const int err = model_preset(preset, &p);
+    if (err != MODEL_OK) {
+        return err;
+    }
+    const real_t sigma = p.rig.sigma0_rad - p.rig.dalpha_rad;
+    model_eval ev;
+    model_evaluate(&p, rm_sin(sigma) / rm_cos(sigma), (real_t)phi, (real_t)phidot, (real_t)x1, &ev);
+    out->alpha_rad = (double)ev.alpha_rad;
+    out->d_rad = (double)ev.d_rad;
+    out->xs_r = (double)ev.xs_r;
+    out->xs_l = (double)ev.xs_l;
+    out->xvb_r = (double)ev.xvb_r;
+    out->xvb_l = (double)ev.xvb_l;
+    out->cl = (double)ev.cl;
+    return MODEL_OK;
 }

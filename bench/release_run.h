@@ -23,4 +23,12 @@ int release_run(const char *preset, double phi0, double dt_s, int integrator, ui
 int release_run_f64(const char *preset, double phi0, double dt_s, int integrator, uint32_t steps,
                     double *phi_out);
 
+/* model_evaluate() of a preset at one state, every output in double. */
+typedef struct {
+    double alpha_rad, d_rad, xs_r, xs_l, xvb_r, xvb_l, cl;
+} release_eval;
+int release_evaluate(const char *preset, double phi, double phidot, double x1, release_eval *out);
+int release_evaluate_f64(const char *preset, double phi, double phidot, double x1,
+                         release_eval *out);
+
 #endif

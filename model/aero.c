@@ -1,6 +1,18 @@
 /*
  * Aerodynamics: angles (7), (9)-(11), static breakdown locations (12)-(18),
  * vortex terms (41)-(42) and the rolling moment (47) or (50).
+ *
+ * The evaluation runs once per control step on the board, so it is written
+ * around one sine/cosine pair (of phi) and two arctangents, from exact
+ * identities (README, "Performance"):
+ *   tan(alpha) = cos(phi) tan(sigma),  tan(d) = sin(phi) tan(sigma);
+ *   sin(alpha) = tan(alpha) / sqrt(1 + tan^2(alpha)), and likewise cos(d),
+ *   sin(d), so sin(Lambda) = sin(lambda0 +- d) by angle addition;
+ *   cos(4 (Lambda - Lambda_e)) from cos(4d), sin(4d) by double angles;
+ *   with D = 4 A E, E = A + G - Gc, eqs. (17)/(18) become
+ *   X_s = 2 - sign(E) sqrt(|E / A|) (both branches, any sign of A).
+ * alpha and d themselves are needed linearly in G: the two arctangents.
+ * The float64 build takes the same route with libm's functions.
  */
 #include "model.h"
 #include "rmath.h"
@@ -10,38 +22,47 @@
 #define LAMBDA_OFFSET (REAL_C(2.65) / REAL_C(57.3))
 #define ALPHA_OFFSET (REAL_C(3.5) / REAL_C(57.3))
 
-/* X_s of one side with sweep Lambda, both branches of eqs. (17)/(18). */
-static real_t static_breakdown(real_t alpha, real_t lambda)
+void model_aero_prepare(const model_params *p, real_t tan_sigma, model_aero_consts *aero)
 {
-    const real_t A = REAL_C(1.1) * rm_sin(alpha) * rm_sin(lambda);
-    const real_t B = REAL_C(4.0) * A;
-    const real_t Gc = REAL_C(0.8) * rm_cos(REAL_C(4.0) * (lambda - LAMBDA_E));
-    const real_t G = REAL_C(5.11) * (lambda + LAMBDA_OFFSET) * (alpha - ALPHA_OFFSET);
-    const real_t C0 = G - B + A;
-    const real_t D = B * B + REAL_C(4.0) * A * (C0 - Gc);
-    const real_t root = rm_sqrt(D >= REAL_C(0.0) ? D : -D);
-    return D >= REAL_C(0.0) ? (B - root) / (REAL_C(2.0) * A) : (B + root) / (REAL_C(2.0) * A);
+    const real_t lambda0 = p->rig.lambda0_rad;
+    real_t s4;
+    real_t c4;
+    rm_sincos(lambda0, &aero->sin_lambda0, &aero->cos_lambda0);
+    rm_sincos(REAL_C(4.0) * (lambda0 - LAMBDA_E), &s4, &c4);
+    aero->tan_sigma = tan_sigma;
+    aero->gc_cos = REAL_C(0.8) * c4;
+    aero->gc_sin = REAL_C(0.8) * s4;
+    aero->lambda_g = lambda0 + LAMBDA_OFFSET;
+    aero->quasi_per_rate = REAL_C(0.91) * p->rig.l_ref_s;
 }
 
+/* X_s of one side from A (eq. 12), G (16) and Gc (13). */
+static inline real_t static_breakdown(real_t A, real_t G, real_t Gc)
+{
+    const real_t E = A + G - Gc;
+    const real_t root = rm_sqrt(E / A >= REAL_C(0.0) ? E / A : -(E / A));
+    return E >= REAL_C(0.0) ? REAL_C(2.0) - root : REAL_C(2.0) + root;
+}
+
+/* e0 + e1 phi + sum_{i=1..N} e_{i+1} (L^i - R^i) by Horner, or eq. (50). */
 static real_t rolling_moment(const model_params *p, real_t phi, real_t xvb_r, real_t xvb_l)
 {
     const real_t *e = p->e;
+    const uint32_t n = p->order;
     if (p->form == MODEL_CL_STATIC) {
-        real_t poly = e[p->order];
-        for (uint32_t i = p->order - 1u; i >= 1u; --i) {
+        real_t poly = e[n];
+        for (uint32_t i = n - 1u; i >= 1u; --i) {
             poly = poly * phi + e[i];
         }
         return e[0] + poly * phi;
     }
-    real_t cl = e[0] + e[1] * phi;
-    real_t pow_l = xvb_l;
-    real_t pow_r = xvb_r;
-    for (uint32_t i = 1u; i <= p->order; ++i) {
-        cl += e[i + 1u] * (pow_l - pow_r);
-        pow_l *= xvb_l;
-        pow_r *= xvb_r;
+    real_t hl = e[n + 1u];
+    real_t hr = e[n + 1u];
+    for (uint32_t i = n; i >= 2u; --i) {
+        hl = hl * xvb_l + e[i];
+        hr = hr * xvb_r + e[i];
     }
-    return cl;
+    return (e[0] + e[1] * phi) + (hl * xvb_l - hr * xvb_r);
 }
 
 static bool outside(const model_range *r, real_t x)
@@ -49,25 +70,51 @@ static bool outside(const model_range *r, real_t x)
     return !(x >= r->min && x <= r->max);
 }
 
-void model_evaluate(const model_params *p, real_t tan_sigma, real_t phi, real_t phidot, real_t x1,
-                    model_eval *out)
+void model_evaluate_prepared(const model_params *p, const model_aero_consts *k, real_t phi,
+                             real_t phidot, real_t x1, model_eval *out)
 {
-    const real_t tan_alpha = rm_cos(phi) * tan_sigma;
+    real_t sin_phi;
+    real_t cos_phi;
+    rm_sincos(phi, &sin_phi, &cos_phi);
+    const real_t tan_alpha = cos_phi * k->tan_sigma;
+    const real_t tan_d = sin_phi * k->tan_sigma;
     const real_t alpha = rm_atan(tan_alpha);
-    const real_t d = rm_atan(tan_sigma * rm_sin(phi));
-    const real_t lambda0 = p->rig.lambda0_rad;
-    const real_t xs_r = static_breakdown(alpha, lambda0 + d);
-    const real_t xs_l = static_breakdown(alpha, lambda0 - d);
+    const real_t d = rm_atan(tan_d);
 
-    const real_t k_q = REAL_C(0.91) / tan_alpha;
-    const real_t a = REAL_C(1.65) / tan_alpha;
-    const real_t quasi = k_q * p->rig.l_ref_s * phidot;
-    const real_t xvb_r = xs_r + xs_r * quasi + a * x1;
-    const real_t xvb_l = xs_l - xs_l * quasi - a * x1;
+    const real_t sin_alpha = tan_alpha / rm_sqrt(REAL_C(1.0) + tan_alpha * tan_alpha);
+    const real_t cos_d = REAL_C(1.0) / rm_sqrt(REAL_C(1.0) + tan_d * tan_d);
+    const real_t sin_d = tan_d * cos_d;
+    /* Lambda_r = lambda0 + d, Lambda_l = lambda0 - d. */
+    const real_t sl0_cd = k->sin_lambda0 * cos_d;
+    const real_t cl0_sd = k->cos_lambda0 * sin_d;
+    const real_t sin_lambda_r = sl0_cd + cl0_sd;
+    const real_t sin_lambda_l = sl0_cd - cl0_sd;
+    /* cos(4 (Lambda - Lambda_e)) = cos(4 beta +- 4 d), beta = lambda0 - Lambda_e. */
+    const real_t sin_2d = REAL_C(2.0) * sin_d * cos_d;
+    const real_t cos_2d = REAL_C(1.0) - REAL_C(2.0) * sin_d * sin_d;
+    const real_t sin_4d = REAL_C(2.0) * sin_2d * cos_2d;
+    const real_t cos_4d = REAL_C(1.0) - REAL_C(2.0) * sin_2d * sin_2d;
+    const real_t gc_even = k->gc_cos * cos_4d;
+    const real_t gc_odd = k->gc_sin * sin_4d;
+
+    const real_t a_scale = REAL_C(1.1) * sin_alpha;
+    const real_t g_scale = REAL_C(5.11) * (alpha - ALPHA_OFFSET);
+    const real_t xs_r = static_breakdown(a_scale * sin_lambda_r, g_scale * (k->lambda_g + d),
+                                         gc_even - gc_odd);
+    const real_t xs_l = static_breakdown(a_scale * sin_lambda_l, g_scale * (k->lambda_g - d),
+                                         gc_even + gc_odd);
+
+    /* k_q = 0.91 / tan(alpha), a = 1.65 / tan(alpha): one reciprocal. */
+    const real_t inv_tan_alpha = REAL_C(1.0) / tan_alpha;
+    const real_t quasi = k->quasi_per_rate * phidot * inv_tan_alpha;
+    const real_t unsteady = REAL_C(1.65) * inv_tan_alpha * x1;
+    const real_t xvb_r = xs_r + xs_r * quasi + unsteady;
+    const real_t xvb_l = xs_l - xs_l * quasi - unsteady;
     const real_t cl = rolling_moment(p, phi, xvb_r, xvb_l);
 
+    /* x * 0 is 0 for finite x and NaN otherwise: one test for three. */
     uint32_t flags = 0u;
-    if (!rm_isfinite(xvb_r) || !rm_isfinite(xvb_l) || !rm_isfinite(cl)) {
+    if (!rm_isfinite(xvb_r * REAL_C(0.0) + xvb_l * REAL_C(0.0) + cl * REAL_C(0.0))) {
         flags |= MODEL_FLAG_NONFINITE;
     }
     if (p->has_envelope) {
@@ -86,4 +133,12 @@ void model_evaluate(const model_params *p, real_t tan_sigma, real_t phi, real_t 
     out->xvb_l = xvb_l;
     out->cl = cl;
     out->flags = flags;
+}
+
+void model_evaluate(const model_params *p, real_t tan_sigma, real_t phi, real_t phidot, real_t x1,
+                    model_eval *out)
+{
+    model_aero_consts k;
+    model_aero_prepare(p, tan_sigma, &k);
+    model_evaluate_prepared(p, &k, phi, phidot, x1, out);
 }

@@ -29,13 +29,17 @@ int model_init(model_state *s, const model_params *p, double dt_s, model_integra
     s->k.inv_I_w = REAL_C(1.0) / r->I_w_kgm2;
     s->k.tan_sigma = rm_sin(sigma) / rm_cos(sigma);
     s->k.delay_steps = (uint32_t)floor(p->T_s / dt_s + 0.5);
+    model_aero_prepare(p, s->k.tan_sigma, &s->k.aero);
+    const model_effects *fx = &p->effects;
+    s->k.has_effect_torque = fx->coulomb_Nm != REAL_C(0.0) || fx->quad_damping_Nms2 != REAL_C(0.0) ||
+                             fx->imbalance_Nm != REAL_C(0.0);
     s->x.x1 = REAL_C(0.0);
     s->x.x2 = REAL_C(0.0);
     s->x.phi = phi0;
     s->x.phidot = REAL_C(0.0);
     s->step = 0u;
     delay_line_reset(&s->history, REAL_C(0.0));
-    model_evaluate(p, s->k.tan_sigma, phi0, REAL_C(0.0), REAL_C(0.0), &s->out);
+    model_evaluate_prepared(p, &s->k.aero, phi0, REAL_C(0.0), REAL_C(0.0), &s->out);
     return MODEL_OK;
 }
 
@@ -48,7 +52,9 @@ void model_derivative(const model_state *s, const model_x *x, real_t p_delayed, 
                       const model_eval *ev, model_x *dx)
 {
     const model_consts *k = &s->k;
-    const real_t torque = u_Nm + model_effect_torque(&s->params->effects, x->phi, x->phidot);
+    const real_t torque =
+        k->has_effect_torque ? u_Nm + model_effect_torque(&s->params->effects, x->phi, x->phidot)
+                             : u_Nm;
     dx->x1 = k->c * x->x2;
     dx->x2 = -k->c * x->x1 + s->params->rig.l_ref_s * x->phidot + p_delayed;
     dx->phi = x->phidot;
@@ -65,7 +71,7 @@ static model_x advance(const model_x *x, real_t h, const model_x *dx)
 
 static void evaluate_at(const model_state *s, const model_x *x, model_eval *ev)
 {
-    model_evaluate(s->params, s->k.tan_sigma, x->phi, x->phidot, x->x1, ev);
+    model_evaluate_prepared(s->params, &s->k.aero, x->phi, x->phidot, x->x1, ev);
 }
 
 static void step_euler(model_state *s, real_t u_Nm)

@@ -130,6 +130,21 @@ typedef struct {
     uint32_t flags;   /* MODEL_FLAG_* */
 } model_eval;
 
+/*
+ * Constants of the aerodynamic evaluation that depend on the rig only,
+ * derived once by model_aero_prepare(), so that an evaluation needs no
+ * transcendental function of a constant (README, "Performance").
+ */
+typedef struct {
+    real_t tan_sigma;      /* tan(sigma0 - dalpha) */
+    real_t sin_lambda0;    /* sin, cos of lambda0: Lambda = lambda0 +- d by */
+    real_t cos_lambda0;    /*   angle addition */
+    real_t gc_cos;         /* 0.8 cos(4 (lambda0 - Lambda_e)), eqs. (13)-(14) */
+    real_t gc_sin;         /* 0.8 sin(4 (lambda0 - Lambda_e)) */
+    real_t lambda_g;       /* lambda0 + 2.65/57.3, eq. (16) */
+    real_t quasi_per_rate; /* 0.91 l_ref: k_q p = quasi_per_rate phidot / tan(alpha) */
+} model_aero_consts;
+
 /* Constants derived once from the parameters and dt by model_init(). */
 typedef struct {
     real_t dt;         /* s */
@@ -139,6 +154,8 @@ typedef struct {
     real_t inv_I_w;    /* 1 / I_w */
     real_t tan_sigma;  /* tan(sigma0 - dalpha) */
     uint32_t delay_steps; /* n = round(T / dt) */
+    model_aero_consts aero; /* for model_evaluate_prepared() */
+    bool has_effect_torque; /* a torque effect is non-zero */
 } model_consts;
 
 /* The four states, in the paper's order. */
@@ -196,6 +213,17 @@ double model_time(const model_state *s);
  */
 void model_evaluate(const model_params *p, real_t tan_sigma, real_t phi, real_t phidot, real_t x1,
                     model_eval *out);
+
+/* Derive the rig-only constants of the evaluation; tan_sigma as above. */
+void model_aero_prepare(const model_params *p, real_t tan_sigma, model_aero_consts *aero);
+
+/*
+ * model_evaluate() with the constants prepared once: the same result, bit
+ * for bit, without recomputing them. The cheap form for every step
+ * (s->k.aero of an initialised model_state).
+ */
+void model_evaluate_prepared(const model_params *p, const model_aero_consts *aero, real_t phi,
+                             real_t phidot, real_t x1, model_eval *out);
 
 /* The torque of the added effects at (phi, phidot), N m. */
 real_t model_effect_torque(const model_effects *fx, real_t phi, real_t phidot);

@@ -7,29 +7,108 @@
  * float32 build gives the same bits on the Cortex-M4F and on x86-64.
  *
  * Error against the float64 functions (tests/test_rmath.c measures it):
- *   rm_sin, rm_cos  |err| <= 2.4e-7 for |x| <= 8
- *   rm_atan         |err| <= 2.4e-7 for all finite x
+ *   rm_sin, rm_cos, rm_sincos  |err| <= 2.4e-7 for |x| <= 8
+ *   rm_atan                    |err| <= 2.4e-7 for all finite x
  * The float64 build forwards to the C library: it is the reference.
+ *
+ * The kernels are inline: the evaluation calls them once per step on the
+ * board, where a call costs as much as the polynomial.
  *
  * Context: pure functions, callable from any context that may use the FPU.
  */
 #ifndef MODEL_RMATH_H
 #define MODEL_RMATH_H
 
+#include <math.h>
+#include <stdint.h>
+
 #include "real.h"
 
 #ifdef MODEL_REAL_DOUBLE
-#include <math.h>
 static inline real_t rm_sin(real_t x) { return sin(x); }
 static inline real_t rm_cos(real_t x) { return cos(x); }
+static inline void rm_sincos(real_t x, real_t *s, real_t *c)
+{
+    *s = sin(x);
+    *c = cos(x);
+}
 static inline real_t rm_atan(real_t x) { return atan(x); }
 static inline real_t rm_sqrt(real_t x) { return sqrt(x); }
 static inline int rm_isfinite(real_t x) { return isfinite(x); }
 #else
-#include <math.h>
-real_t rm_sin(real_t x);
-real_t rm_cos(real_t x);
-real_t rm_atan(real_t x);
+
+/* pi/2 = RM_PIO2_HI + RM_PIO2_MID + RM_PIO2_LO (Cody-Waite); the first two
+ * have few enough significant bits that k * RM_PIO2_HI and k * RM_PIO2_MID
+ * are exact for |k| < 2^9, so the reduced argument is exact to float
+ * precision for |x| up to about 800. */
+#define RM_PIO2_HI  1.5703125f
+#define RM_PIO2_MID 4.8375129699707031e-4f
+#define RM_PIO2_LO  7.5497899548918821e-8f
+#define RM_TWO_OVER_PI 0.63661977236758134f
+/* Adding and subtracting 1.5 * 2^23 rounds a float of magnitude below 2^22
+ * to the nearest integer (ties to even) in two exact IEEE operations. */
+#define RM_ROUND_MAGIC 12582912.0f
+
+/* Minimax polynomials on |r| <= pi/4: degree 7 (sin) and 8 (cos). */
+static inline float rm_sin_kernel(float r)
+{
+    const float z = r * r;
+    return r + r * z * (-1.6666654611e-1f + z * (8.3321608736e-3f + z * -1.9515295891e-4f));
+}
+
+static inline float rm_cos_kernel(float r)
+{
+    const float z = r * r;
+    return 1.0f - 0.5f * z +
+           z * z * (4.166664568298827e-2f + z * (-1.388731625493765e-3f + z * 2.443315711809948e-5f));
+}
+
+/* sin and cos of x from one reduction by the nearest multiple k of pi/2. */
+static inline void rm_sincos(float x, float *s, float *c)
+{
+    const float kf = (x * RM_TWO_OVER_PI + RM_ROUND_MAGIC) - RM_ROUND_MAGIC;
+    const float r = ((x - kf * RM_PIO2_HI) - kf * RM_PIO2_MID) - kf * RM_PIO2_LO;
+    const uint32_t quadrant = (uint32_t)(int32_t)kf;
+    const float sr = rm_sin_kernel(r);
+    const float cr = rm_cos_kernel(r);
+    const float sv = (quadrant & 1u) != 0u ? cr : sr;
+    const float cv = (quadrant & 1u) != 0u ? sr : cr;
+    *s = (quadrant & 2u) != 0u ? -sv : sv;
+    *c = ((quadrant + 1u) & 2u) != 0u ? -cv : cv;
+}
+
+float rm_sin(float x);
+float rm_cos(float x);
+
+#define RM_TAN_3PI_8 2.414213562373095f
+#define RM_TAN_PI_8  0.4142135623730950f
+#define RM_PI_2      1.5707963267948966f
+#define RM_PI_4      0.7853981633974483f
+
+/* Reduction by atan(x) = pi/2 - atan(1/x) and atan(x) = pi/4 +
+ * atan((x - 1)/(x + 1)) to |r| <= tan(pi/8), then an odd minimax
+ * polynomial of degree 9. */
+static inline float rm_atan(float x)
+{
+    const float ax = x < 0.0f ? -x : x;
+    float base;
+    float r;
+    if (ax > RM_TAN_3PI_8) {
+        base = RM_PI_2;
+        r = -1.0f / ax;
+    } else if (ax > RM_TAN_PI_8) {
+        base = RM_PI_4;
+        r = (ax - 1.0f) / (ax + 1.0f);
+    } else {
+        base = 0.0f;
+        r = ax;
+    }
+    const float z = r * r;
+    const float y = base + (((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z -
+                            3.33329491539e-1f) * z * r + r;
+    return x < 0.0f ? -y : y;
+}
+
 /* sqrtf is correctly rounded by IEEE 754; with -fno-math-errno it is one
  * VSQRT.F32 on the M4F and one SQRTSS on x86-64. */
 static inline real_t rm_sqrt(real_t x) { return sqrtf(x); }
