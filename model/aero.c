@@ -34,13 +34,14 @@ void model_aero_prepare(const model_params *p, real_t tan_sigma, model_aero_cons
     aero->gc_sin = REAL_C(0.8) * s4;
     aero->lambda_g = lambda0 + LAMBDA_OFFSET;
     aero->quasi_per_rate = REAL_C(0.91) * p->rig.l_ref_s;
+    aero->small_tan_sigma = tan_sigma <= RM_ATAN_SMALL_MAX && tan_sigma >= -RM_ATAN_SMALL_MAX;
 }
 
 /* X_s of one side from A (eq. 12), G (16) and Gc (13). */
 static inline real_t static_breakdown(real_t A, real_t G, real_t Gc)
 {
     const real_t E = A + G - Gc;
-    const real_t root = rm_sqrt(E / A >= REAL_C(0.0) ? E / A : -(E / A));
+    const real_t root = rm_sqrt(rm_fabs(E / A));
     return E >= REAL_C(0.0) ? REAL_C(2.0) - root : REAL_C(2.0) + root;
 }
 
@@ -58,10 +59,21 @@ static real_t rolling_moment(const model_params *p, real_t phi, real_t xvb_r, re
     }
     real_t hl = e[n + 1u];
     real_t hr = e[n + 1u];
-    for (uint32_t i = n; i >= 2u; --i) {
-        hl = hl * xvb_l + e[i];
-        hr = hr * xvb_r + e[i];
+    /* Horner from e[n] down to e[2], unrolled: a loop costs the board
+     * three instructions per order in counting and branching alone. */
+#define HORNER_STEP(i)                \
+    hl = hl * xvb_l + e[i];           \
+    hr = hr * xvb_r + e[i]
+    switch (n) {
+    case 7u: HORNER_STEP(7u); /* fall through */
+    case 6u: HORNER_STEP(6u); /* fall through */
+    case 5u: HORNER_STEP(5u); /* fall through */
+    case 4u: HORNER_STEP(4u); /* fall through */
+    case 3u: HORNER_STEP(3u); /* fall through */
+    case 2u: HORNER_STEP(2u); /* fall through */
+    default: break;
     }
+#undef HORNER_STEP
     return (e[0] + e[1] * phi) + (hl * xvb_l - hr * xvb_r);
 }
 
@@ -78,8 +90,15 @@ void model_evaluate_prepared(const model_params *p, const model_aero_consts *k, 
     rm_sincos(phi, &sin_phi, &cos_phi);
     const real_t tan_alpha = cos_phi * k->tan_sigma;
     const real_t tan_d = sin_phi * k->tan_sigma;
-    const real_t alpha = rm_atan(tan_alpha);
-    const real_t d = rm_atan(tan_d);
+    real_t alpha;
+    real_t d;
+    if (k->small_tan_sigma) {
+        alpha = rm_atan_small(tan_alpha);
+        d = rm_atan_small(tan_d);
+    } else {
+        alpha = rm_atan(tan_alpha);
+        d = rm_atan(tan_d);
+    }
 
     const real_t sin_alpha = tan_alpha / rm_sqrt(REAL_C(1.0) + tan_alpha * tan_alpha);
     const real_t cos_d = REAL_C(1.0) / rm_sqrt(REAL_C(1.0) + tan_d * tan_d);
@@ -112,9 +131,11 @@ void model_evaluate_prepared(const model_params *p, const model_aero_consts *k, 
     const real_t xvb_l = xs_l - xs_l * quasi - unsteady;
     const real_t cl = rolling_moment(p, phi, xvb_r, xvb_l);
 
-    /* x * 0 is 0 for finite x and NaN otherwise: one test for three. */
+    /* In the vortex form a non-finite X_vb makes C_l non-finite (an inf
+     * times a coefficient is inf, or NaN when it is 0), so C_l alone tells. */
     uint32_t flags = 0u;
-    if (!rm_isfinite(xvb_r * REAL_C(0.0) + xvb_l * REAL_C(0.0) + cl * REAL_C(0.0))) {
+    if (!rm_isfinite(cl) ||
+        (p->form == MODEL_CL_STATIC && !(rm_isfinite(xvb_r) && rm_isfinite(xvb_l)))) {
         flags |= MODEL_FLAG_NONFINITE;
     }
     if (p->has_envelope) {

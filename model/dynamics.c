@@ -48,8 +48,9 @@ double model_time(const model_state *s)
     return (double)s->step * (double)s->k.dt;
 }
 
-void model_derivative(const model_state *s, const model_x *x, real_t p_delayed, real_t u_Nm,
-                      const model_eval *ev, model_x *dx)
+/* The state equations (43), inline for step_euler(). */
+static inline void derivative(const model_state *s, const model_x *x, real_t p_delayed, real_t u_Nm,
+                              real_t cl, model_x *dx)
 {
     const model_consts *k = &s->k;
     const real_t torque =
@@ -58,7 +59,13 @@ void model_derivative(const model_state *s, const model_x *x, real_t p_delayed, 
     dx->x1 = k->c * x->x2;
     dx->x2 = -k->c * x->x1 + s->params->rig.l_ref_s * x->phidot + p_delayed;
     dx->phi = x->phidot;
-    dx->phidot = k->Q * ev->cl - k->b * x->phidot + torque * k->inv_I_w;
+    dx->phidot = k->Q * cl - k->b * x->phidot + torque * k->inv_I_w;
+}
+
+void model_derivative(const model_state *s, const model_x *x, real_t p_delayed, real_t u_Nm,
+                      const model_eval *ev, model_x *dx)
+{
+    derivative(s, x, p_delayed, u_Nm, ev->cl, dx);
 }
 
 /* x + h dx */
@@ -78,7 +85,7 @@ static void step_euler(model_state *s, real_t u_Nm)
 {
     const real_t p_delayed = delay_line_at(&s->history, s->k.delay_steps);
     model_x dx;
-    model_derivative(s, &s->x, p_delayed, u_Nm, &s->out, &dx);
+    derivative(s, &s->x, p_delayed, u_Nm, s->out.cl, &dx);
     s->x = advance(&s->x, s->k.dt, &dx);
 }
 
@@ -87,7 +94,8 @@ static void step_euler(model_state *s, real_t u_Nm)
  * midway between two stored samples; the four-point cubic through the
  * samples around it keeps the interpolation error O(dt^4).
  */
-static void step_rk4(model_state *s, real_t u_Nm)
+/* Not inlined: its frame would otherwise be paid by every Euler step. */
+__attribute__((noinline)) static void step_rk4(model_state *s, real_t u_Nm)
 {
     const uint32_t n = s->k.delay_steps;
     const model_delay_line *h = &s->history;

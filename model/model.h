@@ -143,6 +143,8 @@ typedef struct {
     real_t gc_sin;         /* 0.8 sin(4 (lambda0 - Lambda_e)) */
     real_t lambda_g;       /* lambda0 + 2.65/57.3, eq. (16) */
     real_t quasi_per_rate; /* 0.91 l_ref: k_q p = quasi_per_rate phidot / tan(alpha) */
+    bool small_tan_sigma;  /* tan_sigma <= RM_ATAN_SMALL_MAX (rmath.h), so
+                              |tan(alpha)|, |tan(d)| are too: no reduction */
 } model_aero_consts;
 
 /* Constants derived once from the parameters and dt by model_init(). */

@@ -9,6 +9,7 @@
  * Error against the float64 functions (tests/test_rmath.c measures it):
  *   rm_sin, rm_cos, rm_sincos  |err| <= 2.4e-7 for |x| <= 8
  *   rm_atan                    |err| <= 2.4e-7 for all finite x
+ *   rm_atan_small              |err| <= 6e-8 for |x| <= RM_ATAN_SMALL_MAX
  * The float64 build forwards to the C library: it is the reference.
  *
  * The kernels are inline: the evaluation calls them once per step on the
@@ -33,8 +34,11 @@ static inline void rm_sincos(real_t x, real_t *s, real_t *c)
     *c = cos(x);
 }
 static inline real_t rm_atan(real_t x) { return atan(x); }
+#define RM_ATAN_SMALL_MAX 0.5
+static inline real_t rm_atan_small(real_t x) { return atan(x); }
 static inline real_t rm_sqrt(real_t x) { return sqrt(x); }
 static inline int rm_isfinite(real_t x) { return isfinite(x); }
+static inline real_t rm_fabs(real_t x) { return fabs(x); }
 #else
 
 /* pi/2 = RM_PIO2_HI + RM_PIO2_MID + RM_PIO2_LO (Cody-Waite); the first two
@@ -48,6 +52,9 @@ static inline int rm_isfinite(real_t x) { return isfinite(x); }
 /* Adding and subtracting 1.5 * 2^23 rounds a float of magnitude below 2^22
  * to the nearest integer (ties to even) in two exact IEEE operations. */
 #define RM_ROUND_MAGIC 12582912.0f
+
+/* Exact (a sign-bit operation): one VABS.F32. */
+static inline float rm_fabs_f(float x) { return fabsf(x); }
 
 /* Minimax polynomials on |r| <= pi/4: degree 7 (sin) and 8 (cos). */
 static inline float rm_sin_kernel(float r)
@@ -64,7 +71,7 @@ static inline float rm_cos_kernel(float r)
 }
 
 /* sin and cos of x from one reduction by the nearest multiple k of pi/2. */
-static inline void rm_sincos(float x, float *s, float *c)
+static inline void rm_sincos_reduced(float x, float *s, float *c)
 {
     const float kf = (x * RM_TWO_OVER_PI + RM_ROUND_MAGIC) - RM_ROUND_MAGIC;
     const float r = ((x - kf * RM_PIO2_HI) - kf * RM_PIO2_MID) - kf * RM_PIO2_LO;
@@ -75,6 +82,35 @@ static inline void rm_sincos(float x, float *s, float *c)
     const float cv = (quadrant & 1u) != 0u ? sr : cr;
     *s = (quadrant & 2u) != 0u ? -sv : sv;
     *c = ((quadrant + 1u) & 2u) != 0u ? -cv : cv;
+}
+
+/* sin and cos of i/8, i = -RM_SINCOS_HALF .. RM_SINCOS_HALF, rounded once
+ * to float (bench/gen_sincos_table.c): row i + RM_SINCOS_HALF. */
+#define RM_SINCOS_HALF 32
+#define RM_SINCOS_TABLE_MAX 4.0f
+extern const float rm_sincos_table[2 * RM_SINCOS_HALF + 1][2];
+
+/*
+ * sin and cos of x. For |x| <= 4 (every roll angle of the rig): x = i/8 +
+ * delta, |delta| <= 1/16, exactly (Sterbenz), then angle addition with the
+ * tabulated sin, cos of i/8 and short series of delta (truncation below
+ * 1e-8): a third of the instructions of the reduction. Otherwise
+ * rm_sincos_reduced().
+ */
+static inline void rm_sincos(float x, float *s, float *c)
+{
+    if (!(rm_fabs_f(x) <= RM_SINCOS_TABLE_MAX)) {
+        rm_sincos_reduced(x, s, c);
+        return;
+    }
+    const float kf = (x * 8.0f + RM_ROUND_MAGIC) - RM_ROUND_MAGIC;
+    const float delta = x - kf * 0.125f;
+    const float z = delta * delta;
+    const float sin_delta = delta + delta * z * -1.6666666667e-1f;
+    const float cos_delta = 1.0f - z * (0.5f - z * 4.1666666667e-2f);
+    const float *row = rm_sincos_table[(int32_t)kf + RM_SINCOS_HALF];
+    *s = row[0] * cos_delta + row[1] * sin_delta;
+    *c = row[1] * cos_delta - row[0] * sin_delta;
 }
 
 float rm_sin(float x);
@@ -109,10 +145,23 @@ static inline float rm_atan(float x)
     return x < 0.0f ? -y : y;
 }
 
+/* Largest |x| for rm_atan_small(). */
+#define RM_ATAN_SMALL_MAX 0.5f
+
+/* atan(x) for |x| <= RM_ATAN_SMALL_MAX, |err| <= 6e-8: an odd minimax
+ * polynomial of degree 9 (bench/fit_atan.c), no reduction, no branch. */
+static inline float rm_atan_small(float x)
+{
+    const float z = x * x;
+    return x + x * z * (-3.3331122994e-1f + z * (1.9925051928e-1f +
+                                                   z * (-1.3425512612e-1f + z * 6.8523049355e-2f)));
+}
+
 /* sqrtf is correctly rounded by IEEE 754; with -fno-math-errno it is one
  * VSQRT.F32 on the M4F and one SQRTSS on x86-64. */
 static inline real_t rm_sqrt(real_t x) { return sqrtf(x); }
 static inline int rm_isfinite(real_t x) { return isfinite(x); }
+static inline real_t rm_fabs(real_t x) { return rm_fabs_f(x); }
 #endif
 
 #endif

@@ -135,12 +135,31 @@ static int measure(const char *preset, model_integrator integrator, uint32_t cal
         return -1;
     }
     const uint32_t loop = run_steps(model_step, STEPS);
+    /* The evaluation alone, at the states of the same release: each call
+     * timed, less the mean cost of an empty timed pair. */
+    if (model_init(&state, &params, DT_S, integrator, phi0) != MODEL_OK) {
+        return -1;
+    }
+    uint32_t pair = 0u;
+    uint32_t eval = 0u;
+    model_eval scratch;
+    for (uint32_t i = 0u; i < STEPS; ++i) {
+        uint32_t t0 = ticks_now();
+        pair += ticks_since(t0);
+        t0 = ticks_now();
+        model_evaluate_prepared(&params, &state.k.aero, state.x.phi, state.x.phidot, state.x.x1,
+                                &scratch);
+        eval += ticks_since(t0);
+        model_step(&state, REAL_C(0.0));
+    }
     semihost_write("board: ");
     semihost_write(preset);
     semihost_write(integrator == MODEL_INTEGRATOR_EULER ? " euler" : " rk4");
     semihost_write(" insns/step mean ");
     semihost_write_ratio((uint64_t)(loop - empty) * CALIBRATION_NOPS, (uint64_t)calib * STEPS);
-    semihost_write(" max ");
+    semihost_write(" (evaluation alone ");
+    semihost_write_ratio((uint64_t)(eval - pair) * CALIBRATION_NOPS, (uint64_t)calib * STEPS);
+    semihost_write(") max ");
     semihost_write_ratio((uint64_t)worst * CALIBRATION_NOPS, calib);
     semihost_write(" stack ");
     semihost_write_u32(*stack_bytes);
