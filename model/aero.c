@@ -25,22 +25,26 @@
 void model_aero_prepare(const model_params *p, real_t tan_sigma, model_aero_consts *aero)
 {
     const real_t lambda0 = p->rig.lambda0_rad;
+    real_t s0;
+    real_t c0;
     real_t s4;
     real_t c4;
-    rm_sincos(lambda0, &aero->sin_lambda0, &aero->cos_lambda0);
+    rm_sincos(lambda0, &s0, &c0);
     rm_sincos(REAL_C(4.0) * (lambda0 - LAMBDA_E), &s4, &c4);
     aero->tan_sigma = tan_sigma;
-    aero->gc_cos = REAL_C(0.8) * c4;
-    aero->gc_sin = REAL_C(0.8) * s4;
+    aero->a_sin_lambda0 = (REAL_C(1.1) / REAL_C(5.11)) * s0;
+    aero->a_cos_lambda0 = (REAL_C(1.1) / REAL_C(5.11)) * c0;
+    aero->gc_cos = (REAL_C(0.8) / REAL_C(5.11)) * c4;
+    aero->gc_sin = (REAL_C(0.8) / REAL_C(5.11)) * s4;
     aero->lambda_g = lambda0 + LAMBDA_OFFSET;
     aero->quasi_per_rate = REAL_C(0.91) * p->rig.l_ref_s;
     aero->small_tan_sigma = tan_sigma <= RM_ATAN_SMALL_MAX && tan_sigma >= -RM_ATAN_SMALL_MAX;
 }
 
-/* X_s of one side from A (eq. 12), G (16) and Gc (13). */
-static inline real_t static_breakdown(real_t A, real_t G, real_t Gc)
+/* X_s of one side from A (eq. 12) and E = A + G - Gc, or both scaled by one
+ * positive factor. */
+static inline real_t static_breakdown(real_t A, real_t E)
 {
-    const real_t E = A + G - Gc;
     const real_t root = rm_sqrt(rm_fabs(E / A));
     return E >= REAL_C(0.0) ? REAL_C(2.0) - root : REAL_C(2.0) + root;
 }
@@ -87,41 +91,49 @@ void model_evaluate_prepared(const model_params *p, const model_aero_consts *k, 
 {
     real_t sin_phi;
     real_t cos_phi;
-    rm_sincos(phi, &sin_phi, &cos_phi);
-    const real_t tan_alpha = cos_phi * k->tan_sigma;
-    const real_t tan_d = sin_phi * k->tan_sigma;
     real_t alpha;
     real_t d;
-    if (k->small_tan_sigma) {
+    real_t tan_alpha;
+    real_t tan_d;
+    if (__builtin_expect(k->small_tan_sigma && rm_fabs(phi) <= RM_SINCOS_TABLE_MAX, 1)) {
+        rm_sincos_small(phi, &sin_phi, &cos_phi);
+        tan_alpha = cos_phi * k->tan_sigma;
+        tan_d = sin_phi * k->tan_sigma;
         alpha = rm_atan_small(tan_alpha);
         d = rm_atan_small(tan_d);
     } else {
+        rm_sincos(phi, &sin_phi, &cos_phi);
+        tan_alpha = cos_phi * k->tan_sigma;
+        tan_d = sin_phi * k->tan_sigma;
         alpha = rm_atan(tan_alpha);
         d = rm_atan(tan_d);
     }
 
-    const real_t sin_alpha = tan_alpha / rm_sqrt(REAL_C(1.0) + tan_alpha * tan_alpha);
-    const real_t cos_d = REAL_C(1.0) / rm_sqrt(REAL_C(1.0) + tan_d * tan_d);
-    const real_t sin_d = tan_d * cos_d;
-    /* Lambda_r = lambda0 + d, Lambda_l = lambda0 - d. */
-    const real_t sl0_cd = k->sin_lambda0 * cos_d;
-    const real_t cl0_sd = k->cos_lambda0 * sin_d;
-    const real_t sin_lambda_r = sl0_cd + cl0_sd;
-    const real_t sin_lambda_l = sl0_cd - cl0_sd;
-    /* cos(4 (Lambda - Lambda_e)) = cos(4 beta +- 4 d), beta = lambda0 - Lambda_e. */
-    const real_t sin_2d = REAL_C(2.0) * sin_d * cos_d;
-    const real_t cos_2d = REAL_C(1.0) - REAL_C(2.0) * sin_d * sin_d;
-    const real_t sin_4d = REAL_C(2.0) * sin_2d * cos_2d;
-    const real_t cos_4d = REAL_C(1.0) - REAL_C(2.0) * sin_2d * sin_2d;
-    const real_t gc_even = k->gc_cos * cos_4d;
-    const real_t gc_odd = k->gc_sin * sin_4d;
-
-    const real_t a_scale = REAL_C(1.1) * sin_alpha;
-    const real_t g_scale = REAL_C(5.11) * (alpha - ALPHA_OFFSET);
-    const real_t xs_r = static_breakdown(a_scale * sin_lambda_r, g_scale * (k->lambda_g + d),
-                                         gc_even - gc_odd);
-    const real_t xs_l = static_breakdown(a_scale * sin_lambda_l, g_scale * (k->lambda_g - d),
-                                         gc_even + gc_odd);
+    /* A, G, Gc all divided by 5.11 (model_aero_prepare): E / A and the
+     * sign of E are unchanged, and G needs no multiplication by 5.11. */
+    const real_t sec2_d = REAL_C(1.0) + tan_d * tan_d;
+    /* sin(alpha) cos(d) = tan(alpha) / sqrt((1 + tan^2 alpha)(1 + tan^2 d)) */
+    const real_t sa_cd =
+        tan_alpha / rm_sqrt((REAL_C(1.0) + tan_alpha * tan_alpha) * sec2_d);
+    /* 1.1 sin(alpha) sin(lambda0 +- d) = sin(alpha) cos(d) (a_sin +- a_cos tan(d)). */
+    const real_t a_even = sa_cd * k->a_sin_lambda0;
+    const real_t a_odd = sa_cd * (k->a_cos_lambda0 * tan_d);
+    /* cos(4 (Lambda - Lambda_e)) = cos(4 beta +- 4 d), beta = lambda0 -
+     * Lambda_e, with cos(2d) = (2 - sec^2 d) cos^2 d, sin(2d) = 2 tan(d)
+     * cos^2 d and the double angles once more. */
+    const real_t cos2_d = REAL_C(1.0) / sec2_d;
+    const real_t cos_2d = (REAL_C(2.0) - sec2_d) * cos2_d;
+    const real_t sin_2d = (tan_d + tan_d) * cos2_d;
+    const real_t twice_sin_2d = sin_2d + sin_2d;
+    const real_t cos_4d = REAL_C(1.0) - twice_sin_2d * sin_2d;
+    const real_t sin_4d = twice_sin_2d * cos_2d;
+    /* E = A + G - Gc, split into the parts even and odd in d:
+     * E_r = E_even + E_odd, E_l = E_even - E_odd. */
+    const real_t g_alpha = alpha - ALPHA_OFFSET;
+    const real_t e_even = (a_even + g_alpha * k->lambda_g) - k->gc_cos * cos_4d;
+    const real_t e_odd = (a_odd + g_alpha * d) + k->gc_sin * sin_4d;
+    const real_t xs_r = static_breakdown(a_even + a_odd, e_even + e_odd);
+    const real_t xs_l = static_breakdown(a_even - a_odd, e_even - e_odd);
 
     /* k_q = 0.91 / tan(alpha), a = 1.65 / tan(alpha): one reciprocal. */
     const real_t inv_tan_alpha = REAL_C(1.0) / tan_alpha;
@@ -132,9 +144,10 @@ void model_evaluate_prepared(const model_params *p, const model_aero_consts *k, 
     const real_t cl = rolling_moment(p, phi, xvb_r, xvb_l);
 
     /* In the vortex form a non-finite X_vb makes C_l non-finite (an inf
-     * times a coefficient is inf, or NaN when it is 0), so C_l alone tells. */
+     * times a coefficient is inf, or NaN when it is 0), so C_l alone tells;
+     * cl - cl is 0 exactly when cl is finite. */
     uint32_t flags = 0u;
-    if (!rm_isfinite(cl) ||
+    if (!(cl - cl == REAL_C(0.0)) ||
         (p->form == MODEL_CL_STATIC && !(rm_isfinite(xvb_r) && rm_isfinite(xvb_l)))) {
         flags |= MODEL_FLAG_NONFINITE;
     }

@@ -137,10 +137,10 @@ typedef struct {
  */
 typedef struct {
     real_t tan_sigma;      /* tan(sigma0 - dalpha) */
-    real_t sin_lambda0;    /* sin, cos of lambda0: Lambda = lambda0 +- d by */
-    real_t cos_lambda0;    /*   angle addition */
-    real_t gc_cos;         /* 0.8 cos(4 (lambda0 - Lambda_e)), eqs. (13)-(14) */
-    real_t gc_sin;         /* 0.8 sin(4 (lambda0 - Lambda_e)) */
+    real_t a_sin_lambda0;  /* (1.1 / 5.11) sin, cos of lambda0: sin(Lambda), */
+    real_t a_cos_lambda0;  /*   Lambda = lambda0 +- d, by angle addition */
+    real_t gc_cos;         /* (0.8 / 5.11) cos(4 (lambda0 - Lambda_e)), eqs. (13)-(14) */
+    real_t gc_sin;         /* (0.8 / 5.11) sin(4 (lambda0 - Lambda_e)) */
     real_t lambda_g;       /* lambda0 + 2.65/57.3, eq. (16) */
     real_t quasi_per_rate; /* 0.91 l_ref: k_q p = quasi_per_rate phidot / tan(alpha) */
     bool small_tan_sigma;  /* tan_sigma <= RM_ATAN_SMALL_MAX (rmath.h), so

@@ -7,7 +7,8 @@
  * float32 build gives the same bits on the Cortex-M4F and on x86-64.
  *
  * Error against the float64 functions (tests/test_rmath.c measures it):
- *   rm_sin, rm_cos, rm_sincos  |err| <= 2.4e-7 for |x| <= 8
+ *   rm_sin, rm_cos, rm_sincos  |err| <= 2.4e-7 for |x| <= 8 (NaN past 800)
+ *   rm_sincos_small            the same, for |x| <= RM_SINCOS_TABLE_MAX
  *   rm_atan                    |err| <= 2.4e-7 for all finite x
  *   rm_atan_small              |err| <= 6e-8 for |x| <= RM_ATAN_SMALL_MAX
  * The float64 build forwards to the C library: it is the reference.
@@ -33,6 +34,8 @@ static inline void rm_sincos(real_t x, real_t *s, real_t *c)
     *s = sin(x);
     *c = cos(x);
 }
+static inline void rm_sincos_small(real_t x, real_t *s, real_t *c) { rm_sincos(x, s, c); }
+#define RM_SINCOS_TABLE_MAX 4.0
 static inline real_t rm_atan(real_t x) { return atan(x); }
 #define RM_ATAN_SMALL_MAX 0.5
 static inline real_t rm_atan_small(real_t x) { return atan(x); }
@@ -49,6 +52,8 @@ static inline real_t rm_fabs(real_t x) { return fabs(x); }
 #define RM_PIO2_MID 4.8375129699707031e-4f
 #define RM_PIO2_LO  7.5497899548918821e-8f
 #define RM_TWO_OVER_PI 0.63661977236758134f
+/* Beyond this rm_sincos_reduced() returns NaN (k would leave the exact range). */
+#define RM_SINCOS_REDUCED_MAX 800.0f
 /* Adding and subtracting 1.5 * 2^23 rounds a float of magnitude below 2^22
  * to the nearest integer (ties to even) in two exact IEEE operations. */
 #define RM_ROUND_MAGIC 12582912.0f
@@ -71,8 +76,16 @@ static inline float rm_cos_kernel(float r)
 }
 
 /* sin and cos of x from one reduction by the nearest multiple k of pi/2. */
-static inline void rm_sincos_reduced(float x, float *s, float *c)
+/* Inline in every caller: a call would give the caller a frame. */
+#define RM_INLINE static inline __attribute__((always_inline))
+
+RM_INLINE void rm_sincos_reduced(float x, float *s, float *c)
 {
+    if (!(rm_fabs_f(x) <= RM_SINCOS_REDUCED_MAX)) {
+        *s = (x - x) / (x - x); /* NaN, without an out-of-range conversion */
+        *c = *s;
+        return;
+    }
     const float kf = (x * RM_TWO_OVER_PI + RM_ROUND_MAGIC) - RM_ROUND_MAGIC;
     const float r = ((x - kf * RM_PIO2_HI) - kf * RM_PIO2_MID) - kf * RM_PIO2_LO;
     const uint32_t quadrant = (uint32_t)(int32_t)kf;
@@ -84,33 +97,40 @@ static inline void rm_sincos_reduced(float x, float *s, float *c)
     *c = ((quadrant + 1u) & 2u) != 0u ? -cv : cv;
 }
 
-/* sin and cos of i/8, i = -RM_SINCOS_HALF .. RM_SINCOS_HALF, rounded once
- * to float (bench/gen_sincos_table.c): row i + RM_SINCOS_HALF. */
-#define RM_SINCOS_HALF 32
+/* sin and cos of i/32, i = -RM_SINCOS_HALF .. RM_SINCOS_HALF, rounded once
+ * to float (bench/gen_sincos_table.c): row i + RM_SINCOS_HALF, 2 KiB of
+ * flash. */
+#define RM_SINCOS_HALF 128
 #define RM_SINCOS_TABLE_MAX 4.0f
 extern const float rm_sincos_table[2 * RM_SINCOS_HALF + 1][2];
 
 /*
- * sin and cos of x. For |x| <= 4 (every roll angle of the rig): x = i/8 +
- * delta, |delta| <= 1/16, exactly (Sterbenz), then angle addition with the
- * tabulated sin, cos of i/8 and short series of delta (truncation below
- * 1e-8): a third of the instructions of the reduction. Otherwise
- * rm_sincos_reduced().
+ * sin and cos of x for |x| <= RM_SINCOS_TABLE_MAX (every roll angle of the
+ * rig): x = i/32 + delta, |delta| <= 1/64, exactly (Sterbenz), then angle
+ * addition with the tabulated sin, cos of i/32 and the series
+ * delta - delta^3/6, 1 - delta^2/2 (truncation below 3e-9): a third of the
+ * instructions of a reduction by pi/2.
  */
-static inline void rm_sincos(float x, float *s, float *c)
+static inline void rm_sincos_small(float x, float *s, float *c)
 {
-    if (!(rm_fabs_f(x) <= RM_SINCOS_TABLE_MAX)) {
-        rm_sincos_reduced(x, s, c);
-        return;
-    }
-    const float kf = (x * 8.0f + RM_ROUND_MAGIC) - RM_ROUND_MAGIC;
-    const float delta = x - kf * 0.125f;
+    const float kf = (x * 32.0f + RM_ROUND_MAGIC) - RM_ROUND_MAGIC;
+    const float delta = x - kf * 0.03125f;
     const float z = delta * delta;
     const float sin_delta = delta + delta * z * -1.6666666667e-1f;
-    const float cos_delta = 1.0f - z * (0.5f - z * 4.1666666667e-2f);
+    const float cos_delta = 1.0f - 0.5f * z;
     const float *row = rm_sincos_table[(int32_t)kf + RM_SINCOS_HALF];
     *s = row[0] * cos_delta + row[1] * sin_delta;
     *c = row[1] * cos_delta - row[0] * sin_delta;
+}
+
+/* sin and cos of any x: rm_sincos_small() where it applies. */
+static inline void rm_sincos(float x, float *s, float *c)
+{
+    if (rm_fabs_f(x) <= RM_SINCOS_TABLE_MAX) {
+        rm_sincos_small(x, s, c);
+    } else {
+        rm_sincos_reduced(x, s, c);
+    }
 }
 
 float rm_sin(float x);
@@ -124,7 +144,7 @@ float rm_cos(float x);
 /* Reduction by atan(x) = pi/2 - atan(1/x) and atan(x) = pi/4 +
  * atan((x - 1)/(x + 1)) to |r| <= tan(pi/8), then an odd minimax
  * polynomial of degree 9. */
-static inline float rm_atan(float x)
+RM_INLINE float rm_atan(float x)
 {
     const float ax = x < 0.0f ? -x : x;
     float base;

@@ -96,8 +96,26 @@ static void test_evaluation_near_float64(void)
     CHECK_NEAR(worst_cl, 0.0, 1e-6);
 }
 
+/* The algebraic route keeps MODEL.md's reference values (float64 build,
+ * values given there to six decimals). */
+static void test_route_keeps_reference_values(void)
+{
+    release_eval ev;
+    CHECK(release_evaluate_f64("poly5_ic1", 0.0, 0.0, 0.0, &ev) == 0);
+    CHECK_NEAR(ev.xs_r, 0.642233, 1e-6);
+    CHECK_NEAR(ev.xs_l, 0.642233, 1e-6);
+    CHECK(release_evaluate_f64("poly5_ic1", 0.3, 0.0, 0.0, &ev) == 0);
+    CHECK_NEAR(ev.alpha_rad, 0.415856, 1e-6);
+    CHECK_NEAR(ev.xs_r, 0.111159, 1e-6);
+    CHECK_NEAR(ev.xs_l, 2.438318, 1e-6);
+    CHECK(release_evaluate_f64("poly5_ic1", -0.5, 0.0, 0.0, &ev) == 0);
+    CHECK_NEAR(ev.xs_r, 3.359817, 1e-6);
+    CHECK_NEAR(ev.xs_l, -0.126239, 1e-6);
+}
+
 int main(void)
 {
+    RUN_TEST(test_route_keeps_reference_values);
     RUN_TEST(test_euler_paper_step_within_two_counts);
     RUN_TEST(test_euler_control_rate_within_two_counts);
     RUN_TEST(test_rk4_control_rate_within_two_counts);
