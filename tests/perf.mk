@@ -2,6 +2,4 @@
 TESTS += test_accuracy_budget
 test_accuracy_budget_SRCS := tests/test_accuracy_budget.c bench/release_run.c $(MODEL_SRCS) \
     $(HARNESS)
-# The float64 model as one object (bench/bench.mk, f64_model_rules).
-$(foreach v,$(VARIANTS),$(eval build/$(v)/tests/test_accuracy_budget: \
-    build/$(v)/f64model/release_run.o))
+test_accuracy_budget_F64_SRCS := bench/release_run.c $(MODEL_SRCS)
