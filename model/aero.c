@@ -38,7 +38,7 @@ void model_aero_prepare(const model_params *p, real_t tan_sigma, model_aero_cons
     aero->gc_sin = (REAL_C(0.8) / REAL_C(5.11)) * s4;
     aero->lambda_g = lambda0 + LAMBDA_OFFSET;
     aero->quasi_per_rate = REAL_C(0.91) * p->rig.l_ref_s;
-    aero->small_tan_sigma = tan_sigma <= RM_ATAN_SMALL_MAX && tan_sigma >= -RM_ATAN_SMALL_MAX;
+    aero->fast_phi_max = rm_fabs(tan_sigma) <= RM_ATAN_SMALL_MAX ? RM_SINCOS_TABLE_MAX : REAL_C(-1.0);
 }
 
 /* X_s of one side from A (eq. 12) and E = A + G - Gc, or both scaled by one
@@ -95,7 +95,7 @@ void model_evaluate_prepared(const model_params *p, const model_aero_consts *k, 
     real_t d;
     real_t tan_alpha;
     real_t tan_d;
-    if (__builtin_expect(k->small_tan_sigma && rm_fabs(phi) <= RM_SINCOS_TABLE_MAX, 1)) {
+    if (__builtin_expect(rm_fabs(phi) <= k->fast_phi_max, 1)) {
         rm_sincos_small(phi, &sin_phi, &cos_phi);
         tan_alpha = cos_phi * k->tan_sigma;
         tan_d = sin_phi * k->tan_sigma;

@@ -31,6 +31,7 @@ int model_init(model_state *s, const model_params *p, double dt_s, model_integra
     s->k.delay_steps = (uint32_t)floor(p->T_s / dt_s + 0.5);
     model_aero_prepare(p, s->k.tan_sigma, &s->k.aero);
     const model_effects *fx = &p->effects;
+    s->k.l_ref = r->l_ref_s;
     s->k.has_effect_torque = fx->coulomb_Nm != REAL_C(0.0) || fx->quad_damping_Nms2 != REAL_C(0.0) ||
                              fx->imbalance_Nm != REAL_C(0.0);
     s->x.x1 = REAL_C(0.0);
@@ -48,24 +49,27 @@ double model_time(const model_state *s)
     return (double)s->step * (double)s->k.dt;
 }
 
-/* The state equations (43), inline for step_euler(). */
-static inline void derivative(const model_state *s, const model_x *x, real_t p_delayed, real_t u_Nm,
-                              real_t cl, model_x *dx)
+/* The state equations (43) with the total torque about the roll axis. */
+static inline void derivative(const model_consts *k, const model_x *x, real_t p_delayed,
+                              real_t torque_Nm, real_t cl, model_x *dx)
 {
-    const model_consts *k = &s->k;
-    const real_t torque =
-        k->has_effect_torque ? u_Nm + model_effect_torque(&s->params->effects, x->phi, x->phidot)
-                             : u_Nm;
     dx->x1 = k->c * x->x2;
-    dx->x2 = -k->c * x->x1 + s->params->rig.l_ref_s * x->phidot + p_delayed;
+    dx->x2 = -k->c * x->x1 + k->l_ref * x->phidot + p_delayed;
     dx->phi = x->phidot;
-    dx->phidot = k->Q * cl - k->b * x->phidot + torque * k->inv_I_w;
+    dx->phidot = k->Q * cl - k->b * x->phidot + torque_Nm * k->inv_I_w;
+}
+
+static inline real_t total_torque(const model_state *s, const model_x *x, real_t u_Nm)
+{
+    return s->k.has_effect_torque
+               ? u_Nm + model_effect_torque(&s->params->effects, x->phi, x->phidot)
+               : u_Nm;
 }
 
 void model_derivative(const model_state *s, const model_x *x, real_t p_delayed, real_t u_Nm,
                       const model_eval *ev, model_x *dx)
 {
-    derivative(s, x, p_delayed, u_Nm, ev->cl, dx);
+    derivative(&s->k, x, p_delayed, total_torque(s, x, u_Nm), ev->cl, dx);
 }
 
 /* x + h dx */
@@ -81,12 +85,19 @@ static void evaluate_at(const model_state *s, const model_x *x, model_eval *ev)
     model_evaluate_prepared(s->params, &s->k.aero, x->phi, x->phidot, x->x1, ev);
 }
 
-static void step_euler(model_state *s, real_t u_Nm)
+static inline void step_euler(model_state *s, real_t torque_Nm)
 {
     const real_t p_delayed = delay_line_at(&s->history, s->k.delay_steps);
     model_x dx;
-    derivative(s, &s->x, p_delayed, u_Nm, s->out.cl, &dx);
+    derivative(&s->k, &s->x, p_delayed, torque_Nm, s->out.cl, &dx);
     s->x = advance(&s->x, s->k.dt, &dx);
+}
+
+/* Out of line: the call of the effects would give every plain Euler step
+ * a frame. */
+__attribute__((noinline)) static void step_euler_with_effects(model_state *s, real_t u_Nm)
+{
+    step_euler(s, total_torque(s, &s->x, u_Nm));
 }
 
 /*
@@ -127,16 +138,16 @@ __attribute__((noinline)) static void step_rk4(model_state *s, real_t u_Nm)
     model_x k1, k2, k3, k4;
     model_eval ev;
 
-    model_derivative(s, &s->x, p_now, u_Nm, &s->out, &k1);
+    derivative(&s->k, &s->x, p_now, total_torque(s, &s->x, u_Nm), s->out.cl, &k1);
     model_x y = advance(&s->x, half, &k1);
     evaluate_at(s, &y, &ev);
-    model_derivative(s, &y, p_half, u_Nm, &ev, &k2);
+    derivative(&s->k, &y, p_half, total_torque(s, &y, u_Nm), ev.cl, &k2);
     y = advance(&s->x, half, &k2);
     evaluate_at(s, &y, &ev);
-    model_derivative(s, &y, p_half, u_Nm, &ev, &k3);
+    derivative(&s->k, &y, p_half, total_torque(s, &y, u_Nm), ev.cl, &k3);
     y = advance(&s->x, dt, &k3);
     evaluate_at(s, &y, &ev);
-    model_derivative(s, &y, p_end, u_Nm, &ev, &k4);
+    derivative(&s->k, &y, p_end, total_torque(s, &y, u_Nm), ev.cl, &k4);
 
     const real_t sixth = dt / REAL_C(6.0);
     s->x.x1 += sixth * (k1.x1 + REAL_C(2.0) * (k2.x1 + k3.x1) + k4.x1);
@@ -149,10 +160,12 @@ void model_step(model_state *s, real_t u_Nm)
 {
     if (s->integrator == MODEL_INTEGRATOR_RK4) {
         step_rk4(s, u_Nm);
+    } else if (s->k.has_effect_torque) {
+        step_euler_with_effects(s, u_Nm);
     } else {
         step_euler(s, u_Nm);
     }
-    delay_line_push(&s->history, s->params->rig.l_ref_s * s->x.phidot);
+    delay_line_push(&s->history, s->k.l_ref * s->x.phidot);
     s->step++;
     evaluate_at(s, &s->x, &s->out);
 }

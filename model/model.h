@@ -143,8 +143,9 @@ typedef struct {
     real_t gc_sin;         /* (0.8 / 5.11) sin(4 (lambda0 - Lambda_e)) */
     real_t lambda_g;       /* lambda0 + 2.65/57.3, eq. (16) */
     real_t quasi_per_rate; /* 0.91 l_ref: k_q p = quasi_per_rate phidot / tan(alpha) */
-    bool small_tan_sigma;  /* tan_sigma <= RM_ATAN_SMALL_MAX (rmath.h), so
-                              |tan(alpha)|, |tan(d)| are too: no reduction */
+    real_t fast_phi_max;   /* |phi| up to which the table sine and the
+                              arctangent without reduction apply (rmath.h);
+                              -1 when |tan_sigma| > RM_ATAN_SMALL_MAX */
 } model_aero_consts;
 
 /* Constants derived once from the parameters and dt by model_init(). */
@@ -158,6 +159,7 @@ typedef struct {
     uint32_t delay_steps; /* n = round(T / dt) */
     model_aero_consts aero; /* for model_evaluate_prepared() */
     bool has_effect_torque; /* a torque effect is non-zero */
+    real_t l_ref;           /* params->rig.l_ref_s, one load nearer */
 } model_consts;
 
 /* The four states, in the paper's order. */
