@@ -34,6 +34,7 @@ int model_init(model_state *s, const model_params *p, double dt_s, model_integra
     s->k.l_ref = r->l_ref_s;
     s->k.has_effect_torque = fx->coulomb_Nm != REAL_C(0.0) || fx->quad_damping_Nms2 != REAL_C(0.0) ||
                              fx->imbalance_Nm != REAL_C(0.0);
+    s->k.plain_euler = integrator == MODEL_INTEGRATOR_EULER && !s->k.has_effect_torque;
     s->x.x1 = REAL_C(0.0);
     s->x.x2 = REAL_C(0.0);
     s->x.phi = phi0;
@@ -158,12 +159,12 @@ __attribute__((noinline)) static void step_rk4(model_state *s, real_t u_Nm)
 
 void model_step(model_state *s, real_t u_Nm)
 {
-    if (s->integrator == MODEL_INTEGRATOR_RK4) {
-        step_rk4(s, u_Nm);
-    } else if (s->k.has_effect_torque) {
-        step_euler_with_effects(s, u_Nm);
-    } else {
+    if (s->k.plain_euler) {
         step_euler(s, u_Nm);
+    } else if (s->integrator == MODEL_INTEGRATOR_RK4) {
+        step_rk4(s, u_Nm);
+    } else {
+        step_euler_with_effects(s, u_Nm);
     }
     delay_line_push(&s->history, s->k.l_ref * s->x.phidot);
     s->step++;

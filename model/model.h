@@ -160,6 +160,8 @@ typedef struct {
     model_aero_consts aero; /* for model_evaluate_prepared() */
     bool has_effect_torque; /* a torque effect is non-zero */
     real_t l_ref;           /* params->rig.l_ref_s, one load nearer */
+    bool plain_euler;       /* Euler without effect torques: model_step's
+                               fast path */
 } model_consts;
 
 /* The four states, in the paper's order. */
