@@ -86,8 +86,8 @@ static bool outside(const model_range *r, real_t x)
     return !(x >= r->min && x <= r->max);
 }
 
-void model_evaluate_prepared(const model_params *p, const model_aero_consts *k, real_t phi,
-                             real_t phidot, real_t x1, model_eval *out)
+void model_evaluate_prepared(const model_params *restrict p, const model_aero_consts *restrict k,
+                             real_t phi, real_t phidot, real_t x1, model_eval *restrict out)
 {
     real_t sin_phi;
     real_t cos_phi;
@@ -109,6 +109,11 @@ void model_evaluate_prepared(const model_params *p, const model_aero_consts *k, 
         d = rm_atan(tan_d);
     }
 
+    /* Stored as soon as known: fewer values live, no callee-saved
+     * registers to save. */
+    out->alpha_rad = alpha;
+    out->d_rad = d;
+
     /* A, G, Gc all divided by 5.11 (model_aero_prepare): E / A and the
      * sign of E are unchanged, and G needs no multiplication by 5.11. */
     const real_t sec2_d = REAL_C(1.0) + tan_d * tan_d;
@@ -119,10 +124,10 @@ void model_evaluate_prepared(const model_params *p, const model_aero_consts *k, 
     const real_t a_even = sa_cd * k->a_sin_lambda0;
     const real_t a_odd = sa_cd * (k->a_cos_lambda0 * tan_d);
     /* cos(4 (Lambda - Lambda_e)) = cos(4 beta +- 4 d), beta = lambda0 -
-     * Lambda_e, with cos(2d) = (2 - sec^2 d) cos^2 d, sin(2d) = 2 tan(d)
+     * Lambda_e, with cos(2d) = 2 cos^2 d - 1, sin(2d) = 2 tan(d)
      * cos^2 d and the double angles once more. */
     const real_t cos2_d = REAL_C(1.0) / sec2_d;
-    const real_t cos_2d = (REAL_C(2.0) - sec2_d) * cos2_d;
+    const real_t cos_2d = (cos2_d + cos2_d) - REAL_C(1.0);
     const real_t sin_2d = (tan_d + tan_d) * cos2_d;
     const real_t twice_sin_2d = sin_2d + sin_2d;
     const real_t cos_4d = REAL_C(1.0) - twice_sin_2d * sin_2d;
@@ -134,6 +139,8 @@ void model_evaluate_prepared(const model_params *p, const model_aero_consts *k, 
     const real_t e_odd = (a_odd + g_alpha * d) + k->gc_sin * sin_4d;
     const real_t xs_r = static_breakdown(a_even + a_odd, e_even + e_odd);
     const real_t xs_l = static_breakdown(a_even - a_odd, e_even - e_odd);
+    out->xs_r = xs_r;
+    out->xs_l = xs_l;
 
     /* k_q = 0.91 / tan(alpha), a = 1.65 / tan(alpha): one reciprocal. */
     const real_t inv_tan_alpha = REAL_C(1.0) / tan_alpha;
@@ -141,6 +148,8 @@ void model_evaluate_prepared(const model_params *p, const model_aero_consts *k, 
     const real_t unsteady = REAL_C(1.65) * inv_tan_alpha * x1;
     const real_t xvb_r = xs_r + xs_r * quasi + unsteady;
     const real_t xvb_l = xs_l - xs_l * quasi - unsteady;
+    out->xvb_r = xvb_r;
+    out->xvb_l = xvb_l;
     const real_t cl = rolling_moment(p, phi, xvb_r, xvb_l);
 
     /* In the vortex form a non-finite X_vb makes C_l non-finite (an inf
@@ -159,12 +168,6 @@ void model_evaluate_prepared(const model_params *p, const model_aero_consts *k, 
             flags |= MODEL_FLAG_ENVELOPE_L;
         }
     }
-    out->alpha_rad = alpha;
-    out->d_rad = d;
-    out->xs_r = xs_r;
-    out->xs_l = xs_l;
-    out->xvb_r = xvb_r;
-    out->xvb_l = xvb_l;
     out->cl = cl;
     out->flags = flags;
 }
