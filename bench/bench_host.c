@@ -20,8 +20,8 @@
 #include "release_run.h"
 
 #define SIM_SECONDS 3.0
-#define MIN_TIMED_SECONDS 0.15
-#define ROUNDS 3
+#define MIN_TIMED_SECONDS 0.1
+#define ROUNDS 5
 
 typedef enum { RUN_EULER, RUN_RK4, RUN_CONV_TABLE, RUN_CONV_SINE } run_kind;
 
@@ -52,43 +52,41 @@ static uint32_t steps_for(double seconds, double dt)
     return (uint32_t)floor(seconds / dt + 0.5);
 }
 
-/* Best of ROUNDS rounds, each repeating the 3 s release for at least
- * MIN_TIMED_SECONDS. */
-static double steps_per_second(run_kind kind, const char *preset, double dt)
+/* Steps per second of one timed round: the 3 s release repeated for at
+ * least MIN_TIMED_SECONDS. */
+static double timed_round(run_kind kind, const char *preset, double dt, double *phi)
 {
     const uint32_t steps = steps_for(SIM_SECONDS, dt);
-    double *phi = malloc((steps + 1u) * sizeof *phi);
-    double best = 0.0;
-    for (int round = 0; phi != NULL && round < ROUNDS; ++round) {
-        const double t0 = now_s();
-        double elapsed = 0.0;
-        uint64_t done = 0u;
-        while (elapsed < MIN_TIMED_SECONDS) {
-            if (run(kind, preset, dt, steps, phi) != 0) {
-                free(phi);
-                return 0.0;
-            }
-            done += steps;
-            elapsed = now_s() - t0;
+    const double t0 = now_s();
+    double elapsed = 0.0;
+    uint64_t done = 0u;
+    while (elapsed < MIN_TIMED_SECONDS) {
+        if (run(kind, preset, dt, steps, phi) != 0) {
+            return 0.0;
         }
-        const double rate = (double)done / elapsed;
-        best = rate > best ? rate : best;
+        done += steps;
+        elapsed = now_s() - t0;
     }
-    free(phi);
-    return best;
+    return (double)done / elapsed;
 }
 
 static void bench_throughput(void)
 {
     const char *preset = "poly5_ic1";
     const double dts[] = {0.0002, 0.001};
-    printf("host: steps per second, %s from %.2f rad, 3 s release, best of %d\n", preset,
-           release_angle(preset), ROUNDS);
+    printf("host: steps per second, %s from %.2f rad, 3 s release, best of %d interleaved rounds\n",
+           preset, release_angle(preset), ROUNDS);
     for (size_t i = 0; i < sizeof dts / sizeof dts[0]; ++i) {
-        double rate[4];
-        for (int kind = RUN_EULER; kind <= RUN_CONV_SINE; ++kind) {
-            rate[kind] = steps_per_second((run_kind)kind, preset, dts[i]);
+        double *phi = malloc((steps_for(SIM_SECONDS, dts[i]) + 1u) * sizeof *phi);
+        double rate[4] = {0.0, 0.0, 0.0, 0.0};
+        /* Rounds outside, kinds inside: a change of machine load hits
+         * every kind alike. */
+        for (int round = 0; phi != NULL && round < ROUNDS; ++round) {
+            for (int kind = RUN_EULER; kind <= RUN_CONV_SINE; ++kind) {
+                rate[kind] = fmax(rate[kind], timed_round((run_kind)kind, preset, dts[i], phi));
+            }
         }
+        free(phi);
         for (int kind = RUN_EULER; kind <= RUN_CONV_SINE; ++kind) {
             printf("host:   dt %.1f ms  %-30s %12.0f steps/s  %7.1fx conv(tabulated)  %7.1fx "
                    "conv(sine)\n",
