@@ -8,7 +8,8 @@ ARM_CFLAGS := -std=c11 $(WARN) -O2 -g -mcpu=cortex-m4 -mthumb -mfloat-abi=hard \
     -mfpu=fpv4-sp-d16 -ffp-contract=off -fno-math-errno -ffunction-sections -fdata-sections \
     -fstack-usage -fcallgraph-info=su -DMODEL_DELAY_CAPACITY=512u
 BENCH_ARM := build/bench-arm
-BENCH_BOARD_SRCS := bench/board/startup.c bench/board/semihost.c bench/board/bench_board.c \
+BENCH_BOARD_SRCS := bench/board/startup.c bench/board/semihost.c bench/board/counter.c \
+    bench/board/bench_board.c \
     $(MODEL_SRCS)
 BENCH_BOARD_OBJS := $(patsubst %.c,$(BENCH_ARM)/obj/%.o,$(BENCH_BOARD_SRCS))
 
@@ -33,6 +34,22 @@ build/$(1)/f64model/$(2).o: $(call f64objs,$(1),$(3))
 	@rm -f $$@.tmp.o $$@.syms
 endef
 
+# The firmware's control tick, when firmware/ has the application
+# (FW_APP_SRCS of firmware/fwapp.mk, a later fragment: expanded twice).
+BENCH_FW_SRCS = bench/board/startup.c bench/board/semihost.c bench/board/counter.c \
+    bench/board/bench_fw.c bench/board/fw_hal_bench.c $(FW_APP_SRCS) $(MODEL_SRCS)
+BENCH_FW_ELF := $(if $(wildcard firmware/fwapp.mk),$(BENCH_ARM)/bench_fw.elf)
+
+$(BENCH_ARM)/fw-obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARM_CFLAGS) -Imodel -Ihal -Ifirmware -Ibench/board -MMD -MP -c $< -o $@
+
+.SECONDEXPANSION:
+$(BENCH_ARM)/bench_fw.elf: $$(patsubst %.c,$(BENCH_ARM)/fw-obj/%.o,$$(BENCH_FW_SRCS)) \
+    bench/board/link.ld
+	$(ARM_CC) $(ARM_CFLAGS) -nostartfiles -T bench/board/link.ld -Wl,--gc-sections \
+	    -Wl,-Map=$(BENCH_ARM)/bench_fw.map -o $@ $(filter %.o,$^) -lm -lc -lgcc
+
 BENCH_HOST := build/host/bench/bench_host
 bench_host_SRCS := bench/bench_host.c bench/convolution.c bench/release_run.c $(MODEL_SRCS)
 $(eval $(call f64_model_rules,host,release_run,bench/release_run.c $(MODEL_SRCS)))
@@ -42,5 +59,6 @@ $(BENCH_HOST): $(call objs,host,$(bench_host_SRCS)) build/host/f64model/release_
 	$(CC) -o $@ $^ $(LDLIBS)
 
 .PHONY: bench
-bench: $(BENCH_HOST) $(BENCH_ARM)/bench_board.elf host
+bench: $(BENCH_HOST) $(BENCH_ARM)/bench_board.elf $(BENCH_FW_ELF) host \
+    $(if $(wildcard firmware/firmware.mk),build/fw/roll.elf)
 	@bench/run-bench.sh $(BENCH_HOST) $(BENCH_ARM)

@@ -26,6 +26,19 @@ if command -v qemu-system-arm >/dev/null 2>&1; then
 else
     echo "board: qemu-system-arm not installed: no instruction counts"
 fi
+fw_elf=$arm_dir/bench_fw.elf
+if [ -f "$fw_elf" ] && command -v qemu-system-arm >/dev/null 2>&1; then
+    fw_out_file=$arm_dir/bench_fw.out
+    rm -f "$fw_out_file"
+    timeout 300 qemu-system-arm -M netduinoplus2 -icount shift=0 \
+        -semihosting-config enable=on,target=native,chardev=semihost \
+        -chardev file,id=semihost,path="$fw_out_file" -nographic -monitor none -serial null \
+        -kernel "$fw_elf" || echo "fw: QEMU run failed"
+    tr -d '\r' < "$fw_out_file" | grep -v '^board: calibration'
+else
+    echo "fw: no firmware application in this tree (firmware/fwapp.mk): no control-tick count"
+fi
+
 mean_of() {
     printf '%s\n' "$board_out" | sed -n "s/^board: poly5_ic1 $1 insns\/step mean \([0-9.]*\).*/\1/p"
 }
@@ -37,7 +50,7 @@ rk4=$(mean_of rk4)
 echo "memory: static worst-case stack of model_step (-fstack-usage, -fcallgraph-info):"
 printf '  '
 awk -v root=model_step -f bench/stack_depth.awk "$arm_dir"/obj/model/*.ci
-if [ -f build/fw/roll.elf ]; then
+if [ -f firmware/firmware.mk ] && [ -f build/fw/roll.elf ]; then
     echo "memory: firmware image (arm-none-eabi-size build/fw/roll.elf):"
     arm-none-eabi-size build/fw/roll.elf
 else

@@ -1,71 +1,24 @@
 /*
- * Instructions per model step on the emulated Cortex-M4F.
- *
- * QEMU runs this image with -icount shift=0: virtual time advances exactly
- * 1 ns per guest instruction, and SysTick on the core clock (CLKSOURCE=1)
- * counts virtual time. Ticks per instruction are calibrated first with a
- * block of 50,000 NOPs, so the figures do not depend on the clock QEMU gives
- * SysTick. Each count is the loop total minus the same loop around an empty
- * call, divided by the number of steps.
+ * Instructions per model step on the emulated Cortex-M4F (counter.h).
+ * Each count is the loop total minus the same loop around an empty call,
+ * divided by the number of steps.
  */
 #include <stdint.h>
 #include <string.h>
 
+#include "counter.h"
 #include "model.h"
 #include "semihost.h"
 
-#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
-#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
-#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
-#define SYST_MASK 0x00FFFFFFu
-#define SYST_ENABLE_CORE_CLOCK 0x5u
-
-#define CALIBRATION_NOPS 50000u
 #define STEPS 3000u
 #define DT_S 0.001
 #define STACK_PAINT 0xA5A5A5A5u
 
 extern uint32_t _stack_limit;
 
-static void counter_start(void)
-{
-    SYST_RVR = SYST_MASK;
-    SYST_CVR = 0u;
-    SYST_CSR = SYST_ENABLE_CORE_CLOCK;
-}
-
-static inline uint32_t ticks_now(void)
-{
-    return SYST_CVR;
-}
-
-/* SysTick counts down; runs must stay below 2^24 ticks. */
-static inline uint32_t ticks_since(uint32_t start)
-{
-    return (start - ticks_now()) & SYST_MASK;
-}
-
-__attribute__((noinline)) static void nop_block(void)
-{
-    __asm volatile(".rept 50000\n\tnop\n\t.endr");
-}
-
 __attribute__((noinline)) static void empty_step(model_state *s, real_t u)
 {
     __asm volatile("" : : "r"(s), "r"(u) : "memory");
-}
-
-/* Ticks per CALIBRATION_NOPS instructions. */
-static uint32_t calibrate(void)
-{
-    uint32_t t0 = ticks_now();
-    const uint32_t empty = ticks_since(t0);
-    t0 = ticks_now();
-    nop_block();
-    const uint32_t with_nops = ticks_since(t0);
-    /* nop_block also runs its bl and bx lr: two more instructions, small
-     * enough against 50,000 to ignore. */
-    return with_nops - empty;
 }
 
 static model_state state;
@@ -156,11 +109,11 @@ static int measure(const char *preset, model_integrator integrator, uint32_t cal
     semihost_write(preset);
     semihost_write(integrator == MODEL_INTEGRATOR_EULER ? " euler" : " rk4");
     semihost_write(" insns/step mean ");
-    semihost_write_ratio((uint64_t)(loop - empty) * CALIBRATION_NOPS, (uint64_t)calib * STEPS);
+    counter_write_insns(loop - empty, STEPS, calib);
     semihost_write(" (evaluation alone ");
-    semihost_write_ratio((uint64_t)(eval - pair) * CALIBRATION_NOPS, (uint64_t)calib * STEPS);
+    counter_write_insns(eval - pair, STEPS, calib);
     semihost_write(") max ");
-    semihost_write_ratio((uint64_t)worst * CALIBRATION_NOPS, calib);
+    counter_write_insns(worst, 1u, calib);
     semihost_write(" stack ");
     semihost_write_u32(*stack_bytes);
     semihost_write("\n");
@@ -170,14 +123,7 @@ static int measure(const char *preset, model_integrator integrator, uint32_t cal
 int bench_main(void)
 {
     counter_start();
-    const uint32_t calib = calibrate();
-    semihost_write("board: calibration ");
-    semihost_write_u32(CALIBRATION_NOPS);
-    semihost_write(" nops = ");
-    semihost_write_u32(calib);
-    semihost_write(" SysTick ticks (");
-    semihost_write_ratio((uint64_t)calib * 1000u, CALIBRATION_NOPS);
-    semihost_write(" per 1000 instructions)\n");
+    const uint32_t calib = counter_calibrate();
     uint32_t worst_stack = 0u;
     for (uint32_t i = 0u; model_preset_name(i) != NULL; ++i) {
         for (uint32_t k = 0u; k < 2u; ++k) {

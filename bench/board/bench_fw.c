@@ -1,0 +1,105 @@
+/*
+ * Instructions per control tick of the firmware application on the
+ * emulated Cortex-M4F (counter.h): app_control_tick() (encoder read,
+ * estimate, model, prediction with its look-ahead, servo law and output,
+ * telemetry enqueue) over a release of the default preset, the encoder fed
+ * from a plant model run outside the timing, and model_lookahead() alone
+ * on the tick's own estimate, so that the tick without it is known too.
+ * The HAL is fw_hal_bench.c.
+ */
+#include <stdint.h>
+
+#include "app.h"
+#include "counter.h"
+#include "fw_hal_bench.h"
+#include "lookahead.h"
+#include "model.h"
+#include "semihost.h"
+
+#define REST_TICKS 500u    /* at rest before the release: the detector arms */
+#define RELEASE_TICKS 3000u /* 3 s of roll after it */
+#define LOOKAHEAD_EVERY 10u
+#define PHI0_RAD (-1.12f)
+#define COUNTS_PER_RAD (16384.0f / 6.2831853071795865f)
+
+static app the_app;
+static model_state plant;
+static model_params plant_params;
+
+static uint16_t encoder_raw(float phi)
+{
+    const float counts = phi * COUNTS_PER_RAD;
+    return (uint16_t)(int32_t)(counts >= 0.0f ? counts + 0.5f : counts - 0.5f);
+}
+
+static void write_figure(const char *what, uint32_t ticks, uint32_t count, uint32_t calib)
+{
+    semihost_write(what);
+    counter_write_insns(ticks, count, calib);
+    semihost_write("\n");
+}
+
+int bench_main(void)
+{
+    counter_start();
+    const uint32_t calib = counter_calibrate();
+    if (model_preset(APP_DEFAULT_PRESET, &plant_params) != MODEL_OK ||
+        model_init(&plant, &plant_params, 0.001, MODEL_INTEGRATOR_RK4, PHI0_RAD) != MODEL_OK) {
+        semihost_write("bench_fw: plant model_init failed\n");
+        return 1;
+    }
+    app_init(&the_app);
+    uint32_t rest_total = 0u;
+    uint32_t roll_total = 0u;
+    uint32_t roll_worst = 0u;
+    uint32_t ahead_total = 0u;
+    uint32_t ahead_count = 0u;
+    for (uint32_t tick = 0u; tick < REST_TICKS + RELEASE_TICKS; ++tick) {
+        bench_encoder_raw = encoder_raw(plant.x.phi);
+        /* The tick runs in the highest-priority interrupt on the board. */
+        __asm volatile("cpsid i" ::: "memory");
+        const uint32_t t0 = ticks_now();
+        app_control_tick(&the_app);
+        const uint32_t t = ticks_since(t0);
+        __asm volatile("cpsie i" ::: "memory");
+        bench_uart_drain();
+        if (tick < REST_TICKS) {
+            rest_total += t;
+            continue;
+        }
+        roll_total += t;
+        roll_worst = t > roll_worst ? t : roll_worst;
+        model_step(&plant, REAL_C(0.0));
+        if (tick % LOOKAHEAD_EVERY == 0u) {
+            const model_state *est = &the_app.est.main;
+            model_x end;
+            const uint32_t a0 = ticks_now();
+            model_lookahead(est, &est->x, REAL_C(0.0), the_app.pred.horizon_steps,
+                            the_app.pred.stride, &end);
+            ahead_total += ticks_since(a0);
+            ahead_count++;
+        }
+    }
+    const uint32_t roll_mean_ticks = roll_total / RELEASE_TICKS;
+    const uint32_t ahead_mean_ticks = ahead_total / ahead_count;
+    write_figure("fw: control tick at rest, mean insns ", rest_total, REST_TICKS, calib);
+    write_figure("fw: control tick during the release, mean insns ", roll_total, RELEASE_TICKS,
+                 calib);
+    write_figure("fw: control tick during the release, max insns ", roll_worst, 1u, calib);
+    semihost_write("fw: look-ahead ");
+    semihost_write_u32(the_app.pred.horizon_steps);
+    semihost_write(" steps, stride ");
+    semihost_write_u32(the_app.pred.stride);
+    write_figure(", model_lookahead alone, mean insns ", ahead_total, ahead_count, calib);
+    write_figure("fw: control tick without the look-ahead, mean insns ",
+                 roll_mean_ticks > ahead_mean_ticks ? roll_mean_ticks - ahead_mean_ticks : 0u, 1u,
+                 calib);
+    semihost_write("fw: releases detected ");
+    semihost_write_u32(the_app.counters.releases);
+    semihost_write(", look-ahead predictions matured ");
+    semihost_write_u32(the_app.counters.lookahead_matured);
+    semihost_write(", faults 0x");
+    semihost_write_u32(the_app.faults);
+    semihost_write("\n");
+    return 0;
+}
