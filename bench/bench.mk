@@ -21,19 +21,6 @@ $(BENCH_ARM)/bench_board.elf: $(BENCH_BOARD_OBJS) bench/board/link.ld
 	$(ARM_CC) $(ARM_CFLAGS) -nostartfiles -T bench/board/link.ld -Wl,--gc-sections \
 	    -Wl,-Map=$(BENCH_ARM)/bench_board.map -o $@ $(BENCH_BOARD_OBJS) -lm -lc -lgcc
 
-# The float64 model for bench_host as one relocatable object, every global
-# suffixed _f64, as the root Makefile does for a test's _F64_SRCS (its
-# host_link is defined after the fragments, so it is spelt out here).
-# $(call f64_model_rules,VARIANT,NAME,SOURCES) defines build/VARIANT/f64model/NAME.o
-define f64_model_rules
-build/$(1)/f64model/$(2).o: $(call f64objs,$(1),$(3))
-	@mkdir -p $$(@D)
-	ld -r -o $$@.tmp.o $$^
-	nm --defined-only -g $$@.tmp.o | awk 'NF == 3 { print $$$$3 " " $$$$3 "_f64" }' > $$@.syms
-	objcopy --redefine-syms=$$@.syms $$@.tmp.o $$@
-	@rm -f $$@.tmp.o $$@.syms
-endef
-
 # The firmware's control tick, when firmware/ has the application
 # (FW_APP_SRCS of firmware/fwapp.mk, a later fragment: expanded twice).
 BENCH_FW_SRCS = bench/board/startup.c bench/board/semihost.c bench/board/counter.c \
@@ -52,9 +39,9 @@ $(BENCH_ARM)/bench_fw.elf: $$(patsubst %.c,$(BENCH_ARM)/fw-obj/%.o,$$(BENCH_FW_S
 
 BENCH_HOST := build/host/bench/bench_host
 bench_host_SRCS := bench/bench_host.c bench/convolution.c bench/release_run.c $(MODEL_SRCS)
-$(eval $(call f64_model_rules,host,release_run,bench/release_run.c $(MODEL_SRCS)))
-
-$(BENCH_HOST): $(call objs,host,$(bench_host_SRCS)) build/host/f64model/release_run.o
+# The float64 model: the object the root Makefile links into
+# test_accuracy_budget (tests/perf.mk), the same sources.
+$(BENCH_HOST): $(call objs,host,$(bench_host_SRCS)) build/host/tests/test_accuracy_budget.f64.o
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ $(LDLIBS)
 

@@ -31,6 +31,44 @@ static void test_atan_bound(void)
     CHECK(max_error(rm_atan, atan, -1e6, 1e6, 2000003) <= 2.4e-7);
 }
 
+static float sincos_sin(float x)
+{
+    float s, c;
+    rm_sincos(x, &s, &c);
+    return s;
+}
+
+static float sincos_cos(float x)
+{
+    float s, c;
+    rm_sincos(x, &s, &c);
+    return c;
+}
+
+/* Both paths of rm_sincos: the table for |x| <= 4, the reduction beyond. */
+static void test_sincos_bound(void)
+{
+    CHECK(max_error(sincos_sin, sin, -8.0, 8.0, 2000003) <= 2.4e-7);
+    CHECK(max_error(sincos_cos, cos, -8.0, 8.0, 2000003) <= 2.4e-7);
+    CHECK(max_error(sincos_sin, sin, -4.0, 4.0, 2000003) <= 2.4e-7);
+    CHECK(max_error(sincos_cos, cos, -4.0, 4.0, 2000003) <= 2.4e-7);
+}
+
+/* Past the exact reduction the result is NaN, not garbage or UB. */
+static void test_sincos_out_of_range_is_nan(void)
+{
+    CHECK(isnan(rm_sin(1e6f)));
+    CHECK(isnan(rm_cos(-1e30f)));
+    CHECK(isnan(rm_sin(INFINITY)));
+    CHECK(isnan(rm_cos(NAN)));
+    CHECK(!isnan(rm_sin(799.0f)));
+}
+
+static void test_atan_small_bound(void)
+{
+    CHECK(max_error(rm_atan_small, atan, -RM_ATAN_SMALL_MAX, RM_ATAN_SMALL_MAX, 2000003) <= 6e-8);
+}
+
 static void test_odd_even_symmetry(void)
 {
     for (int i = 0; i < 1000; ++i) {
@@ -38,6 +76,7 @@ static void test_odd_even_symmetry(void)
         CHECK(rm_sin(-x) == -rm_sin(x));
         CHECK(rm_cos(-x) == rm_cos(x));
         CHECK(rm_atan(-x) == -rm_atan(x));
+        CHECK(rm_atan_small(-x) == -rm_atan_small(x));
     }
 }
 
@@ -46,6 +85,9 @@ int main(void)
     RUN_TEST(test_sin_bound);
     RUN_TEST(test_cos_bound);
     RUN_TEST(test_atan_bound);
+    RUN_TEST(test_sincos_bound);
+    RUN_TEST(test_sincos_out_of_range_is_nan);
+    RUN_TEST(test_atan_small_bound);
     RUN_TEST(test_odd_even_symmetry);
     return harness_finish("test_rmath");
 }
