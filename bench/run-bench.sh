@@ -57,10 +57,25 @@ else
     echo "memory: build/fw/roll.elf absent: no firmware flash/RAM figures"
 fi
 
-rollsim=build/host/rollsim
-if [ -x "$rollsim" ] && "$rollsim" --help 2>/dev/null | grep -q '^ *identify ' &&
-    "$rollsim" --help 2>/dev/null | grep -q '^ *trace '; then
-    echo "ident: identify and trace exist; timing not wired in yet"
+# Identification wall time on four 3 s logs at 1 kHz (rollsim synth).
+rollsim=${ROLLSIM:-build/host/rollsim}
+has_command() { "$rollsim" --help 2>/dev/null | grep -q "^ *$1 "; }
+if [ -x "$rollsim" ] && has_command identify && has_command trace && has_command synth; then
+    work=$(mktemp -d) || exit 1
+    trap 'rm -rf "$work"' EXIT
+    now() { date +%s.%N; }
+    elapsed() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", b - a }'; }
+    "$rollsim" synth --preset poly5_ic1 --phi0 -1.12,1.02,-0.7,-0.89 --out-prefix "$work/log" \
+        >/dev/null || echo "ident: synth failed"
+    t0=$(now)
+    "$rollsim" identify --log "$work/log1.csv" --log "$work/log2.csv" --log "$work/log3.csv" \
+        --log "$work/log4.csv" --out "$work/fit.params" >/dev/null || echo "ident: identify failed"
+    t1=$(now)
+    "$rollsim" trace --log "$work/log1.csv" --log "$work/log2.csv" --log "$work/log3.csv" \
+        --holdout "$work/log4.csv" --out "$work/trace" >/dev/null || echo "ident: trace failed"
+    t2=$(now)
+    echo "ident: four 3 s logs at 1 kHz: identify $(elapsed "$t0" "$t1") s, trace" \
+        "(three fitted, one held out) $(elapsed "$t1" "$t2") s wall time"
 else
-    echo "ident: rollsim identify/trace absent: no identification wall times"
+    echo "ident: rollsim identify/trace/synth absent: no identification wall times"
 fi
