@@ -9,34 +9,31 @@ elf=$arm_dir/bench_board.elf
 echo "machine: $(uname -m), $(sed -n 's/^model name[^:]*: //p' /proc/cpuinfo | head -n 1)," \
     "$(nproc) cores; $(arm-none-eabi-gcc --version | head -n 1); $(qemu-system-arm --version | head -n 1)"
 
-board_out=
-if command -v qemu-system-arm >/dev/null 2>&1; then
-    # -icount shift=0: 1 ns of virtual time per instruction, deterministic.
-    # Semihosting output goes to a file chardev (it bypasses stdout).
-    out_file=$arm_dir/bench_board.out
+# Run an M4F bench image; print what it wrote through semihosting (it
+# bypasses stdout: a file chardev). -icount shift=0: 1 ns of virtual time per
+# instruction, deterministic.
+run_m4f() {
+    out_file=$1.out
     rm -f "$out_file"
-    timeout 120 qemu-system-arm -M netduinoplus2 -icount shift=0 \
-        -semihosting-config enable=on,target=native,chardev=semihost \
-        -chardev file,id=semihost,path="$out_file" -nographic -monitor none -serial null \
-        -kernel "$elf"
-    status=$?
-    board_out=$(tr -d '\r' < "$out_file")
-    printf '%s\n' "$board_out"
-    [ "$status" -eq 0 ] || echo "board: QEMU run failed (exit status $status)"
-else
-    echo "board: qemu-system-arm not installed: no instruction counts"
-fi
-fw_elf=$arm_dir/bench_fw.elf
-if [ -f "$fw_elf" ] && command -v qemu-system-arm >/dev/null 2>&1; then
-    fw_out_file=$arm_dir/bench_fw.out
-    rm -f "$fw_out_file"
     timeout 300 qemu-system-arm -M netduinoplus2 -icount shift=0 \
         -semihosting-config enable=on,target=native,chardev=semihost \
-        -chardev file,id=semihost,path="$fw_out_file" -nographic -monitor none -serial null \
-        -kernel "$fw_elf" || echo "fw: QEMU run failed"
-    tr -d '\r' < "$fw_out_file" | grep -v '^board: calibration'
+        -chardev file,id=semihost,path="$out_file" -nographic -monitor none -serial null \
+        -kernel "$1" || echo "$1: QEMU run failed (exit status $?)"
+    tr -d '\r' < "$out_file"
+}
+
+board_out=
+if command -v qemu-system-arm >/dev/null 2>&1; then
+    board_out=$(run_m4f "$elf")
+    printf '%s\n' "$board_out"
+    fw_elf=$arm_dir/bench_fw.elf
+    if [ -f "$fw_elf" ]; then
+        run_m4f "$fw_elf" | grep -v '^board: calibration'
+    else
+        echo "fw: no firmware application in this tree (firmware/fwapp.mk): no control-tick count"
+    fi
 else
-    echo "fw: no firmware application in this tree (firmware/fwapp.mk): no control-tick count"
+    echo "board: qemu-system-arm not installed: no instruction counts"
 fi
 
 mean_of() {
