@@ -34,7 +34,7 @@ static void advance_vortex_states(estimator *e, float rate0, float rate1)
     const model_delay_line *h = &s->history;
     const real_t p_start = delay_line_at(h, n);
     const real_t p_end = delay_line_at(h, n - 1u);
-    const real_t p_half = model_delay_midpoint(h, n);
+    const real_t p_half = model_delayed_rate_midpoint(s, n);
     const real_t rate_half = REAL_C(0.5) * (rate0 + rate1);
     const real_t dt = s->k.dt;
     const real_t half = REAL_C(0.5) * dt;
@@ -64,7 +64,7 @@ void estimator_adopt_I(estimator *e, const model_x *x)
 {
     model_state *s = &e->main;
     s->x = *x;
-    model_evaluate(s->params, s->k.tan_sigma, s->x.phi, s->x.phidot, s->x.x1, &s->out);
+    model_evaluate_prepared(s->params, &s->k.aero, s->x.phi, s->x.phidot, s->x.x1, &s->out);
 }
 
 void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad, float u_Nm,
@@ -78,7 +78,7 @@ void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad,
         e->primed = true;
         s->x.phi = phi_meas_rad;
         s->x.phidot = 0.0f;
-        model_evaluate(s->params, s->k.tan_sigma, s->x.phi, s->x.phidot, s->x.x1, &s->out);
+        model_evaluate_prepared(s->params, &s->k.aero, s->x.phi, s->x.phidot, s->x.x1, &s->out);
         return;
     }
     /* Predict with the model's acceleration at the estimate (constant over
@@ -104,5 +104,5 @@ void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad,
     s->x.phidot = rate;
     delay_line_push(&s->history, s->params->rig.l_ref_s * rate);
     s->step++;
-    model_evaluate(s->params, s->k.tan_sigma, s->x.phi, s->x.phidot, s->x.x1, &s->out);
+    model_evaluate_prepared(s->params, &s->k.aero, s->x.phi, s->x.phidot, s->x.x1, &s->out);
 }

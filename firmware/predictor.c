@@ -54,7 +54,7 @@ int predictor_start_shadow_I(predictor *pr, const model_params *p, double dt_s, 
         model_derivative(s, &s->x, REAL_C(0.0), u_Nm, &s->out, &dx);
         s->x.phi += 0.5f * dx.phidot * fraction * fraction;
         s->x.phidot = dx.phidot * fraction;
-        model_evaluate(p, s->k.tan_sigma, s->x.phi, s->x.phidot, s->x.x1, &s->out);
+        model_evaluate_prepared(p, &s->k.aero, s->x.phi, s->x.phidot, s->x.x1, &s->out);
     }
     for (uint32_t i = 0u; i < steps; ++i) {
         model_step(s, u_Nm);

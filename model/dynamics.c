@@ -102,59 +102,61 @@ __attribute__((noinline)) static void step_euler_with_effects(model_state *s, re
 }
 
 /*
- * The delayed reduced rate at the half step, p(t + dt/2 - T), which falls
- * midway between the samples at ages n and n - 1. The rate has a kink at
- * the release (zero before it, Q C_l l_ref slope after), so a stencil that
- * straddles the release would make an O(dt) error there and cut RK4 to
- * second order: before the release the value is the rest value, zero; on
- * the first interval after it a one-sided quadratic through the samples at
- * and after the release; further on the centred four-point cubic. Each
- * keeps the interpolation error at O(dt^3) or better.
+ * The rate has a kink at the release (zero before it, Q C_l l_ref slope
+ * after), so a stencil that straddles the release would make an O(dt)
+ * error there and cut RK4 to second order: before the release the value is
+ * the rest value, zero; on the first interval after it a one-sided
+ * quadratic through the samples at and after the release; further on the
+ * centred four-point cubic. Each keeps the interpolation error at O(dt^3)
+ * or better.
  */
-static real_t delayed_rate_half_step(const model_state *s)
+real_t model_delayed_rate_midpoint(const model_state *s, uint32_t age)
 {
-    const uint32_t n = s->k.delay_steps;
     const model_delay_line *h = &s->history;
-    if (s->step < n) {
+    if (s->step < age) {
         return REAL_C(0.0);
     }
-    if (s->step == n) {
-        return (REAL_C(3.0) * delay_line_at(h, n) + REAL_C(6.0) * delay_line_at(h, n - 1u) -
-                delay_line_at(h, n - 2u)) * REAL_C(0.125);
+    if (s->step == age) {
+        return (REAL_C(3.0) * delay_line_at(h, age) + REAL_C(6.0) * delay_line_at(h, age - 1u) -
+                delay_line_at(h, age - 2u)) * REAL_C(0.125);
     }
-    return (REAL_C(9.0) * (delay_line_at(h, n) + delay_line_at(h, n - 1u)) -
-            delay_line_at(h, n + 1u) - delay_line_at(h, n - 2u)) * REAL_C(0.0625);
+    return (REAL_C(9.0) * (delay_line_at(h, age) + delay_line_at(h, age - 1u)) -
+            delay_line_at(h, age + 1u) - delay_line_at(h, age - 2u)) * REAL_C(0.0625);
 }
 
-/* Classical RK4; the delayed rate at the stages from the delay line. Not
- * inlined: its frame would otherwise be paid by every Euler step. */
+void model_rk4_advance(const model_state *s, const model_x *x, const model_eval *ev, real_t h,
+                       const model_delayed_rates *p, real_t u_Nm, model_x *out)
+{
+    const real_t half = REAL_C(0.5) * h;
+    model_x k1, k2, k3, k4;
+    model_eval stage;
+
+    derivative(&s->k, x, p->start, total_torque(s, x, u_Nm), ev->cl, &k1);
+    model_x y = advance(x, half, &k1);
+    evaluate_at(s, &y, &stage);
+    derivative(&s->k, &y, p->half, total_torque(s, &y, u_Nm), stage.cl, &k2);
+    y = advance(x, half, &k2);
+    evaluate_at(s, &y, &stage);
+    derivative(&s->k, &y, p->half, total_torque(s, &y, u_Nm), stage.cl, &k3);
+    y = advance(x, h, &k3);
+    evaluate_at(s, &y, &stage);
+    derivative(&s->k, &y, p->end, total_torque(s, &y, u_Nm), stage.cl, &k4);
+
+    const real_t sixth = h / REAL_C(6.0);
+    out->x1 = x->x1 + sixth * (k1.x1 + REAL_C(2.0) * (k2.x1 + k3.x1) + k4.x1);
+    out->x2 = x->x2 + sixth * (k1.x2 + REAL_C(2.0) * (k2.x2 + k3.x2) + k4.x2);
+    out->phi = x->phi + sixth * (k1.phi + REAL_C(2.0) * (k2.phi + k3.phi) + k4.phi);
+    out->phidot = x->phidot + sixth * (k1.phidot + REAL_C(2.0) * (k2.phidot + k3.phidot) + k4.phidot);
+}
+
+/* Not inlined: its frame would otherwise be paid by every Euler step. */
 __attribute__((noinline)) static void step_rk4(model_state *s, real_t u_Nm)
 {
     const uint32_t n = s->k.delay_steps;
-    const real_t p_now = delay_line_at(&s->history, n);
-    const real_t p_end = delay_line_at(&s->history, n - 1u);
-    const real_t p_half = delayed_rate_half_step(s);
-    const real_t dt = s->k.dt;
-    const real_t half = REAL_C(0.5) * dt;
-    model_x k1, k2, k3, k4;
-    model_eval ev;
-
-    derivative(&s->k, &s->x, p_now, total_torque(s, &s->x, u_Nm), s->out.cl, &k1);
-    model_x y = advance(&s->x, half, &k1);
-    evaluate_at(s, &y, &ev);
-    derivative(&s->k, &y, p_half, total_torque(s, &y, u_Nm), ev.cl, &k2);
-    y = advance(&s->x, half, &k2);
-    evaluate_at(s, &y, &ev);
-    derivative(&s->k, &y, p_half, total_torque(s, &y, u_Nm), ev.cl, &k3);
-    y = advance(&s->x, dt, &k3);
-    evaluate_at(s, &y, &ev);
-    derivative(&s->k, &y, p_end, total_torque(s, &y, u_Nm), ev.cl, &k4);
-
-    const real_t sixth = dt / REAL_C(6.0);
-    s->x.x1 += sixth * (k1.x1 + REAL_C(2.0) * (k2.x1 + k3.x1) + k4.x1);
-    s->x.x2 += sixth * (k1.x2 + REAL_C(2.0) * (k2.x2 + k3.x2) + k4.x2);
-    s->x.phi += sixth * (k1.phi + REAL_C(2.0) * (k2.phi + k3.phi) + k4.phi);
-    s->x.phidot += sixth * (k1.phidot + REAL_C(2.0) * (k2.phidot + k3.phidot) + k4.phidot);
+    const model_delayed_rates p = {delay_line_at(&s->history, n),
+                                   model_delayed_rate_midpoint(s, n),
+                                   delay_line_at(&s->history, n - 1u)};
+    model_rk4_advance(s, &s->x, &s->out, s->k.dt, &p, u_Nm, &s->x);
 }
 
 void model_step(model_state *s, real_t u_Nm)

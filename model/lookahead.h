@@ -28,10 +28,6 @@ enum model_lookahead_error {
                                       the delayed rate would lie in the future */
 };
 
-/* p midway between the samples of age `age` and `age - 1` (age >= 2): the
- * four-point cubic model_step's RK4 uses for its half step. */
-real_t model_delay_midpoint(const model_delay_line *h, uint32_t age);
-
 /* Whether model_lookahead() may be called with these steps on s. */
 int model_lookahead_check(const model_state *s, uint32_t horizon_steps, uint32_t stride);
 

@@ -241,4 +241,27 @@ real_t model_effect_torque(const model_effects *fx, real_t phi, real_t phidot);
 void model_derivative(const model_state *s, const model_x *x, real_t p_delayed, real_t u_Nm,
                       const model_eval *ev, model_x *dx);
 
+/* p(t - T) at the start, middle and end of one integration step. */
+typedef struct {
+    real_t start;
+    real_t half;
+    real_t end;
+} model_delayed_rates;
+
+/*
+ * The reduced rate midway between the delay-line samples of ages age and
+ * age - 1 (2 <= age, age + 1 < MODEL_DELAY_CAPACITY), interpolated as
+ * model_step's RK4 does for its half step: the history before the release
+ * is at rest, and no stencil straddles the release.
+ */
+real_t model_delayed_rate_midpoint(const model_state *s, uint32_t age);
+
+/*
+ * One classical RK4 step of length h from x (ev = the evaluation at x) with
+ * the delayed rates p and torque u_Nm held; *out may be x. model_step and
+ * the look-ahead both integrate with it.
+ */
+void model_rk4_advance(const model_state *s, const model_x *x, const model_eval *ev, real_t h,
+                       const model_delayed_rates *p, real_t u_Nm, model_x *out);
+
 #endif
