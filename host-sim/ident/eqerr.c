@@ -1,0 +1,304 @@
+/* Equation-error fit of the e_i and the T sweep (eqerr.h). */
+#include "ident/eqerr.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ident/smooth.h"
+#include "rmath.h"
+
+/* q s_w b_w, N m per unit C_l. */
+static double dynamic_moment(const model_rig *r)
+{
+    return 0.5 * (double)r->rho_kgpm3 * (double)r->u_inf_mps * (double)r->u_inf_mps *
+           (double)r->s_w_m2 * (double)r->b_w_m;
+}
+
+int eqerr_prepare(const ident_run *run, size_t half, size_t avg, const model_rig *rig,
+                  eqerr_signals *sig)
+{
+    memset(sig, 0, sizeof *sig);
+    if (avg >= run->n) {
+        return -1;
+    }
+    sig->run = run;
+    sig->avg = avg;
+    const size_t n = run->n;
+    sig->phi = malloc(n * sizeof(double));
+    sig->phidot = malloc(n * sizeof(double));
+    sig->phiddot = malloc(n * sizeof(double));
+    sig->cl = malloc(n * sizeof(double));
+    if (sig->phi == NULL || sig->phidot == NULL || sig->phiddot == NULL || sig->cl == NULL ||
+        sg_derivatives(run->phi, n, run->dt, half, sig->phi, sig->phidot, sig->phiddot) != 0) {
+        eqerr_signals_free(sig);
+        return -1;
+    }
+    const double qsb = dynamic_moment(rig);
+    for (size_t i = 0; i < n; ++i) {
+        sig->cl[i] = ((double)rig->I_w_kgm2 * sig->phiddot[i] +
+                      (double)rig->f_c_kgm2ps * sig->phidot[i] - run->u[i]) / qsb;
+    }
+    return 0;
+}
+
+void eqerr_signals_free(eqerr_signals *sig)
+{
+    free(sig->phi);
+    free(sig->phidot);
+    free(sig->phiddot);
+    free(sig->cl);
+    memset(sig, 0, sizeof *sig);
+}
+
+size_t eqerr_coeff_count(model_cl_form form, uint32_t order)
+{
+    return form == MODEL_CL_STATIC ? (size_t)order + 1u : (size_t)order + 2u;
+}
+
+static real_t tan_sigma_of(const model_rig *r)
+{
+    const real_t sigma = r->sigma0_rad - r->dalpha_rad;
+    return rm_sin(sigma) / rm_cos(sigma);
+}
+
+/*
+ * x1(t_i) = integral over [t_i - T, t_i] of sin(c (t_i - tau)) p(tau) dtau
+ * (eqs. 19-20 with a(t) taken out), by the trapezoidal rule on the samples;
+ * the end weights vanish since sin(0) = sin(c T) = 0, and p = 0 before the
+ * release. T = k dt.
+ */
+static void unsteady_integral(const eqerr_signals *sig, const model_rig *rig, size_t k,
+                              double *x1)
+{
+    const size_t n = sig->run->n;
+    const double dt = sig->run->dt;
+    const double l_ref = (double)rig->l_ref_s;
+    double *w = malloc(k * sizeof *w);
+    if (w == NULL) {
+        return;
+    }
+    for (size_t j = 1; j < k; ++j) {
+        w[j] = dt * l_ref * sin(3.14159265358979323846 * (double)j / (double)k);
+    }
+    for (size_t i = 0; i < n; ++i) {
+        double s = 0.0;
+        for (size_t j = 1; j < k && j <= i; ++j) {
+            s += w[j] * sig->phidot[i - j];
+        }
+        x1[i] = s;
+    }
+    free(w);
+}
+
+/* Regressor row of eq. (48) or (50) at one sample; ev gets the evaluation. */
+static void regressor_row(const model_params *shape, real_t tan_sigma, double phi, double phidot,
+                          double x1, double *row, model_eval *ev)
+{
+    model_evaluate(shape, tan_sigma, (real_t)phi, (real_t)phidot, (real_t)x1, ev);
+    const size_t p = eqerr_coeff_count(shape->form, shape->order);
+    row[0] = 1.0;
+    if (shape->form == MODEL_CL_STATIC) {
+        for (size_t j = 1; j < p; ++j) {
+            row[j] = row[j - 1u] * phi;
+        }
+        return;
+    }
+    row[1] = phi;
+    double pl = 1.0, pr = 1.0;
+    for (size_t j = 2; j < p; ++j) {
+        pl *= (double)ev->xvb_l;
+        pr *= (double)ev->xvb_r;
+        row[j] = pl - pr;
+    }
+}
+
+static size_t delay_samples(const eqerr_signals *sig, double T_s)
+{
+    return (size_t)floor(T_s / sig->run->dt + 0.5);
+}
+
+/*
+ * Eq. (40) averaged over the window [t - L, t], L = avg samples: the
+ * inertia term integrates exactly to I_w (phi'(t) - phi'(t - L)), so the
+ * regression needs no second derivative of the quantized angle (the noise
+ * that hides T in the pointwise form), and averaging both sides of a
+ * relation that is linear in the e_i leaves the e_i unchanged. Rows
+ * i >= avg are written: the trapezoidal mean of the pointwise rows, and the
+ * averaged C_l. With avg == 0 the rows are pointwise with C_l from phi''.
+ */
+static size_t window_rows(const eqerr_signals *sig, const model_rig *rig, size_t p,
+                          const double *rows, double *A, double *b)
+{
+    const size_t n = sig->run->n;
+    const size_t w = sig->avg;
+    if (w == 0u) {
+        memcpy(A, rows, n * p * sizeof *A);
+        memcpy(b, sig->cl, n * sizeof *b);
+        return n;
+    }
+    const double dt = sig->run->dt;
+    const double L = (double)w * dt;
+    const double qsb = dynamic_moment(rig);
+    double sum[LS_MAX_P] = {0};
+    double usum = 0.0;
+    /* Running trapezoid: sum holds dt * (rows[i-w]/2 + ... + rows[i]/2). */
+    for (size_t i = 1; i < n; ++i) {
+        for (size_t j = 0; j < p; ++j) {
+            sum[j] += 0.5 * dt * (rows[(i - 1u) * p + j] + rows[i * p + j]);
+            if (i > w) {
+                sum[j] -= 0.5 * dt * (rows[(i - w - 1u) * p + j] + rows[(i - w) * p + j]);
+            }
+        }
+        usum += 0.5 * dt * (sig->run->u[i - 1u] + sig->run->u[i]);
+        if (i > w) {
+            usum -= 0.5 * dt * (sig->run->u[i - w - 1u] + sig->run->u[i - w]);
+        }
+        if (i >= w) {
+            const size_t out = i - w;
+            for (size_t j = 0; j < p; ++j) {
+                A[out * p + j] = sum[j] / L;
+            }
+            b[out] = ((double)rig->I_w_kgm2 * (sig->phidot[i] - sig->phidot[i - w]) +
+                      (double)rig->f_c_kgm2ps * (sig->phi[i] - sig->phi[i - w]) - usum) /
+                     (qsb * L);
+        }
+    }
+    return n - w;
+}
+
+static size_t system_rows(const eqerr_signals *sig, size_t n_runs)
+{
+    size_t rows = 0;
+    for (size_t r = 0; r < n_runs; ++r) {
+        rows += sig[r].run->n - sig[r].avg;
+    }
+    return rows;
+}
+
+/* Rows of every run at shape's T (also the X_vb range). Caller frees. */
+static int build_system(const eqerr_signals *sig, size_t n_runs, model_params *shape, double **A,
+                        double **b, size_t *m)
+{
+    const size_t p = eqerr_coeff_count(shape->form, shape->order);
+    size_t longest = 0;
+    for (size_t r = 0; r < n_runs; ++r) {
+        longest = sig[r].run->n > longest ? sig[r].run->n : longest;
+    }
+    const size_t rows = system_rows(sig, n_runs);
+    *A = malloc(rows * p * sizeof **A);
+    *b = malloc(rows * sizeof **b);
+    double *x1 = malloc(longest * sizeof *x1);
+    double *point = malloc(longest * p * sizeof *point);
+    if (*A == NULL || *b == NULL || x1 == NULL || point == NULL) {
+        free(*A);
+        free(*b);
+        free(x1);
+        free(point);
+        return LS_ENOMEM;
+    }
+    const real_t tan_sigma = tan_sigma_of(&shape->rig);
+    model_range er = {INFINITY, -INFINITY}, el = {INFINITY, -INFINITY};
+    size_t row = 0;
+    for (size_t r = 0; r < n_runs; ++r) {
+        unsteady_integral(&sig[r], &shape->rig, delay_samples(&sig[r], shape->T_s), x1);
+        for (size_t i = 0; i < sig[r].run->n; ++i) {
+            model_eval ev;
+            regressor_row(shape, tan_sigma, sig[r].phi[i], sig[r].phidot[i], x1[i], point + i * p,
+                          &ev);
+            er.min = fminf(er.min, ev.xvb_r);
+            er.max = fmaxf(er.max, ev.xvb_r);
+            el.min = fminf(el.min, ev.xvb_l);
+            el.max = fmaxf(el.max, ev.xvb_l);
+        }
+        row += window_rows(&sig[r], &shape->rig, p, point, *A + row * p, *b + row);
+    }
+    free(x1);
+    free(point);
+    shape->envelope_r = er;
+    shape->envelope_l = el;
+    *m = rows;
+    return LS_OK;
+}
+
+int eqerr_fit(const eqerr_signals *sig, size_t n_runs, model_params *shape, ls_result *fit)
+{
+    double *A, *b;
+    size_t m;
+    int err = build_system(sig, n_runs, shape, &A, &b, &m);
+    if (err != LS_OK) {
+        return err;
+    }
+    const size_t p = eqerr_coeff_count(shape->form, shape->order);
+    err = ls_solve(A, m, p, b, fit);
+    free(A);
+    free(b);
+    if (err != LS_OK) {
+        return err;
+    }
+    memset(shape->e, 0, sizeof shape->e);
+    for (size_t j = 0; j < p; ++j) {
+        shape->e[j] = (real_t)fit->x[j];
+    }
+    shape->has_envelope = true;
+    return LS_OK;
+}
+
+double eqerr_residual(const eqerr_signals *sig, const model_params *shape, double *res)
+{
+    const size_t n = sig->run->n;
+    const size_t p = eqerr_coeff_count(shape->form, shape->order);
+    double *x1 = malloc(n * sizeof *x1);
+    if (x1 == NULL) {
+        return NAN;
+    }
+    unsteady_integral(sig, &shape->rig, delay_samples(sig, shape->T_s), x1);
+    const real_t tan_sigma = tan_sigma_of(&shape->rig);
+    double worst = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        double row[LS_MAX_P];
+        model_eval ev;
+        regressor_row(shape, tan_sigma, sig->phi[i], sig->phidot[i], x1[i], row, &ev);
+        double fitted = 0.0;
+        for (size_t j = 0; j < p; ++j) {
+            fitted += row[j] * (double)shape->e[j];
+        }
+        res[i] = sig->cl[i] - fitted;
+        worst = fabs(res[i]) > worst ? fabs(res[i]) : worst;
+    }
+    free(x1);
+    return worst;
+}
+
+int eqerr_sweep(const eqerr_signals *sig, size_t n_runs, double t_min, double t_step, double t_max,
+                model_params *shape, ls_result *fit, eqerr_sweep_point *sweep, size_t max_points,
+                size_t *n_points)
+{
+    size_t count = 0;
+    double best_mse = INFINITY;
+    double best_T = NAN;
+    const size_t rows = system_rows(sig, n_runs);
+    for (size_t k = 0; count < max_points; ++k) {
+        const double T = t_min + (double)k * t_step;
+        if (T > t_max + 1e-9 * t_step) {
+            break;
+        }
+        shape->T_s = T;
+        ls_result trial;
+        const int err = eqerr_fit(sig, n_runs, shape, &trial);
+        const double mse = err == LS_OK ? trial.sse / (double)rows : NAN;
+        sweep[count].T_s = T;
+        sweep[count].mse = mse;
+        count++;
+        if (err == LS_OK && mse < best_mse) {
+            best_mse = mse;
+            best_T = T;
+        }
+    }
+    *n_points = count;
+    if (!isfinite(best_T)) {
+        return LS_ERANK;
+    }
+    shape->T_s = best_T;
+    return eqerr_fit(sig, n_runs, shape, fit);
+}

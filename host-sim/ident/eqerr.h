@@ -1,0 +1,67 @@
+/*
+ * Equation-error identification (the paper's section V): X_vb from the
+ * measured angle through eqs. (2)-(3) with the reduced rate p = l_ref phidot
+ * (MODEL.md deviation 1), the unsteady integral by trapezoidal quadrature
+ * over the last T, C_l from eq. (40) with the servo torque, the e_i by least
+ * squares at each T of a grid, and T where the mean squared error is least.
+ */
+#ifndef HOST_SIM_IDENT_EQERR_H
+#define HOST_SIM_IDENT_EQERR_H
+
+#include <stddef.h>
+
+#include "ident/linalg.h"
+#include "ident/run.h"
+#include "model.h"
+
+/* Signals of one run that do not depend on T. */
+typedef struct {
+    const ident_run *run;
+    double *phi;     /* smoothed angle */
+    double *phidot;  /* rad/s */
+    double *phiddot; /* rad/s^2 */
+    double *cl;      /* eq. (40): (I_w phi'' + f_c phi' - u) / (q s_w b_w) */
+    size_t avg;      /* samples of the averaging window of the fit, 0: pointwise */
+} eqerr_signals;
+
+/*
+ * Derivatives with SG half-width `half` and C_l of run for rig. The fit
+ * uses eq. (40) averaged over `avg` samples (eqerr.c says why), or
+ * pointwise with phi'' when avg is 0. Returns 0 or -1.
+ */
+int eqerr_prepare(const ident_run *run, size_t half, size_t avg, const model_rig *rig,
+                  eqerr_signals *sig);
+void eqerr_signals_free(eqerr_signals *sig);
+
+/* Number of e coefficients of a structure: N + 2 (vortex) or N + 1 (static). */
+size_t eqerr_coeff_count(model_cl_form form, uint32_t order);
+
+/*
+ * Fit the e of `shape` (form, order, rig; T_s is the delay to use) over the
+ * runs. On success fills fit (the e in fit->x) and writes the fitted e into
+ * shape->e and the X_vb range seen into shape->envelope_* (has_envelope).
+ * Returns 0 or a negative enum ls_error.
+ */
+int eqerr_fit(const eqerr_signals *sig, size_t n_runs, model_params *shape, ls_result *fit);
+
+/* C_l residual (measured minus fitted) of one run at shape's T and e, into
+ * res[run->n]; returns the largest |residual|. */
+double eqerr_residual(const eqerr_signals *sig, const model_params *shape, double *res);
+
+/* One point of the T sweep. */
+typedef struct {
+    double T_s;
+    double mse;  /* NAN when the fit failed at that T */
+} eqerr_sweep_point;
+
+/*
+ * Sweep T over [t_min, t_max] in steps of t_step (each a whole number of
+ * sample steps; the caller checks), store the curve in sweep[] (capacity
+ * max_points; *n_points set) and leave the best fit in shape and fit.
+ * Returns 0 or a negative enum ls_error.
+ */
+int eqerr_sweep(const eqerr_signals *sig, size_t n_runs, double t_min, double t_step, double t_max,
+                model_params *shape, ls_result *fit, eqerr_sweep_point *sweep, size_t max_points,
+                size_t *n_points);
+
+#endif
