@@ -5,5 +5,8 @@
 
 int cmd_simulate(int argc, char **argv);
 int cmd_demo(int argc, char **argv);
+int cmd_identify(int argc, char **argv);
+int cmd_trace(int argc, char **argv);
+int cmd_synth(int argc, char **argv);
 
 #endif

@@ -13,6 +13,9 @@ typedef struct {
 static const command commands[] = {
     {"simulate", cmd_simulate, "simulate one release of the model, CSV and SVG out"},
     {"demo", cmd_demo, "the paper's cases: CSVs, plots and report.md"},
+    {"identify", cmd_identify, "fit T and the e_i of a C_l structure to rig logs"},
+    {"trace", cmd_trace, "trace the residual of a fit to a missing effect, refit, report"},
+    {"synth", cmd_synth, "truth-data rig logs from the model with an undeclared effect"},
 };
 
 static void usage(FILE *f)

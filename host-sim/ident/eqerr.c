@@ -286,7 +286,7 @@ int eqerr_sweep(const eqerr_signals *sig, size_t n_runs, double t_min, double t_
         shape->T_s = T;
         ls_result trial;
         const int err = eqerr_fit(sig, n_runs, shape, &trial);
-        const double mse = err == LS_OK ? trial.sse / (double)rows : NAN;
+        const double mse = err == LS_OK ? trial.sse / (double)rows : (double)NAN;
         sweep[count].T_s = T;
         sweep[count].mse = mse;
         count++;

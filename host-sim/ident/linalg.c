@@ -152,6 +152,7 @@ int ls_solve(const double *A, size_t m, size_t p, const double *b, ls_result *ou
     }
     for (size_t i = 0; i < p; ++i) {
         out->se[i] = sqrt(out->cov[i * p + i]);
+        out->colnorm[i] = 1.0 / f.scale[i];
     }
     free(y);
     free(f.v);

@@ -28,6 +28,7 @@ typedef struct {
     double cond;   /* 2-norm condition number of A with unit-norm columns */
     double sse;    /* |A x - b|^2 */
     double s2;     /* sse / (m - p), 0 when m == p */
+    double colnorm[LS_MAX_P]; /* |a_j|, the column scaling */
 } ls_result;
 
 /* Minimise |A x - b| over x. Returns 0 or a negative enum ls_error. */

@@ -11,6 +11,7 @@ typedef struct {
     double dt;         /* sample step, s */
     const double *phi; /* measured roll angle, rad */
     const double *u;   /* servo torque, N m */
+    double quantum;    /* encoder count, rad (0: the log gave phi_rad) */
 } ident_run;
 
 #endif

@@ -1,0 +1,64 @@
+/*
+ * The library of candidate effects that residual tracing tries: each a
+ * physical term of model_effects (model/model.h, model/measurement.h) with
+ * the sign physics allows. An effect's fit parameters map onto the model's
+ * fields; sizes are reported in SI units under the names of summary.json.
+ */
+#ifndef HOST_SIM_IDENT_CANDIDATES_H
+#define HOST_SIM_IDENT_CANDIDATES_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "model.h"
+
+typedef enum {
+    CANDIDATE_COULOMB = 0,   /* -T_c sign(phidot), stiction band fixed */
+    CANDIDATE_QUADRATIC,     /* -c_2 phidot |phidot| */
+    CANDIDATE_IMBALANCE,     /* -m g d sin(phi + phi_0) */
+    CANDIDATE_OFFSET,        /* measured = phi + delta */
+    CANDIDATE_DELAY,         /* measured = phi(t - tau) */
+    CANDIDATE_COUNT,
+    CANDIDATE_NONE = CANDIDATE_COUNT,
+} candidate_kind;
+
+#define CANDIDATE_MAX_PARAMS 2u
+
+typedef struct {
+    const char *name;        /* the summary.json "effect" value */
+    const char *what;        /* one line for the report */
+    size_t n_params;         /* fit parameters */
+    double scale[CANDIDATE_MAX_PARAMS]; /* a typical size: fit scaling, difference steps */
+} candidate_info;
+
+const candidate_info *candidate_get(candidate_kind kind);
+
+/* The kind called name, or CANDIDATE_NONE. */
+candidate_kind candidate_by_name(const char *name);
+
+/*
+ * Put the effect with fit parameters theta into fx (the other fields are
+ * left alone), projected onto what physics allows (T_c, c_2, tau >= 0);
+ * stiction_band is the band given to Coulomb friction.
+ */
+void candidate_apply(candidate_kind kind, const double *theta, double stiction_band,
+                     model_effects *fx);
+
+/* The projection of candidate_apply, on theta itself. */
+void candidate_project(candidate_kind kind, double *theta);
+
+/* True when theta sits on a physical bound (the data asked for the wrong sign). */
+bool candidate_at_bound(candidate_kind kind, const double *theta);
+
+/* Reported quantities: their number, names (SI units in the name). */
+size_t candidate_value_count(candidate_kind kind);
+const char *candidate_value_name(candidate_kind kind, size_t i);
+
+/*
+ * The reported quantities and their standard errors from theta and its
+ * covariance (row-major n_params x n_params), by the delta method.
+ */
+void candidate_values(candidate_kind kind, const double *theta, const double *cov, double *value,
+                      double *se);
+
+#endif

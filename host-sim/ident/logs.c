@@ -1,0 +1,32 @@
+/* Reading the runs of an identification (logs.h). */
+#include "ident/logs.h"
+
+#include <stdio.h>
+
+int ident_load_runs(const char *const *paths, size_t n, riglog *logs, ident_run *runs)
+{
+    for (size_t i = 0; i < n; ++i) {
+        char err[RIGLOG_ERR_LEN];
+        if (riglog_read(paths[i], &logs[i], err) != 0) {
+            fprintf(stderr, "%s\n", err);
+            ident_free_runs(logs, i);
+            return -1;
+        }
+        const riglog *g = &logs[i];
+        runs[i].name = paths[i];
+        runs[i].n = g->n;
+        runs[i].dt = 1.0 / g->sample_hz;
+        runs[i].phi = g->phi_rad;
+        runs[i].u = g->u_Nm;
+        runs[i].quantum = g->encoder_cpr > 0 ? 2.0 * 3.14159265358979323846 / (double)g->encoder_cpr
+                                             : 0.0;
+    }
+    return 0;
+}
+
+void ident_free_runs(riglog *logs, size_t n)
+{
+    for (size_t i = 0; i < n; ++i) {
+        riglog_free(&logs[i]);
+    }
+}

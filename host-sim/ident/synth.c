@@ -1,0 +1,277 @@
+/*
+ * rollsim synth: truth data for identification tests. Runs the model with
+ * effects the baseline does not declare (and optionally a periodic
+ * disturbance torque that no model term describes) at a fine RK4 step,
+ * and writes rig logs as the logger would: sampled at --rate, the angle
+ * quantized to encoder counts. Deterministic: there is no random noise, the
+ * quantization is the only measurement error.
+ */
+#include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "commands.h"
+#include "ident/candidates.h"
+#include "ident/cli.h"
+#include "ident/sim.h"
+#include "numtext.h"
+#include "paramfile.h"
+#include "riglog.h"
+
+#define CMD "synth"
+#define MAX_RELEASES 32u
+#define PI 3.14159265358979323846
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: rollsim synth (--preset NAME | --params FILE) --phi0 A[,B,...] --out-prefix P\n"
+            "         [--effect NAME=VALUE[,KEY=VALUE]]... [--disturbance AMP_Nm@FREQ_Hz]\n"
+            "         [--u-pulse AMP_Nm@T0:T1] [--duration S] [--rate HZ] [--substeps K]\n"
+            "         [--cpr COUNTS]\n"
+            "Writes P1.csv, P2.csv, ... (one rig log per release angle phi0, rad).\n"
+            "Effects (SI units): coulomb_friction=T_c[,band=RADPS] (band 0.02 by default),\n"
+            "  quadratic_damping=c_2, gravity_imbalance=mgd[,phase=RAD], encoder_offset=RAD,\n"
+            "  measurement_delay=S. --disturbance adds AMP sin(2 pi FREQ t) to the roll torque\n"
+            "  (not logged, in no model: tunnel unsteadiness). --u-pulse logs and applies a\n"
+            "  servo torque AMP on [T0, T1). Defaults: 3 s at 1000 Hz, 10 RK4 steps per\n"
+            "  sample, 16384 counts per revolution.\n");
+}
+
+/* "KEY=VALUE" at text (len bytes) -> key text and value; -1 on bad syntax. */
+static int split_pair(const char *text, size_t len, char *key, size_t key_cap, double *value)
+{
+    const char *eq = memchr(text, '=', len);
+    if (eq == NULL || (size_t)(eq - text) >= key_cap) {
+        return -1;
+    }
+    memcpy(key, text, (size_t)(eq - text));
+    key[eq - text] = '\0';
+    const char *v = eq + 1;
+    return parse_number(v, len - (size_t)(v - text), value) == NUMPARSE_OK ? 0 : -1;
+}
+
+static int parse_effect(const char *spec, model_effects *fx)
+{
+    char name[64];
+    double value;
+    const char *comma = strchr(spec, ',');
+    const size_t len = comma != NULL ? (size_t)(comma - spec) : strlen(spec);
+    if (split_pair(spec, len, name, sizeof name, &value) != 0) {
+        fprintf(stderr, CMD ": --effect wants NAME=VALUE[,KEY=VALUE], not '%s'\n", spec);
+        return -1;
+    }
+    double extra = 0.0;
+    char key[64] = "";
+    if (comma != NULL && split_pair(comma + 1, strlen(comma + 1), key, sizeof key, &extra) != 0) {
+        fprintf(stderr, CMD ": --effect: bad KEY=VALUE in '%s'\n", spec);
+        return -1;
+    }
+    const candidate_kind kind = candidate_by_name(name);
+    const char *allowed = kind == CANDIDATE_COULOMB ? "band"
+                          : kind == CANDIDATE_IMBALANCE ? "phase" : NULL;
+    if (kind == CANDIDATE_NONE) {
+        fprintf(stderr, CMD ": unknown effect '%s'\n", name);
+        return -1;
+    }
+    if (key[0] != '\0' && (allowed == NULL || strcmp(key, allowed) != 0)) {
+        fprintf(stderr, CMD ": effect %s takes no key '%s'\n", name, key);
+        return -1;
+    }
+    switch (kind) {
+    case CANDIDATE_COULOMB:
+        fx->coulomb_Nm = (real_t)value;
+        fx->stiction_band_radps = (real_t)(key[0] != '\0' ? extra : 0.02);
+        break;
+    case CANDIDATE_QUADRATIC:
+        fx->quad_damping_Nms2 = (real_t)value;
+        break;
+    case CANDIDATE_IMBALANCE:
+        fx->imbalance_Nm = (real_t)value;
+        fx->imbalance_phase_rad = (real_t)extra;
+        break;
+    case CANDIDATE_OFFSET:
+        fx->encoder_offset_rad = (real_t)value;
+        break;
+    default:
+        fx->measurement_delay_s = (real_t)value;
+        break;
+    }
+    return 0;
+}
+
+/* "A@B" or "A@B:C" */
+static int parse_at(const char *opt, const char *text, double *a, double *b, double *c)
+{
+    const char *at = strchr(text, '@');
+    const char *colon = at != NULL ? strchr(at, ':') : NULL;
+    const bool want_c = c != NULL;
+    if (at == NULL || (want_c != (colon != NULL)) ||
+        parse_number(text, (size_t)(at - text), a) != NUMPARSE_OK ||
+        parse_number(at + 1, colon != NULL ? (size_t)(colon - at - 1) : strlen(at + 1), b) !=
+            NUMPARSE_OK ||
+        (want_c && parse_number_str(colon + 1, c) != NUMPARSE_OK)) {
+        fprintf(stderr, CMD ": bad %s '%s'\n", opt, text);
+        return -1;
+    }
+    return 0;
+}
+
+typedef struct {
+    model_params params;
+    double phi0[MAX_RELEASES];
+    size_t n_releases;
+    const char *prefix;
+    double duration_s, rate_hz, cpr;
+    double substeps;
+    double dist_amp, dist_hz;
+    double pulse_amp, pulse_t0, pulse_t1;
+} synth_options;
+
+static int parse_args(int argc, char **argv, synth_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->duration_s = 3.0;
+    o->rate_hz = 1000.0;
+    o->cpr = 16384.0;
+    o->substeps = 10.0;
+    bool have_model = false;
+    model_effects fx;
+    memset(&fx, 0, sizeof fx);
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout);
+            exit(0);
+        }
+        const char *v = cli_value(CMD, argc, argv, &i);
+        if (v == NULL) {
+            return -1;
+        }
+        int bad = 0;
+        if (strcmp(a, "--preset") == 0) {
+            bad = model_preset(v, &o->params) != 0;
+            if (bad) {
+                fprintf(stderr, CMD ": unknown preset '%s'\n", v);
+            }
+            have_model = !bad;
+        } else if (strcmp(a, "--params") == 0) {
+            char err[PARAMFILE_ERR_LEN];
+            bad = paramfile_read(v, &o->params, err) != 0;
+            if (bad) {
+                fprintf(stderr, "%s\n", err);
+            }
+            have_model = !bad;
+        } else if (strcmp(a, "--effect") == 0) {
+            bad = parse_effect(v, &fx);
+        } else if (strcmp(a, "--disturbance") == 0) {
+            bad = parse_at(a, v, &o->dist_amp, &o->dist_hz, NULL);
+        } else if (strcmp(a, "--u-pulse") == 0) {
+            bad = parse_at(a, v, &o->pulse_amp, &o->pulse_t0, &o->pulse_t1);
+        } else if (strcmp(a, "--phi0") == 0) {
+            bad = cli_number_list(CMD, a, v, o->phi0, MAX_RELEASES, &o->n_releases);
+        } else if (strcmp(a, "--out-prefix") == 0) {
+            o->prefix = v;
+        } else if (strcmp(a, "--duration") == 0) {
+            bad = cli_number(CMD, a, v, &o->duration_s);
+        } else if (strcmp(a, "--rate") == 0) {
+            bad = cli_number(CMD, a, v, &o->rate_hz);
+        } else if (strcmp(a, "--substeps") == 0) {
+            bad = cli_number(CMD, a, v, &o->substeps);
+        } else if (strcmp(a, "--cpr") == 0) {
+            bad = cli_number(CMD, a, v, &o->cpr);
+        } else {
+            fprintf(stderr, CMD ": unknown option '%s'\n", a);
+            bad = 1;
+        }
+        if (bad) {
+            return -1;
+        }
+    }
+    if (!have_model || o->n_releases == 0u || o->prefix == NULL) {
+        fprintf(stderr, CMD ": --preset or --params, --phi0 and --out-prefix are required\n");
+        return -1;
+    }
+    o->params.effects = fx;
+    if (!(o->duration_s > 0.0 && o->duration_s <= 600.0) || !(o->rate_hz >= 10.0) ||
+        !(o->substeps >= 1.0 && o->substeps <= 1000.0 && o->substeps == floor(o->substeps)) ||
+        !(o->cpr >= 0.0 && o->cpr == floor(o->cpr)) || !(o->dist_hz >= 0.0) ||
+        !isfinite(o->dist_amp) || !(o->pulse_t1 >= o->pulse_t0)) {
+        fprintf(stderr, CMD ": a value is out of range (see --help)\n");
+        return -1;
+    }
+    const int err = model_params_validate(&o->params, 1.0 / (o->rate_hz * o->substeps));
+    if (err != MODEL_OK) {
+        fprintf(stderr, CMD ": the model cannot run at step %g s (model error %d)\n",
+                1.0 / (o->rate_hz * o->substeps), err);
+        return -1;
+    }
+    return 0;
+}
+
+/* One release into log; 0, or the simulation's error. */
+static int synthesize(const synth_options *o, double phi0, riglog *log)
+{
+    const size_t k = (size_t)o->substeps;
+    const size_t n = (size_t)floor(o->duration_s * o->rate_hz + 0.5) + 1u;
+    const size_t fine = (n - 1u) * k + 1u;
+    const double dt_fine = 1.0 / (o->rate_hz * (double)k);
+    double *u = calloc(fine, sizeof *u), *y = malloc(fine * sizeof *y);
+    int err = (u == NULL || y == NULL || riglog_alloc(log, n) != 0) ? IDENT_SIM_ENOMEM : 0;
+    if (err == 0) {
+        for (size_t i = 0; i < fine; ++i) {
+            const double t = (double)i * dt_fine;
+            const double pulse = (t >= o->pulse_t0 && t < o->pulse_t1) ? o->pulse_amp : 0.0;
+            u[i] = pulse + o->dist_amp * sin(2.0 * PI * o->dist_hz * t);
+        }
+        err = ident_simulate(&o->params, phi0, u, fine, dt_fine, 1u, y);
+    }
+    if (err == 0) {
+        log->sample_hz = o->rate_hz;
+        log->encoder_cpr = (long)o->cpr;
+        log->sigma0_rad = (double)o->params.rig.sigma0_rad;
+        log->u_inf_mps = (double)o->params.rig.u_inf_mps;
+        for (size_t i = 0; i < n; ++i) {
+            const double t = (double)i / o->rate_hz;
+            log->t_s[i] = t;
+            log->phi_rad[i] = y[i * k];
+            /* Only the servo torque is logged; the disturbance is not. */
+            log->u_Nm[i] = (t >= o->pulse_t0 && t < o->pulse_t1) ? o->pulse_amp : 0.0;
+        }
+    }
+    free(u);
+    free(y);
+    return err;
+}
+
+int cmd_synth(int argc, char **argv)
+{
+    synth_options o;
+    if (parse_args(argc, argv, &o) != 0) {
+        return 2;
+    }
+    for (size_t r = 0; r < o.n_releases; ++r) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s%zu.csv", o.prefix, r + 1u);
+        riglog log;
+        memset(&log, 0, sizeof log);
+        const int err = synthesize(&o, o.phi0[r], &log);
+        if (err != 0) {
+            fprintf(stderr, CMD ": release from %g rad: simulation failed (error %d)\n", o.phi0[r],
+                    err);
+            riglog_free(&log);
+            return 1;
+        }
+        char werr[RIGLOG_ERR_LEN];
+        if (riglog_write(path, &log, werr) != 0) {
+            fprintf(stderr, "%s\n", werr);
+            riglog_free(&log);
+            return 1;
+        }
+        riglog_free(&log);
+        printf("%s\n", path);
+    }
+    return 0;
+}
