@@ -12,8 +12,6 @@
 /* Halve the simulation step until it changes the angle by less than this. */
 #define STEP_ERROR_MAX_COUNTS 0.5
 #define MAX_SUBSTEPS 16u
-/* Stiction band given to a Coulomb friction candidate, rad/s. */
-#define STICTION_BAND_RADPS 0.05
 
 void ident_options_default(ident_options *o)
 {
@@ -105,7 +103,7 @@ void ident_oe_setup(const ident_fit_result *res, const model_params *start,
         setup->e_scale[j] = fmax(fabs((double)start->e[j]), 1e-5 / rms);
     }
     setup->candidate = candidate;
-    setup->stiction_band_radps = STICTION_BAND_RADPS;
+    setup->stiction_band_radps = IDENT_STICTION_BAND_RADPS;
     setup->substeps = res->substeps;
     setup->max_iterations = 20;
 }

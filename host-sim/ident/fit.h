@@ -18,6 +18,8 @@
 #define IDENT_MAX_SWEEP 512u
 #define IDENT_MAX_RUNS 32u
 #define IDENT_ERR_LEN 256
+/* Stiction band given to a Coulomb friction candidate unless told, rad/s. */
+#define IDENT_STICTION_BAND_RADPS 0.05
 
 typedef struct {
     model_cl_form form;
