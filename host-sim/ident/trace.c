@@ -35,7 +35,7 @@
 #include "ident/trace.h"
 
 #define CMD "trace"
-#define CANDIDATE_ITERATIONS 12
+#define CANDIDATE_ITERATIONS 40
 /* Step of the signature (sensitivity) of a candidate, relative to its scale. */
 #define SIGNATURE_STEP 0.01
 /* Welch segment, samples, and the lowest frequency a peak may have, Hz. */
