@@ -29,7 +29,11 @@ int eqerr_prepare(const ident_run *run, size_t half, size_t avg, const model_rig
     sig->phidot = malloc(n * sizeof(double));
     sig->phiddot = malloc(n * sizeof(double));
     sig->cl = malloc(n * sizeof(double));
+    sig->xvb0_r = malloc(n * sizeof(double));
+    sig->xvb0_l = malloc(n * sizeof(double));
+    sig->a_gain = malloc(n * sizeof(double));
     if (sig->phi == NULL || sig->phidot == NULL || sig->phiddot == NULL || sig->cl == NULL ||
+        sig->xvb0_r == NULL || sig->xvb0_l == NULL || sig->a_gain == NULL ||
         sg_derivatives(run->phi, n, run->dt, half, sig->phi, sig->phidot, sig->phiddot) != 0) {
         eqerr_signals_free(sig);
         return -1;
@@ -39,7 +43,34 @@ int eqerr_prepare(const ident_run *run, size_t half, size_t avg, const model_rig
         sig->cl[i] = ((double)rig->I_w_kgm2 * sig->phiddot[i] +
                       (double)rig->f_c_kgm2ps * sig->phidot[i] - run->u[i]) / qsb;
     }
+    eqerr_refresh(sig, rig);
     return 0;
+}
+
+static real_t tan_sigma_of(const model_rig *r)
+{
+    const real_t sigma = r->sigma0_rad - r->dalpha_rad;
+    return rm_sin(sigma) / rm_cos(sigma);
+}
+
+/*
+ * X_vb is linear in x1 (eqs. 41-42), and x1 is all that depends on T: the
+ * model's evaluation at x1 = 0 is done once per sample, not once per T.
+ */
+void eqerr_refresh(eqerr_signals *sig, const model_rig *rig)
+{
+    model_params shape;
+    memset(&shape, 0, sizeof shape);
+    shape.rig = *rig;
+    shape.order = 1u;
+    const real_t tan_sigma = tan_sigma_of(rig);
+    for (size_t i = 0; i < sig->run->n; ++i) {
+        model_eval ev;
+        model_evaluate(&shape, tan_sigma, (real_t)sig->phi[i], (real_t)sig->phidot[i], 0.0f, &ev);
+        sig->xvb0_r[i] = (double)ev.xvb_r;
+        sig->xvb0_l[i] = (double)ev.xvb_l;
+        sig->a_gain[i] = 1.65 / ((double)rm_cos((real_t)sig->phi[i]) * (double)tan_sigma);
+    }
 }
 
 void eqerr_signals_free(eqerr_signals *sig)
@@ -48,18 +79,15 @@ void eqerr_signals_free(eqerr_signals *sig)
     free(sig->phidot);
     free(sig->phiddot);
     free(sig->cl);
+    free(sig->xvb0_r);
+    free(sig->xvb0_l);
+    free(sig->a_gain);
     memset(sig, 0, sizeof *sig);
 }
 
 size_t eqerr_coeff_count(model_cl_form form, uint32_t order)
 {
     return form == MODEL_CL_STATIC ? (size_t)order + 1u : (size_t)order + 2u;
-}
-
-static real_t tan_sigma_of(const model_rig *r)
-{
-    const real_t sigma = r->sigma0_rad - r->dalpha_rad;
-    return rm_sin(sigma) / rm_cos(sigma);
 }
 
 /*
@@ -91,12 +119,15 @@ static void unsteady_integral(const eqerr_signals *sig, const model_rig *rig, si
     free(w);
 }
 
-/* Regressor row of eq. (48) or (50) at one sample; ev gets the evaluation. */
-static void regressor_row(const model_params *shape, real_t tan_sigma, double phi, double phidot,
-                          double x1, double *row, model_eval *ev)
+/* Regressor row of eq. (48) or (50) at sample i with unsteady state x1;
+ * *xr, *xl get X_vbr, X_vbl. */
+static void regressor_row(const model_params *shape, const eqerr_signals *sig, size_t i, double x1,
+                          double *row, double *xr, double *xl)
 {
-    model_evaluate(shape, tan_sigma, (real_t)phi, (real_t)phidot, (real_t)x1, ev);
     const size_t p = eqerr_coeff_count(shape->form, shape->order);
+    const double phi = sig->phi[i];
+    *xr = sig->xvb0_r[i] + sig->a_gain[i] * x1;
+    *xl = sig->xvb0_l[i] - sig->a_gain[i] * x1;
     row[0] = 1.0;
     if (shape->form == MODEL_CL_STATIC) {
         for (size_t j = 1; j < p; ++j) {
@@ -107,8 +138,8 @@ static void regressor_row(const model_params *shape, real_t tan_sigma, double ph
     row[1] = phi;
     double pl = 1.0, pr = 1.0;
     for (size_t j = 2; j < p; ++j) {
-        pl *= (double)ev->xvb_l;
-        pr *= (double)ev->xvb_r;
+        pl *= *xl;
+        pr *= *xr;
         row[j] = pl - pr;
     }
 }
@@ -180,7 +211,8 @@ static size_t system_rows(const eqerr_signals *sig, size_t n_runs)
 static int build_system(const eqerr_signals *sig, size_t n_runs, model_params *shape, double **A,
                         double **b, size_t *m)
 {
-    const size_t p = eqerr_coeff_count(shape->form, shape->order);
+    const size_t ne = eqerr_coeff_count(shape->form, shape->order);
+    const size_t p = ne + sig[0].n_extra;
     size_t longest = 0;
     for (size_t r = 0; r < n_runs; ++r) {
         longest = sig[r].run->n > longest ? sig[r].run->n : longest;
@@ -197,26 +229,27 @@ static int build_system(const eqerr_signals *sig, size_t n_runs, model_params *s
         free(point);
         return LS_ENOMEM;
     }
-    const real_t tan_sigma = tan_sigma_of(&shape->rig);
-    model_range er = {INFINITY, -INFINITY}, el = {INFINITY, -INFINITY};
+    double er_min = INFINITY, er_max = -INFINITY, el_min = INFINITY, el_max = -INFINITY;
     size_t row = 0;
     for (size_t r = 0; r < n_runs; ++r) {
         unsteady_integral(&sig[r], &shape->rig, delay_samples(&sig[r], shape->T_s), x1);
         for (size_t i = 0; i < sig[r].run->n; ++i) {
-            model_eval ev;
-            regressor_row(shape, tan_sigma, sig[r].phi[i], sig[r].phidot[i], x1[i], point + i * p,
-                          &ev);
-            er.min = fminf(er.min, ev.xvb_r);
-            er.max = fmaxf(er.max, ev.xvb_r);
-            el.min = fminf(el.min, ev.xvb_l);
-            el.max = fmaxf(el.max, ev.xvb_l);
+            double xr, xl;
+            regressor_row(shape, &sig[r], i, x1[i], point + i * p, &xr, &xl);
+            for (size_t k = 0; k < sig[r].n_extra; ++k) {
+                point[i * p + ne + k] = sig[r].extra[k][i];
+            }
+            er_min = fmin(er_min, xr);
+            er_max = fmax(er_max, xr);
+            el_min = fmin(el_min, xl);
+            el_max = fmax(el_max, xl);
         }
         row += window_rows(&sig[r], &shape->rig, p, point, *A + row * p, *b + row);
     }
     free(x1);
     free(point);
-    shape->envelope_r = er;
-    shape->envelope_l = el;
+    shape->envelope_r = (model_range){(real_t)er_min, (real_t)er_max};
+    shape->envelope_l = (model_range){(real_t)el_min, (real_t)el_max};
     *m = rows;
     return LS_OK;
 }
@@ -229,15 +262,15 @@ int eqerr_fit(const eqerr_signals *sig, size_t n_runs, model_params *shape, ls_r
     if (err != LS_OK) {
         return err;
     }
-    const size_t p = eqerr_coeff_count(shape->form, shape->order);
-    err = ls_solve(A, m, p, b, fit);
+    const size_t ne = eqerr_coeff_count(shape->form, shape->order);
+    err = ls_solve(A, m, ne + sig[0].n_extra, b, fit);
     free(A);
     free(b);
     if (err != LS_OK) {
         return err;
     }
     memset(shape->e, 0, sizeof shape->e);
-    for (size_t j = 0; j < p; ++j) {
+    for (size_t j = 0; j < ne; ++j) {
         shape->e[j] = (real_t)fit->x[j];
     }
     shape->has_envelope = true;
@@ -253,12 +286,10 @@ double eqerr_residual(const eqerr_signals *sig, const model_params *shape, doubl
         return NAN;
     }
     unsteady_integral(sig, &shape->rig, delay_samples(sig, shape->T_s), x1);
-    const real_t tan_sigma = tan_sigma_of(&shape->rig);
     double worst = 0.0;
     for (size_t i = 0; i < n; ++i) {
-        double row[LS_MAX_P];
-        model_eval ev;
-        regressor_row(shape, tan_sigma, sig->phi[i], sig->phidot[i], x1[i], row, &ev);
+        double row[LS_MAX_P], xr, xl;
+        regressor_row(shape, sig, i, x1[i], row, &xr, &xl);
         double fitted = 0.0;
         for (size_t j = 0; j < p; ++j) {
             fitted += row[j] * (double)shape->e[j];

@@ -14,6 +14,8 @@
 #include "ident/run.h"
 #include "model.h"
 
+#define EQERR_MAX_EXTRA 2u
+
 /* Signals of one run that do not depend on T. */
 typedef struct {
     const ident_run *run;
@@ -21,7 +23,12 @@ typedef struct {
     double *phidot;  /* rad/s */
     double *phiddot; /* rad/s^2 */
     double *cl;      /* eq. (40): (I_w phi'' + f_c phi' - u) / (q s_w b_w) */
+    double *xvb0_r;  /* X_vbr and X_vbl without the unsteady term (x1 = 0) */
+    double *xvb0_l;
+    double *a_gain;  /* a = 1.65 / tan(alpha), eq. (23): X_vb moves by +-a x1 */
     size_t avg;      /* samples of the averaging window of the fit, 0: pointwise */
+    size_t n_extra;  /* extra regressors appended after the e_i (candidate effects) */
+    const double *extra[EQERR_MAX_EXTRA]; /* [n], in C_l units; owned by the caller */
 } eqerr_signals;
 
 /*
@@ -33,12 +40,17 @@ int eqerr_prepare(const ident_run *run, size_t half, size_t avg, const model_rig
                   eqerr_signals *sig);
 void eqerr_signals_free(eqerr_signals *sig);
 
+/* Recompute the T-independent part of X_vb after sig->phi was changed. */
+void eqerr_refresh(eqerr_signals *sig, const model_rig *rig);
+
 /* Number of e coefficients of a structure: N + 2 (vortex) or N + 1 (static). */
 size_t eqerr_coeff_count(model_cl_form form, uint32_t order);
 
 /*
  * Fit the e of `shape` (form, order, rig; T_s is the delay to use) over the
- * runs. On success fills fit (the e in fit->x) and writes the fitted e into
+ * runs, with the extra regressors of sig (the same count in every run)
+ * appended. On success fills fit (the e in fit->x, then the extra
+ * coefficients) and writes the fitted e into
  * shape->e and the X_vb range seen into shape->envelope_* (has_envelope).
  * Returns 0 or a negative enum ls_error.
  */

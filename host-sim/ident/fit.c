@@ -23,6 +23,7 @@ void ident_options_default(ident_options *o)
     o->t_max = 0.2;
     o->cl_window_s = 0.05;
     o->refine = true;
+    o->spread = true;
     o->max_iterations = 20;
 }
 
@@ -222,7 +223,9 @@ int ident_fit(const ident_run *runs, size_t n_runs, const model_rig *rig, const 
         for (size_t r = 0; r < n_runs; ++r) {
             res->eqfit_rows += runs[r].n - res->cl_window;
         }
-        run_spread(sig, n_runs, o, res);
+        if (o->spread) {
+            run_spread(sig, n_runs, o, res);
+        }
         cl_bound(sig, n_runs, res);
         res->substeps = 1u;
         res->step_error_counts = step_error(&res->eq, &runs[0], 1u, quantum);

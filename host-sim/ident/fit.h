@@ -28,6 +28,7 @@ typedef struct {
     size_t sg_half;              /* 0: the smallest window that meets IDENT_PHIDDOT_NOISE */
     double cl_window_s;          /* averaging window of eq. (40) in the fit */
     bool refine;                 /* output-error refinement */
+    bool spread;                 /* fit each run alone too (the paper's error bounds) */
     int max_iterations;
 } ident_options;
 

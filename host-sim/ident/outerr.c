@@ -12,6 +12,8 @@
 #define DIVERGED_ERROR_RAD 10.0
 /* Forward-difference step, relative to the parameter's scale. */
 #define DIFF_STEP 1e-3
+/* Stop when an accepted step lowers the SSE by less than this fraction. */
+#define OE_GAIN_MIN 1e-4
 
 void oe_params(const oe_setup *setup, const double *theta, model_params *p)
 {
@@ -159,7 +161,7 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
         }
         const double gain = (sse - sse_new) / sse;
         sse = sse_new;
-        if (gain < 1e-6) {
+        if (gain < OE_GAIN_MIN) {
             ++it;
             break;
         }

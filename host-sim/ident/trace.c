@@ -35,7 +35,7 @@
 #include "ident/trace.h"
 
 #define CMD "trace"
-#define CANDIDATE_ITERATIONS 40
+#define CANDIDATE_ITERATIONS 12
 /* Step of the signature (sensitivity) of a candidate, relative to its scale. */
 #define SIGNATURE_STEP 0.01
 /* Welch segment, samples, and the lowest frequency a peak may have, Hz. */
@@ -205,6 +205,205 @@ static double signature_share(const trace_result *t, candidate_kind kind)
     return share;
 }
 
+/* Grids of the equation-error start for the measurement candidates. */
+#define OFFSET_GRID_RAD 0.05
+#define OFFSET_GRID_STEP_RAD 0.0025
+#define DELAY_GRID_SAMPLES 25u
+/* Coarse step of the candidate's T sweep, in steps of the baseline grid. */
+#define COARSE 5.0
+
+static double qsb_of(const model_rig *r)
+{
+    return 0.5 * (double)r->rho_kgpm3 * (double)r->u_inf_mps * (double)r->u_inf_mps *
+           (double)r->s_w_m2 * (double)r->b_w_m;
+}
+
+/* Equation-error MSE of the fit runs at the baseline T, or INFINITY. */
+static double mse_at(const eqerr_signals *sig, size_t n_runs, model_params *shape)
+{
+    ls_result fit;
+    if (eqerr_fit(sig, n_runs, shape, &fit) != LS_OK) {
+        return INFINITY;
+    }
+    return fit.sse;
+}
+
+/*
+ * Start of a candidate's output-error refit: the equation-error fit with the
+ * effect included and T swept again, so that the e_i need not first unlearn
+ * what they absorbed of the effect. Torque effects are linear in eq. (40):
+ * one regressor per parameter (the model's own effect torque at unit size).
+ * The measurement effects change the angle itself: a grid over the offset,
+ * or over whole-sample delays, at the baseline T, then the sweep.
+ * Returns 0 (start and theta filled) or -1.
+ */
+static int candidate_start(const trace_result *t, candidate_kind kind, model_params *start,
+                           double *theta)
+{
+    const ident_fit_result *b = t->base;
+    const size_t n = t->n_fit;
+    eqerr_signals sig[IDENT_MAX_RUNS];
+    ident_run shifted[IDENT_MAX_RUNS];
+    double *extra[IDENT_MAX_RUNS][EQERR_MAX_EXTRA];
+    double *phi_copy[IDENT_MAX_RUNS];
+    memset(extra, 0, sizeof extra);
+    memset(phi_copy, 0, sizeof phi_copy);
+    size_t prepared = 0, shift = 0;
+    int status = 0;
+    const double qsb = qsb_of(&t->before.rig);
+    *start = t->before;
+    memset(theta, 0, CANDIDATE_MAX_PARAMS * sizeof *theta);
+
+    if (kind == CANDIDATE_DELAY) {
+        /* Whole-sample shifts: the true angle at i is the measured one at i + k. */
+        double best = INFINITY;
+        for (size_t k = 0; k <= DELAY_GRID_SAMPLES && status == 0; ++k) {
+            for (size_t r = 0; r < n; ++r) {
+                shifted[r] = t->runs[r];
+                shifted[r].phi += k;
+                shifted[r].u += k;
+                shifted[r].n -= k;
+            }
+            for (prepared = 0; prepared < n; ++prepared) {
+                if (eqerr_prepare(&shifted[prepared], b->sg_half, b->cl_window, &start->rig,
+                                  &sig[prepared]) != 0) {
+                    status = -1;
+                    break;
+                }
+            }
+            const double mse = status == 0 ? mse_at(sig, n, start) : HUGE_VAL;
+            if (mse < best) {
+                best = mse;
+                shift = k;
+            }
+            for (size_t r = 0; r < prepared; ++r) {
+                eqerr_signals_free(&sig[r]);
+            }
+            prepared = 0;
+        }
+        theta[0] = (double)shift * t->runs[0].dt;
+    }
+    for (size_t r = 0; r < n; ++r) {
+        shifted[r] = t->runs[r];
+        shifted[r].phi += shift;
+        shifted[r].u += shift;
+        shifted[r].n -= shift;
+    }
+    for (prepared = 0; status == 0 && prepared < n; ++prepared) {
+        if (eqerr_prepare(&shifted[prepared], b->sg_half, b->cl_window, &start->rig,
+                          &sig[prepared]) != 0) {
+            status = -1;
+            break;
+        }
+    }
+    const size_t n_extra = kind == CANDIDATE_IMBALANCE ? 2u
+                           : (kind == CANDIDATE_COULOMB || kind == CANDIDATE_QUADRATIC) ? 1u : 0u;
+    for (size_t r = 0; status == 0 && r < n; ++r) {
+        for (size_t j = 0; j < n_extra && status == 0; ++j) {
+            extra[r][j] = malloc(sig[r].run->n * sizeof(double));
+            if (extra[r][j] == NULL) {
+                status = -1;
+                break;
+            }
+            model_effects unit;
+            memset(&unit, 0, sizeof unit);
+            if (kind == CANDIDATE_COULOMB) {
+                unit.coulomb_Nm = 1.0f;
+                unit.stiction_band_radps = (real_t)t->stiction_band_radps;
+            } else if (kind == CANDIDATE_QUADRATIC) {
+                unit.quad_damping_Nms2 = 1.0f;
+            } else {
+                /* -sin(phi) and -cos(phi): theta = (A, B) of candidates.c */
+                unit.imbalance_Nm = 1.0f;
+                unit.imbalance_phase_rad = j == 0u ? 0.0f : 1.5707963f;
+            }
+            for (size_t i = 0; i < sig[r].run->n; ++i) {
+                extra[r][j][i] = (double)model_effect_torque(&unit, (real_t)sig[r].phi[i],
+                                                             (real_t)sig[r].phidot[i]) / qsb;
+            }
+            sig[r].extra[j] = extra[r][j];
+        }
+        sig[r].n_extra = n_extra;
+    }
+    if (status == 0 && kind == CANDIDATE_OFFSET) {
+        /* measured = phi + delta: the regressors see phi = measured - delta. */
+        for (size_t r = 0; r < n && status == 0; ++r) {
+            phi_copy[r] = malloc(sig[r].run->n * sizeof(double));
+            status = phi_copy[r] == NULL ? -1 : 0;
+        }
+        double best = INFINITY, best_delta = 0.0;
+        const int steps = (int)floor(OFFSET_GRID_RAD / OFFSET_GRID_STEP_RAD + 0.5);
+        for (int k = -steps; k <= steps && status == 0; ++k) {
+            const double delta = (double)k * OFFSET_GRID_STEP_RAD;
+            eqerr_signals moved[IDENT_MAX_RUNS];
+            for (size_t r = 0; r < n; ++r) {
+                moved[r] = sig[r];
+                for (size_t i = 0; i < sig[r].run->n; ++i) {
+                    phi_copy[r][i] = sig[r].phi[i] - delta;
+                }
+                moved[r].phi = phi_copy[r];
+            }
+            /* The T-independent X_vb follows the shifted angle (the cache is
+             * shared with sig and refreshed again for the best offset below). */
+            for (size_t r = 0; r < n; ++r) {
+                eqerr_refresh(&moved[r], &start->rig);
+            }
+            const double mse = mse_at(moved, n, start);
+            if (mse < best) {
+                best = mse;
+                best_delta = delta;
+            }
+        }
+        for (size_t r = 0; r < n && status == 0; ++r) {
+            for (size_t i = 0; i < sig[r].run->n; ++i) {
+                sig[r].phi[i] -= best_delta;
+            }
+            eqerr_refresh(&sig[r], &start->rig);
+        }
+        theta[0] = best_delta;
+    }
+    if (status == 0) {
+        /* T again, coarse to fine: steps of COARSE grid steps over the whole
+         * grid, then single steps around the best. */
+        const ident_fit_result *res = b;
+        const double lo = res->sweep[0].T_s, hi = res->sweep[res->n_sweep - 1u].T_s;
+        const double step = res->n_sweep > 1u ? res->sweep[1].T_s - res->sweep[0].T_s
+                                              : t->runs[0].dt;
+        eqerr_sweep_point *sweep = malloc(IDENT_MAX_SWEEP * sizeof *sweep);
+        ls_result fit;
+        size_t np;
+        status = sweep == NULL ||
+                         eqerr_sweep(sig, n, lo, COARSE * step, hi, start, &fit, sweep,
+                                     IDENT_MAX_SWEEP, &np) != LS_OK
+                     ? -1
+                     : 0;
+        if (status == 0) {
+            const double fine_lo = fmax(lo, start->T_s - COARSE * step);
+            const double fine_hi = fmin(hi, start->T_s + COARSE * step);
+            status = eqerr_sweep(sig, n, fine_lo, step, fine_hi, start, &fit, sweep,
+                                 IDENT_MAX_SWEEP, &np) != LS_OK
+                         ? -1
+                         : 0;
+        }
+        const size_t ne = eqerr_coeff_count(start->form, start->order);
+        for (size_t j = 0; status == 0 && j < n_extra; ++j) {
+            theta[j] = fit.x[ne + j];
+        }
+        free(sweep);
+    }
+    candidate_project(kind, theta);
+    for (size_t r = 0; r < prepared; ++r) {
+        eqerr_signals_free(&sig[r]);
+    }
+    for (size_t r = 0; r < n; ++r) {
+        free(phi_copy[r]);
+        for (size_t j = 0; j < EQERR_MAX_EXTRA; ++j) {
+            free(extra[r][j]);
+        }
+    }
+    return status;
+}
+
 /* Refit with candidate kind added and judge it on every run. */
 static void evaluate_candidate(trace_result *t, trace_candidate *c, double **sim, double **res)
 {
@@ -212,7 +411,15 @@ static void evaluate_candidate(trace_result *t, trace_candidate *c, double **sim
     const candidate_info *info = candidate_get(c->kind);
     c->explained = signature_share(t, c->kind);
     oe_setup setup;
-    ident_oe_setup(t->base, &t->before, c->kind, &setup);
+    model_params start;
+    double theta[CANDIDATE_MAX_PARAMS];
+    if (candidate_start(t, c->kind, &start, theta) != 0) {
+        c->fitted = false;
+        c->why = "the equation-error start failed";
+        return;
+    }
+    ident_oe_setup(t->base, &start, c->kind, &setup);
+    memcpy(setup.candidate_start, theta, sizeof theta);
     setup.stiction_band_radps = t->stiction_band_radps;
     setup.max_iterations = CANDIDATE_ITERATIONS;
     if (oe_fit(&setup, t->runs, t->n_fit, &c->oe) != 0 ||
@@ -494,6 +701,7 @@ int cmd_trace(int argc, char **argv)
     memset(&a, 0, sizeof a);
     ident_options o;
     ident_options_default(&o);
+    o.spread = false;
     trace_result *t = calloc(1, sizeof *t);
     if (t == NULL) {
         fprintf(stderr, CMD ": out of memory\n");

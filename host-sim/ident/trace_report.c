@@ -94,6 +94,8 @@ static void write_summary(FILE *f, const trace_result *t)
         json_number(f, d->fitted ? d->hold.rms_rad : (double)NAN);
         fprintf(f, ", \"signature_share\": ");
         json_number(f, d->explained);
+        fprintf(f, ", \"iterations\": %d, \"simulations\": %d", d->oe.iterations,
+                d->oe.simulations);
         fprintf(f, ", \"params\": {");
         for (size_t j = 0; d->fitted && j < candidate_value_count(d->kind); ++j) {
             fprintf(f, "%s\"%s\": ", j ? ", " : "", candidate_value_name(d->kind, j));
