@@ -1,0 +1,118 @@
+#!/bin/sh
+# The identification loop end to end on synthetic rig logs (rollsim synth):
+# identify recovers T on logs with no added effect; trace names each
+# candidate effect of the library, recovers its size within the tolerance
+# stated below, and halves the held-out RMS error; a log with no added
+# effect gives "none"; a periodic disturbance torque (in no model) gives
+# "unexplained" with its frequency. Each case: two 3 s fit releases, one
+# held-out release, 1 kHz, 16384 counts per revolution, no other noise.
+BUILD=${BUILD:-build/host}
+ROLLSIM=$BUILD/rollsim
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+pass=0
+total=0
+
+ok() { pass=$((pass + 1)); total=$((total + 1)); }
+bad() { total=$((total + 1)); echo "FAIL: $*"; }
+check() { # description, then a shell condition
+    desc=$1; shift
+    if "$@"; then ok; else bad "$desc"; fi
+}
+
+# The value of a top-level or nested number key in summary.json ("null" too).
+json_num() { sed -n "s/.*\"$2\": *\([-+0-9.eEnul]*\).*/\1/p" "$1" | head -n 1; }
+json_str() { sed -n "s/.*\"$2\": *\"\([^\"]*\)\".*/\1/p" "$1" | head -n 1; }
+# |a - b| <= tol * |b|
+within() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b; exit !(a != "" && d <= t * m) }'; }
+less() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a != "" && b != "" && a + 0 < b + 0) }'; }
+
+synth() { # name, effect options...
+    name=$1; shift
+    "$ROLLSIM" synth --preset poly5_ic1 --phi0 -1.12,1.02,-0.7 --out-prefix "$work/$name" "$@" \
+        >/dev/null
+}
+
+trace() { # name [extra trace options]
+    name=$1; shift
+    "$ROLLSIM" trace --log "$work/${name}1.csv" --log "$work/${name}2.csv" \
+        --holdout "$work/${name}3.csv" --out "$work/$name" "$@" >/dev/null
+}
+
+# Case: name, effect expected, summary key, true size, relative tolerance, synth options.
+effect_case() {
+    name=$1 want=$2 key=$3 size=$4 tol=$5; shift 5
+    if ! synth "$name" "$@" || ! trace "$name"; then
+        bad "$name: synth or trace failed"
+        return
+    fi
+    s="$work/$name/summary.json"
+    got=$(json_str "$s" effect)
+    check "$name: effect is $want (got $got)" test "$got" = "$want"
+    v=$(json_num "$s" "$key")
+    check "$name: $key = $v within $tol of $size" within "$v" "$size" "$tol"
+    before=$(json_num "$s" rms_before_rad)
+    after=$(json_num "$s" rms_after_rad)
+    half=$(awk -v b="$before" 'BEGIN { print b / 2 }')
+    check "$name: held-out RMS $before -> $after, not below half" less "$after" "$half"
+    check "$name: fit RMS falls" less "$(json_num "$s" fit_rms_after_rad)" \
+        "$(json_num "$s" fit_rms_before_rad)"
+    for f in report.md run1.svg run3.svg residual.svg acf.svg spectrum.svg mse_vs_T.svg \
+        params_after.txt; do
+        check "$name: $f written" test -s "$work/$name/$f"
+    done
+}
+
+# No added effect: identify recovers T (0.11 s) within 0.01 s; trace says none.
+if synth base; then
+    "$ROLLSIM" identify --log "$work/base1.csv" --log "$work/base2.csv" --out "$work/base.params" \
+        >"$work/identify.md"
+    T=$(sed -n 's/^T_s = //p' "$work/base.params")
+    check "identify: T = $T within 0.01 s of 0.11" awk -v t="$T" 'BEGIN { exit !(t != "" && t >= 0.10 && t <= 0.12) }'
+    check "identify: report gives the condition number" grep -q "condition number" "$work/identify.md"
+    if trace base; then
+        got=$(json_str "$work/base/summary.json" effect)
+        check "base: no false discovery (effect $got)" test "$got" = none
+        check "base: no peak reported" test "$(json_num "$work/base/summary.json" unexplained_peak_hz)" = null
+    else
+        bad "base: trace failed"
+    fi
+else
+    bad "base: synth failed"
+fi
+
+# Tolerances: 10 % on torque sizes, 5 % on the measurement effects.
+effect_case coulomb coulomb_friction coulomb_Nm 0.05 0.10 --effect coulomb_friction=0.05
+effect_case quad quadratic_damping quad_damping_Nms2 0.002 0.10 --effect quadratic_damping=0.002
+# At one tunnel speed the odd part of the imbalance torque (A sin phi) is
+# nearly the aerodynamic stiffness e1 phi; the even part is what the data
+# can separate, so the case puts the centre of mass there (phase pi/2).
+effect_case imbalance gravity_imbalance imbalance_Nm 0.2 0.10 \
+    --effect gravity_imbalance=0.2,phase=1.5707963
+effect_case offset encoder_offset encoder_offset_rad 0.02 0.05 --effect encoder_offset=0.02
+effect_case delay measurement_delay measurement_delay_s 0.005 0.05 --effect measurement_delay=0.005
+
+# Out of the library: a 7 Hz disturbance torque of 0.2 N m.
+if synth dist --disturbance 0.2@7 && trace dist; then
+    s="$work/dist/summary.json"
+    got=$(json_str "$s" effect)
+    check "dist: effect is unexplained (got $got)" test "$got" = unexplained
+    hz=$(json_num "$s" unexplained_peak_hz)
+    check "dist: peak $hz Hz within 0.3 Hz of 7" awk -v f="$hz" 'BEGIN { exit !(f != "null" && f >= 6.7 && f <= 7.3) }'
+else
+    bad "dist: synth or trace failed"
+fi
+
+# Bad input: a clear error and no output.
+printf '# rollrig-log 1\nt_s,phi_rad\n0,0.1\n0.001,nan\n' >"$work/bad.csv"
+if "$ROLLSIM" identify --log "$work/bad.csv" --out "$work/bad.params" 2>"$work/err.txt"; then
+    bad "identify accepted a log with a NaN"
+else
+    check "identify: error names the file and line" grep -q "bad.csv:4" "$work/err.txt"
+    check "identify: nothing written" test ! -e "$work/bad.params"
+fi
+check "trace: --holdout is required" sh -c "! '$ROLLSIM' trace --log '$work/base1.csv' --out '$work/x' 2>/dev/null"
+check "synth: unknown effect rejected" sh -c "! '$ROLLSIM' synth --preset poly5_ic1 --phi0 0.5 --effect spin=1 --out-prefix '$work/y' 2>/dev/null"
+
+echo "ident.sh: $pass/$total tests ok"
+[ "$pass" -eq "$total" ]

@@ -1,0 +1,307 @@
+/*
+ * Identification numerics on synthetic releases: the equation-error fit
+ * recovers T and the e_i of the presets from quantized angles, the
+ * identification integrator is within an encoder count, output error
+ * brings the simulated angle to the quantization floor, the measurement
+ * effects, the candidates' parametrisation, and the residual statistics.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "harness.h"
+#include "ident/candidates.h"
+#include "ident/eqerr.h"
+#include "ident/outerr.h"
+#include "ident/residual.h"
+#include "ident/sim.h"
+#include "ident/smooth.h"
+#include "measurement.h"
+
+#define PI 3.14159265358979323846
+#define N_SAMPLES 3001u
+#define DT 0.001
+#define QUANTUM (2.0 * PI / 16384.0)
+
+typedef struct {
+    double phi[2][N_SAMPLES];
+    double u[N_SAMPLES];
+    ident_run runs[2];
+} releases;
+
+/* Two releases of preset p simulated at 0.1 ms, sampled at 1 kHz and
+ * quantized to 16384 counts per revolution, like rollsim synth. */
+static void make_releases(const model_params *p, releases *r)
+{
+    const double phi0[2] = {-1.12, 1.02};
+    memset(r->u, 0, sizeof r->u);
+    for (int k = 0; k < 2; ++k) {
+        CHECK_EQ_INT(ident_simulate(p, phi0[k], NULL, N_SAMPLES, DT, 10u, r->phi[k]), 0);
+        for (size_t i = 0; i < N_SAMPLES; ++i) {
+            r->phi[k][i] = round(r->phi[k][i] / QUANTUM) * QUANTUM;
+        }
+        r->runs[k] = (ident_run){"synthetic", N_SAMPLES, DT, r->phi[k], r->u, QUANTUM};
+    }
+}
+
+/* Equation error on the two releases: T, e and the fit itself. */
+static void fit_preset(const char *name, model_params *truth, model_params *shape, ls_result *fit)
+{
+    static releases r;
+    CHECK_EQ_INT(model_preset(name, truth), 0);
+    make_releases(truth, &r);
+    const size_t half = sg_choose_half(QUANTUM / sqrt(12.0), 5.0, DT);
+    eqerr_signals sig[2];
+    for (int k = 0; k < 2; ++k) {
+        CHECK_EQ_INT(eqerr_prepare(&r.runs[k], half, 50u, &truth->rig, &sig[k]), 0);
+    }
+    *shape = *truth;
+    memset(shape->e, 0, sizeof shape->e);
+    eqerr_sweep_point sweep[200];
+    size_t n_points = 0;
+    CHECK_EQ_INT(eqerr_sweep(sig, 2, 0.05, 0.001, 0.2, shape, fit, sweep, 200, &n_points), 0);
+    CHECK_EQ_INT(n_points, 151);
+    for (int k = 0; k < 2; ++k) {
+        eqerr_signals_free(&sig[k]);
+    }
+}
+
+static void check_coefficients(const model_params *truth, const ls_result *fit, double rel,
+                               double abs_floor)
+{
+    for (size_t j = 0; j < fit->p; ++j) {
+        const double want = (double)truth->e[j];
+        CHECK_NEAR(fit->x[j], want, fmax(rel * fabs(want), abs_floor));
+    }
+}
+
+static void test_eqerr_poly5_ic1(void)
+{
+    model_params truth, shape;
+    ls_result fit;
+    fit_preset("poly5_ic1", &truth, &shape, &fit);
+    CHECK_NEAR(shape.T_s, truth.T_s, 0.01);
+    /* e0 is 1.3e-8 in the table: zero to the fit's resolution of C_l. */
+    check_coefficients(&truth, &fit, 0.10, 1e-6);
+    CHECK(fit.cond > 1.0 && fit.cond < 1e5);
+    CHECK(shape.has_envelope && shape.envelope_r.max > 5.0f);
+}
+
+static void test_eqerr_poly5_ic2(void)
+{
+    model_params truth, shape;
+    ls_result fit;
+    fit_preset("poly5_ic2", &truth, &shape, &fit);
+    CHECK_NEAR(shape.T_s, truth.T_s, 0.01);
+    check_coefficients(&truth, &fit, 0.10, 1e-6);
+}
+
+static void test_eqerr_linear_ic1(void)
+{
+    model_params truth, shape;
+    ls_result fit;
+    fit_preset("linear_ic1", &truth, &shape, &fit);
+    CHECK_NEAR(shape.T_s, truth.T_s, 0.01);
+    check_coefficients(&truth, &fit, 0.01, 1e-6);
+}
+
+/* The identification simulates at the 1 ms log step: RK4 there must stay
+ * within one encoder count of the 0.1 ms truth over the whole release. */
+static void test_identification_step_within_one_count(void)
+{
+    model_params p;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &p), 0);
+    static double fine[N_SAMPLES], coarse[N_SAMPLES];
+    CHECK_EQ_INT(ident_simulate(&p, -1.12, NULL, N_SAMPLES, DT, 10u, fine), 0);
+    CHECK_EQ_INT(ident_simulate(&p, -1.12, NULL, N_SAMPLES, DT, 1u, coarse), 0);
+    double worst = 0.0;
+    for (size_t i = 0; i < N_SAMPLES; ++i) {
+        worst = fmax(worst, fabs(fine[i] - coarse[i]));
+    }
+    CHECK(worst < QUANTUM);
+}
+
+/* Output error from the equation-error fit reaches the quantization floor
+ * q / sqrt(12) (within 30 %: the rest is the 1 ms integrator). */
+static void test_output_error_reaches_floor(void)
+{
+    model_params truth, shape;
+    ls_result fit;
+    static releases r;
+    fit_preset("poly5_ic1", &truth, &shape, &fit);
+    make_releases(&truth, &r);
+    oe_setup setup;
+    memset(&setup, 0, sizeof setup);
+    setup.start = shape;
+    setup.candidate = CANDIDATE_NONE;
+    setup.substeps = 1u;
+    setup.max_iterations = 20;
+    for (size_t j = 0; j < fit.p; ++j) {
+        setup.e_scale[j] = fmax(fabs(fit.x[j]), 1e-5 / (fit.colnorm[j] / sqrt(6000.0)));
+    }
+    oe_result before, after;
+    setup.max_iterations = 0;
+    CHECK_EQ_INT(oe_fit(&setup, r.runs, 2, &before), 0);
+    setup.max_iterations = 20;
+    CHECK_EQ_INT(oe_fit(&setup, r.runs, 2, &after), 0);
+    const double rms_before = sqrt(before.sse / (double)before.n_samples);
+    const double rms_after = sqrt(after.sse / (double)after.n_samples);
+    CHECK(rms_after < rms_before);
+    CHECK(rms_after < 1.3 * QUANTUM / sqrt(12.0));
+}
+
+static void test_measurement_delay_and_offset(void)
+{
+    model_effects fx;
+    memset(&fx, 0, sizeof fx);
+    fx.measurement_delay_s = 0.0025f;
+    fx.encoder_offset_rad = 0.01f;
+    model_measurement m;
+    CHECK_EQ_INT(model_measurement_init(&m, &fx, 0.001, 0.5f), 0);
+    /* Before the release the encoder sees the resting angle. */
+    CHECK_NEAR(model_measurement_now(&m), 0.51, 1e-6);
+    /* A ramp phi = i: the reading is i - 2.5 (delayed), plus the offset. */
+    float y = 0.0f;
+    for (int i = 1; i <= 10; ++i) {
+        y = model_measurement_push(&m, (float)i);
+    }
+    CHECK_NEAR(y, 10.0 - 2.5 + 0.01, 1e-5);
+    fx.measurement_delay_s = -0.001f;
+    CHECK_EQ_INT(model_measurement_init(&m, &fx, 0.001, 0.0f), MODEL_EEFFECT);
+    fx.measurement_delay_s = 1.0f;
+    CHECK_EQ_INT(model_measurement_init(&m, &fx, 0.001, 0.0f), MODEL_EDELAY_CAPACITY);
+}
+
+static void test_imbalance_parametrisation(void)
+{
+    /* theta = (A, B): torque -(A sin phi + B cos phi) = -mgd sin(phi + phase). */
+    const double theta[2] = {0.3, 0.4};
+    model_effects fx;
+    memset(&fx, 0, sizeof fx);
+    candidate_apply(CANDIDATE_IMBALANCE, theta, 0.0, &fx);
+    CHECK_NEAR(fx.imbalance_Nm, 0.5, 1e-6);
+    const double phi = 0.7;
+    CHECK_NEAR(model_effect_torque(&fx, (float)phi, 0.0f), -(0.3 * sin(phi) + 0.4 * cos(phi)),
+               1e-6);
+    const double cov[4] = {1e-4, 0.0, 0.0, 1e-4};
+    double value[2], se[2];
+    candidate_values(CANDIDATE_IMBALANCE, theta, cov, value, se);
+    CHECK_NEAR(value[0], 0.5, 1e-12);
+    CHECK_NEAR(value[1], atan2(0.4, 0.3), 1e-12);
+    /* isotropic covariance: the size's error is the component error, the
+     * phase's is that over the size */
+    CHECK_NEAR(se[0], 0.01, 1e-12);
+    CHECK_NEAR(se[1], 0.01 / 0.5, 1e-12);
+    /* friction, damping and delay cannot be negative: the fit is projected */
+    double t[2] = {-0.2, 0.0};
+    candidate_project(CANDIDATE_COULOMB, t);
+    CHECK(t[0] == 0.0 && candidate_at_bound(CANDIDATE_COULOMB, t));
+    t[0] = -0.2;
+    candidate_project(CANDIDATE_OFFSET, t);
+    CHECK(t[0] == -0.2 && !candidate_at_bound(CANDIDATE_OFFSET, t));
+    CHECK(candidate_by_name("measurement_delay") == CANDIDATE_DELAY);
+    CHECK(candidate_by_name("nonsense") == CANDIDATE_NONE);
+}
+
+static void test_fft_matches_dft(void)
+{
+    enum { N = 64 };
+    double re[N], im[N], x[N];
+    for (int i = 0; i < N; ++i) {
+        x[i] = sin(0.3 * i) + 0.2 * cos(1.7 * i) + (i % 5) * 0.01;
+        re[i] = x[i];
+        im[i] = 0.0;
+    }
+    resid_fft(re, im, N);
+    for (int k = 0; k < N; ++k) {
+        double dr = 0.0, di = 0.0;
+        for (int i = 0; i < N; ++i) {
+            dr += x[i] * cos(2.0 * PI * k * i / N);
+            di -= x[i] * sin(2.0 * PI * k * i / N);
+        }
+        CHECK_NEAR(re[k], dr, 1e-10);
+        CHECK_NEAR(im[k], di, 1e-10);
+    }
+}
+
+/* A deterministic pseudo-random uniform sequence in (-0.5, 0.5). */
+static double lcg(unsigned long *s)
+{
+    *s = *s * 6364136223846793005ul + 1442695040888963407ul;
+    return (double)(*s >> 11) / 9007199254740992.0 - 0.5;
+}
+
+static void test_whiteness(void)
+{
+    enum { N = 4000 };
+    static double white[N], tone[N];
+    unsigned long s = 12345u;
+    for (int i = 0; i < N; ++i) {
+        white[i] = lcg(&s);
+        tone[i] = sin(2.0 * PI * 7.0 * i * DT) + 0.1 * white[i];
+    }
+    resid_whiteness w;
+    resid_whiteness_of(white, N, 50, 20, &w);
+    CHECK_NEAR(w.band, 1.96 / sqrt((double)N), 1e-12);
+    CHECK(w.lb_p_value > 0.01);
+    CHECK(w.outside_band <= 8u);
+    resid_whiteness_of(tone, N, 50, 20, &w);
+    CHECK(w.lb_p_value < 1e-6);
+    CHECK(w.outside_band > 40u);
+}
+
+static void test_spectrum_peak(void)
+{
+    enum { N = 3001 };
+    static double x[2][N];
+    unsigned long s = 99u;
+    for (int k = 0; k < 2; ++k) {
+        for (int i = 0; i < N; ++i) {
+            x[k][i] = 1e-3 * sin(2.0 * PI * 7.3 * i * DT + k) + 1e-5 * lcg(&s);
+        }
+    }
+    const double *rows[2] = {x[0], x[1]};
+    const size_t lens[2] = {N, N};
+    resid_spectrum sp;
+    CHECK_EQ_INT(resid_spectrum_of(rows, lens, 2, DT, 1024, 0.5, &sp), 0);
+    CHECK(sp.n_peaks >= 1u);
+    CHECK_NEAR(sp.peak_hz[0], 7.3, 0.15);
+    /* Parseval: the PSD integrates to the variance (Hann, 4x zero padding). */
+    double power = 0.0;
+    for (size_t k = 0; k < sp.n_freq; ++k) {
+        power += sp.psd[k] * sp.df_hz;
+    }
+    CHECK_NEAR(power, 0.5e-6, 0.1e-6);
+    resid_spectrum_free(&sp);
+}
+
+static void test_explained_share(void)
+{
+    enum { N = 500 };
+    static double r[N], a[N], b[N];
+    for (int i = 0; i < N; ++i) {
+        a[i] = sin(0.05 * i);
+        b[i] = cos(0.11 * i);
+        r[i] = 2.0 * a[i];
+    }
+    const double *one[1] = {a};
+    CHECK_NEAR(resid_explained(r, one, 1, N), 1.0, 1e-12);
+    const double *other[1] = {b};
+    CHECK(resid_explained(r, other, 1, N) < 0.1);
+}
+
+int main(void)
+{
+    RUN_TEST(test_eqerr_poly5_ic1);
+    RUN_TEST(test_eqerr_poly5_ic2);
+    RUN_TEST(test_eqerr_linear_ic1);
+    RUN_TEST(test_identification_step_within_one_count);
+    RUN_TEST(test_output_error_reaches_floor);
+    RUN_TEST(test_measurement_delay_and_offset);
+    RUN_TEST(test_imbalance_parametrisation);
+    RUN_TEST(test_fft_matches_dft);
+    RUN_TEST(test_whiteness);
+    RUN_TEST(test_spectrum_peak);
+    RUN_TEST(test_explained_share);
+    return harness_finish("test_ident");
+}
