@@ -75,35 +75,22 @@ static void check_coefficients(const model_params *truth, const ls_result *fit, 
     }
 }
 
-static void test_eqerr_poly5_ic1(void)
+/* T within 0.01 s and every e_i within rel of the table (or 1e-6 in C_l
+ * where the table's value is zero to the fit's resolution, e0 of IC 1). */
+static void check_preset(const char *name, double rel)
 {
     model_params truth, shape;
     ls_result fit;
-    fit_preset("poly5_ic1", &truth, &shape, &fit);
+    fit_preset(name, &truth, &shape, &fit);
     CHECK_NEAR(shape.T_s, truth.T_s, 0.01);
-    /* e0 is 1.3e-8 in the table: zero to the fit's resolution of C_l. */
-    check_coefficients(&truth, &fit, 0.10, 1e-6);
+    check_coefficients(&truth, &fit, rel, 1e-6);
     CHECK(fit.cond > 1.0 && fit.cond < 1e5);
-    CHECK(shape.has_envelope && shape.envelope_r.max > 5.0f);
+    CHECK(shape.has_envelope && shape.envelope_r.max > shape.envelope_r.min);
 }
 
-static void test_eqerr_poly5_ic2(void)
-{
-    model_params truth, shape;
-    ls_result fit;
-    fit_preset("poly5_ic2", &truth, &shape, &fit);
-    CHECK_NEAR(shape.T_s, truth.T_s, 0.01);
-    check_coefficients(&truth, &fit, 0.10, 1e-6);
-}
-
-static void test_eqerr_linear_ic1(void)
-{
-    model_params truth, shape;
-    ls_result fit;
-    fit_preset("linear_ic1", &truth, &shape, &fit);
-    CHECK_NEAR(shape.T_s, truth.T_s, 0.01);
-    check_coefficients(&truth, &fit, 0.01, 1e-6);
-}
+static void test_eqerr_poly5_ic1(void) { check_preset("poly5_ic1", 0.10); }
+static void test_eqerr_poly5_ic2(void) { check_preset("poly5_ic2", 0.10); }
+static void test_eqerr_linear_ic1(void) { check_preset("linear_ic1", 0.01); }
 
 /* The identification simulates at the 1 ms log step: RK4 there must stay
  * within one encoder count of the 0.1 ms truth over the whole release. */

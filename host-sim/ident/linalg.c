@@ -101,17 +101,29 @@ static void back_substitute(const qr_factor *f, double *y)
     }
 }
 
-int ls_solve(const double *A, size_t m, size_t p, const double *b, ls_result *out)
+/* Factorize A and allocate an m-vector to solve with; *y NULL on failure. */
+static int factor_with_vector(const double *A, size_t m, size_t p, qr_factor *f, double **y)
 {
-    qr_factor f;
-    int err = qr_factorize(A, m, p, &f);
+    *y = NULL;
+    const int err = qr_factorize(A, m, p, f);
     if (err != LS_OK) {
         return err;
     }
-    double *y = malloc(m * sizeof *y);
-    if (y == NULL) {
-        free(f.v);
+    *y = malloc(m * sizeof **y);
+    if (*y == NULL) {
+        free(f->v);
         return LS_ENOMEM;
+    }
+    return LS_OK;
+}
+
+int ls_solve(const double *A, size_t m, size_t p, const double *b, ls_result *out)
+{
+    qr_factor f;
+    double *y;
+    const int err = factor_with_vector(A, m, p, &f, &y);
+    if (err != LS_OK) {
+        return err;
     }
     memcpy(y, b, m * sizeof *y);
     for (size_t k = 0; k < p; ++k) {
@@ -162,14 +174,10 @@ int ls_solve(const double *A, size_t m, size_t p, const double *b, ls_result *ou
 int ls_pseudo_inverse(const double *A, size_t m, size_t p, double *pinv)
 {
     qr_factor f;
-    int err = qr_factorize(A, m, p, &f);
+    double *y;
+    const int err = factor_with_vector(A, m, p, &f, &y);
     if (err != LS_OK) {
         return err;
-    }
-    double *y = malloc(m * sizeof *y);
-    if (y == NULL) {
-        free(f.v);
-        return LS_ENOMEM;
     }
     /* Column i of A^+ is the least-squares solution for b = e_i. */
     for (size_t i = 0; i < m; ++i) {

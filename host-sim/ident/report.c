@@ -60,7 +60,15 @@ void report_identification(FILE *f, const ident_fit_result *res, const ident_run
     if (res->has_spread) {
         fprintf(f, " Spread across runs (each fitted alone): +-%.3f s.", res->T_spread);
     }
-    fprintf(f, "\n\nEquation-error coefficients (condition number of the scaled regressors "
+    /* The curve every 10 ms (the whole of it: --sweep-csv, or trace's mse_vs_T.svg). */
+    fprintf(f, "\n\n| T (s) | MSE of C_l |\n|---|---|\n");
+    const size_t every = (size_t)fmax(1.0, floor(0.01 / (res->n_sweep > 1u
+                                                             ? res->sweep[1].T_s - res->sweep[0].T_s
+                                                             : 0.01) + 0.5));
+    for (size_t k = 0; k < res->n_sweep; k += every) {
+        fprintf(f, "| %.3f | %.4g |\n", res->sweep[k].T_s, res->sweep[k].mse);
+    }
+    fprintf(f, "\nEquation-error coefficients (condition number of the scaled regressors "
                "%.3g):\n\n| coefficient | value | standard error | spread across runs |\n"
                "|---|---|---|---|\n",
             res->eqfit.cond);
