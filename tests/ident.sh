@@ -81,6 +81,15 @@ else
     bad "base: synth failed"
 fi
 
+# A servo torque pulse, logged: eq. (40) and the simulation take it in, so
+# the fit stays at the floor (one candidate keeps this case short).
+if synth pulse --u-pulse 0.5@1.0:1.5 && trace pulse --candidates encoder_offset; then
+    got=$(json_str "$work/pulse/summary.json" effect)
+    check "pulse: the logged servo torque is modelled (effect $got)" test "$got" = none
+else
+    bad "pulse: synth or trace failed"
+fi
+
 # Tolerances: 10 % on torque sizes, 5 % on the measurement effects.
 effect_case coulomb coulomb_friction coulomb_Nm 0.05 0.10 --effect coulomb_friction=0.05
 effect_case quad quadratic_damping quad_damping_Nms2 0.002 0.10 --effect quadratic_damping=0.002
