@@ -421,6 +421,19 @@ static void evaluate_candidate(trace_result *t, trace_candidate *c, double **sim
     ident_oe_setup(t->base, &start, c->kind, &setup);
     memcpy(setup.candidate_start, theta, sizeof theta);
     setup.stiction_band_radps = t->stiction_band_radps;
+    /* The candidate model contains the baseline (size zero): start from
+     * whichever of the two simulates the fit runs better. */
+    oe_setup from_base = setup;
+    from_base.start = t->before;
+    memset(from_base.candidate_start, 0, sizeof from_base.candidate_start);
+    from_base.max_iterations = 0;
+    setup.max_iterations = 0;
+    oe_result probe_eq, probe_base;
+    if (oe_fit(&setup, t->runs, t->n_fit, &probe_eq) != 0 ||
+        (oe_fit(&from_base, t->runs, t->n_fit, &probe_base) == 0 &&
+         probe_base.sse < probe_eq.sse)) {
+        setup = from_base;
+    }
     setup.max_iterations = CANDIDATE_ITERATIONS;
     if (oe_fit(&setup, t->runs, t->n_fit, &c->oe) != 0 ||
         simulate_set(&c->oe.params, t->runs, 0, n_runs, t->base->substeps, sim, res) != 0) {
