@@ -78,7 +78,7 @@ void report_identification(FILE *f, const ident_fit_result *res, const ident_run
         if (res->has_spread) {
             fprintf(f, "+-%.3g |\n", res->e_spread[j]);
         } else {
-            fprintf(f, "(one run) |\n");
+            fprintf(f, "%s |\n", n_runs < 2u ? "(one run)" : "(not computed)");
         }
     }
     fprintf(f,
