@@ -16,11 +16,13 @@
  *   - BIC falls by more than 10 (very strong evidence on the usual scale),
  *   - and the held-out RMS error falls by at least 20 %: the effect must
  *     predict runs it was not fitted to, not only absorb fit residual.
- * Of the kept candidates the one with the lowest BIC wins. With none kept,
- * the verdict is `none` when the baseline residual RMS (fit and held-out)
- * is within 2 quantization floors q / sqrt(12) (the rest is fit error of
- * the model at one encoder count), and `unexplained` otherwise, naming the
- * strongest peak of the residual spectrum.
+ * Of the kept candidates the one with the lowest BIC wins. When the
+ * baseline residual RMS (fit and held-out) is within 2 quantization floors
+ * q / sqrt(12), nothing is kept and the verdict is `none`: what is left is
+ * quantization and the fit error of the 1 ms integrator, which a candidate
+ * can mimic (a tiny quadratic damping lowers BIC there, but barely helps
+ * the held-out runs). Otherwise, with none kept, the verdict is
+ * `unexplained`, naming the strongest peak of the residual spectrum.
  */
 #include <errno.h>
 #include <math.h>
@@ -421,21 +423,17 @@ static void evaluate_candidate(trace_result *t, trace_candidate *c, double **sim
     ident_oe_setup(t->base, &start, c->kind, &setup);
     memcpy(setup.candidate_start, theta, sizeof theta);
     setup.stiction_band_radps = t->stiction_band_radps;
-    /* The candidate model contains the baseline (size zero): start from
-     * whichever of the two simulates the fit runs better. */
-    oe_setup from_base = setup;
-    from_base.start = t->before;
-    memset(from_base.candidate_start, 0, sizeof from_base.candidate_start);
-    from_base.max_iterations = 0;
-    setup.max_iterations = 0;
-    oe_result probe_eq, probe_base;
-    if (oe_fit(&setup, t->runs, t->n_fit, &probe_eq) != 0 ||
-        (oe_fit(&from_base, t->runs, t->n_fit, &probe_base) == 0 &&
-         probe_base.sse < probe_eq.sse)) {
-        setup = from_base;
-    }
     setup.max_iterations = CANDIDATE_ITERATIONS;
-    if (oe_fit(&setup, t->runs, t->n_fit, &c->oe) != 0 ||
+    int err = oe_fit(&setup, t->runs, t->n_fit, &c->oe);
+    if (err == 0 && c->oe.sse > t->base->oe.sse) {
+        /* The candidate model contains the baseline (size zero); a refit that
+         * ended worse than that is replaced by it. */
+        setup.start = t->before;
+        memset(setup.candidate_start, 0, sizeof setup.candidate_start);
+        setup.max_iterations = 0;
+        err = oe_fit(&setup, t->runs, t->n_fit, &c->oe);
+    }
+    if (err != 0 ||
         simulate_set(&c->oe.params, t->runs, 0, n_runs, t->base->substeps, sim, res) != 0) {
         c->fitted = false;
         c->why = "the refit failed";
@@ -467,10 +465,11 @@ static void evaluate_candidate(trace_result *t, trace_candidate *c, double **sim
 
     const bool significant = c->delta_bic < TRACE_DBIC_MAX;
     const bool predicts = c->hold.rms_rad < (1.0 - TRACE_HOLD_GAIN_MIN) * t->hold_before.rms_rad;
-    c->accepted = !c->at_bound && significant && predicts;
+    c->accepted = !t->at_floor && !c->at_bound && significant && predicts;
     c->why = c->at_bound       ? "rejected: the fit wants the unphysical sign (ends at zero)"
              : !significant    ? "rejected: not significant (BIC falls by less than 10)"
              : !predicts       ? "rejected: held-out error falls by less than 20 %"
+             : t->at_floor     ? "rejected: the baseline is already at the noise floor"
                                : "kept: significant, physical, predicts the held-out runs";
 }
 
@@ -483,8 +482,6 @@ static void decide(trace_result *t)
             t->chosen = (int)k;
         }
     }
-    const double floor = TRACE_FLOOR_FACTOR * t->noise_floor_rad;
-    t->at_floor = t->fit_before.rms_rad <= floor && t->hold_before.rms_rad <= floor;
     t->peak_hz = NAN;
     if (t->chosen >= 0) {
         t->effect = candidate_get(t->cand[t->chosen].kind)->name;
@@ -693,6 +690,8 @@ static int run_trace(trace_result *t, const ident_options *o)
     }
     t->fit_before = set_errors(runs, 0, t->n_fit, t->resid_before);
     t->hold_before = set_errors(runs, t->n_fit, n_runs, t->resid_before);
+    const double floor = TRACE_FLOOR_FACTOR * t->noise_floor_rad;
+    t->at_floor = t->fit_before.rms_rad <= floor && t->hold_before.rms_rad <= floor;
     if (analyse_baseline(t) != 0) {
         fprintf(stderr, CMD ": out of memory in the residual analysis\n");
         return -1;

@@ -190,8 +190,10 @@ static void write_report(FILE *f, const trace_result *t)
             continue;
         }
         for (size_t j = 0; j < candidate_value_count(d->kind); ++j) {
-            fprintf(f, "%s%s = %.4g +- %.2g", j ? ", " : "", candidate_value_name(d->kind, j),
-                    d->value[j], d->se[j]);
+            fprintf(f, "%s%s = %.4g", j ? ", " : "", candidate_value_name(d->kind, j), d->value[j]);
+            if (isfinite(d->se[j])) {
+                fprintf(f, " +- %.2g", d->se[j]);
+            }
         }
         fprintf(f, " | %.3g | %.3g | %.1f | %s |\n", d->fit.rms_rad, d->hold.rms_rad, d->delta_bic,
                 d->why);
@@ -202,8 +204,8 @@ static void write_report(FILE *f, const trace_result *t)
             "differ in parameter count (an F-test only compares each with the baseline), and\n"
             "because output-error residuals are autocorrelated (raw N would make everything\n"
             "significant). Kept: dBIC < %.0f, held-out RMS down by at least %.0f %%, and the size\n"
-            "not on its physical bound. Without a kept candidate: `none` when the baseline RMS\n"
-            "is within %.0f quantization floors, else `unexplained`.\n\n",
+            "not on its physical bound. When the baseline RMS is within %.0f quantization floors\n"
+            "nothing is kept (`none`); otherwise, without a kept candidate, `unexplained`.\n\n",
             TRACE_DBIC_MAX, 100.0 * TRACE_HOLD_GAIN_MIN, TRACE_FLOOR_FACTOR);
     fprintf(f, "## Plots\n\n");
     for (size_t r = 0; r < n_runs; ++r) {
