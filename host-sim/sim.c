@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "measurement.h"
 #include "model_errors.h"
 
 uint32_t sim_input_hold_steps(double sample_hz, double dt_s)
@@ -48,10 +49,10 @@ static int trace_alloc(sim_trace *tr, size_t n)
     return 0;
 }
 
-static void keep_row(sim_trace *tr, size_t i, const model_state *s, double u)
+static void keep_row(sim_trace *tr, size_t i, const model_state *s, real_t measured_phi, double u)
 {
     tr->t_s[i] = (double)i * tr->dt_s;
-    tr->phi_rad[i] = (double)s->x.phi;
+    tr->phi_rad[i] = (double)measured_phi;
     tr->phidot_radps[i] = (double)s->x.phidot;
     tr->x1[i] = (double)s->x.x1;
     tr->x2[i] = (double)s->x.x2;
@@ -131,6 +132,16 @@ int sim_run(const sim_config *cfg, sim_trace *tr, char err[SIM_ERR_LEN])
         free(s);
         return -1;
     }
+    model_measurement encoder;
+    const int mrc = model_measurement_init(&encoder, &cfg->params->effects, cfg->dt_s,
+                                           (real_t)cfg->phi0_rad);
+    if (mrc != MODEL_OK) {
+        snprintf(err, SIM_ERR_LEN,
+                 "the measurement delay does not fit at dt = %.9g s: %s (%s)", cfg->dt_s,
+                 model_error_name(mrc), model_error_text(mrc));
+        free(s);
+        return -1;
+    }
     if (trace_alloc(tr, n) != 0) {
         snprintf(err, SIM_ERR_LEN, "out of memory for %zu rows", n);
         free(s);
@@ -144,7 +155,9 @@ int sim_run(const sim_config *cfg, sim_trace *tr, char err[SIM_ERR_LEN])
         const double u = cfg->input != NULL && i / hold < cfg->input->n
                              ? cfg->input->u_Nm[i / hold]
                              : 0.0;
-        keep_row(tr, i, s, u);
+        const real_t measured = i == 0 ? model_measurement_now(&encoder)
+                                       : model_measurement_push(&encoder, s->x.phi);
+        keep_row(tr, i, s, measured, u);
         if (!finite_state(s)) {
             snprintf(err, SIM_ERR_LEN,
                      "the state became non-finite at t = %.9g s (step %zu): the model diverged",

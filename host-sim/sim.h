@@ -25,7 +25,9 @@ typedef struct {
     const riglog *input;       /* u_Nm drives the servo torque; NULL: zero */
 } sim_config;
 
-/* Row i is the state at t = i dt (row 0: the release). */
+/* Row i is the state at t = i dt (row 0: the release); phi_rad is the angle
+ * the encoder reports, phi(t - tau) + delta with the parameter set's
+ * measurement effects (model/measurement.h), the state itself without. */
 typedef struct {
     size_t n;
     double dt_s;

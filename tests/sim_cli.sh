@@ -61,6 +61,19 @@ grep -q '</svg>' "$T/euler.svg" && grep -q 'roll angle' "$T/euler.svg" && ok || 
 "$ROLLSIM" simulate --params "$DATA/poly5_ic2.params" --phi0 -0.89 --out "$T/params.csv" &&
 cmp -s "$T/preset.csv" "$T/params.csv" && ok || bad "params file differs from preset"
 
+# measurement effects: phi_rad is what the encoder reports, phi(t - tau) +
+# delta; the other columns are the state and do not change
+sed 's/^T_s = .*/&\neffect.encoder_offset_rad = 0.01\neffect.measurement_delay_s = 0.002/' \
+    "$DATA/poly5_ic2.params" >"$T/measured.params"
+"$ROLLSIM" simulate --params "$T/measured.params" --phi0 -0.89 --out "$T/measured.csv" &&
+    ok || bad "measurement effects run"
+# row k of measured = row k - 2 of the state (tau = 2 steps of 1 ms) + 0.01
+worst=$(awk -F, 'NR == FNR { phi[FNR] = $2; x1[FNR] = $4; next }
+    FNR > 3 { d = $2 - (phi[FNR - 2] + 0.01); if (d < 0) d = -d; if (d > w) w = d;
+              if ($4 != x1[FNR]) w = 1 }
+    END { print w + 0 }' "$T/params.csv" "$T/measured.csv")
+near "$worst" 0 1e-6 && ok || bad "measured angle off by $worst from phi(t - 2 ms) + 0.01"
+
 # --- torque input ----------------------------------------------------------
 # A constant servo torque u moves the rest point to Q C_l(phi) + u / I_w = 0.
 # The expectation is computed here from MODEL.md's formulas (awk, double),
