@@ -1,0 +1,73 @@
+# The board image and its emulated twin (README, "Firmware").
+#
+#   make firmware    build/fw/roll.elf, .bin, .map (+ the replay image), no heap
+#   make size        flash and RAM of both images
+#   make flash       print the programming command; FLASH_RUN=1 runs it
+#   make qemu-test   the replay image on a rig log under QEMU, compared bit
+#                    for bit with the host build of the same code
+#
+# -O2 rather than -Os: the tick's float work dominates and 1 MB of flash
+# leaves room; the bits are the same either way (-ffp-contract=off).
+
+FW_CC := arm-none-eabi-gcc
+FW_OBJCOPY := arm-none-eabi-objcopy
+FW_SIZE := arm-none-eabi-size
+FW_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+FW_CFLAGS := -std=c11 $(WARN) -O2 -g $(FW_ARCH) -ffp-contract=off -fno-math-errno \
+    -ffunction-sections -fdata-sections -fstack-usage -ffreestanding -MMD -MP \
+    -DMODEL_DELAY_CAPACITY=512u
+FW_INCLUDES := -Imodel -Ihal -Ifirmware -Ihal/stm32f4
+FW_LDSCRIPT := linker/stm32f405.ld
+FW_LDFLAGS := $(FW_ARCH) -T $(FW_LDSCRIPT) -nostartfiles --specs=nano.specs -Wl,--gc-sections
+
+# Everything in firmware/ but the board's own files is the application.
+FW_APP_SRCS := $(filter-out firmware/main.c firmware/startup.c,$(wildcard firmware/*.c))
+FW_COMMON_SRCS := firmware/startup.c firmware/main.c $(FW_APP_SRCS) $(MODEL_SRCS)
+FW_BOARD_SRCS := $(wildcard hal/stm32f4/*.c)
+# The emulator keeps every board driver QEMU models (clock fallback, UART,
+# tick timer, NVIC) and replaces the encoder and the halt.
+FW_REPLAY_SRCS := $(filter-out hal/stm32f4/encoder.c hal/stm32f4/halt.c,$(FW_BOARD_SRCS)) \
+    $(wildcard hal/replay/*.c)
+
+build/fw/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(FW_CC) $(FW_CFLAGS) $(FW_INCLUDES) -c $< -o $@
+
+# QEMU's netduinoplus2 clocks TIM2..5 at 1 GHz whatever the RCC says.
+build/fw/replay-obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(FW_CC) $(FW_CFLAGS) $(FW_INCLUDES) -Ihal/replay -DSTM32_EMULATED_TIMER_HZ=1000000000u \
+	    -c $< -o $@
+
+# $(call fw_link,ELF,OBJECTS): link, write the map, and refuse a heap.
+define fw_link
+	@mkdir -p $(@D)
+	$(FW_CC) $(FW_LDFLAGS) -Wl,-Map=$(1:.elf=.map) -o $(1) $(2)
+	@if grep -Eq '(^|[^A-Za-z0-9_])(_sbrk|_sbrk_r|malloc|_malloc_r|free|_free_r)([^A-Za-z0-9_]|$$)' $(1:.elf=.map); then \
+	    echo "$(1:.elf=.map): the image links a heap (malloc/_sbrk):"; \
+	    grep -En '(^|[^A-Za-z0-9_])(_sbrk|_sbrk_r|malloc|_malloc_r|free|_free_r)([^A-Za-z0-9_]|$$)' $(1:.elf=.map) | head; \
+	    rm -f $(1); exit 1; fi
+endef
+
+build/fw/roll.elf: $(call objs,fw,$(FW_COMMON_SRCS) $(FW_BOARD_SRCS)) $(FW_LDSCRIPT)
+	$(call fw_link,$@,$(filter %.o,$^))
+
+build/fw/roll-replay.elf: $(patsubst %.c,build/fw/replay-obj/%.o,$(FW_COMMON_SRCS) $(FW_REPLAY_SRCS)) $(FW_LDSCRIPT)
+	$(call fw_link,$@,$(filter %.o,$^))
+
+build/fw/%.bin: build/fw/%.elf
+	$(FW_OBJCOPY) -O binary $< $@
+
+.PHONY: firmware size flash qemu-test
+firmware: build/fw/roll.elf build/fw/roll.bin build/fw/roll-replay.elf
+
+size: build/fw/roll.elf build/fw/roll-replay.elf
+	$(FW_SIZE) $^
+
+FLASH_CMD := st-flash --reset write build/fw/roll.bin 0x08000000
+FLASH_CMD_OPENOCD := openocd -f interface/stlink.cfg -f target/stm32f4x.cfg \
+    -c "program build/fw/roll.elf verify reset exit"
+flash: build/fw/roll.bin
+	@echo "$(FLASH_CMD)"
+	@echo "or: $(FLASH_CMD_OPENOCD)"
+	@if [ "$(FLASH_RUN)" = 1 ]; then $(FLASH_CMD); else echo "(make flash FLASH_RUN=1 runs the first)"; fi

@@ -1,0 +1,136 @@
+/*
+ * The emulated encoder: one recorded position per control tick, read from
+ * the replay log (hal/replay/replay_format.h) named by the last word of the
+ * semihosting command line. Tick k (k = 0 .. count-1) sees sample k for as
+ * many reads as it makes, and so does everything before tick 0. After the
+ * last sample the tick stops and PendSV
+ * (the least urgent exception) waits for the UART to drain, then ends the
+ * emulation with status 0, so every frame of the last tick reaches the
+ * host.
+ */
+#include "hal_encoder.h"
+
+#include <stdbool.h>
+
+#include "board.h"
+#include "hal_errors.h"
+#include "hal_halt.h"
+#include "hal_tick.h"
+#include "regs_core.h"
+#include "replay_format.h"
+#include "semihost.h"
+
+/* Samples read per semihosting call: few calls, little RAM. */
+#define CHUNK 256u
+/* Spins the end-of-run drain may take; QEMU's UART sends at once, so the
+ * ring empties in about as many spins as it holds bytes. */
+#define DRAIN_SPINS 10000000u
+
+typedef struct {
+    int32_t handle;
+    uint32_t remaining; /* samples not yet read from the file */
+    uint32_t used;      /* samples of chunk[] already served */
+    uint32_t filled;    /* samples in chunk[] */
+    bool started;       /* tick 0 has begun */
+    int32_t position;   /* the sample of the current tick */
+    int32_t chunk[CHUNK];
+} replay_state;
+
+static replay_state replay;
+
+void PendSV_Handler(void);
+
+static bool fill_chunk(void)
+{
+    const uint32_t want = replay.remaining < CHUNK ? replay.remaining : CHUNK;
+    const size_t bytes = want * sizeof replay.chunk[0];
+    if (semihost_read(replay.handle, replay.chunk, bytes) != bytes) {
+        return false;
+    }
+    replay.remaining -= want;
+    replay.filled = want;
+    replay.used = 0;
+    return true;
+}
+
+static int fail(const char *why)
+{
+    semihost_write0("roll-replay: ");
+    semihost_write0(why);
+    semihost_write0("\n");
+    return HAL_EIO;
+}
+
+static const char *last_word(char *line)
+{
+    const char *word = line;
+    for (char *p = line; *p != '\0'; ++p) {
+        if (*p == ' ') {
+            *p = '\0';
+            word = p + 1;
+        }
+    }
+    return word;
+}
+
+int hal_encoder_init(void)
+{
+    static char cmdline[256];
+    if (semihost_cmdline(cmdline, sizeof cmdline) != 0) {
+        return fail("no semihosting command line (pass the log as arg=)");
+    }
+    const char *path = last_word(cmdline);
+    replay.handle = semihost_open_read(path);
+    if (replay.handle < 0) {
+        return fail("cannot open the replay log");
+    }
+    replay_header h;
+    if (semihost_read(replay.handle, &h, sizeof h) != sizeof h) {
+        return fail("replay log shorter than its header");
+    }
+    if (h.magic != REPLAY_MAGIC || h.version != REPLAY_VERSION || h.count == 0u) {
+        return fail("not a version-1 replay log with samples");
+    }
+    replay.remaining = h.count;
+    if (!fill_chunk()) {
+        return fail("replay log shorter than its sample count");
+    }
+    replay.position = replay.chunk[0];
+    SCB->SHPR[SCB_SHPR_INDEX_PENDSV] = (uint8_t)(BOARD_PRIO_PENDSV << (8u - NVIC_PRIO_BITS));
+    return HAL_OK;
+}
+
+/* Called by the tick interrupt before the control handler (hal/stm32f4
+ * tick.c); false skips the handler. */
+bool board_tick_begin_I(void)
+{
+    if (replay.started && ++replay.used == replay.filled) {
+        if (replay.remaining == 0u) {
+            hal_tick_stop();
+            SCB->ICSR = SCB_ICSR_PENDSVSET;
+            return false;
+        }
+        if (!fill_chunk()) {
+            hal_halt_I(HAL_HALT_REPLAY_DATA);
+        }
+    }
+    replay.started = true;
+    replay.position = replay.chunk[replay.used];
+    return true;
+}
+
+uint16_t hal_encoder_count_I(void)
+{
+    return (uint16_t)(uint32_t)replay.position;
+}
+
+void PendSV_Handler(void)
+{
+    for (uint32_t spin = 0; spin < DRAIN_SPINS; ++spin) {
+        if (board_uart_tx_idle_I()) {
+            semihost_close(replay.handle);
+            hal_halt_I(HAL_HALT_DONE);
+        }
+    }
+    hal_halt_I(HAL_HALT_REPLAY_DATA);
+}

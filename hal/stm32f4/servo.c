@@ -1,0 +1,84 @@
+/*
+ * Servo driver command: PWM on TIM1 CH1 (edge-aligned, mode 1, preloaded so
+ * a new compare value starts on a period boundary), direction on a GPIO,
+ * and a driver-enable GPIO that is low whenever the servo is off.
+ */
+#include "hal_servo.h"
+
+#include "board.h"
+#include "hal_errors.h"
+#include "clock_tree.h"
+#include "regs_rcc.h"
+
+/* Fewest timer counts per PWM period: below 7 bits of duty resolution the
+ * torque command is too coarse to be worth running. */
+#define MIN_PERIOD_COUNTS 128u
+
+typedef struct {
+    tim_regs *tim;
+    uint32_t rcc_apb2_bit;
+    board_bus bus;
+    board_pin pwm;
+    board_pin direction;
+    board_pin enable;
+} servo_config;
+
+static const servo_config config = {
+    .tim = BOARD_SERVO_TIM,
+    .rcc_apb2_bit = BOARD_SERVO_RCC_BIT,
+    .bus = BOARD_SERVO_BUS,
+    .pwm = BOARD_SERVO_PIN_PWM,
+    .direction = BOARD_SERVO_PIN_DIR,
+    .enable = BOARD_SERVO_PIN_ENABLE,
+};
+_Static_assert(BOARD_SERVO_BUS == BOARD_BUS_APB2, "servo timer enabled through APB2ENR");
+
+/* Timer counts per PWM period; written once by hal_servo_init before the
+ * tick starts, read by the tick. */
+static uint32_t period_counts;
+
+int hal_servo_init(uint32_t pwm_hz)
+{
+    board_pin_output(config.enable, 0);
+    board_pin_output(config.direction, 0);
+    const uint32_t timer_hz = board_timer_hz(config.bus);
+    if (pwm_hz == 0u || timer_hz / pwm_hz < MIN_PERIOD_COUNTS || timer_hz / pwm_hz > 65536u) {
+        return HAL_EINVAL;
+    }
+    period_counts = timer_hz / pwm_hz;
+    RCC->APB2ENR |= config.rcc_apb2_bit;
+    (void)RCC->APB2ENR;
+    tim_regs *tim = config.tim;
+    tim->CR1 = 0;
+    tim->PSC = 0;
+    tim->ARR = period_counts - 1u;
+    tim->CCR[0] = 0;
+    tim->CCMR1 = TIM_CCMR1_OC1M_PWM1 | TIM_CCMR1_OC1PE;
+    tim->CCER = TIM_CCER_CC1E;
+    tim->BDTR = TIM_BDTR_MOE;
+    tim->EGR = TIM_EGR_UG;
+    tim->CR1 = TIM_CR1_ARPE | TIM_CR1_CEN;
+    board_pin_alternate(config.pwm, 0u);
+    return HAL_OK;
+}
+
+void hal_servo_set_I(int32_t duty)
+{
+    if (duty > HAL_SERVO_DUTY_MAX) {
+        duty = HAL_SERVO_DUTY_MAX;
+    } else if (duty < -HAL_SERVO_DUTY_MAX) {
+        duty = -HAL_SERVO_DUTY_MAX;
+    }
+    const uint32_t magnitude = (uint32_t)(duty < 0 ? -duty : duty);
+    /* magnitude * period < 2^15 * 2^16: no overflow in 32 bits. */
+    const uint32_t compare = magnitude * period_counts / (uint32_t)HAL_SERVO_DUTY_MAX;
+    board_pin_write_I(config.direction, duty < 0);
+    config.tim->CCR[0] = compare;
+    board_pin_write_I(config.enable, 1);
+}
+
+void hal_servo_off_I(void)
+{
+    config.tim->CCR[0] = 0;
+    board_pin_write_I(config.enable, 0);
+}

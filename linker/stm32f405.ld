@@ -1,0 +1,87 @@
+/*
+ * STM32F405xG memory map (RM0090 section 2.3, datasheet DS8626 "Memory map").
+ *
+ * The stack sits at the bottom of SRAM, below .data and .bss: an overflow
+ * runs into the reserved space under 0x20000000 and bus-faults at once
+ * instead of silently overwriting variables. Its size is one symbol,
+ * _stack_size, which the stack-depth check compares against the -fstack-usage
+ * report. CCM RAM is declared but nothing is placed there by default: the
+ * emulator, DMA and the debugger's view of SRAM must see every variable, and
+ * CCM is invisible to DMA. No heap: there is no .heap section and the image
+ * must link neither malloc nor _sbrk (firmware.mk checks the map file).
+ */
+MEMORY
+{
+    FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 1024K
+    SRAM  (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
+    CCM   (rw)  : ORIGIN = 0x10000000, LENGTH = 64K
+}
+
+_stack_size = DEFINED(_stack_size) ? _stack_size : 8K;
+
+ENTRY(Reset_Handler)
+
+SECTIONS
+{
+    .isr_vector ORIGIN(FLASH) :
+    {
+        KEEP(*(.isr_vector))
+    } > FLASH
+
+    .text :
+    {
+        . = ALIGN(4);
+        *(.text .text.*)
+        *(.rodata .rodata.*)
+        . = ALIGN(4);
+    } > FLASH
+
+    .ARM.exidx :
+    {
+        *(.ARM.exidx .ARM.exidx.* .gnu.linkonce.armexidx.*)
+    } > FLASH
+
+    .stack (NOLOAD) :
+    {
+        . = ALIGN(8);
+        _sstack = .;
+        . = . + _stack_size;
+        . = ALIGN(8);
+        _estack = .;
+    } > SRAM
+
+    .data :
+    {
+        . = ALIGN(4);
+        _sdata = .;
+        *(.data .data.*)
+        . = ALIGN(4);
+        _edata = .;
+    } > SRAM AT > FLASH
+    _sidata = LOADADDR(.data);
+
+    .bss (NOLOAD) :
+    {
+        . = ALIGN(4);
+        _sbss = .;
+        *(.bss .bss.*)
+        *(COMMON)
+        . = ALIGN(4);
+        _ebss = .;
+    } > SRAM AT > SRAM
+
+    /* Only code that opts in with __attribute__((section(".ccm"))) and
+     * initialises its own data lands here; nothing does today. */
+    .ccm (NOLOAD) :
+    {
+        *(.ccm .ccm.*)
+    } > CCM
+
+    /DISCARD/ :
+    {
+        *(.init) *(.fini) *(.init_array*) *(.fini_array*) *(.preinit_array*)
+    }
+}
+
+ASSERT(_estack <= ORIGIN(SRAM) + LENGTH(SRAM), "stack does not fit SRAM")
+ASSERT(_ebss <= ORIGIN(SRAM) + LENGTH(SRAM), ".data + .bss + stack exceed SRAM")
