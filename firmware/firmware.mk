@@ -14,15 +14,15 @@ FW_OBJCOPY := arm-none-eabi-objcopy
 FW_SIZE := arm-none-eabi-size
 FW_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 FW_CFLAGS := -std=c11 $(WARN) -O2 -g $(FW_ARCH) -ffp-contract=off -fno-math-errno \
-    -ffunction-sections -fdata-sections -fstack-usage -ffreestanding -MMD -MP \
+    -ffunction-sections -fdata-sections -fstack-usage -MMD -MP \
     -DMODEL_DELAY_CAPACITY=512u
 FW_INCLUDES := -Imodel -Ihal -Ifirmware -Ihal/stm32f4
 FW_LDSCRIPT := linker/stm32f405.ld
 FW_LDFLAGS := $(FW_ARCH) -T $(FW_LDSCRIPT) -nostartfiles --specs=nano.specs -Wl,--gc-sections
 
-# Everything in firmware/ but the board's own files is the application.
-FW_APP_SRCS := $(filter-out firmware/main.c firmware/startup.c,$(wildcard firmware/*.c))
-FW_COMMON_SRCS := firmware/startup.c firmware/main.c $(FW_APP_SRCS) $(MODEL_SRCS)
+# The application's sources are FW_APP_SRCS of firmware/fwapp.mk, which is
+# included after this fragment: the image rules expand it a second time.
+FW_COMMON_SRCS = firmware/startup.c firmware/main.c $(FW_APP_SRCS) $(MODEL_SRCS)
 FW_BOARD_SRCS := $(wildcard hal/stm32f4/*.c)
 # The emulator keeps every board driver QEMU models (clock fallback, UART,
 # tick timer, NVIC) and replaces the encoder and the halt.
@@ -42,17 +42,19 @@ build/fw/replay-obj/%.o: %.c
 # $(call fw_link,ELF,OBJECTS): link, write the map, and refuse a heap.
 define fw_link
 	@mkdir -p $(@D)
-	$(FW_CC) $(FW_LDFLAGS) -Wl,-Map=$(1:.elf=.map) -o $(1) $(2)
+	$(FW_CC) $(FW_LDFLAGS) -Wl,-Map=$(1:.elf=.map) -o $(1) $(2) -lm
 	@if grep -Eq '(^|[^A-Za-z0-9_])(_sbrk|_sbrk_r|malloc|_malloc_r|free|_free_r)([^A-Za-z0-9_]|$$)' $(1:.elf=.map); then \
 	    echo "$(1:.elf=.map): the image links a heap (malloc/_sbrk):"; \
 	    grep -En '(^|[^A-Za-z0-9_])(_sbrk|_sbrk_r|malloc|_malloc_r|free|_free_r)([^A-Za-z0-9_]|$$)' $(1:.elf=.map) | head; \
 	    rm -f $(1); exit 1; fi
 endef
 
-build/fw/roll.elf: $(call objs,fw,$(FW_COMMON_SRCS) $(FW_BOARD_SRCS)) $(FW_LDSCRIPT)
+.SECONDEXPANSION:
+build/fw/roll.elf: $$(call objs,fw,$$(FW_COMMON_SRCS) $$(FW_BOARD_SRCS)) $(FW_LDSCRIPT)
 	$(call fw_link,$@,$(filter %.o,$^))
 
-build/fw/roll-replay.elf: $(patsubst %.c,build/fw/replay-obj/%.o,$(FW_COMMON_SRCS) $(FW_REPLAY_SRCS)) $(FW_LDSCRIPT)
+build/fw/roll-replay.elf: $$(patsubst %.c,build/fw/replay-obj/%.o,$$(FW_COMMON_SRCS) $$(FW_REPLAY_SRCS)) \
+    $(FW_LDSCRIPT)
 	$(call fw_link,$@,$(filter %.o,$^))
 
 build/fw/%.bin: build/fw/%.elf
@@ -71,3 +73,16 @@ flash: build/fw/roll.bin
 	@echo "$(FLASH_CMD)"
 	@echo "or: $(FLASH_CMD_OPENOCD)"
 	@if [ "$(FLASH_RUN)" = 1 ]; then $(FLASH_CMD); else echo "(make flash FLASH_RUN=1 runs the first)"; fi
+
+# qemu-test (tests/qemu-test.sh) and its part in `make test`: with both the
+# cross compiler and QEMU installed it builds the images and runs; without
+# them the script prints a notice and a 0/0 tally.
+QEMU_TEST_DEPS := build/fw/roll.elf build/fw/roll-replay.elf build/host/replaylog \
+    build/host/fw_host_replay build/host/tlm_compare
+qemu-test: $(QEMU_TEST_DEPS)
+	@tests/qemu-test.sh
+
+ifneq ($(and $(shell command -v $(FW_CC) 2>/dev/null),$(shell command -v qemu-system-arm 2>/dev/null)),)
+TEST_EXTRA_DEPS += $(QEMU_TEST_DEPS)
+endif
+TEST_EXTRA_RUNS += tests/qemu-test.sh

@@ -4,17 +4,15 @@
  * static: the tick interrupt and the main loop share it only through the
  * app_* functions, which own the rules for that sharing (firmware/app.h).
  *
- * Build-time configuration (defaults in brackets): FW_TICK_HZ [1000],
- * FW_PWM_HZ [20000], FW_UART_BAUD [921600], FW_WATCHDOG_MS [100].
+ * Build-time configuration (defaults in brackets): the control rate is the
+ * application's (APP_CONTROL_HZ [1000], firmware/app_state.h); FW_PWM_HZ
+ * [20000], FW_UART_BAUD [921600], FW_WATCHDOG_MS [100].
  */
 #include "app.h"
 #include "hal.h"
 #include "hal_errors.h"
 #include "hal_halt.h"
 
-#ifndef FW_TICK_HZ
-#define FW_TICK_HZ 1000u
-#endif
 #ifndef FW_PWM_HZ
 #define FW_PWM_HZ 20000u
 #endif
@@ -52,8 +50,11 @@ int main(void)
     require(hal_encoder_init());
     require(hal_uart_init(FW_UART_BAUD));
     app_init(&the_app);
+    /* The tick's overrun and health checks count cycles of the clock that
+     * actually runs (16 MHz after a fallback). */
+    the_app.cfg.sysclk_hz = clock.sysclk_hz;
     require(hal_watchdog_start(FW_WATCHDOG_MS));
-    require(hal_tick_start(FW_TICK_HZ, control_tick));
+    require(hal_tick_start(the_app.cfg.control_hz, control_tick));
     for (;;) {
         app_background(&the_app);
         if (app_healthy(&the_app)) {

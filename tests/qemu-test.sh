@@ -1,0 +1,86 @@
+#!/bin/sh
+# qemu-test: the board's replay image (build/fw/roll-replay.elf) runs a
+# 3.5 s rig log under QEMU's netduinoplus2 (an STM32F405); its telemetry
+# must be bit-identical, tick by tick, to the host build of the same
+# firmware code on the same log (build/host/fw_host_replay). Also checks
+# that the comparison notices a difference, and that the emulated board
+# ends with the right status on a missing or truncated log.
+#
+# Skips, with a notice, when qemu-system-arm or arm-none-eabi-gcc is absent.
+# Prints "qemu-test: P/T tests ok"; exit status 0 when all pass.
+HOST=${BUILD:-build/host}
+case $HOST in build/asan) HOST=build/host ;; esac
+IMAGE=build/fw/roll-replay.elf
+QEMU=qemu-system-arm
+
+if ! command -v "$QEMU" >/dev/null 2>&1 || ! command -v arm-none-eabi-gcc >/dev/null 2>&1; then
+    echo "qemu-test: skipped: $QEMU or arm-none-eabi-gcc not installed"
+    echo "qemu-test: 0/0 tests ok"
+    exit 0
+fi
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/qemu-test.XXXXXX") || exit 1
+trap 'rm -rf "$work"' EXIT INT TERM
+
+passed=0
+total=0
+result() { # result STATUS DESCRIPTION: STATUS 0 passes
+    total=$((total + 1))
+    if [ "$1" -eq 0 ]; then
+        passed=$((passed + 1))
+        echo "  ok  : $2"
+    else
+        echo "  FAIL: $2"
+    fi
+}
+
+# run_board LOG SERIAL: the emulated board on LOG, telemetry into SERIAL,
+# its console into SERIAL.console; returns the emulator's exit status.
+# -icount with sleep=off: virtual time follows the instruction count, so
+# every tick has the same budget however loaded the host is, and idle time
+# costs nothing.
+run_board() {
+    timeout 120 "$QEMU" -M netduinoplus2 -nographic -monitor none \
+        -icount shift=0,align=off,sleep=off \
+        -serial "file:$2" \
+        -semihosting-config "enable=on,target=native,arg=roll-replay,arg=$1" \
+        -kernel "$IMAGE" >"$2.console" 2>&1
+}
+
+TICKS=3500
+"$HOST/replaylog" "$work/log.rrpl" --csv "$work/log.csv" --duration 3.5
+result $? "replaylog writes a 3.5 s, 1 kHz log (poly5_ic1 released from -1.12 rad)"
+
+run_board "$work/log.rrpl" "$work/board.bin"
+status=$?
+result $status "the emulated board runs the log and exits with status 0 at its end"
+[ $status -eq 0 ] || sed 's/^/    /' "$work/board.bin.console"
+
+"$HOST/fw_host_replay" "$work/log.rrpl" "$work/host.bin"
+result $? "the host build runs the same log"
+
+"$HOST/tlm_compare" "$work/board.bin" "$work/host.bin" $TICKS >"$work/compare.txt" 2>&1
+status=$?
+sed 's/^/  /' "$work/compare.txt"
+result $status "board and host telemetry: complete and bit-identical for all $TICKS ticks"
+
+# One sample changed (tick 2000: 4-byte header words, then int32 samples).
+cp "$work/log.rrpl" "$work/bumped.rrpl"
+printf '\000\000\000\000' | dd of="$work/bumped.rrpl" bs=1 seek=$((20 + 4 * 2000)) conv=notrunc 2>/dev/null
+"$HOST/fw_host_replay" "$work/bumped.rrpl" "$work/bumped.bin" &&
+    ! "$HOST/tlm_compare" "$work/board.bin" "$work/bumped.bin" $TICKS >"$work/bumped.txt" 2>&1 &&
+    grep -q 'first difference: record 2000 (tick 2000)' "$work/bumped.txt"
+result $? "the comparison finds a one-sample change, at tick 2000"
+
+run_board "$work/missing.rrpl" "$work/missing.bin"
+status=$?
+grep -q 'cannot open the replay log' "$work/missing.bin.console"
+result $(( status == 2 ? $? : 1 )) "a missing log: status 2 (initialisation failed) and a message (got $status)"
+
+head -c $((20 + 4 * 600)) "$work/log.rrpl" >"$work/short.rrpl"
+run_board "$work/short.rrpl" "$work/short.bin"
+status=$?
+result $(( status == 6 ? 0 : 1 )) "a log shorter than its header says: status 6 (got $status)"
+
+echo "qemu-test: $passed/$total tests ok"
+[ $passed -eq $total ]
