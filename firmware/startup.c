@@ -11,10 +11,11 @@
  */
 #include <stdint.h>
 
+#include "board.h"
 #include "hal_halt.h"
 #include "hal_servo.h"
 
-extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack;
+extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _sstack, _estack;
 
 int main(void);
 void Reset_Handler(void);
@@ -223,6 +224,13 @@ __attribute__((noreturn, target("general-regs-only"))) void Reset_Handler(void)
     volatile uint32_t *const cpacr = (volatile uint32_t *)0xE000ED88u;
     *cpacr |= 0xFu << 20; /* CP10 and CP11: full access */
     __asm volatile("dsb\n\tisb" ::: "memory");
+
+    /* Paint the unused stack for the high-water mark (board_stack_used). */
+    uint32_t *sp;
+    __asm volatile("mov %0, sp" : "=r"(sp));
+    for (uint32_t *p = &_sstack; p < sp - 16; ++p) {
+        *p = BOARD_STACK_PAINT;
+    }
 
     const uint32_t *src = &_sidata;
     for (uint32_t *dst = &_sdata; dst < &_edata;) {

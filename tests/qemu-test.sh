@@ -56,6 +56,15 @@ status=$?
 result $status "the emulated board runs the log and exits with status 0 at its end"
 [ $status -eq 0 ] || sed 's/^/    /' "$work/board.bin.console"
 
+# The replay reports the stack high-water mark at the end. It runs no
+# command, so half the region stays margin for the paths it does not reach.
+stack=$(sed -n 's/^roll-replay: end of log; stack used \([0-9]*\) of \([0-9]*\) bytes$/\1 \2/p' \
+    "$work/board.bin.console")
+used=${stack% *}
+size=${stack#* }
+[ -n "$stack" ] && [ $((2 * used)) -le "$size" ]
+result $? "the stack high-water mark (${used:-?} of ${size:-?} bytes) stays under half the stack region"
+
 "$HOST/fw_host_replay" "$work/log.rrpl" "$work/host.bin"
 result $? "the host build runs the same log"
 

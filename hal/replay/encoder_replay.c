@@ -6,7 +6,7 @@
  * last sample the tick stops and PendSV
  * (the least urgent exception) waits for the UART to drain, then ends the
  * emulation with status 0, so every frame of the last tick reaches the
- * host.
+ * host; it reports the stack high-water mark on the way out.
  */
 #include "hal_encoder.h"
 
@@ -129,6 +129,11 @@ void PendSV_Handler(void)
     for (uint32_t spin = 0; spin < DRAIN_SPINS; ++spin) {
         if (board_uart_tx_idle_I()) {
             semihost_close(replay.handle);
+            semihost_write0("roll-replay: end of log; stack used ");
+            semihost_write_uint(board_stack_used_I());
+            semihost_write0(" of ");
+            semihost_write_uint(board_stack_size_I());
+            semihost_write0(" bytes\n");
             hal_halt_I(HAL_HALT_DONE);
         }
     }

@@ -65,6 +65,18 @@ void semihost_write0(const char *text)
     (void)call(SYS_WRITE0, text);
 }
 
+void semihost_write_uint(uint32_t value)
+{
+    char text[11];
+    char *p = &text[sizeof text - 1u];
+    *p = '\0';
+    do {
+        *--p = (char)('0' + value % 10u);
+        value /= 10u;
+    } while (value != 0u);
+    semihost_write0(p);
+}
+
 _Noreturn void semihost_exit(uint32_t status)
 {
     const uint32_t block[2] = {ADP_STOPPED_APPLICATION_EXIT, status};

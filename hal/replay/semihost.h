@@ -26,6 +26,9 @@ int semihost_cmdline(char *buf, size_t cap);
 /* Text to the emulator's console. */
 void semihost_write0(const char *text);
 
+/* A decimal number to the emulator's console. */
+void semihost_write_uint(uint32_t value);
+
 /* End the emulation with status (SYS_EXIT_EXTENDED, ADP_Stopped_ApplicationExit). */
 _Noreturn void semihost_exit(uint32_t status);
 

@@ -99,6 +99,15 @@ bool board_uart_tx_idle_I(void);
  * weak reference: the tick checks for NULL). Context: tick interrupt (I). */
 bool board_tick_begin_I(void) __attribute__((weak));
 
+/* Reset paints the free stack with this word; the deepest word no longer
+ * holding it marks how much stack the run has used. */
+#define BOARD_STACK_PAINT 0x5AC4D3E1u
+
+/* Bytes of the stack region (linker/stm32f405.ld, _stack_size) written
+ * since reset, and the region's size. Context: any (I). */
+uint32_t board_stack_used_I(void);
+uint32_t board_stack_size_I(void);
+
 /* Configure pin for its alternate function (push-pull, high speed). */
 void board_pin_alternate(board_pin pin, uint32_t pull);
 /* Configure pin as a push-pull output driven to level first. */
