@@ -5,6 +5,7 @@ void release_config_default(release_config *c, uint32_t control_hz)
     c->rest_band = 2u;
     c->release_counts = 8u;
     c->rest_ticks = control_hz / 10u;
+    c->window_ticks = control_hz * 3u / 100u;
 }
 
 void release_init_I(release_detector *d, const release_config *c)
@@ -17,7 +18,7 @@ void release_init_I(release_detector *d, const release_config *c)
 }
 
 bool release_update_I(release_detector *d, int32_t position, int32_t *rest_position,
-                      uint32_t *onset_ticks)
+                      uint32_t *ticks_out)
 {
     if (!d->primed) {
         d->primed = true;
@@ -39,16 +40,22 @@ bool release_update_I(release_detector *d, int32_t position, int32_t *rest_posit
     d->since_in_band++;
     if (armed && distance > d->cfg.release_counts) {
         *rest_position = d->reference;
-        *onset_ticks = d->since_in_band;
+        *ticks_out = d->since_in_band;
         d->reference = position;
         d->rest_run = 0u;
         return true;
     }
-    if (!armed) {
-        /* Not a long enough rest: start a new one here. */
+    if (!armed || d->since_in_band > d->cfg.window_ticks) {
+        /* Not a long enough rest, or too slow for a release: drift. Start a
+         * new rest here. */
         d->reference = position;
         d->rest_run = 1u;
         d->since_in_band = 0u;
     }
     return false;
+}
+
+bool release_holding_I(const release_detector *d)
+{
+    return d->primed && d->rest_run >= d->cfg.rest_ticks;
 }
