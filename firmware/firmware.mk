@@ -71,13 +71,13 @@ FLASH_CMD_OPENOCD := openocd -f interface/stlink.cfg -f target/stm32f4x.cfg \
     -c "program build/fw/roll.elf verify reset exit"
 flash: build/fw/roll.bin
 	@echo "$(FLASH_CMD)"
-	@echo "or: $(FLASH_CMD_OPENOCD)"
+	@echo 'or: $(FLASH_CMD_OPENOCD)'
 	@if [ "$(FLASH_RUN)" = 1 ]; then $(FLASH_CMD); else echo "(make flash FLASH_RUN=1 runs the first)"; fi
 
 # qemu-test (tests/qemu-test.sh) and its part in `make test`: with both the
 # cross compiler and QEMU installed it builds the images and runs; without
 # them the script prints a notice and a 0/0 tally.
-QEMU_TEST_DEPS := build/fw/roll.elf build/fw/roll-replay.elf build/host/replaylog \
+QEMU_TEST_DEPS := build/fw/roll.elf build/fw/roll-replay.elf build/host/rollsim build/host/replaylog \
     build/host/fw_host_replay build/host/tlm_compare
 qemu-test: $(QEMU_TEST_DEPS)
 	@tests/qemu-test.sh

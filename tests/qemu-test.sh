@@ -73,6 +73,16 @@ status=$?
 sed 's/^/  /' "$work/compare.txt"
 result $status "board and host telemetry: complete and bit-identical for all $TICKS ticks"
 
+# The flight-log path: rollsim decode turns the board's telemetry into a
+# rig-log CSV, one row per tick (once fwapp's decode is in the command table).
+if grep -q 'cmd_decode' host-sim/commands.h 2>/dev/null; then
+    "$HOST/rollsim" decode "$work/board.bin" --out "$work/board.csv" >"$work/decode.txt" 2>&1 &&
+        [ "$(grep -v '^#' "$work/board.csv" | sed 1d | wc -l)" -eq $TICKS ]
+    result $? "rollsim decode writes the board's telemetry as a CSV of $TICKS rows"
+else
+    echo "  (rollsim decode not in this tree yet: the CSV check is skipped)"
+fi
+
 # One sample changed (tick 2000: 4-byte header words, then int32 samples).
 cp "$work/log.rrpl" "$work/bumped.rrpl"
 printf '\000\000\000\000' | dd of="$work/bumped.rrpl" bs=1 seek=$((20 + 4 * 2000)) conv=notrunc 2>/dev/null
