@@ -77,9 +77,10 @@ flash: build/fw/roll.bin
 # qemu-test (tests/qemu-test.sh) and its part in `make test`: with both the
 # cross compiler and QEMU installed it builds the images and runs; without
 # them the script prints a notice and a 0/0 tally.
-QEMU_TEST_DEPS := build/fw/roll.elf build/fw/roll-replay.elf build/host/rollsim build/host/replaylog \
+QEMU_TEST_DEPS := build/fw/roll.elf build/fw/roll-replay.elf build/host/replaylog \
     build/host/fw_host_replay build/host/tlm_compare
-qemu-test: $(QEMU_TEST_DEPS)
+# rollsim (host-sim's fragment, read later) when this tree has it: decode.
+qemu-test: $(QEMU_TEST_DEPS) $$(if $$(filter rollsim,$$(HOST_PROGRAMS)),build/host/rollsim)
 	@tests/qemu-test.sh
 
 ifneq ($(and $(shell command -v $(FW_CC) 2>/dev/null),$(shell command -v qemu-system-arm 2>/dev/null)),)
