@@ -57,6 +57,13 @@ build/fw/roll-replay.elf: $$(patsubst %.c,build/fw/replay-obj/%.o,$$(FW_COMMON_S
     $(FW_LDSCRIPT)
 	$(call fw_link,$@,$(filter %.o,$^))
 
+# A replay-backend image that fails on purpose (tests/fw_fault_probe.c):
+# qemu-test checks the fault handlers' exit status.
+FW_PROBE_SRCS := firmware/startup.c tests/fw_fault_probe.c hal/stm32f4/servo.c \
+    hal/stm32f4/board_pins.c hal/stm32f4/clock.c hal/replay/halt.c hal/replay/semihost.c
+build/fw/fault-probe.elf: $(patsubst %.c,build/fw/replay-obj/%.o,$(FW_PROBE_SRCS)) $(FW_LDSCRIPT)
+	$(call fw_link,$@,$(filter %.o,$^))
+
 build/fw/%.bin: build/fw/%.elf
 	$(FW_OBJCOPY) -O binary $< $@
 
@@ -77,7 +84,7 @@ flash: build/fw/roll.bin
 # qemu-test (tests/qemu-test.sh) and its part in `make test`: with both the
 # cross compiler and QEMU installed it builds the images and runs; without
 # them the script prints a notice and a 0/0 tally.
-QEMU_TEST_DEPS := build/fw/roll.elf build/fw/roll-replay.elf build/host/replaylog \
+QEMU_TEST_DEPS := build/fw/roll.elf build/fw/roll-replay.elf build/fw/fault-probe.elf build/host/replaylog \
     build/host/fw_host_replay build/host/tlm_compare
 # rollsim (host-sim's fragment, read later) when this tree has it: decode.
 qemu-test: $(QEMU_TEST_DEPS) $$(if $$(filter rollsim,$$(HOST_PROGRAMS)),build/host/rollsim)

@@ -101,5 +101,17 @@ run_board "$work/short.rrpl" "$work/short.bin"
 status=$?
 result $(( status == 6 ? 0 : 1 )) "a log shorter than its header says: status 6 (got $status)"
 
+# The fault paths of the vector table (tests/fw_fault_probe.c).
+for probe in "fault 3 HardFault" "irq 4 an unhandled interrupt" "return 5 main returning"; do
+    set -- $probe
+    want=$2
+    what=$(echo "$probe" | cut -d' ' -f3-)
+    timeout 60 "$QEMU" -M netduinoplus2 -nographic -monitor none -serial null \
+        -semihosting-config "enable=on,target=native,arg=probe,arg=$1" \
+        -kernel build/fw/fault-probe.elf >"$work/probe.console" 2>&1
+    status=$?
+    result $(( status == want ? 0 : 1 )) "$what halts the board with status $want (got $status)"
+done
+
 echo "qemu-test: $passed/$total tests ok"
 [ $passed -eq $total ]
