@@ -14,6 +14,7 @@
 #include "hal.h"
 #include "host/hal_fake.h"
 #include "replay_file.h"
+#include "tool_output.h"
 
 static app the_app;
 
@@ -22,23 +23,15 @@ static void control_tick(void)
     app_control_tick(&the_app);
 }
 
-static int write_all(const char *path, const uint8_t *data, size_t len)
+typedef struct {
+    const uint8_t *data;
+    size_t len;
+} bytes;
+
+static int fill_bytes(FILE *f, const void *ctx)
 {
-    char tmp[4200];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "wb");
-    if (f == NULL) {
-        perror(tmp);
-        return -1;
-    }
-    int bad = fwrite(data, 1, len, f) != len;
-    bad |= fclose(f) != 0;
-    if (bad || rename(tmp, path) != 0) {
-        perror(path);
-        remove(tmp);
-        return -1;
-    }
-    return 0;
+    const bytes *b = ctx;
+    return fwrite(b->data, 1, b->len, f) == b->len ? 0 : -1;
 }
 
 int main(int argc, char **argv)
@@ -82,7 +75,11 @@ int main(int argc, char **argv)
     }
     size_t len;
     const uint8_t *tx = hal_fake_uart_tx(&len);
-    const int rc = write_all(argv[2], tx, len) == 0 ? 0 : 1;
+    int rc = 0;
+    if (tool_write_atomic(argv[2], fill_bytes, &(bytes){tx, len}, err) != 0) {
+        fprintf(stderr, "fw_host_replay: %s\n", err);
+        rc = 1;
+    }
     replay_free(&log);
     return rc;
 }

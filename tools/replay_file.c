@@ -1,9 +1,13 @@
 #include "replay_file.h"
 
+#include "tool_output.h"
+
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+_Static_assert(REPLAY_ERR_LEN == TOOL_ERR_LEN, "replay_write passes err to tool_write_atomic");
 
 /* Longest log accepted: an hour at 1 kHz. */
 #define MAX_SAMPLES 3600000u
@@ -41,25 +45,19 @@ int replay_read(const char *path, replay_log *log, char err[REPLAY_ERR_LEN])
     return 0;
 }
 
+static int fill_replay(FILE *f, const void *ctx)
+{
+    const replay_log *log = ctx;
+    const size_t n = log->header.count;
+    return fwrite(&log->header, sizeof log->header, 1, f) == 1 &&
+                   fwrite(log->counts, sizeof *log->counts, n, f) == n
+               ? 0
+               : -1;
+}
+
 int replay_write(const char *path, const replay_log *log, char err[REPLAY_ERR_LEN])
 {
-    char tmp[4200];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "wb");
-    if (f == NULL) {
-        snprintf(err, REPLAY_ERR_LEN, "%.400s: %s", tmp, strerror(errno));
-        return -1;
-    }
-    const size_t n = log->header.count;
-    int bad = fwrite(&log->header, sizeof log->header, 1, f) != 1 ||
-              fwrite(log->counts, sizeof *log->counts, n, f) != n;
-    bad |= fclose(f) != 0;
-    if (bad || rename(tmp, path) != 0) {
-        snprintf(err, REPLAY_ERR_LEN, "%.400s: %s", path, strerror(errno));
-        remove(tmp);
-        return -1;
-    }
-    return 0;
+    return tool_write_atomic(path, fill_replay, log, err);
 }
 
 void replay_free(replay_log *log)

@@ -14,6 +14,7 @@
 
 #include "model.h"
 #include "replay_file.h"
+#include "tool_output.h"
 
 typedef struct {
     const char *out;
@@ -86,26 +87,21 @@ static int parse_options(int argc, char **argv, options *o)
     return o->out == NULL ? usage("no output file") : 0;
 }
 
-static int write_csv(const char *path, const options *o, const replay_log *log)
+typedef struct {
+    const options *o;
+    const replay_log *log;
+} csv_job;
+
+static int fill_csv(FILE *f, const void *ctx)
 {
-    char tmp[4200];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    if (f == NULL) {
-        perror(tmp);
-        return -1;
-    }
+    const csv_job *job = ctx;
+    const options *o = job->o;
     fprintf(f, "# rollrig-log 1\n# sample_hz=%lu\n# encoder_cpr=%lu\n# sigma0_rad=0.523\n"
                "# u_inf_mps=91\n# source=replaylog preset=%s phi0_rad=%.6f rest_s=%.6f\n"
                "t_s,enc_counts,u_Nm\n",
             o->hz, o->cpr, o->preset, o->phi0_rad, o->rest_s);
-    for (uint32_t k = 0; k < log->header.count; ++k) {
-        fprintf(f, "%.6f,%ld,0\n", (double)k / (double)o->hz, (long)log->counts[k]);
-    }
-    if (fclose(f) != 0 || rename(tmp, path) != 0) {
-        perror(path);
-        remove(tmp);
-        return -1;
+    for (uint32_t k = 0; k < job->log->header.count; ++k) {
+        fprintf(f, "%.6f,%ld,0\n", (double)k / (double)o->hz, (long)job->log->counts[k]);
     }
     return 0;
 }
@@ -150,7 +146,8 @@ int main(int argc, char **argv)
     if (replay_write(o.out, &log, msg) != 0) {
         fprintf(stderr, "replaylog: %s\n", msg);
         status = 1;
-    } else if (o.csv != NULL && write_csv(o.csv, &o, &log) != 0) {
+    } else if (o.csv != NULL && tool_write_atomic(o.csv, fill_csv, &(csv_job){&o, &log}, msg) != 0) {
+        fprintf(stderr, "replaylog: %s\n", msg);
         status = 1;
     }
     free(s);

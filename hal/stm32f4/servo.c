@@ -64,12 +64,11 @@ int hal_servo_init(uint32_t pwm_hz)
 
 void hal_servo_set_I(int32_t duty)
 {
-    if (duty > HAL_SERVO_DUTY_MAX) {
-        duty = HAL_SERVO_DUTY_MAX;
-    } else if (duty < -HAL_SERVO_DUTY_MAX) {
-        duty = -HAL_SERVO_DUTY_MAX;
+    /* Unsigned negation: INT32_MIN has a magnitude too. */
+    uint32_t magnitude = duty < 0 ? 0u - (uint32_t)duty : (uint32_t)duty;
+    if (magnitude > (uint32_t)HAL_SERVO_DUTY_MAX) {
+        magnitude = (uint32_t)HAL_SERVO_DUTY_MAX;
     }
-    const uint32_t magnitude = (uint32_t)(duty < 0 ? -duty : duty);
     /* magnitude * period < 2^15 * 2^16: no overflow in 32 bits. */
     const uint32_t compare = magnitude * period_counts / (uint32_t)HAL_SERVO_DUTY_MAX;
     board_pin_write_I(config.direction, duty < 0);
