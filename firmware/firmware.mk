@@ -14,7 +14,7 @@ FW_OBJCOPY := arm-none-eabi-objcopy
 FW_SIZE := arm-none-eabi-size
 FW_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 FW_CFLAGS := -std=c11 $(WARN) -O2 -g $(FW_ARCH) -ffp-contract=off -fno-math-errno \
-    -ffunction-sections -fdata-sections -fstack-usage -MMD -MP \
+    -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -MMD -MP \
     -DMODEL_DELAY_CAPACITY=512u
 FW_INCLUDES := -Imodel -Ihal -Ifirmware -Ihal/stm32f4
 FW_LDSCRIPT := linker/stm32f405.ld
@@ -29,40 +29,54 @@ FW_BOARD_SRCS := $(wildcard hal/stm32f4/*.c)
 FW_REPLAY_SRCS := $(filter-out hal/stm32f4/encoder.c hal/stm32f4/halt.c,$(FW_BOARD_SRCS)) \
     $(wildcard hal/replay/*.c)
 
-build/fw/obj/%.o: %.c
+build/fw/obj/%.o: %.c firmware/firmware.mk
 	@mkdir -p $(@D)
 	$(FW_CC) $(FW_CFLAGS) $(FW_INCLUDES) -c $< -o $@
 
 # QEMU's netduinoplus2 clocks TIM2..5 at 1 GHz whatever the RCC says.
-build/fw/replay-obj/%.o: %.c
+build/fw/replay-obj/%.o: %.c firmware/firmware.mk
 	@mkdir -p $(@D)
 	$(FW_CC) $(FW_CFLAGS) $(FW_INCLUDES) -Ihal/replay -DSTM32_EMULATED_TIMER_HZ=1000000000u \
 	    -c $< -o $@
 
-# $(call fw_link,ELF,OBJECTS): link, write the map, and refuse a heap.
+# The stack-depth check (tools/stack-depth.awk): every handler of the image
+# and the one indirect call, the tick timer's to main.c's control_tick.
+FW_HANDLERS := TIM5_IRQHandler USART1_IRQHandler HardFault_Handler Default_Handler
+FW_INDIRECT := TIM5_IRQHandler:firmware/main.c:control_tick
+FW_HEAP_SYMBOLS := (^|[^A-Za-z0-9_])(_sbrk|_sbrk_r|malloc|_malloc_r|free|_free_r)([^A-Za-z0-9_]|$$)
+
+# $(call fw_link,ELF,OBJECTS,HANDLERS): link, write the map, refuse a heap,
+# and bound the worst-case stack by the stack region (_stack_size).
 define fw_link
 	@mkdir -p $(@D)
 	$(FW_CC) $(FW_LDFLAGS) -Wl,-Map=$(1:.elf=.map) -o $(1) $(2) -lm
-	@if grep -Eq '(^|[^A-Za-z0-9_])(_sbrk|_sbrk_r|malloc|_malloc_r|free|_free_r)([^A-Za-z0-9_]|$$)' $(1:.elf=.map); then \
+	@if grep -Eq '$(FW_HEAP_SYMBOLS)' $(1:.elf=.map); then \
 	    echo "$(1:.elf=.map): the image links a heap (malloc/_sbrk):"; \
-	    grep -En '(^|[^A-Za-z0-9_])(_sbrk|_sbrk_r|malloc|_malloc_r|free|_free_r)([^A-Za-z0-9_]|$$)' $(1:.elf=.map) | head; \
+	    grep -En '$(FW_HEAP_SYMBOLS)' $(1:.elf=.map) | head; \
 	    rm -f $(1); exit 1; fi
+	@limit=$$((0x$$(arm-none-eabi-nm $(1) | awk '$$3 == "_stack_size" { print $$1 }'))); \
+	awk -f tools/stack-depth.awk -v limit="$$limit" -v thread=Reset_Handler \
+	    -v handlers="$(3)" -v indirect="$(FW_INDIRECT)" $(2:.o=.ci) >$(1:.elf=.stack) || \
+	    { cat $(1:.elf=.stack); rm -f $(1); exit 1; }; \
+	tail -n 1 $(1:.elf=.stack)
 endef
 
 .SECONDEXPANSION:
-build/fw/roll.elf: $$(call objs,fw,$$(FW_COMMON_SRCS) $$(FW_BOARD_SRCS)) $(FW_LDSCRIPT)
-	$(call fw_link,$@,$(filter %.o,$^))
+build/fw/roll.elf: $$(call objs,fw,$$(FW_COMMON_SRCS) $$(FW_BOARD_SRCS)) $(FW_LDSCRIPT) \
+    tools/stack-depth.awk
+	$(call fw_link,$@,$(filter %.o,$^),$(FW_HANDLERS))
 
 build/fw/roll-replay.elf: $$(patsubst %.c,build/fw/replay-obj/%.o,$$(FW_COMMON_SRCS) $$(FW_REPLAY_SRCS)) \
-    $(FW_LDSCRIPT)
-	$(call fw_link,$@,$(filter %.o,$^))
+    $(FW_LDSCRIPT) tools/stack-depth.awk
+	$(call fw_link,$@,$(filter %.o,$^),$(FW_HANDLERS) PendSV_Handler)
 
 # A replay-backend image that fails on purpose (tests/fw_fault_probe.c):
 # qemu-test checks the fault handlers' exit status.
 FW_PROBE_SRCS := firmware/startup.c tests/fw_fault_probe.c hal/stm32f4/servo.c \
     hal/stm32f4/board_pins.c hal/stm32f4/clock.c hal/replay/halt.c hal/replay/semihost.c
-build/fw/fault-probe.elf: $(patsubst %.c,build/fw/replay-obj/%.o,$(FW_PROBE_SRCS)) $(FW_LDSCRIPT)
-	$(call fw_link,$@,$(filter %.o,$^))
+build/fw/fault-probe.elf: $(patsubst %.c,build/fw/replay-obj/%.o,$(FW_PROBE_SRCS)) $(FW_LDSCRIPT) \
+    tools/stack-depth.awk
+	$(call fw_link,$@,$(filter %.o,$^),HardFault_Handler Default_Handler)
 
 build/fw/%.bin: build/fw/%.elf
 	$(FW_OBJCOPY) -O binary $< $@
