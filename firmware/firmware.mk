@@ -84,8 +84,16 @@ build/fw/%.bin: build/fw/%.elf
 .PHONY: firmware size flash qemu-test
 firmware: build/fw/roll.elf build/fw/roll.bin build/fw/roll-replay.elf
 
+# Flash: the vectors, code, constants and the .data image; RAM: .data,
+# .bss and the stack region, against the F405's 1 MB and 128 KB.
 size: build/fw/roll.elf build/fw/roll-replay.elf
 	$(FW_SIZE) $^
+	@for elf in $^; do $(FW_SIZE) -A $$elf | awk -v elf=$$elf ' \
+	    $$1 ~ /^\.(isr_vector|text|ARM\.exidx)$$/ { flash += $$2 } \
+	    $$1 == ".data" { flash += $$2; ram += $$2 } \
+	    $$1 == ".bss" { ram += $$2 } $$1 == ".stack" { stack = $$2; ram += $$2 } \
+	    END { printf "%s: flash %d of 1048576 bytes, RAM %d of 131072 bytes (stack %d)\n", \
+	        elf, flash, ram, stack }'; done
 
 FLASH_CMD := st-flash --reset write build/fw/roll.bin 0x08000000
 FLASH_CMD_OPENOCD := openocd -f interface/stlink.cfg -f target/stm32f4x.cfg \
