@@ -107,7 +107,7 @@ flash: build/fw/roll.bin
 # cross compiler and QEMU installed it builds the images and runs; without
 # them the script prints a notice and a 0/0 tally.
 QEMU_TEST_DEPS := build/fw/roll.elf build/fw/roll-replay.elf build/fw/fault-probe.elf build/host/replaylog \
-    build/host/fw_host_replay build/host/tlm_compare
+    build/host/fw_replay build/host/tlm_compare
 # rollsim (host-sim's fragment, read later) when this tree has it: decode.
 qemu-test: $(QEMU_TEST_DEPS) $$(if $$(filter rollsim,$$(HOST_PROGRAMS)),build/host/rollsim)
 	@tests/qemu-test.sh

@@ -2,9 +2,10 @@
 # qemu-test: the board's replay image (build/fw/roll-replay.elf) runs a
 # 3.5 s rig log under QEMU's netduinoplus2 (an STM32F405); its telemetry
 # must be bit-identical, tick by tick, to the host build of the same
-# firmware code on the same log (build/host/fw_host_replay). Also checks
-# that the comparison notices a difference, and that the emulated board
-# ends with the right status on a missing or truncated log.
+# firmware code on the same log (build/host/fw_replay, on the log as a rig-log
+# CSV). Also checks that the comparison notices a difference, the stack
+# high-water mark, the fault paths, and that the emulated board ends with
+# the right status on a missing or truncated log.
 #
 # Skips, with a notice, when qemu-system-arm or arm-none-eabi-gcc is absent.
 # Prints "qemu-test: P/T tests ok"; exit status 0 when all pass.
@@ -51,6 +52,10 @@ TICKS=3500
 "$HOST/replaylog" "$work/log.rrpl" --csv "$work/log.csv" --duration 3.5
 result $? "replaylog writes a 3.5 s, 1 kHz log (poly5_ic1 released from -1.12 rad)"
 
+"$HOST/replaylog" "$work/converted.rrpl" --from-log "$work/log.csv" &&
+    cmp -s "$work/log.rrpl" "$work/converted.rrpl"
+result $? "replaylog --from-log turns the rig-log CSV back into the same replay log"
+
 run_board "$work/log.rrpl" "$work/board.bin"
 status=$?
 result $status "the emulated board runs the log and exits with status 0 at its end"
@@ -65,8 +70,8 @@ size=${stack#* }
 [ -n "$stack" ] && [ $((2 * used)) -le "$size" ]
 result $? "the stack high-water mark (${used:-?} of ${size:-?} bytes) stays under half the stack region"
 
-"$HOST/fw_host_replay" "$work/log.rrpl" "$work/host.bin"
-result $? "the host build runs the same log"
+"$HOST/fw_replay" "$work/log.csv" "$work/host.bin"
+result $? "the host build (fw_replay) runs the same log"
 
 "$HOST/tlm_compare" "$work/board.bin" "$work/host.bin" $TICKS >"$work/compare.txt" 2>&1
 status=$?
@@ -83,10 +88,10 @@ else
     echo "  (rollsim decode not in this tree yet: the CSV check is skipped)"
 fi
 
-# One sample changed (tick 2000: 4-byte header words, then int32 samples).
-cp "$work/log.rrpl" "$work/bumped.rrpl"
-printf '\000\000\000\000' | dd of="$work/bumped.rrpl" bs=1 seek=$((20 + 4 * 2000)) conv=notrunc 2>/dev/null
-"$HOST/fw_host_replay" "$work/bumped.rrpl" "$work/bumped.bin" &&
+# One sample changed: tick 2000's count set to 0 on the host side.
+awk -F, 'BEGIN { OFS = "," } /^#/ || !header { if (!/^#/) header = 1; print; next }
+         { if (row++ == 2000) $2 = 0; print }' "$work/log.csv" >"$work/bumped.csv"
+"$HOST/fw_replay" "$work/bumped.csv" "$work/bumped.bin" &&
     ! "$HOST/tlm_compare" "$work/board.bin" "$work/bumped.bin" $TICKS >"$work/bumped.txt" 2>&1 &&
     grep -q 'first difference: record 2000 (tick 2000)' "$work/bumped.txt"
 result $? "the comparison finds a one-sample change, at tick 2000"

@@ -1,59 +1,72 @@
 /*
- * replaylog: write the replay log the emulated board reads (and the same
- * motion as a rig-log CSV, for the host tools): the wing held at phi0 for
- * the rest time, released, and simulated by the model at the log's rate;
- * the angle quantised to whole encoder counts as the rig records it.
+ * replaylog: the replay log the emulated board reads (hal/replay/
+ * replay_format.h), from a rig log or synthesised from the model.
  *
- *   replaylog OUT.rrpl [--csv OUT.csv] [--preset NAME] [--phi0 RAD]
- *             [--rest S] [--duration S] [--hz N] [--cpr N]
+ *   replaylog OUT.rrpl --from-log LOG.csv [--cpr N]
+ *       a recorded rig log: enc_counts as they are; a phi_rad log is
+ *       quantised to the nearest count of an N-count encoder (default the
+ *       log's encoder_cpr, else 16384), as hal/host/fw_replay does
+ *   replaylog OUT.rrpl --csv OUT.csv [--preset NAME] [--phi0 RAD] [--rest S]
+ *                      [--duration S] [--hz N] [--cpr N]
+ *       the wing held at phi0 for the rest time, released, and simulated by
+ *       the model (RK4 at the log's rate), quantised to whole counts; also
+ *       written as a rig log (enc_counts), so fw_replay and the board see
+ *       the same counts
+ *
+ * Exit status 0, 1 (a file could not be read or written), 2 (command line).
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "atomic_file.h"
 #include "model.h"
-#include "replay_file.h"
-#include "tool_output.h"
+#include "numtext.h"
+#include "replay/replay_format.h"
+#include "riglog.h"
+
+#define TWO_PI 6.283185307179586476925
+#define DEFAULT_CPR 16384L
 
 typedef struct {
     const char *out;
+    const char *from_log;
     const char *csv;
     const char *preset;
     double phi0_rad;
     double rest_s;
     double duration_s;
-    unsigned long hz;
-    unsigned long cpr;
+    double hz;
+    double cpr; /* 0: the log's, else DEFAULT_CPR */
 } options;
 
 static int usage(const char *why)
 {
     fprintf(stderr,
             "replaylog: %s\n"
-            "usage: replaylog OUT.rrpl [--csv OUT.csv] [--preset NAME] [--phi0 RAD]\n"
-            "                 [--rest S] [--duration S] [--hz N] [--cpr N]\n",
+            "usage: replaylog OUT.rrpl --from-log LOG.csv [--cpr N]\n"
+            "       replaylog OUT.rrpl --csv OUT.csv [--preset NAME] [--phi0 RAD] [--rest S]\n"
+            "                 [--duration S] [--hz N] [--cpr N]\n",
             why);
     return 2;
 }
 
-static int parse_number(const char *text, double lo, double hi, double *out)
+/* A number of the option's range, or -1 after a message. */
+static int number(const char *opt, const char *text, double lo, double hi, double *out)
 {
-    char *end;
-    const double v = strtod(text, &end);
-    if (end == text || *end != '\0' || !(v >= lo && v <= hi)) {
+    if (parse_number_str(text, out) != NUMPARSE_OK || !(*out >= lo && *out <= hi)) {
+        fprintf(stderr, "replaylog: %s: '%s' is not a number in %g..%g\n", opt, text, lo, hi);
         return -1;
     }
-    *out = v;
     return 0;
 }
 
 static int parse_options(int argc, char **argv, options *o)
 {
-    *o = (options){NULL, NULL, "poly5_ic1", -1.12, 0.3, 3.5, 1000, 16384};
+    *o = (options){NULL, NULL, NULL, "poly5_ic1", -1.12, 0.3, 3.5, 1000.0, 0.0};
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
-        double v;
         if (a[0] != '-') {
             if (o->out != NULL) {
                 return usage("more than one output file");
@@ -64,93 +77,135 @@ static int parse_options(int argc, char **argv, options *o)
         if (i + 1 >= argc) {
             return usage("an option without its value");
         }
-        const char *value = argv[++i];
-        if (strcmp(a, "--csv") == 0) {
-            o->csv = value;
+        const char *v = argv[++i];
+        int bad = 0;
+        if (strcmp(a, "--from-log") == 0) {
+            o->from_log = v;
+        } else if (strcmp(a, "--csv") == 0) {
+            o->csv = v;
         } else if (strcmp(a, "--preset") == 0) {
-            o->preset = value;
-        } else if (strcmp(a, "--phi0") == 0 && parse_number(value, -3.0, 3.0, &v) == 0) {
-            o->phi0_rad = v;
-        } else if (strcmp(a, "--rest") == 0 && parse_number(value, 0.0, 60.0, &v) == 0) {
-            o->rest_s = v;
-        } else if (strcmp(a, "--duration") == 0 && parse_number(value, 0.01, 3600.0, &v) == 0) {
-            o->duration_s = v;
-        } else if (strcmp(a, "--hz") == 0 && parse_number(value, 100.0, 20000.0, &v) == 0) {
-            o->hz = (unsigned long)v;
-        } else if (strcmp(a, "--cpr") == 0 && parse_number(value, 4.0, 65536.0, &v) == 0) {
-            o->cpr = (unsigned long)v;
+            o->preset = v;
+        } else if (strcmp(a, "--phi0") == 0) {
+            bad = number(a, v, -3.0, 3.0, &o->phi0_rad);
+        } else if (strcmp(a, "--rest") == 0) {
+            bad = number(a, v, 0.0, 60.0, &o->rest_s);
+        } else if (strcmp(a, "--duration") == 0) {
+            bad = number(a, v, 0.01, 3600.0, &o->duration_s);
+        } else if (strcmp(a, "--hz") == 0) {
+            bad = number(a, v, 100.0, 20000.0, &o->hz);
+        } else if (strcmp(a, "--cpr") == 0) {
+            bad = number(a, v, 4.0, 65536.0, &o->cpr);
         } else {
-            fprintf(stderr, "replaylog: bad option or value: %s %s\n", a, value);
+            return usage(a);
+        }
+        if (bad != 0) {
             return 2;
         }
     }
-    return o->out == NULL ? usage("no output file") : 0;
+    if (o->out == NULL) {
+        return usage("no output file");
+    }
+    if ((o->from_log != NULL) == (o->csv != NULL)) {
+        return usage("give --from-log or --csv, not both");
+    }
+    return 0;
 }
 
-typedef struct {
-    const options *o;
-    const replay_log *log;
-} csv_job;
-
-static int fill_csv(FILE *f, const void *ctx)
+static int write_replay(const char *path, const replay_header *h, const int32_t *counts)
 {
-    const csv_job *job = ctx;
-    const options *o = job->o;
-    fprintf(f, "# rollrig-log 1\n# sample_hz=%lu\n# encoder_cpr=%lu\n# sigma0_rad=0.523\n"
-               "# u_inf_mps=91\n# source=replaylog preset=%s phi0_rad=%.6f rest_s=%.6f\n"
-               "t_s,enc_counts,u_Nm\n",
-            o->hz, o->cpr, o->preset, o->phi0_rad, o->rest_s);
-    for (uint32_t k = 0; k < job->log->header.count; ++k) {
-        fprintf(f, "%.6f,%ld,0\n", (double)k / (double)o->hz, (long)job->log->counts[k]);
+    atomic_file af;
+    FILE *f = atomic_open(&af, path);
+    if (f == NULL) {
+        perror(path);
+        return -1;
     }
+    if (fwrite(h, sizeof *h, 1, f) != 1 || fwrite(counts, sizeof *counts, h->count, f) != h->count) {
+        fprintf(stderr, "replaylog: %s: write failed\n", path);
+        atomic_abort(&af);
+        return -1;
+    }
+    if (atomic_commit(&af) != 0) {
+        perror(path);
+        return -1;
+    }
+    return 0;
+}
+
+/* The synthetic release as a rig log with the angle on the count grid. */
+static int synthesise(const options *o, riglog *log)
+{
+    model_params p;
+    if (model_preset(o->preset, &p) != MODEL_OK) {
+        fprintf(stderr, "replaylog: unknown preset %s\n", o->preset);
+        return 2;
+    }
+    const long cpr = o->cpr > 0.0 ? lround(o->cpr) : DEFAULT_CPR;
+    const size_t n = (size_t)lround(o->duration_s * o->hz);
+    model_state *s = malloc(sizeof *s);
+    if (s == NULL || riglog_alloc(log, n) != 0) {
+        free(s);
+        fprintf(stderr, "replaylog: out of memory\n");
+        return 1;
+    }
+    const int err = model_init(s, &p, 1.0 / o->hz, MODEL_INTEGRATOR_RK4, (real_t)o->phi0_rad);
+    if (err != MODEL_OK) {
+        fprintf(stderr, "replaylog: the model refused %s at %g Hz (error %d)\n", o->preset, o->hz,
+                err);
+        free(s);
+        return 1;
+    }
+    log->sample_hz = o->hz;
+    log->encoder_cpr = cpr;
+    log->sigma0_rad = (double)p.rig.sigma0_rad;
+    log->u_inf_mps = (double)p.rig.u_inf_mps;
+    const size_t rest = (size_t)lround(o->rest_s * o->hz);
+    for (size_t k = 0; k < n; ++k) {
+        if (k > rest) {
+            model_step(s, 0.0f);
+        }
+        log->t_s[k] = (double)k / o->hz;
+        log->phi_rad[k] = (double)lround((double)s->x.phi * (double)cpr / TWO_PI) * TWO_PI /
+                          (double)cpr;
+    }
+    free(s);
     return 0;
 }
 
 int main(int argc, char **argv)
 {
     options o;
-    const int bad = parse_options(argc, argv, &o);
-    if (bad != 0) {
-        return bad;
+    int status = parse_options(argc, argv, &o);
+    if (status != 0) {
+        return status;
     }
-    model_params p;
-    if (model_preset(o.preset, &p) != MODEL_OK) {
-        fprintf(stderr, "replaylog: unknown preset %s\n", o.preset);
-        return 2;
-    }
-    const double dt = 1.0 / (double)o.hz;
-    model_state *s = malloc(sizeof *s);
-    replay_log log = {{REPLAY_MAGIC, REPLAY_VERSION, (uint32_t)o.hz, (uint32_t)o.cpr,
-                       (uint32_t)lround(o.duration_s * (double)o.hz)},
-                      NULL};
-    log.counts = malloc(log.header.count * sizeof *log.counts);
-    if (s == NULL || log.counts == NULL) {
-        fprintf(stderr, "replaylog: out of memory\n");
-        return 1;
-    }
-    const int err = model_init(s, &p, dt, MODEL_INTEGRATOR_RK4, (real_t)o.phi0_rad);
-    if (err != MODEL_OK) {
-        fprintf(stderr, "replaylog: model_init failed (%d) at %lu Hz\n", err, o.hz);
-        return 1;
-    }
-    const uint32_t rest = (uint32_t)lround(o.rest_s * (double)o.hz);
-    const double counts_per_rad = (double)o.cpr / 6.283185307179586;
-    for (uint32_t k = 0; k < log.header.count; ++k) {
-        if (k > rest) {
-            model_step(s, 0.0f);
+    riglog log;
+    char err[RIGLOG_ERR_LEN];
+    if (o.from_log != NULL) {
+        if (riglog_read(o.from_log, &log, err) != 0) {
+            fprintf(stderr, "replaylog: %s\n", err);
+            return 1;
         }
-        log.counts[k] = (int32_t)lround((double)s->x.phi * counts_per_rad);
+    } else if ((status = synthesise(&o, &log)) != 0) {
+        return status;
     }
-    char msg[REPLAY_ERR_LEN];
-    int status = 0;
-    if (replay_write(o.out, &log, msg) != 0) {
-        fprintf(stderr, "replaylog: %s\n", msg);
-        status = 1;
-    } else if (o.csv != NULL && tool_write_atomic(o.csv, fill_csv, &(csv_job){&o, &log}, msg) != 0) {
-        fprintf(stderr, "replaylog: %s\n", msg);
-        status = 1;
+    const long cpr = o.cpr > 0.0 ? lround(o.cpr) : log.encoder_cpr > 0 ? log.encoder_cpr : DEFAULT_CPR;
+    const replay_header h = {REPLAY_MAGIC, REPLAY_VERSION, (uint32_t)lround(log.sample_hz),
+                             (uint32_t)cpr, (uint32_t)log.n};
+    int32_t *counts = malloc(log.n * sizeof *counts);
+    if (counts == NULL) {
+        fprintf(stderr, "replaylog: out of memory\n");
+        riglog_free(&log);
+        return 1;
     }
-    free(s);
-    replay_free(&log);
-    return status;
+    for (size_t k = 0; k < log.n; ++k) {
+        counts[k] = (int32_t)lround(log.phi_rad[k] * (double)cpr / TWO_PI);
+    }
+    status = write_replay(o.out, &h, counts);
+    if (status == 0 && o.csv != NULL && riglog_write(o.csv, &log, err) != 0) {
+        fprintf(stderr, "replaylog: %s\n", err);
+        status = -1;
+    }
+    free(counts);
+    riglog_free(&log);
+    return status == 0 ? 0 : 1;
 }
