@@ -35,8 +35,9 @@ result() { # result STATUS DESCRIPTION: STATUS 0 passes
     fi
 }
 
-# run_board LOG SERIAL: the emulated board on LOG, telemetry into SERIAL,
-# its console into SERIAL.console; returns the emulator's exit status.
+# run_board LOG SERIAL [COMMANDS]: the emulated board on LOG (and the
+# recorded COMMANDS), telemetry into SERIAL, its console into
+# SERIAL.console; returns the emulator's exit status.
 # -icount with sleep=off: virtual time follows the instruction count, so
 # every tick has the same budget however loaded the host is, and idle time
 # costs nothing.
@@ -44,7 +45,7 @@ run_board() {
     timeout 120 "$QEMU" -M netduinoplus2 -nographic -monitor none \
         -icount shift=0,align=off,sleep=off \
         -serial "file:$2" \
-        -semihosting-config "enable=on,target=native,arg=roll-replay,arg=$1" \
+        -semihosting-config "enable=on,target=native,arg=roll-replay,arg=$1${3:+,arg=$3}" \
         -kernel "$IMAGE" >"$2.console" 2>&1
 }
 
@@ -56,7 +57,21 @@ result $? "replaylog writes a 3.5 s, 1 kHz log (poly5_ic1 released from -1.12 ra
     cmp -s "$work/log.rrpl" "$work/converted.rrpl"
 result $? "replaylog --from-log turns the rig-log CSV back into the same replay log"
 
-run_board "$work/log.rrpl" "$work/board.bin"
+# Commands during the run: a chirp identification run, then the closed-loop
+# hold, then a status query. The board gets them by control tick, the host
+# build at tick / 1000 s, so both act on each at the same tick.
+cat >"$work/commands.txt" <<'END'
+400 mode chirp 0.5 1 20 1.0
+401 start
+1500 stop
+1600 mode hold -0.2
+1601 start
+2600 stop
+2700 status
+END
+awk '{ t = $1 / 1000; $1 = ""; printf "%.3f%s\n", t, $0 }' "$work/commands.txt" >"$work/script.txt"
+
+run_board "$work/log.rrpl" "$work/board.bin" "$work/commands.txt"
 status=$?
 result $status "the emulated board runs the log and exits with status 0 at its end"
 [ $status -eq 0 ] || sed 's/^/    /' "$work/board.bin.console"
@@ -70,13 +85,13 @@ size=${stack#* }
 [ -n "$stack" ] && [ $((2 * used)) -le "$size" ]
 result $? "the stack high-water mark (${used:-?} of ${size:-?} bytes) stays under half the stack region"
 
-"$HOST/fw_replay" "$work/log.csv" "$work/host.bin"
-result $? "the host build (fw_replay) runs the same log"
+"$HOST/fw_replay" "$work/log.csv" "$work/host.bin" --commands "$work/script.txt"
+result $? "the host build (fw_replay) runs the same log and commands"
 
 "$HOST/tlm_compare" "$work/board.bin" "$work/host.bin" $TICKS >"$work/compare.txt" 2>&1
 status=$?
 sed 's/^/  /' "$work/compare.txt"
-result $status "board and host telemetry: complete and bit-identical for all $TICKS ticks"
+result $status "board and host telemetry and replies: complete and bit-identical for all $TICKS ticks"
 
 # The flight-log path: rollsim decode turns the board's telemetry into a
 # rig-log CSV, one row per tick (once fwapp's decode is in the command table).
@@ -91,7 +106,7 @@ fi
 # One sample changed: tick 2000's count set to 0 on the host side.
 awk -F, 'BEGIN { OFS = "," } /^#/ || !header { if (!/^#/) header = 1; print; next }
          { if (row++ == 2000) $2 = 0; print }' "$work/log.csv" >"$work/bumped.csv"
-"$HOST/fw_replay" "$work/bumped.csv" "$work/bumped.bin" &&
+"$HOST/fw_replay" "$work/bumped.csv" "$work/bumped.bin" --commands "$work/script.txt" &&
     ! "$HOST/tlm_compare" "$work/board.bin" "$work/bumped.bin" $TICKS >"$work/bumped.txt" 2>&1 &&
     grep -q 'first difference: record 2000 (tick 2000)' "$work/bumped.txt"
 result $? "the comparison finds a one-sample change, at tick 2000"
@@ -105,6 +120,12 @@ head -c $((20 + 4 * 600)) "$work/log.rrpl" >"$work/short.rrpl"
 run_board "$work/short.rrpl" "$work/short.bin"
 status=$?
 result $(( status == 6 ? 0 : 1 )) "a log shorter than its header says: status 6 (got $status)"
+
+printf '10 status\n5 status\n' >"$work/disordered.txt"
+run_board "$work/log.rrpl" "$work/disordered.bin" "$work/disordered.txt"
+status=$?
+grep -q 'command lines need increasing ticks' "$work/disordered.bin.console"
+result $(( status == 6 ? $? : 1 )) "commands out of tick order: status 6 and a message (got $status)"
 
 # The fault paths of the vector table (tests/fw_fault_probe.c).
 for probe in "fault 3 HardFault" "irq 4 an unhandled interrupt" "return 5 main returning"; do

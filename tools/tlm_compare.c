@@ -8,9 +8,10 @@
  * Checks, each reported: both streams decode without a bad frame; each has
  * exactly TICKS records with seq 0..TICKS-1 and no drop flag (a frame the
  * board lost shows as a gap); every field of every record is identical
- * (floats compared as bits); and the run exercised the predictions (a
- * release, an active shadow, matured look-ahead errors), so identity means
- * something. Prints "tlm_compare: P/T checks ok"; exit 0 when all pass.
+ * (floats compared as bits); the command replies are the same, in order;
+ * and the run exercised the predictions (a release, an active shadow,
+ * matured look-ahead errors) and two servo modes with torque, so identity
+ * means something. Prints "tlm_compare: P/T checks ok"; exit 0 when all pass.
  */
 #include <inttypes.h>
 #include <stdio.h>
@@ -19,9 +20,13 @@
 
 #include "telemetry.h"
 
+#define MAX_REPLIES 64u
+
 typedef struct {
     tlm_record *rec;
     size_t n;
+    tlm_reply replies[MAX_REPLIES];
+    size_t n_replies;
     size_t bad_frames;
     uint64_t first_bad_offset;
 } stream;
@@ -59,7 +64,12 @@ static int load(const char *path, stream *s)
                 s->rec = grown;
             }
             s->rec[s->n++] = r;
-        } else if (kind != TLM_FRAME_REPLY) {
+        } else if (kind == TLM_FRAME_REPLY) {
+            if (s->n_replies < MAX_REPLIES) {
+                s->replies[s->n_replies] = reply;
+            }
+            s->n_replies++;
+        } else {
             if (s->bad_frames++ == 0) {
                 s->first_bad_offset = start;
             }
@@ -183,16 +193,41 @@ int main(int argc, char **argv)
     }
     check(field == NULL && n > 0, "board and host bit-identical in every field of every tick");
 
-    size_t releases = 0, shadow = 0, matured = 0;
+    int same_replies = board.n_replies == host.n_replies && board.n_replies <= MAX_REPLIES;
+    for (size_t i = 0; same_replies && i < board.n_replies; ++i) {
+        const tlm_reply *a = &board.replies[i], *b = &host.replies[i];
+        same_replies = a->seq == b->seq && a->len == b->len && memcmp(a->text, b->text, a->len) == 0;
+        if (!same_replies) {
+            printf("  reply %zu differs: board \"%.*s\", host \"%.*s\"\n", i, (int)a->len, a->text,
+                   (int)b->len, b->text);
+        }
+    }
+    if (board.n_replies != host.n_replies) {
+        printf("  %zu replies from the board, %zu from the host\n", board.n_replies, host.n_replies);
+    }
+    check(same_replies, "the same command replies, in the same order");
+
+    size_t releases = 0, shadow = 0, matured = 0, torque = 0;
+    uint32_t modes = 0;
     for (size_t i = 0; i < board.n; ++i) {
         releases += (board.rec[i].flags & TLM_FLAG_RELEASE) != 0u;
         shadow += (board.rec[i].flags & TLM_FLAG_SHADOW_ACTIVE) != 0u;
         matured += (board.rec[i].flags & TLM_FLAG_LOOKAHEAD_ERR) != 0u;
+        if (board.rec[i].torque_Nm != 0.0f && board.rec[i].servo_mode < 32u) {
+            ++torque;
+            modes |= 1u << board.rec[i].servo_mode;
+        }
     }
-    printf("  board: %zu records, %zu release, %zu shadow ticks, %zu matured look-aheads\n",
-           board.n, releases, shadow, matured);
-    check(releases >= 1 && shadow > ticks / 2 && matured > ticks / 2,
-          "the run exercised release, shadow prediction and look-ahead");
+    int n_modes = 0;
+    for (; modes != 0u; modes &= modes - 1u) {
+        ++n_modes;
+    }
+    printf("  board: %zu records, %zu release, %zu shadow ticks, %zu matured look-aheads, "
+           "%zu ticks with torque in %d servo modes, %zu replies\n",
+           board.n, releases, shadow, matured, torque, n_modes, board.n_replies);
+    check(releases >= 1 && shadow > ticks / 2 && matured > ticks / 2 && torque > ticks / 4 &&
+              n_modes >= 2,
+          "the run exercised release, shadow, look-ahead and two servo modes");
     printf("tlm_compare: %d/%d checks ok\n", passed, total);
     free(board.rec);
     free(host.rec);

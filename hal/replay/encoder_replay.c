@@ -1,7 +1,8 @@
 /*
  * The emulated encoder: one recorded position per control tick, read from
- * the replay log (hal/replay/replay_format.h) named by the last word of the
- * semihosting command line. Tick k (k = 0 .. count-1) sees sample k for as
+ * the replay log (hal/replay/replay_format.h) named by the second word of
+ * the semihosting command line; a third word names recorded commands
+ * (replay_commands.h). Tick k (k = 0 .. count-1) sees sample k for as
  * many reads as it makes, and so does everything before tick 0. After the
  * last sample the tick stops and PendSV
  * (the least urgent exception) waits for the UART to drain, then ends the
@@ -17,6 +18,7 @@
 #include "hal_halt.h"
 #include "hal_tick.h"
 #include "regs_core.h"
+#include "replay_commands.h"
 #include "replay_format.h"
 #include "semihost.h"
 
@@ -32,6 +34,7 @@ typedef struct {
     uint32_t used;      /* samples of chunk[] already served */
     uint32_t filled;    /* samples in chunk[] */
     bool started;       /* tick 0 has begun */
+    uint32_t tick;      /* the tick now running */
     int32_t position;   /* the sample of the current tick */
     int32_t chunk[CHUNK];
 } replay_state;
@@ -61,16 +64,23 @@ static int fail(const char *why)
     return HAL_EIO;
 }
 
-static const char *last_word(char *line)
+/* Split line at spaces into at most cap words; returns how many. */
+static uint32_t split_words(char *line, const char **words, uint32_t cap)
 {
-    const char *word = line;
-    for (char *p = line; *p != '\0'; ++p) {
-        if (*p == ' ') {
-            *p = '\0';
-            word = p + 1;
+    uint32_t n = 0;
+    char *p = line;
+    while (*p != '\0' && n < cap) {
+        while (*p == ' ') {
+            *p++ = '\0';
+        }
+        if (*p != '\0') {
+            words[n++] = p;
+        }
+        while (*p != '\0' && *p != ' ') {
+            ++p;
         }
     }
-    return word;
+    return n;
 }
 
 int hal_encoder_init(void)
@@ -79,8 +89,15 @@ int hal_encoder_init(void)
     if (semihost_cmdline(cmdline, sizeof cmdline) != 0) {
         return fail("no semihosting command line (pass the log as arg=)");
     }
-    const char *path = last_word(cmdline);
-    replay.handle = semihost_open_read(path);
+    const char *words[4];
+    const uint32_t n = split_words(cmdline, words, 4u);
+    if (n < 2u || n > 3u) {
+        return fail("command line: PROGRAM LOG.rrpl [COMMANDS.txt]");
+    }
+    if (n == 3u && replay_commands_load(words[2]) != HAL_OK) {
+        return HAL_EIO;
+    }
+    replay.handle = semihost_open_read(words[1]);
     if (replay.handle < 0) {
         return fail("cannot open the replay log");
     }
@@ -114,8 +131,9 @@ bool board_tick_begin_I(void)
             hal_halt_I(HAL_HALT_REPLAY_DATA);
         }
     }
-    replay.started = true;
     replay.position = replay.chunk[replay.used];
+    replay_commands_before_tick_I(replay.started ? ++replay.tick : 0u);
+    replay.started = true;
     return true;
 }
 

@@ -89,6 +89,12 @@ _Static_assert(BOARD_PRIO_PENDSV < 16u && BOARD_PRIO_TICK < BOARD_PRIO_PENDSV,
 _Static_assert((BOARD_UART_TX_RING & (BOARD_UART_TX_RING - 1u)) == 0u, "TX ring: power of two");
 _Static_assert((BOARD_UART_RX_RING & (BOARD_UART_RX_RING - 1u)) == 0u, "RX ring: power of two");
 
+/* A byte into the receive ring, as the USART interrupt puts it there. One
+ * producer: the USART interrupt, or an emulator backend feeding recorded
+ * commands where the line has no input (hal/replay). Context: that
+ * producer's interrupt (I). */
+void board_uart_receive_I(uint8_t byte);
+
 /* The transmit ring is empty and the last byte has left the shift register.
  * Context: any (I). */
 bool board_uart_tx_idle_I(void);

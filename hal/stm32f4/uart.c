@@ -133,6 +133,18 @@ uint32_t hal_uart_rx_overflows(void)
     return state.rx_overflows;
 }
 
+void board_uart_receive_I(uint8_t byte)
+{
+    const uint32_t head = state.rx_head;
+    if (head - state.rx_tail < BOARD_UART_RX_RING) {
+        state.rx[head & (BOARD_UART_RX_RING - 1u)] = byte;
+        memory_barrier();
+        state.rx_head = head + 1u;
+    } else {
+        state.rx_overflows = state.rx_overflows + 1u;
+    }
+}
+
 bool board_uart_tx_idle_I(void)
 {
     return state.tx_head == state.tx_tail && (config.usart->SR & USART_SR_TC) != 0u;
@@ -142,15 +154,7 @@ void USART1_IRQHandler(void)
 {
     usart_regs *u = config.usart;
     if ((u->SR & (USART_SR_RXNE | USART_SR_ORE)) != 0u) {
-        const uint8_t byte = (uint8_t)u->DR; /* SR then DR also clears ORE */
-        const uint32_t head = state.rx_head;
-        if (head - state.rx_tail < BOARD_UART_RX_RING) {
-            state.rx[head & (BOARD_UART_RX_RING - 1u)] = byte;
-            memory_barrier();
-            state.rx_head = head + 1u;
-        } else {
-            state.rx_overflows = state.rx_overflows + 1u;
-        }
+        board_uart_receive_I((uint8_t)u->DR); /* SR then DR also clears ORE */
     }
     if ((u->CR1 & USART_CR1_TXEIE) == 0u) {
         return;
