@@ -48,8 +48,8 @@ typedef enum {
 #define BOARD_ENCODER_TIM TIM3
 #define BOARD_ENCODER_BUS BOARD_BUS_APB1
 #define BOARD_ENCODER_RCC_BIT (1u << 1) /* APB1ENR TIM3EN */
-#define BOARD_ENCODER_PIN_A ((board_pin){GPIOA, 6u, 2u})
-#define BOARD_ENCODER_PIN_B ((board_pin){GPIOA, 7u, 2u})
+#define BOARD_ENCODER_PIN_A {GPIOA, 6u, 2u}
+#define BOARD_ENCODER_PIN_B {GPIOA, 7u, 2u}
 /* Input filter fDTS/32, N = 8 (IC1F = 0xF is the strongest): rejects
  * glitches shorter than ~1.5 us at 168 MHz, far below the ~20 us edge
  * spacing of a 16384-count encoder at 10 rev/s. */
@@ -58,16 +58,16 @@ typedef enum {
 #define BOARD_SERVO_TIM TIM1
 #define BOARD_SERVO_BUS BOARD_BUS_APB2
 #define BOARD_SERVO_RCC_BIT (1u << 0) /* APB2ENR TIM1EN */
-#define BOARD_SERVO_PIN_PWM ((board_pin){GPIOA, 8u, 1u})
-#define BOARD_SERVO_PIN_DIR ((board_pin){GPIOB, 0u, 0u})
-#define BOARD_SERVO_PIN_ENABLE ((board_pin){GPIOB, 1u, 0u})
+#define BOARD_SERVO_PIN_PWM {GPIOA, 8u, 1u}
+#define BOARD_SERVO_PIN_DIR {GPIOB, 0u, 0u}
+#define BOARD_SERVO_PIN_ENABLE {GPIOB, 1u, 0u}
 
 #define BOARD_UART USART1
 #define BOARD_UART_BUS BOARD_BUS_APB2
 #define BOARD_UART_RCC_BIT (1u << 4) /* APB2ENR USART1EN */
 #define BOARD_UART_IRQ 37u
-#define BOARD_UART_PIN_TX ((board_pin){GPIOA, 9u, 7u})
-#define BOARD_UART_PIN_RX ((board_pin){GPIOA, 10u, 7u})
+#define BOARD_UART_PIN_TX {GPIOA, 9u, 7u}
+#define BOARD_UART_PIN_RX {GPIOA, 10u, 7u}
 
 #define BOARD_TICK_TIM TIM5
 #define BOARD_TICK_BUS BOARD_BUS_APB1
