@@ -69,6 +69,8 @@ _Static_assert(offsetof(flash_regs, OPTCR) == 0x14, "FLASH OPTCR");
 #define RCC_PLLCFGR_P_SHIFT 16u /* 0: /2, 1: /4, 2: /6, 3: /8 */
 #define RCC_PLLCFGR_SRC_HSE (1u << 22)
 #define RCC_PLLCFGR_Q_SHIFT 24u
+/* PLLM 5:0, PLLN 14:6, PLLP 17:16, PLLSRC 22, PLLQ 27:24. */
+#define RCC_PLLCFGR_FIELDS (0x3Fu | (0x1FFu << 6) | (0x3u << 16) | (1u << 22) | (0xFu << 24))
 
 #define RCC_CFGR_SW_MASK 0x3u
 #define RCC_CFGR_SW_HSI 0x0u
