@@ -45,8 +45,7 @@ int main(void)
 {
     hal_clock_status clock;
     hal_clock_init(&clock);
-    require(hal_servo_init(FW_PWM_HZ));
-    hal_servo_off_I();
+    require(hal_servo_init(FW_PWM_HZ)); /* leaves the servo off */
     require(hal_encoder_init());
     require(hal_uart_init(FW_UART_BAUD));
     app_init(&the_app);
