@@ -103,6 +103,23 @@ else
     echo "  (rollsim decode not in this tree yet: the CSV check is skipped)"
 fi
 
+# The 16-bit counter wrapping: 0.5 s at rest, a steady roll of 60 counts
+# per tick (23 rad/s) for 1.5 s, past 65536 counts, and back at 45 per tick.
+awk 'BEGIN { printf "# rollrig-log 1\n# sample_hz=1000\n# encoder_cpr=16384\nt_s,enc_counts\n"
+             c = 0
+             for (k = 0; k < 4000; ++k) {
+                 if (k >= 500 && k < 2000) c += 60; else if (k >= 2000) c -= 45
+                 printf "%.3f,%d\n", k / 1000, c
+             } }' >"$work/wrap.csv"
+"$HOST/replaylog" "$work/wrap.rrpl" --from-log "$work/wrap.csv" &&
+    run_board "$work/wrap.rrpl" "$work/wrap-board.bin" &&
+    "$HOST/fw_replay" "$work/wrap.csv" "$work/wrap-host.bin" &&
+    "$HOST/tlm_compare" "$work/wrap-board.bin" "$work/wrap-host.bin" 4000 --wrap >"$work/wrap.txt" 2>&1
+status=$?
+grep -E 'board: (encoder|[0-9]+ NaN)' "$work/wrap.txt"
+[ $status -eq 0 ] || sed 's/^/  /' "$work/wrap.txt"
+result $status "a roll past the 16-bit counter both ways: board and host bit-identical"
+
 # One sample changed: tick 2000's count set to 0 on the host side.
 awk -F, 'BEGIN { OFS = "," } /^#/ || !header { if (!/^#/) header = 1; print; next }
          { if (row++ == 2000) $2 = 0; print }' "$work/log.csv" >"$work/bumped.csv"

@@ -3,17 +3,20 @@
  * build on the same replay log, and require them to be the same, tick by
  * tick and bit for bit; say where the first difference is.
  *
- *   tlm_compare BOARD.bin HOST.bin TICKS
+ *   tlm_compare BOARD.bin HOST.bin TICKS [--wrap]
  *
  * Checks, each reported: both streams decode without a bad frame; each has
  * exactly TICKS records with seq 0..TICKS-1 and no drop flag (a frame the
  * board lost shows as a gap); every field of every record is identical
- * (floats compared as bits); the command replies are the same, in order;
+ * (floats compared as bits, except that any two NaNs are equal: a NaN's
+ * sign and payload are the platform's, ARM's default NaN is positive and
+ * x86's negative; the NaN fields are counted and printed); the command replies are the same, in order;
  * and the run exercised the predictions (a release, an active shadow,
  * matured look-ahead errors) and two servo modes with torque, so identity
  * means something. Prints "tlm_compare: P/T checks ok"; exit 0 when all pass.
  */
 #include <inttypes.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -103,7 +106,7 @@ static const char *first_difference(const tlm_record *a, const tlm_record *b, do
         return #f;                                                                                \
     }
 #define FLOAT_FIELD(f)                                                                            \
-    if (bits(a->f) != bits(b->f)) {                                                               \
+    if (bits(a->f) != bits(b->f) && !(isnan(a->f) && isnan(b->f))) {                              \
         *va = (double)a->f;                                                                       \
         *vb = (double)b->f;                                                                       \
         *ba = bits(a->f);                                                                         \
@@ -160,8 +163,9 @@ static int complete(const char *name, const stream *s, size_t ticks)
 
 int main(int argc, char **argv)
 {
-    if (argc != 4) {
-        fprintf(stderr, "usage: tlm_compare BOARD.bin HOST.bin TICKS\n");
+    const int wrap = argc == 5 && strcmp(argv[4], "--wrap") == 0;
+    if (argc != 4 && !wrap) {
+        fprintf(stderr, "usage: tlm_compare BOARD.bin HOST.bin TICKS [--wrap]\n");
         return 2;
     }
     const size_t ticks = (size_t)strtoul(argv[3], NULL, 10);
@@ -207,6 +211,20 @@ int main(int argc, char **argv)
     }
     check(same_replies, "the same command replies, in the same order");
 
+    size_t nans = 0;
+    for (size_t i = 0; i < board.n; ++i) {
+        const tlm_record *r = &board.rec[i];
+        const float v[] = {r->phi_meas,   r->rate,      r->x1,        r->x2,
+                           r->phi_pred,   r->xvb_r,     r->xvb_l,     r->cl,
+                           r->innovation, r->lookahead, r->lookahead_err, r->torque_Nm};
+        for (size_t j = 0; j < sizeof v / sizeof v[0]; ++j) {
+            nans += isnan(v[j]) != 0;
+        }
+    }
+    if (nans != 0) {
+        printf("  board: %zu NaN fields (equal to the host's NaNs but for sign and payload)\n", nans);
+    }
+
     size_t releases = 0, shadow = 0, matured = 0, torque = 0;
     uint32_t modes = 0;
     for (size_t i = 0; i < board.n; ++i) {
@@ -225,9 +243,21 @@ int main(int argc, char **argv)
     printf("  board: %zu records, %zu release, %zu shadow ticks, %zu matured look-aheads, "
            "%zu ticks with torque in %d servo modes, %zu replies\n",
            board.n, releases, shadow, matured, torque, n_modes, board.n_replies);
-    check(releases >= 1 && shadow > ticks / 2 && matured > ticks / 2 && torque > ticks / 4 &&
-              n_modes >= 2,
-          "the run exercised release, shadow, look-ahead and two servo modes");
+    if (wrap) {
+        int32_t lo = 0, hi = 0;
+        for (size_t i = 0; i < board.n; ++i) {
+            lo = board.rec[i].enc_position < lo ? board.rec[i].enc_position : lo;
+            hi = board.rec[i].enc_position > hi ? board.rec[i].enc_position : hi;
+        }
+        const int32_t end = board.n > 0 ? board.rec[board.n - 1].enc_position : 0;
+        printf("  board: encoder from %ld to %ld counts, %ld at the end\n", (long)lo, (long)hi,
+               (long)end);
+        check(hi > 65536 && end < hi - 65536, "the position passed the 16-bit range up and back down");
+    } else {
+        check(releases >= 1 && shadow > ticks / 2 && matured > ticks / 2 && torque > ticks / 4 &&
+                  n_modes >= 2,
+              "the run exercised release, shadow, look-ahead and two servo modes");
+    }
     printf("tlm_compare: %d/%d checks ok\n", passed, total);
     free(board.rec);
     free(host.rec);
