@@ -4,10 +4,10 @@
  * the semihosting command line; a third word names recorded commands
  * (replay_commands.h). Tick k (k = 0 .. count-1) sees sample k for as
  * many reads as it makes, and so does everything before tick 0. After the
- * last sample the tick stops and PendSV
- * (the least urgent exception) waits for the UART to drain, then ends the
- * emulation with status 0, so every frame of the last tick reaches the
- * host; it reports the stack high-water mark on the way out.
+ * last sample the tick stops and PendSV (the least urgent exception) waits
+ * for the UART to drain, then ends the emulation with status 0, so every
+ * frame of the last tick reaches the host; it reports the stack high-water
+ * mark on the way out.
  */
 #include "hal_encoder.h"
 
@@ -31,7 +31,7 @@
 typedef struct {
     int32_t handle;
     uint32_t remaining; /* samples not yet read from the file */
-    uint32_t used;      /* samples of chunk[] already served */
+    uint32_t used;      /* index in chunk[] of the current tick's sample */
     uint32_t filled;    /* samples in chunk[] */
     bool started;       /* tick 0 has begun */
     uint32_t tick;      /* the tick now running */
