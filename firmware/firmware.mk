@@ -107,9 +107,8 @@ flash: build/fw/roll.bin
 # cross compiler and QEMU installed it builds the images and runs; without
 # them the script prints a notice and a 0/0 tally.
 QEMU_TEST_DEPS := build/fw/roll.elf build/fw/roll-replay.elf build/fw/fault-probe.elf build/host/replaylog \
-    build/host/fw_replay build/host/tlm_compare
-# rollsim (host-sim's fragment, read later) when this tree has it: decode.
-qemu-test: $(QEMU_TEST_DEPS) $$(if $$(filter rollsim,$$(HOST_PROGRAMS)),build/host/rollsim)
+    build/host/fw_replay build/host/tlm_compare build/host/rollsim
+qemu-test: $(QEMU_TEST_DEPS)
 	@tests/qemu-test.sh
 
 ifneq ($(and $(shell command -v $(FW_CC) 2>/dev/null),$(shell command -v qemu-system-arm 2>/dev/null)),)

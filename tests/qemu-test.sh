@@ -94,14 +94,10 @@ sed 's/^/  /' "$work/compare.txt"
 result $status "board and host telemetry and replies: complete and bit-identical for all $TICKS ticks"
 
 # The flight-log path: rollsim decode turns the board's telemetry into a
-# rig-log CSV, one row per tick (once fwapp's decode is in the command table).
-if grep -q 'cmd_decode' host-sim/commands.h 2>/dev/null; then
-    "$HOST/rollsim" decode "$work/board.bin" --out "$work/board.csv" >"$work/decode.txt" 2>&1 &&
-        [ "$(grep -v '^#' "$work/board.csv" | sed 1d | wc -l)" -eq $TICKS ]
-    result $? "rollsim decode writes the board's telemetry as a CSV of $TICKS rows"
-else
-    echo "  (rollsim decode not in this tree yet: the CSV check is skipped)"
-fi
+# rig-log CSV, one row per tick.
+"$HOST/rollsim" decode "$work/board.bin" --out "$work/board.csv" >"$work/decode.txt" 2>&1 &&
+    [ "$(grep -v '^#' "$work/board.csv" | sed 1d | wc -l)" -eq $TICKS ]
+result $? "rollsim decode writes the board's telemetry as a CSV of $TICKS rows"
 
 # The 16-bit counter wrapping: 0.5 s at rest, a steady roll of 60 counts
 # per tick (23 rad/s) for 1.5 s, past 65536 counts, and back at 45 per tick.
@@ -143,6 +139,22 @@ run_board "$work/log.rrpl" "$work/disordered.bin" "$work/disordered.txt"
 status=$?
 grep -q 'command lines need increasing ticks' "$work/disordered.bin.console"
 result $(( status == 6 ? $? : 1 )) "commands out of tick order: status 6 and a message (got $status)"
+
+# The flash image itself (build/fw/roll.elf), never meant to exit: it must
+# boot, fall back to HSI, tick and stream valid telemetry. QEMU's TIM3
+# free-runs instead of decoding quadrature, so the encoder readings jump:
+# the firmware must latch the encoder fault and keep the servo off.
+timeout 5 "$QEMU" -M netduinoplus2 -nographic -monitor none -icount shift=0,align=off,sleep=off \
+    -serial "file:$work/real.bin" -kernel build/fw/roll.elf >"$work/real.console" 2>&1
+status=$?
+"$HOST/rollsim" decode "$work/real.bin" --out "$work/real.csv" >"$work/real.txt" 2>&1
+frames=$(grep -v '^#' "$work/real.csv" 2>/dev/null | sed 1d | wc -l)
+last=$(tail -n 1 "$work/real.csv" 2>/dev/null)
+flags=${last##*,}
+[ $status -eq 124 ] && [ "$frames" -ge 50 ] &&
+    grep -q '0 dropped, 0 duplicated, 0 CRC failures' "$work/real.txt" &&
+    [ $((flags & 64)) -ne 0 ] && [ "$(echo "$last" | cut -d, -f6)" = 0 ]
+result $? "the flash image boots and streams $frames valid frames; the free-running TIM3 latches an encoder fault, servo off"
 
 # The fault paths of the vector table (tests/fw_fault_probe.c).
 for probe in "fault 3 HardFault" "irq 4 an unhandled interrupt" "return 5 main returning"; do
