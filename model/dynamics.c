@@ -29,13 +29,19 @@ int model_init(model_state *s, const model_params *p, double dt_s, model_integra
     s->k.inv_I_w = REAL_C(1.0) / r->I_w_kgm2;
     s->k.tan_sigma = rm_sin(sigma) / rm_cos(sigma);
     s->k.delay_steps = (uint32_t)floor(p->T_s / dt_s + 0.5);
+    model_aero_prepare(p, s->k.tan_sigma, &s->k.aero);
+    const model_effects *fx = &p->effects;
+    s->k.l_ref = r->l_ref_s;
+    s->k.has_effect_torque = fx->coulomb_Nm != REAL_C(0.0) || fx->quad_damping_Nms2 != REAL_C(0.0) ||
+                             fx->imbalance_Nm != REAL_C(0.0);
+    s->k.plain_euler = integrator == MODEL_INTEGRATOR_EULER && !s->k.has_effect_torque;
     s->x.x1 = REAL_C(0.0);
     s->x.x2 = REAL_C(0.0);
     s->x.phi = phi0;
     s->x.phidot = REAL_C(0.0);
     s->step = 0u;
     delay_line_reset(&s->history, REAL_C(0.0));
-    model_evaluate(p, s->k.tan_sigma, phi0, REAL_C(0.0), REAL_C(0.0), &s->out);
+    model_evaluate_prepared(p, &s->k.aero, phi0, REAL_C(0.0), REAL_C(0.0), &s->out);
     return MODEL_OK;
 }
 
@@ -44,15 +50,27 @@ double model_time(const model_state *s)
     return (double)s->step * (double)s->k.dt;
 }
 
+/* The state equations (43) with the total torque about the roll axis. */
+static inline void derivative(const model_consts *k, const model_x *x, real_t p_delayed,
+                              real_t torque_Nm, real_t cl, model_x *dx)
+{
+    dx->x1 = k->c * x->x2;
+    dx->x2 = -k->c * x->x1 + k->l_ref * x->phidot + p_delayed;
+    dx->phi = x->phidot;
+    dx->phidot = k->Q * cl - k->b * x->phidot + torque_Nm * k->inv_I_w;
+}
+
+static inline real_t total_torque(const model_state *s, const model_x *x, real_t u_Nm)
+{
+    return s->k.has_effect_torque
+               ? u_Nm + model_effect_torque(&s->params->effects, x->phi, x->phidot)
+               : u_Nm;
+}
+
 void model_derivative(const model_state *s, const model_x *x, real_t p_delayed, real_t u_Nm,
                       const model_eval *ev, model_x *dx)
 {
-    const model_consts *k = &s->k;
-    const real_t torque = u_Nm + model_effect_torque(&s->params->effects, x->phi, x->phidot);
-    dx->x1 = k->c * x->x2;
-    dx->x2 = -k->c * x->x1 + s->params->rig.l_ref_s * x->phidot + p_delayed;
-    dx->phi = x->phidot;
-    dx->phidot = k->Q * ev->cl - k->b * x->phidot + torque * k->inv_I_w;
+    derivative(&s->k, x, p_delayed, total_torque(s, x, u_Nm), ev->cl, dx);
 }
 
 /* x + h dx */
@@ -65,61 +83,92 @@ static model_x advance(const model_x *x, real_t h, const model_x *dx)
 
 static void evaluate_at(const model_state *s, const model_x *x, model_eval *ev)
 {
-    model_evaluate(s->params, s->k.tan_sigma, x->phi, x->phidot, x->x1, ev);
+    model_evaluate_prepared(s->params, &s->k.aero, x->phi, x->phidot, x->x1, ev);
 }
 
-static void step_euler(model_state *s, real_t u_Nm)
+static inline void step_euler(model_state *s, real_t torque_Nm)
 {
     const real_t p_delayed = delay_line_at(&s->history, s->k.delay_steps);
     model_x dx;
-    model_derivative(s, &s->x, p_delayed, u_Nm, &s->out, &dx);
+    derivative(&s->k, &s->x, p_delayed, torque_Nm, s->out.cl, &dx);
     s->x = advance(&s->x, s->k.dt, &dx);
 }
 
+/* Out of line: the call of the effects would give every plain Euler step
+ * a frame. */
+__attribute__((noinline)) static void step_euler_with_effects(model_state *s, real_t u_Nm)
+{
+    step_euler(s, total_torque(s, &s->x, u_Nm));
+}
+
 /*
- * Classical RK4. The delayed rate at the half step, p(t + dt/2 - T), falls
- * midway between two stored samples; the four-point cubic through the
- * samples around it keeps the interpolation error O(dt^4).
+ * The rate has a kink at the release (zero before it, Q C_l l_ref slope
+ * after), so a stencil that straddles the release would make an O(dt)
+ * error there and cut RK4 to second order: before the release the value is
+ * the rest value, zero; on the first interval after it a one-sided
+ * quadratic through the samples at and after the release; further on the
+ * centred four-point cubic. Each keeps the interpolation error at O(dt^3)
+ * or better.
  */
-static void step_rk4(model_state *s, real_t u_Nm)
+real_t model_delayed_rate_midpoint(const model_state *s, uint32_t age)
+{
+    const model_delay_line *h = &s->history;
+    if (s->step < age) {
+        return REAL_C(0.0);
+    }
+    if (s->step == age) {
+        return (REAL_C(3.0) * delay_line_at(h, age) + REAL_C(6.0) * delay_line_at(h, age - 1u) -
+                delay_line_at(h, age - 2u)) * REAL_C(0.125);
+    }
+    return (REAL_C(9.0) * (delay_line_at(h, age) + delay_line_at(h, age - 1u)) -
+            delay_line_at(h, age + 1u) - delay_line_at(h, age - 2u)) * REAL_C(0.0625);
+}
+
+void model_rk4_advance(const model_state *s, const model_x *x, const model_eval *ev, real_t h,
+                       const model_delayed_rates *p, real_t u_Nm, model_x *out)
+{
+    const real_t half = REAL_C(0.5) * h;
+    model_x k1, k2, k3, k4;
+    model_eval stage;
+
+    derivative(&s->k, x, p->start, total_torque(s, x, u_Nm), ev->cl, &k1);
+    model_x y = advance(x, half, &k1);
+    evaluate_at(s, &y, &stage);
+    derivative(&s->k, &y, p->half, total_torque(s, &y, u_Nm), stage.cl, &k2);
+    y = advance(x, half, &k2);
+    evaluate_at(s, &y, &stage);
+    derivative(&s->k, &y, p->half, total_torque(s, &y, u_Nm), stage.cl, &k3);
+    y = advance(x, h, &k3);
+    evaluate_at(s, &y, &stage);
+    derivative(&s->k, &y, p->end, total_torque(s, &y, u_Nm), stage.cl, &k4);
+
+    const real_t sixth = h / REAL_C(6.0);
+    out->x1 = x->x1 + sixth * (k1.x1 + REAL_C(2.0) * (k2.x1 + k3.x1) + k4.x1);
+    out->x2 = x->x2 + sixth * (k1.x2 + REAL_C(2.0) * (k2.x2 + k3.x2) + k4.x2);
+    out->phi = x->phi + sixth * (k1.phi + REAL_C(2.0) * (k2.phi + k3.phi) + k4.phi);
+    out->phidot = x->phidot + sixth * (k1.phidot + REAL_C(2.0) * (k2.phidot + k3.phidot) + k4.phidot);
+}
+
+/* Not inlined: its frame would otherwise be paid by every Euler step. */
+__attribute__((noinline)) static void step_rk4(model_state *s, real_t u_Nm)
 {
     const uint32_t n = s->k.delay_steps;
-    const model_delay_line *h = &s->history;
-    const real_t p_now = delay_line_at(h, n);
-    const real_t p_end = delay_line_at(h, n - 1u);
-    const real_t p_half = (REAL_C(9.0) * (p_now + p_end) - delay_line_at(h, n + 1u) -
-                           delay_line_at(h, n - 2u)) * REAL_C(0.0625);
-    const real_t dt = s->k.dt;
-    const real_t half = REAL_C(0.5) * dt;
-    model_x k1, k2, k3, k4;
-    model_eval ev;
-
-    model_derivative(s, &s->x, p_now, u_Nm, &s->out, &k1);
-    model_x y = advance(&s->x, half, &k1);
-    evaluate_at(s, &y, &ev);
-    model_derivative(s, &y, p_half, u_Nm, &ev, &k2);
-    y = advance(&s->x, half, &k2);
-    evaluate_at(s, &y, &ev);
-    model_derivative(s, &y, p_half, u_Nm, &ev, &k3);
-    y = advance(&s->x, dt, &k3);
-    evaluate_at(s, &y, &ev);
-    model_derivative(s, &y, p_end, u_Nm, &ev, &k4);
-
-    const real_t sixth = dt / REAL_C(6.0);
-    s->x.x1 += sixth * (k1.x1 + REAL_C(2.0) * (k2.x1 + k3.x1) + k4.x1);
-    s->x.x2 += sixth * (k1.x2 + REAL_C(2.0) * (k2.x2 + k3.x2) + k4.x2);
-    s->x.phi += sixth * (k1.phi + REAL_C(2.0) * (k2.phi + k3.phi) + k4.phi);
-    s->x.phidot += sixth * (k1.phidot + REAL_C(2.0) * (k2.phidot + k3.phidot) + k4.phidot);
+    const model_delayed_rates p = {delay_line_at(&s->history, n),
+                                   model_delayed_rate_midpoint(s, n),
+                                   delay_line_at(&s->history, n - 1u)};
+    model_rk4_advance(s, &s->x, &s->out, s->k.dt, &p, u_Nm, &s->x);
 }
 
 void model_step(model_state *s, real_t u_Nm)
 {
-    if (s->integrator == MODEL_INTEGRATOR_RK4) {
+    if (s->k.plain_euler) {
+        step_euler(s, u_Nm);
+    } else if (s->integrator == MODEL_INTEGRATOR_RK4) {
         step_rk4(s, u_Nm);
     } else {
-        step_euler(s, u_Nm);
+        step_euler_with_effects(s, u_Nm);
     }
-    delay_line_push(&s->history, s->params->rig.l_ref_s * s->x.phidot);
+    delay_line_push(&s->history, s->k.l_ref * s->x.phidot);
     s->step++;
     evaluate_at(s, &s->x, &s->out);
 }

@@ -130,6 +130,24 @@ typedef struct {
     uint32_t flags;   /* MODEL_FLAG_* */
 } model_eval;
 
+/*
+ * Constants of the aerodynamic evaluation that depend on the rig only,
+ * derived once by model_aero_prepare(), so that an evaluation needs no
+ * transcendental function of a constant (README, "Performance").
+ */
+typedef struct {
+    real_t tan_sigma;      /* tan(sigma0 - dalpha) */
+    real_t a_sin_lambda0;  /* (1.1 / 5.11) sin, cos of lambda0: sin(Lambda), */
+    real_t a_cos_lambda0;  /*   Lambda = lambda0 +- d, by angle addition */
+    real_t gc_cos;         /* (0.8 / 5.11) cos(4 (lambda0 - Lambda_e)), eqs. (13)-(14) */
+    real_t gc_sin;         /* (0.8 / 5.11) sin(4 (lambda0 - Lambda_e)) */
+    real_t lambda_g;       /* lambda0 + 2.65/57.3, eq. (16) */
+    real_t quasi_per_rate; /* 0.91 l_ref: k_q p = quasi_per_rate phidot / tan(alpha) */
+    real_t fast_phi_max;   /* |phi| up to which the table sine and the
+                              arctangent without reduction apply (rmath.h);
+                              -1 when |tan_sigma| > RM_ATAN_SMALL_MAX */
+} model_aero_consts;
+
 /* Constants derived once from the parameters and dt by model_init(). */
 typedef struct {
     real_t dt;         /* s */
@@ -139,6 +157,11 @@ typedef struct {
     real_t inv_I_w;    /* 1 / I_w */
     real_t tan_sigma;  /* tan(sigma0 - dalpha) */
     uint32_t delay_steps; /* n = round(T / dt) */
+    model_aero_consts aero; /* for model_evaluate_prepared() */
+    bool has_effect_torque; /* a torque effect is non-zero */
+    real_t l_ref;           /* params->rig.l_ref_s, one load nearer */
+    bool plain_euler;       /* Euler without effect torques: model_step's
+                               fast path */
 } model_consts;
 
 /* The four states, in the paper's order. */
@@ -197,6 +220,17 @@ double model_time(const model_state *s);
 void model_evaluate(const model_params *p, real_t tan_sigma, real_t phi, real_t phidot, real_t x1,
                     model_eval *out);
 
+/* Derive the rig-only constants of the evaluation; tan_sigma as above. */
+void model_aero_prepare(const model_params *p, real_t tan_sigma, model_aero_consts *aero);
+
+/*
+ * model_evaluate() with the constants prepared once: the same result, bit
+ * for bit, without recomputing them. The cheap form for every step
+ * (s->k.aero of an initialised model_state).
+ */
+void model_evaluate_prepared(const model_params *p, const model_aero_consts *aero, real_t phi,
+                             real_t phidot, real_t x1, model_eval *out);
+
 /* The torque of the added effects at (phi, phidot), N m. */
 real_t model_effect_torque(const model_effects *fx, real_t phi, real_t phidot);
 
@@ -206,5 +240,28 @@ real_t model_effect_torque(const model_effects *fx, real_t phi, real_t phidot);
  */
 void model_derivative(const model_state *s, const model_x *x, real_t p_delayed, real_t u_Nm,
                       const model_eval *ev, model_x *dx);
+
+/* p(t - T) at the start, middle and end of one integration step. */
+typedef struct {
+    real_t start;
+    real_t half;
+    real_t end;
+} model_delayed_rates;
+
+/*
+ * The reduced rate midway between the delay-line samples of ages age and
+ * age - 1 (2 <= age, age + 1 < MODEL_DELAY_CAPACITY), interpolated as
+ * model_step's RK4 does for its half step: the history before the release
+ * is at rest, and no stencil straddles the release.
+ */
+real_t model_delayed_rate_midpoint(const model_state *s, uint32_t age);
+
+/*
+ * One classical RK4 step of length h from x (ev = the evaluation at x) with
+ * the delayed rates p and torque u_Nm held; *out may be x. model_step and
+ * the look-ahead both integrate with it.
+ */
+void model_rk4_advance(const model_state *s, const model_x *x, const model_eval *ev, real_t h,
+                       const model_delayed_rates *p, real_t u_Nm, model_x *out);
 
 #endif

@@ -1,0 +1,78 @@
+#!/bin/sh
+# make bench: run the board image under QEMU, then the host bench with the
+# board's counts, then the memory and identification figures.
+#   bench/run-bench.sh HOST_BENCH ARM_BUILD_DIR
+host_bench=$1
+arm_dir=$2
+elf=$arm_dir/bench_board.elf
+
+echo "machine: $(uname -m), $(sed -n 's/^model name[^:]*: //p' /proc/cpuinfo | head -n 1)," \
+    "$(nproc) cores; $(arm-none-eabi-gcc --version | head -n 1); $(qemu-system-arm --version | head -n 1)"
+
+# Run an M4F bench image; print what it wrote through semihosting (it
+# bypasses stdout: a file chardev). -icount shift=0: 1 ns of virtual time per
+# instruction, deterministic.
+run_m4f() {
+    out_file=$1.out
+    rm -f "$out_file"
+    timeout 300 qemu-system-arm -M netduinoplus2 -icount shift=0 \
+        -semihosting-config enable=on,target=native,chardev=semihost \
+        -chardev file,id=semihost,path="$out_file" -nographic -monitor none -serial null \
+        -kernel "$1" || echo "$1: QEMU run failed (exit status $?)"
+    tr -d '\r' < "$out_file"
+}
+
+board_out=
+if command -v qemu-system-arm >/dev/null 2>&1; then
+    board_out=$(run_m4f "$elf")
+    printf '%s\n' "$board_out"
+    fw_elf=$arm_dir/bench_fw.elf
+    if [ -f "$fw_elf" ]; then
+        run_m4f "$fw_elf" | grep -v '^board: calibration'
+    else
+        echo "fw: no firmware application in this tree (firmware/fwapp.mk): no control-tick count"
+    fi
+else
+    echo "board: qemu-system-arm not installed: no instruction counts"
+fi
+
+mean_of() {
+    printf '%s\n' "$board_out" | sed -n "s/^board: poly5_ic1 $1 insns\/step mean \([0-9.]*\).*/\1/p"
+}
+euler=$(mean_of euler)
+rk4=$(mean_of rk4)
+
+"$host_bench" ${euler:+--board-euler $euler} ${rk4:+--board-rk4 $rk4} || exit 1
+
+echo "memory: static worst-case stack of model_step (-fstack-usage, -fcallgraph-info):"
+printf '  '
+awk -v root=model_step -f bench/stack_depth.awk "$arm_dir"/obj/model/*.ci
+if [ -f firmware/firmware.mk ] && [ -f build/fw/roll.elf ]; then
+    echo "memory: firmware image (arm-none-eabi-size build/fw/roll.elf):"
+    arm-none-eabi-size build/fw/roll.elf
+else
+    echo "memory: build/fw/roll.elf absent: no firmware flash/RAM figures"
+fi
+
+# Identification wall time on four 3 s logs at 1 kHz (rollsim synth).
+rollsim=${ROLLSIM:-build/host/rollsim}
+has_command() { "$rollsim" --help 2>/dev/null | grep -q "^ *$1 "; }
+if [ -x "$rollsim" ] && has_command identify && has_command trace && has_command synth; then
+    work=$(mktemp -d) || exit 1
+    trap 'rm -rf "$work"' EXIT
+    now() { date +%s.%N; }
+    elapsed() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", b - a }'; }
+    "$rollsim" synth --preset poly5_ic1 --phi0 -1.12,1.02,-0.7,-0.89 --out-prefix "$work/log" \
+        >/dev/null || echo "ident: synth failed"
+    t0=$(now)
+    "$rollsim" identify --log "$work/log1.csv" --log "$work/log2.csv" --log "$work/log3.csv" \
+        --log "$work/log4.csv" --out "$work/fit.params" >/dev/null || echo "ident: identify failed"
+    t1=$(now)
+    "$rollsim" trace --log "$work/log1.csv" --log "$work/log2.csv" --log "$work/log3.csv" \
+        --holdout "$work/log4.csv" --out "$work/trace" >/dev/null || echo "ident: trace failed"
+    t2=$(now)
+    echo "ident: four 3 s logs at 1 kHz: identify $(elapsed "$t0" "$t1") s, trace" \
+        "(three fitted, one held out) $(elapsed "$t1" "$t2") s wall time"
+else
+    echo "ident: rollsim identify/trace/synth absent: no identification wall times"
+fi
