@@ -1,0 +1,117 @@
+# The board image and its emulated twin (README, "Firmware").
+#
+#   make firmware    build/fw/roll.elf, .bin, .map (+ the replay image), no heap
+#   make size        flash and RAM of both images
+#   make flash       print the programming command; FLASH_RUN=1 runs it
+#   make qemu-test   the replay image on a rig log under QEMU, compared bit
+#                    for bit with the host build of the same code
+#
+# -O2 rather than -Os: the tick's float work dominates and 1 MB of flash
+# leaves room; the bits are the same either way (-ffp-contract=off).
+
+FW_CC := arm-none-eabi-gcc
+FW_OBJCOPY := arm-none-eabi-objcopy
+FW_SIZE := arm-none-eabi-size
+FW_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+FW_CFLAGS := -std=c11 $(WARN) -O2 -g $(FW_ARCH) -ffp-contract=off -fno-math-errno \
+    -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -MMD -MP \
+    -DMODEL_DELAY_CAPACITY=512u
+FW_INCLUDES := -Imodel -Ihal -Ifirmware -Ihal/stm32f4
+FW_LDSCRIPT := linker/stm32f405.ld
+FW_LDFLAGS := $(FW_ARCH) -T $(FW_LDSCRIPT) -nostartfiles --specs=nano.specs -Wl,--gc-sections
+
+# The application's sources are FW_APP_SRCS of firmware/fwapp.mk, which is
+# included after this fragment: the image rules expand it a second time.
+FW_COMMON_SRCS = firmware/startup.c firmware/main.c $(FW_APP_SRCS) $(MODEL_SRCS)
+FW_BOARD_SRCS := $(wildcard hal/stm32f4/*.c)
+# The emulator keeps every board driver QEMU models (clock fallback, UART,
+# tick timer, NVIC) and replaces the encoder and the halt.
+FW_REPLAY_SRCS := $(filter-out hal/stm32f4/encoder.c hal/stm32f4/halt.c,$(FW_BOARD_SRCS)) \
+    $(wildcard hal/replay/*.c)
+
+build/fw/obj/%.o: %.c firmware/firmware.mk
+	@mkdir -p $(@D)
+	$(FW_CC) $(FW_CFLAGS) $(FW_INCLUDES) -c $< -o $@
+
+# QEMU's netduinoplus2 clocks TIM2..5 at 1 GHz whatever the RCC says.
+build/fw/replay-obj/%.o: %.c firmware/firmware.mk
+	@mkdir -p $(@D)
+	$(FW_CC) $(FW_CFLAGS) $(FW_INCLUDES) -Ihal/replay -DSTM32_EMULATED_TIMER_HZ=1000000000u \
+	    -c $< -o $@
+
+# The stack-depth check (tools/stack-depth.awk): every handler of the image
+# and the one indirect call, the tick timer's to main.c's control_tick.
+FW_HANDLERS := TIM5_IRQHandler USART1_IRQHandler HardFault_Handler Default_Handler
+FW_INDIRECT := TIM5_IRQHandler:firmware/main.c:control_tick
+FW_HEAP_SYMBOLS := (^|[^A-Za-z0-9_])(_sbrk|_sbrk_r|malloc|_malloc_r|free|_free_r)([^A-Za-z0-9_]|$$)
+
+# $(call fw_link,ELF,OBJECTS,HANDLERS): link, write the map, refuse a heap,
+# and bound the worst-case stack by the stack region (_stack_size).
+define fw_link
+	@mkdir -p $(@D)
+	$(FW_CC) $(FW_LDFLAGS) -Wl,-Map=$(1:.elf=.map) -o $(1) $(2) -lm
+	@if grep -Eq '$(FW_HEAP_SYMBOLS)' $(1:.elf=.map); then \
+	    echo "$(1:.elf=.map): the image links a heap (malloc/_sbrk):"; \
+	    grep -En '$(FW_HEAP_SYMBOLS)' $(1:.elf=.map) | head; \
+	    rm -f $(1); exit 1; fi
+	@limit=$$((0x$$(arm-none-eabi-nm $(1) | awk '$$3 == "_stack_size" { print $$1 }'))); \
+	awk -f tools/stack-depth.awk -v limit="$$limit" -v thread=Reset_Handler \
+	    -v handlers="$(3)" -v indirect="$(FW_INDIRECT)" $(2:.o=.ci) >$(1:.elf=.stack) || \
+	    { cat $(1:.elf=.stack); rm -f $(1); exit 1; }; \
+	tail -n 1 $(1:.elf=.stack)
+endef
+
+.SECONDEXPANSION:
+build/fw/roll.elf: $$(call objs,fw,$$(FW_COMMON_SRCS) $$(FW_BOARD_SRCS)) $(FW_LDSCRIPT) \
+    tools/stack-depth.awk
+	$(call fw_link,$@,$(filter %.o,$^),$(FW_HANDLERS))
+
+build/fw/roll-replay.elf: $$(patsubst %.c,build/fw/replay-obj/%.o,$$(FW_COMMON_SRCS) $$(FW_REPLAY_SRCS)) \
+    $(FW_LDSCRIPT) tools/stack-depth.awk
+	$(call fw_link,$@,$(filter %.o,$^),$(FW_HANDLERS) PendSV_Handler)
+
+# A replay-backend image that fails on purpose (tests/fw_fault_probe.c):
+# qemu-test checks the fault handlers' exit status.
+FW_PROBE_SRCS := firmware/startup.c tests/fw_fault_probe.c hal/stm32f4/servo.c \
+    hal/stm32f4/board_pins.c hal/stm32f4/clock.c hal/replay/halt.c hal/replay/semihost.c
+build/fw/fault-probe.elf: $(patsubst %.c,build/fw/replay-obj/%.o,$(FW_PROBE_SRCS)) $(FW_LDSCRIPT) \
+    tools/stack-depth.awk
+	$(call fw_link,$@,$(filter %.o,$^),HardFault_Handler Default_Handler)
+
+build/fw/%.bin: build/fw/%.elf
+	$(FW_OBJCOPY) -O binary $< $@
+
+.PHONY: firmware size flash qemu-test
+firmware: build/fw/roll.elf build/fw/roll.bin build/fw/roll-replay.elf
+
+# Flash: the vectors, code, constants and the .data image; RAM: .data,
+# .bss and the stack region, against the F405's 1 MB and 128 KB.
+size: build/fw/roll.elf build/fw/roll-replay.elf
+	$(FW_SIZE) $^
+	@for elf in $^; do $(FW_SIZE) -A $$elf | awk -v elf=$$elf ' \
+	    $$1 ~ /^\.(isr_vector|text|ARM\.exidx)$$/ { flash += $$2 } \
+	    $$1 == ".data" { flash += $$2; ram += $$2 } \
+	    $$1 == ".bss" { ram += $$2 } $$1 == ".stack" { stack = $$2; ram += $$2 } \
+	    END { printf "%s: flash %d of 1048576 bytes, RAM %d of 131072 bytes (stack %d)\n", \
+	        elf, flash, ram, stack }'; done
+
+FLASH_CMD := st-flash --reset write build/fw/roll.bin 0x08000000
+FLASH_CMD_OPENOCD := openocd -f interface/stlink.cfg -f target/stm32f4x.cfg \
+    -c "program build/fw/roll.elf verify reset exit"
+flash: build/fw/roll.bin
+	@echo "$(FLASH_CMD)"
+	@echo 'or: $(FLASH_CMD_OPENOCD)'
+	@if [ "$(FLASH_RUN)" = 1 ]; then $(FLASH_CMD); else echo "(make flash FLASH_RUN=1 runs the first)"; fi
+
+# qemu-test (tests/qemu-test.sh) and its part in `make test`: with both the
+# cross compiler and QEMU installed it builds the images and runs; without
+# them the script prints a notice and a 0/0 tally.
+QEMU_TEST_DEPS := build/fw/roll.elf build/fw/roll-replay.elf build/fw/fault-probe.elf build/host/replaylog \
+    build/host/fw_replay build/host/tlm_compare build/host/rollsim
+qemu-test: $(QEMU_TEST_DEPS)
+	@tests/qemu-test.sh
+
+ifneq ($(and $(shell command -v $(FW_CC) 2>/dev/null),$(shell command -v qemu-system-arm 2>/dev/null)),)
+TEST_EXTRA_DEPS += $(QEMU_TEST_DEPS)
+endif
+TEST_EXTRA_RUNS += tests/qemu-test.sh
