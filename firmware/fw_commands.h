@@ -36,7 +36,8 @@
 #include "servo.h"
 
 #define CMD_LINE_MAX 96u
-#define CMD_NAME_MAX 23u
+/* The longest parameter key, "effect.measurement_delay_s", is 26. */
+#define CMD_NAME_MAX 31u
 
 /* Negative codes of command_parse() and of the app's replies. */
 enum command_error {

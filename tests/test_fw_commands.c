@@ -130,8 +130,8 @@ static void test_every_parse_error(void)
     CHECK_EQ_INT(parse("decimate 0", &c), CMD_ERANGE);
     CHECK_EQ_INT(parse("decimate 1.5", &c), CMD_ERANGE);
     CHECK_EQ_INT(parse("decimate 1001", &c), CMD_ERANGE);
-    CHECK_EQ_INT(parse("preset a_name_longer_than_23_bytes", &c), CMD_ERANGE);
-    CHECK_EQ_INT(parse("param a_key_longer_than_23_bytes 1", &c), CMD_EKEY);
+    CHECK_EQ_INT(parse("preset a_name_longer_than_thirty_one_bytes", &c), CMD_ERANGE);
+    CHECK_EQ_INT(parse("param a_key_longer_than_thirty_one_bytes 1", &c), CMD_EKEY);
     const char tab[] = "status\tnow";
     CHECK_EQ_INT(command_parse(tab, sizeof tab - 1u, &limits, &c), CMD_EBADCHAR);
     const char high[] = "mode \xff";
@@ -172,6 +172,31 @@ static void test_param_keys(void)
     CHECK_EQ_INT(param_key_set(&p, "e", 1u, 1.0), PARAM_KEY_EUNKNOWN);
     /* The key is compared over its length only: "e10" is not "e1". */
     CHECK_EQ_INT(param_key_set(&p, "e10", 3u, 1.0), PARAM_KEY_EUNKNOWN);
+}
+
+/* Every key of the parameter file, as a line through the parser and into
+ * the staging set: the board can load whatever identify and trace write. */
+static void test_every_parameter_key_through_the_parser(void)
+{
+    static const char *const keys[] = {
+        "structure", "order", "T_s", "e0", "e8", "lambda0_rad", "sigma0_rad", "dalpha_rad",
+        "b_w_m", "s_w_m2", "u_inf_mps", "rho_kgpm3", "I_w_kgm2", "f_c_kgm2ps", "l_ref_s",
+        "envelope_xvbr_min", "envelope_xvbl_max", "effect.coulomb_Nm",
+        "effect.stiction_band_radps", "effect.quad_damping_Nms2", "effect.imbalance_Nm",
+        "effect.imbalance_phase_rad", "effect.encoder_offset_rad", "effect.measurement_delay_s"};
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
+        char line[CMD_LINE_MAX];
+        snprintf(line, sizeof line, "param %s 1", keys[i]);
+        command c;
+        if (!CHECK_EQ_INT(parse(line, &c), CMD_OK)) {
+            fprintf(stderr, "  key %s\n", keys[i]);
+            continue;
+        }
+        CHECK_EQ_INT(c.kind, CMD_PARAM);
+        model_params p;
+        model_preset("poly5_ic1", &p);
+        CHECK_EQ_INT(param_key_set(&p, c.name, c.name_len, c.value), PARAM_KEY_OK);
+    }
 }
 
 static void test_line_buffer(void)
@@ -342,6 +367,7 @@ int main(void)
     RUN_TEST(test_numbers);
     RUN_TEST(test_every_parse_error);
     RUN_TEST(test_param_keys);
+    RUN_TEST(test_every_parameter_key_through_the_parser);
     RUN_TEST(test_line_buffer);
     RUN_TEST(test_app_replies_ok);
     RUN_TEST(test_app_replies_err);
