@@ -21,11 +21,12 @@ static const model_error_info errors[] = {
     {MODEL_EDELAY_CAPACITY, "MODEL_EDELAY_CAPACITY",
      "T_s / dt is below 2 or does not fit the delay line: choose a larger or smaller dt"},
     {MODEL_EORDER, "MODEL_EORDER", "the order N must be 1 .. 7"},
-    {MODEL_EFORM, "MODEL_EFORM", "unknown rolling-moment structure (or preset name)"},
+    {MODEL_EFORM, "MODEL_EFORM", "unknown rolling-moment structure"},
     {MODEL_ERIG, "MODEL_ERIG", "a rig constant is outside its physical range"},
     {MODEL_EENVELOPE, "MODEL_EENVELOPE", "an envelope has MIN > MAX"},
     {MODEL_EEFFECT, "MODEL_EEFFECT", "an added effect has a non-physical sign"},
     {MODEL_EINTEGRATOR, "MODEL_EINTEGRATOR", "unknown integrator"},
+    {MODEL_EPRESET, "MODEL_EPRESET", "unknown preset name"},
 };
 
 static const model_error_info *find(int err)

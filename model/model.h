@@ -44,6 +44,7 @@ enum model_error {
     MODEL_EENVELOPE = -9,       /* envelope min > max */
     MODEL_EEFFECT = -10,        /* an added effect with a non-physical sign */
     MODEL_EINTEGRATOR = -11,    /* unknown integrator */
+    MODEL_EPRESET = -12,        /* unknown preset name */
 };
 
 /* Which rolling-moment structure e[] belongs to. */
@@ -187,7 +188,7 @@ void model_rig_default(model_rig *rig);
 
 /*
  * Fill *p with the preset called name: "linear_ic1", "linear_ic2",
- * "poly5_ic1", "poly5_ic2". Returns 0, or MODEL_EFORM for an unknown name.
+ * "poly5_ic1", "poly5_ic2". Returns 0, or MODEL_EPRESET for an unknown name.
  */
 int model_preset(const char *name, model_params *p);
 

@@ -65,7 +65,7 @@ int model_preset(const char *name, model_params *p)
             return MODEL_OK;
         }
     }
-    return MODEL_EFORM;
+    return MODEL_EPRESET;
 }
 
 static bool all_finite(const real_t *v, size_t n)

@@ -113,7 +113,9 @@ static void test_rk4_float32_at_1ms_within_one_count(void)
 }
 
 /* float32 against float64, same source and integrator, every preset from
- * its release angle: within two counts (7.7e-4 rad) over 3 s. */
+ * its release angle, over 3 s. Measured 0.4-1.2e-6 rad; the bound leaves a
+ * factor of ten and so catches a regression long before it reaches the
+ * two-count budget (7.7e-4 rad, tests/test_accuracy_budget.c). */
 static void test_float32_rounding_bound(void)
 {
     const char *names[] = {"linear_ic1", "linear_ic2", "poly5_ic1", "poly5_ic2"};
@@ -134,7 +136,7 @@ static void test_float32_rounding_bound(void)
             }
             printf("%s %s %.1f ms: float32 vs float64 %.2e rad\n", names[j],
                    integrator == RK4 ? "RK4" : "Euler", dt * 1e3, worst);
-            CHECK(worst <= 7.7e-4);
+            CHECK(worst <= 1e-5);
             trajectory_free(&a);
             trajectory_free(&b);
         }

@@ -117,7 +117,8 @@ static void test_euler_matches_independent_every_step(void)
         }
         printf("%s: float32 model vs independent double Euler, worst %.2e rad over 3 s\n",
                names[j], worst);
-        CHECK(worst <= 2e-3);
+        CHECK(worst <= 2e-3); /* issue 2's bound */
+        CHECK(worst <= 1e-5); /* float32 rounding: 0.7-1.0e-6 rad measured */
     }
     free(phi);
     free(phidot);

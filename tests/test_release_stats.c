@@ -84,7 +84,7 @@ static void test_equilibria_of_a_static_cubic(void)
 
 static void test_error_names(void)
 {
-    for (int code = MODEL_OK; code >= MODEL_EINTEGRATOR; --code) {
+    for (int code = MODEL_OK; code >= MODEL_EPRESET; --code) {
         const char *name = model_error_name(code);
         CHECK(strncmp(name, "MODEL_", 6) == 0 && strcmp(name, "MODEL_E?") != 0);
         CHECK(strlen(model_error_text(code)) > 5);

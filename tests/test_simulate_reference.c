@@ -70,7 +70,9 @@ static void test_csv_matches_independent_model_every_row(void)
     printf("rollsim simulate vs independent Euler: %zu rows, worst %.2e rad at t = %.4f s\n",
            rows, worst, worst_t);
     CHECK_EQ_INT(rows, n + 1);
-    CHECK(worst <= 2e-3);
+    CHECK(worst <= 2e-3); /* issue 2's bound */
+    /* What float32 rounding actually costs here: 7.2e-7 rad measured. */
+    CHECK(worst <= 1e-5);
     free(phi);
     free(phidot);
 }

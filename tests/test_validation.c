@@ -29,7 +29,7 @@ static void test_presets_are_valid_at_firmware_and_paper_steps(void)
 static void test_unknown_preset(void)
 {
     model_params p;
-    CHECK_EQ_INT(model_preset("poly5_ic3", &p), MODEL_EFORM);
+    CHECK_EQ_INT(model_preset("poly5_ic3", &p), MODEL_EPRESET);
 }
 
 static void test_nonfinite(void)
