@@ -61,6 +61,6 @@ int main(void)
         }
         /* Sleep until the next interrupt: every event the background reacts
          * to (a tick, a received byte) is one. */
-        __asm volatile("wfi");
+        hal_wait_for_interrupt();
     }
 }

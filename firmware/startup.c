@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include "board.h"
+#include "regs_core.h"
 #include "hal_halt.h"
 #include "hal_servo.h"
 
@@ -221,8 +222,7 @@ _Static_assert(sizeof vectors == 4u * (16u + 82u), "STM32F405 has 82 device inte
  * call into compiled code that may use it. */
 __attribute__((noreturn, target("general-regs-only"))) void Reset_Handler(void)
 {
-    volatile uint32_t *const cpacr = (volatile uint32_t *)0xE000ED88u;
-    *cpacr |= 0xFu << 20; /* CP10 and CP11: full access */
+    SCB->CPACR |= SCB_CPACR_CP10_CP11_FULL;
     __asm volatile("dsb\n\tisb" ::: "memory");
 
     /* Paint the unused stack for the high-water mark (board_stack_used). */

@@ -14,6 +14,10 @@ typedef struct {
  * Context: reset, before interrupts are enabled. */
 void hal_clock_init(hal_clock_status *status);
 
+/* Sleep until the next interrupt (WFI on the board; returns at once on
+ * the host). Context: main loop. */
+void hal_wait_for_interrupt(void);
+
 /* Free-running cycle counter of the core, wraps at 2^32.
  * Context: any (I). */
 uint32_t hal_cycles_I(void);

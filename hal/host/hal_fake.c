@@ -232,6 +232,10 @@ void hal_fake_clock_fallback(bool fell_back)
     fake.clock_fell_back = fell_back;
 }
 
+void hal_wait_for_interrupt(void)
+{
+}
+
 uint32_t hal_cycles_I(void)
 {
     fake.cycles += fake.cycles_per_call;

@@ -128,6 +128,11 @@ uint32_t board_timer_hz(board_bus bus)
 #endif
 }
 
+void hal_wait_for_interrupt(void)
+{
+    __asm volatile("wfi");
+}
+
 /* DWT CYCCNT. QEMU does not model the DWT (reads give 0), so the value
  * there is always 0; nothing in the firmware waits on it. */
 uint32_t hal_cycles_I(void)
