@@ -36,11 +36,13 @@ _Static_assert(BOARD_SERVO_BUS == BOARD_BUS_APB2, "servo timer enabled through A
 /* Timer counts per PWM period; written once by hal_servo_init before the
  * tick starts, read by the tick. */
 static uint32_t period_counts;
+static bool driving_negative; /* the direction pin's state; written by the tick */
 
 int hal_servo_init(uint32_t pwm_hz)
 {
     board_pin_output(config.enable, 0);
     board_pin_output(config.direction, 0);
+    driving_negative = false;
     const uint32_t timer_hz = board_timer_hz(config.bus);
     if (pwm_hz == 0u || timer_hz / pwm_hz < MIN_PERIOD_COUNTS || timer_hz / pwm_hz > 65536u) {
         return HAL_EINVAL;
@@ -71,8 +73,20 @@ void hal_servo_set_I(int32_t duty)
     }
     /* magnitude * period < 2^15 * 2^16: no overflow in 32 bits. */
     const uint32_t compare = magnitude * period_counts / (uint32_t)HAL_SERVO_DUTY_MAX;
-    board_pin_write_I(config.direction, duty < 0);
-    config.tim->CCR[0] = compare;
+    const bool negative = duty < 0;
+    tim_regs *tim = config.tim;
+    if (negative != driving_negative) {
+        /* A reversal: the preloaded compare would drive the old magnitude
+         * the new way until the period ends. Zero the active compare now
+         * (preload off for that one write); the new one starts with the
+         * next period. */
+        tim->CCMR1 = TIM_CCMR1_OC1M_PWM1;
+        tim->CCR[0] = 0;
+        tim->CCMR1 = TIM_CCMR1_OC1M_PWM1 | TIM_CCMR1_OC1PE;
+        board_pin_write_I(config.direction, negative);
+        driving_negative = negative;
+    }
+    tim->CCR[0] = compare;
     board_pin_write_I(config.enable, 1);
 }
 
