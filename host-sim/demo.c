@@ -162,20 +162,13 @@ static void analyse(demo_result *r)
 
 static int write_case_files(const char *dir, const demo_case *c, const demo_result *r)
 {
-    char path[4096], err[SIM_ERR_LEN], title[256];
-    if (join(path, dir, c->id, ".csv") != 0) {
-        return -1;
-    }
-    if (trace_write_csv(path, &r->rk4, err) != 0) {
-        fprintf(stderr, "rollsim demo: %s\n", err);
-        return -1;
-    }
-    if (join(path, dir, c->id, ".svg") != 0) {
+    char csv[4096], svg[4096], err[SIM_ERR_LEN], title[256];
+    if (join(csv, dir, c->id, ".csv") != 0 || join(svg, dir, c->id, ".svg") != 0) {
         return -1;
     }
     snprintf(title, sizeof title, "%s: %s released from %.2f rad (RK4, dt = 1 ms)", c->label,
              c->preset, c->phi0);
-    if (trace_write_svg(path, &r->rk4, title, err) != 0) {
+    if (trace_write(csv, svg, &r->rk4, title, err) != 0) {
         fprintf(stderr, "rollsim demo: %s\n", err);
         return -1;
     }

@@ -207,21 +207,20 @@ int cmd_simulate(int argc, char **argv)
     }
     if (status == 0) {
         warn_envelope(&tr);
-        if (opt.out != NULL ? trace_write_csv(opt.out, &tr, err) != 0
-                            : (trace_put_csv(stdout, &tr), fflush(stdout) != 0)) {
-            fprintf(stderr, "rollsim simulate: %s\n", opt.out != NULL ? err : "stdout: write failed");
-            status = 1;
-        }
-    }
-    if (status == 0 && opt.svg != NULL) {
         char title[256];
         snprintf(title, sizeof title, "%s, phi0 = %.9g rad, %s at dt = %.9g s%s",
                  opt.preset != NULL ? opt.preset : opt.params, cfg.phi0_rad,
                  cfg.integrator == MODEL_INTEGRATOR_RK4 ? "RK4" : "Euler", cfg.dt_s,
                  opt.input != NULL ? ", torque from the input log" : "");
-        if (trace_write_svg(opt.svg, &tr, title, err) != 0) {
+        if (trace_write(opt.out, opt.svg, &tr, title, err) != 0) {
             fprintf(stderr, "rollsim simulate: %s\n", err);
             status = 1;
+        } else if (opt.out == NULL) {
+            trace_put_csv(stdout, &tr);
+            if (fflush(stdout) != 0) {
+                fprintf(stderr, "rollsim simulate: stdout: write failed\n");
+                status = 1;
+            }
         }
     }
     sim_trace_free(&tr);

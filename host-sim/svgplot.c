@@ -402,6 +402,16 @@ static void write_figure(FILE *f, const svg_figure *fig)
     fputs("</svg>\n", f);
 }
 
+int svg_put(FILE *f, const svg_figure *fig)
+{
+    if (!valid(fig)) {
+        errno = EINVAL;
+        return -1;
+    }
+    write_figure(f, fig);
+    return 0;
+}
+
 int svg_write(const char *path, const svg_figure *fig)
 {
     if (!valid(fig)) {

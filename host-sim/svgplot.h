@@ -6,6 +6,7 @@
 #define HOST_SIM_SVGPLOT_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 typedef struct {
     const double *x;
@@ -33,5 +34,8 @@ typedef struct {
 /* Write fig to path (atomically); 0 or -1 (errno set: EINVAL for a figure
  * without panels, or with more than 64 panels or 64 series in a panel). */
 int svg_write(const char *path, const svg_figure *fig);
+
+/* Write fig to f; 0, or -1 with errno EINVAL as for svg_write. */
+int svg_put(FILE *f, const svg_figure *fig);
 
 #endif

@@ -16,36 +16,62 @@ void trace_put_csv(FILE *f, const sim_trace *tr)
     }
 }
 
-int trace_write_csv(const char *path, const sim_trace *tr, char err[SIM_ERR_LEN])
+static void figure_of(const sim_trace *tr, const char *title, svg_series roll[1],
+                      svg_series breakdown[2], svg_panel panels[2], svg_figure *fig)
 {
-    atomic_file af;
-    FILE *f = atomic_open(&af, path);
-    if (f == NULL) {
-        snprintf(err, SIM_ERR_LEN, "%s: cannot create: %s", path, strerror(errno));
-        return -1;
-    }
-    trace_put_csv(f, tr);
-    if (atomic_commit(&af) != 0) {
-        snprintf(err, SIM_ERR_LEN, "%s: write failed: %s", path, strerror(errno));
-        return -1;
-    }
-    return 0;
+    roll[0] = (svg_series){tr->t_s, tr->phi_rad, tr->n, "phi", NULL, 0};
+    breakdown[0] = (svg_series){tr->t_s, tr->xvb_r, tr->n, "X_vbr (right)", NULL, 0};
+    breakdown[1] = (svg_series){tr->t_s, tr->xvb_l, tr->n, "X_vbl (left)", NULL, 1};
+    panels[0] = (svg_panel){"roll angle phi (rad)", roll, 1, 0};
+    panels[1] = (svg_panel){"breakdown location X_vb (chord fraction)", breakdown, 2, 0};
+    *fig = (svg_figure){title, "time t (s)", panels, 2};
 }
 
-int trace_write_svg(const char *path, const sim_trace *tr, const char *title,
-                    char err[SIM_ERR_LEN])
+static void abort_open(atomic_file files[2], FILE *const f[2])
 {
-    const svg_series roll[] = {{tr->t_s, tr->phi_rad, tr->n, "phi", NULL, 0}};
-    const svg_series breakdown[] = {{tr->t_s, tr->xvb_r, tr->n, "X_vbr (right)", NULL, 0},
-                                    {tr->t_s, tr->xvb_l, tr->n, "X_vbl (left)", NULL, 1}};
-    const svg_panel panels[] = {
-        {"roll angle phi (rad)", roll, 1, 0},
-        {"breakdown location X_vb (chord fraction)", breakdown, 2, 0},
-    };
-    const svg_figure fig = {title, "time t (s)", panels, 2};
-    if (svg_write(path, &fig) != 0) {
-        snprintf(err, SIM_ERR_LEN, "%s: cannot write the plot: %s", path, strerror(errno));
-        return -1;
+    for (int i = 0; i < 2; ++i) {
+        if (f[i] != NULL) {
+            atomic_abort(&files[i]);
+        }
+    }
+}
+
+int trace_write(const char *csv_path, const char *svg_path, const sim_trace *tr,
+                const char *title, char err[SIM_ERR_LEN])
+{
+    const char *paths[2] = {csv_path, svg_path};
+    atomic_file files[2];
+    FILE *f[2] = {NULL, NULL};
+    for (int i = 0; i < 2; ++i) {
+        if (paths[i] != NULL && (f[i] = atomic_open(&files[i], paths[i])) == NULL) {
+            snprintf(err, SIM_ERR_LEN, "%s: cannot create: %s", paths[i], strerror(errno));
+            abort_open(files, f);
+            return -1;
+        }
+    }
+    if (f[0] != NULL) {
+        trace_put_csv(f[0], tr);
+    }
+    if (f[1] != NULL) {
+        svg_series roll[1], breakdown[2];
+        svg_panel panels[2];
+        svg_figure fig;
+        figure_of(tr, title, roll, breakdown, panels, &fig);
+        if (svg_put(f[1], &fig) != 0) {
+            snprintf(err, SIM_ERR_LEN, "%s: cannot draw the plot: %s", paths[1], strerror(errno));
+            abort_open(files, f);
+            return -1;
+        }
+    }
+    /* Both are complete in their temporary files; only the renames remain. */
+    for (int i = 0; i < 2; ++i) {
+        if (f[i] != NULL && atomic_commit(&files[i]) != 0) {
+            snprintf(err, SIM_ERR_LEN, "%s: write failed: %s", paths[i], strerror(errno));
+            f[i] = NULL;
+            abort_open(files, f);
+            return -1;
+        }
+        f[i] = NULL;
     }
     return 0;
 }

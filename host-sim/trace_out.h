@@ -12,11 +12,13 @@
 /* The CSV rows of tr, %.9g (exact for the float model), to f. */
 void trace_put_csv(FILE *f, const sim_trace *tr);
 
-/* The CSV to path atomically; 0 or -1 with err "path: reason". */
-int trace_write_csv(const char *path, const sim_trace *tr, char err[SIM_ERR_LEN]);
-
-/* Roll angle and both breakdown locations against time; 0 or -1 with err. */
-int trace_write_svg(const char *path, const sim_trace *tr, const char *title,
-                    char err[SIM_ERR_LEN]);
+/*
+ * The CSV to csv_path and the plot of roll angle and both breakdown
+ * locations against time to svg_path (either may be NULL): both written,
+ * or, when a file cannot be created or drawn, neither touched (temporary
+ * files, renamed once both are complete). 0, or -1 with err "path: reason".
+ */
+int trace_write(const char *csv_path, const char *svg_path, const sim_trace *tr,
+                const char *title, char err[SIM_ERR_LEN]);
 
 #endif

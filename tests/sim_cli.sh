@@ -115,6 +115,9 @@ printf '# rollrig-log 1\nt_s,phi_rad,u_Nm\n0,-0.5,0\n0.01,-0.49,0\n0.02,-0.48,0\
     bad "defaults from the log"
 
 # --- errors ----------------------------------------------------------------
+# all or nothing: a plot that cannot be written leaves no CSV either
+expect_fail "unwritable SVG" "cannot create" simulate --preset poly5_ic1 --phi0 -1 \
+    --out "$T/out.csv" --svg "$T/no-such-dir/x.svg"
 expect_fail "no command" "usage: rollsim"
 expect_fail "unknown option" "unknown option '--phi'" simulate --preset poly5_ic1 --phi 1
 expect_fail "two sources" "one of --preset NAME or --params FILE" simulate --preset poly5_ic1 \
