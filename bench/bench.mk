@@ -8,14 +8,16 @@ ARM_CFLAGS := -std=c11 $(WARN) -O2 -g -mcpu=cortex-m4 -mthumb -mfloat-abi=hard \
     -mfpu=fpv4-sp-d16 -ffp-contract=off -fno-math-errno -ffunction-sections -fdata-sections \
     -fstack-usage -fcallgraph-info=su -DMODEL_DELAY_CAPACITY=512u
 BENCH_ARM := build/bench-arm
-BENCH_BOARD_SRCS := bench/board/startup.c bench/board/semihost.c bench/board/counter.c \
+# The console is the replay backend's semihosting (hal/replay/semihost.c).
+BENCH_SEMIHOST_SRCS := hal/replay/semihost.c
+BENCH_BOARD_SRCS := bench/board/startup.c $(BENCH_SEMIHOST_SRCS) bench/board/counter.c \
     bench/board/bench_board.c \
     $(MODEL_SRCS)
 BENCH_BOARD_OBJS := $(patsubst %.c,$(BENCH_ARM)/obj/%.o,$(BENCH_BOARD_SRCS))
 
 $(BENCH_ARM)/obj/%.o: %.c
 	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) -Imodel -Ibench/board -MMD -MP -c $< -o $@
+	$(ARM_CC) $(ARM_CFLAGS) -Imodel -Ibench/board -Ihal/replay -MMD -MP -c $< -o $@
 
 $(BENCH_ARM)/bench_board.elf: $(BENCH_BOARD_OBJS) bench/board/link.ld
 	$(ARM_CC) $(ARM_CFLAGS) -nostartfiles -T bench/board/link.ld -Wl,--gc-sections \
@@ -23,13 +25,13 @@ $(BENCH_ARM)/bench_board.elf: $(BENCH_BOARD_OBJS) bench/board/link.ld
 
 # The firmware's control tick, when firmware/ has the application
 # (FW_APP_SRCS of firmware/fwapp.mk, a later fragment: expanded twice).
-BENCH_FW_SRCS = bench/board/startup.c bench/board/semihost.c bench/board/counter.c \
+BENCH_FW_SRCS = bench/board/startup.c $(BENCH_SEMIHOST_SRCS) bench/board/counter.c \
     bench/board/bench_fw.c bench/board/fw_hal_bench.c $(FW_APP_SRCS) $(MODEL_SRCS)
 BENCH_FW_ELF := $(if $(wildcard firmware/fwapp.mk),$(BENCH_ARM)/bench_fw.elf)
 
 $(BENCH_ARM)/fw-obj/%.o: %.c
 	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) -Imodel -Ihal -Ifirmware -Ibench/board -MMD -MP -c $< -o $@
+	$(ARM_CC) $(ARM_CFLAGS) -Imodel -Ihal -Ifirmware -Ibench/board -Ihal/replay -MMD -MP -c $< -o $@
 
 .SECONDEXPANSION:
 $(BENCH_ARM)/bench_fw.elf: $$(patsubst %.c,$(BENCH_ARM)/fw-obj/%.o,$$(BENCH_FW_SRCS)) \

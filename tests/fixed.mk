@@ -23,20 +23,21 @@ $(FIXED_HASH_HOST): $(call objs,host,$(FIXED_HASH_SRCS))
 # A Cortex-M3 without FPU (soft-float ABI): the fixed-point model, and the
 # float32 model for comparison, in a bare-metal bench image for QEMU
 # netduino2 (bench/fixed/). The control path must call no soft-float
-# function: make check-fixed-softfloat, and tests/test_fixed_m3.sh.
+# function: make check-fixed-softfloat, and tests/test_fixed_m3.sh. Its
+# console is the replay backend's semihosting (hal/replay/semihost.c).
 M3_CC := arm-none-eabi-gcc
 M3_CFLAGS := -std=c11 $(WARN) -O2 -g -mcpu=cortex-m3 -mthumb -mfloat-abi=soft \
     -ffunction-sections -fdata-sections -ffp-contract=off -fno-math-errno \
     -DMODEL_Q_DELAY_CAPACITY=512u -DMODEL_DELAY_CAPACITY=512u
 M3_DIR := build/m3
 M3_ELF := $(M3_DIR)/bench_fixed.elf
-M3_SRCS := bench/fixed/startup.c bench/fixed/semihost.c bench/fixed/bench_fixed.c \
+M3_SRCS := bench/fixed/startup.c hal/replay/semihost.c bench/fixed/bench_fixed.c \
     bench/fixed/release_hash.c $(sort $(FIXED_MODEL_SRCS) $(MODEL_SRCS))
 M3_OBJS := $(patsubst %.c,$(M3_DIR)/obj/%.o,$(M3_SRCS))
 
 $(M3_DIR)/obj/%.o: %.c
 	@mkdir -p $(@D)
-	$(M3_CC) $(M3_CFLAGS) $(INCLUDES) -MMD -MP -c $< -o $@
+	$(M3_CC) $(M3_CFLAGS) $(INCLUDES) -Ihal/replay -MMD -MP -c $< -o $@
 
 $(M3_ELF): $(M3_OBJS) bench/fixed/link.ld
 	$(M3_CC) $(M3_CFLAGS) -nostartfiles -T bench/fixed/link.ld -Wl,--gc-sections \

@@ -105,18 +105,18 @@ static int measure(const char *preset, model_integrator integrator, uint32_t cal
         eval += ticks_since(t0);
         model_step(&state, REAL_C(0.0));
     }
-    semihost_write("board: ");
-    semihost_write(preset);
-    semihost_write(integrator == MODEL_INTEGRATOR_EULER ? " euler" : " rk4");
-    semihost_write(" insns/step mean ");
+    semihost_write0("board: ");
+    semihost_write0(preset);
+    semihost_write0(integrator == MODEL_INTEGRATOR_EULER ? " euler" : " rk4");
+    semihost_write0(" insns/step mean ");
     counter_write_insns(loop - empty, STEPS, calib);
-    semihost_write(" (evaluation alone ");
+    semihost_write0(" (evaluation alone ");
     counter_write_insns(eval - pair, STEPS, calib);
-    semihost_write(") max ");
+    semihost_write0(") max ");
     counter_write_insns(worst, 1u, calib);
-    semihost_write(" stack ");
-    semihost_write_u32(*stack_bytes);
-    semihost_write("\n");
+    semihost_write0(" stack ");
+    semihost_write_uint(*stack_bytes);
+    semihost_write0("\n");
     return 0;
 }
 
@@ -130,20 +130,20 @@ int bench_main(void)
             uint32_t stack = 0u;
             const model_integrator integ = k == 0u ? MODEL_INTEGRATOR_EULER : MODEL_INTEGRATOR_RK4;
             if (measure(model_preset_name(i), integ, calib, &stack) != 0) {
-                semihost_write("board: model_init failed\n");
+                semihost_write0("board: model_init failed\n");
                 return 1;
             }
             worst_stack = stack > worst_stack ? stack : worst_stack;
         }
     }
-    semihost_write("board: sizeof(model_state) ");
-    semihost_write_u32((uint32_t)sizeof(model_state));
-    semihost_write(" bytes, delay line ");
-    semihost_write_u32((uint32_t)sizeof(model_delay_line));
-    semihost_write(" bytes (MODEL_DELAY_CAPACITY ");
-    semihost_write_u32(MODEL_DELAY_CAPACITY);
-    semihost_write(")\nboard: measured stack of model_step ");
-    semihost_write_u32(worst_stack);
-    semihost_write(" bytes (painted high-water mark)\n");
+    semihost_write0("board: sizeof(model_state) ");
+    semihost_write_uint((uint32_t)sizeof(model_state));
+    semihost_write0(" bytes, delay line ");
+    semihost_write_uint((uint32_t)sizeof(model_delay_line));
+    semihost_write0(" bytes (MODEL_DELAY_CAPACITY ");
+    semihost_write_uint(MODEL_DELAY_CAPACITY);
+    semihost_write0(")\nboard: measured stack of model_step ");
+    semihost_write_uint(worst_stack);
+    semihost_write0(" bytes (painted high-water mark)\n");
     return 0;
 }

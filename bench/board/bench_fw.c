@@ -34,9 +34,9 @@ static uint16_t encoder_raw(float phi)
 
 static void write_figure(const char *what, uint32_t ticks, uint32_t count, uint32_t calib)
 {
-    semihost_write(what);
+    semihost_write0(what);
     counter_write_insns(ticks, count, calib);
-    semihost_write("\n");
+    semihost_write0("\n");
 }
 
 int bench_main(void)
@@ -45,7 +45,7 @@ int bench_main(void)
     const uint32_t calib = counter_calibrate();
     if (model_preset(APP_DEFAULT_PRESET, &plant_params) != MODEL_OK ||
         model_init(&plant, &plant_params, 0.001, MODEL_INTEGRATOR_RK4, PHI0_RAD) != MODEL_OK) {
-        semihost_write("bench_fw: plant model_init failed\n");
+        semihost_write0("bench_fw: plant model_init failed\n");
         return 1;
     }
     app_init(&the_app);
@@ -86,20 +86,20 @@ int bench_main(void)
     write_figure("fw: control tick during the release, mean insns ", roll_total, RELEASE_TICKS,
                  calib);
     write_figure("fw: control tick during the release, max insns ", roll_worst, 1u, calib);
-    semihost_write("fw: look-ahead ");
-    semihost_write_u32(the_app.pred.horizon_steps);
-    semihost_write(" steps, stride ");
-    semihost_write_u32(the_app.pred.stride);
+    semihost_write0("fw: look-ahead ");
+    semihost_write_uint(the_app.pred.horizon_steps);
+    semihost_write0(" steps, stride ");
+    semihost_write_uint(the_app.pred.stride);
     write_figure(", model_lookahead alone, mean insns ", ahead_total, ahead_count, calib);
     write_figure("fw: control tick without the look-ahead, mean insns ",
                  roll_mean_ticks > ahead_mean_ticks ? roll_mean_ticks - ahead_mean_ticks : 0u, 1u,
                  calib);
-    semihost_write("fw: releases detected ");
-    semihost_write_u32(the_app.counters.releases);
-    semihost_write(", look-ahead predictions matured ");
-    semihost_write_u32(the_app.counters.lookahead_matured);
-    semihost_write(", faults 0x");
-    semihost_write_u32(the_app.faults);
-    semihost_write("\n");
+    semihost_write0("fw: releases detected ");
+    semihost_write_uint(the_app.counters.releases);
+    semihost_write0(", look-ahead predictions matured ");
+    semihost_write_uint(the_app.counters.lookahead_matured);
+    semihost_write0(", faults 0x");
+    semihost_write_uint(the_app.faults);
+    semihost_write0("\n");
     return 0;
 }

@@ -13,6 +13,16 @@ void counter_start(void)
     SYST_CSR = SYST_ENABLE_CORE_CLOCK;
 }
 
+/* num / den with two decimals, rounded. */
+static void write_ratio(uint64_t num, uint64_t den)
+{
+    const uint64_t hundredths = (num * 100u + den / 2u) / den;
+    const uint32_t frac = (uint32_t)(hundredths % 100u);
+    semihost_write_uint((uint32_t)(hundredths / 100u));
+    semihost_write0(frac < 10u ? ".0" : ".");
+    semihost_write_uint(frac);
+}
+
 __attribute__((noinline)) static void nop_block(void)
 {
     __asm volatile(".rept 50000\n\tnop\n\t.endr");
@@ -28,17 +38,17 @@ uint32_t counter_calibrate(void)
     /* nop_block also runs its bl and bx lr: two more instructions, small
      * enough against 50,000 to ignore. */
     const uint32_t calibration = with_nops - empty;
-    semihost_write("board: calibration ");
-    semihost_write_u32(COUNTER_CALIBRATION_NOPS);
-    semihost_write(" nops = ");
-    semihost_write_u32(calibration);
-    semihost_write(" SysTick ticks (");
-    semihost_write_ratio((uint64_t)calibration * 1000u, COUNTER_CALIBRATION_NOPS);
-    semihost_write(" per 1000 instructions)\n");
+    semihost_write0("board: calibration ");
+    semihost_write_uint(COUNTER_CALIBRATION_NOPS);
+    semihost_write0(" nops = ");
+    semihost_write_uint(calibration);
+    semihost_write0(" SysTick ticks (");
+    write_ratio((uint64_t)calibration * 1000u, COUNTER_CALIBRATION_NOPS);
+    semihost_write0(" per 1000 instructions)\n");
     return calibration;
 }
 
 void counter_write_insns(uint32_t ticks, uint32_t count, uint32_t calibration)
 {
-    semihost_write_ratio((uint64_t)ticks * COUNTER_CALIBRATION_NOPS, (uint64_t)calibration * count);
+    write_ratio((uint64_t)ticks * COUNTER_CALIBRATION_NOPS, (uint64_t)calibration * count);
 }

@@ -102,6 +102,6 @@ void hal_critical_exit_I(uint32_t saved)
 
 void hal_halt_I(enum hal_halt_reason reason)
 {
-    semihost_write("bench_fw: halted\n");
-    semihost_exit((int)reason + 1);
+    semihost_write0("bench_fw: halted\n");
+    semihost_exit((uint32_t)reason + 1u);
 }

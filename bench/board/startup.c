@@ -13,8 +13,8 @@ void bench_reset(void);
 
 static void bench_fault(void)
 {
-    semihost_write("bench: fault\n");
-    semihost_exit(1);
+    semihost_write0("bench: fault\n");
+    semihost_exit(1u);
 }
 
 __attribute__((section(".vectors"), used)) static void (*const vectors[16])(void) = {
@@ -40,5 +40,5 @@ void bench_reset(void)
     }
     SCB_CPACR |= 0xFu << 20; /* CP10, CP11: full access to the FPU */
     __asm volatile("dsb\n\tisb" ::: "memory");
-    semihost_exit(bench_main());
+    semihost_exit((uint32_t)bench_main());
 }

@@ -97,25 +97,25 @@ static void put_instructions(uint64_t ticks, uint32_t divisor, uint32_t calibrat
 {
     const uint64_t tenths =
         (ticks * NOPS * 10u + (uint64_t)calibration * divisor / 2u) / ((uint64_t)calibration * divisor);
-    sh_put_u32((uint32_t)(tenths / 10u));
-    sh_puts(".");
-    sh_put_u32((uint32_t)(tenths % 10u));
+    semihost_write_uint((uint32_t)(tenths / 10u));
+    semihost_write0(".");
+    semihost_write_uint((uint32_t)(tenths % 10u));
 }
 
 static void report(const char *label, const char *preset, model_integrator integrator,
                    step_ticks t, uint32_t calibration)
 {
-    sh_puts(label);
-    sh_puts(" ");
-    sh_puts(preset);
-    sh_puts(integrator == MODEL_INTEGRATOR_RK4 ? " rk4" : " euler");
-    sh_puts(": instructions/step mean ");
+    semihost_write0(label);
+    semihost_write0(" ");
+    semihost_write0(preset);
+    semihost_write0(integrator == MODEL_INTEGRATOR_RK4 ? " rk4" : " euler");
+    semihost_write0(": instructions/step mean ");
     put_instructions(t.sum, STEPS, calibration);
-    sh_puts(" min ");
+    semihost_write0(" min ");
     put_instructions(t.min, 1u, calibration);
-    sh_puts(" max ");
+    semihost_write0(" max ");
     put_instructions(t.max, 1u, calibration);
-    sh_puts("\n");
+    semihost_write0("\n");
 }
 
 int bench_main(void)
@@ -126,11 +126,11 @@ int bench_main(void)
     uint32_t t0 = SYST_CVR;
     nop_block();
     const uint32_t calibration = ticks_between(t0, SYST_CVR) - timing_overhead();
-    sh_puts("m3: calibration ");
-    sh_put_u32(NOPS);
-    sh_puts(" NOPs = ");
-    sh_put_u32(calibration);
-    sh_puts(" SysTick ticks\n");
+    semihost_write0("m3: calibration ");
+    semihost_write_uint(NOPS);
+    semihost_write0(" NOPs = ");
+    semihost_write_uint(calibration);
+    semihost_write0(" SysTick ticks\n");
 
     for (uint32_t i = 0u; model_preset_name(i) != NULL; ++i) {
         const char *preset = model_preset_name(i);
@@ -139,7 +139,7 @@ int bench_main(void)
             model_params p;
             if (model_preset(preset, &p) != MODEL_OK ||
                 model_q_init(&fixed_state, &p, DT_S, integrator, release_angle(preset)) != MODEL_OK) {
-                sh_puts("m3: model_q_init failed\n");
+                semihost_write0("m3: model_q_init failed\n");
                 return 1;
             }
             report("fixed-q31", preset, integrator, time_fixed_steps(), calibration);
@@ -149,7 +149,7 @@ int bench_main(void)
         const model_integrator integrator = rk4 ? MODEL_INTEGRATOR_RK4 : MODEL_INTEGRATOR_EULER;
         if (model_preset("poly5_ic1", &float_params) != MODEL_OK ||
             model_init(&float_state, &float_params, DT_S, integrator, REAL_C(-1.12)) != MODEL_OK) {
-            sh_puts("m3: model_init failed\n");
+            semihost_write0("m3: model_init failed\n");
             return 1;
         }
         report("float32-softfp", "poly5_ic1", integrator, time_float_steps(), calibration);
@@ -161,17 +161,17 @@ int bench_main(void)
             if (release_hash(&fixed_state, model_preset_name(i), integrator, DT_S, STEPS, &hash) != 0) {
                 return 1;
             }
-            sh_puts("hash ");
-            sh_puts(model_preset_name(i));
-            sh_puts(rk4 ? " rk4 " : " euler ");
-            sh_put_hex32(hash);
-            sh_puts("\n");
+            semihost_write0("hash ");
+            semihost_write0(model_preset_name(i));
+            semihost_write0(rk4 ? " rk4 " : " euler ");
+            semihost_write_hex32(hash);
+            semihost_write0("\n");
         }
     }
-    sh_puts("m3: sizeof(model_q_state) ");
-    sh_put_u32((uint32_t)sizeof(model_q_state));
-    sh_puts(" bytes (MODEL_Q_DELAY_CAPACITY ");
-    sh_put_u32(MODEL_Q_DELAY_CAPACITY);
-    sh_puts(")\n");
+    semihost_write0("m3: sizeof(model_q_state) ");
+    semihost_write_uint((uint32_t)sizeof(model_q_state));
+    semihost_write0(" bytes (MODEL_Q_DELAY_CAPACITY ");
+    semihost_write_uint(MODEL_Q_DELAY_CAPACITY);
+    semihost_write0(")\n");
     return 0;
 }

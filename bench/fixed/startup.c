@@ -16,8 +16,8 @@ void reset_handler(void);
 
 static void fault_handler(void)
 {
-    sh_puts("bench: fault\n");
-    sh_exit(1);
+    semihost_write0("bench: fault\n");
+    semihost_exit(1u);
 }
 
 __attribute__((section(".isr_vector"), used)) static void (*const vectors[])(void) = {
@@ -34,5 +34,5 @@ void reset_handler(void)
 {
     memcpy(__data_start, __data_load, (size_t)((uintptr_t)__data_end - (uintptr_t)__data_start));
     memset(__bss_start, 0, (size_t)((uintptr_t)__bss_end - (uintptr_t)__bss_start));
-    sh_exit(bench_main());
+    semihost_exit((uint32_t)bench_main());
 }

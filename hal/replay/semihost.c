@@ -77,6 +77,16 @@ void semihost_write_uint(uint32_t value)
     semihost_write0(p);
 }
 
+void semihost_write_hex32(uint32_t value)
+{
+    char text[9];
+    for (unsigned i = 0u; i < 8u; ++i) {
+        text[i] = "0123456789abcdef"[(value >> (28u - 4u * i)) & 0xFu];
+    }
+    text[8] = '\0';
+    semihost_write0(text);
+}
+
 _Noreturn void semihost_exit(uint32_t status)
 {
     const uint32_t block[2] = {ADP_STOPPED_APPLICATION_EXIT, status};

@@ -1,7 +1,9 @@
 /*
  * ARM semihosting (the "Semihosting for AArch32 and AArch64" spec, v2):
- * the few calls the replay backend needs. Only under an emulator or a
- * debugger that services BKPT 0xAB; on a bare board it faults.
+ * the few calls the replay backend and the bench images (bench/board,
+ * bench/fixed) need. Integer code only: it builds for the Cortex-M3
+ * soft-float bench too. Only under an emulator or a debugger that services
+ * BKPT 0xAB; on a bare board it faults.
  * Context: any (the emulator services the call synchronously).
  */
 #ifndef HAL_REPLAY_SEMIHOST_H
@@ -28,6 +30,9 @@ void semihost_write0(const char *text);
 
 /* A decimal number to the emulator's console. */
 void semihost_write_uint(uint32_t value);
+
+/* value as eight lowercase hexadecimal digits, no prefix. */
+void semihost_write_hex32(uint32_t value);
 
 /* End the emulation with status (SYS_EXIT_EXTENDED, ADP_Stopped_ApplicationExit). */
 _Noreturn void semihost_exit(uint32_t status);
