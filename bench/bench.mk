@@ -26,12 +26,14 @@ $(BENCH_ARM)/bench_board.elf: $(BENCH_BOARD_OBJS) bench/board/link.ld
 # The firmware's control tick, when firmware/ has the application
 # (FW_APP_SRCS of firmware/fwapp.mk, a later fragment: expanded twice).
 BENCH_FW_SRCS = bench/board/startup.c $(BENCH_SEMIHOST_SRCS) bench/board/counter.c \
-    bench/board/bench_fw.c bench/board/fw_hal_bench.c $(FW_APP_SRCS) $(MODEL_SRCS)
+    bench/board/bench_fw.c bench/board/fw_hal_bench.c hal/stm32f4/uart.c hal/stm32f4/critical.c \
+    $(FW_APP_SRCS) $(MODEL_SRCS)
 BENCH_FW_ELF := $(if $(wildcard firmware/fwapp.mk),$(BENCH_ARM)/bench_fw.elf)
 
 $(BENCH_ARM)/fw-obj/%.o: %.c
 	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) -Imodel -Ihal -Ifirmware -Ibench/board -Ihal/replay -MMD -MP -c $< -o $@
+	$(ARM_CC) $(ARM_CFLAGS) -Imodel -Ihal -Ifirmware -Ihal/stm32f4 -Ibench/board -Ihal/replay -MMD -MP \
+	    -c $< -o $@
 
 .SECONDEXPANSION:
 $(BENCH_ARM)/bench_fw.elf: $$(patsubst %.c,$(BENCH_ARM)/fw-obj/%.o,$$(BENCH_FW_SRCS)) \

@@ -5,6 +5,7 @@
 #include <stdint.h>
 
 extern volatile uint16_t bench_encoder_raw;
+/* Send what the tick queued on the UART. Context: main, outside the timing. */
 void bench_uart_drain(void);
 
 #endif
