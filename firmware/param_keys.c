@@ -13,6 +13,8 @@ typedef struct {
 
 #define REAL_KEY(name, field) {name, KEY_REAL, offsetof(model_params, field)}
 
+/* The keys whose file form is not one real (the parameter file spells the
+ * structure as a word, the envelopes as MIN MAX pairs, e0.. by pattern). */
 static const param_key keys[] = {
     {"structure", KEY_FORM, offsetof(model_params, form)},
     {"order", KEY_ORDER, offsetof(model_params, order)},
@@ -26,35 +28,118 @@ static const param_key keys[] = {
     REAL_KEY("e6", e[6]),
     REAL_KEY("e7", e[7]),
     REAL_KEY("e8", e[8]),
-    REAL_KEY("lambda0_rad", rig.lambda0_rad),
-    REAL_KEY("sigma0_rad", rig.sigma0_rad),
-    REAL_KEY("dalpha_rad", rig.dalpha_rad),
-    REAL_KEY("b_w_m", rig.b_w_m),
-    REAL_KEY("s_w_m2", rig.s_w_m2),
-    REAL_KEY("u_inf_mps", rig.u_inf_mps),
-    REAL_KEY("rho_kgpm3", rig.rho_kgpm3),
-    REAL_KEY("I_w_kgm2", rig.I_w_kgm2),
-    REAL_KEY("f_c_kgm2ps", rig.f_c_kgm2ps),
-    REAL_KEY("l_ref_s", rig.l_ref_s),
     {"has_envelope", KEY_BOOL, offsetof(model_params, has_envelope)},
     {"envelope_xvbr_min", KEY_ENVELOPE, offsetof(model_params, envelope_r.min)},
     {"envelope_xvbr_max", KEY_ENVELOPE, offsetof(model_params, envelope_r.max)},
     {"envelope_xvbl_min", KEY_ENVELOPE, offsetof(model_params, envelope_l.min)},
     {"envelope_xvbl_max", KEY_ENVELOPE, offsetof(model_params, envelope_l.max)},
-    REAL_KEY("effect.coulomb_Nm", effects.coulomb_Nm),
-    REAL_KEY("effect.stiction_band_radps", effects.stiction_band_radps),
-    REAL_KEY("effect.quad_damping_Nms2", effects.quad_damping_Nms2),
-    REAL_KEY("effect.imbalance_Nm", effects.imbalance_Nm),
-    REAL_KEY("effect.imbalance_phase_rad", effects.imbalance_phase_rad),
-    REAL_KEY("effect.encoder_offset_rad", effects.encoder_offset_rad),
-    REAL_KEY("effect.measurement_delay_s", effects.measurement_delay_s),
+};
+
+#define SCALAR_KEY(name, field) {name, offsetof(model_params, field)}
+
+const param_scalar_key param_rig_keys[] = {
+    SCALAR_KEY("lambda0_rad", rig.lambda0_rad),
+    SCALAR_KEY("sigma0_rad", rig.sigma0_rad),
+    SCALAR_KEY("dalpha_rad", rig.dalpha_rad),
+    SCALAR_KEY("b_w_m", rig.b_w_m),
+    SCALAR_KEY("s_w_m2", rig.s_w_m2),
+    SCALAR_KEY("u_inf_mps", rig.u_inf_mps),
+    SCALAR_KEY("rho_kgpm3", rig.rho_kgpm3),
+    SCALAR_KEY("I_w_kgm2", rig.I_w_kgm2),
+    SCALAR_KEY("f_c_kgm2ps", rig.f_c_kgm2ps),
+    SCALAR_KEY("l_ref_s", rig.l_ref_s),
+};
+
+const param_scalar_key param_effect_keys[] = {
+    SCALAR_KEY("effect.coulomb_Nm", effects.coulomb_Nm),
+    SCALAR_KEY("effect.stiction_band_radps", effects.stiction_band_radps),
+    SCALAR_KEY("effect.quad_damping_Nms2", effects.quad_damping_Nms2),
+    SCALAR_KEY("effect.imbalance_Nm", effects.imbalance_Nm),
+    SCALAR_KEY("effect.imbalance_phase_rad", effects.imbalance_phase_rad),
+    SCALAR_KEY("effect.encoder_offset_rad", effects.encoder_offset_rad),
+    SCALAR_KEY("effect.measurement_delay_s", effects.measurement_delay_s),
 };
 
 _Static_assert(MODEL_MAX_COEFFS == 9u, "one e key per coefficient");
+_Static_assert(sizeof param_rig_keys / sizeof param_rig_keys[0] == PARAM_RIG_KEY_COUNT,
+               "PARAM_RIG_KEY_COUNT counts param_rig_keys");
+_Static_assert(sizeof param_effect_keys / sizeof param_effect_keys[0] == PARAM_EFFECT_KEY_COUNT,
+               "PARAM_EFFECT_KEY_COUNT counts param_effect_keys");
 
 static bool is_integer(double v, double lo, double hi)
 {
     return v >= lo && v <= hi && (double)(long)v == v;
+}
+
+static bool is_named(const char *name, const char *key, size_t len)
+{
+    return strlen(name) == len && memcmp(name, key, len) == 0;
+}
+
+static int set_real(model_params *p, size_t offset, double value)
+{
+    const real_t v = (real_t)value;
+    if (!(v >= -REAL_C(3.4e38) && v <= REAL_C(3.4e38))) {
+        return PARAM_KEY_ERANGE;
+    }
+    memcpy((unsigned char *)p + offset, &v, sizeof v);
+    return PARAM_KEY_OK;
+}
+
+static int set_typed(model_params *p, const param_key *k, double value)
+{
+    unsigned char *field = (unsigned char *)p + k->offset;
+    switch (k->type) {
+    case KEY_REAL:
+        return set_real(p, k->offset, value);
+    case KEY_ENVELOPE: {
+        const int rc = set_real(p, k->offset, value);
+        if (rc == PARAM_KEY_OK) {
+            p->has_envelope = true;
+        }
+        return rc;
+    }
+    case KEY_T:
+        memcpy(field, &value, sizeof value);
+        return PARAM_KEY_OK;
+    case KEY_ORDER: {
+        if (!is_integer(value, 1.0, (double)MODEL_MAX_ORDER)) {
+            return PARAM_KEY_ERANGE;
+        }
+        const uint32_t order = (uint32_t)value;
+        memcpy(field, &order, sizeof order);
+        return PARAM_KEY_OK;
+    }
+    case KEY_FORM: {
+        if (!is_integer(value, 0.0, 1.0)) {
+            return PARAM_KEY_ERANGE;
+        }
+        const model_cl_form form = value == 0.0 ? MODEL_CL_VORTEX : MODEL_CL_STATIC;
+        memcpy(field, &form, sizeof form);
+        return PARAM_KEY_OK;
+    }
+    case KEY_BOOL:
+    default: {
+        if (!is_integer(value, 0.0, 1.0)) {
+            return PARAM_KEY_ERANGE;
+        }
+        const bool b = value != 0.0;
+        memcpy(field, &b, sizeof b);
+        return PARAM_KEY_OK;
+    }
+    }
+}
+
+/* The entry of table (n entries) called key, or NULL. */
+static const param_scalar_key *scalar_named(const param_scalar_key *table, size_t n,
+                                            const char *key, size_t len)
+{
+    for (size_t i = 0u; i < n; ++i) {
+        if (is_named(table[i].name, key, len)) {
+            return &table[i];
+        }
+    }
+    return NULL;
 }
 
 int param_key_set(model_params *p, const char *key, size_t len, double value)
@@ -64,53 +149,13 @@ int param_key_set(model_params *p, const char *key, size_t len, double value)
         return PARAM_KEY_ERANGE;
     }
     for (size_t i = 0u; i < sizeof keys / sizeof keys[0]; ++i) {
-        const param_key *k = &keys[i];
-        if (strlen(k->name) != len || memcmp(k->name, key, len) != 0) {
-            continue;
-        }
-        unsigned char *field = (unsigned char *)p + k->offset;
-        switch (k->type) {
-        case KEY_REAL:
-        case KEY_ENVELOPE: {
-            const real_t v = (real_t)value;
-            if (!(v >= -REAL_C(3.4e38) && v <= REAL_C(3.4e38))) {
-                return PARAM_KEY_ERANGE;
-            }
-            memcpy(field, &v, sizeof v);
-            if (k->type == KEY_ENVELOPE) {
-                p->has_envelope = true;
-            }
-            return PARAM_KEY_OK;
-        }
-        case KEY_T:
-            memcpy(field, &value, sizeof value);
-            return PARAM_KEY_OK;
-        case KEY_ORDER: {
-            if (!is_integer(value, 1.0, (double)MODEL_MAX_ORDER)) {
-                return PARAM_KEY_ERANGE;
-            }
-            const uint32_t order = (uint32_t)value;
-            memcpy(field, &order, sizeof order);
-            return PARAM_KEY_OK;
-        }
-        case KEY_FORM: {
-            if (!is_integer(value, 0.0, 1.0)) {
-                return PARAM_KEY_ERANGE;
-            }
-            const model_cl_form form = value == 0.0 ? MODEL_CL_VORTEX : MODEL_CL_STATIC;
-            memcpy(field, &form, sizeof form);
-            return PARAM_KEY_OK;
-        }
-        case KEY_BOOL:
-        default: {
-            if (!is_integer(value, 0.0, 1.0)) {
-                return PARAM_KEY_ERANGE;
-            }
-            const bool b = value != 0.0;
-            memcpy(field, &b, sizeof b);
-            return PARAM_KEY_OK;
-        }
+        if (is_named(keys[i].name, key, len)) {
+            return set_typed(p, &keys[i], value);
         }
     }
-    return PARAM_KEY_EUNKNOWN;
+    const param_scalar_key *scalar = scalar_named(param_rig_keys, PARAM_RIG_KEY_COUNT, key, len);
+    if (scalar == NULL) {
+        scalar = scalar_named(param_effect_keys, PARAM_EFFECT_KEY_COUNT, key, len);
+    }
+    return scalar != NULL ? set_real(p, scalar->offset, value) : PARAM_KEY_EUNKNOWN;
 }

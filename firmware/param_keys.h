@@ -24,6 +24,20 @@ enum param_key_error {
                                 integer or enumerated field */
 };
 
+/* A field of model_params that is one real_t, and its key. */
+typedef struct {
+    const char *name;
+    size_t offset;
+} param_scalar_key;
+
+/* The rig constants (model_rig) and the effects (model_effects), in the
+ * order the parameter file writes them: one table for this command and for
+ * host-sim/paramfile.c. */
+#define PARAM_RIG_KEY_COUNT 10u
+extern const param_scalar_key param_rig_keys[];
+#define PARAM_EFFECT_KEY_COUNT 7u
+extern const param_scalar_key param_effect_keys[];
+
 /* Set the field called key (len bytes, not terminated) of *p to value. */
 int param_key_set(model_params *p, const char *key, size_t len, double value);
 

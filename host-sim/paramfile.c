@@ -45,37 +45,13 @@
 
 #include "atomic_file.h"
 #include "numtext.h"
+#include "param_keys.h"
 #include "textlines.h"
 
 #define PARAMFILE_MAX_BYTES (1u << 20)
 
-typedef struct {
-    const char *key;
-    size_t offset; /* of a real_t in model_params */
-} real_key;
-
-#define REAL_KEY(name, member) {name, offsetof(model_params, member)}
-
-static const real_key rig_keys[] = {
-    REAL_KEY("lambda0_rad", rig.lambda0_rad), REAL_KEY("sigma0_rad", rig.sigma0_rad),
-    REAL_KEY("dalpha_rad", rig.dalpha_rad),   REAL_KEY("b_w_m", rig.b_w_m),
-    REAL_KEY("s_w_m2", rig.s_w_m2),           REAL_KEY("u_inf_mps", rig.u_inf_mps),
-    REAL_KEY("rho_kgpm3", rig.rho_kgpm3),     REAL_KEY("I_w_kgm2", rig.I_w_kgm2),
-    REAL_KEY("f_c_kgm2ps", rig.f_c_kgm2ps),   REAL_KEY("l_ref_s", rig.l_ref_s),
-};
-
-static const real_key effect_keys[] = {
-    REAL_KEY("effect.coulomb_Nm", effects.coulomb_Nm),
-    REAL_KEY("effect.stiction_band_radps", effects.stiction_band_radps),
-    REAL_KEY("effect.quad_damping_Nms2", effects.quad_damping_Nms2),
-    REAL_KEY("effect.imbalance_Nm", effects.imbalance_Nm),
-    REAL_KEY("effect.imbalance_phase_rad", effects.imbalance_phase_rad),
-    REAL_KEY("effect.encoder_offset_rad", effects.encoder_offset_rad),
-    REAL_KEY("effect.measurement_delay_s", effects.measurement_delay_s),
-};
-
-#define N_RIG (sizeof rig_keys / sizeof rig_keys[0])
-#define N_EFFECT (sizeof effect_keys / sizeof effect_keys[0])
+#define N_RIG PARAM_RIG_KEY_COUNT
+#define N_EFFECT PARAM_EFFECT_KEY_COUNT
 
 /* Every key, by slot: where it was first seen (0: not yet). */
 enum {
@@ -181,12 +157,12 @@ static int slot_of(const char *key, size_t len)
         return SLOT_E + (key[1] - '0');
     }
     for (size_t i = 0; i < N_RIG; ++i) {
-        if (text_equals(key, len, rig_keys[i].key)) {
+        if (text_equals(key, len, param_rig_keys[i].name)) {
             return (int)(SLOT_RIG + i);
         }
     }
     for (size_t i = 0; i < N_EFFECT; ++i) {
-        if (text_equals(key, len, effect_keys[i].key)) {
+        if (text_equals(key, len, param_effect_keys[i].name)) {
             return (int)(SLOT_EFFECT + i);
         }
     }
@@ -240,9 +216,9 @@ static int assign(reader *r, int slot, const char *key, const char *v, size_t le
         return real_value(r, key, v, len, &p->e[slot - SLOT_E]);
     }
     if (slot < SLOT_EFFECT) {
-        return real_value(r, key, v, len, real_at(p, rig_keys[slot - SLOT_RIG].offset));
+        return real_value(r, key, v, len, real_at(p, param_rig_keys[slot - SLOT_RIG].offset));
     }
-    return real_value(r, key, v, len, real_at(p, effect_keys[slot - SLOT_EFFECT].offset));
+    return real_value(r, key, v, len, real_at(p, param_effect_keys[slot - SLOT_EFFECT].offset));
 }
 
 static int line_entry(reader *r, const char *s, size_t len)
@@ -452,12 +428,12 @@ static const char *unwritable(const model_params *p)
         }
     }
     for (size_t i = 0; i < N_RIG; ++i) {
-        if (!isfinite(real_of(p, rig_keys[i].offset))) {
+        if (!isfinite(real_of(p, param_rig_keys[i].offset))) {
             return "a rig constant is not finite";
         }
     }
     for (size_t i = 0; i < N_EFFECT; ++i) {
-        if (!isfinite(real_of(p, effect_keys[i].offset))) {
+        if (!isfinite(real_of(p, param_effect_keys[i].offset))) {
             return "an effect is not finite";
         }
     }
@@ -496,7 +472,7 @@ int paramfile_write(const char *path, const model_params *p, const char *comment
     }
     fprintf(f, "# rig constants\n");
     for (size_t i = 0; i < N_RIG; ++i) {
-        put_real(f, rig_keys[i].key, real_of(p, rig_keys[i].offset));
+        put_real(f, param_rig_keys[i].name, real_of(p, param_rig_keys[i].offset));
     }
     if (p->has_envelope) {
         fprintf(f, "# X_vb ranges of the identification data\n");
@@ -505,8 +481,7 @@ int paramfile_write(const char *path, const model_params *p, const char *comment
     }
     fprintf(f, "# effects beyond the paper's model\n");
     for (size_t i = 0; i < N_EFFECT; ++i) {
-        put_real(f, effect_keys[i].key,
-                 real_of(p, effect_keys[i].offset));
+        put_real(f, param_effect_keys[i].name, real_of(p, param_effect_keys[i].offset));
     }
     if (atomic_commit(&af) != 0) {
         snprintf(err, PARAMFILE_ERR_LEN, "%s: write failed: %s", path, strerror(errno));
