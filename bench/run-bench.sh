@@ -44,9 +44,17 @@ rk4=$(mean_of rk4)
 
 "$host_bench" ${euler:+--board-euler $euler} ${rk4:+--board-rk4 $rk4} || exit 1
 
+# The limit: the firmware's stack region (_stack_size) where model_step runs
+# on the board, else the bench image's free RAM above .bss.
+symbol() { arm-none-eabi-nm "$1" | awk -v name="$2" '$3 == name { print $1 }'; }
+if [ -f build/fw/roll.elf ]; then
+    stack_limit=$((0x$(symbol build/fw/roll.elf _stack_size)))
+else
+    stack_limit=$((0x$(symbol "$elf" _stack_top) - 0x$(symbol "$elf" _stack_limit)))
+fi
 echo "memory: static worst-case stack of model_step (-fstack-usage, -fcallgraph-info):"
-printf '  '
-awk -v root=model_step -f bench/stack_depth.awk "$arm_dir"/obj/model/*.ci
+awk -f tools/stack-depth.awk -v thread=model_step -v limit="$stack_limit" \
+    "$arm_dir"/obj/model/*.ci | sed 's/^/  /'
 if [ -f firmware/firmware.mk ] && [ -f build/fw/roll.elf ]; then
     echo "memory: firmware image (arm-none-eabi-size build/fw/roll.elf):"
     arm-none-eabi-size build/fw/roll.elf
