@@ -37,7 +37,7 @@ static const param_key keys[] = {
 
 #define SCALAR_KEY(name, field) {name, offsetof(model_params, field)}
 
-const param_scalar_key param_rig_keys[] = {
+const param_scalar_key param_scalar_keys[] = {
     SCALAR_KEY("lambda0_rad", rig.lambda0_rad),
     SCALAR_KEY("sigma0_rad", rig.sigma0_rad),
     SCALAR_KEY("dalpha_rad", rig.dalpha_rad),
@@ -48,9 +48,6 @@ const param_scalar_key param_rig_keys[] = {
     SCALAR_KEY("I_w_kgm2", rig.I_w_kgm2),
     SCALAR_KEY("f_c_kgm2ps", rig.f_c_kgm2ps),
     SCALAR_KEY("l_ref_s", rig.l_ref_s),
-};
-
-const param_scalar_key param_effect_keys[] = {
     SCALAR_KEY("effect.coulomb_Nm", effects.coulomb_Nm),
     SCALAR_KEY("effect.stiction_band_radps", effects.stiction_band_radps),
     SCALAR_KEY("effect.quad_damping_Nms2", effects.quad_damping_Nms2),
@@ -61,10 +58,8 @@ const param_scalar_key param_effect_keys[] = {
 };
 
 _Static_assert(MODEL_MAX_COEFFS == 9u, "one e key per coefficient");
-_Static_assert(sizeof param_rig_keys / sizeof param_rig_keys[0] == PARAM_RIG_KEY_COUNT,
-               "PARAM_RIG_KEY_COUNT counts param_rig_keys");
-_Static_assert(sizeof param_effect_keys / sizeof param_effect_keys[0] == PARAM_EFFECT_KEY_COUNT,
-               "PARAM_EFFECT_KEY_COUNT counts param_effect_keys");
+_Static_assert(sizeof param_scalar_keys / sizeof param_scalar_keys[0] == PARAM_SCALAR_KEY_COUNT,
+               "PARAM_SCALAR_KEY_COUNT counts param_scalar_keys");
 
 static bool is_integer(double v, double lo, double hi)
 {
@@ -130,18 +125,6 @@ static int set_typed(model_params *p, const param_key *k, double value)
     }
 }
 
-/* The entry of table (n entries) called key, or NULL. */
-static const param_scalar_key *scalar_named(const param_scalar_key *table, size_t n,
-                                            const char *key, size_t len)
-{
-    for (size_t i = 0u; i < n; ++i) {
-        if (is_named(table[i].name, key, len)) {
-            return &table[i];
-        }
-    }
-    return NULL;
-}
-
 int param_key_set(model_params *p, const char *key, size_t len, double value)
 {
     /* NaN and infinities never pass: -DBL_MAX .. DBL_MAX. */
@@ -153,9 +136,10 @@ int param_key_set(model_params *p, const char *key, size_t len, double value)
             return set_typed(p, &keys[i], value);
         }
     }
-    const param_scalar_key *scalar = scalar_named(param_rig_keys, PARAM_RIG_KEY_COUNT, key, len);
-    if (scalar == NULL) {
-        scalar = scalar_named(param_effect_keys, PARAM_EFFECT_KEY_COUNT, key, len);
+    for (size_t i = 0u; i < PARAM_SCALAR_KEY_COUNT; ++i) {
+        if (is_named(param_scalar_keys[i].name, key, len)) {
+            return set_real(p, param_scalar_keys[i].offset, value);
+        }
     }
-    return scalar != NULL ? set_real(p, scalar->offset, value) : PARAM_KEY_EUNKNOWN;
+    return PARAM_KEY_EUNKNOWN;
 }

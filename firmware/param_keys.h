@@ -30,13 +30,12 @@ typedef struct {
     size_t offset;
 } param_scalar_key;
 
-/* The rig constants (model_rig) and the effects (model_effects), in the
- * order the parameter file writes them: one table for this command and for
- * host-sim/paramfile.c. */
+/* The rig constants (model_rig, the first PARAM_RIG_KEY_COUNT), then the
+ * effects (model_effects), in the order the parameter file writes them: one
+ * table for this command and for host-sim/paramfile.c. */
 #define PARAM_RIG_KEY_COUNT 10u
-extern const param_scalar_key param_rig_keys[];
-#define PARAM_EFFECT_KEY_COUNT 7u
-extern const param_scalar_key param_effect_keys[];
+#define PARAM_SCALAR_KEY_COUNT (PARAM_RIG_KEY_COUNT + 7u)
+extern const param_scalar_key param_scalar_keys[];
 
 /* Set the field called key (len bytes, not terminated) of *p to value. */
 int param_key_set(model_params *p, const char *key, size_t len, double value);

@@ -51,7 +51,7 @@
 #define PARAMFILE_MAX_BYTES (1u << 20)
 
 #define N_RIG PARAM_RIG_KEY_COUNT
-#define N_EFFECT PARAM_EFFECT_KEY_COUNT
+#define N_SCALAR PARAM_SCALAR_KEY_COUNT
 
 /* Every key, by slot: where it was first seen (0: not yet). */
 enum {
@@ -62,9 +62,8 @@ enum {
     SLOT_ENV_R,
     SLOT_ENV_L,
     SLOT_E,                          /* e0 .. e8 */
-    SLOT_RIG = SLOT_E + MODEL_MAX_COEFFS,
-    SLOT_EFFECT = SLOT_RIG + N_RIG,
-    N_SLOTS = SLOT_EFFECT + N_EFFECT,
+    SLOT_SCALAR = SLOT_E + MODEL_MAX_COEFFS, /* the rig constants, then the effects */
+    N_SLOTS = SLOT_SCALAR + N_SCALAR,
 };
 
 typedef struct {
@@ -156,14 +155,9 @@ static int slot_of(const char *key, size_t len)
     if (len == 2 && key[0] == 'e' && key[1] >= '0' && key[1] < (char)('0' + MODEL_MAX_COEFFS)) {
         return SLOT_E + (key[1] - '0');
     }
-    for (size_t i = 0; i < N_RIG; ++i) {
-        if (text_equals(key, len, param_rig_keys[i].name)) {
-            return (int)(SLOT_RIG + i);
-        }
-    }
-    for (size_t i = 0; i < N_EFFECT; ++i) {
-        if (text_equals(key, len, param_effect_keys[i].name)) {
-            return (int)(SLOT_EFFECT + i);
+    for (size_t i = 0; i < N_SCALAR; ++i) {
+        if (text_equals(key, len, param_scalar_keys[i].name)) {
+            return (int)(SLOT_SCALAR + i);
         }
     }
     return -1;
@@ -212,13 +206,10 @@ static int assign(reader *r, int slot, const char *key, const char *v, size_t le
     default:
         break;
     }
-    if (slot < SLOT_RIG) {
+    if (slot < SLOT_SCALAR) {
         return real_value(r, key, v, len, &p->e[slot - SLOT_E]);
     }
-    if (slot < SLOT_EFFECT) {
-        return real_value(r, key, v, len, real_at(p, param_rig_keys[slot - SLOT_RIG].offset));
-    }
-    return real_value(r, key, v, len, real_at(p, param_effect_keys[slot - SLOT_EFFECT].offset));
+    return real_value(r, key, v, len, real_at(p, param_scalar_keys[slot - SLOT_SCALAR].offset));
 }
 
 static int line_entry(reader *r, const char *s, size_t len)
@@ -427,14 +418,9 @@ static const char *unwritable(const model_params *p)
             return "a coefficient is not finite";
         }
     }
-    for (size_t i = 0; i < N_RIG; ++i) {
-        if (!isfinite(real_of(p, param_rig_keys[i].offset))) {
-            return "a rig constant is not finite";
-        }
-    }
-    for (size_t i = 0; i < N_EFFECT; ++i) {
-        if (!isfinite(real_of(p, param_effect_keys[i].offset))) {
-            return "an effect is not finite";
+    for (size_t i = 0; i < N_SCALAR; ++i) {
+        if (!isfinite(real_of(p, param_scalar_keys[i].offset))) {
+            return i < N_RIG ? "a rig constant is not finite" : "an effect is not finite";
         }
     }
     if (p->has_envelope && !(isfinite(p->envelope_r.min) && isfinite(p->envelope_r.max) &&
@@ -472,7 +458,7 @@ int paramfile_write(const char *path, const model_params *p, const char *comment
     }
     fprintf(f, "# rig constants\n");
     for (size_t i = 0; i < N_RIG; ++i) {
-        put_real(f, param_rig_keys[i].name, real_of(p, param_rig_keys[i].offset));
+        put_real(f, param_scalar_keys[i].name, real_of(p, param_scalar_keys[i].offset));
     }
     if (p->has_envelope) {
         fprintf(f, "# X_vb ranges of the identification data\n");
@@ -480,8 +466,8 @@ int paramfile_write(const char *path, const model_params *p, const char *comment
         put_range(f, "envelope_xvbl", &p->envelope_l);
     }
     fprintf(f, "# effects beyond the paper's model\n");
-    for (size_t i = 0; i < N_EFFECT; ++i) {
-        put_real(f, param_effect_keys[i].name, real_of(p, param_effect_keys[i].offset));
+    for (size_t i = N_RIG; i < N_SCALAR; ++i) {
+        put_real(f, param_scalar_keys[i].name, real_of(p, param_scalar_keys[i].offset));
     }
     if (atomic_commit(&af) != 0) {
         snprintf(err, PARAMFILE_ERR_LEN, "%s: write failed: %s", path, strerror(errno));
