@@ -53,3 +53,5 @@ $(BENCH_HOST): $(call objs,host,$(bench_host_SRCS)) build/host/tests/test_accura
 bench: $(BENCH_HOST) $(BENCH_ARM)/bench_board.elf $(BENCH_FW_ELF) host \
     $(if $(wildcard firmware/firmware.mk),build/fw/roll.elf)
 	@bench/run-bench.sh $(BENCH_HOST) $(BENCH_ARM)
+	@echo "fixed point on the Cortex-M3 without FPU (tests/fixed.mk, make bench-fixed):"
+	@$(MAKE) --no-print-directory bench-fixed
