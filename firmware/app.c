@@ -153,10 +153,13 @@ void app_control_tick(app *a)
     int32_t rest_position = position;
     uint32_t ticks_out = 0u;
     /* With the servo on, the wing is not held but driven: no release to
-     * detect, and the model (with the servo torque) applies. */
+     * detect, and the model (with the servo torque) applies. The detector
+     * follows the wing all the same, so that it holds no stale rest when a
+     * profile ends with the wing somewhere else. */
     const bool servo_off = a->servo.cmd.mode == SERVO_OFF;
-    const bool detected = accepted && servo_off &&
-                          release_update_I(&a->release, position, &rest_position, &ticks_out);
+    const bool moved_from_rest =
+        accepted && release_update_I(&a->release, position, &rest_position, &ticks_out);
+    const bool detected = moved_from_rest && servo_off;
     const bool held = servo_off && release_at_rest_I(&a->release);
     estimator_update_I(&a->est, accepted, phi_meas, a->torque_prev_Nm, !held);
 

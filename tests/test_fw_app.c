@@ -165,6 +165,24 @@ static void test_nonfinite_model_is_a_fault(void)
 }
 
 /* Healthy while ticks arrive; not once they stop for four periods. */
+/* A profile that drives the wing elsewhere and ends there is not a release:
+ * the detector must not compare the new rest with the one before the run. */
+static void test_servo_run_is_not_a_release(void)
+{
+    start();
+    ticks(300); /* at rest: the detector is armed */
+    send("mode step 0.5 0.3\n");
+    send("start\n");
+    for (int k = 0; k < 300; ++k) { /* driven 500 counts in 0.3 s */
+        hal_fake_encoder_set_position(-2920 + (500 * k) / 300);
+        ticks(1);
+    }
+    hal_fake_encoder_set_position(-2420);
+    ticks(500); /* the profile has ended; the wing stays */
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_OFF);
+    CHECK_EQ_INT(a.counters.releases, 0);
+}
+
 static void test_health_follows_ticks(void)
 {
     start();
@@ -198,6 +216,7 @@ int main(void)
     RUN_TEST(test_drops_when_ring_full);
     RUN_TEST(test_encoder_faults);
     RUN_TEST(test_nonfinite_model_is_a_fault);
+    RUN_TEST(test_servo_run_is_not_a_release);
     RUN_TEST(test_health_follows_ticks);
     RUN_TEST(test_overrun_counted);
     return harness_finish("test_fw_app");
