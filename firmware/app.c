@@ -564,8 +564,7 @@ void app_background(app *a)
 
 bool app_healthy(const app *a)
 {
-    const uint32_t faults = a->faults;
     const uint32_t since = hal_cycles_I() - a->main_seen_tick_cycles;
     const uint32_t timeout = a->cfg.sysclk_hz / a->cfg.control_hz * HEALTH_TIMEOUT_PERIODS;
-    return faults == 0u && since < timeout;
+    return since < timeout;
 }

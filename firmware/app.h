@@ -23,8 +23,10 @@ void app_control_tick(app *a);
  * Context: main loop. */
 void app_background(app *a);
 
-/* The loop is healthy: ticks are arriving on time and no fault latched that
- * forbids running. The main loop refreshes the watchdog only when true.
+/* The loop is healthy: ticks are arriving on time. The main loop refreshes
+ * the watchdog only when true. A latched fault does not make it unhealthy:
+ * the servo is already off, and a watchdog reset would clear the latch and
+ * re-zero the encoder, losing both the fault and the absolute angle.
  * Context: main loop. */
 bool app_healthy(const app *a);
 

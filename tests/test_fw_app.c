@@ -130,7 +130,9 @@ static void test_encoder_faults(void)
     CHECK((a.faults & APP_FAULT_ENCODER) != 0u);
     CHECK(!hal_fake_servo_enabled());
     CHECK_EQ_INT(hal_fake_servo_duty(), 0);
-    CHECK(!app_healthy(&a));
+    /* Safe and latched, and still refreshing the watchdog: a reset would
+     * lose the latch and the absolute angle. */
+    CHECK(app_healthy(&a));
     send("start\n");
     CHECK(!hal_fake_servo_enabled());
     char reply[TLM_REPLY_TEXT_MAX + 1];
