@@ -16,6 +16,9 @@
 #define TWO_PI_F 6.28318530717958647692f
 #define DEFAULT_HORIZON_S 0.05
 #define DEFAULT_STRIDE 5u
+/* RK4 steps one look-ahead may take in a tick: about 1.1k instructions each
+ * (make bench), so 20 keep it near 13 % of a 1 kHz period at 168 MHz. */
+#define LOOKAHEAD_MAX_RK4_STEPS 20u
 /* Above anything the rig reaches (about 30 rad/s after a release from
  * -1.12 rad): 100 rad/s is 261 counts per 1 ms tick. */
 #define DEFAULT_MAX_RATE_RADPS 100.0f
@@ -431,9 +434,11 @@ static void do_lookahead(app *a, const command *c)
     const double delay_steps = p->T_s / a->cfg.dt_s;
     const double off = exact - (double)steps;
     if (off > 1e-6 || off < -1e-6 || steps == 0u || steps >= PREDICTOR_RING ||
-        steps % stride != 0u || (double)(steps + 1u) > delay_steps + 0.5) {
+        steps % stride != 0u || (double)(steps + 1u) > delay_steps + 0.5 ||
+        steps / stride > LOOKAHEAD_MAX_RK4_STEPS) {
         reply_error(a, CMD_ERANGE,
-                    "lookahead: H must be whole ticks, a multiple of the stride, below T");
+                    "lookahead: H must be whole ticks, a multiple of the stride, below T, "
+                    "at most 20 strides");
         return;
     }
     const app_request r = {.kind = APP_REQ_LOOKAHEAD, .horizon_steps = steps, .stride = stride};

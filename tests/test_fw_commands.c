@@ -316,6 +316,7 @@ static void test_app_replies_err(void)
     CHECK(starts(say("lookahead 0.0505\n"), "err -4 range")); /* not whole ticks */
     CHECK(starts(say("lookahead 0.052\n"), "err -4 range"));  /* not a multiple of 5 */
     CHECK(starts(say("lookahead 0.11 1\n"), "err -4 range")); /* not below T */
+    CHECK(starts(say("lookahead 0.1 1\n"), "err -4 range"));  /* 100 RK4 steps: over budget */
     CHECK(starts(say("lookahead 0.3\n"), "err -4 range"));    /* beyond the ring */
     /* A set that fails validation is refused with the model's code and the
      * active set stays. */
@@ -337,7 +338,7 @@ static void test_app_replies_err(void)
     CHECK(starts(say("stop\n"), "ok stop"));
     CHECK(starts(say("commit\n"), "ok commit"));
     CHECK(starts(say("counters\n"), "ok counters"));
-    CHECK_EQ_INT(a.main_cmd_errors, 19);
+    CHECK_EQ_INT(a.main_cmd_errors, 20);
     CHECK_EQ_INT(hal_fake_critical_depth(), 0);
 }
 
