@@ -27,11 +27,13 @@ static void figure_of(const sim_trace *tr, const char *title, svg_series roll[1]
     *fig = (svg_figure){title, "time t (s)", panels, 2};
 }
 
-static void abort_open(atomic_file files[2], FILE *const f[2])
+/* Remove the temporary files still open (f[i] != NULL). */
+static void abort_open(atomic_file files[2], FILE *f[2])
 {
     for (int i = 0; i < 2; ++i) {
         if (f[i] != NULL) {
             atomic_abort(&files[i]);
+            f[i] = NULL;
         }
     }
 }
