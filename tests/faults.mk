@@ -5,3 +5,10 @@ TESTS += test_faults_output
 test_faults_output_SRCS := tests/test_faults_output.c host-sim/riglog.c host-sim/paramfile.c \
     host-sim/svgplot.c host-sim/numtext.c host-sim/textlines.c host-sim/atomic_file.c \
     $(MODEL_SRCS) tests/harness.c
+
+# rollsim decode on forged, damaged telemetry (runs build/VARIANT/rollsim).
+TESTS += test_faults_decode
+test_faults_decode_SRCS := tests/test_faults_decode.c $(FW_CODEC_SRCS) host-sim/riglog.c \
+    host-sim/numtext.c host-sim/textlines.c host-sim/atomic_file.c tests/harness.c
+build/host/tests/test_faults_decode: | build/host/rollsim
+build/asan/tests/test_faults_decode: | build/asan/rollsim
