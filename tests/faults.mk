@@ -12,3 +12,12 @@ test_faults_decode_SRCS := tests/test_faults_decode.c $(FW_CODEC_SRCS) host-sim/
     host-sim/numtext.c host-sim/textlines.c host-sim/atomic_file.c tests/harness.c
 build/host/tests/test_faults_decode: | build/host/rollsim
 build/asan/tests/test_faults_decode: | build/asan/rollsim
+
+# The torque's last guard (firmware/safety.c) on its own.
+TESTS += test_faults_fw_safety
+test_faults_fw_safety_SRCS := tests/test_faults_fw_safety.c firmware/safety.c model/rmath.c tests/harness.c
+
+# Stored parameter blocks: version, CRC, every damage refused.
+TESTS += test_faults_fw_params
+test_faults_fw_params_SRCS := tests/test_faults_fw_params.c firmware/param_block.c firmware/crc32.c \
+    $(MODEL_SRCS) tests/harness.c

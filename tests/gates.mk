@@ -1,12 +1,12 @@
 # Quality gates run by make test, once each (not per variant):
 #   gate_cppcheck  cppcheck over every source, findings are failures
-#   gate_valgrind  the firmware logic tests (test_fw_*) under valgrind
+#   gate_valgrind  the firmware logic tests (test_fw_*, test_faults_fw_*) under valgrind
 #   gate_stack     worst-case stack depth of the board image vs _stack_size,
 #                  no recursion, no dynamic frames (tests/stack_depth.awk)
 # The firmware gates print a notice and check nothing of the firmware while
 # the tree has no firmware tests or image.
 
-FW_LOGIC_TEST_BINS = $(addprefix build/host/tests/,$(filter test_fw_%,$(TESTS)))
+FW_LOGIC_TEST_BINS = $(addprefix build/host/tests/,$(filter test_fw_% test_faults_fw_%,$(TESTS)))
 TEST_EXTRA_DEPS += $(FW_LOGIC_TEST_BINS)
 TEST_EXTRA_RUNS += tests/gate_cppcheck.sh "tests/gate_valgrind.sh $(FW_LOGIC_TEST_BINS)"
 
