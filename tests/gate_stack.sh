@@ -28,7 +28,7 @@ analyse() {
         echo "@indirect"; cat "$3"
         echo "@vectors"; od -An -tx4 -v "$tmp/vectors.bin"
         echo "@disasm"; arm-none-eabi-objdump -d --no-show-raw-insn "$1"
-        echo "@limits"; echo "stack_size $(printf '%d' "0x${size:-0}")"
+        echo "@limits"; echo "stack_size $(printf '%d' "0x${size:-0}")"; echo "servo_off hal_servo_off_I"
     } > "$tmp/input"
     awk -f "$here/stack_depth.awk" "$tmp/input"
 }
@@ -40,7 +40,8 @@ if ! command -v arm-none-eabi-gcc >/dev/null 2>&1; then
 fi
 
 # The rule breaker: recursion, a variable-length array, an unresolved
-# indirect call and a 64-byte stack.
+# indirect call, a 64-byte stack and a HardFault handler that leaves the
+# servo as it was.
 mkdir -p "$tmp/bad"
 cat > "$tmp/bad/bad.c" <<'SRC'
 extern char _stack_top[];
@@ -53,8 +54,12 @@ __attribute__((noipa)) int pong(volatile int *n) { return ping(n) * 3; }
 __attribute__((noipa)) int scratch(int n) { volatile char b[n]; b[0] = 1; return b[0]; }
 void Reset_Handler(void) { for (;;) { volatile int n = 3; (void)ping(&n); (void)scratch(40); } }
 void Tick_Handler(void) { hook(); }
-__attribute__((section(".isr_vector"), used)) static void (*const table[3])(void) = {
-    (void (*)(void))_stack_top, Reset_Handler, Tick_Handler };
+void hal_servo_off_I(void);
+__attribute__((noipa)) void hal_servo_off_I(void) { hook = 0; }
+void HardFault_Handler(void) { for (;;) { hook(); } }
+void NMI_Handler(void) { hal_servo_off_I(); for (;;) { } }
+__attribute__((section(".isr_vector"), used)) static void (*const table[4])(void) = {
+    (void (*)(void))_stack_top, Reset_Handler, NMI_Handler, HardFault_Handler };
 SRC
 if (cd "$tmp/bad" && arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -O2 -fstack-usage -c bad.c &&
     arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -nostdlib -o bad.elf bad.o \
@@ -62,7 +67,10 @@ if (cd "$tmp/bad" && arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -O2 -fstack-usage
         -Wl,--defsym=_stack_size=64 -Wl,--defsym=_stack_top=0x20000040) >"$tmp/bad/log" 2>&1; then
     : > "$tmp/bad/indirect"
     analyse "$tmp/bad/bad.elf" "$tmp/bad" "$tmp/bad/indirect" > "$tmp/bad/out"
-    for rule in "no recursion" "every reachable indirect call" "no dynamic stack frames" "within the reserved stack"; do
+    # ...and only the broken handler is named.
+    grep -q "vector 3 HardFault_Handler calls nothing first" "$tmp/bad/out" && ! grep -q "vector 2 " "$tmp/bad/out"
+    tally $? "the handler check names the wrong handlers: $(grep -A3 'servo off' "$tmp/bad/out")"
+    for rule in "no recursion" "every reachable indirect call" "no dynamic stack frames" "within the reserved stack" "switch the servo off"; do
         grep -q "^FAIL .*$rule" "$tmp/bad/out"
         tally $? "the stack analysis does not catch a broken rule: $rule"
     done

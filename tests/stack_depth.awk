@@ -8,7 +8,7 @@
 #   @indirect  tests/stack_indirect.txt: "caller target..." ('#' comments)
 #   @vectors   od -An -tx4 of the .isr_vector section: the table words
 #   @disasm    objdump -d --no-show-raw-insn
-#   @limits    "stack_size BYTES"
+#   @limits    "stack_size BYTES", "servo_off FUNCTION"
 #
 # A function's frame is its .su figure; a library function, which has no
 # .su, is read from its code (push, vpush, sub sp, pre-decrementing stores). Calls are bl/blx
@@ -79,16 +79,21 @@ section == "disasm" && cur != "" && /^ *[0-9a-f]+:\t/ {
     if (mnem ~ /^(bl|blx|b|cbz|cbnz)(eq|ne|cs|hs|cc|lo|mi|pl|vs|vc|hi|ls|ge|lt|gt|le|al)?(\.w|\.n)?$/ &&
         match(ops, /<[^>+]+>$/)) {
         target = substr(ops, RSTART + 1, RLENGTH - 2)
-        if (target != cur) add_edge(cur, target)
+        if (target != cur) {
+            add_edge(cur, target)
+            if (!(cur in first_call)) first_call[cur] = target
+        }
     } else if ((mnem ~ /^blx/ && ops ~ /^r[0-9]+$|^ip$/) ||
                (mnem ~ /^bx/ && ops !~ /^lr$/) ||
-               (mnem ~ /^(mov|ldr)/ && ops ~ /^pc,/)) {
+               (mnem ~ /^(mov|ldr)/ && ops ~ /^pc,/ && ops !~ /^pc, \[sp\]/)) {
+        # (ldr pc, [sp], #n pops the return address: a return, not a call)
         has_indirect[cur] = 1
     }
     next
 }
 
 section == "limits" && $1 == "stack_size" { stack_size = $2 + 0; next }
+section == "limits" && $1 == "servo_off" { servo_off = $2; next }
 
 function count_regs(list,   body, n, items, i, lo, hi, r) {
     body = list; sub(/^[^{]*/, "", body); gsub(/[{}]/, "", body)
@@ -188,6 +193,13 @@ END {
         name = fn_name_at[a]
         if (name == "") { bad_vectors = bad_vectors " " v ":" w; continue }
         if (v == 1) { reset = name; continue }
+        # The fault exceptions (NMI, HardFault, MemManage, BusFault,
+        # UsageFault) and every vector left to the default handler must
+        # switch the servo off before anything else.
+        if ((v >= 2 && v <= 6) || name == "Default_Handler") {
+            if (first_call[name] != servo_off && !(first_call[name] == "hal_halt_I" && first_call["hal_halt_I"] == servo_off))
+                unsafe = unsafe "\n    vector " v " " name " calls " (first_call[name] == "" ? "nothing" : first_call[name]) " first"
+        }
         if (!(name in handler_seen)) { handler_seen[name] = 1; handlers[nh++] = name }
     }
     thread = depth(reset)
@@ -201,6 +213,7 @@ END {
     for (fn in reached) if (from_prologue[fn] && !(fn in su_bytes)) library = library " " fn "(" prologue[fn] + 0 ")"
 
     check(reset != "" && bad_vectors == "", "vector table resolves to functions", " (bad:" bad_vectors ")")
+    check(servo_off != "" && unsafe == "", "fault and default handlers switch the servo off (" servo_off ") first", unsafe)
     check(recursion == "", "no recursion", recursion)
     check(unresolved == "", "every reachable indirect call has its targets in tests/stack_indirect.txt", unresolved)
     check(dynamic == "", "no dynamic stack frames (VLA, alloca)", dynamic)
