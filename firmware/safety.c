@@ -5,8 +5,10 @@
 void safety_config_default(safety_config *c)
 {
     c->torque_limit_Nm = 5.0f;
-    /* Full torque in 0.1 s: no step reaches the motor as a shock. */
-    c->slew_Nm_per_s = 50.0f;
+    /* A full-scale reversal (-5 to +5 N m) spread over five 1 ms periods
+     * instead of one; every profile the commands allow at moderate
+     * amplitude (a +-0.8 N m PRBS bit, a 1.25 N m step) still passes in one. */
+    c->slew_Nm_per_s = 2000.0f;
     /* The paper's releases start at +-1.12 rad; the stops are beyond. */
     c->phi_min_rad = -1.4f;
     c->phi_max_rad = 1.4f;

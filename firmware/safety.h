@@ -67,7 +67,7 @@ typedef struct {
     uint32_t trips;           /* faults latched since init */
 } safety;
 
-/* Defaults for the rig: +-5 N m, 50 N m/s, +-1.4 rad, 16 counts over at
+/* Defaults for the rig: +-5 N m, 2000 N m/s, +-1.4 rad, 16 counts over at
  * least 10 ticks. */
 void safety_config_default(safety_config *c);
 

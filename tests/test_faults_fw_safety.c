@@ -13,11 +13,17 @@
 
 static safety s;
 
-static void start(void)
+static void start_with_slew(float slew_Nm_per_s)
 {
     safety_config c;
     safety_config_default(&c);
+    c.slew_Nm_per_s = slew_Nm_per_s;
     safety_init(&s, &c, DT, COUNTS_PER_RAD);
+}
+
+static void start(void)
+{
+    start_with_slew(2000.0f);
 }
 
 static safety_inputs at(int32_t position, float predicted_rate, bool running)
@@ -42,7 +48,7 @@ static uint32_t check_at(int32_t position, float predicted_rate, bool running)
 /* Saturation at the configured limit, counted; nothing latches. */
 static void test_torque_saturated(void)
 {
-    start();
+    start_with_slew(50.0f);
     float u = 0.0f;
     for (int i = 0; i < 200; ++i) { /* 0.2 s: past the 0.1 s slew to full torque */
         CHECK_EQ_INT(check_at(0, 0.0f, true), 0);
@@ -51,7 +57,7 @@ static void test_torque_saturated(void)
     }
     CHECK(u == 5.0f);
     CHECK_EQ_INT(s.saturated_ticks, 200);
-    for (int i = 0; i < 200; ++i) {
+    for (int i = 0; i < 200; ++i) { /* 10 N m down at 0.05 N m per tick */
         u = safety_torque_I(&s, -1e30f, true);
         CHECK(u >= -5.0f);
     }
@@ -59,11 +65,11 @@ static void test_torque_saturated(void)
     CHECK_EQ_INT(s.faults, 0);
 }
 
-/* A step request rises at 50 N m/s: 0.05 N m per 1 ms tick, exactly; and
- * comes down the same way while the servo runs. */
+/* At 50 N m/s a step request rises by 0.05 N m per 1 ms tick, exactly,
+ * and comes down the same way while the servo runs. */
 static void test_torque_slew_limited(void)
 {
-    start();
+    start_with_slew(50.0f);
     float prev = 0.0f;
     for (int i = 1; i <= 40; ++i) {
         const float u = safety_torque_I(&s, 2.0f, true);
@@ -77,10 +83,31 @@ static void test_torque_slew_limited(void)
     CHECK_NEAR(down, 1.95, 1e-6);
 }
 
+/* The default: a full-scale reversal takes five periods, not one; a
+ * +-0.8 N m PRBS flip passes in one. */
+static void test_default_slew(void)
+{
+    safety_config c;
+    safety_config_default(&c);
+    safety_init(&s, &c, DT, COUNTS_PER_RAD);
+    const float up[] = {2.0f, 4.0f, 5.0f};
+    for (int i = 0; i < 3; ++i) {
+        CHECK_NEAR(safety_torque_I(&s, 5.0f, true), up[i], 1e-6);
+    }
+    const float down[] = {3.0f, 1.0f, -1.0f, -3.0f, -5.0f, -5.0f};
+    for (int i = 0; i < 6; ++i) {
+        CHECK_NEAR(safety_torque_I(&s, -5.0f, true), down[i], 1e-6);
+    }
+    safety_init(&s, &c, DT, COUNTS_PER_RAD);
+    CHECK(safety_torque_I(&s, 0.8f, true) == 0.8f);
+    CHECK(safety_torque_I(&s, -0.8f, true) == -0.8f);
+    CHECK_EQ_INT(s.slew_ticks, 0);
+}
+
 /* Switching the servo off cuts at once, from full torque. */
 static void test_off_cuts_without_slew(void)
 {
-    start();
+    start_with_slew(50.0f);
     for (int i = 0; i < 200; ++i) {
         (void)safety_torque_I(&s, 5.0f, true);
     }
@@ -193,6 +220,7 @@ int main(void)
 {
     RUN_TEST(test_torque_saturated);
     RUN_TEST(test_torque_slew_limited);
+    RUN_TEST(test_default_slew);
     RUN_TEST(test_off_cuts_without_slew);
     RUN_TEST(test_mechanical_limit_cuts);
     RUN_TEST(test_limit_ignored_with_servo_off);
