@@ -101,5 +101,21 @@ for cmd in simulate; do
     result $? "$cmd: ten million samples refused within 120 s${limit_memory:+ and 1 GiB} (exit $status: $(head -c 160 "$T/stderr"))"
 done
 
+# A run that dies in the middle of writing its output (here: the file-size
+# limit, whose signal kills the process the moment the write passes it)
+# leaves the previous output as it was: the write went to a temporary file.
+for cmd in simulate identify; do
+    case $cmd in
+    simulate) args="simulate --preset poly5_ic1 --phi0 -1.12 --t-end 3 --out $T/kept" ;;
+    identify) args="identify --log $T/good1.csv --out $T/kept --t-grid 0.1:0.01:0.12 --no-refine" ;;
+    esac
+    echo "previous, complete" >"$T/kept"
+    sh -c "ulimit -f 1; exec timeout 120 $ROLLSIM $args" >/dev/null 2>&1
+    status=$?
+    [ $status -ne 0 ] && [ "$(cat "$T/kept")" = "previous, complete" ]
+    result $? "$cmd killed while writing (exit $status): the previous output intact"
+    rm -f "$T"/kept.tmp-*
+done
+
 echo "faults_hostile_logs: $passed/$total tests ok"
 [ "$passed" -eq "$total" ]
