@@ -11,16 +11,8 @@
 FUZZ_CC := clang
 FUZZ_SECONDS := 60
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-FUZZ_CFLAGS := -std=c11 -Wall -Wextra -Wno-unused-parameter -O1 -g -fno-math-errno -ffp-contract=off \
+FUZZ_CFLAGS := -std=c11 -Wall -Wextra -Wno-unused-parameter -O1 -g -fno-math-errno -ffp-contract=off -MMD -MP \
     $(FUZZ_SAN) -fsanitize=fuzzer-no-link
-
-# Known finding, fix pending in model/rmath.c (not this branch's file):
-# reduce_pio2 converts x * 2/pi to int without a range check, undefined
-# for |x| >= 2^31 pi/2, inf and NaN, which a diverging model reaches
-# (fuzz_commands: "param e0 4", commit, look-ahead; fuzz_paramfile with a
-# model run). Until the fix lands that one check is off for that one file,
-# so the fuzzers can look for everything else.
-build/fuzz/obj/model/rmath.o: FUZZ_CFLAGS += -fno-sanitize=float-cast-overflow
 
 FUZZ_HOST_IO := host-sim/numtext.c host-sim/textlines.c host-sim/atomic_file.c
 
