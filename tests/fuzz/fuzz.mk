@@ -35,6 +35,9 @@ fuzz_commands_SRCS := tests/fuzz/fuzz_commands.c $(FW_APP_SRCS) $(HAL_HOST_SRCS)
     tests/fw_plant.c
 endif
 FUZZ_TARGETS := $(ALL_FUZZ_TARGETS)
+# The app-level command target counts hits per edge into thousands of
+# features; its corpus keeps one input per new edge instead.
+FUZZ_MERGE_FLAGS_commands := -use_counters=0
 
 # The corpus replays, as ordinary tests of both host variants.
 define fuzz_replay
@@ -62,7 +65,7 @@ fuzz-run-$(1): build/fuzz/fuzz_$(1)
 
 fuzz-merge-$(1): build/fuzz/fuzz_$(1)
 	@mkdir -p build/fuzz/new/$(1)
-	build/fuzz/fuzz_$(1) -merge=1 tests/fuzz/corpus/$(1) build/fuzz/new/$(1)
+	build/fuzz/fuzz_$(1) -merge=1 $$(FUZZ_MERGE_FLAGS_$(1)) tests/fuzz/corpus/$(1) build/fuzz/new/$(1)
 endef
 $(foreach t,$(ALL_FUZZ_TARGETS),$(eval $(call fuzz_target,$(t))))
 
