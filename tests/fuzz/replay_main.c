@@ -1,8 +1,9 @@
 /*
  * Corpus replay without libFuzzer: every regular file of the corpus folder
- * (argument 1, default tests/fuzz/corpus/<target>) is one test, fed to the
- * target in a heap buffer of exactly its size, so that under ASan a read
- * one byte past the input is caught as it would be by libFuzzer.
+ * (argument 1, default tests/fuzz/corpus/<target>) is fed to the target in
+ * a heap buffer of exactly its size, so that under ASan a read one byte
+ * past the input is caught as it would be by libFuzzer. The whole corpus
+ * is one test; a broken property names the file.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
@@ -18,11 +19,14 @@
 #define MAX_INPUT_BYTES (16u << 20)
 
 static char *inputs[MAX_INPUTS];
+static size_t n_inputs;
 static const char *current_path;
 
 void fuzz_require(int ok, const char *file, int line, const char *expr)
 {
-    (void)harness_check(ok != 0, file, line, expr);
+    if (!harness_check(ok != 0, file, line, expr)) {
+        fprintf(stderr, "    on %s\n", current_path);
+    }
 }
 
 static int by_name(const void *a, const void *b)
@@ -62,6 +66,15 @@ static void replay_one(void)
     free(data);
 }
 
+static void replay_corpus(void)
+{
+    CHECK(n_inputs > 0);
+    for (size_t i = 0; i < n_inputs; ++i) {
+        current_path = inputs[i];
+        replay_one();
+    }
+}
+
 int main(int argc, char **argv)
 {
     char dir[512];
@@ -90,9 +103,10 @@ int main(int argc, char **argv)
     }
     closedir(d);
     qsort(inputs, n, sizeof inputs[0], by_name);
+    n_inputs = n;
+    harness_run(dir, replay_corpus);
+    printf("  %zu inputs of %s replayed\n", n, dir);
     for (size_t i = 0; i < n; ++i) {
-        current_path = inputs[i];
-        harness_run(inputs[i], replay_one);
         free(inputs[i]);
     }
     char suite[64];
