@@ -124,9 +124,9 @@ static real_t real_of(const model_params *p, size_t offset)
 
 static int number(reader *r, const char *key, const char *v, size_t len, double *out)
 {
-    char q[TEXT_EXCERPT_LEN];
     const int e = parse_number(v, len, out);
     if (e != NUMPARSE_OK) {
+        char q[TEXT_EXCERPT_LEN];
         return fail(r, r->line, "%s: '%s' is %s", key, text_excerpt(v, len, q),
                     numparse_reason(e));
     }

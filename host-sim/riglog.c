@@ -105,9 +105,9 @@ static int check_magic(parser *p, const char *s, size_t len)
 
 static int metadata_number(parser *p, const char *key, const char *v, size_t vlen, double *out)
 {
-    char q[TEXT_EXCERPT_LEN];
     const int e = parse_number(v, vlen, out);
     if (e != NUMPARSE_OK) {
+        char q[TEXT_EXCERPT_LEN];
         return fail(p, p->line, "metadata %s: '%s' is %s", key, text_excerpt(v, vlen, q),
                     numparse_reason(e));
     }
@@ -246,12 +246,12 @@ static int grow(parser *p)
 
 static int field_number(parser *p, const char *column, const char *s, size_t len, double *out)
 {
-    char q[TEXT_EXCERPT_LEN];
     if (len == 0) {
         return fail(p, p->line, "%s is empty", column);
     }
     const int e = parse_number(s, len, out);
     if (e != NUMPARSE_OK) {
+        char q[TEXT_EXCERPT_LEN];
         return fail(p, p->line, "%s: '%s' is %s", column, text_excerpt(s, len, q), numparse_reason(e));
     }
     return 0;

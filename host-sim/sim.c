@@ -26,6 +26,8 @@ void sim_trace_free(sim_trace *tr)
     double **arrays[] = {&tr->t_s, &tr->phi_rad, &tr->phidot_radps, &tr->x1, &tr->x2,
                          &tr->xvb_r, &tr->xvb_l, &tr->cl, &tr->u_Nm};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) {
+        /* cppcheck reads free(*x[i]) as a declaration of x. */
+        /* cppcheck-suppress shadowVariable */
         free(*arrays[i]);
         *arrays[i] = NULL;
     }

@@ -45,10 +45,13 @@ int text_equals(const char *s, size_t len, const char *word)
 const char *text_excerpt(const char *s, size_t len, char out[TEXT_EXCERPT_LEN])
 {
     const size_t n = len > 32 ? 32 : len;
+    /* cppcheck's whole-program pass follows only a call with len 0. */
+    /* cppcheck-suppress knownConditionTrueFalse */
     for (size_t i = 0; i < n; ++i) {
         const unsigned char c = (unsigned char)s[i];
         out[i] = (c >= 0x20 && c < 0x7f) ? (char)c : '?';
     }
+    /* cppcheck-suppress knownConditionTrueFalse */
     if (len > n) {
         memcpy(out + n, "...", 4);
     } else {
