@@ -151,6 +151,11 @@ static int configure(const options *opt, riglog *input, sim_config *cfg)
             fprintf(stderr, "rollsim simulate: %s\n", err);
             return 1;
         }
+        if (input->n < 2 && opt->t_end == NULL) {
+            fprintf(stderr, "rollsim simulate: %s: one sample spans no time: give --t-end\n",
+                    opt->input);
+            return 1;
+        }
         cfg->input = input;
         t_end_default = input->t_s[input->n - 1] - input->t_s[0];
         phi0_default = input->phi_rad[0];

@@ -64,6 +64,9 @@ for cmd in simulate identify trace; do
     fails "$cmd: a single sample" 60 "" "$T/out" $(cmd_args $cmd "$T/single.csv" "$T/out")
 done
 
+fails "simulate: a single sample names the log" 60 "single.csv: one sample" "$T/out" \
+    $(cmd_args simulate "$T/single.csv" "$T/out")
+
 # Huge angles: simulate starts at the log's first angle and stops when the
 # state is non-finite; the fits find nothing to fit.
 fails "simulate: angles of 1e30 rad" 60 "non-finite" "$T/out" simulate --preset poly5_ic1 --input "$T/huge.csv" --out "$T/out"
