@@ -2,17 +2,79 @@
  * Atomic output: write beside the target (same directory, so rename() is
  * atomic on POSIX file systems), fsync, rename, then fsync the directory so
  * that the rename itself survives a crash.
+ *
+ * The temporary files open at any moment are listed, and SIGINT, SIGTERM
+ * and SIGHUP (where the program left them at their default) remove them
+ * before the process ends: an interrupted run leaves neither a half-written
+ * target nor a stray temporary. SIGKILL cannot be caught; then the
+ * temporary stays, under its NAME.tmp-XXXXXX name, and the target is intact.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "atomic_file.h"
 
 #include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#define ATOMIC_MAX_OPEN 16
+
+static const char *volatile open_tmp[ATOMIC_MAX_OPEN];
+
+static void remove_open_and_die(int sig)
+{
+    for (size_t i = 0; i < ATOMIC_MAX_OPEN; ++i) {
+        const char *tmp = open_tmp[i];
+        if (tmp != NULL) {
+            unlink(tmp);
+        }
+    }
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void catch_interrupts_once(void)
+{
+    static int installed;
+    if (installed) {
+        return;
+    }
+    installed = 1;
+    const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; ++i) {
+        struct sigaction old;
+        if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler == SIG_DFL) {
+            struct sigaction sa;
+            memset(&sa, 0, sizeof sa);
+            sa.sa_handler = remove_open_and_die;
+            sigemptyset(&sa.sa_mask);
+            sigaction(sigs[i], &sa, NULL);
+        }
+    }
+}
+
+static void list_open(const char *tmp)
+{
+    for (size_t i = 0; i < ATOMIC_MAX_OPEN; ++i) {
+        if (open_tmp[i] == NULL) {
+            open_tmp[i] = tmp;
+            return;
+        }
+    }
+}
+
+static void unlist_open(const char *tmp)
+{
+    for (size_t i = 0; i < ATOMIC_MAX_OPEN; ++i) {
+        if (open_tmp[i] == tmp) {
+            open_tmp[i] = NULL;
+        }
+    }
+}
 
 FILE *atomic_open(atomic_file *af, const char *path)
 {
@@ -26,17 +88,20 @@ FILE *atomic_open(atomic_file *af, const char *path)
     }
     memcpy(af->path, path, len + 1);
     snprintf(af->tmp, sizeof af->tmp, "%s.tmp-XXXXXX", path);
+    catch_interrupts_once();
     const int fd = mkstemp(af->tmp);
     if (fd < 0) {
         af->tmp[0] = '\0';
         return NULL;
     }
+    list_open(af->tmp);
     /* mkstemp creates 0600; the result should look like any other output. */
     const mode_t mask = umask(022);
     umask(mask);
     if (fchmod(fd, 0666 & ~mask) != 0) {
         const int saved = errno;
         close(fd);
+        unlist_open(af->tmp);
         unlink(af->tmp);
         errno = saved;
         return NULL;
@@ -45,6 +110,7 @@ FILE *atomic_open(atomic_file *af, const char *path)
     if (af->f == NULL) {
         const int saved = errno;
         close(fd);
+        unlist_open(af->tmp);
         unlink(af->tmp);
         errno = saved;
     }
@@ -89,6 +155,7 @@ int atomic_commit(atomic_file *af)
         failed = 1;
         saved = errno;
     }
+    unlist_open(af->tmp);
     if (failed) {
         unlink(af->tmp);
         af->tmp[0] = '\0';
@@ -107,6 +174,7 @@ void atomic_abort(atomic_file *af)
         af->f = NULL;
     }
     if (af->tmp[0] != '\0') {
+        unlist_open(af->tmp);
         unlink(af->tmp);
         af->tmp[0] = '\0';
     }

@@ -271,11 +271,12 @@ static long size_of_temp(const char *name)
 }
 
 /*
- * Kill the writer of a long log once it has written a megabyte: the target
- * keeps its previous content; what is left is only a file whose name says
- * it is temporary ("NAME.tmp-XXXXXX"), never a truncated NAME.
+ * Signal the writer of a long log once it has written a megabyte: the
+ * target keeps its previous content. SIGKILL leaves only a file whose name
+ * says it is temporary ("NAME.tmp-XXXXXX"), never a truncated NAME;
+ * SIGTERM and SIGINT leave nothing at all.
  */
-static void test_killed_mid_write(void)
+static void killed_mid_write(int sig)
 {
     char path[256];
     path_in_dir(path, sizeof path, "long.csv");
@@ -293,7 +294,7 @@ static void test_killed_mid_write(void)
     int killed = 0;
     for (int i = 0; i < 20000 && pid > 0; ++i) { /* at most 20 s */
         if (size_of_temp("long.csv") > (1L << 20)) {
-            kill(pid, SIGKILL);
+            kill(pid, sig);
             killed = 1;
             break;
         }
@@ -308,10 +309,24 @@ static void test_killed_mid_write(void)
         waitpid(pid, &status, 0);
     }
     CHECK(killed);
-    CHECK(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+    CHECK(WIFSIGNALED(status) && WTERMSIG(status) == sig);
     CHECK(file_is_previous(path));
+    if (sig != SIGKILL) {
+        CHECK_EQ_INT(stray_files("long.csv", NULL), 0);
+    }
     riglog_free(&log);
     remove_all();
+}
+
+static void test_killed_mid_write(void)
+{
+    killed_mid_write(SIGKILL);
+}
+
+static void test_terminated_mid_write(void)
+{
+    killed_mid_write(SIGTERM);
+    killed_mid_write(SIGINT);
 }
 
 int main(void)
@@ -328,6 +343,7 @@ int main(void)
     RUN_TEST(test_bad_directory);
     RUN_TEST(test_target_is_directory);
     RUN_TEST(test_killed_mid_write);
+    RUN_TEST(test_terminated_mid_write);
     remove_all();
     rmdir(dir);
     return harness_finish("test_faults_output");
