@@ -8,6 +8,7 @@
 
 #include "hal.h"
 #include "lookahead.h"
+#include "param_block.h"
 #include "param_keys.h"
 #include "rmath.h"
 #include "telemetry.h"
@@ -69,6 +70,7 @@ static bool take_request(app *a)
         encoder_init_I(&a->enc, a->enc.max_step_counts);
         a->enc.jumps = jumps;
         a->faults = 0u;
+        safety_clear_I(&a->safety);
         restart_estimate(a, a->pred.horizon_steps, a->pred.stride);
         break;
     }
@@ -179,11 +181,29 @@ void app_control_tick(app *a)
         a->faults |= APP_FAULT_ESTIMATE;
     }
 
+    const bool running = a->servo.cmd.mode != SERVO_OFF;
+    const safety_inputs checks = {
+        .position = position,
+        .phi_rad = phi_meas,
+        .predicted_rate_radps = a->pred.shadow_active ? a->pred.shadow.x.phidot : 0.0f,
+        .outside_envelope = (est->out.flags & (MODEL_FLAG_ENVELOPE_R | MODEL_FLAG_ENVELOPE_L)) != 0u,
+        .has_envelope = a->params[a->active_slot].has_envelope,
+        .running = running,
+    };
+    a->faults |= safety_check_I(&a->safety, &checks) << APP_FAULT_SAFETY_SHIFT;
+
     float torque = 0.0f;
+    if (a->faults == 0u) {
+        torque = servo_torque_I(&a->servo, est);
+    }
+    /* The guard has the last word: a latch, a saturation, the slew. A
+     * profile that ended this tick is off now, not ramped down. */
+    torque = safety_torque_I(&a->safety, torque,
+                             a->servo.cmd.mode != SERVO_OFF && a->faults == 0u);
+    a->faults |= a->safety.faults << APP_FAULT_SAFETY_SHIFT;
     if (a->faults != 0u) {
         servo_stop_I(&a->servo);
-    } else {
-        torque = servo_torque_I(&a->servo, est);
+        torque = 0.0f;
     }
 
     const bool shadow_was_ok = !a->pred.shadow_fault;
@@ -251,12 +271,32 @@ void app_init(app *a)
     a->rad_per_count = TWO_PI_F / (float)c->counts_per_rev;
     encoder_init_I(&a->enc, encoder_max_step(c->max_rate_radps, c->counts_per_rev, c->control_hz));
     servo_init(&a->servo, (float)c->dt_s, c->torque_limit_Nm, c->full_scale_Nm);
+    safety_config guard;
+    safety_config_default(&guard);
+    guard.torque_limit_Nm = c->torque_limit_Nm;
+    safety_init(&a->safety, &guard, (float)c->dt_s, 1.0f / a->rad_per_count);
     const uint32_t horizon = (uint32_t)(DEFAULT_HORIZON_S * (double)c->control_hz + 0.5);
     restart_estimate(a, horizon, DEFAULT_STRIDE);
     a->decimation = 1u;
     a->armed.mode = SERVO_OFF;
     line_buffer_init(&a->rx);
     a->main_seen_tick_cycles = hal_cycles_I();
+}
+
+int app_load_param_block(app *a, const uint8_t *block, size_t len)
+{
+    int model_error = MODEL_OK;
+    const int status = param_block_decode(block, len, a->cfg.dt_s, &a->params[0], &model_error);
+    a->param_block_status = status;
+    if (status != PARAM_BLOCK_OK) {
+        a->faults |= APP_FAULT_PARAMS;
+        return status;
+    }
+    a->params[1] = a->params[0];
+    a->staging = a->params[0];
+    a->active_slot = 0u;
+    restart_estimate(a, a->pred.horizon_steps, a->pred.stride);
+    return status;
 }
 
 void app_snapshot_take(const app *a, app_snapshot *s)
@@ -353,6 +393,10 @@ static void reply_status(app *a)
     text_str(&t, mode_name(a->armed.mode));
     text_str(&t, " faults=");
     text_hex(&t, s.faults);
+    if (a->param_block_status != PARAM_BLOCK_OK) {
+        text_str(&t, " block=");
+        text_str(&t, param_block_error_name(a->param_block_status));
+    }
     text_field_uint(&t, "shadow", s.shadow_active ? 1u : 0u);
     text_field_uint(&t, "slot", s.active_slot);
     text_field_uint(&t, "hz", a->cfg.control_hz);

@@ -7,12 +7,23 @@
 #define FIRMWARE_APP_H
 
 #include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
 
 #include "app_state.h"
 
 /* Reset *a to the safe state (servo off, shadow idle, default parameter
  * set, default configuration). Context: main, before the tick starts. */
 void app_init(app *a);
+
+/*
+ * Make the parameter set stored on the board (param_block.h) the active
+ * one. A block that fails any check is refused: the default set stays,
+ * APP_FAULT_PARAMS latches (servo off, start refused until reset) and
+ * status reports the code ("block=crc"). Returns PARAM_BLOCK_OK or the
+ * negative code. Context: main, after app_init, before the tick starts.
+ */
+int app_load_param_block(app *a, const uint8_t *block, size_t len);
 
 /* One control period: encoder, estimate, model, prediction, servo,
  * telemetry enqueue. Never blocks. Context: control-timer interrupt (the

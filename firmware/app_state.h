@@ -25,6 +25,7 @@
 #include "model.h"
 #include "predictor.h"
 #include "release.h"
+#include "safety.h"
 #include "servo.h"
 
 /* Control rate; the board may build with another (-DAPP_CONTROL_HZ=...). */
@@ -36,7 +37,14 @@
 /* Latched faults: each holds the servo off until `reset`. */
 #define APP_FAULT_ENCODER    (1u << 0) /* ENCODER_FAULT_RUN rejected readings in a row */
 #define APP_FAULT_ESTIMATE   (1u << 1) /* the estimate went non-finite */
-#define APP_FAULT_PARAMS     (1u << 2) /* the active parameter set failed model_init */
+#define APP_FAULT_PARAMS     (1u << 2) /* the active parameter set failed model_init,
+                                          or the stored block was refused */
+/* The safety guard's latches (safety.h), SAFETY_FAULT_* shifted up by 3. */
+#define APP_FAULT_SAFETY_SHIFT 3u
+#define APP_FAULT_LIMIT      (1u << 3) /* roll angle beyond the mechanical limits */
+#define APP_FAULT_ENVELOPE   (1u << 4) /* X_vb outside the identified envelope */
+#define APP_FAULT_STUCK      (1u << 5) /* encoder still while the model moved */
+#define APP_FAULT_TORQUE     (1u << 6) /* the servo law gave a non-finite torque */
 
 typedef struct {
     uint32_t control_hz;        /* the board starts hal_tick at this rate */
@@ -106,6 +114,7 @@ typedef struct app {
     release_detector release;
     predictor pred;
     servo servo;
+    safety safety;
     float rad_per_count;
     float torque_prev_Nm;   /* applied over the period now ending */
     uint32_t tick;
@@ -128,6 +137,7 @@ typedef struct app {
     uint32_t main_reply_drops;
     uint32_t main_seen_tick;
     uint32_t main_seen_tick_cycles;
+    int param_block_status;     /* app_load_param_block's result, 0 if none */
 } app;
 
 /* Copy the tick-owned values main reports. Context: main loop. */

@@ -158,8 +158,7 @@ static int numbers(const token *tok, size_t first, size_t n, double *v)
 
 static int parse_mode(const token *tok, size_t n, const command_limits *lim, servo_command *sc)
 {
-    static const servo_command zero;
-    *sc = zero;
+    *sc = (servo_command){.mode = SERVO_OFF};
     if (n < 2u) {
         return CMD_EARGS;
     }
@@ -272,8 +271,7 @@ static const struct {
 
 int command_parse(const char *line, size_t len, const command_limits *lim, command *out)
 {
-    static const command zero;
-    *out = zero;
+    *out = (command){.kind = CMD_MODE};
     if (len > CMD_LINE_MAX) {
         return CMD_ETOOLONG;
     }

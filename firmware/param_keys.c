@@ -59,7 +59,9 @@ static bool is_integer(double v, double lo, double hi)
 
 int param_key_set(model_params *p, const char *key, size_t len, double value)
 {
-    /* NaN and infinities never pass: -DBL_MAX .. DBL_MAX. */
+    /* NaN and infinities never pass: -DBL_MAX .. DBL_MAX (cppcheck takes
+     * the range for all doubles and forgets NaN). */
+    /* cppcheck-suppress incorrectLogicOperator */
     if (!(value >= -1.7976931348623157e308 && value <= 1.7976931348623157e308)) {
         return PARAM_KEY_ERANGE;
     }

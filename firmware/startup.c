@@ -226,16 +226,19 @@ __attribute__((noreturn, target("general-regs-only"))) void Reset_Handler(void)
     __asm volatile("dsb\n\tisb" ::: "memory");
 
     /* Paint the unused stack for the high-water mark (board_stack_used). */
-    uint32_t *sp;
+    const uint32_t *sp;
     __asm volatile("mov %0, sp" : "=r"(sp));
     for (uint32_t *p = &_sstack; p < sp - 16; ++p) {
         *p = BOARD_STACK_PAINT;
     }
 
     const uint32_t *src = &_sidata;
+    /* The linker symbols bound one region each: comparing them is the point. */
+    /* cppcheck-suppress comparePointers */
     for (uint32_t *dst = &_sdata; dst < &_edata;) {
         *dst++ = *src++;
     }
+    /* cppcheck-suppress comparePointers */
     for (uint32_t *dst = &_sbss; dst < &_ebss;) {
         *dst++ = 0;
     }

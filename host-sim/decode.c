@@ -124,6 +124,8 @@ static void write_row(FILE *out, const tlm_record *r, uint16_t period_us, uint32
 static uint32_t last_still_tick(const decode_stats *st)
 {
     const unsigned n = st->recent_n < RECENT ? st->recent_n : RECENT;
+    /* cppcheck's whole-program pass follows only the zeroed stats. */
+    /* cppcheck-suppress knownConditionTrueFalse */
     for (unsigned back = 1u; back + 1u < n; ++back) {
         const unsigned i = (st->recent_n - 1u - back) % RECENT;
         const unsigned before = (st->recent_n - 2u - back) % RECENT;

@@ -24,3 +24,8 @@ test_faults_fw_params_SRCS := tests/test_faults_fw_params.c firmware/param_block
 
 # Hostile rig logs through simulate --input, identify and trace.
 TEST_SCRIPTS += tests/faults_hostile_logs.sh
+
+# Faults injected into the whole application through the fake HAL.
+TESTS += test_faults_fw_app
+test_faults_fw_app_SRCS := tests/test_faults_fw_app.c $(FW_APP_SRCS) $(HAL_HOST_SRCS) $(MODEL_SRCS) \
+    tests/fw_plant.c tests/harness.c

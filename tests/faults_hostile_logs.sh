@@ -91,10 +91,11 @@ fails "trace: a constant angle" 120 "rank deficient" "$T/out" trace --log "$T/co
 } >"$T/big.csv"
 limit_memory=""
 [ "$BUILD" = build/host ] && limit_memory="ulimit -v 1048576;"
-for cmd in simulate; do
+for cmd in simulate identify trace; do
     case $cmd in
     simulate) args="simulate --preset poly5_ic1 --input $T/big.csv --out $T/out" want="more than" ;;
-    identify) args="identify --log $T/big.csv --out $T/out" want="samples" ;;
+    identify) args="identify --log $T/big.csv --out $T/out" want="10000000 samples" ;;
+    trace) args="trace --log $T/big.csv --holdout $T/good1.csv --out $T/out" want="10000000 samples" ;;
     esac
     rm -f "$T/out"
     sh -c "$limit_memory exec timeout 120 $ROLLSIM $args" >"$T/stdout" 2>"$T/stderr"

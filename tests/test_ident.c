@@ -122,7 +122,6 @@ static void test_output_error_reaches_floor(void)
     setup.start = shape;
     setup.candidate = CANDIDATE_NONE;
     setup.substeps = 1u;
-    setup.max_iterations = 20;
     for (size_t j = 0; j < fit.p; ++j) {
         setup.e_scale[j] = fmax(fabs(fit.x[j]), 1e-5 / (fit.colnorm[j] / sqrt(6000.0)));
     }

@@ -36,6 +36,8 @@ int32_t semihost_open_read(const char *path)
 
 size_t semihost_read(int32_t handle, void *buf, size_t len)
 {
+    /* buf is where the host writes: it is not read here. */
+    /* cppcheck-suppress ctuuninitvar */
     const uint32_t block[3] = {(uint32_t)handle, (uint32_t)(uintptr_t)buf, (uint32_t)len};
     const int32_t not_read = call(SYS_READ, block);
     if (not_read < 0 || (size_t)not_read > len) {

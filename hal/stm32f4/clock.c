@@ -74,6 +74,8 @@ static bool start_pll_from_hse(void)
     }
     /* Reserved bits keep their reset values (RM0090 7.3.2). */
     RCC->PLLCFGR = (RCC->PLLCFGR & ~RCC_PLLCFGR_FIELDS) | (PLL_M << RCC_PLLCFGR_M_SHIFT) |
+                   /* every field written, P = /2 (code 0) included */
+                   /* cppcheck-suppress badBitmaskCheck */
                    (PLL_N << RCC_PLLCFGR_N_SHIFT) | (PLL_P_DIV2 << RCC_PLLCFGR_P_SHIFT) |
                    RCC_PLLCFGR_SRC_HSE | (PLL_Q << RCC_PLLCFGR_Q_SHIFT);
     RCC->CR |= RCC_CR_PLLON;

@@ -8,6 +8,8 @@ extern uint32_t _sstack, _estack;
 uint32_t board_stack_used_I(void)
 {
     const uint32_t *p = &_sstack;
+    /* _sstack and _estack bound the one stack region (linker script). */
+    /* cppcheck-suppress comparePointers */
     while (p < &_estack && *p == BOARD_STACK_PAINT) {
         ++p;
     }

@@ -3,6 +3,12 @@
 
 #include <stdio.h>
 
+/* Each T of the grid and each refinement iteration passes over every
+ * sample: 100 000 samples take about 15 s, a million more than ten
+ * minutes. Longer runs are refused with their length rather than left to
+ * run for hours; a rig log of a session is cut into its releases first. */
+#define IDENT_MAX_RUN_SAMPLES 200000u
+
 int ident_load_runs(const char *const *paths, size_t n, riglog *logs, ident_run *runs)
 {
     for (size_t i = 0; i < n; ++i) {
@@ -13,6 +19,13 @@ int ident_load_runs(const char *const *paths, size_t n, riglog *logs, ident_run 
             return -1;
         }
         const riglog *g = &logs[i];
+        if (g->n > IDENT_MAX_RUN_SAMPLES) {
+            fprintf(stderr, "%s: %zu samples: more than the %u a run may have (cut the log into "
+                            "its releases)\n",
+                    paths[i], g->n, IDENT_MAX_RUN_SAMPLES);
+            ident_free_runs(logs, i + 1u);
+            return -1;
+        }
         runs[i].name = paths[i];
         runs[i].n = g->n;
         runs[i].dt = 1.0 / g->sample_hz;

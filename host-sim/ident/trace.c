@@ -107,7 +107,7 @@ static int simulate_set(const model_params *p, const ident_run *runs, size_t fro
 static trace_errors set_errors(const ident_run *runs, size_t from, size_t to, double **res)
 {
     trace_errors e = {0.0, 0.0, 0.0};
-    double sse = 0.0, spread = 0.0, fit_sum = 0.0;
+    double sse = 0.0, fit_sum = 0.0;
     size_t count = 0;
     for (size_t r = from; r < to; ++r) {
         double mean = 0.0, run_sse = 0.0, run_spread = 0.0;
@@ -121,7 +121,6 @@ static trace_errors set_errors(const ident_run *runs, size_t from, size_t to, do
             e.max_rad = fmax(e.max_rad, isfinite(d) ? fabs(d) : HUGE_VAL);
         }
         sse += run_sse;
-        spread += run_spread;
         fit_sum += 100.0 * (1.0 - sqrt(run_sse) / sqrt(run_spread));
         count += runs[r].n;
     }
