@@ -97,3 +97,20 @@ void fw_last_reply(char *text, size_t cap)
     }
     text[n] = '\0';
 }
+
+void fw_ticks(app *a, int n)
+{
+    for (int k = 0; k < n; ++k) {
+        app_control_tick(a);
+        app_background(a);
+    }
+}
+
+void fw_send(app *a, const char *line)
+{
+    hal_fake_uart_inject_str(line);
+    for (int k = 0; k < 3; ++k) {
+        app_background(a);
+        app_control_tick(a);
+    }
+}

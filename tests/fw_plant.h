@@ -50,4 +50,11 @@ size_t fw_decode_tx(tlm_record *out, size_t cap, size_t *replies, size_t *bad_fr
 
 /* The text of the last reply sent (terminated), "" if none. */
 void fw_last_reply(char *text, size_t cap);
+
+/* n control periods, each followed by a main-loop pass. */
+void fw_ticks(app *a, int n);
+
+/* A command line into the UART, then three main-loop passes and ticks
+ * (one request in flight at a time). */
+void fw_send(app *a, const char *line);
 #endif

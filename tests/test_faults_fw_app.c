@@ -30,19 +30,12 @@ static void start(int32_t position)
 
 static void ticks(int n)
 {
-    for (int k = 0; k < n; ++k) {
-        app_control_tick(&a);
-        app_background(&a);
-    }
+    fw_ticks(&a, n);
 }
 
 static void send(const char *line)
 {
-    hal_fake_uart_inject_str(line);
-    for (int k = 0; k < 3; ++k) {
-        app_background(&a);
-        app_control_tick(&a);
-    }
+    fw_send(&a, line);
 }
 
 static bool reply_starts(const char *prefix)

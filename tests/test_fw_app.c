@@ -21,19 +21,12 @@ static void start(void)
 
 static void ticks(int n)
 {
-    for (int k = 0; k < n; ++k) {
-        app_control_tick(&a);
-        app_background(&a);
-    }
+    fw_ticks(&a, n);
 }
 
 static void send(const char *line)
 {
-    hal_fake_uart_inject_str(line);
-    for (int k = 0; k < 3; ++k) {
-        app_background(&a);
-        app_control_tick(&a);
-    }
+    fw_send(&a, line);
 }
 
 static void test_boot_state(void)
