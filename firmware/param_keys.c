@@ -127,7 +127,9 @@ static int set_typed(model_params *p, const param_key *k, double value)
 
 int param_key_set(model_params *p, const char *key, size_t len, double value)
 {
-    /* NaN and infinities never pass: -DBL_MAX .. DBL_MAX. */
+    /* NaN and infinities never pass: -DBL_MAX .. DBL_MAX (cppcheck takes
+     * the range for all doubles and forgets NaN). */
+    /* cppcheck-suppress incorrectLogicOperator */
     if (!(value >= -1.7976931348623157e308 && value <= 1.7976931348623157e308)) {
         return PARAM_KEY_ERANGE;
     }
