@@ -101,7 +101,7 @@ static void test_stuck_encoder_after_release(void)
     hal_fake_uart_tx_clear();
     ticks(1);
     CHECK((last_frame().flags & TLM_FLAG_FAULT) != 0u);
-    CHECK(!app_healthy(&a));
+    CHECK(app_healthy(&a)); /* latched and safe: the watchdog keeps the latch */
     send("status\n");
     CHECK(reply_has("faults=0x00000020"));
     send("mode step 1 1\n");
@@ -354,8 +354,9 @@ static uint32_t main_loop_refreshes(int n, bool ticking)
 }
 
 /* The main loop's rule (firmware/main.c): refresh the watchdog only when
- * app_healthy. Healthy ticks: every pass refreshes; a latched fault, or
- * ticks that stop: none does. */
+ * app_healthy. Healthy ticks: every pass refreshes; ticks that stop: none
+ * does. A latched fault has already made the servo safe and refreshes on:
+ * a reset would clear the latch and re-zero the encoder (firmware/app.h). */
 static void test_watchdog_only_from_healthy_loop(void)
 {
     start(0);
@@ -364,12 +365,14 @@ static void test_watchdog_only_from_healthy_loop(void)
     /* ticks stop: the main loop runs on, the watchdog is left to bite */
     hal_fake_cycles_advance(5u * 168000u);
     CHECK_EQ_INT(main_loop_refreshes(10, false), 0);
-    /* a latched fault: no refresh either */
+    /* a latched fault: safe, and the latch survives */
     send("mode step 1 5\n");
     send("start\n");
     move_to((int32_t)(1.45 * COUNTS_PER_RAD), 200, false);
     CHECK(a.faults != 0u);
-    CHECK_EQ_INT(main_loop_refreshes(10, true), 0);
+    CHECK(!hal_fake_servo_enabled());
+    CHECK_EQ_INT(main_loop_refreshes(10, true), 10);
+    CHECK(a.faults != 0u);
 }
 
 int main(void)
