@@ -82,7 +82,10 @@ static inline float rm_cos_kernel(float r)
 RM_INLINE void rm_sincos_reduced(float x, float *s, float *c)
 {
     if (!(rm_fabs_f(x) <= RM_SINCOS_REDUCED_MAX)) {
-        *s = (x - x) / (x - x); /* NaN, without an out-of-range conversion */
+        /* NaN, without an out-of-range conversion: (x - x) / (x - x) is
+         * 0/0 for finite x and NaN for inf and NaN alike. */
+        /* cppcheck-suppress duplicateExpression */
+        *s = (x - x) / (x - x);
         *c = *s;
         return;
     }
