@@ -65,11 +65,6 @@ int predictor_start_shadow_I(predictor *pr, const model_params *p, double dt_s, 
     return MODEL_OK;
 }
 
-void predictor_stop_shadow_I(predictor *pr)
-{
-    pr->shadow_active = false;
-}
-
 static void update_shadow(predictor *pr, bool have_measurement, float phi_meas, float u_prev_Nm,
                           prediction *out)
 {

@@ -84,8 +84,6 @@ void predictor_init(predictor *pr, uint32_t horizon_steps, uint32_t stride);
 int predictor_start_shadow_I(predictor *pr, const model_params *p, double dt_s, float phi0,
                              float phi_now, uint32_t fallback_ticks, float u_Nm);
 
-void predictor_stop_shadow_I(predictor *pr);
-
 /* Forget pending look-aheads (a new horizon, a new parameter set). */
 void predictor_flush_I(predictor *pr, uint32_t horizon_steps);
 

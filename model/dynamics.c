@@ -45,11 +45,6 @@ int model_init(model_state *s, const model_params *p, double dt_s, model_integra
     return MODEL_OK;
 }
 
-double model_time(const model_state *s)
-{
-    return (double)s->step * (double)s->k.dt;
-}
-
 /* The state equations (43) with the total torque about the roll axis. */
 static inline void derivative(const model_consts *k, const model_x *x, real_t p_delayed,
                               real_t torque_Nm, real_t cl, model_x *dx)

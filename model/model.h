@@ -211,9 +211,6 @@ int model_init(model_state *s, const model_params *p, double dt_s, model_integra
  * the evaluation at the new state. */
 void model_step(model_state *s, real_t u_Nm);
 
-/* Time of the current state, s. */
-double model_time(const model_state *s);
-
 /*
  * The aerodynamic evaluation at (phi, phidot, x1) for parameters p with
  * tan(sigma) = tan_sigma (model_consts): X_s, X_vb, C_l and the flags.
