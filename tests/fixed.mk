@@ -13,6 +13,21 @@ TESTS += test_fixed_model
 test_fixed_model_SRCS := tests/test_fixed_model.c $(FIXED_MODEL_SRCS) tests/harness.c
 test_fixed_model_F64_SRCS := $(MODEL_SRCS) tests/test_fixed_reference.c
 
+# The FPU-less image's control application (firmware/fixed/): its integer
+# Q -> binary32 conversion, and the tick and commands through the fake HAL
+# against the float64 model.
+TESTS += test_q_to_f32
+test_q_to_f32_SRCS := tests/test_q_to_f32.c firmware/fixed/q_to_f32.c tests/harness.c
+
+FIXED_APP_SRCS := $(wildcard firmware/fixed/app_q*.c) firmware/fixed/tracker_q.c \
+    firmware/fixed/servo_q.c firmware/fixed/q_to_f32.c firmware/encoder.c firmware/release.c \
+    firmware/commands.c firmware/param_keys.c firmware/text_out.c firmware/telemetry.c \
+    firmware/cobs.c firmware/crc32.c
+TESTS += test_fixed_tick_q
+test_fixed_tick_q_SRCS := tests/test_fixed_tick_q.c $(FIXED_APP_SRCS) $(FIXED_MODEL_SRCS) \
+    hal/host/hal_fake.c tests/harness.c
+test_fixed_tick_q_F64_SRCS := $(MODEL_SRCS) tests/test_fixed_reference.c
+
 # The release hash on the host, to compare with the Cortex-M3 image.
 FIXED_HASH_HOST := build/host/fixed/hash_host
 FIXED_HASH_SRCS := bench/fixed/hash_host.c bench/fixed/release_hash.c $(FIXED_MODEL_SRCS)

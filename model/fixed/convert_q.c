@@ -56,6 +56,16 @@ static bool make_scale(double value, int in_frac, int out_frac, unsigned min_shi
     return to_q(target, (int)shift, &c->mant);
 }
 
+bool model_q_from_double(double value, int frac, q31_t *out)
+{
+    return to_q(value, frac, out);
+}
+
+bool model_q_scale_make(double value, int in_frac, int out_frac, q_scale *c)
+{
+    return make_scale(value, in_frac, out_frac, 1u, c);
+}
+
 static bool convert_effects(const model_effects *f, model_q_effects *q)
 {
     bool ok = true;

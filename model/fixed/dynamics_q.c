@@ -35,6 +35,26 @@ static q31_t delay_line_at_q(const model_q_delay_line *d, uint32_t age)
     return d->sample_q31[(d->newest - age) & (MODEL_Q_DELAY_CAPACITY - 1u)];
 }
 
+int model_q_start(model_q_state *s, const model_q_consts *k, model_integrator integrator,
+                  q31_t phi0_q28)
+{
+    if (integrator != MODEL_INTEGRATOR_EULER && integrator != MODEL_INTEGRATOR_RK4) {
+        return MODEL_EINTEGRATOR;
+    }
+    if (&s->k != k) {
+        s->k = *k;
+    }
+    s->integrator = integrator;
+    s->x.x1_q34 = 0;
+    s->x.x2_q34 = 0;
+    s->x.phi_q28 = phi0_q28;
+    s->x.phidot_q24 = 0;
+    s->step = 0u;
+    delay_line_reset_q(&s->history);
+    model_q_evaluate(&s->k, s->x.phi_q28, 0, 0, &s->out);
+    return MODEL_OK;
+}
+
 int model_q_init(model_q_state *s, const model_params *p, double dt_s,
                  model_integrator integrator, real_t phi0_rad)
 {
@@ -52,15 +72,8 @@ int model_q_init(model_q_state *s, const model_params *p, double dt_s,
     if (!(phi0_q28 < (double)INT32_MAX && phi0_q28 > (double)INT32_MIN)) {
         return MODEL_Q_ERANGE;
     }
-    s->integrator = integrator;
-    s->x.x1_q34 = 0;
-    s->x.x2_q34 = 0;
-    s->x.phi_q28 = (q31_t)(phi0_q28 < 0.0 ? phi0_q28 - 0.5 : phi0_q28 + 0.5);
-    s->x.phidot_q24 = 0;
-    s->step = 0u;
-    delay_line_reset_q(&s->history);
-    model_q_evaluate(&s->k, s->x.phi_q28, 0, 0, &s->out);
-    return MODEL_OK;
+    return model_q_start(s, &s->k, integrator,
+                         (q31_t)(phi0_q28 < 0.0 ? phi0_q28 - 0.5 : phi0_q28 + 0.5));
 }
 
 /* dt f(x): the increment of every state over one step at the slope of x. */

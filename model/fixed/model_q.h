@@ -191,9 +191,30 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k);
 int model_q_init(model_q_state *s, const model_params *p, double dt_s,
                  model_integrator integrator, real_t phi0_rad);
 
+/*
+ * Start a release from rest at phi0_q28 with the constants *k (already
+ * converted, e.g. by model_q_consts_make at load): history zero,
+ * x1 = x2 = phidot = 0, s->out evaluated. Integer only, so the control
+ * tick may start a shadow model without floating point. Returns 0 or
+ * MODEL_EINTEGRATOR.
+ */
+int model_q_start(model_q_state *s, const model_q_consts *k, model_integrator integrator,
+                  q31_t phi0_q28);
+
 /* Advance one step dt with servo torque u_q24 (N m, Q7.24) held over the
  * step; s->out is the evaluation at the new state. Integer only. */
 void model_q_step(model_q_state *s, q31_t u_q24);
+
+/*
+ * Load-time conversions for code that keeps its own fixed-point constants
+ * beside the model's (the rounding and range rules of model_q_consts_make):
+ * value in Q(31-frac).frac, rounded to nearest, false when it does not fit
+ * (*out saturated); and the q_scale multiplying a value with in_frac
+ * fractional bits by `value` into out_frac fractional bits, false when
+ * its mantissa cannot fit. Floating point: load time only.
+ */
+bool model_q_from_double(double value, int frac, q31_t *out);
+bool model_q_scale_make(double value, int in_frac, int out_frac, q_scale *c);
 
 /* The aerodynamic evaluation at (phi, phidot, x1), as model_evaluate. */
 void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, q31_t x1_q34,

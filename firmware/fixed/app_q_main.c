@@ -1,0 +1,368 @@
+/*
+ * The main-loop side of the FPU-less image (app_q.h): initialisation and
+ * the commands. Floating point (software on the M3) is allowed here and
+ * only here: parsing numbers, validating and converting a parameter set
+ * once at load (model_q_consts_make), making the hold law's gains.
+ *
+ * Commands (fw_commands.h's syntax and replies): status, counters, reset,
+ * release, preset NAME, param KEY VALUE, commit, mode off | mode hold
+ * PHI_rad [W_radps], start, stop, decimate N. The M4F's open-loop profiles
+ * and the look-ahead are refused with "err -1 unknown".
+ */
+#include <string.h>
+
+#include "app_q.h"
+#include "hal.h"
+#include "param_keys.h"
+#include "q_to_f32.h"
+#include "telemetry.h"
+#include "text_out.h"
+
+#define TWO_PI 6.28318530717958647692
+#define DEFAULT_COUNTS_PER_REV 16384u
+#define DEFAULT_MAX_RATE_RADPS 100.0f
+#define DEFAULT_TRACKER_BANDWIDTH_RADPS 150.0
+#define DEFAULT_TORQUE_LIMIT_NM 5.0
+#define DEFAULT_FULL_SCALE_NM 5.0
+#define DEFAULT_LIMIT_RAD 1.4
+#define DEFAULT_HOLD_BANDWIDTH_RADPS 30.0
+#define DEFAULT_SYSCLK_HZ 120000000u
+#define HEALTH_TIMEOUT_PERIODS 4u
+#define BACKGROUND_BYTES 64u
+
+static int make_config(app_q_config *c)
+{
+    c->control_hz = APP_Q_CONTROL_HZ;
+    c->dt_s = 1.0 / (double)APP_Q_CONTROL_HZ;
+    c->counts_per_rev = DEFAULT_COUNTS_PER_REV;
+    c->torque_limit_Nm = DEFAULT_TORQUE_LIMIT_NM;
+    c->inertia_kgm2 = 0.0;
+    c->sysclk_hz = DEFAULT_SYSCLK_HZ;
+    c->period_us = (uint16_t)(1000000u / APP_Q_CONTROL_HZ);
+    const double counts_per_rad = (double)c->counts_per_rev / TWO_PI;
+    c->limit_min_counts = -(int32_t)(DEFAULT_LIMIT_RAD * counts_per_rad);
+    c->limit_max_counts = (int32_t)(DEFAULT_LIMIT_RAD * counts_per_rad);
+    c->max_step_counts = encoder_max_step(DEFAULT_MAX_RATE_RADPS, c->counts_per_rev, c->control_hz);
+    release_config_default(&c->release, c->control_hz);
+    const bool ok = model_q_scale_make(1.0 / counts_per_rad, 0, MODEL_Q_ANGLE_FRAC, &c->rad_per_count) &&
+                    servo_q_duty_scale_make(DEFAULT_FULL_SCALE_NM, &c->duty_per_Nm) == 0 &&
+                    tracker_q_gains_make(c->dt_s, DEFAULT_TRACKER_BANDWIDTH_RADPS, &c->tracker) == 0;
+    return ok ? 0 : MODEL_Q_ERANGE;
+}
+
+int app_q_init(app_q *a)
+{
+    memset(a, 0, sizeof *a);
+    int err = make_config(&a->cfg);
+    if (err == 0) {
+        err = model_preset(APP_Q_DEFAULT_PRESET, &a->staging);
+    }
+    if (err == 0) {
+        err = model_q_consts_make(&a->staging, a->cfg.dt_s, &a->consts[0]);
+    }
+    a->consts[1] = a->consts[0];
+    a->cfg.inertia_kgm2 = (double)a->staging.rig.I_w_kgm2;
+    if (err != 0) {
+        a->faults |= APP_Q_FAULT_PARAMS;
+    }
+    encoder_init_I(&a->enc, a->cfg.max_step_counts);
+    release_init_I(&a->release, &a->cfg.release);
+    tracker_q_init_I(&a->track, &a->cfg.tracker);
+    a->mode = SERVO_OFF;
+    a->decimation = 1u;
+    a->armed.mode = SERVO_OFF;
+    line_buffer_init(&a->rx);
+    a->main_seen_tick_cycles = hal_cycles_I();
+    return err;
+}
+
+static bool request_pending(const app_q *a)
+{
+    const uint32_t ack = a->ack_seq;
+    return ack != a->request_seq;
+}
+
+static void post(app_q *a, const app_q_request *r)
+{
+    const uint32_t saved = hal_critical_enter_I();
+    a->request = *r;
+    a->request_seq++;
+    hal_critical_exit_I(saved);
+}
+
+static void send(app_q *a, const text_out *t)
+{
+    uint8_t wire[TLM_WIRE_MAX];
+    const size_t n = tlm_encode_reply(a->reply_seq++, t->buf, t->len, wire);
+    const uint32_t saved = hal_critical_enter_I();
+    const size_t queued = hal_uart_write_I(wire, n);
+    hal_critical_exit_I(saved);
+    if (queued != n) {
+        a->main_reply_drops++;
+    }
+}
+
+static void reply(app_q *a, int code, const char *what, int32_t detail)
+{
+    text_out t;
+    text_init(&t);
+    if (code == CMD_OK) {
+        text_str(&t, "ok ");
+        text_str(&t, what);
+        a->main_cmd_ok++;
+    } else {
+        text_str(&t, "err ");
+        text_int(&t, code);
+        text_str(&t, " ");
+        text_str(&t, command_error_name(code));
+        text_str(&t, ": ");
+        text_str(&t, what);
+        if (detail != 0) {
+            text_str(&t, " ");
+            text_int(&t, detail);
+        }
+        a->main_cmd_errors++;
+    }
+    send(a, &t);
+}
+
+/* The tick-owned values main reports, copied in one critical section. */
+typedef struct {
+    app_q_counters counters;
+    uint32_t faults;
+    servo_mode mode;
+    bool shadow_active;
+    uint32_t slot;
+    uint32_t decimation;
+    q31_t phi_q28;
+    q31_t rate_q24;
+} snapshot;
+
+static void snapshot_take(const app_q *a, snapshot *s)
+{
+    const uint32_t saved = hal_critical_enter_I();
+    s->counters = a->counters;
+    s->faults = a->faults;
+    s->mode = a->mode;
+    s->shadow_active = a->shadow_active;
+    s->slot = a->active_slot;
+    s->decimation = a->decimation;
+    s->phi_q28 = a->track.phi_q28;
+    s->rate_q24 = a->track.rate_q24;
+    hal_critical_exit_I(saved);
+}
+
+static const char *mode_name(servo_mode m)
+{
+    return m == SERVO_OFF ? "off" : m == SERVO_HOLD ? "hold" : "?";
+}
+
+static void reply_status(app_q *a)
+{
+    snapshot s;
+    snapshot_take(a, &s);
+    text_out t;
+    text_init(&t);
+    text_str(&t, "ok status fixed=q31 mode=");
+    text_str(&t, mode_name(s.mode));
+    text_str(&t, " armed=");
+    text_str(&t, mode_name(a->armed.mode));
+    text_str(&t, " faults=");
+    text_hex(&t, s.faults);
+    text_field_uint(&t, "shadow", s.shadow_active ? 1u : 0u);
+    text_field_uint(&t, "slot", s.slot);
+    text_field_uint(&t, "hz", a->cfg.control_hz);
+    text_field_uint(&t, "decimate", s.decimation);
+    text_str(&t, " phi=");
+    text_hex(&t, q_to_f32_bits(s.phi_q28, MODEL_Q_ANGLE_FRAC));
+    text_str(&t, " rate=");
+    text_hex(&t, q_to_f32_bits(s.rate_q24, MODEL_Q_RATE_FRAC));
+    send(a, &t);
+    a->main_cmd_ok++;
+}
+
+static void reply_counters(app_q *a)
+{
+    snapshot s;
+    snapshot_take(a, &s);
+    const app_q_counters *c = &s.counters;
+    text_out t;
+    text_init(&t);
+    text_str(&t, "ok counters");
+    text_field_uint(&t, "ticks", c->ticks);
+    text_field_uint(&t, "sent", c->tlm_sent);
+    text_field_uint(&t, "dropped", c->tlm_dropped);
+    text_field_uint(&t, "jumps", c->enc_jumps);
+    text_field_uint(&t, "releases", c->releases);
+    text_field_uint(&t, "shadow_faults", c->shadow_faults);
+    text_field_uint(&t, "overruns", c->overruns);
+    text_field_uint(&t, "cycles_max", c->cycles_max);
+    text_field_uint(&t, "cmd_ok", a->main_cmd_ok);
+    text_field_uint(&t, "cmd_err", a->main_cmd_errors);
+    text_field_uint(&t, "rx_overflows", hal_uart_rx_overflows());
+    text_field_uint(&t, "reply_drops", a->main_reply_drops);
+    send(a, &t);
+    a->main_cmd_ok++;
+}
+
+/* Validate and convert the staging set into the inactive slot. */
+static void do_commit(app_q *a)
+{
+    snapshot s;
+    snapshot_take(a, &s);
+    if (s.mode != SERVO_OFF) {
+        reply(a, CMD_EBUSY, "commit: servo running", 0);
+        return;
+    }
+    const uint32_t slot = 1u - s.slot;
+    const int err = model_q_consts_make(&a->staging, a->cfg.dt_s, &a->consts[slot]);
+    if (err != MODEL_OK) {
+        reply(a, CMD_EPARAMS, "commit: model_q_consts_make", err);
+        return;
+    }
+    a->cfg.inertia_kgm2 = (double)a->staging.rig.I_w_kgm2;
+    const app_q_request r = {.kind = APP_Q_REQ_PARAMS, .slot = slot};
+    post(a, &r);
+    reply(a, CMD_OK, "commit", 0);
+}
+
+static void do_start(app_q *a)
+{
+    snapshot s;
+    snapshot_take(a, &s);
+    if (s.faults != 0u) {
+        reply(a, CMD_EFAULT, "start: fault latched, reset first", 0);
+        return;
+    }
+    app_q_request r = {.kind = APP_Q_REQ_SERVO, .mode = a->armed.mode};
+    if (r.mode == SERVO_HOLD) {
+        const double w = a->armed.bandwidth_radps > 0.0f ? (double)a->armed.bandwidth_radps
+                                                         : DEFAULT_HOLD_BANDWIDTH_RADPS;
+        if (servo_q_hold_make((double)a->armed.setpoint_rad, w, a->cfg.inertia_kgm2,
+                              a->cfg.torque_limit_Nm, &r.hold) != 0) {
+            reply(a, CMD_ERANGE, "start: hold gains outside their Q formats", 0);
+            return;
+        }
+    }
+    post(a, &r);
+    reply(a, CMD_OK, "start", 0);
+}
+
+static void execute(app_q *a, const command *c)
+{
+    switch (c->kind) {
+    case CMD_MODE:
+        if (c->servo.mode != SERVO_OFF && c->servo.mode != SERVO_HOLD) {
+            reply(a, CMD_EUNKNOWN, "mode: only off and hold on this image", 0);
+            return;
+        }
+        a->armed = c->servo;
+        reply(a, CMD_OK, "mode", 0);
+        return;
+    case CMD_START:
+        do_start(a);
+        return;
+    case CMD_STOP: {
+        const app_q_request r = {.kind = APP_Q_REQ_SERVO, .mode = SERVO_OFF};
+        post(a, &r);
+        reply(a, CMD_OK, "stop", 0);
+        return;
+    }
+    case CMD_RELEASE: {
+        const app_q_request r = {.kind = APP_Q_REQ_RELEASE};
+        post(a, &r);
+        reply(a, CMD_OK, "release", 0);
+        return;
+    }
+    case CMD_RESET: {
+        const app_q_request r = {.kind = APP_Q_REQ_RESET};
+        post(a, &r);
+        reply(a, CMD_OK, "reset", 0);
+        return;
+    }
+    case CMD_PRESET:
+        if (model_preset(c->name, &a->staging) != MODEL_OK) {
+            reply(a, CMD_EUNKNOWN, "preset: no such preset", 0);
+            return;
+        }
+        reply(a, CMD_OK, "preset", 0);
+        return;
+    case CMD_PARAM: {
+        const int err = param_key_set(&a->staging, c->name, c->name_len, c->value);
+        if (err == PARAM_KEY_EUNKNOWN) {
+            reply(a, CMD_EKEY, "param: no such key", 0);
+        } else if (err != PARAM_KEY_OK) {
+            reply(a, CMD_ERANGE, "param: value out of range", 0);
+        } else {
+            reply(a, CMD_OK, "param", 0);
+        }
+        return;
+    }
+    case CMD_COMMIT:
+        do_commit(a);
+        return;
+    case CMD_DECIMATE: {
+        const app_q_request r = {.kind = APP_Q_REQ_DECIMATE, .decimation = c->count};
+        post(a, &r);
+        reply(a, CMD_OK, "decimate", 0);
+        return;
+    }
+    case CMD_STATUS:
+        reply_status(a);
+        return;
+    case CMD_COUNTERS:
+        reply_counters(a);
+        return;
+    case CMD_LOOKAHEAD:
+    default:
+        reply(a, CMD_EUNKNOWN, "no look-ahead on this image", 0);
+        return;
+    }
+}
+
+static void handle_line(app_q *a, int status)
+{
+    if (status != CMD_OK) {
+        reply(a, status, "line rejected", 0);
+        return;
+    }
+    const command_limits lim = {.torque_limit_Nm = (float)a->cfg.torque_limit_Nm,
+                                .control_hz = (float)a->cfg.control_hz};
+    command c;
+    const int err = command_parse(a->rx.buf, a->rx.len, &lim, &c);
+    if (err != CMD_OK) {
+        reply(a, err, "command rejected", 0);
+        return;
+    }
+    execute(a, &c);
+}
+
+void app_q_background(app_q *a)
+{
+    const uint32_t tick = a->tick;
+    if (tick != a->main_seen_tick) {
+        a->main_seen_tick = tick;
+        a->main_seen_tick_cycles = hal_cycles_I();
+    }
+    for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
+        if (request_pending(a)) {
+            return;
+        }
+        uint8_t byte;
+        if (hal_uart_read(&byte, 1u) != 1u) {
+            return;
+        }
+        int status;
+        if (line_buffer_push(&a->rx, byte, &status)) {
+            handle_line(a, status);
+            line_buffer_clear(&a->rx);
+        }
+    }
+}
+
+bool app_q_healthy(const app_q *a)
+{
+    const uint32_t since = hal_cycles_I() - a->main_seen_tick_cycles;
+    const uint32_t timeout = a->cfg.sysclk_hz / a->cfg.control_hz * HEALTH_TIMEOUT_PERIODS;
+    return since < timeout;
+}

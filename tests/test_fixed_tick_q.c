@@ -1,0 +1,406 @@
+/*
+ * The control tick of the FPU-less image (firmware/fixed/app_q.c) through
+ * the fake HAL, on synthetic releases: the encoder fed from the float64
+ * model (the plant), quantised to the 16384-count encoder.
+ * - The tick's shadow prediction stays within 2 counts of the float64
+ *   model over 3 s from each preset's release angle, X_vb within 1e-3
+ *   (issue 7), and the detected release is dated within a tick.
+ * - The integrator choice: fixed RK4 and fixed Euler at 1 ms against the
+ *   converged solution (float64 RK4 at 0.1 ms).
+ * - Every telemetry frame decodes with the host decoder to the values the
+ *   tick had (positions fed, prediction, flags, sequence).
+ * - The hold law saturates; a fault latches the torque to zero; the
+ *   commands (status, preset/commit, mode hold/start, reset) work.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "fixed/app_q.h"
+#include "host/hal_fake.h"
+#include "harness.h"
+#include "telemetry.h"
+#include "test_fixed_reference.h"
+
+#define PI 3.14159265358979323846
+#define COUNTS_PER_RAD (16384.0 / (2.0 * PI))
+#define DT_S 1e-3
+#define REST_TICKS 300u
+#define RELEASE_STEPS 3000u
+#define REF_STEPS (RELEASE_STEPS + 200u)
+#define PHI_TOL (2.0 / COUNTS_PER_RAD)
+#define XVB_TOL 1e-3
+
+static app_q a;
+static double ref_phi[REF_STEPS], ref_xvb_r[REF_STEPS], ref_xvb_l[REF_STEPS];
+static int32_t fed[REST_TICKS + REF_STEPS];
+
+static int32_t counts_of(double phi)
+{
+    return (int32_t)lround(phi * COUNTS_PER_RAD);
+}
+
+static double from_q(q31_t x, int frac)
+{
+    return ldexp((double)x, -frac);
+}
+
+static void tick_at(int32_t counts)
+{
+    hal_fake_encoder_set_position(counts);
+    app_q_control_tick(&a);
+}
+
+static void fresh_app(const char *preset)
+{
+    hal_fake_reset();
+    CHECK_EQ_INT(app_q_init(&a), 0);
+    model_params p;
+    CHECK_EQ_INT(model_preset(preset, &p), MODEL_OK);
+    CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &a.consts[0]), MODEL_OK);
+}
+
+typedef struct {
+    double phi, xvb;    /* worst deviation of the shadow from float64 */
+    int32_t date_error; /* shadow steps minus ticks since the true release */
+    uint32_t ticks;     /* ticks run */
+    uint32_t compared;  /* shadow states compared */
+} release_run;
+
+/* Rest, then the plant's release at tick REST_TICKS; the shadow compared
+ * to the float64 model from its own start at every step it reaches. */
+static release_run run_release(const char *preset, double phi0_nominal)
+{
+    release_run r = {0.0, 0.0, 0, 0u, 0u};
+    fresh_app(preset);
+    const int32_t counts0 = counts_of(phi0_nominal);
+    const double phi0 = from_q(q_scale_apply(counts0, a.cfg.rad_per_count), MODEL_Q_ANGLE_FRAC);
+    const fixed_ref_case c = {.preset = preset};
+    CHECK_EQ_INT(fixed_ref_trajectory_f64(&c, DT_S, (int)MODEL_INTEGRATOR_RK4, phi0, REF_STEPS,
+                                          ref_phi, ref_xvb_r, ref_xvb_l),
+                 MODEL_OK);
+    for (uint32_t i = 0u; i < REST_TICKS + REF_STEPS; ++i) {
+        const int32_t pos = i <= REST_TICKS ? counts0 : counts_of(ref_phi[i - REST_TICKS - 1u]);
+        fed[i] = pos;
+        tick_at(pos);
+        r.ticks = i + 1u;
+        if (!a.shadow_active || a.shadow_owed != 0u) {
+            continue;
+        }
+        const uint32_t s = a.shadow.step;
+        if (s == 0u || s > RELEASE_STEPS) {
+            break;
+        }
+        const double dphi = fabs(from_q(a.shadow.x.phi_q28, MODEL_Q_ANGLE_FRAC) - ref_phi[s - 1u]);
+        const double dr = fabs(from_q(a.shadow.out.xvb_r_q27, MODEL_Q_X_FRAC) - ref_xvb_r[s - 1u]);
+        const double dl = fabs(from_q(a.shadow.out.xvb_l_q27, MODEL_Q_X_FRAC) - ref_xvb_l[s - 1u]);
+        r.phi = dphi > r.phi ? dphi : r.phi;
+        r.xvb = dr > r.xvb ? dr : r.xvb;
+        r.xvb = dl > r.xvb ? dl : r.xvb;
+        r.compared++;
+        r.date_error = (int32_t)s - (int32_t)(i - REST_TICKS);
+    }
+    printf("%-10s phi0 %+.2f: shadow vs float64 max |dphi| %.3f counts, |dX_vb| %.3g, "
+           "%u steps compared, release dated back %u steps, dating error %d\n",
+           preset, phi0_nominal, r.phi * COUNTS_PER_RAD, r.xvb, r.compared, a.release_lag,
+           r.date_error);
+    return r;
+}
+
+static const struct {
+    const char *preset;
+    double phi0;
+} releases[] = {
+    {"linear_ic1", -1.12}, {"poly5_ic1", -1.12}, {"linear_ic2", -0.89}, {"poly5_ic2", -0.89}};
+
+static void test_prediction_within_two_counts(void)
+{
+    for (unsigned i = 0u; i < sizeof releases / sizeof releases[0]; ++i) {
+        const release_run r = run_release(releases[i].preset, releases[i].phi0);
+        CHECK_EQ_INT(a.counters.releases, 1u);
+        CHECK(r.compared >= RELEASE_STEPS - 60u);
+        CHECK(r.phi <= PHI_TOL);
+        CHECK(r.xvb <= XVB_TOL);
+        CHECK(r.date_error >= -1 && r.date_error <= 1);
+        CHECK_EQ_INT(a.faults, 0u);
+        CHECK(!a.shadow_fault);
+    }
+}
+
+/* Why RK4: both fixed-point integrators at the tick's 1 ms against the
+ * converged solution. RK4 is inside 2 counts, Euler is not near it. */
+static model_q_state q;
+static double fine_phi[10u * RELEASE_STEPS], fine_xr[10u * RELEASE_STEPS], fine_xl[10u * RELEASE_STEPS];
+
+static double worst_vs_converged(model_integrator integrator)
+{
+    model_params p;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
+    CHECK_EQ_INT(model_q_init(&q, &p, DT_S, integrator, -1.12f), MODEL_OK);
+    double worst = 0.0;
+    for (uint32_t i = 0u; i < RELEASE_STEPS; ++i) {
+        model_q_step(&q, 0);
+        const double d = fabs(from_q(q.x.phi_q28, MODEL_Q_ANGLE_FRAC) - fine_phi[10u * i + 9u]);
+        worst = d > worst ? d : worst;
+    }
+    return worst;
+}
+
+static void test_integrator_choice(void)
+{
+    const fixed_ref_case c = {.preset = "poly5_ic1"};
+    CHECK_EQ_INT(fixed_ref_trajectory_f64(&c, DT_S / 10.0, (int)MODEL_INTEGRATOR_RK4,
+                                          (double)-1.12f, 10u * RELEASE_STEPS, fine_phi, fine_xr,
+                                          fine_xl),
+                 MODEL_OK);
+    const double rk4 = worst_vs_converged(MODEL_INTEGRATOR_RK4);
+    const double euler = worst_vs_converged(MODEL_INTEGRATOR_EULER);
+    printf("poly5_ic1 -1.12, 3 s at 1 ms against float64 RK4 at 0.1 ms: fixed RK4 %.3f counts, "
+           "fixed Euler %.0f counts (%.3f rad)\n",
+           rk4 * COUNTS_PER_RAD, euler * COUNTS_PER_RAD, euler);
+    CHECK(rk4 <= PHI_TOL);
+    CHECK(euler > 100.0 * PHI_TOL);
+}
+
+static float f32(q31_t v, int frac)
+{
+    return ldexpf((float)v, -frac);
+}
+
+static void test_telemetry_decodes(void)
+{
+    const release_run run = run_release("poly5_ic1", -1.12);
+    size_t len = 0u;
+    const uint8_t *wire = hal_fake_uart_tx(&len);
+    tlm_stream st;
+    tlm_stream_init(&st);
+    uint32_t records = 0u, bad = 0u, releases_seen = 0u, pos_wrong = 0u, phi_wrong = 0u,
+             pred_far = 0u, pred_checked = 0u;
+    for (size_t i = 0u; i < len; ++i) {
+        tlm_frame_kind kind;
+        tlm_record rec;
+        tlm_reply rep;
+        uint64_t start;
+        if (!tlm_stream_push(&st, wire[i], &kind, &rec, &rep, &start)) {
+            continue;
+        }
+        if (kind != TLM_FRAME_RECORD) {
+            bad++;
+            continue;
+        }
+        if (rec.seq != records || rec.tick != records) {
+            bad++;
+        }
+        if (rec.enc_position != fed[records]) {
+            pos_wrong++;
+        }
+        const q31_t phi_q28 = q_scale_apply(fed[records], a.cfg.rad_per_count);
+        if (rec.phi_meas != f32(phi_q28, MODEL_Q_ANGLE_FRAC)) {
+            phi_wrong++;
+        }
+        releases_seen += (rec.flags & TLM_FLAG_RELEASE) != 0u;
+        /* Caught up (the shadow's step equals the plant's, from the run's
+         * dating error 0 or +-1): the prediction near the plant. */
+        if ((rec.flags & TLM_FLAG_SHADOW_ACTIVE) != 0u && records > REST_TICKS + 60u &&
+            records < REST_TICKS + RELEASE_STEPS) {
+            pred_checked++;
+            const double plant = ref_phi[records - REST_TICKS - 1u];
+            /* one tick of dating error moves the wing by at most rate dt */
+            if (fabs((double)rec.phi_pred - plant) > PHI_TOL + 35.0 * DT_S) {
+                pred_far++;
+            }
+            if (fabs((double)rec.innovation - ((double)rec.phi_meas - (double)rec.phi_pred)) > 1e-6) {
+                pred_far++;
+            }
+        }
+        if (rec.torque_Nm != 0.0f || rec.servo_mode != 0u || rec.period_us != 1000u ||
+            rec.lookahead != 0.0f || (rec.flags & TLM_FLAG_FAULT) != 0u) {
+            bad++;
+        }
+        records++;
+    }
+    CHECK_EQ_INT(records, a.counters.tlm_sent);
+    CHECK_EQ_INT(records, run.ticks);
+    CHECK_EQ_INT(bad, 0u);
+    CHECK_EQ_INT(pos_wrong, 0u);
+    CHECK_EQ_INT(phi_wrong, 0u);
+    CHECK_EQ_INT(releases_seen, 1u);
+    CHECK(pred_checked > RELEASE_STEPS - 100u);
+    CHECK_EQ_INT(pred_far, 0u);
+}
+
+static void test_hold_law_saturates(void)
+{
+    servo_q_hold h;
+    CHECK_EQ_INT(servo_q_hold_make(0.2, 30.0, 0.0305, 5.0, &h), 0);
+    bool sat = false;
+    /* 0.01 rad off, at rest: -I w^2 e = -0.2745 N m, inside the limit */
+    q31_t u = servo_q_hold_torque_I(&h, Q_LIT(0.21, 28), 0, &sat);
+    CHECK_NEAR(from_q(u, 24), -0.0305 * 900.0 * 0.01, 1e-6);
+    CHECK(!sat);
+    /* moving at 1 rad/s: -2 I w = -1.83 N m more */
+    u = servo_q_hold_torque_I(&h, Q_LIT(0.2, 28), Q_LIT(1.0, 24), &sat);
+    CHECK_NEAR(from_q(u, 24), -2.0 * 0.0305 * 30.0, 1e-6);
+    /* 1 rad off: 27.45 N m requested, 5 allowed, both signs */
+    u = servo_q_hold_torque_I(&h, Q_LIT(1.2, 28), 0, &sat);
+    CHECK_EQ_INT(u, -Q_LIT(5.0, 24));
+    CHECK(sat);
+    u = servo_q_hold_torque_I(&h, Q_LIT(-0.8, 28), Q_LIT(-100.0, 24), &sat);
+    CHECK_EQ_INT(u, Q_LIT(5.0, 24));
+    CHECK(sat);
+    /* the extremes of both formats do not wrap */
+    u = servo_q_hold_torque_I(&h, INT32_MIN, INT32_MIN, &sat);
+    CHECK_EQ_INT(u, Q_LIT(5.0, 24));
+    q_scale duty;
+    CHECK_EQ_INT(servo_q_duty_scale_make(5.0, &duty), 0);
+    CHECK_EQ_INT(servo_q_duty_I(Q_LIT(5.0, 24), duty), HAL_SERVO_DUTY_MAX);
+    CHECK_EQ_INT(servo_q_duty_I(INT32_MIN, duty), -HAL_SERVO_DUTY_MAX);
+    CHECK_NEAR(servo_q_duty_I(Q_LIT(1.0, 24), duty), HAL_SERVO_DUTY_MAX / 5.0, 1.0);
+}
+
+/* Send a command line, let main handle it and the tick take the request. */
+static void send_line(const char *line)
+{
+    hal_fake_uart_inject_str(line);
+    app_q_background(&a);
+    tick_at(hal_fake_encoder_reads() > 0u ? a.enc.position : 0);
+}
+
+/* The text of the last reply frame sent. */
+static void last_reply(char *text, size_t cap)
+{
+    size_t len = 0u;
+    const uint8_t *wire = hal_fake_uart_tx(&len);
+    tlm_stream st;
+    tlm_stream_init(&st);
+    text[0] = '\0';
+    for (size_t i = 0u; i < len; ++i) {
+        tlm_frame_kind kind;
+        tlm_record rec;
+        tlm_reply rep;
+        uint64_t start;
+        if (tlm_stream_push(&st, wire[i], &kind, &rec, &rep, &start) && kind == TLM_FRAME_REPLY) {
+            const size_t n = rep.len < cap - 1u ? rep.len : cap - 1u;
+            memcpy(text, rep.text, n);
+            text[n] = '\0';
+        }
+    }
+}
+
+static void test_hold_runs_and_fault_latches_torque_zero(void)
+{
+    fresh_app("poly5_ic1");
+    char text[TLM_REPLY_TEXT_MAX + 1u];
+    for (uint32_t i = 0u; i < 10u; ++i) {
+        tick_at(0);
+    }
+    send_line("mode hold 0.1 30\n");
+    last_reply(text, sizeof text);
+    CHECK(strcmp(text, "ok mode") == 0);
+    send_line("start\n");
+    CHECK_EQ_INT(a.mode, SERVO_HOLD);
+    tick_at(0);
+    /* 0.1 rad below the setpoint: I w^2 0.1 = 2.745 N m, positive duty */
+    CHECK(hal_fake_servo_enabled());
+    CHECK_NEAR(hal_fake_servo_duty(), 2.745 / 5.0 * HAL_SERVO_DUTY_MAX, 0.01 * HAL_SERVO_DUTY_MAX);
+    /* beyond the mechanical limit (1.4 rad = 3650 counts) while running */
+    for (int32_t pos = 0; pos <= 3650; pos += 50) {
+        tick_at(pos);
+    }
+    CHECK_EQ_INT(a.faults, 0u);
+    CHECK(hal_fake_servo_enabled());
+    tick_at(3651);
+    CHECK_EQ_INT(a.faults, APP_Q_FAULT_LIMIT);
+    CHECK(!hal_fake_servo_enabled());
+    CHECK_EQ_INT(hal_fake_servo_duty(), 0);
+    CHECK_EQ_INT(a.mode, SERVO_OFF);
+    /* back inside: still latched; start refused */
+    for (int32_t pos = 3700; pos > 0; pos -= 100) {
+        tick_at(pos);
+    }
+    CHECK_EQ_INT(a.faults, APP_Q_FAULT_LIMIT);
+    send_line("start\n");
+    last_reply(text, sizeof text);
+    CHECK(strncmp(text, "err -10 ", 8) == 0);
+    CHECK(!hal_fake_servo_enabled());
+    send_line("status\n");
+    last_reply(text, sizeof text);
+    CHECK(strstr(text, "mode=off") != NULL && strstr(text, "faults=0x00000008") != NULL);
+    send_line("reset\n");
+    CHECK_EQ_INT(a.faults, 0u);
+    send_line("start\n");
+    CHECK_EQ_INT(a.mode, SERVO_HOLD);
+    CHECK(hal_fake_servo_enabled());
+}
+
+static void test_encoder_fault_latches(void)
+{
+    fresh_app("poly5_ic1");
+    tick_at(0);
+    send_line("mode hold 0 30\n");
+    send_line("start\n");
+    CHECK(hal_fake_servo_enabled());
+    /* jumps the wing cannot make, ENCODER_FAULT_RUN in a row */
+    for (uint32_t i = 0u; i < ENCODER_FAULT_RUN; ++i) {
+        tick_at((i % 2u == 0u) ? 5000 : -5000);
+    }
+    CHECK((a.faults & APP_Q_FAULT_ENCODER) != 0u);
+    CHECK(!hal_fake_servo_enabled());
+    CHECK_EQ_INT(a.mode, SERVO_OFF);
+}
+
+/* The constants that differ between presets. */
+static bool same_consts(const model_q_consts *x, const model_q_consts *y)
+{
+    bool same = x->delay_steps == y->delay_steps && x->order == y->order &&
+                x->cl_e0_q40 == y->cl_e0_q40 && x->cl_phi.mant == y->cl_phi.mant;
+    for (unsigned i = 0u; i < MODEL_MAX_ORDER; ++i) {
+        same = same && x->cl_power[i].mant == y->cl_power[i].mant &&
+               x->cl_power[i].shift == y->cl_power[i].shift;
+    }
+    return same;
+}
+
+static void test_preset_commit_and_release_command(void)
+{
+    fresh_app("poly5_ic1");
+    char text[TLM_REPLY_TEXT_MAX + 1u];
+    tick_at(-2920);
+    send_line("preset linear_ic2\n");
+    send_line("commit\n");
+    last_reply(text, sizeof text);
+    CHECK(strcmp(text, "ok commit") == 0);
+    CHECK_EQ_INT(a.active_slot, 1u);
+    model_params p;
+    model_q_consts k;
+    CHECK_EQ_INT(model_preset("linear_ic2", &p), MODEL_OK);
+    CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &k), MODEL_OK);
+    CHECK(same_consts(&a.consts[1], &k));
+    send_line("param T_s 1.5\n");
+    send_line("commit\n");
+    last_reply(text, sizeof text);
+    CHECK(strncmp(text, "err -8 ", 7) == 0);
+    CHECK_EQ_INT(a.active_slot, 1u);
+    send_line("release\n");
+    CHECK(a.shadow_active);
+    CHECK_EQ_INT(a.shadow.x.phi_q28, q_scale_apply(-2920, a.cfg.rad_per_count));
+    CHECK(same_consts(&a.shadow.k, &k));
+    send_line("mode chirp 1 1 2 1\n");
+    last_reply(text, sizeof text);
+    CHECK(strncmp(text, "err -1 ", 7) == 0);
+    send_line("lookahead 0.05\n");
+    last_reply(text, sizeof text);
+    CHECK(strncmp(text, "err -1 ", 7) == 0);
+}
+
+int main(void)
+{
+    RUN_TEST(test_prediction_within_two_counts);
+    RUN_TEST(test_integrator_choice);
+    RUN_TEST(test_telemetry_decodes);
+    RUN_TEST(test_hold_law_saturates);
+    RUN_TEST(test_hold_runs_and_fault_latches_torque_zero);
+    RUN_TEST(test_encoder_fault_latches);
+    RUN_TEST(test_preset_commit_and_release_command);
+    return harness_finish("test_fixed_tick_q");
+}
