@@ -7,7 +7,7 @@ test_fixed_qmath_SRCS := tests/test_fixed_qmath.c $(FIXED_QMATH_SRCS) tests/harn
 
 # The fixed-point model and the float code it shares (validation, presets,
 # and rmath for model_rig_default); the float64 model is the reference.
-FIXED_MODEL_SRCS := $(wildcard model/fixed/*.c) model/params.c model/rmath.c
+FIXED_MODEL_SRCS := $(FW_M3_MODEL_SRCS)
 
 TESTS += test_fixed_model
 test_fixed_model_SRCS := tests/test_fixed_model.c $(FIXED_MODEL_SRCS) tests/harness.c
@@ -19,12 +19,8 @@ test_fixed_model_F64_SRCS := $(MODEL_SRCS) tests/test_fixed_reference.c
 TESTS += test_q_to_f32
 test_q_to_f32_SRCS := tests/test_q_to_f32.c firmware/fixed/q_to_f32.c tests/harness.c
 
-FIXED_APP_SRCS := $(wildcard firmware/fixed/app_q*.c) firmware/fixed/tracker_q.c \
-    firmware/fixed/servo_q.c firmware/fixed/q_to_f32.c firmware/encoder.c firmware/release.c \
-    firmware/commands.c firmware/param_keys.c firmware/text_out.c firmware/telemetry.c \
-    firmware/cobs.c firmware/crc32.c
 TESTS += test_fixed_tick_q
-test_fixed_tick_q_SRCS := tests/test_fixed_tick_q.c $(FIXED_APP_SRCS) $(FIXED_MODEL_SRCS) \
+test_fixed_tick_q_SRCS := tests/test_fixed_tick_q.c $(FW_M3_APP_SRCS) $(FIXED_MODEL_SRCS) \
     hal/host/hal_fake.c tests/harness.c
 test_fixed_tick_q_F64_SRCS := $(MODEL_SRCS) tests/test_fixed_reference.c
 
@@ -69,5 +65,6 @@ bench-fixed: $(M3_ELF)
 	@out=$$(bench/fixed/run-qemu.sh $(M3_ELF)); status=$$?; \
 	    printf '%s\n' "$$out" | grep -v '^hash '; exit $$status
 
-TEST_EXTRA_DEPS += $(M3_ELF) $(FIXED_HASH_HOST)
+TEST_EXTRA_DEPS += $(M3_ELF) $(FIXED_HASH_HOST) $(FW_M3_ELF)
 TEST_EXTRA_RUNS += "env M3_ELF=$(M3_ELF) HASH_HOST=$(FIXED_HASH_HOST) tests/test_fixed_m3.sh"
+TEST_EXTRA_RUNS += "env FW_M3_ELF=$(FW_M3_ELF) M3_BENCH_ELF=$(M3_ELF) tests/test_fixed_m3_image.sh"

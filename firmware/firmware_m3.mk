@@ -1,0 +1,79 @@
+# The FPU-less board image, beside the M4F's (firmware/firmware.mk): an
+# STM32F205 (Cortex-M3, no FPU), the fixed-point application
+# (firmware/fixed/app_q.h) on the F4 drivers whose registers the F2 shares
+# (TIM, USART, GPIO, IWDG, NVIC) with the F2's own clock tree and
+# vector table (hal/stm32f2/) and memory map (linker/stm32f205.ld).
+#
+#   make firmware-m3   build/fw-m3/roll-m3.elf, .bin, .map: no heap, the
+#                      stack bound, and no soft-float routine reachable
+#                      from the control tick's interrupt (or the UART's)
+#   make size-m3       its flash and RAM
+#
+# Soft float (-mfloat-abi=soft) is linked for the main loop only: command
+# parsing and the parameter conversion at load.
+
+FW_M3_ARCH := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
+FW_M3_CFLAGS := -std=c11 $(WARN) -O2 -g $(FW_M3_ARCH) -ffp-contract=off -fno-math-errno \
+    -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -MMD -MP \
+    -DMODEL_Q_DELAY_CAPACITY=512u
+FW_M3_INCLUDES := -Imodel -Ihal -Ifirmware -Ihal/stm32f4
+FW_M3_LDSCRIPT := linker/stm32f205.ld
+FW_M3_LDFLAGS := $(FW_M3_ARCH) -T $(FW_M3_LDSCRIPT) -nostartfiles --specs=nano.specs -Wl,--gc-sections
+FW_M3_DIR := build/fw-m3
+FW_M3_ELF := $(FW_M3_DIR)/roll-m3.elf
+
+# The fixed-point model and the float code it shares (validation, presets);
+# the application; the chip.
+FW_M3_MODEL_SRCS := $(wildcard model/fixed/*.c) model/params.c model/rmath.c
+FW_M3_APP_SRCS := $(wildcard firmware/fixed/app_q*.c) firmware/fixed/tracker_q.c \
+    firmware/fixed/servo_q.c firmware/fixed/q_to_f32.c firmware/encoder.c firmware/release.c \
+    firmware/commands.c firmware/param_keys.c firmware/text_out.c firmware/telemetry.c \
+    firmware/cobs.c firmware/crc32.c
+FW_M3_BOARD_SRCS := hal/stm32f2/startup.c hal/stm32f2/clock.c firmware/fixed/main_m3.c \
+    $(addprefix hal/stm32f4/,board_pins.c critical.c encoder.c halt.c servo.c tick.c uart.c \
+    watchdog.c)
+FW_M3_SRCS := $(FW_M3_BOARD_SRCS) $(FW_M3_APP_SRCS) $(FW_M3_MODEL_SRCS)
+FW_M3_OBJS := $(patsubst %.c,$(FW_M3_DIR)/obj/%.o,$(FW_M3_SRCS))
+
+# The tick reaches the application through hal_tick's handler pointer: the
+# indirect branches of TIM5_IRQHandler go to control_tick (the other one,
+# to the weak board_tick_begin_I, is not taken on the board: undefined, 0).
+FW_M3_HANDLERS := TIM5_IRQHandler USART1_IRQHandler HardFault_Handler Default_Handler
+FW_M3_TICK_INDIRECT := TIM5_IRQHandler:control_tick
+
+$(FW_M3_DIR)/obj/%.o: %.c firmware/firmware_m3.mk
+	@mkdir -p $(@D)
+	$(FW_CC) $(FW_M3_CFLAGS) $(FW_M3_INCLUDES) -c $< -o $@
+
+$(FW_M3_ELF): $(FW_M3_OBJS) $(FW_M3_LDSCRIPT) tools/stack-depth.awk bench/fixed/softfloat-calls.sh
+	$(FW_CC) $(FW_M3_LDFLAGS) -Wl,-Map=$(@:.elf=.map) -o $@ $(FW_M3_OBJS) -lm
+	@if grep -Eq '$(FW_HEAP_SYMBOLS)' $(@:.elf=.map); then \
+	    echo "$(@:.elf=.map): the image links a heap (malloc/_sbrk):"; \
+	    grep -En '$(FW_HEAP_SYMBOLS)' $(@:.elf=.map) | head; rm -f $@; exit 1; fi
+	@limit=$$((0x$$(arm-none-eabi-nm $@ | awk '$$3 == "_stack_size" { print $$1 }'))); \
+	awk -f tools/stack-depth.awk -v limit="$$limit" -v thread=Reset_Handler \
+	    -v handlers="$(FW_M3_HANDLERS)" \
+	    -v indirect="TIM5_IRQHandler:firmware/fixed/main_m3.c:control_tick" \
+	    $(FW_M3_OBJS:.o=.ci) >$(@:.elf=.stack) || { cat $(@:.elf=.stack); rm -f $@; exit 1; }; \
+	tail -n 1 $(@:.elf=.stack)
+	@bench/fixed/softfloat-calls.sh -i $(FW_M3_TICK_INDIRECT) $@ TIM5_IRQHandler USART1_IRQHandler \
+	    >$(@:.elf=.softfloat) 2>&1 || { echo "$@: the interrupts reach soft float:"; \
+	    cat $(@:.elf=.softfloat); rm -f $@; exit 1; }; \
+	echo "$@: no soft-float routine reachable from TIM5_IRQHandler (the tick) or USART1_IRQHandler"
+
+$(FW_M3_DIR)/roll-m3.bin: $(FW_M3_ELF)
+	$(FW_OBJCOPY) -O binary $< $@
+
+.PHONY: firmware-m3 size-m3
+firmware-m3: $(FW_M3_ELF) $(FW_M3_DIR)/roll-m3.bin
+
+# Flash: vectors, code, constants, the .data image; RAM: .data, .bss and the
+# stack region, against the F205xG's 1 MB and 128 KB.
+size-m3: $(FW_M3_ELF)
+	$(FW_SIZE) $<
+	@$(FW_SIZE) -A $< | awk -v elf=$< ' \
+	    $$1 ~ /^\.(isr_vector|text|ARM\.exidx)$$/ { flash += $$2 } \
+	    $$1 == ".data" { flash += $$2; ram += $$2 } \
+	    $$1 == ".bss" { ram += $$2 } $$1 == ".stack" { stack = $$2; ram += $$2 } \
+	    END { printf "%s: flash %d of 1048576 bytes, RAM %d of 131072 bytes (stack %d)\n", \
+	        elf, flash, ram, stack }'

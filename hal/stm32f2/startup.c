@@ -1,0 +1,94 @@
+/*
+ * Reset and the vector table of the STM32F205 (RM0033 table 20: 16 system
+ * exceptions, then 81 device interrupts - the F405's list without its
+ * FPU interrupt). A Cortex-M3 has no FPU: nothing to enable (the M4F's
+ * firmware/startup.c grants CP10/CP11 first).
+ *
+ * The drivers of this image use two device interrupts, USART1 (37) and
+ * TIM5 (50); they and the system exceptions are weak aliases of
+ * Default_Handler that a driver overrides by defining the name. Every
+ * other device slot is Default_Handler itself: an interrupt nobody
+ * enabled, and a fault, leave the servo off and halt (hal_halt_I).
+ */
+#include <stdint.h>
+
+#include "hal_halt.h"
+#include "hal_servo.h"
+
+extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack;
+
+int main(void);
+void Reset_Handler(void);
+void Default_Handler(void);
+void HardFault_Handler(void);
+
+#define WEAK_HANDLER(name) void name(void) __attribute__((weak, alias("Default_Handler")))
+
+WEAK_HANDLER(NMI_Handler);
+WEAK_HANDLER(MemManage_Handler);
+WEAK_HANDLER(BusFault_Handler);
+WEAK_HANDLER(UsageFault_Handler);
+WEAK_HANDLER(SVC_Handler);
+WEAK_HANDLER(DebugMon_Handler);
+WEAK_HANDLER(PendSV_Handler);
+WEAK_HANDLER(SysTick_Handler);
+WEAK_HANDLER(USART1_IRQHandler);
+WEAK_HANDLER(TIM5_IRQHandler);
+
+typedef void (*vector)(void);
+
+#define DEVICE_IRQS 81
+#define VECTOR_COUNT (16 + DEVICE_IRQS)
+#define IRQ_USART1 37
+#define IRQ_TIM5 50
+
+/* A device slot nobody claims (GNU C's range designators fill them). */
+#define UNUSED_IRQ Default_Handler
+
+__attribute__((section(".isr_vector"), used)) static const vector vectors[VECTOR_COUNT] = {
+    [0] = (vector)(uintptr_t)&_estack,
+    [1] = Reset_Handler,
+    [2] = NMI_Handler,
+    [3] = HardFault_Handler,
+    [4] = MemManage_Handler,
+    [5] = BusFault_Handler,
+    [6] = UsageFault_Handler,
+    [11] = SVC_Handler,
+    [12] = DebugMon_Handler,
+    [14] = PendSV_Handler,
+    [15] = SysTick_Handler,
+    [16 ... 16 + IRQ_USART1 - 1] = UNUSED_IRQ,
+    [16 + IRQ_USART1] = USART1_IRQHandler,
+    [16 + IRQ_USART1 + 1 ... 16 + IRQ_TIM5 - 1] = UNUSED_IRQ,
+    [16 + IRQ_TIM5] = TIM5_IRQHandler,
+    [16 + IRQ_TIM5 + 1 ... 16 + DEVICE_IRQS - 1] = UNUSED_IRQ,
+};
+_Static_assert(sizeof vectors == 4u * (16u + 81u), "STM32F205 has 81 device interrupts");
+
+__attribute__((noreturn)) void Reset_Handler(void)
+{
+    const uint32_t *src = &_sidata;
+    /* The linker symbols bound one region each: comparing them is the point. */
+    /* cppcheck-suppress comparePointers */
+    for (uint32_t *dst = &_sdata; dst < &_edata;) {
+        *dst++ = *src++;
+    }
+    /* cppcheck-suppress comparePointers */
+    for (uint32_t *dst = &_sbss; dst < &_ebss;) {
+        *dst++ = 0;
+    }
+    (void)main();
+    hal_halt_I(HAL_HALT_RETURNED);
+}
+
+void HardFault_Handler(void)
+{
+    hal_servo_off_I();
+    hal_halt_I(HAL_HALT_FAULT);
+}
+
+void Default_Handler(void)
+{
+    hal_servo_off_I();
+    hal_halt_I(HAL_HALT_UNEXPECTED_IRQ);
+}

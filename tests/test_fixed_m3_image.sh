@@ -1,0 +1,61 @@
+#!/bin/sh
+# The FPU-less board image (firmware/firmware_m3.mk, build/fw-m3/roll-m3.elf):
+# - no soft-float routine reachable from the control tick's interrupt
+#   (TIM5_IRQHandler, its handler pointer resolved to control_tick) or the
+#   UART's, by bench/fixed/softfloat-calls.sh on the linked image;
+# - the analysis can fail: it refuses the unresolved indirect call, and it
+#   finds soft float, with the path, where it is (the main loop's command
+#   handling and parameter conversion; a tick handler pointed at the
+#   parameter conversion; the float model's model_step on the M3);
+# - the image is built for a core without FPU and links no heap.
+# Needs FW_M3_ELF and M3_BENCH_ELF (firmware/firmware_m3.mk, tests/fixed.mk).
+passed=0
+failed=0
+check() { # name, status (0: pass)
+    if [ "$2" -eq 0 ]; then
+        passed=$((passed + 1))
+    else
+        failed=$((failed + 1))
+        echo "FAIL $1"
+    fi
+}
+walk() { bench/fixed/softfloat-calls.sh "$@" 2>/dev/null; }
+
+found=$(walk -i TIM5_IRQHandler:control_tick "$FW_M3_ELF" TIM5_IRQHandler USART1_IRQHandler)
+status=$?
+[ -n "$found" ] && printf '%s\n' "$found"
+check "no soft-float routine reachable from the tick and UART interrupts" "$status"
+
+walk -i TIM5_IRQHandler:control_tick "$FW_M3_ELF" app_q_control_tick >/dev/null
+check "none from app_q_control_tick itself" $?
+
+out=$(walk "$FW_M3_ELF" TIM5_IRQHandler)
+[ $? -eq 2 ] && printf '%s\n' "$out" | grep -q '^indirect branch in TIM5_IRQHandler'
+check "an unresolved indirect call makes the walk refuse (status 2)" $?
+
+out=$(walk "$FW_M3_ELF" app_q_background)
+[ $? -eq 1 ] && printf '%s\n' "$out" | grep -Eq '^__aeabi_[a-z0-9]+: app_q_background -> .*__aeabi_'
+check "soft float found from the main loop's commands, with its path" $?
+
+out=$(walk -i TIM5_IRQHandler:app_q_init "$FW_M3_ELF" TIM5_IRQHandler)
+[ $? -eq 1 ] &&
+    printf '%s\n' "$out" | grep -Eq '^__aeabi_[a-z0-9]+: TIM5_IRQHandler -> app_q_init -> '
+check "a tick handler that converted parameters would fail, listing the path" $?
+
+out=$(walk "$M3_BENCH_ELF" model_step)
+[ $? -eq 1 ] && printf '%s\n' "$out" | grep -q '^__aeabi_fmul: model_step'
+check "the float32 model_step on the M3 reaches __aeabi_fmul" $?
+
+attrs=$(arm-none-eabi-readelf -A "$FW_M3_ELF")
+printf '%s\n' "$attrs" | grep -q 'Tag_CPU_arch: v7$' &&
+    printf '%s\n' "$attrs" | grep -q 'Tag_CPU_arch_profile: Microcontroller' &&
+    ! printf '%s\n' "$attrs" | grep -q 'Tag_FP_arch' &&
+    ! printf '%s\n' "$attrs" | grep -q 'Tag_ABI_VFP_args'
+check "built for ARMv7-M (the M3, not the M4F's v7E-M) without FPU or VFP ABI" $?
+
+map=${FW_M3_ELF%.elf}.map
+[ -f "$map" ] && ! grep -Eq '(^|[^A-Za-z0-9_])(_sbrk|malloc|free)([^A-Za-z0-9_]|$)' "$map"
+check "the map links no heap" $?
+
+echo "test_fixed_m3_image: $passed/$((passed + failed)) tests ok"
+[ "$failed" -eq 0 ]
