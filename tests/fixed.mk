@@ -48,23 +48,39 @@ M3_OBJS := $(patsubst %.c,$(M3_DIR)/obj/%.o,$(M3_SRCS))
 
 $(M3_DIR)/obj/%.o: %.c
 	@mkdir -p $(@D)
-	$(M3_CC) $(M3_CFLAGS) $(INCLUDES) -Ihal/replay -MMD -MP -c $< -o $@
+	$(M3_CC) $(M3_CFLAGS) $(INCLUDES) -Ihal/replay -Ihal/stm32f4 -Ibench/board -MMD -MP -c $< -o $@
 
 $(M3_ELF): $(M3_OBJS) bench/fixed/link.ld
 	$(M3_CC) $(M3_CFLAGS) -nostartfiles -T bench/fixed/link.ld -Wl,--gc-sections \
 	    -Wl,-Map=$(M3_DIR)/bench_fixed.map -o $@ $(M3_OBJS) -lm -lc -lgcc
 
+# The FPU-less image's control tick (firmware/fixed/app_q.c) on the same
+# emulated M3, counted over a release as bench/board/bench_fw.c counts the
+# M4F's float tick (its HAL and counter reused, the board's UART driver).
+M3_TICK_ELF := $(M3_DIR)/bench_tick_m3.elf
+M3_TICK_SRCS := bench/fixed/startup.c hal/replay/semihost.c bench/fixed/bench_tick_m3.c \
+    bench/board/counter.c bench/board/fw_hal_bench.c hal/stm32f4/uart.c hal/stm32f4/critical.c \
+    $(FW_M3_APP_SRCS) $(FIXED_MODEL_SRCS)
+M3_TICK_OBJS := $(patsubst %.c,$(M3_DIR)/obj/%.o,$(M3_TICK_SRCS))
+
+$(M3_TICK_ELF): $(M3_TICK_OBJS) bench/fixed/link.ld
+	$(M3_CC) $(M3_CFLAGS) -nostartfiles -T bench/fixed/link.ld -Wl,--gc-sections \
+	    -Wl,-Map=$(M3_DIR)/bench_tick_m3.map -o $@ $(M3_TICK_OBJS) -lm -lc -lgcc
+
 .PHONY: m3-fixed check-fixed-softfloat bench-fixed
-m3-fixed: $(M3_ELF)
+m3-fixed: $(M3_ELF) $(M3_TICK_ELF)
 
 check-fixed-softfloat: $(M3_ELF)
 	bench/fixed/softfloat-calls.sh $(M3_ELF) model_q_step
 
-# Instructions per fixed-point step on the M3 (and float32 soft-float).
-bench-fixed: $(M3_ELF)
+# Instructions per fixed-point step on the M3 (and float32 soft-float),
+# then the M3's fixed-point control tick beside the M4F's float32 one.
+bench-fixed: $(M3_ELF) $(M3_TICK_ELF) $(BENCH_FW_ELF)
 	@out=$$(bench/fixed/run-qemu.sh $(M3_ELF)); status=$$?; \
-	    printf '%s\n' "$$out" | grep -v '^hash '; exit $$status
+	    printf '%s\n' "$$out" | grep -v '^hash '; [ $$status -eq 0 ] || exit $$status
+	@bench/fixed/compare-ticks.sh $(M3_TICK_ELF) $(BENCH_FW_ELF)
 
-TEST_EXTRA_DEPS += $(M3_ELF) $(FIXED_HASH_HOST) $(FW_M3_ELF)
+TEST_EXTRA_DEPS += $(M3_ELF) $(FIXED_HASH_HOST) $(FW_M3_ELF) $(M3_TICK_ELF)
 TEST_EXTRA_RUNS += "env M3_ELF=$(M3_ELF) HASH_HOST=$(FIXED_HASH_HOST) tests/test_fixed_m3.sh"
-TEST_EXTRA_RUNS += "env FW_M3_ELF=$(FW_M3_ELF) M3_BENCH_ELF=$(M3_ELF) tests/test_fixed_m3_image.sh"
+TEST_EXTRA_RUNS += "env FW_M3_ELF=$(FW_M3_ELF) M3_BENCH_ELF=$(M3_ELF) M3_TICK_ELF=$(M3_TICK_ELF) \
+    tests/test_fixed_m3_image.sh"

@@ -7,8 +7,10 @@
 #   finds soft float, with the path, where it is (the main loop's command
 #   handling and parameter conversion; a tick handler pointed at the
 #   parameter conversion; the float model's model_step on the M3);
-# - the image is built for a core without FPU and links no heap.
-# Needs FW_M3_ELF and M3_BENCH_ELF (firmware/firmware_m3.mk, tests/fixed.mk).
+# - the image is built for a core without FPU and links no heap;
+# - the tick runs a release on the emulated M3 (the bench image).
+# Needs FW_M3_ELF, M3_BENCH_ELF, M3_TICK_ELF (firmware/firmware_m3.mk,
+# tests/fixed.mk).
 passed=0
 failed=0
 check() { # name, status (0: pass)
@@ -56,6 +58,15 @@ check "built for ARMv7-M (the M3, not the M4F's v7E-M) without FPU or VFP ABI" $
 map=${FW_M3_ELF%.elf}.map
 [ -f "$map" ] && ! grep -Eq '(^|[^A-Za-z0-9_])(_sbrk|malloc|free)([^A-Za-z0-9_]|$)' "$map"
 check "the map links no heap" $?
+
+# The tick itself on the emulated M3 (bench/fixed/bench_tick_m3.c): a
+# release detected, no fault, every frame sent, the instructions reported.
+tick_out=$(bench/fixed/run-qemu.sh "$M3_TICK_ELF")
+check "the fixed-point tick runs a release under QEMU netduino2" $?
+printf '%s\n' "$tick_out" | grep -q '^m3: releases detected 1, .* frames sent 3500, faults 0x00000000$'
+check "one release detected, 3500 frames, no fault" $?
+printf '%s\n' "$tick_out" | grep -q '^m3: fixed-point control tick during the release, max insns [0-9]'
+check "the tick's instructions reported" $?
 
 echo "test_fixed_m3_image: $passed/$((passed + failed)) tests ok"
 [ "$failed" -eq 0 ]
