@@ -84,8 +84,10 @@ static void test_sweep(void)
         x ^= x << 13;
         x ^= x >> 17;
         x ^= x << 5;
-        /* Spread the magnitudes: shift by 0..31 so that small values occur. */
-        const int32_t v = (int32_t)x >> (i % 32u);
+        /* Spread the magnitudes: shift by 0..31 so that small values
+         * occur; the low bit picks the sign. */
+        const int32_t magnitude = (int32_t)((x >> 1) >> (i % 32u));
+        const int32_t v = (x & 1u) != 0u ? -magnitude : magnitude;
         expect_same(v, fracs[i % FRAC_COUNT]);
     }
     CHECK_EQ_INT(mismatches, 0u);

@@ -117,11 +117,11 @@ static void advance_shadow(app_q *a, bool started_now)
         return;
     }
     uint32_t due = a->shadow_owed + (started_now ? 0u : 1u);
-    const uint32_t steps = due < SHADOW_STEPS_PER_TICK_MAX ? due : SHADOW_STEPS_PER_TICK_MAX;
-    for (uint32_t i = 0u; i < steps; ++i) {
+    for (uint32_t taken = 0u; due > 0u && taken < SHADOW_STEPS_PER_TICK_MAX; ++taken) {
         model_q_step(&a->shadow, a->torque_prev_q24);
+        --due;
     }
-    a->shadow_owed = due - steps;
+    a->shadow_owed = due;
     if ((a->shadow.out.flags & MODEL_Q_FLAG_SATURATED) != 0u) {
         a->shadow_active = false;
         a->shadow_fault = true;
