@@ -81,6 +81,5 @@ bench-fixed: $(M3_ELF) $(M3_TICK_ELF) $(BENCH_FW_ELF)
 	@bench/fixed/compare-ticks.sh $(M3_TICK_ELF) $(BENCH_FW_ELF)
 
 TEST_EXTRA_DEPS += $(M3_ELF) $(FIXED_HASH_HOST) $(FW_M3_ELF) $(M3_TICK_ELF)
-TEST_EXTRA_RUNS += "env M3_ELF=$(M3_ELF) HASH_HOST=$(FIXED_HASH_HOST) tests/test_fixed_m3.sh"
-TEST_EXTRA_RUNS += "env FW_M3_ELF=$(FW_M3_ELF) M3_BENCH_ELF=$(M3_ELF) M3_TICK_ELF=$(M3_TICK_ELF) \
-    tests/test_fixed_m3_image.sh"
+TEST_EXTRA_RUNS += "env M3_ELF=$(M3_ELF) HASH_HOST=$(FIXED_HASH_HOST) FW_M3_ELF=$(FW_M3_ELF) \
+    M3_TICK_ELF=$(M3_TICK_ELF) tests/test_fixed_m3.sh"

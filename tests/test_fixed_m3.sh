@@ -7,7 +7,16 @@
 # - the image runs under QEMU, and its release hashes (every state of
 #   every step of every preset, both integrators) equal the host's: the
 #   fixed-point model gives the same bits on the board and on the host.
-# Needs M3_ELF and HASH_HOST (tests/fixed.mk).
+# The FPU-less board image (firmware/firmware_m3.mk, build/fw-m3/roll-m3.elf):
+# - no soft-float routine reachable from the control tick's interrupt
+#   (TIM5_IRQHandler, its handler pointer resolved to control_tick) or the
+#   UART's, by the same analysis on the linked image;
+# - the analysis can fail: it refuses the unresolved indirect call, and it
+#   finds soft float, with the path, where it is (the main loop's command
+#   handling; a tick handler pointed at the parameter conversion);
+# - the image is built for a core without FPU and links no heap;
+# - the tick runs a release on the emulated M3 (bench/fixed/bench_tick_m3.c).
+# Needs M3_ELF, HASH_HOST, FW_M3_ELF and M3_TICK_ELF (tests/fixed.mk).
 passed=0
 failed=0
 check() { # name, status (0: pass)
@@ -18,18 +27,17 @@ check() { # name, status (0: pass)
         echo "FAIL $1"
     fi
 }
-calls() { # root: prints the soft-float functions, returns the script's status
-    bench/fixed/softfloat-calls.sh "$M3_ELF" "$1" 2>/dev/null
-}
+# The soft-float functions reachable, with their paths; the script's status.
+walk() { bench/fixed/softfloat-calls.sh "$@" 2>/dev/null; }
 
 for root in model_q_step model_q_evaluate; do
-    found=$(calls $root)
+    found=$(walk "$M3_ELF" $root)
     status=$?
     [ -n "$found" ] && printf '%s reaches:\n%s\n' "$root" "$found"
     check "no soft-float call reachable from $root" "$status"
 done
 for root in model_q_init model_step; do
-    calls $root >/dev/null
+    walk "$M3_ELF" $root >/dev/null
     [ $? -eq 1 ]
     check "soft-float calls seen from $root" $?
 done
@@ -44,6 +52,51 @@ host_hashes=$("$HASH_HOST")
 status=$?
 [ $status -ne 0 ] && printf 'board:\n%s\nhost:\n%s\n' "$board_hashes" "$host_hashes"
 check "release hashes equal on the M3 and on the host" $status
+
+found=$(walk -i TIM5_IRQHandler:control_tick "$FW_M3_ELF" TIM5_IRQHandler USART1_IRQHandler)
+status=$?
+[ -n "$found" ] && printf '%s\n' "$found"
+check "no soft-float routine reachable from the tick and UART interrupts" "$status"
+
+walk -i TIM5_IRQHandler:control_tick "$FW_M3_ELF" app_q_control_tick >/dev/null
+check "none from app_q_control_tick itself" $?
+
+out=$(walk "$FW_M3_ELF" TIM5_IRQHandler)
+[ $? -eq 2 ] && printf '%s\n' "$out" | grep -q '^indirect branch in TIM5_IRQHandler'
+check "an unresolved indirect call makes the walk refuse (status 2)" $?
+
+out=$(walk "$FW_M3_ELF" app_q_background)
+[ $? -eq 1 ] && printf '%s\n' "$out" | grep -Eq '^__aeabi_[a-z0-9]+: app_q_background -> .*__aeabi_'
+check "soft float found from the main loop's commands, with its path" $?
+
+out=$(walk -i TIM5_IRQHandler:app_q_init "$FW_M3_ELF" TIM5_IRQHandler)
+[ $? -eq 1 ] &&
+    printf '%s\n' "$out" | grep -Eq '^__aeabi_[a-z0-9]+: TIM5_IRQHandler -> app_q_init -> '
+check "a tick handler that converted parameters would fail, listing the path" $?
+
+out=$(walk "$M3_ELF" model_step)
+[ $? -eq 1 ] && printf '%s\n' "$out" | grep -q '^__aeabi_fmul: model_step'
+check "the path is listed: model_step -> __aeabi_fmul" $?
+
+attrs=$(arm-none-eabi-readelf -A "$FW_M3_ELF")
+printf '%s\n' "$attrs" | grep -q 'Tag_CPU_arch: v7$' &&
+    printf '%s\n' "$attrs" | grep -q 'Tag_CPU_arch_profile: Microcontroller' &&
+    ! printf '%s\n' "$attrs" | grep -q 'Tag_FP_arch' &&
+    ! printf '%s\n' "$attrs" | grep -q 'Tag_ABI_VFP_args'
+check "built for ARMv7-M (the M3, not the M4F's v7E-M) without FPU or VFP ABI" $?
+
+map=${FW_M3_ELF%.elf}.map
+[ -f "$map" ] && ! grep -Eq '(^|[^A-Za-z0-9_])(_sbrk|malloc|free)([^A-Za-z0-9_]|$)' "$map"
+check "the map links no heap" $?
+
+# The tick itself on the emulated M3 (bench/fixed/bench_tick_m3.c): a
+# release detected, no fault, every frame sent, the instructions reported.
+tick_out=$(bench/fixed/run-qemu.sh "$M3_TICK_ELF")
+check "the fixed-point tick runs a release under QEMU netduino2" $?
+printf '%s\n' "$tick_out" | grep -q '^m3: releases detected 1, .* frames sent 3500, faults 0x00000000$'
+check "one release detected, 3500 frames, no fault" $?
+printf '%s\n' "$tick_out" | grep -q '^m3: fixed-point control tick during the release, max insns [0-9]'
+check "the tick's instructions reported" $?
 
 echo "test_fixed_m3: $passed/$((passed + failed)) tests ok"
 [ "$failed" -eq 0 ]

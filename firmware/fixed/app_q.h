@@ -6,7 +6,7 @@
  * command parser and line buffer (fw_commands.h), the reply text
  * (text_out.h) and the telemetry wire format (telemetry.h).
  *
- * One tick (app_q_control_tick, integer only; tests/test_fixed_m3_image.sh
+ * One tick (app_q_control_tick, integer only; tests/test_fixed_m3.sh
  * proves no soft-float routine is reachable from the tick interrupt):
  *   main's request -> encoder -> release detection -> angle, rate tracker
  *   (tracker_q.h) -> shadow model after a release (model_q_step, RK4) ->
