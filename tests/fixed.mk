@@ -70,8 +70,9 @@ $(M3_TICK_ELF): $(M3_TICK_OBJS) bench/fixed/link.ld
 .PHONY: m3-fixed check-fixed-softfloat bench-fixed
 m3-fixed: $(M3_ELF) $(M3_TICK_ELF)
 
-check-fixed-softfloat: $(M3_ELF)
+check-fixed-softfloat: $(M3_ELF) $(FW_M3_ELF)
 	bench/fixed/softfloat-calls.sh $(M3_ELF) model_q_step
+	bench/fixed/softfloat-calls.sh -i $(FW_M3_TICK_INDIRECT) $(FW_M3_ELF) TIM5_IRQHandler USART1_IRQHandler
 
 # Instructions per fixed-point step on the M3 (and float32 soft-float),
 # then the M3's fixed-point control tick beside the M4F's float32 one.

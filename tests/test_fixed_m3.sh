@@ -98,5 +98,23 @@ check "one release detected, 3500 frames, no fault" $?
 printf '%s\n' "$tick_out" | grep -q '^m3: fixed-point control tick during the release, max insns [0-9]'
 check "the tick's instructions reported" $?
 
+# The board image itself on QEMU netduino2 (the F205), never meant to exit:
+# it boots on HSI, ticks and streams telemetry the host decoder accepts.
+# QEMU's TIM3 free-runs instead of decoding quadrature, so the readings
+# jump: the encoder fault latches (flag 64), servo off (mode 0).
+work=$(mktemp -d "${TMPDIR:-/tmp}/test_fixed_m3.XXXXXX") || exit 1
+trap 'rm -rf "$work"' EXIT INT TERM
+timeout 5 qemu-system-arm -M netduino2 -nographic -monitor none -icount shift=0,align=off,sleep=off \
+    -serial "file:$work/m3.bin" -kernel "$FW_M3_ELF" >"$work/console" 2>&1
+status=$?
+"${ROLLSIM:-build/host/rollsim}" decode "$work/m3.bin" --out "$work/m3.csv" >"$work/decode.txt" 2>&1
+frames=$(grep -v '^#' "$work/m3.csv" 2>/dev/null | sed 1d | wc -l)
+last=$(tail -n 1 "$work/m3.csv" 2>/dev/null)
+flags=${last##*,}
+[ $status -eq 124 ] && [ "$frames" -ge 50 ] &&
+    grep -q '0 dropped, 0 duplicated, 0 CRC failures' "$work/decode.txt" &&
+    [ $((flags & 64)) -ne 0 ] && [ "$(echo "$last" | cut -d, -f6)" = 0 ]
+check "roll-m3.elf boots on netduino2 and streams $frames valid frames; the encoder fault latches" $?
+
 echo "test_fixed_m3: $passed/$((passed + failed)) tests ok"
 [ "$failed" -eq 0 ]

@@ -27,7 +27,9 @@
  * in any tick, a bounded tick), at most APP_Q_MAX_CATCH_UP.
  *
  * Telemetry: the 72-byte record of telemetry.h, its floats made from the
- * Q values by q_to_f32 (integer only). Fields: phi_meas, rate = the
+ * Q values by q_to_f32 (integer only); angles are Q3.28, so phi_meas
+ * saturates at +-8 rad where the encoder goes on to +-2 turns (the limits
+ * are checked in counts, unsaturated). Fields: phi_meas, rate = the
  * tracker's; x1, x2, phi_pred, xvb_r, xvb_l, cl = the shadow's (0 while
  * idle); innovation = phi_meas - phi_pred; lookahead, lookahead_err = 0
  * (no look-ahead on the M3: TLM_FLAG_LOOKAHEAD_ERR never set).
