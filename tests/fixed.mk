@@ -1,4 +1,6 @@
-# The fixed-point model (model/fixed/) for cores without an FPU: host tests.
+# The fixed-point model (model/fixed/) and the FPU-less image's application
+# (firmware/fixed/, built by firmware/firmware_m3.mk) for cores without an
+# FPU: host tests, the Cortex-M3 bench images, make bench-fixed.
 # (tests/harness.c spelled out: this fragment is read before model.mk.)
 FIXED_QMATH_SRCS := model/fixed/qmath.c
 
@@ -76,10 +78,12 @@ check-fixed-softfloat: $(M3_ELF) $(FW_M3_ELF)
 
 # Instructions per fixed-point step on the M3 (and float32 soft-float),
 # then the M3's fixed-point control tick beside the M4F's float32 one.
-bench-fixed: $(M3_ELF) $(M3_TICK_ELF) $(BENCH_FW_ELF)
+bench-fixed: $(M3_ELF) $(M3_TICK_ELF) $(BENCH_FW_ELF) $(FW_M3_ELF)
 	@out=$$(bench/fixed/run-qemu.sh $(M3_ELF)); status=$$?; \
 	    printf '%s\n' "$$out" | grep -v '^hash '; [ $$status -eq 0 ] || exit $$status
 	@bench/fixed/compare-ticks.sh $(M3_TICK_ELF) $(BENCH_FW_ELF)
+	@echo "memory: FPU-less board image (make size-m3):"
+	@$(MAKE) --no-print-directory size-m3 | tail -n 1
 
 TEST_EXTRA_DEPS += $(M3_ELF) $(FIXED_HASH_HOST) $(FW_M3_ELF) $(M3_TICK_ELF)
 TEST_EXTRA_RUNS += "env M3_ELF=$(M3_ELF) HASH_HOST=$(FIXED_HASH_HOST) FW_M3_ELF=$(FW_M3_ELF) \
