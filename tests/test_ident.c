@@ -92,6 +92,42 @@ static void test_eqerr_poly5_ic1(void) { check_preset("poly5_ic1", 0.10); }
 static void test_eqerr_poly5_ic2(void) { check_preset("poly5_ic2", 0.10); }
 static void test_eqerr_linear_ic1(void) { check_preset("linear_ic1", 0.01); }
 
+/*
+ * The unsteady state by recursion equals the trapezoidal convolution it
+ * replaces, sum_{j=1..k-1} sin(pi j / k) phidot[i - j] dt l_ref, evaluated
+ * here term by term, on a roll-rate trace with a release step, an
+ * oscillation and decay; from the shortest window to one longer than the
+ * run. Rounding grows like n ulp: 1e-12 of the largest |x1| is ~100 times
+ * the observed error, and a wrong sign, rotation or window index gives an
+ * error of the order of x1 itself.
+ */
+static void test_unsteady_recursion_equals_convolution(void)
+{
+    enum { N = 3001 };
+    static double rate[N], x1[N];
+    const double dt_l_ref = DT * 0.0031823115;
+    for (size_t i = 0; i < N; ++i) {
+        const double t = (double)i * DT;
+        rate[i] = 4.0 * exp(-0.9 * t) * cos(2.0 * PI * 1.3 * t) + 0.3 * sin(2.0 * PI * 9.0 * t);
+    }
+    const size_t windows[] = {0u, 1u, 2u, 3u, 50u, 110u, 200u, N + 40u};
+    for (size_t w = 0; w < sizeof windows / sizeof windows[0]; ++w) {
+        const size_t k = windows[w];
+        eqerr_unsteady_state(rate, N, dt_l_ref, k, x1);
+        double worst = 0.0, largest = 0.0;
+        for (size_t i = 0; i < N; ++i) {
+            double direct = 0.0;
+            for (size_t j = 1; j < k && j <= i; ++j) {
+                direct += dt_l_ref * sin(PI * (double)j / (double)k) * rate[i - j];
+            }
+            worst = fmax(worst, fabs(x1[i] - direct));
+            largest = fmax(largest, fabs(direct));
+        }
+        CHECK(worst <= 1e-12 * largest || (k < 2u && worst == 0.0));
+        CHECK(k < 2u || largest > dt_l_ref);
+    }
+}
+
 /* The identification simulates at the 1 ms log step: RK4 there must stay
  * within one encoder count of the 0.1 ms truth over the whole release. */
 static void test_identification_step_within_one_count(void)
@@ -278,6 +314,7 @@ static void test_explained_share(void)
 
 int main(void)
 {
+    RUN_TEST(test_unsteady_recursion_equals_convolution);
     RUN_TEST(test_eqerr_poly5_ic1);
     RUN_TEST(test_eqerr_poly5_ic2);
     RUN_TEST(test_eqerr_linear_ic1);

@@ -92,31 +92,41 @@ size_t eqerr_coeff_count(model_cl_form form, uint32_t order)
 
 /*
  * x1(t_i) = integral over [t_i - T, t_i] of sin(c (t_i - tau)) p(tau) dtau
- * (eqs. 19-20 with a(t) taken out), by the trapezoidal rule on the samples;
- * the end weights vanish since sin(0) = sin(c T) = 0, and p = 0 before the
- * release. T = k dt.
+ * (eqs. 19-20 with a(t) taken out), by the trapezoidal rule on the samples:
+ * with theta = pi / k (T = k dt), x1_i = dt l_ref Im Z_i for
+ * Z_i = sum_{j=1..k} e^{i theta j} phidot_{i-j}, the end weights vanishing
+ * since sin(0) = sin(pi) = 0, and phidot = 0 before the release. Shifting
+ * the window by one sample rotates Z by theta and takes in the newest and
+ * (as e^{i pi} = -1) the oldest sample with the same sign:
+ *   Z_{i+1} = e^{i theta} (Z_i + phidot_i + phidot_{i-k}),
+ * the discrete form of x2' = -c x1 + p(t) + p(t - T) of eq. (43). O(1) per
+ * sample instead of O(k); |e^{i theta}| = 1 to rounding, so the error grows
+ * at most like n ulp of |Z|.
  */
-static void unsteady_integral(const eqerr_signals *sig, const model_rig *rig, size_t k,
-                              double *x1)
+void eqerr_unsteady_state(const double *phidot, size_t n, double dt_l_ref, size_t k, double *x1)
 {
-    const size_t n = sig->run->n;
-    const double dt = sig->run->dt;
-    const double l_ref = (double)rig->l_ref_s;
-    double *w = malloc(k * sizeof *w);
-    if (w == NULL) {
+    if (k < 2u) {
+        memset(x1, 0, n * sizeof *x1);
         return;
     }
-    for (size_t j = 1; j < k; ++j) {
-        w[j] = dt * l_ref * sin(3.14159265358979323846 * (double)j / (double)k);
-    }
+    const double theta = 3.14159265358979323846 / (double)k;
+    const double c = cos(theta), s = sin(theta);
+    double re = 0.0, im = 0.0;
     for (size_t i = 0; i < n; ++i) {
-        double s = 0.0;
-        for (size_t j = 1; j < k && j <= i; ++j) {
-            s += w[j] * sig->phidot[i - j];
-        }
-        x1[i] = s;
+        x1[i] = dt_l_ref * im;
+        const double in = phidot[i] + (i >= k ? phidot[i - k] : 0.0);
+        const double a = re + in;
+        re = c * a - s * im;
+        im = s * a + c * im;
     }
-    free(w);
+}
+
+/* x1 of run sig at shape's T. */
+static void unsteady_integral(const eqerr_signals *sig, const model_params *shape, double *x1)
+{
+    const size_t k = (size_t)floor(shape->T_s / sig->run->dt + 0.5);
+    eqerr_unsteady_state(sig->phidot, sig->run->n, sig->run->dt * (double)shape->rig.l_ref_s, k,
+                         x1);
 }
 
 /* Regressor row of eq. (48) or (50) at sample i with unsteady state x1;
@@ -142,11 +152,6 @@ static void regressor_row(const model_params *shape, const eqerr_signals *sig, s
         pr *= *xr;
         row[j] = pl - pr;
     }
-}
-
-static size_t delay_samples(const eqerr_signals *sig, double T_s)
-{
-    return (size_t)floor(T_s / sig->run->dt + 0.5);
 }
 
 /*
@@ -232,7 +237,7 @@ static int build_system(const eqerr_signals *sig, size_t n_runs, model_params *s
     double er_min = INFINITY, er_max = -INFINITY, el_min = INFINITY, el_max = -INFINITY;
     size_t row = 0;
     for (size_t r = 0; r < n_runs; ++r) {
-        unsteady_integral(&sig[r], &shape->rig, delay_samples(&sig[r], shape->T_s), x1);
+        unsteady_integral(&sig[r], shape, x1);
         for (size_t i = 0; i < sig[r].run->n; ++i) {
             double xr, xl;
             regressor_row(shape, &sig[r], i, x1[i], point + i * p, &xr, &xl);
@@ -285,7 +290,7 @@ double eqerr_residual(const eqerr_signals *sig, const model_params *shape, doubl
     if (x1 == NULL) {
         return NAN;
     }
-    unsteady_integral(sig, &shape->rig, delay_samples(sig, shape->T_s), x1);
+    unsteady_integral(sig, shape, x1);
     double worst = 0.0;
     for (size_t i = 0; i < n; ++i) {
         double row[LS_MAX_P], xr, xl;

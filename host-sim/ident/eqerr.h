@@ -43,6 +43,13 @@ void eqerr_signals_free(eqerr_signals *sig);
 /* Recompute the T-independent part of X_vb after sig->phi was changed. */
 void eqerr_refresh(eqerr_signals *sig, const model_rig *rig);
 
+/*
+ * x1[i] = dt_l_ref sum_{j=1..k-1} sin(pi j / k) phidot[i - j] (phidot = 0
+ * before index 0): the unsteady state of eqs. (19-20) at T = k dt, by the
+ * recursion of eq. (43) in O(n) (eqerr.c derives it). dt_l_ref = dt l_ref.
+ */
+void eqerr_unsteady_state(const double *phidot, size_t n, double dt_l_ref, size_t k, double *x1);
+
 /* Number of e coefficients of a structure: N + 2 (vortex) or N + 1 (static). */
 size_t eqerr_coeff_count(model_cl_form form, uint32_t order);
 
