@@ -1,5 +1,6 @@
 /* Householder least squares: exact solutions, an ill-conditioned
- * polynomial fit, covariance against the closed form, rank deficiency. */
+ * polynomial fit, covariance against the closed form, rank deficiency;
+ * the refined normal-equation SSE against QR. */
 #include <math.h>
 
 #include "harness.h"
@@ -128,6 +129,74 @@ static void test_singular_values_diagonal_and_rotation(void)
     CHECK_NEAR(sv[1], 0.5, 1e-14);
 }
 
+/*
+ * The normal-equation SSE about a reference solution against QR, on a fit
+ * whose residual is 1e-4 of the data (|b|^2 / SSE about 1e8), where the
+ * textbook b^T b - x^T A^T b cancels away most of the digits: the refined
+ * SSE must agree with QR's to 1e-10, from zero and from a nearby guess.
+ */
+static void test_sse_refined_matches_qr(void)
+{
+    enum { M = 2000, P = 6 };
+    static double A[M * P], b[M];
+    const double x_true[P] = {0.3, -1.2, 0.8, 0.05, -0.4, 2.0};
+    for (int i = 0; i < M; ++i) {
+        const double t = 2.0 * i / (M - 1);
+        const double row[P] = {1.0, t, sin(3.0 * t), cos(5.0 * t), t * t, exp(-t)};
+        b[i] = 1e-4 * sin(1234.567 * i);
+        for (int j = 0; j < P; ++j) {
+            A[i * P + j] = row[j];
+            b[i] += row[j] * x_true[j];
+        }
+    }
+    ls_result qr;
+    CHECK_EQ_INT(ls_solve(A, M, P, b, &qr), LS_OK);
+    double bb = 0.0, xatb = 0.0;
+    for (int i = 0; i < M; ++i) {
+        double fit = 0.0;
+        for (int j = 0; j < P; ++j) fit += A[i * P + j] * qr.x[j];
+        bb += b[i] * b[i];
+        xatb += fit * b[i];
+    }
+    CHECK(bb / qr.sse > 1e7);
+    CHECK(fabs((bb - xatb) - qr.sse) > 1e-10 * qr.sse); /* the cancellation is real */
+
+    double x[P] = {0}, sse = -1.0;
+    CHECK_EQ_INT(ls_sse_refined(A, M, P, b, x, &sse), LS_OK);
+    CHECK_NEAR(sse, qr.sse, 1e-10 * qr.sse);
+    for (int j = 0; j < P; ++j) {
+        CHECK_NEAR(x[j], qr.x[j], 1e-9 * fabs(qr.x[j]));
+        x[j] = qr.x[j] * (1.0 + 1e-3 * (j + 1));
+    }
+    CHECK_EQ_INT(ls_sse_refined(A, M, P, b, x, &sse), LS_OK);
+    CHECK_NEAR(sse, qr.sse, 1e-10 * qr.sse);
+}
+
+/* Where the normal equations would lose the digits, or the columns are
+ * dependent, it declines (x and the SSE untouched) and QR must be used. */
+static void test_sse_refined_declines(void)
+{
+    enum { M = 40, P = 10 };
+    double A[M * P], b[M];
+    for (int i = 0; i < M; ++i) {
+        const double s = 1.0 + (double)i / (M - 1);
+        double pw = 1.0;
+        b[i] = s;
+        for (int j = 0; j < P; ++j) {
+            A[i * P + j] = pw;
+            pw *= s;
+        }
+    }
+    double x[P] = {0}, sse = -1.0;
+    CHECK_EQ_INT(ls_sse_refined(A, M, P, b, x, &sse), LS_ERANK);
+    CHECK(sse == -1.0 && x[0] == 0.0);
+    const double D[] = {1, 2, 2, 4, 3, 6, 4, 8}, Z[] = {1, 0, 2, 0, 3, 0}, y[] = {1, 2, 3, 4};
+    CHECK_EQ_INT(ls_sse_refined(D, 4, 2, y, x, &sse), LS_ERANK);
+    CHECK_EQ_INT(ls_sse_refined(Z, 3, 2, y, x, &sse), LS_ERANK);
+    CHECK_EQ_INT(ls_sse_refined(D, 1, 2, y, x, &sse), LS_ESHAPE);
+    CHECK(sse == -1.0);
+}
+
 int main(void)
 {
     RUN_TEST(test_exact_solution);
@@ -136,5 +205,7 @@ int main(void)
     RUN_TEST(test_rank_deficient_rejected);
     RUN_TEST(test_pseudo_inverse);
     RUN_TEST(test_singular_values_diagonal_and_rotation);
+    RUN_TEST(test_sse_refined_matches_qr);
+    RUN_TEST(test_sse_refined_declines);
     return harness_finish("test_linalg");
 }

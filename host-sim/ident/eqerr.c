@@ -244,10 +244,11 @@ static int build_system(const eqerr_signals *sig, size_t n_runs, model_params *s
             for (size_t k = 0; k < sig[r].n_extra; ++k) {
                 point[i * p + ne + k] = sig[r].extra[k][i];
             }
-            er_min = fmin(er_min, xr);
-            er_max = fmax(er_max, xr);
-            el_min = fmin(el_min, xl);
-            el_max = fmax(el_max, xl);
+            /* fmin and fmax, inline: a NaN leaves the range alone */
+            er_min = xr < er_min ? xr : er_min;
+            er_max = xr > er_max ? xr : er_max;
+            el_min = xl < el_min ? xl : el_min;
+            el_max = xl > el_max ? xl : el_max;
         }
         row += window_rows(&sig[r], &shape->rig, p, point, *A + row * p, *b + row);
     }
@@ -306,6 +307,32 @@ double eqerr_residual(const eqerr_signals *sig, const model_params *shape, doubl
     return worst;
 }
 
+/* By the normal equations about x where they are as accurate as QR, else
+ * by QR (which also judges the rank). */
+int eqerr_sse(const eqerr_signals *sig, size_t n_runs, model_params *shape, double *x,
+              double *sse)
+{
+    double *A, *b;
+    size_t m;
+    int err = build_system(sig, n_runs, shape, &A, &b, &m);
+    if (err != LS_OK) {
+        return err;
+    }
+    const size_t p = eqerr_coeff_count(shape->form, shape->order) + sig[0].n_extra;
+    err = ls_sse_refined(A, m, p, b, x, sse);
+    if (err != LS_OK) {
+        ls_result fit;
+        err = ls_solve(A, m, p, b, &fit);
+        if (err == LS_OK) {
+            *sse = fit.sse;
+            memcpy(x, fit.x, p * sizeof *x);
+        }
+    }
+    free(A);
+    free(b);
+    return err;
+}
+
 int eqerr_sweep(const eqerr_signals *sig, size_t n_runs, double t_min, double t_step, double t_max,
                 model_params *shape, ls_result *fit, eqerr_sweep_point *sweep, size_t max_points,
                 size_t *n_points)
@@ -314,15 +341,16 @@ int eqerr_sweep(const eqerr_signals *sig, size_t n_runs, double t_min, double t_
     double best_mse = INFINITY;
     double best_T = NAN;
     const size_t rows = system_rows(sig, n_runs);
+    double x[LS_MAX_P] = {0}; /* the last point's solution: the next one's start */
     for (size_t k = 0; count < max_points; ++k) {
         const double T = t_min + (double)k * t_step;
         if (T > t_max + 1e-9 * t_step) {
             break;
         }
         shape->T_s = T;
-        ls_result trial;
-        const int err = eqerr_fit(sig, n_runs, shape, &trial);
-        const double mse = err == LS_OK ? trial.sse / (double)rows : (double)NAN;
+        double sse = NAN;
+        const int err = eqerr_sse(sig, n_runs, shape, x, &sse);
+        const double mse = err == LS_OK ? sse / (double)rows : (double)NAN;
         sweep[count].T_s = T;
         sweep[count].mse = mse;
         count++;

@@ -63,6 +63,17 @@ size_t eqerr_coeff_count(model_cl_form form, uint32_t order);
  */
 int eqerr_fit(const eqerr_signals *sig, size_t n_runs, model_params *shape, ls_result *fit);
 
+/*
+ * Only the sum of squared errors of eqerr_fit at shape's T (a sweep point):
+ * the same to about 1e-12 of itself, for a fraction of the work. x holds
+ * the coefficients to start from (zeros will do; the solution at a nearby T
+ * saves a pass over the rows) and gets the solution. shape->e is left
+ * alone; shape's envelope is overwritten. Returns 0 or a negative enum
+ * ls_error.
+ */
+int eqerr_sse(const eqerr_signals *sig, size_t n_runs, model_params *shape, double *x,
+              double *sse);
+
 /* C_l residual (measured minus fitted) of one run at shape's T and e, into
  * res[run->n]; returns the largest |residual|. */
 double eqerr_residual(const eqerr_signals *sig, const model_params *shape, double *res);

@@ -171,6 +171,155 @@ int ls_solve(const double *A, size_t m, size_t p, const double *b, ls_result *ou
     return LS_OK;
 }
 
+/*
+ * Upper triangle of A^T A, c = A^T r and r^T r for the residual
+ * r = b - A x, four rows at a time (a quarter of the loads and stores of G
+ * per product). The one pass over A of ls_sse_refined after a fair guess.
+ */
+static void gram_and_residual(const double *A, size_t m, size_t p, const double *b,
+                              const double *x, double *G, double *c, double *rr)
+{
+    memset(G, 0, p * p * sizeof *G);
+    memset(c, 0, p * sizeof *c);
+    double sum = 0.0;
+    size_t i = 0;
+    for (; i + 4u <= m; i += 4u) {
+        const double *a[4] = {A + i * p, A + (i + 1u) * p, A + (i + 2u) * p, A + (i + 3u) * p};
+        double r[4];
+        for (size_t q = 0; q < 4u; ++q) {
+            r[q] = b[i + q];
+            for (size_t j = 0; j < p; ++j) {
+                r[q] -= a[q][j] * x[j];
+            }
+        }
+        sum += (r[0] * r[0] + r[1] * r[1]) + (r[2] * r[2] + r[3] * r[3]);
+        for (size_t j = 0; j < p; ++j) {
+            const double c0 = a[0][j], c1 = a[1][j], c2 = a[2][j], c3 = a[3][j];
+            double *g = G + j * p;
+            for (size_t k = j; k < p; ++k) {
+                g[k] += (c0 * a[0][k] + c1 * a[1][k]) + (c2 * a[2][k] + c3 * a[3][k]);
+            }
+            c[j] += (c0 * r[0] + c1 * r[1]) + (c2 * r[2] + c3 * r[3]);
+        }
+    }
+    for (; i < m; ++i) {
+        const double *a = A + i * p;
+        double r = b[i];
+        for (size_t j = 0; j < p; ++j) {
+            r -= a[j] * x[j];
+        }
+        sum += r * r;
+        for (size_t j = 0; j < p; ++j) {
+            for (size_t k = j; k < p; ++k) {
+                G[j * p + k] += a[j] * a[k];
+            }
+            c[j] += a[j] * r;
+        }
+    }
+    *rr = sum;
+}
+
+/* c = A^T r and r^T r for r = b - A x: a refinement pass. */
+static void residual_pass(const double *A, size_t m, size_t p, const double *b, const double *x,
+                          double *c, double *rr)
+{
+    memset(c, 0, p * sizeof *c);
+    double sum = 0.0;
+    for (size_t i = 0; i < m; ++i) {
+        const double *a = A + i * p;
+        double r = b[i];
+        for (size_t j = 0; j < p; ++j) {
+            r -= a[j] * x[j];
+        }
+        sum += r * r;
+        for (size_t j = 0; j < p; ++j) {
+            c[j] += a[j] * r;
+        }
+    }
+    *rr = sum;
+}
+
+/* Passes of ls_sse_refined: one after a fair guess, two from zero. */
+#define GRAM_MAX_PASSES 4
+/*
+ * Accept the pass when |A dx|^2 cond^2 <= GRAM_ACCEPT |r|^2: the normal
+ * equations get |A dx|^2 to about cond^2 eps of itself (2e-13 |r|^2 then),
+ * and the rounding of A^T r adds about 2 sqrt(GRAM_ACCEPT m) eps |r|^2
+ * (1.5e-12 at m = 12000): of the order of QR's own.
+ */
+#define GRAM_ACCEPT 1e3
+
+int ls_sse_refined(const double *A, size_t m, size_t p, const double *b, double *x, double *sse)
+{
+    if (p == 0u || p > LS_MAX_P || m < p) {
+        return LS_ESHAPE;
+    }
+    double G[LS_MAX_P * LS_MAX_P], c[LS_MAX_P], rr, xr[LS_MAX_P];
+    memcpy(xr, x, p * sizeof *xr);
+    gram_and_residual(A, m, p, b, xr, G, c, &rr);
+    /* Cholesky D G D = R^T R of the unit-column Gram matrix, D = diag(1 / |a_j|). */
+    double scale[LS_MAX_P], R[LS_MAX_P * LS_MAX_P] = {0};
+    for (size_t j = 0; j < p; ++j) {
+        if (!(G[j * p + j] > 0.0) || !isfinite(G[j * p + j])) {
+            return LS_ERANK;
+        }
+        scale[j] = 1.0 / sqrt(G[j * p + j]);
+    }
+    for (size_t j = 0; j < p; ++j) {
+        for (size_t k = j; k < p; ++k) {
+            double s = G[j * p + k] * scale[j] * scale[k];
+            for (size_t i = 0; i < j; ++i) {
+                s -= R[i * p + j] * R[i * p + k];
+            }
+            if (k == j) {
+                if (!(s > 0.0)) {
+                    return LS_ERANK;
+                }
+                R[j * p + j] = sqrt(s);
+            } else {
+                R[j * p + k] = s / R[j * p + j];
+            }
+        }
+    }
+    double sv[LS_MAX_P];
+    ls_singular_values(R, p, sv);
+    const double cond = sv[0] / sv[p - 1u];
+    if (!(sv[p - 1u] > 0.0) || cond > LS_GRAM_COND_MAX) {
+        return LS_ERANK;
+    }
+    for (int pass = 0; pass < GRAM_MAX_PASSES; ++pass) {
+        if (pass > 0) {
+            residual_pass(A, m, p, b, xr, c, &rr);
+        }
+        /* z = R^-T D c; then |A dx|^2 = z^T z and dx = D R^-1 z. */
+        double z[LS_MAX_P], zz = 0.0;
+        for (size_t j = 0; j < p; ++j) {
+            double s = c[j] * scale[j];
+            for (size_t i = 0; i < j; ++i) {
+                s -= R[i * p + j] * z[i];
+            }
+            z[j] = s / R[j * p + j];
+            zz += z[j] * z[j];
+        }
+        for (size_t j = p; j-- > 0u;) {
+            double s = z[j];
+            for (size_t k = j + 1u; k < p; ++k) {
+                s -= R[j * p + k] * z[k];
+            }
+            z[j] = s / R[j * p + j];
+        }
+        for (size_t j = 0; j < p; ++j) {
+            xr[j] += z[j] * scale[j];
+        }
+        if (zz * cond * cond <= GRAM_ACCEPT * rr) {
+            memcpy(x, xr, p * sizeof *xr);
+            *sse = rr - zz;
+            return LS_OK;
+        }
+    }
+    return LS_ERANK;
+}
+
 int ls_pseudo_inverse(const double *A, size_t m, size_t p, double *pinv)
 {
     qr_factor f;

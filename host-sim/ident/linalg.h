@@ -1,7 +1,9 @@
 /*
  * Dense least squares for identification: Householder QR of the
- * column-scaled regressor matrix (never the normal equations), with the
- * condition number and the parameter covariance.
+ * column-scaled regressor matrix, with the condition number and the
+ * parameter covariance; and, for sweeps that need only the residual sum of
+ * squares of many well-conditioned systems, the normal equations about a
+ * reference solution (ls_sse_refined says when that is as good as QR).
  *
  * Matrices are row-major, m rows by p columns, p <= LS_MAX_P.
  */
@@ -33,6 +35,22 @@ typedef struct {
 
 /* Minimise |A x - b| over x. Returns 0 or a negative enum ls_error. */
 int ls_solve(const double *A, size_t m, size_t p, const double *b, ls_result *out);
+
+/*
+ * The residual sum of squares min |A x - b|^2 by the normal equations of
+ * the column-scaled A, refined about the reference solution x (in: a guess,
+ * zero will do; out: the minimiser), so that the SSE comes from the
+ * residuals r = b - A x, not from b^T b - b^T A x, which cancels to
+ * nothing when the fit is good: each pass solves for the correction dx from
+ * A^T r, and the SSE is |r|^2 - |A dx|^2 once |A dx|^2 is small enough for
+ * the squared condition number not to matter (linalg.c). The rounding left
+ * is of the order of QR's, 1e-12 of the SSE or less. This returns LS_ERANK,
+ * leaving x and *sse alone, when the scaled A's condition number exceeds
+ * LS_GRAM_COND_MAX or the passes do not converge (use ls_solve there).
+ * Returns 0 or a negative enum ls_error.
+ */
+#define LS_GRAM_COND_MAX 1e6
+int ls_sse_refined(const double *A, size_t m, size_t p, const double *b, double *x, double *sse);
 
 /*
  * The pseudo-inverse A^+ = (A^T A)^-1 A^T (p x m, row-major) of a full-rank

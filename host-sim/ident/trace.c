@@ -219,14 +219,14 @@ static double qsb_of(const model_rig *r)
            (double)r->s_w_m2 * (double)r->b_w_m;
 }
 
-/* Equation-error MSE of the fit runs at the baseline T, or INFINITY. */
+/* Equation-error SSE of the fit runs at the baseline T, or INFINITY. */
 static double mse_at(const eqerr_signals *sig, size_t n_runs, model_params *shape)
 {
-    ls_result fit;
-    if (eqerr_fit(sig, n_runs, shape, &fit) != LS_OK) {
+    double x[LS_MAX_P] = {0}, sse;
+    if (eqerr_sse(sig, n_runs, shape, x, &sse) != LS_OK) {
         return INFINITY;
     }
-    return fit.sse;
+    return sse;
 }
 
 /*
