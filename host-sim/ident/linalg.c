@@ -171,6 +171,16 @@ int ls_solve(const double *A, size_t m, size_t p, const double *b, ls_result *ou
     return LS_OK;
 }
 
+/* b - a^T x for a row a of p entries. */
+static double row_residual(const double *a, size_t p, double b, const double *x)
+{
+    double r = b;
+    for (size_t j = 0; j < p; ++j) {
+        r -= a[j] * x[j];
+    }
+    return r;
+}
+
 /*
  * Upper triangle of A^T A, c = A^T r and r^T r for the residual
  * r = b - A x, four rows at a time (a quarter of the loads and stores of G
@@ -187,10 +197,7 @@ static void gram_and_residual(const double *A, size_t m, size_t p, const double 
         const double *a[4] = {A + i * p, A + (i + 1u) * p, A + (i + 2u) * p, A + (i + 3u) * p};
         double r[4];
         for (size_t q = 0; q < 4u; ++q) {
-            r[q] = b[i + q];
-            for (size_t j = 0; j < p; ++j) {
-                r[q] -= a[q][j] * x[j];
-            }
+            r[q] = row_residual(a[q], p, b[i + q], x);
         }
         sum += (r[0] * r[0] + r[1] * r[1]) + (r[2] * r[2] + r[3] * r[3]);
         for (size_t j = 0; j < p; ++j) {
@@ -204,10 +211,7 @@ static void gram_and_residual(const double *A, size_t m, size_t p, const double 
     }
     for (; i < m; ++i) {
         const double *a = A + i * p;
-        double r = b[i];
-        for (size_t j = 0; j < p; ++j) {
-            r -= a[j] * x[j];
-        }
+        const double r = row_residual(a, p, b[i], x);
         sum += r * r;
         for (size_t j = 0; j < p; ++j) {
             for (size_t k = j; k < p; ++k) {
@@ -227,10 +231,7 @@ static void residual_pass(const double *A, size_t m, size_t p, const double *b, 
     double sum = 0.0;
     for (size_t i = 0; i < m; ++i) {
         const double *a = A + i * p;
-        double r = b[i];
-        for (size_t j = 0; j < p; ++j) {
-            r -= a[j] * x[j];
-        }
+        const double r = row_residual(a, p, b[i], x);
         sum += r * r;
         for (size_t j = 0; j < p; ++j) {
             c[j] += a[j] * r;
