@@ -2,8 +2,9 @@
  * Equation-error identification (the paper's section V): X_vb from the
  * measured angle through eqs. (2)-(3) with the reduced rate p = l_ref phidot
  * (MODEL.md deviation 1), the unsteady integral by trapezoidal quadrature
- * over the last T, C_l from eq. (40) with the servo torque, the e_i by least
- * squares at each T of a grid, and T where the mean squared error is least.
+ * over the last T (evaluated by its recursion), C_l from eq. (40) with the
+ * servo torque, the e_i by least squares at each T of a grid, and T where
+ * the mean squared error is least.
  */
 #ifndef HOST_SIM_IDENT_EQERR_H
 #define HOST_SIM_IDENT_EQERR_H
