@@ -2,8 +2,9 @@
  * Equation-error identification (the paper's section V): X_vb from the
  * measured angle through eqs. (2)-(3) with the reduced rate p = l_ref phidot
  * (MODEL.md deviation 1), the unsteady integral by trapezoidal quadrature
- * over the last T, C_l from eq. (40) with the servo torque, the e_i by least
- * squares at each T of a grid, and T where the mean squared error is least.
+ * over the last T (evaluated by its recursion), C_l from eq. (40) with the
+ * servo torque, the e_i by least squares at each T of a grid, and T where
+ * the mean squared error is least.
  */
 #ifndef HOST_SIM_IDENT_EQERR_H
 #define HOST_SIM_IDENT_EQERR_H
@@ -43,6 +44,13 @@ void eqerr_signals_free(eqerr_signals *sig);
 /* Recompute the T-independent part of X_vb after sig->phi was changed. */
 void eqerr_refresh(eqerr_signals *sig, const model_rig *rig);
 
+/*
+ * x1[i] = dt_l_ref sum_{j=1..k-1} sin(pi j / k) phidot[i - j] (phidot = 0
+ * before index 0): the unsteady state of eqs. (19-20) at T = k dt, by the
+ * recursion of eq. (43) in O(n) (eqerr.c derives it). dt_l_ref = dt l_ref.
+ */
+void eqerr_unsteady_state(const double *phidot, size_t n, double dt_l_ref, size_t k, double *x1);
+
 /* Number of e coefficients of a structure: N + 2 (vortex) or N + 1 (static). */
 size_t eqerr_coeff_count(model_cl_form form, uint32_t order);
 
@@ -55,6 +63,17 @@ size_t eqerr_coeff_count(model_cl_form form, uint32_t order);
  * Returns 0 or a negative enum ls_error.
  */
 int eqerr_fit(const eqerr_signals *sig, size_t n_runs, model_params *shape, ls_result *fit);
+
+/*
+ * Only the sum of squared errors of eqerr_fit at shape's T (a sweep point):
+ * the same to about 1e-12 of itself, for a fraction of the work. x holds
+ * the coefficients to start from (zeros will do; the solution at a nearby T
+ * saves a pass over the rows) and gets the solution. shape->e is left
+ * alone; shape's envelope is overwritten. Returns 0 or a negative enum
+ * ls_error.
+ */
+int eqerr_sse(const eqerr_signals *sig, size_t n_runs, model_params *shape, double *x,
+              double *sse);
 
 /* C_l residual (measured minus fitted) of one run at shape's T and e, into
  * res[run->n]; returns the largest |residual|. */
