@@ -52,9 +52,9 @@ if [ -f build/fw/roll.elf ]; then
 else
     stack_limit=$((0x$(symbol "$elf" _stack_top) - 0x$(symbol "$elf" _stack_limit)))
 fi
-echo "memory: static worst-case stack of model_step (-fstack-usage, -fcallgraph-info):"
-awk -f tools/stack-depth.awk -v thread=model_step -v limit="$stack_limit" \
-    "$arm_dir"/obj/model/*.ci | sed 's/^/  /'
+echo "memory: static worst-case stack of model_step (tools/stack-depth.sh on $elf):"
+tools/stack-depth.sh -t model_step -l "$stack_limit" "$elf" "$arm_dir"/bench_board.map | grep -v '^PASS ' |
+    sed 's/^/  /'
 if [ -f firmware/firmware.mk ] && [ -f build/fw/roll.elf ]; then
     echo "memory: firmware image (arm-none-eabi-size build/fw/roll.elf):"
     arm-none-eabi-size build/fw/roll.elf

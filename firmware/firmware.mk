@@ -39,14 +39,17 @@ build/fw/replay-obj/%.o: %.c firmware/firmware.mk
 	$(FW_CC) $(FW_CFLAGS) $(FW_INCLUDES) -Ihal/replay -DSTM32_EMULATED_TIMER_HZ=1000000000u \
 	    -c $< -o $@
 
-# The stack-depth check (tools/stack-depth.awk): every handler of the image
-# and the one indirect call, the tick timer's to main.c's control_tick.
-FW_HANDLERS := TIM5_IRQHandler USART1_IRQHandler HardFault_Handler Default_Handler
-FW_INDIRECT := TIM5_IRQHandler:firmware/main.c:control_tick
+# The stack check (tools/stack-depth.sh) takes the handlers from the image's
+# vector table. FW_INDIRECT is the one list of the firmware's indirect calls,
+# CALLER:TARGET (the stack gate, tests/gates.mk, reads it too): the tick
+# interrupt calls the handler given to hal_tick_start, main.c's control_tick.
+FW_INDIRECT := TIM5_IRQHandler:control_tick
+STACK_DEPTH := tools/stack-depth.sh tools/stack-depth.awk
 FW_HEAP_SYMBOLS := (^|[^A-Za-z0-9_])(_sbrk|_sbrk_r|malloc|_malloc_r|free|_free_r)([^A-Za-z0-9_]|$$)
 
-# $(call fw_link,ELF,OBJECTS,HANDLERS): link, write the map, refuse a heap,
-# and bound the worst-case stack by the stack region (_stack_size).
+# $(call fw_link,ELF,OBJECTS): link, write the map, refuse a heap, and
+# bound the worst-case stack by the stack region (_stack_size): the report
+# is ELF with .stack for .elf.
 define fw_link
 	@mkdir -p $(@D)
 	$(FW_CC) $(FW_LDFLAGS) -Wl,-Map=$(1:.elf=.map) -o $(1) $(2) -lm
@@ -54,29 +57,27 @@ define fw_link
 	    echo "$(1:.elf=.map): the image links a heap (malloc/_sbrk):"; \
 	    grep -En '$(FW_HEAP_SYMBOLS)' $(1:.elf=.map) | head; \
 	    rm -f $(1); exit 1; fi
-	@limit=$$((0x$$(arm-none-eabi-nm $(1) | awk '$$3 == "_stack_size" { print $$1 }'))); \
-	awk -f tools/stack-depth.awk -v limit="$$limit" -v thread=Reset_Handler \
-	    -v handlers="$(3)" -v indirect="$(FW_INDIRECT)" $(2:.o=.ci) >$(1:.elf=.stack) || \
+	@tools/stack-depth.sh -i '$(FW_INDIRECT)' -s hal_servo_off_I $(1) $(2:.o=.su) >$(1:.elf=.stack) || \
 	    { cat $(1:.elf=.stack); rm -f $(1); exit 1; }; \
-	tail -n 1 $(1:.elf=.stack)
+	echo "$(1): stack $$(tail -n 1 $(1:.elf=.stack))"
 endef
 
 .SECONDEXPANSION:
 build/fw/roll.elf: $$(call objs,fw,$$(FW_COMMON_SRCS) $$(FW_BOARD_SRCS)) $(FW_LDSCRIPT) \
-    tools/stack-depth.awk
-	$(call fw_link,$@,$(filter %.o,$^),$(FW_HANDLERS))
+    $(STACK_DEPTH)
+	$(call fw_link,$@,$(filter %.o,$^))
 
 build/fw/roll-replay.elf: $$(patsubst %.c,build/fw/replay-obj/%.o,$$(FW_COMMON_SRCS) $$(FW_REPLAY_SRCS)) \
-    $(FW_LDSCRIPT) tools/stack-depth.awk
-	$(call fw_link,$@,$(filter %.o,$^),$(FW_HANDLERS) PendSV_Handler)
+    $(FW_LDSCRIPT) $(STACK_DEPTH)
+	$(call fw_link,$@,$(filter %.o,$^))
 
 # A replay-backend image that fails on purpose (tests/fw_fault_probe.c):
 # qemu-test checks the fault handlers' exit status.
 FW_PROBE_SRCS := firmware/startup.c tests/fw_fault_probe.c hal/stm32f4/servo.c \
     hal/stm32f4/board_pins.c hal/stm32f4/clock.c hal/replay/halt.c hal/replay/semihost.c
 build/fw/fault-probe.elf: $(patsubst %.c,build/fw/replay-obj/%.o,$(FW_PROBE_SRCS)) $(FW_LDSCRIPT) \
-    tools/stack-depth.awk
-	$(call fw_link,$@,$(filter %.o,$^),HardFault_Handler Default_Handler)
+    $(STACK_DEPTH)
+	$(call fw_link,$@,$(filter %.o,$^))
 
 build/fw/%.bin: build/fw/%.elf
 	$(FW_OBJCOPY) -O binary $< $@

@@ -1,8 +1,9 @@
 # Quality gates run by make test, once each (not per variant):
 #   gate_cppcheck  cppcheck over every source, findings are failures
 #   gate_valgrind  the firmware logic tests (test_fw_*, test_faults_fw_*) under valgrind
-#   gate_stack     worst-case stack depth of the board image vs _stack_size,
-#                  no recursion, no dynamic frames (tests/stack_depth.awk)
+#   gate_stack     the stack check of every firmware link (tools/stack-depth.sh)
+#                  on a rule-breaking image, which it must refuse, then on the
+#                  firmware images against _stack_size, figures printed
 # The firmware gates print a notice and check nothing of the firmware while
 # the tree has no firmware tests or image.
 
@@ -11,9 +12,11 @@ TEST_EXTRA_DEPS += $(FW_LOGIC_TEST_BINS)
 TEST_EXTRA_RUNS += tests/gate_cppcheck.sh "tests/gate_valgrind.sh $(FW_LOGIC_TEST_BINS)"
 
 ifdef FW_CFLAGS
-# The board image is built (warnings are errors there) and its stack checked.
-TEST_EXTRA_DEPS += build/fw/roll.elf
-TEST_EXTRA_RUNS += "tests/gate_stack.sh build/fw/roll.elf build/fw/obj"
+# The firmware images are built (warnings are errors there) and their stack
+# checked with the firmware's one list of indirect calls.
+FW_STACK_IMAGES := build/fw/roll.elf build/fw/roll-replay.elf build/fw/fault-probe.elf
+TEST_EXTRA_DEPS += $(FW_STACK_IMAGES)
+TEST_EXTRA_RUNS += "env FW_INDIRECT='$(FW_INDIRECT)' tests/gate_stack.sh $(FW_STACK_IMAGES)"
 else
 TEST_EXTRA_RUNS += tests/gate_stack.sh
 endif

@@ -1,62 +1,68 @@
 #!/bin/sh
-# stack-depth: tools/stack-depth.awk on small call graphs in GCC's
-# -fcallgraph-info=su format, with depths worked out by hand.
+# stack-depth: the stack check's engine (tools/stack-depth.awk) on hand-made
+# images whose depths are worked out in their headers: tests/data/stack-nested.txt
+# passes at exactly its worst case, and each broken rule, made by editing
+# one line of it, is refused with its own message.
 # Prints "stack-depth: P/T tests ok".
 work=$(mktemp -d "${TMPDIR:-/tmp}/stack-depth.XXXXXX") || exit 1
 trap 'rm -rf "$work"' EXIT INT TERM
+nested=tests/data/stack-nested.txt
 passed=0
 total=0
 result() {
     total=$((total + 1))
     if [ "$1" -eq 0 ]; then passed=$((passed + 1)); echo "  ok  : $2"; else echo "  FAIL: $2"; fi
 }
-node() { printf 'node: { title: "%s" label: "%s\\nx.c:1:1\\n%s bytes (%s)" }\n' "$1" "$1" "$2" "$3"; }
-edge() { printf 'edge: { sourcename: "%s" targetname: "%s" label: "x.c:2:2" }\n' "$1" "$2"; }
-check() { # check LIMIT HANDLERS INDIRECT FILE: the tool's status, output in FILE.out
-    awk -f tools/stack-depth.awk -v limit="$1" -v thread=Reset_Handler -v handlers="$2" \
-        -v indirect="$3" "$4" >"$4.out" 2>&1
+# run NAME SED-SCRIPT: the engine on the nested image edited by SED-SCRIPT;
+# its output in $work/NAME, its exit status returned.
+run() {
+    sed "$2" "$nested" >"$work/$1.txt" || return 99
+    awk -f tools/stack-depth.awk "$work/$1.txt" >"$work/$1" 2>&1
+}
+# refused NAME SED-SCRIPT MESSAGE: exit status 1 and MESSAGE on a FAIL line.
+refused() {
+    run "$1" "$2"
+    status=$?
+    [ "$status" -eq 1 ] && grep -q "^FAIL $3" "$work/$1" && [ "$(grep -c '^FAIL' "$work/$1")" -eq 1 ]
+    result $? "$1 is refused: FAIL $3"
+    [ "$status" -eq 1 ] || cat "$work/$1"
 }
 
-# Thread: Reset 8 > main 16 > {a 100, b 40 > c 50}: 124. Handler: isr 8 >
-# (indirect) x.c:tick 0 > a 100: 108 + 108 frame = 216. Total 340.
-{
-    echo 'graph: { title: "x.c"'
-    node Reset_Handler 8 static; node main 16 static; node a 100 static
-    node b 40 static; node c 50 static; node isr 8 static; node x.c:tick 0 static
-    edge Reset_Handler main; edge main a; edge main b; edge b c
-    edge isr __indirect_call; edge x.c:tick a
-    echo '}'
-} >"$work/good.ci"
-check 340 isr isr:x.c:tick "$work/good.ci"
-result $? "a graph whose worst case (340 bytes) fits a 340-byte stack passes"
-grep -q 'Reset_Handler *124 bytes' "$work/good.ci.out" && grep -q 'isr *216 bytes' "$work/good.ci.out" &&
-    grep -q 'worst case 340 of 340' "$work/good.ci.out"
-result $? "thread 124, handler 216 with its exception frame, total 340"
-check 339 isr isr:x.c:tick "$work/good.ci"
-[ $? -ne 0 ] && grep -q 'too small' "$work/good.ci.out"
-result $? "the same graph fails a 339-byte stack"
-check 4096 isr "" "$work/good.ci"
-[ $? -ne 0 ] && grep -q 'unresolved indirect call in isr' "$work/good.ci.out"
-result $? "an indirect call nobody resolved fails"
+run good ''
+result $? "the nested image passes at its worst case, 528 of 528 bytes"
+grep -q '^thread Reset_Handler: 112 bytes: Reset_Handler(8) > main(16) > b(40) > memfoo(48)$' "$work/good"
+result $? "thread 112 bytes through the frame read from code (memfoo 48), path printed"
+grep -q '^handler isr: 68 + 108 exception frame: isr(8) > tick(0) > a(60)$' "$work/good"
+result $? "the handler follows its declared indirect call and the tail call: 68 + 108"
+[ "$(grep -c '^handler [A-Za-z]* (Default_Handler): 12 + 108 ' "$work/good")" -eq 2 ]
+result $? "NMI and HardFault on one function still nest as two handlers"
+grep -q '^worst case 528 of 528 bytes' "$work/good"
+result $? "worst case 528 bytes"
 
-{
-    echo 'graph: { title: "r.c"'
-    node Reset_Handler 8 static; node f 16 static; node g 16 static
-    edge Reset_Handler f; edge f g; edge g f
-    echo '}'
-} >"$work/recursive.ci"
-check 4096 "" "" "$work/recursive.ci"
-[ $? -ne 0 ] && grep -q 'recursion through' "$work/recursive.ci.out"
-result $? "recursion fails"
+refused over_limit 's/^stack_size 528$/stack_size 527/' \
+    'worst case within the stack of 527 bytes: 528 bytes needed'
+refused undeclared '/^isr tick$/d' \
+    'every indirect call reached has declared targets: isr (blx r3 at 8000196)'
+refused absent_target 's/^isr tick$/isr tick gone/' 'every declared indirect target is in the image: isr:gone'
+refused dynamic 's/^\(x.c:4:6:b.40.\)static$/\1dynamic,bounded/' \
+    'no dynamic stack frames (VLA, alloca): b (dynamic,bounded)'
+refused unreadable 's/sub\tsp, #16/mov\tsp, r0/' \
+    'frames without .su read from their code: memfoo: mov sp, r0 at 8000176'
+refused unknown_call 's/bl\.w\t8000170 <memfoo>/bl.w\t8000010 <elsewhere>/' \
+    'every call lands in a known function: b->8000010'
+refused servo_late 's/bl\.w\t80001c0 <servo_off_I>/nop.w/' \
+    'fault and default vectors call servo_off_I first: vector 2 Default_Handler calls nothing first'
+refused below_su 's/^\(x.c:3:6:a.\)60/\164/; s/^stack_size 528$/stack_size 532/' \
+    'frames read from code are at least the .su figure wherever both exist: a: code 60 < .su 64'
 
-{
-    echo 'graph: { title: "d.c"'
-    node Reset_Handler 8 static; node v 32 dynamic,bounded; edge Reset_Handler v
-    echo '}'
-} >"$work/dynamic.ci"
-check 4096 "" "" "$work/dynamic.ci"
-[ $? -ne 0 ] && grep -q 'v has a (dynamic,bounded) frame' "$work/dynamic.ci.out"
-result $? "a dynamic frame (alloca, VLA) fails"
+awk -f tools/stack-depth.awk tests/data/stack-recursion.txt >"$work/recursion" 2>&1
+status=$?
+[ "$status" -eq 1 ] && grep -q '^FAIL no recursion: f > g > f$' "$work/recursion"
+result $? "recursion through a tail call is refused: FAIL no recursion: f > g > f"
+
+run root 's/^stack_size 528$/stack_size 528\nthread main/'
+[ $? -eq 0 ] && grep -q '^worst case 104 of 528 bytes$' "$work/root" && ! grep -q '^handler' "$work/root"
+result $? "a named root alone (main: 104 bytes), no handlers"
 
 echo "stack-depth: $passed/$total tests ok"
 [ $passed -eq $total ]
