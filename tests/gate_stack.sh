@@ -62,6 +62,11 @@ if (cd "$tmp/bad" && arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -O2 -fstack-usage
         tally $? "the stack check does not refuse a broken rule: $rule"
     done
     sed -n 's/^FAIL /rule breaker refused: /p' "$tmp/bad/out"
+    # Without its .su reports the image is not guessed at.
+    mkdir "$tmp/no-su"
+    "$check" "$tmp/bad/bad.elf" "$tmp/no-su" > "$tmp/bad/no-su" 2>&1
+    [ $? -eq 2 ] && grep -q "no .su reports in: $tmp/no-su" "$tmp/bad/no-su"
+    tally $? "an image without .su reports is not refused with exit status 2: $(cat "$tmp/bad/no-su")"
 else
     cat "$tmp/bad/log"
     tally 1 "could not build the rule-breaking image"

@@ -43,6 +43,8 @@ refused over_limit 's/^stack_size 528$/stack_size 527/' \
     'worst case within the stack of 527 bytes: 528 bytes needed'
 refused undeclared '/^isr tick$/d' \
     'every indirect call reached has declared targets: isr (blx r3 at 8000196)'
+grep -q '^worst case at least 468 of 528 bytes, .* (a check above failed)$' "$work/undeclared"
+result $? "without its indirect call the figure (468) is marked incomplete"
 refused absent_target 's/^isr tick$/isr tick gone/' 'every declared indirect target is in the image: isr:gone'
 refused dynamic 's/^\(x.c:4:6:b.40.\)static$/\1dynamic,bounded/' \
     'no dynamic stack frames (VLA, alloca): b (dynamic,bounded)'

@@ -28,8 +28,8 @@
 # one name merge into the larger, an over-estimate.
 #
 # Output: one "PASS what" or "FAIL what: why" line per check, the depths
-# with their worst paths, and last "worst case N of LIMIT bytes". Exit
-# status 1 when a check fails.
+# with their worst paths, and last "worst case N of LIMIT bytes" ("at
+# least N" when another check failed). Exit status 1 when a check fails.
 
 BEGIN { exception_frame = 108; nfunc = 0; nvec = 0; nlevel = 0 }
 
@@ -301,7 +301,7 @@ END {
     for (i = 1; i <= nbranch; i++) {
         target = containing(branch_to[i])
         if (target == "") {
-            unknown = unknown " " branch_from[i] "->" sprintf("%x", branch_to[i])
+            unknown = unknown " " branch_from[i] "->" sprintf("%x", branch_to[i]) " (at " branch_where[i] ")"
         } else if (target != branch_from[i]) {
             add_edge(branch_from[i], target)
         }
@@ -341,6 +341,7 @@ END {
     check(unread == "", "frames without .su read from their code", unread)
     check(underestimate == "", "frames read from code are at least the .su figure wherever both exist",
         underestimate)
+    incomplete = failures
     check(stack_size > 0 && total <= stack_size, "worst case within the stack of " stack_size " bytes",
         total " bytes needed")
 
@@ -349,6 +350,7 @@ END {
         print "handler " level_name[i] ": " level_depth[i] " + " exception_frame " exception frame: " \
             chain(level_fn[i])
     if (library != "") print "frames read from code (no .su):" library
-    print "worst case " total " of " stack_size " bytes" (nlevel ? ", every handler nested on the thread" : "")
+    print "worst case " (incomplete ? "at least " : "") total " of " stack_size " bytes" \
+        (nlevel ? ", every handler nested on the thread" : "") (incomplete ? " (a check above failed)" : "")
     exit failures ? 1 : 0
 }

@@ -22,8 +22,10 @@
 # Prints a PASS or FAIL line per check (recursion, undeclared indirect
 # calls, calls to unknown code, dynamic frames, frames it cannot read, the
 # limit), the thread's and every handler's depth with its worst path, and
-# last "worst case N of LIMIT bytes". Exit status 0 when every check
-# passes, 1 when one fails, 2 on bad usage or an unreadable image.
+# last "worst case N of LIMIT bytes" ("at least N" when a check other than
+# the limit failed: the figure is then incomplete). Exit status 0 when
+# every check passes, 1 when one fails, 2 on bad usage or an unreadable
+# image (a missing .su report included).
 usage() {
     echo "usage: tools/stack-depth.sh [-l BYTES] [-i 'CALLER:TARGET ...'] [-t FUNCTION] [-s FUNCTION] [-f BYTES] ELF SU..." >&2
     exit 2
@@ -85,7 +87,7 @@ for su in "$@"; do
         find "$su" -name '*.su' -exec cat {} +
     elif [ "${su%.map}" != "$su" ] && [ -f "$su" ]; then
         sed -n 's/^LOAD \(.*\)\.o$/\1.su/p' "$su" | while read -r object_su; do
-            if [ -f "$object_su" ]; then cat "$object_su"; fi
+            cat "$object_su" || exit 2
         done
     elif [ -f "$su" ]; then
         cat "$su"
@@ -93,7 +95,14 @@ for su in "$@"; do
         echo "stack-depth: $su: no such .su file or directory" >&2
         exit 2
     fi
-done >"$tmp/su" || exit 2
+done >"$tmp/su" || {
+    echo "stack-depth: a .su report is missing (objects are compiled with -fstack-usage)" >&2
+    exit 2
+}
+if [ ! -s "$tmp/su" ]; then
+    echo "stack-depth: no .su reports in: $* (compile with -fstack-usage)" >&2
+    exit 2
+fi
 
 {
     echo "@options"
