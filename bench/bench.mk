@@ -6,7 +6,7 @@ ARM_CC := arm-none-eabi-gcc
 # firmware's delay-line capacity.
 ARM_CFLAGS := -std=c11 $(WARN) -O2 -g -mcpu=cortex-m4 -mthumb -mfloat-abi=hard \
     -mfpu=fpv4-sp-d16 -ffp-contract=off -fno-math-errno -ffunction-sections -fdata-sections \
-    -fstack-usage -fcallgraph-info=su -DMODEL_DELAY_CAPACITY=512u
+    -fstack-usage -DMODEL_DELAY_CAPACITY=512u
 BENCH_ARM := build/bench-arm
 # The console is the replay backend's semihosting (hal/replay/semihost.c).
 BENCH_SEMIHOST_SRCS := hal/replay/semihost.c

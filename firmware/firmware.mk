@@ -14,7 +14,7 @@ FW_OBJCOPY := arm-none-eabi-objcopy
 FW_SIZE := arm-none-eabi-size
 FW_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 FW_CFLAGS := -std=c11 $(WARN) -O2 -g $(FW_ARCH) -ffp-contract=off -fno-math-errno \
-    -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -MMD -MP \
+    -ffunction-sections -fdata-sections -fstack-usage -MMD -MP \
     -DMODEL_DELAY_CAPACITY=512u
 FW_INCLUDES := -Imodel -Ihal -Ifirmware -Ihal/stm32f4
 FW_LDSCRIPT := linker/stm32f405.ld

@@ -14,7 +14,7 @@
 
 FW_M3_ARCH := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
 FW_M3_CFLAGS := -std=c11 $(WARN) -O2 -g $(FW_M3_ARCH) -ffp-contract=off -fno-math-errno \
-    -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -MMD -MP \
+    -ffunction-sections -fdata-sections -fstack-usage -MMD -MP \
     -DMODEL_Q_DELAY_CAPACITY=512u
 FW_M3_INCLUDES := -Imodel -Ihal -Ifirmware -Ihal/stm32f4
 FW_M3_LDSCRIPT := linker/stm32f205.ld
@@ -35,28 +35,24 @@ FW_M3_BOARD_SRCS := hal/stm32f2/startup.c hal/stm32f2/clock.c firmware/fixed/mai
 FW_M3_SRCS := $(FW_M3_BOARD_SRCS) $(FW_M3_APP_SRCS) $(FW_M3_MODEL_SRCS)
 FW_M3_OBJS := $(patsubst %.c,$(FW_M3_DIR)/obj/%.o,$(FW_M3_SRCS))
 
-# The tick reaches the application through hal_tick's handler pointer: the
-# indirect branches of TIM5_IRQHandler go to control_tick (the other one,
-# to the weak board_tick_begin_I, is not taken on the board: undefined, 0).
-FW_M3_HANDLERS := TIM5_IRQHandler USART1_IRQHandler HardFault_Handler Default_Handler
-FW_M3_TICK_INDIRECT := TIM5_IRQHandler:control_tick
+# The tick reaches the application through hal_tick's handler pointer:
+# FW_INDIRECT (firmware.mk) declares it, for the stack bound and the
+# soft-float walk alike (the other indirect branch of TIM5_IRQHandler, to
+# the weak board_tick_begin_I, is not taken on the board: undefined, 0).
 
 $(FW_M3_DIR)/obj/%.o: %.c firmware/firmware_m3.mk
 	@mkdir -p $(@D)
 	$(FW_CC) $(FW_M3_CFLAGS) $(FW_M3_INCLUDES) -c $< -o $@
 
-$(FW_M3_ELF): $(FW_M3_OBJS) $(FW_M3_LDSCRIPT) tools/stack-depth.awk bench/fixed/softfloat-calls.sh
+$(FW_M3_ELF): $(FW_M3_OBJS) $(FW_M3_LDSCRIPT) $(STACK_DEPTH) bench/fixed/softfloat-calls.sh
 	$(FW_CC) $(FW_M3_LDFLAGS) -Wl,-Map=$(@:.elf=.map) -o $@ $(FW_M3_OBJS) -lm
 	@if grep -Eq '$(FW_HEAP_SYMBOLS)' $(@:.elf=.map); then \
 	    echo "$(@:.elf=.map): the image links a heap (malloc/_sbrk):"; \
 	    grep -En '$(FW_HEAP_SYMBOLS)' $(@:.elf=.map) | head; rm -f $@; exit 1; fi
-	@limit=$$((0x$$(arm-none-eabi-nm $@ | awk '$$3 == "_stack_size" { print $$1 }'))); \
-	awk -f tools/stack-depth.awk -v limit="$$limit" -v thread=Reset_Handler \
-	    -v handlers="$(FW_M3_HANDLERS)" \
-	    -v indirect="TIM5_IRQHandler:firmware/fixed/main_m3.c:control_tick" \
-	    $(FW_M3_OBJS:.o=.ci) >$(@:.elf=.stack) || { cat $(@:.elf=.stack); rm -f $@; exit 1; }; \
-	tail -n 1 $(@:.elf=.stack)
-	@bench/fixed/softfloat-calls.sh -i $(FW_M3_TICK_INDIRECT) $@ TIM5_IRQHandler USART1_IRQHandler \
+	@tools/stack-depth.sh -f 36 -i '$(FW_INDIRECT)' -s hal_servo_off_I $@ $(FW_M3_OBJS:.o=.su) \
+	    >$(@:.elf=.stack) || { cat $(@:.elf=.stack); rm -f $@; exit 1; }; \
+	echo "$@: stack $$(tail -n 1 $(@:.elf=.stack))"
+	@bench/fixed/softfloat-calls.sh -i $(FW_INDIRECT) $@ TIM5_IRQHandler USART1_IRQHandler \
 	    >$(@:.elf=.softfloat) 2>&1 || { echo "$@: the interrupts reach soft float:"; \
 	    cat $(@:.elf=.softfloat); rm -f $@; exit 1; }; \
 	echo "$@: no soft-float routine reachable from TIM5_IRQHandler (the tick) or USART1_IRQHandler"

@@ -74,7 +74,7 @@ m3-fixed: $(M3_ELF) $(M3_TICK_ELF)
 
 check-fixed-softfloat: $(M3_ELF) $(FW_M3_ELF)
 	bench/fixed/softfloat-calls.sh $(M3_ELF) model_q_step
-	bench/fixed/softfloat-calls.sh -i $(FW_M3_TICK_INDIRECT) $(FW_M3_ELF) TIM5_IRQHandler USART1_IRQHandler
+	bench/fixed/softfloat-calls.sh -i $(FW_INDIRECT) $(FW_M3_ELF) TIM5_IRQHandler USART1_IRQHandler
 
 # Instructions per fixed-point step on the M3 (and float32 soft-float),
 # then the M3's fixed-point control tick beside the M4F's float32 one.
