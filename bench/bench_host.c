@@ -22,12 +22,24 @@
 #define SIM_SECONDS 3.0
 #define MIN_TIMED_SECONDS 0.1
 #define ROUNDS 5
+/* A timed run is the release's first TIMED_STEPS_MAX steps at most (all
+ * 3 s at 0.2 ms and coarser): the convolution's cost per step does not
+ * depend on the state, and the sine per sample at 0.05 ms would otherwise
+ * take seconds per run. */
+#define TIMED_STEPS_MAX 15000u
 
-typedef enum { RUN_EULER, RUN_RK4, RUN_CONV_TABLE, RUN_CONV_SINE } run_kind;
+typedef enum {
+    RUN_EULER,
+    RUN_RK4,
+    RUN_CONV_TABLE,
+    RUN_CONV_RM_SIN,
+    RUN_CONV_SINF,
+    RUN_KINDS
+} run_kind;
 
-static const char *const run_names[] = {"state-space Euler", "state-space RK4",
-                                        "convolution, tabulated kernel",
-                                        "convolution, sine per sample"};
+static const char *const run_names[RUN_KINDS] = {
+    "state-space Euler", "state-space RK4", "convolution, kernel tabulated",
+    "convolution, kernel rm_sin per tap", "convolution, kernel libc sinf per tap"};
 
 static int run(run_kind kind, const char *preset, double dt, uint32_t steps, double *phi)
 {
@@ -36,7 +48,8 @@ static int run(run_kind kind, const char *preset, double dt, uint32_t steps, dou
     case RUN_EULER: return release_run(preset, phi0, dt, MODEL_INTEGRATOR_EULER, steps, phi);
     case RUN_RK4: return release_run(preset, phi0, dt, MODEL_INTEGRATOR_RK4, steps, phi);
     case RUN_CONV_TABLE: return conv_run(preset, phi0, dt, CONV_KERNEL_TABLE, steps, phi);
-    default: return conv_run(preset, phi0, dt, CONV_KERNEL_SINE, steps, phi);
+    case RUN_CONV_RM_SIN: return conv_run(preset, phi0, dt, CONV_KERNEL_RM_SIN, steps, phi);
+    default: return conv_run(preset, phi0, dt, CONV_KERNEL_LIBC_SINF, steps, phi);
     }
 }
 
@@ -52,48 +65,108 @@ static uint32_t steps_for(double seconds, double dt)
     return (uint32_t)floor(seconds / dt + 0.5);
 }
 
-/* Steps per second of one timed round: the 3 s release repeated for at
- * least MIN_TIMED_SECONDS. */
-static double timed_round(run_kind kind, const char *preset, double dt, double *phi)
+/* Runs whose trajectory differed from the untimed run of the same kind:
+ * a timed loop that computed something else would time the wrong thing. */
+typedef struct {
+    uint32_t runs;
+    uint32_t mismatched;
+} run_audit;
+
+/*
+ * Steps per second of one timed round: the run repeated for at least
+ * MIN_TIMED_SECONDS of run time; each run's trajectory is compared, outside
+ * the clock, with the untimed reference ref (steps + 1 values).
+ */
+static double timed_round(run_kind kind, const char *preset, double dt, uint32_t steps,
+                          const double *ref, double *phi, run_audit *audit)
 {
-    const uint32_t steps = steps_for(SIM_SECONDS, dt);
-    const double t0 = now_s();
     double elapsed = 0.0;
     uint64_t done = 0u;
     while (elapsed < MIN_TIMED_SECONDS) {
-        if (run(kind, preset, dt, steps, phi) != 0) {
+        const double t0 = now_s();
+        const int err = run(kind, preset, dt, steps, phi);
+        elapsed += now_s() - t0;
+        audit->runs++;
+        if (err != 0 || memcmp(phi, ref, (steps + 1u) * sizeof *phi) != 0) {
+            audit->mismatched++;
             return 0.0;
         }
         done += steps;
-        elapsed = now_s() - t0;
     }
     return (double)done / elapsed;
 }
 
-static void bench_throughput(void)
+/* Best-of-ROUNDS steps per second of every kind at step dt, rounds outside
+ * and kinds inside, so that a change of machine load hits every kind alike. */
+static int measure_rates(const char *preset, double dt, double rate[RUN_KINDS], run_audit *audit)
 {
-    const char *preset = "poly5_ic1";
-    const double dts[] = {0.0002, 0.001};
-    printf("host: steps per second, %s from %.2f rad, 3 s release, best of %d interleaved rounds\n",
-           preset, release_angle(preset), ROUNDS);
-    for (size_t i = 0; i < sizeof dts / sizeof dts[0]; ++i) {
-        double *phi = malloc((steps_for(SIM_SECONDS, dts[i]) + 1u) * sizeof *phi);
-        double rate[4] = {0.0, 0.0, 0.0, 0.0};
-        /* Rounds outside, kinds inside: a change of machine load hits
-         * every kind alike. */
-        for (int round = 0; phi != NULL && round < ROUNDS; ++round) {
-            for (int kind = RUN_EULER; kind <= RUN_CONV_SINE; ++kind) {
-                rate[kind] = fmax(rate[kind], timed_round((run_kind)kind, preset, dts[i], phi));
-            }
-        }
-        free(phi);
-        for (int kind = RUN_EULER; kind <= RUN_CONV_SINE; ++kind) {
-            printf("host:   dt %.1f ms  %-30s %12.0f steps/s  %7.1fx conv(tabulated)  %7.1fx "
-                   "conv(sine)\n",
-                   dts[i] * 1e3, run_names[kind], rate[kind], rate[kind] / rate[RUN_CONV_TABLE],
-                   rate[kind] / rate[RUN_CONV_SINE]);
+    const uint32_t steps = steps_for(SIM_SECONDS, dt) < TIMED_STEPS_MAX ? steps_for(SIM_SECONDS, dt)
+                                                                        : TIMED_STEPS_MAX;
+    double *phi = malloc((steps + 1u) * sizeof *phi);
+    double *ref = malloc((size_t)RUN_KINDS * (steps + 1u) * sizeof *ref);
+    int ok = phi != NULL && ref != NULL;
+    for (int kind = 0; ok && kind < RUN_KINDS; ++kind) {
+        rate[kind] = 0.0;
+        ok = run((run_kind)kind, preset, dt, steps, ref + (size_t)kind * (steps + 1u)) == 0;
+    }
+    for (int round = 0; ok && round < ROUNDS; ++round) {
+        for (int kind = 0; kind < RUN_KINDS; ++kind) {
+            rate[kind] = fmax(rate[kind], timed_round((run_kind)kind, preset, dt, steps,
+                                                      ref + (size_t)kind * (steps + 1u), phi, audit));
         }
     }
+    free(phi);
+    free(ref);
+    return ok ? 0 : -1;
+}
+
+/* Returns 0, or -1 when a run failed or a timed run's trajectory differed. */
+static int bench_throughput(void)
+{
+    const char *preset = "poly5_ic1";
+    const double dts[] = {0.0002, 0.0001, 0.00005, 0.001};
+    run_audit audit = {0u, 0u};
+    printf("host: steps per second, %s from %.2f rad, release of %.0f s (its first %u steps at "
+           "most), best of %d interleaved rounds\n",
+           preset, release_angle(preset), SIM_SECONDS, TIMED_STEPS_MAX, ROUNDS);
+    printf("host:   %-7s %-38s %12s %9s %8s %8s %8s\n", "dt", "form", "steps/s", "ns/step",
+           "x tab", "x rm_sin", "x sinf");
+    double at_02ms[RUN_KINDS] = {0.0};
+    for (size_t i = 0; i < sizeof dts / sizeof dts[0]; ++i) {
+        double rate[RUN_KINDS];
+        if (measure_rates(preset, dts[i], rate, &audit) != 0) {
+            fprintf(stderr, "bench_host: a run at dt %g s failed\n", dts[i]);
+            return -1;
+        }
+        if (i == 0u) {
+            memcpy(at_02ms, rate, sizeof at_02ms);
+        }
+        for (int kind = 0; kind < RUN_KINDS; ++kind) {
+            printf("host:   %4.2f ms %-38s %12.0f %9.1f %7.1fx %7.1fx %7.1fx\n", dts[i] * 1e3,
+                   run_names[kind], rate[kind], 1e9 / rate[kind], rate[kind] / rate[RUN_CONV_TABLE],
+                   rate[kind] / rate[RUN_CONV_RM_SIN], rate[kind] / rate[RUN_CONV_SINF]);
+        }
+    }
+    /* The convolution step is the state-space Euler step's work (the same
+     * evaluation and update) plus the dot product: the difference per tap
+     * is the cost of one tap. */
+    const uint32_t taps = conv_taps(preset, dts[0]);
+    const double step_ns = 1e9 / at_02ms[RUN_EULER];
+    const double tap_ns = (1e9 / at_02ms[RUN_CONV_TABLE] - step_ns) / (double)taps;
+    const double needed_taps = 100.0 * step_ns / tap_ns;
+    const double delay_s = dts[0] * (double)(taps + 1u);
+    printf("host: why not 100x the tabulated kernel at 0.2 ms: its dot product is %u taps x %.2f ns "
+           "(a multiply and an add each, every add waiting for the last) = %.0f ns per step, against "
+           "one state-space Euler step of %.1f ns; 100x needs about %.0f taps (dt %.3f ms)\n",
+           taps, tap_ns, tap_ns * (double)taps, step_ns, needed_taps,
+           1e3 * delay_s / (needed_taps + 1.0));
+    if (audit.mismatched != 0u) {
+        fprintf(stderr, "bench_host: %u of %u timed runs did not reproduce their untimed trajectory\n",
+                audit.mismatched, audit.runs);
+        return -1;
+    }
+    printf("host: all %u timed runs reproduced their untimed trajectory bit for bit\n", audit.runs);
+    return 0;
 }
 
 static double max_abs_diff(const double *a, size_t stride_a, const double *b, size_t stride_b,
@@ -213,7 +286,9 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    bench_throughput();
+    if (bench_throughput() != 0) {
+        return 1;
+    }
     bench_crosscheck();
     bench_accuracy(euler_insns, rk4_insns);
     printf("host: sizeof(model_state) %zu bytes (MODEL_DELAY_CAPACITY %u)\n", sizeof(model_state),
