@@ -107,21 +107,35 @@ RM_INLINE void rm_sincos_reduced(float x, float *s, float *c)
 #define RM_SINCOS_TABLE_MAX 4.0f
 extern const float rm_sincos_table[2 * RM_SINCOS_HALF + 1][2];
 
+/* Adding 1.5 * 2^18 (ulp 1/32) to |x| < 2^17 rounds x to the nearest
+ * multiple of 1/32, ties to even: the same rounding as adding
+ * RM_ROUND_MAGIC to 32 x, since scaling by 32 is exact. */
+#define RM_SINCOS_GRID_MAGIC 393216.0f
+/* Its bit pattern: the sum's bits minus these count the multiples of 1/32. */
+#define RM_SINCOS_GRID_MAGIC_BITS 0x48C00000u
+
 /*
  * sin and cos of x for |x| <= RM_SINCOS_TABLE_MAX (every roll angle of the
  * rig): x = i/32 + delta, |delta| <= 1/64, exactly (Sterbenz), then angle
  * addition with the tabulated sin, cos of i/32 and the series
  * delta - delta^3/6, 1 - delta^2/2 (truncation below 3e-9): a third of the
- * instructions of a reduction by pi/2.
+ * instructions of a reduction by pi/2. One addition finds i/32 and, in its
+ * bits, i: two operations fewer between x and delta than scaling x by 32,
+ * and no float-to-integer conversion before the table load.
  */
 static inline void rm_sincos_small(float x, float *s, float *c)
 {
-    const float kf = (x * 32.0f + RM_ROUND_MAGIC) - RM_ROUND_MAGIC;
-    const float delta = x - kf * 0.03125f;
+    const union {
+        float f;
+        uint32_t bits;
+    } shifted = {x + RM_SINCOS_GRID_MAGIC};
+    const float nearest = shifted.f - RM_SINCOS_GRID_MAGIC; /* i/32, exact */
+    const float delta = x - nearest;
     const float z = delta * delta;
     const float sin_delta = delta + delta * z * -1.6666666667e-1f;
     const float cos_delta = 1.0f - 0.5f * z;
-    const float *row = rm_sincos_table[(int32_t)kf + RM_SINCOS_HALF];
+    const int32_t i = (int32_t)shifted.bits - (int32_t)RM_SINCOS_GRID_MAGIC_BITS;
+    const float *row = rm_sincos_table[i + RM_SINCOS_HALF];
     *s = row[0] * cos_delta + row[1] * sin_delta;
     *c = row[1] * cos_delta - row[0] * sin_delta;
 }
