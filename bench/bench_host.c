@@ -1,6 +1,10 @@
 /*
  * Host half of make bench: model steps per second for each integrator
- * against the convolution form, and accuracy per cost.
+ * against the convolution form (eqs. 19-20) with three kernels - tabulated
+ * once (the strongest form), rm_sin per tap, the C library's sinf per tap
+ * (the straightforward transcription) - at 0.2, 0.1, 0.05 and 1 ms, in one
+ * process; every timed run is checked bit for bit against an untimed run
+ * of the same kind (exit status 1 if one differs). Then accuracy per cost.
  *
  *   bench_host [--board-euler INSNS] [--board-rk4 INSNS]
  *
@@ -138,6 +142,13 @@ static int bench_throughput(void)
             fprintf(stderr, "bench_host: a run at dt %g s failed\n", dts[i]);
             return -1;
         }
+        if (audit.mismatched != 0u) {
+            fprintf(stderr,
+                    "bench_host: %u of %u timed runs at dt %g s did not reproduce their untimed "
+                    "trajectory: the timing is not of the computation it names\n",
+                    audit.mismatched, audit.runs, dts[i]);
+            return -1;
+        }
         if (i == 0u) {
             memcpy(at_02ms, rate, sizeof at_02ms);
         }
@@ -160,11 +171,6 @@ static int bench_throughput(void)
            "one state-space Euler step of %.1f ns; 100x needs about %.0f taps (dt %.3f ms)\n",
            taps, tap_ns, tap_ns * (double)taps, step_ns, needed_taps,
            1e3 * delay_s / (needed_taps + 1.0));
-    if (audit.mismatched != 0u) {
-        fprintf(stderr, "bench_host: %u of %u timed runs did not reproduce their untimed trajectory\n",
-                audit.mismatched, audit.runs);
-        return -1;
-    }
     printf("host: all %u timed runs reproduced their untimed trajectory bit for bit\n", audit.runs);
     return 0;
 }
