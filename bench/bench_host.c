@@ -77,27 +77,30 @@ typedef struct {
 } run_audit;
 
 /*
- * Steps per second of one timed round: the run repeated for at least
- * MIN_TIMED_SECONDS of run time; each run's trajectory is compared, outside
- * the clock, with the untimed reference ref (steps + 1 values).
+ * Steps per second of the fastest run of one timed round: the run repeated
+ * for at least MIN_TIMED_SECONDS of run time (the fastest run is the one
+ * the other processes of a shared machine disturbed least); each run's
+ * trajectory is compared, outside the clock, with the untimed reference
+ * ref (steps + 1 values).
  */
 static double timed_round(run_kind kind, const char *preset, double dt, uint32_t steps,
                           const double *ref, double *phi, run_audit *audit)
 {
     double elapsed = 0.0;
-    uint64_t done = 0u;
+    double fastest = 0.0;
     while (elapsed < MIN_TIMED_SECONDS) {
         const double t0 = now_s();
         const int err = run(kind, preset, dt, steps, phi);
-        elapsed += now_s() - t0;
+        const double run_s = now_s() - t0;
+        elapsed += run_s;
         audit->runs++;
         if (err != 0 || memcmp(phi, ref, (steps + 1u) * sizeof *phi) != 0) {
             audit->mismatched++;
             return 0.0;
         }
-        done += steps;
+        fastest = fmax(fastest, (double)steps / run_s);
     }
-    return (double)done / elapsed;
+    return fastest;
 }
 
 /* Best-of-ROUNDS steps per second of every kind at step dt, rounds outside
@@ -131,7 +134,7 @@ static int bench_throughput(void)
     const double dts[] = {0.0002, 0.0001, 0.00005, 0.001};
     run_audit audit = {0u, 0u};
     printf("host: steps per second, %s from %.2f rad, release of %.0f s (its first %u steps at "
-           "most), best of %d interleaved rounds\n",
+           "most), fastest run of %d interleaved rounds\n",
            preset, release_angle(preset), SIM_SECONDS, TIMED_STEPS_MAX, ROUNDS);
     printf("host:   %-7s %-38s %12s %9s %8s %8s %8s\n", "dt", "form", "steps/s", "ns/step",
            "x tab", "x rm_sin", "x sinf");
