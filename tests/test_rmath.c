@@ -54,6 +54,30 @@ static void test_sincos_bound(void)
     CHECK(max_error(sincos_cos, cos, -4.0, 4.0, 2000003) <= 2.4e-7);
 }
 
+/* The table path picks its row i/32 by rounding x: an off-by-one row shows
+ * only near the ties (i + 1/2)/32, which the grids above rarely hit. */
+static void test_sincos_small_at_row_ties(void)
+{
+    double worst = 0.0;
+    for (int i = -128; i <= 128; ++i) {
+        const float tie = (float)((i + 0.5) / 32.0);
+        const float xs[5] = {tie, nextafterf(tie, -INFINITY), nextafterf(tie, INFINITY),
+                             (float)i / 32.0f, i == 128 ? 4.0f : -4.0f};
+        for (int j = 0; j < 5; ++j) {
+            if (!(fabsf(xs[j]) <= (float)RM_SINCOS_TABLE_MAX)) {
+                continue;
+            }
+            float s, c;
+            rm_sincos_small(xs[j], &s, &c);
+            const double es = fabs((double)s - sin((double)xs[j]));
+            const double ec = fabs((double)c - cos((double)xs[j]));
+            worst = es > worst ? es : worst;
+            worst = ec > worst ? ec : worst;
+        }
+    }
+    CHECK(worst <= 2.4e-7);
+}
+
 /* Past the exact reduction the result is NaN, not garbage or UB. */
 static void test_sincos_out_of_range_is_nan(void)
 {
@@ -86,6 +110,7 @@ int main(void)
     RUN_TEST(test_cos_bound);
     RUN_TEST(test_atan_bound);
     RUN_TEST(test_sincos_bound);
+    RUN_TEST(test_sincos_small_at_row_ties);
     RUN_TEST(test_sincos_out_of_range_is_nan);
     RUN_TEST(test_atan_small_bound);
     RUN_TEST(test_odd_even_symmetry);
