@@ -26,38 +26,43 @@ int estimator_init(estimator *e, const model_params *p, double dt_s, float bandw
 }
 
 /* x1, x2 over one tick with the rate going linearly from rate0 to rate1;
- * the delayed reduced rate comes from the history as model_step reads it. */
+ * the delayed reduced rate comes from the history as model_step reads it.
+ * Their equations are linear and need no aerodynamic evaluation: RK4 on
+ * the two states alone, the same operations (and so the same bits) as
+ * model_derivative()'s x1, x2 rows, without its calls. */
 static void advance_vortex_states(estimator *e, float rate0, float rate1)
 {
     model_state *s = &e->main;
     const uint32_t n = s->k.delay_steps;
     const model_delay_line *h = &s->history;
+    const real_t c = s->k.c;
+    const real_t l_ref = s->k.l_ref;
+    const real_t r_half = REAL_C(0.5) * (rate0 + rate1);
     const real_t p_start = delay_line_at(h, n);
-    const real_t p_end = delay_line_at(h, n - 1u);
     const real_t p_half = model_delayed_rate_midpoint(s, n);
-    const real_t rate_half = REAL_C(0.5) * (rate0 + rate1);
+    const real_t p_end = delay_line_at(h, n - 1u);
     const real_t dt = s->k.dt;
     const real_t half = REAL_C(0.5) * dt;
-    model_x k1, k2, k3, k4;
+    const real_t x1 = s->x.x1;
+    const real_t x2 = s->x.x2;
 
-    model_x y = s->x;
-    y.phidot = rate0;
-    model_derivative(s, &y, p_start, REAL_C(0.0), &s->out, &k1);
-    y.x1 = s->x.x1 + half * k1.x1;
-    y.x2 = s->x.x2 + half * k1.x2;
-    y.phidot = rate_half;
-    model_derivative(s, &y, p_half, REAL_C(0.0), &s->out, &k2);
-    y.x1 = s->x.x1 + half * k2.x1;
-    y.x2 = s->x.x2 + half * k2.x2;
-    model_derivative(s, &y, p_half, REAL_C(0.0), &s->out, &k3);
-    y.x1 = s->x.x1 + dt * k3.x1;
-    y.x2 = s->x.x2 + dt * k3.x2;
-    y.phidot = rate1;
-    model_derivative(s, &y, p_end, REAL_C(0.0), &s->out, &k4);
+    /* k_stage = (x1', x2') at the stage's state; x2' summed in
+     * model_derivative's order. */
+    const real_t k1_1 = c * x2;
+    const real_t k1_2 = -c * x1 + l_ref * rate0 + p_start;
+    const real_t y2_1 = x1 + half * k1_1, y2_2 = x2 + half * k1_2;
+    const real_t k2_1 = c * y2_2;
+    const real_t k2_2 = -c * y2_1 + l_ref * r_half + p_half;
+    const real_t y3_1 = x1 + half * k2_1, y3_2 = x2 + half * k2_2;
+    const real_t k3_1 = c * y3_2;
+    const real_t k3_2 = -c * y3_1 + l_ref * r_half + p_half;
+    const real_t y4_1 = x1 + dt * k3_1, y4_2 = x2 + dt * k3_2;
+    const real_t k4_1 = c * y4_2;
+    const real_t k4_2 = -c * y4_1 + l_ref * rate1 + p_end;
 
     const real_t sixth = dt / REAL_C(6.0);
-    s->x.x1 += sixth * (k1.x1 + REAL_C(2.0) * (k2.x1 + k3.x1) + k4.x1);
-    s->x.x2 += sixth * (k1.x2 + REAL_C(2.0) * (k2.x2 + k3.x2) + k4.x2);
+    s->x.x1 = x1 + sixth * (k1_1 + REAL_C(2.0) * (k2_1 + k3_1) + k4_1);
+    s->x.x2 = x2 + sixth * (k1_2 + REAL_C(2.0) * (k2_2 + k3_2) + k4_2);
 }
 
 void estimator_adopt_I(estimator *e, const model_x *x)
