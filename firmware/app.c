@@ -33,30 +33,33 @@
 /* ---- tick side: everything here runs in the control tick (I) ---------- */
 
 /* (Re)start everything that depends on the active parameter set: the
- * estimate from rest, the release detector, an idle shadow, an empty
- * look-ahead ring, servo off. Context: tick, or app_init before it runs. */
+ * estimate from rest, the release detector, an empty look-ahead ring, servo
+ * off (the shadow, main's, stops at the record that says so). Context:
+ * tick, or main before the tick runs. */
 static void restart_estimate(app *a, uint32_t horizon_steps, uint32_t stride)
 {
     const model_params *p = &a->params[a->active_slot];
     servo_stop_I(&a->servo);
     release_init_I(&a->release, &a->cfg.release);
     predictor_init(&a->pred, horizon_steps, stride);
-    if (estimator_init(&a->est, p, a->cfg.dt_s, a->cfg.rate_bandwidth_radps) != MODEL_OK ||
+    a->model_ready = estimator_init(&a->est, p, a->cfg.dt_s, a->cfg.rate_bandwidth_radps) == MODEL_OK;
+    if (!a->model_ready ||
         model_lookahead_check(&a->est.main, horizon_steps, stride) != MODEL_LOOKAHEAD_OK) {
         a->faults |= APP_FAULT_PARAMS;
     }
 }
 
-/* Take main's request, if one is new. Returns true for a commanded
- * release (applied after this tick's measurement). Context: tick. */
-static bool take_request(app *a)
+/* Take main's request, if one is new. Returns TICK_EVENT_RESTART when the
+ * estimate restarted, TICK_EVENT_RELEASE for a commanded release (applied
+ * after this tick's measurement), else 0. Context: tick. */
+static uint32_t take_request(app *a)
 {
     const uint32_t seq = a->request_seq;
     if (seq == a->ack_seq) {
-        return false;
+        return 0u;
     }
     const app_request *r = &a->request;
-    bool release = false;
+    uint32_t events = 0u;
     switch (r->kind) {
     case APP_REQ_SERVO:
         if (r->servo.mode == SERVO_OFF || a->faults != 0u) {
@@ -66,7 +69,7 @@ static bool take_request(app *a)
         }
         break;
     case APP_REQ_RELEASE:
-        release = true;
+        events = TICK_EVENT_RELEASE;
         break;
     case APP_REQ_RESET: {
         const uint32_t jumps = a->enc.jumps;
@@ -75,12 +78,14 @@ static bool take_request(app *a)
         a->faults = 0u;
         safety_clear_I(&a->safety);
         restart_estimate(a, a->pred.horizon_steps, a->pred.stride);
+        events = TICK_EVENT_RESTART;
         break;
     }
     case APP_REQ_PARAMS:
         a->active_slot = r->slot;
         a->faults &= ~APP_FAULT_PARAMS;
         restart_estimate(a, a->pred.horizon_steps, a->pred.stride);
+        events = TICK_EVENT_RESTART;
         break;
     case APP_REQ_LOOKAHEAD:
         a->pred.stride = r->stride;
@@ -93,7 +98,7 @@ static bool take_request(app *a)
         break;
     }
     a->ack_seq = seq;
-    return release;
+    return events;
 }
 
 static bool state_finite(const model_state *s)
@@ -102,51 +107,80 @@ static bool state_finite(const model_state *s)
            rm_isfinite(s->x.phidot) && (s->out.flags & MODEL_FLAG_NONFINITE) == 0u;
 }
 
-static void send_telemetry(app *a, int32_t position, const prediction *pr, float torque,
-                           uint32_t flags)
+/* What the tick hands to main besides its record's measured fields. */
+typedef struct {
+    float torque_Nm;   /* to apply over the coming period */
+    uint32_t flags;    /* TLM_FLAG_*, the shadow's still to come */
+    uint32_t events;   /* TICK_EVENT_RELEASE, _RESTART */
+    float phi0_rad;    /* release: the rest angle */
+    uint32_t ticks_out;
+} tick_outcome;
+
+/* Queue this tick's record for main (tick_ring.h): every tick, since the
+ * shadow steps on each; main frames those the decimation keeps. A full
+ * ring loses the record: a frame to send is counted dropped and flagged in
+ * the next one queued, and the next record says a gap came before it. */
+static void queue_record(app *a, int32_t position, float phi_meas, const prediction *pr,
+                         const tick_outcome *o)
 {
-    const model_state *est = &a->est.main;
-    if (a->tlm_drop_pending) {
+    const bool send = a->tick % a->decimation == 0u;
+    const uint32_t seq = a->tlm_seq;
+    if (send) {
+        a->tlm_seq = seq + 1u;
+    }
+    tick_record *r = tick_ring_claim_I(&a->ring);
+    if (r == NULL) {
+        a->ring_gap = true;
+        if (send) {
+            a->counters.tlm_dropped++;
+            a->tlm_drop_pending = true;
+        }
+        return;
+    }
+    uint32_t flags = o->flags;
+    uint32_t events = o->events | (send ? TICK_EVENT_SEND : 0u);
+    if (send && a->tlm_drop_pending) {
         flags |= TLM_FLAG_TLM_DROPPED;
-    }
-    const uint32_t period_us = 1000000u / a->cfg.control_hz;
-    const tlm_record r = {
-        .servo_mode = (uint8_t)a->servo.cmd.mode,
-        .period_us = (uint16_t)(period_us > 65535u ? 65535u : period_us),
-        .seq = a->tlm_seq,
-        .tick = a->tick,
-        .enc_position = position,
-        .phi_meas = (float)position * a->rad_per_count,
-        .rate = est->x.phidot,
-        .x1 = est->x.x1,
-        .x2 = est->x.x2,
-        .phi_pred = pr->phi_pred,
-        .xvb_r = pr->xvb_r,
-        .xvb_l = pr->xvb_l,
-        .cl = pr->cl,
-        .innovation = pr->innovation,
-        .lookahead = pr->lookahead,
-        .lookahead_err = pr->lookahead_err,
-        .torque_Nm = torque,
-        .flags = flags,
-    };
-    uint8_t wire[TLM_WIRE_MAX];
-    const size_t n = tlm_encode_record_I(&r, wire);
-    a->tlm_seq++;
-    if (hal_uart_write_I(wire, n) == n) {
-        a->counters.tlm_sent++;
         a->tlm_drop_pending = false;
-    } else {
-        /* A partial frame is closed by the next frame's leading zero. */
-        a->counters.tlm_dropped++;
-        a->tlm_drop_pending = true;
     }
+    if (a->ring_gap) {
+        events |= TICK_EVENT_GAP;
+        a->ring_gap = false;
+    }
+    const model_state *est = &a->est.main;
+    tlm_record *t = &r->tlm;
+    t->servo_mode = (uint8_t)a->servo.cmd.mode;
+    t->period_us = a->period_us;
+    t->seq = seq;
+    t->tick = a->tick;
+    t->enc_position = position;
+    t->phi_meas = phi_meas;
+    t->rate = est->x.phidot;
+    t->x1 = est->x.x1;
+    t->x2 = est->x.x2;
+    t->phi_pred = 0.0f;
+    t->xvb_r = 0.0f;
+    t->xvb_l = 0.0f;
+    t->cl = 0.0f;
+    t->innovation = 0.0f;
+    t->lookahead = pr->lookahead;
+    t->lookahead_err = pr->lookahead_err;
+    t->torque_Nm = o->torque_Nm;
+    t->flags = flags;
+    r->u_prev_Nm = a->torque_prev_Nm;
+    r->phi0_rad = o->phi0_rad;
+    r->ticks_out = o->ticks_out;
+    r->slot = a->active_slot;
+    r->events = events;
+    tick_ring_publish_I(&a->ring);
 }
 
 void app_control_tick(app *a)
 {
     const uint32_t start_cycles = hal_cycles_I();
-    const bool release_commanded = take_request(a);
+    const uint32_t requested = take_request(a);
+    const bool release_commanded = (requested & TICK_EVENT_RELEASE) != 0u;
+    tick_outcome o = {.events = requested & TICK_EVENT_RESTART};
 
     const bool accepted = encoder_update_I(&a->enc, hal_encoder_count_I());
     if (a->enc.fault) {
@@ -156,31 +190,25 @@ void app_control_tick(app *a)
     const float phi_meas = (float)position * a->rad_per_count;
 
     int32_t rest_position = position;
-    uint32_t ticks_out = 0u;
     /* With the servo on, the wing is not held but driven: no release to
      * detect, and the model (with the servo torque) applies. The detector
      * follows the wing all the same, so that it holds no stale rest when a
      * profile ends with the wing somewhere else. */
     const bool servo_off = a->servo.cmd.mode == SERVO_OFF;
     const bool moved_from_rest =
-        accepted && release_update_I(&a->release, position, &rest_position, &ticks_out);
+        accepted && release_update_I(&a->release, position, &rest_position, &o.ticks_out);
     const bool detected = moved_from_rest && servo_off;
     const bool held = servo_off && release_at_rest_I(&a->release);
     estimator_update_I(&a->est, accepted, phi_meas, a->torque_prev_Nm, !held);
 
-    uint32_t flags = 0u;
-    if (detected || release_commanded) {
-        const float phi0 = detected ? (float)rest_position * a->rad_per_count : phi_meas;
-        if (predictor_start_shadow_I(&a->pred, &a->params[a->active_slot], a->cfg.dt_s, phi0,
-                                     phi_meas, ticks_out, a->torque_prev_Nm) == MODEL_OK) {
-            a->counters.releases++;
-            flags |= TLM_FLAG_RELEASE;
-            if (detected) {
-                /* The caught-up model knows the motion the filter has only
-                 * begun to see. */
-                estimator_adopt_I(&a->est, &a->pred.shadow.x);
-            }
+    if ((detected || release_commanded) && a->model_ready) {
+        o.phi0_rad = detected ? (float)rest_position * a->rad_per_count : phi_meas;
+        if (detected) {
+            estimator_release_I(&a->est, o.phi0_rad, phi_meas, a->torque_prev_Nm);
         }
+        a->counters.releases++;
+        o.flags |= TLM_FLAG_RELEASE;
+        o.events |= TICK_EVENT_RELEASE;
     }
     const model_state *est = &a->est.main;
     if (!state_finite(est)) {
@@ -188,11 +216,16 @@ void app_control_tick(app *a)
     }
 
     const bool running = a->servo.cmd.mode != SERVO_OFF;
+    const bool outside_envelope =
+        (est->out.flags & (MODEL_FLAG_ENVELOPE_R | MODEL_FLAG_ENVELOPE_L)) != 0u;
+    /* The shadow runs in main, a record behind: its rate at the last tick
+     * main completed (0 while idle), one word read once. */
+    const float shadow_rate = a->main_shadow_rate_radps;
     const safety_inputs checks = {
         .position = position,
         .phi_rad = phi_meas,
-        .predicted_rate_radps = a->pred.shadow_active ? a->pred.shadow.x.phidot : 0.0f,
-        .outside_envelope = (est->out.flags & (MODEL_FLAG_ENVELOPE_R | MODEL_FLAG_ENVELOPE_L)) != 0u,
+        .predicted_rate_radps = shadow_rate,
+        .outside_envelope = outside_envelope,
         .has_envelope = a->params[a->active_slot].has_envelope,
         .running = running,
     };
@@ -212,12 +245,8 @@ void app_control_tick(app *a)
         torque = 0.0f;
     }
 
-    const bool shadow_was_ok = !a->pred.shadow_fault;
     prediction pr;
-    predictor_update_I(&a->pred, est, a->tick, accepted, phi_meas, a->torque_prev_Nm, torque, &pr);
-    if (shadow_was_ok && a->pred.shadow_fault) {
-        a->counters.shadow_faults++;
-    }
+    predictor_update_I(&a->pred, est, a->tick, accepted, phi_meas, torque, &pr);
     if (pr.lookahead_matured) {
         a->counters.lookahead_matured++;
     }
@@ -228,18 +257,14 @@ void app_control_tick(app *a)
         hal_servo_set_I(servo_duty(&a->servo, torque));
     }
 
-    flags |= a->pred.shadow_active ? TLM_FLAG_SHADOW_ACTIVE : 0u;
-    flags |= pr.lookahead_matured ? TLM_FLAG_LOOKAHEAD_ERR : 0u;
-    flags |= accepted ? 0u : TLM_FLAG_ENCODER_JUMP;
-    flags |= a->servo.saturated && a->servo.cmd.mode != SERVO_OFF ? TLM_FLAG_SATURATED : 0u;
-    flags |= (est->out.flags & (MODEL_FLAG_ENVELOPE_R | MODEL_FLAG_ENVELOPE_L)) != 0u
-                 ? TLM_FLAG_ENVELOPE
-                 : 0u;
-    flags |= a->faults != 0u ? TLM_FLAG_FAULT : 0u;
-    flags |= a->pred.shadow_fault ? TLM_FLAG_SHADOW_FAULT : 0u;
-    if (a->tick % a->decimation == 0u) {
-        send_telemetry(a, position, &pr, torque, flags);
-    }
+    o.torque_Nm = torque;
+    o.flags |= pr.lookahead_matured ? TLM_FLAG_LOOKAHEAD_ERR : 0u;
+    o.flags |= accepted ? 0u : TLM_FLAG_ENCODER_JUMP;
+    o.flags |= a->servo.saturated && a->servo.cmd.mode != SERVO_OFF ? TLM_FLAG_SATURATED : 0u;
+    o.flags |= outside_envelope ? TLM_FLAG_ENVELOPE : 0u;
+    o.flags |= a->faults != 0u ? TLM_FLAG_FAULT : 0u;
+    o.events |= accepted ? TICK_EVENT_MEASURED : 0u;
+    queue_record(a, position, phi_meas, &pr, &o);
 
     a->torque_prev_Nm = torque;
     a->counters.enc_jumps = a->enc.jumps;
@@ -283,6 +308,10 @@ void app_init(app *a)
     safety_init(&a->safety, &guard, (float)c->dt_s, 1.0f / a->rad_per_count);
     const uint32_t horizon = (uint32_t)(DEFAULT_HORIZON_S * (double)c->control_hz + 0.5);
     restart_estimate(a, horizon, DEFAULT_STRIDE);
+    shadow_init(&a->shadow);
+    tick_ring_init(&a->ring);
+    const uint32_t period_us = 1000000u / c->control_hz;
+    a->period_us = (uint16_t)(period_us > 65535u ? 65535u : period_us);
     a->decimation = 1u;
     a->armed.mode = SERVO_OFF;
     line_buffer_init(&a->rx);
@@ -302,6 +331,7 @@ int app_load_param_block(app *a, const uint8_t *block, size_t len)
     a->staging = a->params[0];
     a->active_slot = 0u;
     restart_estimate(a, a->pred.horizon_steps, a->pred.stride);
+    shadow_init(&a->shadow);
     return status;
 }
 
@@ -311,7 +341,6 @@ void app_snapshot_take(const app *a, app_snapshot *s)
     s->counters = a->counters;
     s->faults = a->faults;
     s->mode = a->servo.cmd.mode;
-    s->shadow_active = a->pred.shadow_active;
     s->active_slot = a->active_slot;
     s->horizon_steps = a->pred.horizon_steps;
     s->stride = a->pred.stride;
@@ -335,15 +364,83 @@ static void post(app *a, const app_request *r)
     hal_critical_exit_I(saved);
 }
 
+/* Main is the UART's only writer (telemetry frames and replies), so
+ * frames never interleave; a frame that does not fit is cut short, and the
+ * next frame's leading zero closes it. */
+static bool uart_send(const uint8_t *wire, size_t n)
+{
+    return hal_uart_write_I(wire, n) == n;
+}
+
 static void send_reply(app *a, const text_out *t)
 {
     uint8_t wire[TLM_WIRE_MAX];
     const size_t n = tlm_encode_reply(a->reply_seq++, t->buf, t->len, wire);
-    const uint32_t saved = hal_critical_enter_I();
-    const size_t queued = hal_uart_write_I(wire, n);
-    hal_critical_exit_I(saved);
-    if (queued != n) {
+    if (!uart_send(wire, n)) {
         a->main_reply_drops++;
+    }
+}
+
+static void send_record(app *a, tlm_record *t)
+{
+    if (a->main_uart_drop_pending) {
+        t->flags |= TLM_FLAG_TLM_DROPPED;
+    }
+    uint8_t wire[TLM_WIRE_MAX];
+    const size_t n = tlm_encode_record_I(t, wire);
+    if (uart_send(wire, n)) {
+        a->main_tlm_sent++;
+        a->main_uart_drop_pending = false;
+    } else {
+        a->main_tlm_uart_drops++;
+        a->main_uart_drop_pending = true;
+    }
+}
+
+/* One tick's record, in tick order: the shadow follows it (stops at a
+ * restart or a gap, starts at a release, else steps with the torque the
+ * tick applied), fills its fields in, and the record is framed when the
+ * tick chose to send it. */
+static void complete_record(app *a, tick_record *r)
+{
+    tlm_record *t = &r->tlm;
+    if ((r->events & TICK_EVENT_RESTART) != 0u) {
+        shadow_init(&a->shadow);
+    } else if ((r->events & TICK_EVENT_GAP) != 0u) {
+        /* Lost ticks: their torque, or a release, are unknown. */
+        shadow_stop(&a->shadow);
+    }
+    const bool shadow_was_ok = !a->shadow.fault;
+    if ((r->events & TICK_EVENT_RELEASE) != 0u &&
+        shadow_start(&a->shadow, &a->params[r->slot], a->cfg.dt_s, r->phi0_rad, t->phi_meas,
+                     r->ticks_out, r->u_prev_Nm) != MODEL_OK) {
+        /* Cannot happen: the tick releases only on a set estimator_init took. */
+        a->shadow.fault = true;
+    }
+    shadow_update(&a->shadow, (r->events & TICK_EVENT_MEASURED) != 0u, t->phi_meas, r->u_prev_Nm,
+                  t);
+    if (shadow_was_ok && a->shadow.fault) {
+        a->main_shadow_faults++;
+    }
+    t->flags |= a->shadow.active ? TLM_FLAG_SHADOW_ACTIVE : 0u;
+    t->flags |= a->shadow.fault ? TLM_FLAG_SHADOW_FAULT : 0u;
+    a->main_shadow_rate_radps = a->shadow.active ? a->shadow.model.x.phidot : 0.0f;
+    if ((r->events & TICK_EVENT_SEND) != 0u) {
+        send_record(a, t);
+    }
+}
+
+/* The records the tick has queued, oldest first; at most a ring's worth
+ * per call, so that a tick rate main cannot follow still returns. */
+static void drain_records(app *a)
+{
+    for (uint32_t i = 0u; i < TICK_RING_SIZE; ++i) {
+        tick_record *r = tick_ring_oldest(&a->ring);
+        if (r == NULL) {
+            return;
+        }
+        complete_record(a, r);
+        tick_ring_release(&a->ring);
     }
 }
 
@@ -403,7 +500,7 @@ static void reply_status(app *a)
         text_str(&t, " block=");
         text_str(&t, param_block_error_name(a->param_block_status));
     }
-    text_field_uint(&t, "shadow", s.shadow_active ? 1u : 0u);
+    text_field_uint(&t, "shadow", a->shadow.active ? 1u : 0u);
     text_field_uint(&t, "slot", s.active_slot);
     text_field_uint(&t, "hz", a->cfg.control_hz);
     text_field_uint(&t, "horizon", s.horizon_steps);
@@ -426,12 +523,12 @@ static void reply_counters(app *a)
     text_init(&t);
     text_str(&t, "ok counters");
     text_field_uint(&t, "ticks", c->ticks);
-    text_field_uint(&t, "sent", c->tlm_sent);
-    text_field_uint(&t, "dropped", c->tlm_dropped);
+    text_field_uint(&t, "sent", a->main_tlm_sent);
+    text_field_uint(&t, "dropped", c->tlm_dropped + a->main_tlm_uart_drops);
     text_field_uint(&t, "jumps", c->enc_jumps);
     text_field_uint(&t, "releases", c->releases);
     text_field_uint(&t, "matured", c->lookahead_matured);
-    text_field_uint(&t, "shadow_faults", c->shadow_faults);
+    text_field_uint(&t, "shadow_faults", a->main_shadow_faults);
     text_field_uint(&t, "overruns", c->overruns);
     text_field_uint(&t, "cycles_max", c->cycles_max);
     text_field_uint(&t, "cmd_ok", a->main_cmd_ok);
@@ -594,6 +691,7 @@ void app_background(app *a)
         a->main_seen_tick = tick;
         a->main_seen_tick_cycles = hal_cycles_I();
     }
+    drain_records(a);
     for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
         /* One request in flight: the next line waits for the tick. */
         if (request_pending(a)) {

@@ -7,11 +7,16 @@
  *   request, request_seq, main_*     main loop (app_background)
  *   everything under "tick"          control tick (app_control_tick)
  *   ack_seq                          control tick
+ *   ring                             its head and the slots from head on:
+ *                                    the tick; its tail and the slots from
+ *                                    tail to head: main (tick_ring.h)
+ *   shadow, main_shadow_rate_radps   main loop (from the ring's records)
  * Main posts a request by filling `request` and then bumping request_seq
  * inside a critical section; the tick takes it at its start when
  * request_seq != ack_seq and answers by setting ack_seq. Main reads
  * tick-owned values only through app_snapshot (critical section), or a
- * single aligned word read once into a local.
+ * single aligned word read once into a local; the tick reads
+ * main_shadow_rate_radps, a single aligned word, once per tick.
  */
 #ifndef FIRMWARE_APP_STATE_H
 #define FIRMWARE_APP_STATE_H
@@ -27,6 +32,8 @@
 #include "release.h"
 #include "safety.h"
 #include "servo.h"
+#include "shadow.h"
+#include "tick_ring.h"
 
 /* Control rate; the board may build with another (-DAPP_CONTROL_HZ=...). */
 #ifndef APP_CONTROL_HZ
@@ -79,12 +86,10 @@ typedef struct {
 /* Counters the tick keeps; main copies them in a critical section. */
 typedef struct {
     uint32_t ticks;
-    uint32_t tlm_sent;
-    uint32_t tlm_dropped;
+    uint32_t tlm_dropped;    /* frames lost to a full tick ring (main behind) */
     uint32_t enc_jumps;
     uint32_t releases;
     uint32_t lookahead_matured;
-    uint32_t shadow_faults;
     uint32_t overruns;       /* ticks longer than the control period */
     uint32_t cycles_max;     /* longest tick, core cycles */
 } app_counters;
@@ -94,7 +99,6 @@ typedef struct {
     app_counters counters;
     uint32_t faults;
     servo_mode mode;
-    bool shadow_active;
     uint32_t active_slot;
     uint32_t horizon_steps;
     uint32_t stride;
@@ -120,12 +124,24 @@ typedef struct app {
     uint32_t tick;
     uint32_t tlm_seq;
     uint32_t decimation;
-    bool tlm_drop_pending;
+    uint16_t period_us;     /* the telemetry's control period field */
+    bool model_ready;       /* the active set passed estimator_init */
+    bool tlm_drop_pending;  /* a frame was lost to the ring since the last queued */
+    bool ring_gap;          /* a record was lost since the last queued */
     uint32_t faults;
     app_counters counters;
     uint32_t ack_seq;
 
+    /* the tick's records, on their way to main (shared, see above) */
+    tick_ring ring;
+
     /* main */
+    shadow shadow;
+    float main_shadow_rate_radps; /* the shadow's rate at the last record, 0 idle */
+    uint32_t main_tlm_sent;
+    uint32_t main_tlm_uart_drops; /* frames the UART had no room for */
+    uint32_t main_shadow_faults;
+    bool main_uart_drop_pending;
     app_request request;
     uint32_t request_seq;
     line_buffer rx;

@@ -1,6 +1,7 @@
 #include "estimator.h"
 
 #include "lookahead.h"
+#include "rmath.h"
 
 int estimator_init(estimator *e, const model_params *p, double dt_s, float bandwidth_radps)
 {
@@ -65,10 +66,32 @@ static void advance_vortex_states(estimator *e, float rate0, float rate1)
     s->x.x2 = x2 + sixth * (k1_2 + REAL_C(2.0) * (k2_2 + k3_2) + k4_2);
 }
 
-void estimator_adopt_I(estimator *e, const model_x *x)
+void estimator_release_I(estimator *e, float phi0_rad, float phi_now_rad, float u_Nm)
 {
     model_state *s = &e->main;
-    s->x = *x;
+    const model_x rest = {REAL_C(0.0), REAL_C(0.0), phi0_rad, REAL_C(0.0)};
+    model_eval at_rest;
+    model_evaluate_prepared(s->params, &s->k.aero, phi0_rad, REAL_C(0.0), REAL_C(0.0), &at_rest);
+    model_x dx;
+    model_derivative(s, &rest, REAL_C(0.0), u_Nm, &at_rest, &dx);
+    const float a0 = dx.phidot;
+    const float moved = phi_now_rad - phi0_rad;
+    if (!(a0 * moved > 0.0f)) {
+        return; /* the model disagrees with the wing: the filter knows better */
+    }
+    const float tau = rm_sqrt(2.0f * moved / a0);
+    if (!(tau <= (float)ESTIMATOR_MAX_RELEASE_AGE * e->dt)) {
+        return; /* not the start of a release from rest */
+    }
+    /* Constant acceleration since the release (a0 changes by under 1 %
+     * over the few ticks the detector takes); the vortex states from rest
+     * driven by p = l_ref a0 t, the delayed rate still zero. */
+    const float rate = a0 * tau;
+    const float p_now = s->k.l_ref * rate;
+    s->x.phi = phi_now_rad;
+    s->x.phidot = rate;
+    s->x.x2 = 0.5f * p_now * tau;
+    s->x.x1 = s->k.c * p_now * tau * tau * (1.0f / 6.0f);
     model_evaluate_prepared(s->params, &s->k.aero, s->x.phi, s->x.phidot, s->x.x1, &s->out);
 }
 

@@ -18,13 +18,14 @@
  * a rate error of 2 da / w once settled. While the wing is held at rest
  * (before a release) the model's moment is taken by the holder, not the
  * wing: the caller says so (`free` false) and the prediction is the plain
- * constant-rate one. At a release the caller hands over the shadow model's
- * caught-up state (estimator_adopt_I), so the estimate starts on the
- * motion instead of chasing it.
+ * constant-rate one. At a detected release the caller says so
+ * (estimator_release_I), so the estimate starts on the motion instead of
+ * chasing it.
  *
  * x1, x2: the model's own vortex-state equations (x1' = c x2,
  * x2' = -c x1 + p(t) + p(t - T)) driven by the estimated rate through
- * model_derivative() with RK4, the rate linear across each tick. They depend
+ * RK4 (the two linear equations inline: no aerodynamic evaluation), the
+ * rate linear across each tick. They depend
  * only on the rate history, so they are observable from the encoder alone.
  *
  * The estimate lives in a model_state (`main`): its x is the estimated
@@ -40,6 +41,9 @@
 
 #include "model.h"
 
+/* Oldest release estimator_release_I takes up, ticks. */
+#define ESTIMATOR_MAX_RELEASE_AGE 50u
+
 typedef struct {
     model_state main;
     float alpha;     /* angle gain */
@@ -53,8 +57,19 @@ typedef struct {
  * enum model_error. Context: any, not concurrently with the tick. */
 int estimator_init(estimator *e, const model_params *p, double dt_s, float bandwidth_radps);
 
-/* Take x as the estimate now (a release: the shadow's state). */
-void estimator_adopt_I(estimator *e, const model_x *x);
+/*
+ * A release from rest at phi0_rad was detected with the wing now at
+ * phi_now_rad, torque u_Nm applied since: start the estimate on the motion
+ * instead of chasing it. Released from rest, the wing leaves phi0 as
+ * a0 tau^2 / 2 (a0: the model's acceleration at rest at phi0), which dates
+ * the release, tau = sqrt(2 (phi_now - phi0) / a0), and gives the rate
+ * a0 tau and the vortex states x2 = l_ref a0 tau^2 / 2,
+ * x1 = c l_ref a0 tau^3 / 6. One aerodynamic evaluation at rest and one at
+ * the new state. Left as it is when a0 points the other way or tau is over
+ * ESTIMATOR_MAX_RELEASE_AGE ticks (not a release from rest the model
+ * recognises).
+ */
+void estimator_release_I(estimator *e, float phi0_rad, float phi_now_rad, float u_Nm);
 
 /*
  * One tick: predict over the period just ended, in which the servo applied

@@ -113,4 +113,5 @@ void fw_send(app *a, const char *line)
         app_background(a);
         app_control_tick(a);
     }
+    app_background(a);
 }

@@ -55,6 +55,7 @@ void fw_last_reply(char *text, size_t cap);
 void fw_ticks(app *a, int n);
 
 /* A command line into the UART, then three main-loop passes and ticks
- * (one request in flight at a time). */
+ * (one request in flight at a time), and a last main-loop pass, which
+ * frames the last tick. */
 void fw_send(app *a, const char *line);
 #endif

@@ -87,7 +87,7 @@ static void test_stuck_encoder_after_release(void)
     start(-2920);
     ticks(150);
     send("release\n");
-    CHECK(a.pred.shadow_active);
+    CHECK(a.shadow.active);
     int latched_at = -1;
     for (int k = 0; k < 50 && latched_at < 0; ++k) {
         ticks(1);
@@ -123,7 +123,7 @@ static void test_moving_wing_is_not_stuck(void)
     for (int k = 0; k < 3200; ++k) {
         fw_plant_loop_tick(&plant, &a);
     }
-    CHECK(a.pred.shadow_active);
+    CHECK(a.shadow.active);
     CHECK_EQ_INT(a.faults, 0);
     CHECK_EQ_INT(a.safety.trips, 0);
 }

@@ -62,7 +62,7 @@ static void test_frames_in_sequence(void)
     }
     CHECK(in_order);
     CHECK_NEAR(frames[0].phi_meas, -2920.0 * 6.283185307179586 / 16384.0, 1e-6);
-    CHECK_EQ_INT(a.counters.tlm_sent, 500);
+    CHECK_EQ_INT(a.main_tlm_sent, 500);
     /* decimate 5: one frame in five, seq still counts frames. */
     send("decimate 5\n");
     hal_fake_uart_tx_clear();
@@ -73,29 +73,89 @@ static void test_frames_in_sequence(void)
     CHECK_EQ_INT(frames[0].period_us, 1000);
 }
 
-/* A full transmit ring drops whole frames (or a tail): counted, a gap in
- * seq, flagged in the next frame sent, and the stream resynchronises. */
-static void test_drops_when_ring_full(void)
+/* The tick only queues its record; the main loop frames it. */
+static void test_main_loop_frames_each_tick(void)
+{
+    start();
+    hal_fake_uart_tx_clear();
+    app_control_tick(&a);
+    size_t len;
+    (void)hal_fake_uart_tx(&len);
+    CHECK_EQ_INT(len, 0);
+    app_control_tick(&a);
+    app_background(&a);
+    const size_t n = fw_decode_tx(frames, 4096u, NULL, NULL);
+    CHECK_EQ_INT(n, 2);
+    CHECK(frames[0].tick == 0u && frames[1].tick == 1u);
+    CHECK(frames[0].seq == 0u && frames[1].seq == 1u);
+}
+
+/* A full UART transmit ring drops whole frames (or a tail): counted, a gap
+ * in seq, flagged in the next frame sent, and the stream resynchronises. */
+static void test_drops_when_uart_full(void)
 {
     start();
     hal_fake_uart_tx_room(200u); /* less than three frames */
     for (int k = 0; k < 10; ++k) {
         app_control_tick(&a);
+        app_background(&a);
     }
     hal_fake_uart_drain();
     for (int k = 0; k < 10; ++k) {
         app_control_tick(&a);
+        app_background(&a);
         hal_fake_uart_drain();
     }
     size_t bad = 0u;
     const size_t n = fw_decode_tx(frames, 4096u, NULL, &bad);
-    CHECK_EQ_INT(a.counters.tlm_dropped, 8);
-    CHECK_EQ_INT(a.counters.tlm_sent, 12);
+    CHECK_EQ_INT(a.main_tlm_uart_drops, 8);
+    CHECK_EQ_INT(a.counters.tlm_dropped, 0);
+    CHECK_EQ_INT(a.main_tlm_sent, 12);
     CHECK_EQ_INT(n, 12);
     CHECK_EQ_INT(bad, 1); /* the third frame, cut short */
     CHECK_EQ_INT(frames[2].seq, 10);
     CHECK((frames[2].flags & TLM_FLAG_TLM_DROPPED) != 0u);
     CHECK((frames[3].flags & TLM_FLAG_TLM_DROPPED) == 0u);
+}
+
+/* A main loop that falls behind by more than the tick ring: the records
+ * that fit come out in order, the rest are lost, counted and flagged in
+ * the next frame, and the shadow, which cannot know the lost ticks'
+ * torque, stops. */
+static void test_drops_when_tick_ring_full(void)
+{
+    start();
+    ticks(150);
+    send("release\n");
+    CHECK(a.shadow.active);
+    hal_fake_uart_tx_clear();
+    const uint32_t first_tick = a.tick;
+    const uint32_t first_seq = a.tlm_seq;
+    for (uint32_t k = 0u; k < TICK_RING_SIZE + 4u; ++k) {
+        app_control_tick(&a);
+    }
+    CHECK_EQ_INT(a.counters.tlm_dropped, 4);
+    app_background(&a);
+    CHECK(a.shadow.active); /* the records that fit were complete */
+    ticks(1);
+    const size_t n = fw_decode_tx(frames, 4096u, NULL, NULL);
+    CHECK_EQ_INT(n, TICK_RING_SIZE + 1u);
+    bool in_order = true;
+    for (uint32_t i = 0u; i < TICK_RING_SIZE; ++i) {
+        in_order &= frames[i].tick == first_tick + i && frames[i].seq == first_seq + i &&
+                    (frames[i].flags & TLM_FLAG_TLM_DROPPED) == 0u &&
+                    (frames[i].flags & TLM_FLAG_SHADOW_ACTIVE) != 0u;
+    }
+    CHECK(in_order);
+    const tlm_record *after = &frames[TICK_RING_SIZE];
+    CHECK_EQ_INT(after->seq, first_seq + TICK_RING_SIZE + 4u);
+    CHECK((after->flags & TLM_FLAG_TLM_DROPPED) != 0u);
+    CHECK((after->flags & TLM_FLAG_SHADOW_ACTIVE) == 0u);
+    CHECK(!a.shadow.active && !a.shadow.fault);
+    char reply[TLM_REPLY_TEXT_MAX + 1];
+    send("counters\n");
+    fw_last_reply(reply, sizeof reply);
+    CHECK(strstr(reply, " dropped=4 ") != NULL);
 }
 
 /* A glitch is rejected and counted, not fed to the estimate; a jump that
@@ -208,7 +268,9 @@ int main(void)
 {
     RUN_TEST(test_boot_state);
     RUN_TEST(test_frames_in_sequence);
-    RUN_TEST(test_drops_when_ring_full);
+    RUN_TEST(test_main_loop_frames_each_tick);
+    RUN_TEST(test_drops_when_uart_full);
+    RUN_TEST(test_drops_when_tick_ring_full);
     RUN_TEST(test_encoder_faults);
     RUN_TEST(test_nonfinite_model_is_a_fault);
     RUN_TEST(test_servo_run_is_not_a_release);

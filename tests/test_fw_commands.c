@@ -276,7 +276,7 @@ static void test_app_replies_ok(void)
     CHECK(starts(say("stop\n"), "ok stop"));
     CHECK_EQ_INT(a.servo.cmd.mode, SERVO_OFF);
     CHECK(starts(say("release\n"), "ok release"));
-    CHECK(a.pred.shadow_active);
+    CHECK(a.shadow.active);
     CHECK(starts(say("lookahead 0.08 4\n"), "ok lookahead"));
     CHECK_EQ_INT(a.pred.horizon_steps, 80);
     CHECK_EQ_INT(a.pred.stride, 4);

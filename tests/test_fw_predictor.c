@@ -59,7 +59,7 @@ static void test_release_detected_once(void)
         CHECK(tick > (int)HOLD_TICKS && tick <= (int)HOLD_TICKS + 12);
         /* The shadow started at the release: its step count is the ticks
          * since then, to one tick. */
-        CHECK_NEAR((double)a.pred.shadow.step, 999.0 - HOLD_TICKS, 1.0);
+        CHECK_NEAR((double)a.shadow.model.step, 999.0 - HOLD_TICKS, 1.0);
     }
 }
 
@@ -70,6 +70,7 @@ static void run_scripted(const int32_t *positions, size_t n)
     for (size_t k = 0u; k < n; ++k) {
         hal_fake_encoder_set_position(positions[k]);
         app_control_tick(&a);
+        app_background(&a);
     }
 }
 
@@ -84,7 +85,7 @@ static void test_no_release_from_jitter_or_creep(void)
     }
     run_scripted(pos, 3000u);
     CHECK_EQ_INT(a.counters.releases, 0);
-    CHECK(!a.pred.shadow_active);
+    CHECK(!a.shadow.active);
     for (size_t k = 0u; k < 3000u; ++k) {
         pos[k] = 100 + (int32_t)(k / 50u);
     }
@@ -105,13 +106,15 @@ static void test_commanded_release_starts_at_measured_angle(void)
     hal_fake_encoder_set_position(-1000);
     for (int k = 0; k < 20; ++k) {
         app_control_tick(&a);
+        app_background(&a);
     }
-    CHECK(!a.pred.shadow_active);
+    CHECK(!a.shadow.active);
     hal_fake_uart_inject_str("release\n");
     app_background(&a);
     hal_fake_uart_tx_clear();
     app_control_tick(&a);
-    CHECK(a.pred.shadow_active);
+    app_background(&a);
+    CHECK(a.shadow.active);
     tlm_record r;
     CHECK_EQ_INT(fw_decode_tx(&r, 1u, NULL, NULL), 1);
     CHECK((r.flags & TLM_FLAG_RELEASE) != 0u);

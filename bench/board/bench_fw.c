@@ -5,6 +5,8 @@
  * telemetry enqueue) over a release of the default preset, the encoder fed
  * from a plant model run outside the timing, and model_lookahead() alone
  * on the tick's own estimate, so that the tick without it is known too.
+ * The main loop's pass after each tick (app_background: the shadow step
+ * and the telemetry framing the tick hands it) is counted apart.
  * The HAL is fw_hal_bench.c.
  */
 #include <stdint.h>
@@ -52,6 +54,8 @@ int bench_main(void)
     uint32_t rest_total = 0u;
     uint32_t roll_total = 0u;
     uint32_t roll_worst = 0u;
+    uint32_t main_total = 0u;
+    uint32_t main_worst = 0u;
     uint32_t ahead_total = 0u;
     uint32_t ahead_count = 0u;
     for (uint32_t tick = 0u; tick < REST_TICKS + RELEASE_TICKS; ++tick) {
@@ -62,6 +66,9 @@ int bench_main(void)
         app_control_tick(&the_app);
         const uint32_t t = ticks_since(t0);
         __asm volatile("cpsie i" ::: "memory");
+        const uint32_t m0 = ticks_now();
+        app_background(&the_app);
+        const uint32_t m = ticks_since(m0);
         bench_uart_drain();
         if (tick < REST_TICKS) {
             rest_total += t;
@@ -69,6 +76,8 @@ int bench_main(void)
         }
         roll_total += t;
         roll_worst = t > roll_worst ? t : roll_worst;
+        main_total += m;
+        main_worst = m > main_worst ? m : main_worst;
         model_step(&plant, REAL_C(0.0));
         if (tick % LOOKAHEAD_EVERY == 0u) {
             const model_state *est = &the_app.est.main;
@@ -93,6 +102,10 @@ int bench_main(void)
     write_figure(", model_lookahead alone, mean insns ", ahead_total, ahead_count, calib);
     write_figure("fw: control tick without the look-ahead, mean insns ",
                  roll_mean_ticks > ahead_mean_ticks ? roll_mean_ticks - ahead_mean_ticks : 0u, 1u,
+                 calib);
+    write_figure("fw: main loop after each tick during the release (shadow, framing), mean insns ",
+                 main_total, RELEASE_TICKS, calib);
+    write_figure("fw: main loop after each tick during the release, max insns ", main_worst, 1u,
                  calib);
     semihost_write0("fw: releases detected ");
     semihost_write_uint(the_app.counters.releases);

@@ -4,10 +4,12 @@
  * the semihosting command line; a third word names recorded commands
  * (replay_commands.h). Tick k (k = 0 .. count-1) sees sample k for as
  * many reads as it makes, and so does everything before tick 0. After the
- * last sample the tick stops and PendSV (the least urgent exception) waits
- * for the UART to drain, then ends the emulation with status 0, so every
- * frame of the last tick reaches the host; it reports the stack high-water
- * mark on the way out.
+ * last sample the tick interrupt still comes for END_GRACE_TICKS periods
+ * without running the control handler, so that the main loop frames the
+ * last ticks' records (firmware/tick_ring.h); then the tick stops and
+ * PendSV (the least urgent exception) waits for the UART to drain, then
+ * ends the emulation with status 0, so every frame of the last tick
+ * reaches the host; it reports the stack high-water mark on the way out.
  */
 #include "hal_encoder.h"
 
@@ -27,6 +29,9 @@
 /* Spins the end-of-run drain may take; QEMU's UART sends at once, so the
  * ring empties in about as many spins as it holds bytes. */
 #define DRAIN_SPINS 10000000u
+/* Periods the main loop gets after the last tick: it completes every
+ * queued record in one pass after each tick. */
+#define END_GRACE_TICKS 3u
 
 typedef struct {
     int32_t handle;
@@ -34,6 +39,7 @@ typedef struct {
     uint32_t used;      /* index in chunk[] of the current tick's sample */
     uint32_t filled;    /* samples in chunk[] */
     bool started;       /* tick 0 has begun */
+    uint32_t grace;     /* periods since the last sample's tick */
     uint32_t tick;      /* the tick now running */
     int32_t position;   /* the sample of the current tick */
     int32_t chunk[CHUNK];
@@ -123,8 +129,11 @@ bool board_tick_begin_I(void)
 {
     if (replay.started && ++replay.used == replay.filled) {
         if (replay.remaining == 0u) {
-            hal_tick_stop();
-            SCB->ICSR = SCB_ICSR_PENDSVSET;
+            replay.used--; /* stays at the last sample */
+            if (++replay.grace == END_GRACE_TICKS) {
+                hal_tick_stop();
+                SCB->ICSR = SCB_ICSR_PENDSVSET;
+            }
             return false;
         }
         if (!fill_chunk()) {

@@ -1,0 +1,89 @@
+#include "shadow.h"
+
+#include "rmath.h"
+
+void shadow_init(shadow *s)
+{
+    s->active = false;
+    s->fresh = false;
+    s->fault = false;
+}
+
+void shadow_stop(shadow *s)
+{
+    s->active = false;
+    s->fresh = false;
+}
+
+/* Time since the release, in control steps. */
+static float release_age_steps(const model_state *s, float moved, float u_Nm, uint32_t fallback)
+{
+    model_x dx;
+    model_derivative(s, &s->x, REAL_C(0.0), u_Nm, &s->out, &dx);
+    const float a0 = dx.phidot;
+    if (moved == 0.0f) {
+        return 0.0f;
+    }
+    if (!(a0 * moved > 0.0f)) {
+        return (float)fallback;
+    }
+    return rm_sqrt(2.0f * moved / a0) / s->k.dt;
+}
+
+int shadow_start(shadow *s, const model_params *p, double dt_s, float phi0, float phi_now,
+                 uint32_t fallback_ticks, float u_Nm)
+{
+    s->params = *p;
+    model_state *m = &s->model;
+    const int err = model_init(m, &s->params, dt_s, MODEL_INTEGRATOR_RK4, phi0);
+    if (err != MODEL_OK) {
+        s->active = false;
+        return err;
+    }
+    float age = release_age_steps(m, phi_now - phi0, u_Nm, fallback_ticks);
+    if (!(age <= (float)SHADOW_MAX_CATCH_UP)) {
+        age = (float)SHADOW_MAX_CATCH_UP;
+    }
+    const uint32_t steps = (uint32_t)age;
+    const float fraction = (age - (float)steps) * m->k.dt;
+    if (fraction > 0.0f) {
+        model_x dx;
+        model_derivative(m, &m->x, REAL_C(0.0), u_Nm, &m->out, &dx);
+        m->x.phi += 0.5f * dx.phidot * fraction * fraction;
+        m->x.phidot = dx.phidot * fraction;
+        model_evaluate_prepared(&s->params, &m->k.aero, m->x.phi, m->x.phidot, m->x.x1, &m->out);
+    }
+    for (uint32_t i = 0u; i < steps; ++i) {
+        model_step(m, u_Nm);
+    }
+    s->active = true;
+    s->fresh = true;
+    s->fault = false;
+    return MODEL_OK;
+}
+
+void shadow_update(shadow *s, bool have_measurement, float phi_meas, float u_prev_Nm,
+                   tlm_record *out)
+{
+    if (!s->active) {
+        return;
+    }
+    if (s->fresh) {
+        s->fresh = false;
+    } else {
+        model_step(&s->model, u_prev_Nm);
+    }
+    const model_eval *ev = &s->model.out;
+    if ((ev->flags & MODEL_FLAG_NONFINITE) != 0u || !rm_isfinite(s->model.x.phi)) {
+        s->active = false;
+        s->fault = true;
+        return;
+    }
+    out->phi_pred = s->model.x.phi;
+    out->xvb_r = ev->xvb_r;
+    out->xvb_l = ev->xvb_l;
+    out->cl = ev->cl;
+    if (have_measurement) {
+        out->innovation = phi_meas - s->model.x.phi;
+    }
+}

@@ -1,0 +1,71 @@
+/*
+ * The tick's records on their way to the main loop: a single-producer,
+ * single-consumer ring. The control tick is the only writer of `head` and
+ * of the slots from head on; the main loop is the only writer of `tail` and
+ * reads (and completes) the slots from tail to head. Each tick fills one
+ * slot in place and publishes it by advancing head with release ordering;
+ * main reads head with acquire ordering, so a slot it sees is complete, and
+ * gives the slot back by advancing tail with release ordering, after which
+ * the tick may overwrite it. Each side reads the other's index once per
+ * call. Indices count records since init and wrap freely (unsigned
+ * difference).
+ *
+ * A record carries what main needs to run the shadow (predictor.h) and to
+ * frame the telemetry: the record the tick measured and decided, the
+ * torque applied over the period it closes, and the tick's events.
+ */
+#ifndef FIRMWARE_TICK_RING_H
+#define FIRMWARE_TICK_RING_H
+
+#include <stdatomic.h>
+#include <stddef.h>
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "telemetry.h"
+
+/* Ticks the main loop may fall behind before records are lost: 16 ms at
+ * 1 kHz, well beyond the longest main-loop pass (a release's catch-up). */
+#define TICK_RING_SIZE 16u
+_Static_assert((TICK_RING_SIZE & (TICK_RING_SIZE - 1u)) == 0u, "ring size: power of two");
+
+/* Bits of tick_record.events. */
+#define TICK_EVENT_SEND     (1u << 0) /* frame it (the decimation kept this tick) */
+#define TICK_EVENT_RELEASE  (1u << 1) /* a release was detected or commanded */
+#define TICK_EVENT_RESTART  (1u << 2) /* the estimate restarted (reset, parameter set):
+                                         the shadow stops, before any release */
+#define TICK_EVENT_GAP      (1u << 3) /* records were lost just before this one */
+#define TICK_EVENT_MEASURED (1u << 4) /* this tick's encoder reading was accepted */
+
+typedef struct {
+    tlm_record tlm;     /* the shadow's fields still zero */
+    float u_prev_Nm;    /* torque applied over the period this tick closes */
+    float phi0_rad;     /* RELEASE: the rest angle left (the measured angle if commanded) */
+    uint32_t ticks_out; /* RELEASE: ticks out of the rest band, the fallback date */
+    uint32_t slot;      /* the active parameter set (app.params[slot]) */
+    uint32_t events;    /* TICK_EVENT_* */
+} tick_record;
+
+typedef struct {
+    tick_record slot[TICK_RING_SIZE];
+    _Atomic uint32_t head; /* records published (tick) */
+    _Atomic uint32_t tail; /* records consumed (main) */
+} tick_ring;
+
+/* Empty. Context: any, while neither side runs. */
+void tick_ring_init(tick_ring *r);
+
+/* The slot to fill, or NULL when the ring is full. Context: tick. */
+tick_record *tick_ring_claim_I(tick_ring *r);
+
+/* Publish the slot tick_ring_claim_I gave. Context: tick. */
+void tick_ring_publish_I(tick_ring *r);
+
+/* The oldest published record, or NULL if none; main may complete it in
+ * place until tick_ring_release. Context: main loop. */
+tick_record *tick_ring_oldest(tick_ring *r);
+
+/* Give the oldest record's slot back to the tick. Context: main loop. */
+void tick_ring_release(tick_ring *r);
+
+#endif
