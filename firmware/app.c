@@ -158,11 +158,6 @@ static void queue_record(app *a, int32_t position, float phi_meas, const predict
     t->rate = est->x.phidot;
     t->x1 = est->x.x1;
     t->x2 = est->x.x2;
-    t->phi_pred = 0.0f;
-    t->xvb_r = 0.0f;
-    t->xvb_l = 0.0f;
-    t->cl = 0.0f;
-    t->innovation = 0.0f;
     t->lookahead = pr->lookahead;
     t->lookahead_err = pr->lookahead_err;
     t->torque_Nm = o->torque_Nm;
@@ -232,7 +227,7 @@ void app_control_tick(app *a)
     a->faults |= safety_check_I(&a->safety, &checks) << APP_FAULT_SAFETY_SHIFT;
 
     float torque = 0.0f;
-    if (a->faults == 0u) {
+    if (a->faults == 0u && running) {
         torque = servo_torque_I(&a->servo, est);
     }
     /* The guard has the last word: a latch, a saturation, the slew. A

@@ -108,17 +108,12 @@ typedef struct {
 } app_snapshot;
 
 typedef struct app {
+    /* The tick's small fields first, then the arrays: on the M4 a field
+     * within the first KiB (floats) or 4 KiB (words) is one load. */
     app_config cfg;
-    model_params params[2];
 
     /* tick */
     uint32_t active_slot;
-    encoder enc;
-    estimator est;
-    release_detector release;
-    predictor pred;
-    servo servo;
-    safety safety;
     float rad_per_count;
     float torque_prev_Nm;   /* applied over the period now ending */
     uint32_t tick;
@@ -131,19 +126,31 @@ typedef struct app {
     uint32_t faults;
     app_counters counters;
     uint32_t ack_seq;
+    encoder enc;
+    release_detector release;
+    servo servo;
+    safety safety;
+
+    /* main, read by the tick */
+    float main_shadow_rate_radps; /* the shadow's rate at the last record, 0 idle */
+    uint32_t request_seq;
+    app_request request;
+
+    /* tick */
+    estimator est;
+    predictor pred;
 
     /* the tick's records, on their way to main (shared, see above) */
     tick_ring ring;
 
+    model_params params[2];
+
     /* main */
     shadow shadow;
-    float main_shadow_rate_radps; /* the shadow's rate at the last record, 0 idle */
     uint32_t main_tlm_sent;
     uint32_t main_tlm_uart_drops; /* frames the UART had no room for */
     uint32_t main_shadow_faults;
     bool main_uart_drop_pending;
-    app_request request;
-    uint32_t request_seq;
     line_buffer rx;
     model_params staging;
     servo_command armed;

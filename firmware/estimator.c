@@ -3,6 +3,39 @@
 #include "lookahead.h"
 #include "rmath.h"
 
+/* One classical RK4 step of dt of the vortex states' equations,
+ * x1' = c x2, x2' = -c x1 + q(t), from in = (x1, x2, q at the step's
+ * start, middle and end) to out = (x1, x2). */
+static void rk4_vortex(real_t c, real_t dt, const real_t in[VORTEX_INPUTS], real_t out[2])
+{
+    const real_t half = REAL_C(0.5) * dt;
+    const real_t x1 = in[0], x2 = in[1];
+    const real_t k1_1 = c * x2;
+    const real_t k1_2 = -c * x1 + in[2];
+    const real_t k2_1 = c * (x2 + half * k1_2);
+    const real_t k2_2 = -c * (x1 + half * k1_1) + in[3];
+    const real_t k3_1 = c * (x2 + half * k2_2);
+    const real_t k3_2 = -c * (x1 + half * k2_1) + in[3];
+    const real_t k4_1 = c * (x2 + dt * k3_2);
+    const real_t k4_2 = -c * (x1 + dt * k3_1) + in[4];
+    const real_t sixth = dt / REAL_C(6.0);
+    out[0] = x1 + sixth * (k1_1 + REAL_C(2.0) * (k2_1 + k3_1) + k4_1);
+    out[1] = x2 + sixth * (k1_2 + REAL_C(2.0) * (k2_2 + k3_2) + k4_2);
+}
+
+/* The step is linear in its inputs: its matrix, column by column. */
+static void prepare_vortex_map(estimator *e)
+{
+    for (unsigned j = 0u; j < VORTEX_INPUTS; ++j) {
+        real_t in[VORTEX_INPUTS] = {REAL_C(0.0)};
+        in[j] = REAL_C(1.0);
+        real_t column[2];
+        rk4_vortex(e->main.k.c, e->main.k.dt, in, column);
+        e->vortex_map[0][j] = column[0];
+        e->vortex_map[1][j] = column[1];
+    }
+}
+
 int estimator_init(estimator *e, const model_params *p, double dt_s, float bandwidth_radps)
 {
     const int err = model_init(&e->main, p, dt_s, MODEL_INTEGRATOR_RK4, REAL_C(0.0));
@@ -22,48 +55,36 @@ int estimator_init(estimator *e, const model_params *p, double dt_s, float bandw
     e->alpha = 1.0f - r * r;
     e->beta = (1.0f - r) * (1.0f - r);
     e->dt = (float)dt_s;
+    e->beta_per_dt = e->beta / e->dt;
     e->primed = false;
+    prepare_vortex_map(e);
     return MODEL_OK;
 }
 
 /* x1, x2 over one tick with the rate going linearly from rate0 to rate1;
  * the delayed reduced rate comes from the history as model_step reads it.
- * Their equations are linear and need no aerodynamic evaluation: RK4 on
- * the two states alone, the same operations (and so the same bits) as
- * model_derivative()'s x1, x2 rows, without its calls. */
+ * The equations are linear and need no aerodynamic evaluation: their RK4
+ * step is the matrix prepared at init. */
 static void advance_vortex_states(estimator *e, float rate0, float rate1)
 {
     model_state *s = &e->main;
     const uint32_t n = s->k.delay_steps;
     const model_delay_line *h = &s->history;
-    const real_t c = s->k.c;
     const real_t l_ref = s->k.l_ref;
-    const real_t r_half = REAL_C(0.5) * (rate0 + rate1);
-    const real_t p_start = delay_line_at(h, n);
-    const real_t p_half = model_delayed_rate_midpoint(s, n);
-    const real_t p_end = delay_line_at(h, n - 1u);
-    const real_t dt = s->k.dt;
-    const real_t half = REAL_C(0.5) * dt;
-    const real_t x1 = s->x.x1;
-    const real_t x2 = s->x.x2;
-
-    /* k_stage = (x1', x2') at the stage's state; x2' summed in
-     * model_derivative's order. */
-    const real_t k1_1 = c * x2;
-    const real_t k1_2 = -c * x1 + l_ref * rate0 + p_start;
-    const real_t y2_1 = x1 + half * k1_1, y2_2 = x2 + half * k1_2;
-    const real_t k2_1 = c * y2_2;
-    const real_t k2_2 = -c * y2_1 + l_ref * r_half + p_half;
-    const real_t y3_1 = x1 + half * k2_1, y3_2 = x2 + half * k2_2;
-    const real_t k3_1 = c * y3_2;
-    const real_t k3_2 = -c * y3_1 + l_ref * r_half + p_half;
-    const real_t y4_1 = x1 + dt * k3_1, y4_2 = x2 + dt * k3_2;
-    const real_t k4_1 = c * y4_2;
-    const real_t k4_2 = -c * y4_1 + l_ref * rate1 + p_end;
-
-    const real_t sixth = dt / REAL_C(6.0);
-    s->x.x1 = x1 + sixth * (k1_1 + REAL_C(2.0) * (k2_1 + k3_1) + k4_1);
-    s->x.x2 = x2 + sixth * (k1_2 + REAL_C(2.0) * (k2_2 + k3_2) + k4_2);
+    const real_t in[VORTEX_INPUTS] = {
+        s->x.x1,
+        s->x.x2,
+        l_ref * rate0 + delay_line_at(h, n),
+        l_ref * (REAL_C(0.5) * (rate0 + rate1)) + model_delayed_rate_midpoint(s, n),
+        l_ref * rate1 + delay_line_at(h, n - 1u),
+    };
+    real_t out[2];
+    for (unsigned i = 0u; i < 2u; ++i) {
+        const real_t *m = e->vortex_map[i];
+        out[i] = m[0] * in[0] + m[1] * in[1] + m[2] * in[2] + m[3] * in[3] + m[4] * in[4];
+    }
+    s->x.x1 = out[0];
+    s->x.x2 = out[1];
 }
 
 void estimator_release_I(estimator *e, float phi0_rad, float phi_now_rad, float u_Nm)
@@ -113,10 +134,14 @@ void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad,
      * the tick), then correct with the encoder. */
     float accel = 0.0f;
     if (free) {
-        model_x dx;
-        model_derivative(s, &s->x, delay_line_at(&s->history, s->k.delay_steps), u_Nm, &s->out,
-                         &dx);
-        accel = dx.phidot;
+        /* model_derivative()'s roll row, eq. (43), in its order (the same
+         * bits), without the three rows the filter does not use. */
+        const model_consts *k = &s->k;
+        const real_t torque =
+            k->has_effect_torque
+                ? u_Nm + model_effect_torque(&s->params->effects, s->x.phi, s->x.phidot)
+                : u_Nm;
+        accel = k->Q * s->out.cl - k->b * s->x.phidot + torque * k->inv_I_w;
     }
     const float dt = e->dt;
     const float rate0 = s->x.phidot;
@@ -125,7 +150,7 @@ void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad,
     if (have_measurement) {
         const float residual = phi_meas_rad - phi;
         phi += e->alpha * residual;
-        rate += e->beta / dt * residual;
+        rate += e->beta_per_dt * residual;
     }
     advance_vortex_states(e, rate0, rate);
     s->x.phi = phi;

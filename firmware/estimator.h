@@ -23,9 +23,10 @@
  * chasing it.
  *
  * x1, x2: the model's own vortex-state equations (x1' = c x2,
- * x2' = -c x1 + p(t) + p(t - T)) driven by the estimated rate through
- * RK4 (the two linear equations inline: no aerodynamic evaluation), the
- * rate linear across each tick. They depend
+ * x2' = -c x1 + p(t) + p(t - T)) driven by the estimated rate, the rate
+ * linear across each tick, with RK4 as the model integrates them; the
+ * equations are linear, so the step is a 2 x 5 matrix prepared at init,
+ * and needs no aerodynamic evaluation. They depend
  * only on the rate history, so they are observable from the encoder alone.
  *
  * The estimate lives in a model_state (`main`): its x is the estimated
@@ -43,13 +44,20 @@
 
 /* Oldest release estimator_release_I takes up, ticks. */
 #define ESTIMATOR_MAX_RELEASE_AGE 50u
+/* x1, x2 and the forcing l_ref phidot + p(t - T) at a tick's start,
+ * middle and end. */
+#define VORTEX_INPUTS 5u
 
 typedef struct {
-    model_state main;
+    /* The per-tick constants first: near the struct's start, each is one
+     * load with an immediate offset on the M4. */
+    real_t vortex_map[2][VORTEX_INPUTS]; /* one tick's RK4 step of (x1, x2) */
     float alpha;     /* angle gain */
     float beta;      /* rate gain times dt */
+    float beta_per_dt;
     float dt;
     bool primed;     /* the first measurement has been taken */
+    model_state main;
 } estimator;
 
 /* Bind to p (validated at dt_s, must outlive e) with filter bandwidth

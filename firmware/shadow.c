@@ -65,6 +65,11 @@ int shadow_start(shadow *s, const model_params *p, double dt_s, float phi0, floa
 void shadow_update(shadow *s, bool have_measurement, float phi_meas, float u_prev_Nm,
                    tlm_record *out)
 {
+    out->phi_pred = 0.0f;
+    out->xvb_r = 0.0f;
+    out->xvb_l = 0.0f;
+    out->cl = 0.0f;
+    out->innovation = 0.0f;
     if (!s->active) {
         return;
     }

@@ -58,9 +58,10 @@ int shadow_start(shadow *s, const model_params *p, double dt_s, float phi0, floa
 
 /*
  * One tick: step over the period just ended with the torque u_prev_Nm
- * applied in it (not in the tick it started), and, while active, fill
- * out's phi_pred, xvb_r, xvb_l, cl and, with have_measurement, the
- * innovation phi_meas - phi_pred. A non-finite state stops it with fault.
+ * applied in it (not in the tick it started), and set out's phi_pred,
+ * xvb_r, xvb_l, cl and, with have_measurement, the innovation
+ * phi_meas - phi_pred (all 0 while idle). A non-finite state stops it with
+ * fault.
  */
 void shadow_update(shadow *s, bool have_measurement, float phi_meas, float u_prev_Nm,
                    tlm_record *out);

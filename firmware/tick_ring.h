@@ -38,7 +38,7 @@ _Static_assert((TICK_RING_SIZE & (TICK_RING_SIZE - 1u)) == 0u, "ring size: power
 #define TICK_EVENT_MEASURED (1u << 4) /* this tick's encoder reading was accepted */
 
 typedef struct {
-    tlm_record tlm;     /* the shadow's fields still zero */
+    tlm_record tlm;     /* the shadow's fields (shadow_update) not yet set */
     float u_prev_Nm;    /* torque applied over the period this tick closes */
     float phi0_rad;     /* RELEASE: the rest angle left (the measured angle if commanded) */
     uint32_t ticks_out; /* RELEASE: ticks out of the rest band, the fallback date */

@@ -24,3 +24,6 @@ TEST_SCRIPTS += tests/fw_decode.sh
 
 TESTS += test_fw_estimator
 test_fw_estimator_SRCS := tests/test_fw_estimator.c $(FW_HOST_TEST_SRCS)
+
+TESTS += test_fw_tick_ring
+test_fw_tick_ring_SRCS := tests/test_fw_tick_ring.c firmware/tick_ring.c tests/harness.c

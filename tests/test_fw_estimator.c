@@ -110,6 +110,77 @@ static void test_model_aided_on_model_motion(void)
     CHECK(peak_x1 > 1e-3);
 }
 
+/* The vortex states' step the estimator used to take: model_derivative()'s
+ * RK4 over the tick, the rate linear from rate0 to rate1, on the history
+ * of `before` (the state before the tick). */
+static void reference_vortex_step(const model_state *before, float rate0, float rate1, float *x1,
+                                  float *x2)
+{
+    const uint32_t n = before->k.delay_steps;
+    const real_t p_start = delay_line_at(&before->history, n);
+    const real_t p_half = model_delayed_rate_midpoint(before, n);
+    const real_t p_end = delay_line_at(&before->history, n - 1u);
+    const real_t dt = before->k.dt;
+    const real_t half = 0.5f * dt;
+    model_x k1, k2, k3, k4;
+    model_eval ev = before->out;
+    model_x y = {*x1, *x2, before->x.phi, rate0};
+    model_derivative(before, &y, p_start, 0.0f, &ev, &k1);
+    y.x1 = *x1 + half * k1.x1;
+    y.x2 = *x2 + half * k1.x2;
+    y.phidot = 0.5f * (rate0 + rate1);
+    model_derivative(before, &y, p_half, 0.0f, &ev, &k2);
+    y.x1 = *x1 + half * k2.x1;
+    y.x2 = *x2 + half * k2.x2;
+    model_derivative(before, &y, p_half, 0.0f, &ev, &k3);
+    y.x1 = *x1 + dt * k3.x1;
+    y.x2 = *x2 + dt * k3.x2;
+    y.phidot = rate1;
+    model_derivative(before, &y, p_end, 0.0f, &ev, &k4);
+    const real_t sixth = dt / 6.0f;
+    *x1 += sixth * (k1.x1 + 2.0f * (k2.x1 + k3.x1) + k4.x1);
+    *x2 += sixth * (k1.x2 + 2.0f * (k2.x2 + k3.x2) + k4.x2);
+}
+
+/*
+ * The estimator's vortex step (a 2 x 5 matrix, the RK4 step of the linear
+ * equations) against model_derivative()'s RK4 on the same rates over a
+ * release: the same step up to float rounding. Each tick from the
+ * estimator's own state: within 2e-7 of the peak (a few float ulps);
+ * carried on its own over the 3 s: within 1e-5 of the peak.
+ */
+static void test_vortex_step_matches_model_rk4(void)
+{
+    init();
+    CHECK_EQ_INT(fw_plant_init(&plant, "poly5_ic1", 1000u, 8u, -1.12f, 0u), 0);
+    static model_state before;
+    float ref_x1 = 0.0f, ref_x2 = 0.0f;
+    double worst_step = 0.0, worst_carried = 0.0, peak = 0.0;
+    for (int k = 0; k < 3000; ++k) {
+        before = est.main;
+        const bool primed = est.primed;
+        estimator_update_I(&est, true, (float)quantised((double)plant.s.x.phi), 0.0f, k > 0);
+        if (primed) {
+            float x1 = before.x.x1, x2 = before.x.x2;
+            reference_vortex_step(&before, before.x.phidot, est.main.x.phidot, &x1, &x2);
+            reference_vortex_step(&before, before.x.phidot, est.main.x.phidot, &ref_x1, &ref_x2);
+            worst_step = fmax(worst_step, fmax(fabs((double)x1 - (double)est.main.x.x1),
+                                               fabs((double)x2 - (double)est.main.x.x2)));
+            worst_carried =
+                fmax(worst_carried, fmax(fabs((double)ref_x1 - (double)est.main.x.x1),
+                                         fabs((double)ref_x2 - (double)est.main.x.x2)));
+            peak = fmax(peak, fmax(fabs((double)est.main.x.x1), fabs((double)est.main.x.x2)));
+        }
+        fw_plant_step(&plant);
+    }
+    printf("  vortex step vs model_derivative RK4: %.3g per tick, %.3g carried over 3 s "
+           "(peak %.3g)\n",
+           worst_step, worst_carried, peak);
+    CHECK(peak > 1e-3);
+    CHECK(worst_step <= 2e-7 * peak);
+    CHECK(worst_carried <= 1e-5 * peak);
+}
+
 /* A rejected reading: the estimate coasts on its prediction. */
 static void test_coasts_without_measurement(void)
 {
@@ -129,6 +200,7 @@ int main(void)
     RUN_TEST(test_quantization_not_amplified);
     RUN_TEST(test_plain_filter_lag);
     RUN_TEST(test_model_aided_on_model_motion);
+    RUN_TEST(test_vortex_step_matches_model_rk4);
     RUN_TEST(test_coasts_without_measurement);
     return harness_finish("test_fw_estimator");
 }

@@ -63,6 +63,47 @@ static void test_release_detected_once(void)
     }
 }
 
+/*
+ * At the detection tick the estimate takes up the release itself
+ * (estimator_release_I): the rate a0 tau from the release's age, where the
+ * filter alone, held until then, would show a fraction of it. On the
+ * model's own releases the estimated rate at that tick is within 5 % of
+X
+ * the rest.
+ */
+static void test_estimate_takes_up_the_release(void)
+{
+    const float angles[] = {-1.12f, -0.5f, 0.8f};
+    static float true_rate[400];
+    for (size_t c = 0u; c < sizeof angles / sizeof angles[0]; ++c) {
+        hal_fake_reset();
+        app_init(&a);
+        CHECK_EQ_INT(fw_plant_init(&plant, "poly5_ic1", HZ, 8u, angles[c], HOLD_TICKS), 0);
+        for (uint32_t k = 0u; k < 400u; ++k) {
+            true_rate[k] = plant.s.x.phidot;
+            fw_plant_loop_tick(&plant, &a);
+        }
+        const size_t n = fw_decode_tx(frames, 400u, NULL, NULL);
+        const int tick = release_tick(n);
+        CHECK(tick > (int)HOLD_TICKS && tick + 10 < (int)n);
+        if (tick < 0 || tick + 10 >= (int)n) {
+            continue;
+        }
+        const double at = (double)true_rate[tick];
+        const double error = fabs((double)frames[tick].rate - at) / fabs(at);
+        double later = 0.0;
+        for (int k = tick + 1; k <= tick + 10; ++k) {
+            later = fmax(later, fabs((double)frames[k].rate - (double)true_rate[k]) /
+                                    fabs((double)true_rate[k]));
+        }
+        printf("  release from %.2f rad: rate at detection %.4g rad/s (plant %.4g), "
+               "%.2g %% off, then %.2g %%\n",
+               (double)angles[c], (double)frames[tick].rate, at, 100.0 * error, 100.0 * later);
+        CHECK(error <= 0.03);
+        CHECK(later <= 0.025);
+    }
+}
+
 static void run_scripted(const int32_t *positions, size_t n)
 {
     hal_fake_reset();
@@ -252,6 +293,7 @@ static void test_lookahead_matches_model_steps(void)
 int main(void)
 {
     RUN_TEST(test_release_detected_once);
+    RUN_TEST(test_estimate_takes_up_the_release);
     RUN_TEST(test_no_release_from_jitter_or_creep);
     RUN_TEST(test_commanded_release_starts_at_measured_angle);
     RUN_TEST(test_shadow_innovation_bounded);

@@ -103,6 +103,8 @@ int bench_main(void)
     write_figure("fw: control tick without the look-ahead, mean insns ",
                  roll_mean_ticks > ahead_mean_ticks ? roll_mean_ticks - ahead_mean_ticks : 0u, 1u,
                  calib);
+    write_figure("fw: control tick without the look-ahead, max insns (max tick - mean look-ahead) ",
+                 roll_worst > ahead_mean_ticks ? roll_worst - ahead_mean_ticks : 0u, 1u, calib);
     write_figure("fw: main loop after each tick during the release (shadow, framing), mean insns ",
                  main_total, RELEASE_TICKS, calib);
     write_figure("fw: main loop after each tick during the release, max insns ", main_worst, 1u,
