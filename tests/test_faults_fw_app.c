@@ -95,6 +95,7 @@ static void test_stuck_encoder_after_release(void)
             latched_at = k;
         }
     }
+    printf("  stuck encoder latched %d ticks after the release command's tick\n", latched_at);
     CHECK(latched_at >= 0 && latched_at <= 12);
     CHECK_EQ_INT(a.safety.trips, 1);
     CHECK(!hal_fake_servo_enabled());
