@@ -25,13 +25,17 @@ void app_init(app *a);
  */
 int app_load_param_block(app *a, const uint8_t *block, size_t len);
 
-/* One control period: encoder, estimate, model, prediction, servo,
- * telemetry enqueue. Never blocks. Context: control-timer interrupt (the
- * only interrupt that uses the FPU). */
+/* One control period: encoder, estimate, model, look-ahead, servo, and
+ * the tick's record queued for the main loop (firmware/tick_ring.h).
+ * Never blocks. Context: control-timer interrupt (the only interrupt that
+ * uses the FPU). */
 void app_control_tick(app *a);
 
-/* Commands in, telemetry out, bookkeeping; returns quickly.
- * Context: main loop. */
+/* The tick records queued since the last call, in order: the shadow
+ * (firmware/shadow.h) follows each, and each the decimation keeps is
+ * framed and written to the UART; then commands in, replies out,
+ * bookkeeping. Returns quickly (at most a ring of records and 64 command
+ * bytes a call). Context: main loop. */
 void app_background(app *a);
 
 /* The loop is healthy: ticks are arriving on time. The main loop refreshes

@@ -57,8 +57,20 @@ int estimator_init(estimator *e, const model_params *p, double dt_s, float bandw
     e->dt = (float)dt_s;
     e->beta_per_dt = e->beta / e->dt;
     e->primed = false;
+    e->held_seen = false;
     prepare_vortex_map(e);
     return MODEL_OK;
+}
+
+/* model_derivative()'s roll row, eq. (43), in its order (the same bits),
+ * without the three rows the filter does not use. */
+static real_t roll_acceleration(const model_state *s, real_t phi, real_t phidot, real_t cl,
+                                real_t u_Nm)
+{
+    const model_consts *k = &s->k;
+    const real_t torque =
+        k->has_effect_torque ? u_Nm + model_effect_torque(&s->params->effects, phi, phidot) : u_Nm;
+    return k->Q * cl - k->b * phidot + torque * k->inv_I_w;
 }
 
 /* x1, x2 over one tick with the rate going linearly from rate0 to rate1;
@@ -90,12 +102,16 @@ static void advance_vortex_states(estimator *e, float rate0, float rate1)
 void estimator_release_I(estimator *e, float phi0_rad, float phi_now_rad, float u_Nm)
 {
     model_state *s = &e->main;
-    const model_x rest = {REAL_C(0.0), REAL_C(0.0), phi0_rad, REAL_C(0.0)};
-    model_eval at_rest;
-    model_evaluate_prepared(s->params, &s->k.aero, phi0_rad, REAL_C(0.0), REAL_C(0.0), &at_rest);
-    model_x dx;
-    model_derivative(s, &rest, REAL_C(0.0), u_Nm, &at_rest, &dx);
-    const float a0 = dx.phidot;
+    /* C_l at rest: the evaluation at the held estimate, if the wing was
+     * held a moment ago (within the rest band of phi0, at rate zero). */
+    real_t cl_rest = e->held_cl;
+    if (!e->held_seen || s->step - e->held_step > ESTIMATOR_MAX_RELEASE_AGE) {
+        model_eval at_rest;
+        model_evaluate_prepared(s->params, &s->k.aero, phi0_rad, REAL_C(0.0), REAL_C(0.0),
+                                &at_rest);
+        cl_rest = at_rest.cl;
+    }
+    const float a0 = roll_acceleration(s, phi0_rad, REAL_C(0.0), cl_rest, u_Nm);
     const float moved = phi_now_rad - phi0_rad;
     if (!(a0 * moved > 0.0f)) {
         return; /* the model disagrees with the wing: the filter knows better */
@@ -104,8 +120,9 @@ void estimator_release_I(estimator *e, float phi0_rad, float phi_now_rad, float 
     if (!(tau <= (float)ESTIMATOR_MAX_RELEASE_AGE * e->dt)) {
         return; /* not the start of a release from rest */
     }
-    /* Constant acceleration since the release (a0 changes by under 1 %
-     * over the few ticks the detector takes); the vortex states from rest
+    /* Constant acceleration over the few ticks the detector takes (on the
+     * model's own releases the rate comes out within about 2 % of the
+     * model's: tests/test_fw_predictor.c); the vortex states from rest
      * driven by p = l_ref a0 t, the delayed rate still zero. */
     const float rate = a0 * tau;
     const float p_now = s->k.l_ref * rate;
@@ -134,14 +151,7 @@ void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad,
      * the tick), then correct with the encoder. */
     float accel = 0.0f;
     if (free) {
-        /* model_derivative()'s roll row, eq. (43), in its order (the same
-         * bits), without the three rows the filter does not use. */
-        const model_consts *k = &s->k;
-        const real_t torque =
-            k->has_effect_torque
-                ? u_Nm + model_effect_torque(&s->params->effects, s->x.phi, s->x.phidot)
-                : u_Nm;
-        accel = k->Q * s->out.cl - k->b * s->x.phidot + torque * k->inv_I_w;
+        accel = roll_acceleration(s, s->x.phi, s->x.phidot, s->out.cl, u_Nm);
     }
     const float dt = e->dt;
     const float rate0 = s->x.phidot;
@@ -158,4 +168,9 @@ void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad,
     delay_line_push(&s->history, s->params->rig.l_ref_s * rate);
     s->step++;
     model_evaluate_prepared(s->params, &s->k.aero, s->x.phi, s->x.phidot, s->x.x1, &s->out);
+    if (!free) {
+        e->held_cl = s->out.cl;
+        e->held_step = s->step;
+        e->held_seen = true;
+    }
 }

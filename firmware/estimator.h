@@ -57,6 +57,9 @@ typedef struct {
     float beta_per_dt;
     float dt;
     bool primed;     /* the first measurement has been taken */
+    bool held_seen;       /* a tick was held at rest since init */
+    real_t held_cl;       /* C_l at the estimate on the last such tick */
+    uint32_t held_step;   /* its main.step */
     model_state main;
 } estimator;
 
@@ -72,8 +75,9 @@ int estimator_init(estimator *e, const model_params *p, double dt_s, float bandw
  * a0 tau^2 / 2 (a0: the model's acceleration at rest at phi0), which dates
  * the release, tau = sqrt(2 (phi_now - phi0) / a0), and gives the rate
  * a0 tau and the vortex states x2 = l_ref a0 tau^2 / 2,
- * x1 = c l_ref a0 tau^3 / 6. One aerodynamic evaluation at rest and one at
- * the new state. Left as it is when a0 points the other way or tau is over
+ * x1 = c l_ref a0 tau^3 / 6. a0 from the evaluation of the last tick held
+ * at rest (a new one at phi0 if there was none within
+ * ESTIMATOR_MAX_RELEASE_AGE ticks), and one evaluation at the new state. Left as it is when a0 points the other way or tau is over
  * ESTIMATOR_MAX_RELEASE_AGE ticks (not a release from rest the model
  * recognises).
  */

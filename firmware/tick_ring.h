@@ -10,7 +10,7 @@
  * call. Indices count records since init and wrap freely (unsigned
  * difference).
  *
- * A record carries what main needs to run the shadow (predictor.h) and to
+ * A record carries what main needs to run the shadow (shadow.h) and to
  * frame the telemetry: the record the tick measured and decided, the
  * torque applied over the period it closes, and the tick's events.
  */
