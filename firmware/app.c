@@ -42,7 +42,8 @@ static void restart_estimate(app *a, uint32_t horizon_steps, uint32_t stride)
     servo_stop_I(&a->servo);
     release_init_I(&a->release, &a->cfg.release);
     predictor_init(&a->pred, horizon_steps, stride);
-    a->model_ready = estimator_init(&a->est, p, a->cfg.dt_s, a->cfg.rate_bandwidth_radps) == MODEL_OK;
+    a->model_ready =
+        estimator_init(&a->est, p, a->cfg.dt_s, a->cfg.rate_bandwidth_radps) == MODEL_OK;
     if (!a->model_ready ||
         model_lookahead_check(&a->est.main, horizon_steps, stride) != MODEL_LOOKAHEAD_OK) {
         a->faults |= APP_FAULT_PARAMS;
@@ -165,7 +166,7 @@ static void queue_record(app *a, int32_t position, float phi_meas, const predict
     r->u_prev_Nm = a->torque_prev_Nm;
     r->phi0_rad = o->phi0_rad;
     r->ticks_out = o->ticks_out;
-    r->slot = a->active_slot;
+    r->params_slot = a->active_slot;
     r->events = events;
     tick_ring_publish_I(&a->ring);
 }
@@ -407,7 +408,7 @@ static void complete_record(app *a, tick_record *r)
     }
     const bool shadow_was_ok = !a->shadow.fault;
     if ((r->events & TICK_EVENT_RELEASE) != 0u &&
-        shadow_start(&a->shadow, &a->params[r->slot], a->cfg.dt_s, r->phi0_rad, t->phi_meas,
+        shadow_start(&a->shadow, &a->params[r->params_slot], a->cfg.dt_s, r->phi0_rad, t->phi_meas,
                      r->ticks_out, r->u_prev_Nm) != MODEL_OK) {
         /* Cannot happen: the tick releases only on a set estimator_init took. */
         a->shadow.fault = true;

@@ -75,9 +75,10 @@ int estimator_init(estimator *e, const model_params *p, double dt_s, float bandw
  * a0 tau^2 / 2 (a0: the model's acceleration at rest at phi0), which dates
  * the release, tau = sqrt(2 (phi_now - phi0) / a0), and gives the rate
  * a0 tau and the vortex states x2 = l_ref a0 tau^2 / 2,
- * x1 = c l_ref a0 tau^3 / 6. a0 from the evaluation of the last tick held
- * at rest (a new one at phi0 if there was none within
- * ESTIMATOR_MAX_RELEASE_AGE ticks), and one evaluation at the new state. Left as it is when a0 points the other way or tau is over
+ * x1 = c l_ref a0 tau^3 / 6. a0 comes from the evaluation of the last
+ * tick held at rest (a new one at phi0 if there was none within
+ * ESTIMATOR_MAX_RELEASE_AGE ticks); one evaluation at the new state. Left
+ * as it is when a0 points the other way or tau is over
  * ESTIMATOR_MAX_RELEASE_AGE ticks (not a release from rest the model
  * recognises).
  */

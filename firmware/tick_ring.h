@@ -42,7 +42,7 @@ typedef struct {
     float u_prev_Nm;    /* torque applied over the period this tick closes */
     float phi0_rad;     /* RELEASE: the rest angle left (the measured angle if commanded) */
     uint32_t ticks_out; /* RELEASE: ticks out of the rest band, the fallback date */
-    uint32_t slot;      /* the active parameter set (app.params[slot]) */
+    uint32_t params_slot; /* the active parameter set: app.params[params_slot] */
     uint32_t events;    /* TICK_EVENT_* */
 } tick_record;
 

@@ -181,6 +181,56 @@ static void test_vortex_step_matches_model_rk4(void)
     CHECK(worst_carried <= 1e-5 * peak);
 }
 
+/*
+ * The release take-up on its own: from rest at -1.12 rad the wing is found
+ * 9 counts further on. The model's own acceleration at rest there (a fresh
+ * model_state) gives tau and the rate sqrt(2 a0 moved): the same whether
+ * a0 comes from the last held tick or, with no held tick, from a new
+ * evaluation (to float rounding); a move against a0 leaves the estimate.
+ */
+static void test_release_take_up(void)
+{
+    const float phi0 = -1.12f;
+    const float moved = (float)(9.0 * COUNT_RAD);
+    static model_state rest;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &params), 0);
+    CHECK_EQ_INT(model_init(&rest, &params, DT, MODEL_INTEGRATOR_RK4, phi0), 0);
+    model_x dx;
+    model_derivative(&rest, &rest.x, 0.0f, 0.0f, &rest.out, &dx);
+    const double a0 = (double)dx.phidot;
+    CHECK(a0 > 100.0);
+    const double tau = sqrt(2.0 * (double)moved / a0);
+    const double expected = a0 * tau;
+    for (int held = 1; held >= 0; --held) {
+        CHECK_EQ_INT(estimator_init(&est, &params, DT, BANDWIDTH), 0);
+        for (int k = 0; k < 100; ++k) {
+            estimator_update_I(&est, true, phi0, 0.0f, held == 0);
+        }
+        if (held == 0) {
+            /* never held: the model pulled the estimate; put it back */
+            est.main.x.phi = phi0;
+            est.main.x.phidot = 0.0f;
+        }
+        estimator_release_I(&est, phi0, phi0 + moved, 0.0f);
+        printf("  take-up (%s): rate %.6g rad/s, expected %.6g; x2 %.3g, x1 %.3g\n",
+               held ? "held C_l" : "new evaluation", (double)est.main.x.phidot, expected,
+               (double)est.main.x.x2, (double)est.main.x.x1);
+        CHECK_NEAR(est.main.x.phidot, expected, 1e-5 * expected);
+        CHECK(est.main.x.phi == phi0 + moved);
+        const double p_now = (double)params.rig.l_ref_s * expected;
+        CHECK_NEAR(est.main.x.x2, 0.5 * p_now * tau, 1e-4 * 0.5 * p_now * tau);
+    }
+    /* Against the model's acceleration: not a release it recognises. */
+    CHECK_EQ_INT(estimator_init(&est, &params, DT, BANDWIDTH), 0);
+    for (int k = 0; k < 100; ++k) {
+        estimator_update_I(&est, true, phi0, 0.0f, false);
+    }
+    const model_x before = est.main.x;
+    estimator_release_I(&est, phi0, phi0 - moved, 0.0f);
+    CHECK(est.main.x.phidot == before.phidot && est.main.x.phi == before.phi &&
+          est.main.x.x1 == before.x1);
+}
+
 /* A rejected reading: the estimate coasts on its prediction. */
 static void test_coasts_without_measurement(void)
 {
@@ -201,6 +251,7 @@ int main(void)
     RUN_TEST(test_plain_filter_lag);
     RUN_TEST(test_model_aided_on_model_motion);
     RUN_TEST(test_vortex_step_matches_model_rk4);
+    RUN_TEST(test_release_take_up);
     RUN_TEST(test_coasts_without_measurement);
     return harness_finish("test_fw_estimator");
 }
