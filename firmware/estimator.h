@@ -18,13 +18,15 @@
  * a rate error of 2 da / w once settled. While the wing is held at rest
  * (before a release) the model's moment is taken by the holder, not the
  * wing: the caller says so (`free` false) and the prediction is the plain
- * constant-rate one. At a release the caller hands over the shadow model's
- * caught-up state (estimator_adopt_I), so the estimate starts on the
- * motion instead of chasing it.
+ * constant-rate one. At a detected release the caller says so
+ * (estimator_release_I), so the estimate starts on the motion instead of
+ * chasing it.
  *
  * x1, x2: the model's own vortex-state equations (x1' = c x2,
- * x2' = -c x1 + p(t) + p(t - T)) driven by the estimated rate through
- * model_derivative() with RK4, the rate linear across each tick. They depend
+ * x2' = -c x1 + p(t) + p(t - T)) driven by the estimated rate, the rate
+ * linear across each tick, with RK4 as the model integrates them; the
+ * equations are linear, so the step is a 2 x 5 matrix prepared at init,
+ * and needs no aerodynamic evaluation. They depend
  * only on the rate history, so they are observable from the encoder alone.
  *
  * The estimate lives in a model_state (`main`): its x is the estimated
@@ -40,12 +42,25 @@
 
 #include "model.h"
 
+/* Oldest release estimator_release_I takes up, ticks. */
+#define ESTIMATOR_MAX_RELEASE_AGE 50u
+/* x1, x2 and the forcing l_ref phidot + p(t - T) at a tick's start,
+ * middle and end. */
+#define VORTEX_INPUTS 5u
+
 typedef struct {
-    model_state main;
+    /* The per-tick constants first: near the struct's start, each is one
+     * load with an immediate offset on the M4. */
+    real_t vortex_map[2][VORTEX_INPUTS]; /* one tick's RK4 step of (x1, x2) */
     float alpha;     /* angle gain */
     float beta;      /* rate gain times dt */
+    float beta_per_dt;
     float dt;
     bool primed;     /* the first measurement has been taken */
+    bool held_seen;       /* a tick was held at rest since init */
+    real_t held_cl;       /* C_l at the estimate on the last such tick */
+    uint32_t held_step;   /* its main.step */
+    model_state main;
 } estimator;
 
 /* Bind to p (validated at dt_s, must outlive e) with filter bandwidth
@@ -53,8 +68,21 @@ typedef struct {
  * enum model_error. Context: any, not concurrently with the tick. */
 int estimator_init(estimator *e, const model_params *p, double dt_s, float bandwidth_radps);
 
-/* Take x as the estimate now (a release: the shadow's state). */
-void estimator_adopt_I(estimator *e, const model_x *x);
+/*
+ * A release from rest at phi0_rad was detected with the wing now at
+ * phi_now_rad, torque u_Nm applied since: start the estimate on the motion
+ * instead of chasing it. Released from rest, the wing leaves phi0 as
+ * a0 tau^2 / 2 (a0: the model's acceleration at rest at phi0), which dates
+ * the release, tau = sqrt(2 (phi_now - phi0) / a0), and gives the rate
+ * a0 tau and the vortex states x2 = l_ref a0 tau^2 / 2,
+ * x1 = c l_ref a0 tau^3 / 6. a0 comes from the evaluation of the last
+ * tick held at rest (a new one at phi0 if there was none within
+ * ESTIMATOR_MAX_RELEASE_AGE ticks); one evaluation at the new state. Left
+ * as it is when a0 points the other way or tau is over
+ * ESTIMATOR_MAX_RELEASE_AGE ticks (not a release from rest the model
+ * recognises).
+ */
+void estimator_release_I(estimator *e, float phi0_rad, float phi_now_rad, float u_Nm);
 
 /*
  * One tick: predict over the period just ended, in which the servo applied
