@@ -67,9 +67,8 @@ static void test_release_detected_once(void)
  * At the detection tick the estimate takes up the release itself
  * (estimator_release_I): the rate a0 tau from the release's age, where the
  * filter alone, held until then, would show a fraction of it. On the
- * model's own releases the estimated rate at that tick is within 5 % of
-X
- * the rest.
+ * model's own releases the estimated rate at that tick is within 3 % of
+ * the plant's, and within 2.5 % over the ticks after it.
  */
 static void test_estimate_takes_up_the_release(void)
 {
