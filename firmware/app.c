@@ -6,13 +6,16 @@
 
 #include <string.h>
 
+#include "command_input.h"
 #include "hal.h"
 #include "lookahead.h"
 #include "param_block.h"
 #include "param_keys.h"
+#include "reply.h"
 #include "rmath.h"
 #include "telemetry.h"
 #include "text_out.h"
+#include "tick_watch.h"
 
 #define TWO_PI_F 6.28318530717958647692f
 #define DEFAULT_HORIZON_S 0.05
@@ -27,8 +30,6 @@
 #define DEFAULT_TORQUE_LIMIT_NM 5.0f
 #define DEFAULT_FULL_SCALE_NM 5.0f
 #define DEFAULT_SYSCLK_HZ 168000000u
-/* Ticks missing for this many periods make the loop unhealthy. */
-#define HEALTH_TIMEOUT_PERIODS 4u
 
 /* ---- tick side: everything here runs in the control tick (I) ---------- */
 
@@ -311,7 +312,7 @@ void app_init(app *a)
     a->decimation = 1u;
     a->armed.mode = SERVO_OFF;
     line_buffer_init(&a->rx);
-    a->main_seen_tick_cycles = hal_cycles_I();
+    tick_watch_init(&a->main_tick_watch);
 }
 
 int app_load_param_block(app *a, const uint8_t *block, size_t len)
@@ -370,9 +371,7 @@ static bool uart_send(const uint8_t *wire, size_t n)
 
 static void send_reply(app *a, const text_out *t)
 {
-    uint8_t wire[TLM_WIRE_MAX];
-    const size_t n = tlm_encode_reply(a->reply_seq++, t->buf, t->len, wire);
-    if (!uart_send(wire, n)) {
+    if (!reply_send(&a->reply_seq, t, false)) {
         a->main_reply_drops++;
     }
 }
@@ -440,21 +439,10 @@ static void drain_records(app *a)
     }
 }
 
-/* "err CODE NAME: what", and " detail" when detail is not 0. */
 static void reply_error_detail(app *a, int code, const char *what, int32_t detail)
 {
     text_out t;
-    text_init(&t);
-    text_str(&t, "err ");
-    text_int(&t, code);
-    text_str(&t, " ");
-    text_str(&t, command_error_name(code));
-    text_str(&t, ": ");
-    text_str(&t, what);
-    if (detail != 0) {
-        text_str(&t, " ");
-        text_int(&t, detail);
-    }
+    reply_text_error(&t, code, what, detail);
     send_reply(a, &t);
     a->main_cmd_errors++;
 }
@@ -467,17 +455,9 @@ static void reply_error(app *a, int code, const char *what)
 static void reply_ok(app *a, const char *what)
 {
     text_out t;
-    text_init(&t);
-    text_str(&t, "ok ");
-    text_str(&t, what);
+    reply_text_ok(&t, what);
     send_reply(a, &t);
     a->main_cmd_ok++;
-}
-
-static const char *mode_name(servo_mode m)
-{
-    static const char *const names[] = {"off", "step", "chirp", "prbs", "hold"};
-    return (unsigned)m < sizeof names / sizeof names[0] ? names[m] : "?";
 }
 
 static void reply_status(app *a)
@@ -485,13 +465,7 @@ static void reply_status(app *a)
     app_snapshot s;
     app_snapshot_take(a, &s);
     text_out t;
-    text_init(&t);
-    text_str(&t, "ok status mode=");
-    text_str(&t, mode_name(s.mode));
-    text_str(&t, " armed=");
-    text_str(&t, mode_name(a->armed.mode));
-    text_str(&t, " faults=");
-    text_hex(&t, s.faults);
+    reply_text_status_head(&t, "", s.mode, a->armed.mode, s.faults);
     if (a->param_block_status != PARAM_BLOCK_OK) {
         text_str(&t, " block=");
         text_str(&t, param_block_error_name(a->param_block_status));
@@ -527,10 +501,7 @@ static void reply_counters(app *a)
     text_field_uint(&t, "shadow_faults", a->main_shadow_faults);
     text_field_uint(&t, "overruns", c->overruns);
     text_field_uint(&t, "cycles_max", c->cycles_max);
-    text_field_uint(&t, "cmd_ok", a->main_cmd_ok);
-    text_field_uint(&t, "cmd_err", a->main_cmd_errors);
-    text_field_uint(&t, "rx_overflows", hal_uart_rx_overflows());
-    text_field_uint(&t, "reply_drops", a->main_reply_drops);
+    reply_text_command_counts(&t, a->main_cmd_ok, a->main_cmd_errors, a->main_reply_drops);
     send_reply(a, &t);
     a->main_cmd_ok++;
 }
@@ -660,54 +631,36 @@ static void execute(app *a, const command *c)
     }
 }
 
-static void handle_line(app *a, int status)
-{
-    if (status != CMD_OK) {
-        reply_error(a, status, "line rejected");
-        return;
-    }
-    const command_limits lim = {.torque_limit_Nm = a->cfg.torque_limit_Nm,
-                                .control_hz = (float)a->cfg.control_hz};
-    command c;
-    const int err = command_parse(a->rx.buf, a->rx.len, &lim, &c);
-    if (err != CMD_OK) {
-        reply_error(a, err, "command rejected");
-        return;
-    }
-    execute(a, &c);
-}
-
 /* Bytes handled per call: keeps app_background short. */
 #define BACKGROUND_BYTES 64u
 
 void app_background(app *a)
 {
-    const uint32_t tick = a->tick;
-    if (tick != a->main_seen_tick) {
-        a->main_seen_tick = tick;
-        a->main_seen_tick_cycles = hal_cycles_I();
-    }
+    tick_watch_update(&a->main_tick_watch, a->tick);
     drain_records(a);
+    const command_limits lim = {.torque_limit_Nm = a->cfg.torque_limit_Nm,
+                                .control_hz = (float)a->cfg.control_hz};
     for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
         /* One request in flight: the next line waits for the tick. */
         if (request_pending(a)) {
             return;
         }
-        uint8_t byte;
-        if (hal_uart_read(&byte, 1u) != 1u) {
+        command c;
+        int err;
+        const char *why;
+        const command_input_result got = command_input_poll(&a->rx, &lim, &c, &err, &why);
+        if (got == COMMAND_INPUT_EMPTY) {
             return;
         }
-        int status;
-        if (line_buffer_push(&a->rx, byte, &status)) {
-            handle_line(a, status);
-            line_buffer_clear(&a->rx);
+        if (got == COMMAND_INPUT_READY) {
+            execute(a, &c);
+        } else if (got == COMMAND_INPUT_REJECTED) {
+            reply_error(a, err, why);
         }
     }
 }
 
 bool app_healthy(const app *a)
 {
-    const uint32_t since = hal_cycles_I() - a->main_seen_tick_cycles;
-    const uint32_t timeout = a->cfg.sysclk_hz / a->cfg.control_hz * HEALTH_TIMEOUT_PERIODS;
-    return since < timeout;
+    return tick_watch_on_time(&a->main_tick_watch, a->cfg.sysclk_hz, a->cfg.control_hz);
 }

@@ -34,6 +34,7 @@
 #include "servo.h"
 #include "shadow.h"
 #include "tick_ring.h"
+#include "tick_watch.h"
 
 /* Control rate; the board may build with another (-DAPP_CONTROL_HZ=...). */
 #ifndef APP_CONTROL_HZ
@@ -158,8 +159,7 @@ typedef struct app {
     uint32_t main_cmd_ok;
     uint32_t main_cmd_errors;
     uint32_t main_reply_drops;
-    uint32_t main_seen_tick;
-    uint32_t main_seen_tick_cycles;
+    tick_watch main_tick_watch;
     int param_block_status;     /* app_load_param_block's result, 0 if none */
 } app;
 

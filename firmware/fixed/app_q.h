@@ -52,6 +52,7 @@
 #include "fixed/model_q.h"
 #include "fw_commands.h"
 #include "release.h"
+#include "tick_watch.h"
 #include "servo_q.h"
 #include "tracker_q.h"
 
@@ -147,8 +148,7 @@ typedef struct {
     uint32_t main_cmd_ok;
     uint32_t main_cmd_errors;
     uint32_t main_reply_drops;
-    uint32_t main_seen_tick;
-    uint32_t main_seen_tick_cycles;
+    tick_watch main_tick_watch;
 } app_q;
 
 /* Defaults (1 kHz, 16384 counts/rev, +-1.4 rad limits, 5 N m), the default

@@ -12,11 +12,14 @@
 #include <string.h>
 
 #include "app_q.h"
+#include "command_input.h"
 #include "hal.h"
 #include "param_keys.h"
 #include "q_to_f32.h"
+#include "reply.h"
 #include "telemetry.h"
 #include "text_out.h"
+#include "tick_watch.h"
 
 #define TWO_PI 6.28318530717958647692
 #define DEFAULT_COUNTS_PER_REV 16384u
@@ -27,7 +30,6 @@
 #define DEFAULT_LIMIT_RAD 1.4
 #define DEFAULT_HOLD_BANDWIDTH_RADPS 30.0
 #define DEFAULT_SYSCLK_HZ 120000000u
-#define HEALTH_TIMEOUT_PERIODS 4u
 #define BACKGROUND_BYTES 64u
 
 static int make_config(app_q_config *c)
@@ -72,7 +74,7 @@ int app_q_init(app_q *a)
     a->decimation = 1u;
     a->armed.mode = SERVO_OFF;
     line_buffer_init(&a->rx);
-    a->main_seen_tick_cycles = hal_cycles_I();
+    tick_watch_init(&a->main_tick_watch);
     return err;
 }
 
@@ -90,14 +92,11 @@ static void post(app_q *a, const app_q_request *r)
     hal_critical_exit_I(saved);
 }
 
+/* The tick frames telemetry itself: reply_send's critical section keeps
+ * frames whole. */
 static void send(app_q *a, const text_out *t)
 {
-    uint8_t wire[TLM_WIRE_MAX];
-    const size_t n = tlm_encode_reply(a->reply_seq++, t->buf, t->len, wire);
-    const uint32_t saved = hal_critical_enter_I();
-    const size_t queued = hal_uart_write_I(wire, n);
-    hal_critical_exit_I(saved);
-    if (queued != n) {
+    if (!reply_send(&a->reply_seq, t, true)) {
         a->main_reply_drops++;
     }
 }
@@ -105,22 +104,11 @@ static void send(app_q *a, const text_out *t)
 static void reply(app_q *a, int code, const char *what, int32_t detail)
 {
     text_out t;
-    text_init(&t);
     if (code == CMD_OK) {
-        text_str(&t, "ok ");
-        text_str(&t, what);
+        reply_text_ok(&t, what);
         a->main_cmd_ok++;
     } else {
-        text_str(&t, "err ");
-        text_int(&t, code);
-        text_str(&t, " ");
-        text_str(&t, command_error_name(code));
-        text_str(&t, ": ");
-        text_str(&t, what);
-        if (detail != 0) {
-            text_str(&t, " ");
-            text_int(&t, detail);
-        }
+        reply_text_error(&t, code, what, detail);
         a->main_cmd_errors++;
     }
     send(a, &t);
@@ -152,23 +140,13 @@ static void snapshot_take(const app_q *a, snapshot *s)
     hal_critical_exit_I(saved);
 }
 
-static const char *mode_name(servo_mode m)
-{
-    return m == SERVO_OFF ? "off" : m == SERVO_HOLD ? "hold" : "?";
-}
-
 static void reply_status(app_q *a)
 {
     snapshot s;
     snapshot_take(a, &s);
     text_out t;
-    text_init(&t);
-    text_str(&t, "ok status fixed=q31 mode=");
-    text_str(&t, mode_name(s.mode));
-    text_str(&t, " armed=");
-    text_str(&t, mode_name(a->armed.mode));
-    text_str(&t, " faults=");
-    text_hex(&t, s.faults);
+    /* Modes are off or hold here (execute refuses the others). */
+    reply_text_status_head(&t, " fixed=q31", s.mode, a->armed.mode, s.faults);
     text_field_uint(&t, "shadow", s.shadow_active ? 1u : 0u);
     text_field_uint(&t, "slot", s.slot);
     text_field_uint(&t, "hz", a->cfg.control_hz);
@@ -197,10 +175,7 @@ static void reply_counters(app_q *a)
     text_field_uint(&t, "shadow_faults", c->shadow_faults);
     text_field_uint(&t, "overruns", c->overruns);
     text_field_uint(&t, "cycles_max", c->cycles_max);
-    text_field_uint(&t, "cmd_ok", a->main_cmd_ok);
-    text_field_uint(&t, "cmd_err", a->main_cmd_errors);
-    text_field_uint(&t, "rx_overflows", hal_uart_rx_overflows());
-    text_field_uint(&t, "reply_drops", a->main_reply_drops);
+    reply_text_command_counts(&t, a->main_cmd_ok, a->main_cmd_errors, a->main_reply_drops);
     send(a, &t);
     a->main_cmd_ok++;
 }
@@ -320,49 +295,31 @@ static void execute(app_q *a, const command *c)
     }
 }
 
-static void handle_line(app_q *a, int status)
-{
-    if (status != CMD_OK) {
-        reply(a, status, "line rejected", 0);
-        return;
-    }
-    const command_limits lim = {.torque_limit_Nm = (float)a->cfg.torque_limit_Nm,
-                                .control_hz = (float)a->cfg.control_hz};
-    command c;
-    const int err = command_parse(a->rx.buf, a->rx.len, &lim, &c);
-    if (err != CMD_OK) {
-        reply(a, err, "command rejected", 0);
-        return;
-    }
-    execute(a, &c);
-}
-
 void app_q_background(app_q *a)
 {
-    const uint32_t tick = a->tick;
-    if (tick != a->main_seen_tick) {
-        a->main_seen_tick = tick;
-        a->main_seen_tick_cycles = hal_cycles_I();
-    }
+    tick_watch_update(&a->main_tick_watch, a->tick);
+    const command_limits lim = {.torque_limit_Nm = (float)a->cfg.torque_limit_Nm,
+                                .control_hz = (float)a->cfg.control_hz};
     for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
         if (request_pending(a)) {
             return;
         }
-        uint8_t byte;
-        if (hal_uart_read(&byte, 1u) != 1u) {
+        command c;
+        int err;
+        const char *why;
+        const command_input_result got = command_input_poll(&a->rx, &lim, &c, &err, &why);
+        if (got == COMMAND_INPUT_EMPTY) {
             return;
         }
-        int status;
-        if (line_buffer_push(&a->rx, byte, &status)) {
-            handle_line(a, status);
-            line_buffer_clear(&a->rx);
+        if (got == COMMAND_INPUT_READY) {
+            execute(a, &c);
+        } else if (got == COMMAND_INPUT_REJECTED) {
+            reply(a, err, why, 0);
         }
     }
 }
 
 bool app_q_healthy(const app_q *a)
 {
-    const uint32_t since = hal_cycles_I() - a->main_seen_tick_cycles;
-    const uint32_t timeout = a->cfg.sysclk_hz / a->cfg.control_hz * HEALTH_TIMEOUT_PERIODS;
-    return since < timeout;
+    return tick_watch_on_time(&a->main_tick_watch, a->cfg.sysclk_hz, a->cfg.control_hz);
 }
