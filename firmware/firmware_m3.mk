@@ -31,7 +31,7 @@ FW_M3_APP_SRCS := $(wildcard firmware/fixed/app_q*.c) firmware/fixed/tracker_q.c
     firmware/command_input.c firmware/tick_watch.c firmware/telemetry.c \
     firmware/cobs.c firmware/crc32.c
 FW_M3_BOARD_SRCS := hal/stm32f2/startup.c hal/stm32f2/clock.c firmware/fixed/main_m3.c \
-    $(addprefix hal/stm32f4/,board_pins.c critical.c encoder.c halt.c servo.c tick.c uart.c \
+    $(addprefix hal/stm32f4/,board_pins.c c_runtime.c critical.c encoder.c halt.c servo.c tick.c uart.c \
     watchdog.c)
 FW_M3_SRCS := $(FW_M3_BOARD_SRCS) $(FW_M3_APP_SRCS) $(FW_M3_MODEL_SRCS)
 FW_M3_OBJS := $(patsubst %.c,$(FW_M3_DIR)/obj/%.o,$(FW_M3_SRCS))

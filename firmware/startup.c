@@ -12,16 +12,15 @@
 #include <stdint.h>
 
 #include "board.h"
+#include "c_runtime.h"
 #include "regs_core.h"
 #include "hal_halt.h"
 #include "hal_servo.h"
 
-extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _sstack, _estack;
+extern uint32_t _sstack, _estack;
 
-int main(void);
 void Reset_Handler(void);
 void Default_Handler(void);
-void HardFault_Handler(void);
 
 #define WEAK_HANDLER(name) void name(void) __attribute__((weak, alias("Default_Handler")))
 
@@ -231,25 +230,7 @@ __attribute__((noreturn, target("general-regs-only"))) void Reset_Handler(void)
     for (uint32_t *p = &_sstack; p < sp - 16; ++p) {
         *p = BOARD_STACK_PAINT;
     }
-
-    const uint32_t *src = &_sidata;
-    /* The linker symbols bound one region each: comparing them is the point. */
-    /* cppcheck-suppress comparePointers */
-    for (uint32_t *dst = &_sdata; dst < &_edata;) {
-        *dst++ = *src++;
-    }
-    /* cppcheck-suppress comparePointers */
-    for (uint32_t *dst = &_sbss; dst < &_ebss;) {
-        *dst++ = 0;
-    }
-    (void)main();
-    hal_halt_I(HAL_HALT_RETURNED);
-}
-
-void HardFault_Handler(void)
-{
-    hal_servo_off_I();
-    hal_halt_I(HAL_HALT_FAULT);
+    c_runtime_start();
 }
 
 void Default_Handler(void)

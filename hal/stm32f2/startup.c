@@ -2,7 +2,9 @@
  * Reset and the vector table of the STM32F205 (RM0033 table 20: 16 system
  * exceptions, then 81 device interrupts - the F405's list without its
  * FPU interrupt). A Cortex-M3 has no FPU: nothing to enable (the M4F's
- * firmware/startup.c grants CP10/CP11 first).
+ * firmware/startup.c grants CP10/CP11 first), and no stack paint (this
+ * image has no high-water mark): reset goes straight to the C run time
+ * (hal/stm32f4/c_runtime.h).
  *
  * The drivers of this image use two device interrupts, USART1 (37) and
  * TIM5 (50); they and the system exceptions are weak aliases of
@@ -12,15 +14,14 @@
  */
 #include <stdint.h>
 
+#include "c_runtime.h"
 #include "hal_halt.h"
 #include "hal_servo.h"
 
-extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack;
+extern uint32_t _estack;
 
-int main(void);
 void Reset_Handler(void);
 void Default_Handler(void);
-void HardFault_Handler(void);
 
 #define WEAK_HANDLER(name) void name(void) __attribute__((weak, alias("Default_Handler")))
 
@@ -67,24 +68,7 @@ _Static_assert(sizeof vectors == 4u * (16u + 81u), "STM32F205 has 81 device inte
 
 __attribute__((noreturn)) void Reset_Handler(void)
 {
-    const uint32_t *src = &_sidata;
-    /* The linker symbols bound one region each: comparing them is the point. */
-    /* cppcheck-suppress comparePointers */
-    for (uint32_t *dst = &_sdata; dst < &_edata;) {
-        *dst++ = *src++;
-    }
-    /* cppcheck-suppress comparePointers */
-    for (uint32_t *dst = &_sbss; dst < &_ebss;) {
-        *dst++ = 0;
-    }
-    (void)main();
-    hal_halt_I(HAL_HALT_RETURNED);
-}
-
-void HardFault_Handler(void)
-{
-    hal_servo_off_I();
-    hal_halt_I(HAL_HALT_FAULT);
+    c_runtime_start();
 }
 
 void Default_Handler(void)
