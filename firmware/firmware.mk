@@ -74,7 +74,8 @@ build/fw/roll-replay.elf: $$(patsubst %.c,build/fw/replay-obj/%.o,$$(FW_COMMON_S
 # A replay-backend image that fails on purpose (tests/fw_fault_probe.c):
 # qemu-test checks the fault handlers' exit status.
 FW_PROBE_SRCS := firmware/startup.c hal/stm32f4/c_runtime.c tests/fw_fault_probe.c hal/stm32f4/servo.c \
-    hal/stm32f4/board_pins.c hal/stm32f4/clock.c hal/replay/halt.c hal/replay/semihost.c
+    hal/stm32f4/board_pins.c hal/stm32f4/clock.c hal/stm32f4/clock_f405.c hal/replay/halt.c \
+    hal/replay/semihost.c
 build/fw/fault-probe.elf: $(patsubst %.c,build/fw/replay-obj/%.o,$(FW_PROBE_SRCS)) $(FW_LDSCRIPT) \
     $(STACK_DEPTH)
 	$(call fw_link,$@,$(filter %.o,$^))

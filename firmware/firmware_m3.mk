@@ -1,8 +1,9 @@
 # The FPU-less board image, beside the M4F's (firmware/firmware.mk): an
 # STM32F205 (Cortex-M3, no FPU), the fixed-point application
 # (firmware/fixed/app_q.h) on the F4 drivers whose registers the F2 shares
-# (TIM, USART, GPIO, IWDG, NVIC) with the F2's own clock tree and
-# vector table (hal/stm32f2/) and memory map (linker/stm32f205.ld).
+# (TIM, USART, GPIO, IWDG, NVIC, RCC: hal/stm32f4/clock.c) with the F2's
+# own clock plan and vector table (hal/stm32f2/) and memory map
+# (linker/stm32f205.ld).
 #
 #   make firmware-m3   build/fw-m3/roll-m3.elf, .bin, .map: no heap, the
 #                      stack bound, and no soft-float routine reachable
@@ -31,8 +32,8 @@ FW_M3_APP_SRCS := $(wildcard firmware/fixed/app_q*.c) firmware/fixed/tracker_q.c
     firmware/command_input.c firmware/tick_watch.c firmware/telemetry.c \
     firmware/cobs.c firmware/crc32.c
 FW_M3_BOARD_SRCS := hal/stm32f2/startup.c hal/stm32f2/clock.c firmware/fixed/main_m3.c \
-    $(addprefix hal/stm32f4/,board_pins.c c_runtime.c critical.c encoder.c halt.c servo.c tick.c uart.c \
-    watchdog.c)
+    $(addprefix hal/stm32f4/,board_pins.c c_runtime.c clock.c critical.c encoder.c halt.c servo.c \
+    tick.c uart.c watchdog.c)
 FW_M3_SRCS := $(FW_M3_BOARD_SRCS) $(FW_M3_APP_SRCS) $(FW_M3_MODEL_SRCS)
 FW_M3_OBJS := $(patsubst %.c,$(FW_M3_DIR)/obj/%.o,$(FW_M3_SRCS))
 

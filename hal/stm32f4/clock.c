@@ -1,38 +1,23 @@
 /*
- * RCC: 168 MHz from the HSE crystal through the main PLL (RM0090 6.3.2):
- * VCO input HSE / M = 2 MHz (the value RM0090 recommends against PLL
- * jitter), VCO = 2 MHz x 168 = 336 MHz, SYSCLK = VCO / 2 = 168 MHz,
- * USB/SDIO clock VCO / 7 = 48 MHz; AHB /1, APB1 /4 (42 MHz, the limit),
- * APB2 /2 (84 MHz, the limit); 5 flash wait states (RM0090 table 10 for
- * 2.7-3.6 V at 150-168 MHz).
+ * RCC: the clock plan of the chip (clock_plan.h: the PLL's settings and
+ * the flash wait states) from the HSE crystal; AHB /1, APB1 /4, APB2 /2.
+ * One driver for the F405 and the F205 (RM0090 6.3, RM0033 5.3: the same
+ * registers and sequence).
  *
  * Every wait is a bounded spin. On a timeout the clock stays on HSI
  * (16 MHz, all prescalers 1) and reports fell_back: QEMU's RCC reads 0, so
- * the emulated board always takes that path.
+ * the emulated boards always take that path.
  */
 #include "hal_clock.h"
 
 #include <stdbool.h>
 
+#include "clock_plan.h"
 #include "clock_tree.h"
 #include "regs_core.h"
 #include "regs_rcc.h"
 
 #define HSI_HZ 16000000u
-#define SYSCLK_PLL_HZ 168000000u
-#define PLL_INPUT_HZ 2000000u
-#define PLL_M (BOARD_HSE_HZ / PLL_INPUT_HZ)
-#define PLL_N (2u * SYSCLK_PLL_HZ / PLL_INPUT_HZ)
-#define PLL_P_DIV2 0u
-#define PLL_Q 7u
-#define FLASH_WAIT_STATES 5u
-
-_Static_assert(BOARD_HSE_HZ >= 4000000u && BOARD_HSE_HZ <= 26000000u,
-               "HSE crystal outside 4..26 MHz (DS8626 table 36)");
-_Static_assert(BOARD_HSE_HZ % PLL_INPUT_HZ == 0u, "HSE must be a multiple of 2 MHz");
-_Static_assert(PLL_M >= 2u && PLL_M <= 63u, "PLLM out of range");
-_Static_assert(PLL_N >= 50u && PLL_N <= 432u, "PLLN out of range");
-_Static_assert(PLL_INPUT_HZ * PLL_N / PLL_Q == 48000000u, "USB clock must be 48 MHz");
 
 /* Spins of a wait loop (about 6 cycles each on HSI, so ~75 ms): the HSE
  * crystal needs ~2 ms, the PLL ~0.1 ms; a part that is not ready by then
@@ -66,25 +51,21 @@ static void stay_on_hsi(void)
     tree = (clock_tree){HSI_HZ, HSI_HZ, HSI_HZ};
 }
 
-static bool start_pll_from_hse(void)
+static bool start_pll_from_hse(const clock_plan *plan)
 {
     RCC->CR |= RCC_CR_HSEON;
     if (!wait_set(&RCC->CR, RCC_CR_HSERDY, RCC_CR_HSERDY)) {
         return false;
     }
     /* Reserved bits keep their reset values (RM0090 7.3.2). */
-    RCC->PLLCFGR = (RCC->PLLCFGR & ~RCC_PLLCFGR_FIELDS) | (PLL_M << RCC_PLLCFGR_M_SHIFT) |
-                   /* every field written, P = /2 (code 0) included */
-                   /* cppcheck-suppress badBitmaskCheck */
-                   (PLL_N << RCC_PLLCFGR_N_SHIFT) | (PLL_P_DIV2 << RCC_PLLCFGR_P_SHIFT) |
-                   RCC_PLLCFGR_SRC_HSE | (PLL_Q << RCC_PLLCFGR_Q_SHIFT);
+    RCC->PLLCFGR = (RCC->PLLCFGR & ~RCC_PLLCFGR_FIELDS) | plan->pllcfgr;
     RCC->CR |= RCC_CR_PLLON;
     if (!wait_set(&RCC->CR, RCC_CR_PLLRDY, RCC_CR_PLLRDY)) {
         return false;
     }
     /* Wait states before the faster clock (RM0090 3.5.1), and read back. */
-    FLASH_IF->ACR = FLASH_WAIT_STATES | FLASH_ACR_PRFTEN | FLASH_ACR_ICEN | FLASH_ACR_DCEN;
-    if (!wait_set(&FLASH_IF->ACR, FLASH_ACR_LATENCY_MASK, FLASH_WAIT_STATES)) {
+    FLASH_IF->ACR = plan->flash_wait_states | FLASH_ACR_PRFTEN | FLASH_ACR_ICEN | FLASH_ACR_DCEN;
+    if (!wait_set(&FLASH_IF->ACR, FLASH_ACR_LATENCY_MASK, plan->flash_wait_states)) {
         return false;
     }
     RCC->CFGR = (RCC->CFGR & ~RCC_CFGR_PRESCALER_MASK) | RCC_CFGR_HPRE_DIV1 |
@@ -103,9 +84,10 @@ static void start_cycle_counter(void)
 
 void hal_clock_init(hal_clock_status *status)
 {
-    bool locked = start_pll_from_hse();
+    const clock_plan *plan = &board_clock_plan;
+    bool locked = start_pll_from_hse(plan);
     if (locked) {
-        tree = (clock_tree){SYSCLK_PLL_HZ, SYSCLK_PLL_HZ / 4u, SYSCLK_PLL_HZ / 2u};
+        tree = (clock_tree){plan->sysclk_hz, plan->sysclk_hz / 4u, plan->sysclk_hz / 2u};
     } else {
         stay_on_hsi();
     }
@@ -135,8 +117,9 @@ void hal_wait_for_interrupt(void)
     __asm volatile("wfi");
 }
 
-/* DWT CYCCNT. QEMU does not model the DWT (reads give 0), so the value
- * there is always 0; nothing in the firmware waits on it. */
+/* DWT CYCCNT (the Cortex-M3 has it as the M4 does). QEMU does not model
+ * the DWT (reads give 0), so the value there is always 0; nothing in the
+ * firmware waits on it. */
 uint32_t hal_cycles_I(void)
 {
     return DWT->CYCCNT;
