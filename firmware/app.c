@@ -267,13 +267,8 @@ void app_control_tick(app *a)
     a->counters.enc_jumps = a->enc.jumps;
     a->tick++;
     a->counters.ticks = a->tick;
-    const uint32_t cycles = hal_cycles_I() - start_cycles;
-    if (cycles > a->counters.cycles_max) {
-        a->counters.cycles_max = cycles;
-    }
-    if (cycles > a->cfg.sysclk_hz / a->cfg.control_hz) {
-        a->counters.overruns++;
-    }
+    tick_watch_cost_I(start_cycles, a->cfg.sysclk_hz / a->cfg.control_hz,
+                      &a->counters.cycles_max, &a->counters.overruns);
 }
 
 /* ---- main side: everything here runs in the main loop ------------------ */

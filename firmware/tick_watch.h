@@ -1,8 +1,9 @@
 /*
- * Whether control ticks are arriving on time: the condition on which each
- * application's main loop refreshes the watchdog (app_healthy,
- * app_q_healthy). Main watches the tick counter the tick advances and
- * dates each change in core cycles. Context: main loop.
+ * Whether control ticks keep time, for both applications. Main's side:
+ * ticks arriving on time, the condition on which the main loop refreshes
+ * the watchdog (app_healthy, app_q_healthy); main watches the tick counter
+ * the tick advances and dates each change in core cycles. The tick's side:
+ * its own cost, the longest and the overruns (tick_watch_cost_I).
  */
 #ifndef FIRMWARE_TICK_WATCH_H
 #define FIRMWARE_TICK_WATCH_H
@@ -15,13 +16,20 @@ typedef struct {
     uint32_t seen_cycles; /* hal_cycles_I() when it last changed */
 } tick_watch;
 
-/* Start watching now, at tick 0. */
+/* Start watching now, at tick 0. Context: main loop. */
 void tick_watch_init(tick_watch *w);
 
-/* Note the tick counter (read once by the caller). */
+/* Note the tick counter (read once by the caller). Context: main loop. */
 void tick_watch_update(tick_watch *w, uint32_t tick);
 
-/* The last change is less than a few control periods old. */
+/* The last change is less than a few control periods old. Context: main
+ * loop. */
 bool tick_watch_on_time(const tick_watch *w, uint32_t sysclk_hz, uint32_t control_hz);
+
+/* One tick's cost, from start_cycles (hal_cycles_I() at its start) to now:
+ * raises *cycles_max to it, counts it in *overruns when longer than
+ * period_cycles. Integer only. Context: control tick (I). */
+void tick_watch_cost_I(uint32_t start_cycles, uint32_t period_cycles, uint32_t *cycles_max,
+                       uint32_t *overruns);
 
 #endif

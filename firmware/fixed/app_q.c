@@ -8,6 +8,7 @@
 #include "hal.h"
 #include "q_to_f32.h"
 #include "telemetry.h"
+#include "tick_watch.h"
 
 /* The model's steps in one tick at most: this tick's and one owed. */
 #define SHADOW_STEPS_PER_TICK_MAX 2u
@@ -239,11 +240,6 @@ void app_q_control_tick(app_q *a)
     a->counters.enc_jumps = a->enc.jumps;
     a->tick++;
     a->counters.ticks = a->tick;
-    const uint32_t cycles = hal_cycles_I() - start_cycles;
-    if (cycles > a->counters.cycles_max) {
-        a->counters.cycles_max = cycles;
-    }
-    if (cycles > a->cfg.sysclk_hz / a->cfg.control_hz) {
-        a->counters.overruns++;
-    }
+    tick_watch_cost_I(start_cycles, a->cfg.sysclk_hz / a->cfg.control_hz,
+                      &a->counters.cycles_max, &a->counters.overruns);
 }
