@@ -2,23 +2,11 @@
  * main of the FPU-less image (STM32F205, Cortex-M3): clocks, peripherals,
  * the fixed-point application (app_q.h), its control tick, then the
  * background loop - firmware/main.c's sequence with app_q in place of app.
- * Build-time options as there: FW_PWM_HZ [20000], FW_UART_BAUD [921600],
- * FW_WATCHDOG_MS [100].
+ * Build-time options: board_main.h's.
  */
+#include "board_main.h"
 #include "fixed/app_q.h"
 #include "hal.h"
-#include "hal_errors.h"
-#include "hal_halt.h"
-
-#ifndef FW_PWM_HZ
-#define FW_PWM_HZ 20000u
-#endif
-#ifndef FW_UART_BAUD
-#define FW_UART_BAUD 921600u
-#endif
-#ifndef FW_WATCHDOG_MS
-#define FW_WATCHDOG_MS 100u
-#endif
 
 static app_q the_app;
 
@@ -29,26 +17,19 @@ static void control_tick(void)
     app_q_control_tick(&the_app);
 }
 
-static void require(int status)
-{
-    if (status != HAL_OK) {
-        hal_halt_I(HAL_HALT_INIT);
-    }
-}
-
 int main(void)
 {
     hal_clock_status clock;
     hal_clock_init(&clock);
-    require(hal_servo_init(FW_PWM_HZ));
-    require(hal_encoder_init());
-    require(hal_uart_init(FW_UART_BAUD));
+    board_require(hal_servo_init(FW_PWM_HZ));
+    board_require(hal_encoder_init());
+    board_require(hal_uart_init(FW_UART_BAUD));
     /* A parameter set that would not convert latches APP_Q_FAULT_PARAMS:
      * the board still runs, servo off, and status says so. */
     (void)app_q_init(&the_app);
     the_app.cfg.sysclk_hz = clock.sysclk_hz;
-    require(hal_watchdog_start(FW_WATCHDOG_MS));
-    require(hal_tick_start(the_app.cfg.control_hz, control_tick));
+    board_require(hal_watchdog_start(FW_WATCHDOG_MS));
+    board_require(hal_tick_start(the_app.cfg.control_hz, control_tick));
     for (;;) {
         app_q_background(&the_app);
         if (app_q_healthy(&the_app)) {
