@@ -7,10 +7,10 @@
 #include <string.h>
 
 #include "command_input.h"
+#include "command_staging.h"
 #include "hal.h"
 #include "lookahead.h"
 #include "param_block.h"
-#include "param_keys.h"
 #include "reply.h"
 #include "rmath.h"
 #include "telemetry.h"
@@ -587,20 +587,13 @@ static void execute(app *a, const command *c)
         return;
     }
     case CMD_PRESET:
-        if (model_preset(c->name, &a->staging) != MODEL_OK) {
-            reply_error(a, CMD_EUNKNOWN, "preset: no such preset");
-            return;
-        }
-        reply_ok(a, "preset");
-        return;
     case CMD_PARAM: {
-        const int err = param_key_set(&a->staging, c->name, c->name_len, c->value);
-        if (err == PARAM_KEY_EUNKNOWN) {
-            reply_error(a, CMD_EKEY, "param: no such key");
-        } else if (err != PARAM_KEY_OK) {
-            reply_error(a, CMD_ERANGE, "param: value out of range");
+        const char *what;
+        const int err = command_staging_apply(&a->staging, c, &what);
+        if (err == CMD_OK) {
+            reply_ok(a, what);
         } else {
-            reply_ok(a, "param");
+            reply_error(a, err, what);
         }
         return;
     }

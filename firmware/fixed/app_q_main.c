@@ -13,8 +13,8 @@
 
 #include "app_q.h"
 #include "command_input.h"
+#include "command_staging.h"
 #include "hal.h"
-#include "param_keys.h"
 #include "q_to_f32.h"
 #include "reply.h"
 #include "telemetry.h"
@@ -256,21 +256,10 @@ static void execute(app_q *a, const command *c)
         return;
     }
     case CMD_PRESET:
-        if (model_preset(c->name, &a->staging) != MODEL_OK) {
-            reply(a, CMD_EUNKNOWN, "preset: no such preset", 0);
-            return;
-        }
-        reply(a, CMD_OK, "preset", 0);
-        return;
     case CMD_PARAM: {
-        const int err = param_key_set(&a->staging, c->name, c->name_len, c->value);
-        if (err == PARAM_KEY_EUNKNOWN) {
-            reply(a, CMD_EKEY, "param: no such key", 0);
-        } else if (err != PARAM_KEY_OK) {
-            reply(a, CMD_ERANGE, "param: value out of range", 0);
-        } else {
-            reply(a, CMD_OK, "param", 0);
-        }
+        const char *what;
+        const int err = command_staging_apply(&a->staging, c, &what);
+        reply(a, err, what, 0);
         return;
     }
     case CMD_COMMIT:
