@@ -459,22 +459,26 @@ static void reply_status(app *a)
 {
     app_snapshot s;
     app_snapshot_take(a, &s);
+    reply_status_values v = {
+        .image_tag = "",
+        .mode = s.mode,
+        .armed = a->armed.mode,
+        .faults = s.faults,
+        .block_error = a->param_block_status != PARAM_BLOCK_OK
+                           ? param_block_error_name(a->param_block_status)
+                           : NULL,
+        .shadow_active = a->shadow.active,
+        .slot = s.active_slot,
+        .control_hz = a->cfg.control_hz,
+        .has_lookahead = true,
+        .horizon_steps = s.horizon_steps,
+        .stride = s.stride,
+        .decimation = s.decimation,
+    };
+    memcpy(&v.phi_bits, &s.phi_rad, sizeof v.phi_bits);
+    memcpy(&v.rate_bits, &s.rate_radps, sizeof v.rate_bits);
     text_out t;
-    reply_text_status_head(&t, "", s.mode, a->armed.mode, s.faults);
-    if (a->param_block_status != PARAM_BLOCK_OK) {
-        text_str(&t, " block=");
-        text_str(&t, param_block_error_name(a->param_block_status));
-    }
-    text_field_uint(&t, "shadow", a->shadow.active ? 1u : 0u);
-    text_field_uint(&t, "slot", s.active_slot);
-    text_field_uint(&t, "hz", a->cfg.control_hz);
-    text_field_uint(&t, "horizon", s.horizon_steps);
-    text_field_uint(&t, "stride", s.stride);
-    text_field_uint(&t, "decimate", s.decimation);
-    text_str(&t, " phi=");
-    text_float_bits(&t, s.phi_rad);
-    text_str(&t, " rate=");
-    text_float_bits(&t, s.rate_radps);
+    reply_text_status(&t, &v);
     send_reply(a, &t);
     a->main_cmd_ok++;
 }
@@ -484,19 +488,18 @@ static void reply_counters(app *a)
     app_snapshot s;
     app_snapshot_take(a, &s);
     const app_counters *c = &s.counters;
+    /* Frames lost to the ring (the tick) or to the UART (main) alike. */
+    const reply_counter_values v = {
+        .ticks = c->ticks, .sent = a->main_tlm_sent,
+        .dropped = c->tlm_dropped + a->main_tlm_uart_drops,
+        .enc_jumps = c->enc_jumps, .releases = c->releases,
+        .has_lookahead = true, .lookahead_matured = c->lookahead_matured,
+        .shadow_faults = a->main_shadow_faults, .overruns = c->overruns,
+        .cycles_max = c->cycles_max, .cmd_ok = a->main_cmd_ok,
+        .cmd_errors = a->main_cmd_errors, .reply_drops = a->main_reply_drops,
+    };
     text_out t;
-    text_init(&t);
-    text_str(&t, "ok counters");
-    text_field_uint(&t, "ticks", c->ticks);
-    text_field_uint(&t, "sent", a->main_tlm_sent);
-    text_field_uint(&t, "dropped", c->tlm_dropped + a->main_tlm_uart_drops);
-    text_field_uint(&t, "jumps", c->enc_jumps);
-    text_field_uint(&t, "releases", c->releases);
-    text_field_uint(&t, "matured", c->lookahead_matured);
-    text_field_uint(&t, "shadow_faults", a->main_shadow_faults);
-    text_field_uint(&t, "overruns", c->overruns);
-    text_field_uint(&t, "cycles_max", c->cycles_max);
-    reply_text_command_counts(&t, a->main_cmd_ok, a->main_cmd_errors, a->main_reply_drops);
+    reply_text_counters(&t, &v);
     send_reply(a, &t);
     a->main_cmd_ok++;
 }

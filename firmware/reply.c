@@ -1,5 +1,7 @@
 #include "reply.h"
 
+#include <stddef.h>
+
 #include "fw_commands.h"
 #include "hal.h"
 #include "telemetry.h"
@@ -32,27 +34,54 @@ static const char *mode_name(servo_mode m)
     return (unsigned)m < sizeof names / sizeof names[0] ? names[m] : "?";
 }
 
-void reply_text_status_head(text_out *t, const char *image_tag, servo_mode mode,
-                            servo_mode armed, uint32_t faults)
+void reply_text_status(text_out *t, const reply_status_values *v)
 {
     text_init(t);
     text_str(t, "ok status");
-    text_str(t, image_tag);
+    text_str(t, v->image_tag);
     text_str(t, " mode=");
-    text_str(t, mode_name(mode));
+    text_str(t, mode_name(v->mode));
     text_str(t, " armed=");
-    text_str(t, mode_name(armed));
+    text_str(t, mode_name(v->armed));
     text_str(t, " faults=");
-    text_hex(t, faults);
+    text_hex(t, v->faults);
+    if (v->block_error != NULL) {
+        text_str(t, " block=");
+        text_str(t, v->block_error);
+    }
+    text_field_uint(t, "shadow", v->shadow_active ? 1u : 0u);
+    text_field_uint(t, "slot", v->slot);
+    text_field_uint(t, "hz", v->control_hz);
+    if (v->has_lookahead) {
+        text_field_uint(t, "horizon", v->horizon_steps);
+        text_field_uint(t, "stride", v->stride);
+    }
+    text_field_uint(t, "decimate", v->decimation);
+    text_str(t, " phi=");
+    text_hex(t, v->phi_bits);
+    text_str(t, " rate=");
+    text_hex(t, v->rate_bits);
 }
 
-void reply_text_command_counts(text_out *t, uint32_t cmd_ok, uint32_t cmd_errors,
-                               uint32_t reply_drops)
+void reply_text_counters(text_out *t, const reply_counter_values *v)
 {
-    text_field_uint(t, "cmd_ok", cmd_ok);
-    text_field_uint(t, "cmd_err", cmd_errors);
+    text_init(t);
+    text_str(t, "ok counters");
+    text_field_uint(t, "ticks", v->ticks);
+    text_field_uint(t, "sent", v->sent);
+    text_field_uint(t, "dropped", v->dropped);
+    text_field_uint(t, "jumps", v->enc_jumps);
+    text_field_uint(t, "releases", v->releases);
+    if (v->has_lookahead) {
+        text_field_uint(t, "matured", v->lookahead_matured);
+    }
+    text_field_uint(t, "shadow_faults", v->shadow_faults);
+    text_field_uint(t, "overruns", v->overruns);
+    text_field_uint(t, "cycles_max", v->cycles_max);
+    text_field_uint(t, "cmd_ok", v->cmd_ok);
+    text_field_uint(t, "cmd_err", v->cmd_errors);
     text_field_uint(t, "rx_overflows", hal_uart_rx_overflows());
-    text_field_uint(t, "reply_drops", reply_drops);
+    text_field_uint(t, "reply_drops", v->reply_drops);
 }
 
 bool reply_send(uint16_t *seq, const text_out *t, bool tick_writes_uart)

@@ -20,15 +20,52 @@ void reply_text_ok(text_out *t, const char *what);
 /* "err CODE NAME: what", and " detail" when detail is not 0. */
 void reply_text_error(text_out *t, int code, const char *what, int32_t detail);
 
-/* "ok status" image_tag " mode=M armed=A faults=0x...": the head of the
- * status reply (image_tag "" or e.g. " fixed=q31"). */
-void reply_text_status_head(text_out *t, const char *image_tag, servo_mode mode,
-                            servo_mode armed, uint32_t faults);
+/* What the status reply reports. Fields an image does not have are left
+ * out of the text: block_error (NULL: none), horizon and stride (has_lookahead
+ * false). */
+typedef struct {
+    const char *image_tag; /* "" or e.g. " fixed=q31", after "ok status" */
+    servo_mode mode;
+    servo_mode armed;
+    uint32_t faults;
+    const char *block_error; /* the stored parameter block's refusal */
+    bool shadow_active;
+    uint32_t slot;
+    uint32_t control_hz;
+    bool has_lookahead;
+    uint32_t horizon_steps;
+    uint32_t stride;
+    uint32_t decimation;
+    uint32_t phi_bits;  /* binary32 bits, rad */
+    uint32_t rate_bits; /* binary32 bits, rad/s */
+} reply_status_values;
 
-/* " cmd_ok=N cmd_err=N rx_overflows=N reply_drops=N": the main loop's own
- * counters, the tail of the counters reply. */
-void reply_text_command_counts(text_out *t, uint32_t cmd_ok, uint32_t cmd_errors,
-                               uint32_t reply_drops);
+/* "ok status[tag] mode=M armed=A faults=0x... [block=E] shadow=N slot=N hz=N
+ * [horizon=N stride=N] decimate=N phi=0x... rate=0x..." */
+void reply_text_status(text_out *t, const reply_status_values *v);
+
+/* What the counters reply reports; lookahead_matured only with
+ * has_lookahead. */
+typedef struct {
+    uint32_t ticks;
+    uint32_t sent;
+    uint32_t dropped;
+    uint32_t enc_jumps;
+    uint32_t releases;
+    bool has_lookahead;
+    uint32_t lookahead_matured;
+    uint32_t shadow_faults;
+    uint32_t overruns;
+    uint32_t cycles_max;
+    uint32_t cmd_ok;
+    uint32_t cmd_errors;
+    uint32_t reply_drops;
+} reply_counter_values;
+
+/* "ok counters ticks=N sent=N dropped=N jumps=N releases=N [matured=N]
+ * shadow_faults=N overruns=N cycles_max=N cmd_ok=N cmd_err=N
+ * rx_overflows=N reply_drops=N" (rx_overflows: the UART driver's). */
+void reply_text_counters(text_out *t, const reply_counter_values *v);
 
 /*
  * Frame t as reply *seq (then the next number) and queue it on the UART.

@@ -1,7 +1,5 @@
 #include "text_out.h"
 
-#include <string.h>
-
 void text_init(text_out *t)
 {
     t->len = 0u;
@@ -55,13 +53,6 @@ void text_hex(text_out *t, uint32_t v)
     for (int shift = 28; shift >= 0; shift -= 4) {
         put(t, hex[(v >> shift) & 0xFu]);
     }
-}
-
-void text_float_bits(text_out *t, float f)
-{
-    uint32_t bits;
-    memcpy(&bits, &f, sizeof bits);
-    text_hex(t, bits);
 }
 
 void text_field_uint(text_out *t, const char *key, uint32_t v)

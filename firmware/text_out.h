@@ -1,8 +1,8 @@
 /*
  * Bounded text building for command replies, without printf (not linked
  * into the firmware): what does not fit is cut off and `truncated` says so.
- * Floats are written as their bits (0x3f800000), exact and what the
- * command parser reads back. Context: main loop.
+ * Floats are written as their bits with text_hex (0x3f800000), exact and
+ * what the command parser reads back. Context: main loop.
  */
 #ifndef FIRMWARE_TEXT_OUT_H
 #define FIRMWARE_TEXT_OUT_H
@@ -24,7 +24,6 @@ void text_str(text_out *t, const char *s);
 void text_uint(text_out *t, uint32_t v);
 void text_int(text_out *t, int32_t v);
 void text_hex(text_out *t, uint32_t v);  /* 0x and 8 digits */
-void text_float_bits(text_out *t, float f);
 /* " key=value" */
 void text_field_uint(text_out *t, const char *key, uint32_t v);
 

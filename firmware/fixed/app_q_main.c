@@ -144,17 +144,22 @@ static void reply_status(app_q *a)
 {
     snapshot s;
     snapshot_take(a, &s);
+    /* Modes are off or hold here (execute refuses the others); no
+     * look-ahead, no stored block. */
+    const reply_status_values v = {
+        .image_tag = " fixed=q31",
+        .mode = s.mode,
+        .armed = a->armed.mode,
+        .faults = s.faults,
+        .shadow_active = s.shadow_active,
+        .slot = s.slot,
+        .control_hz = a->cfg.control_hz,
+        .decimation = s.decimation,
+        .phi_bits = q_to_f32_bits(s.phi_q28, MODEL_Q_ANGLE_FRAC),
+        .rate_bits = q_to_f32_bits(s.rate_q24, MODEL_Q_RATE_FRAC),
+    };
     text_out t;
-    /* Modes are off or hold here (execute refuses the others). */
-    reply_text_status_head(&t, " fixed=q31", s.mode, a->armed.mode, s.faults);
-    text_field_uint(&t, "shadow", s.shadow_active ? 1u : 0u);
-    text_field_uint(&t, "slot", s.slot);
-    text_field_uint(&t, "hz", a->cfg.control_hz);
-    text_field_uint(&t, "decimate", s.decimation);
-    text_str(&t, " phi=");
-    text_hex(&t, q_to_f32_bits(s.phi_q28, MODEL_Q_ANGLE_FRAC));
-    text_str(&t, " rate=");
-    text_hex(&t, q_to_f32_bits(s.rate_q24, MODEL_Q_RATE_FRAC));
+    reply_text_status(&t, &v);
     send(a, &t);
     a->main_cmd_ok++;
 }
@@ -164,18 +169,15 @@ static void reply_counters(app_q *a)
     snapshot s;
     snapshot_take(a, &s);
     const app_q_counters *c = &s.counters;
+    const reply_counter_values v = {
+        .ticks = c->ticks, .sent = c->tlm_sent, .dropped = c->tlm_dropped,
+        .enc_jumps = c->enc_jumps, .releases = c->releases,
+        .shadow_faults = c->shadow_faults, .overruns = c->overruns,
+        .cycles_max = c->cycles_max, .cmd_ok = a->main_cmd_ok,
+        .cmd_errors = a->main_cmd_errors, .reply_drops = a->main_reply_drops,
+    };
     text_out t;
-    text_init(&t);
-    text_str(&t, "ok counters");
-    text_field_uint(&t, "ticks", c->ticks);
-    text_field_uint(&t, "sent", c->tlm_sent);
-    text_field_uint(&t, "dropped", c->tlm_dropped);
-    text_field_uint(&t, "jumps", c->enc_jumps);
-    text_field_uint(&t, "releases", c->releases);
-    text_field_uint(&t, "shadow_faults", c->shadow_faults);
-    text_field_uint(&t, "overruns", c->overruns);
-    text_field_uint(&t, "cycles_max", c->cycles_max);
-    reply_text_command_counts(&t, a->main_cmd_ok, a->main_cmd_errors, a->main_reply_drops);
+    reply_text_counters(&t, &v);
     send(a, &t);
     a->main_cmd_ok++;
 }
