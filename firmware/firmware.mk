@@ -13,9 +13,11 @@ FW_CC := arm-none-eabi-gcc
 FW_OBJCOPY := arm-none-eabi-objcopy
 FW_SIZE := arm-none-eabi-size
 FW_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
-FW_CFLAGS := -std=c11 $(WARN) -O2 -g $(FW_ARCH) -ffp-contract=off -fno-math-errno \
-    -ffunction-sections -fdata-sections -fstack-usage -MMD -MP \
-    -DMODEL_DELAY_CAPACITY=512u
+# What every board image compiles with (the M3's too, firmware_m3.mk),
+# before its architecture and delay-line capacity.
+FW_BASE_CFLAGS := -std=c11 $(WARN) -O2 -g -ffp-contract=off -fno-math-errno \
+    -ffunction-sections -fdata-sections -fstack-usage -MMD -MP
+FW_CFLAGS := $(FW_BASE_CFLAGS) $(FW_ARCH) -DMODEL_DELAY_CAPACITY=512u
 FW_INCLUDES := -Imodel -Ihal -Ifirmware -Ihal/stm32f4
 FW_LDSCRIPT := linker/stm32f405.ld
 FW_LDFLAGS := $(FW_ARCH) -T $(FW_LDSCRIPT) -nostartfiles --specs=nano.specs -Wl,--gc-sections
@@ -47,16 +49,20 @@ FW_INDIRECT := TIM5_IRQHandler:control_tick
 STACK_DEPTH := tools/stack-depth.sh tools/stack-depth.awk
 FW_HEAP_SYMBOLS := (^|[^A-Za-z0-9_])(_sbrk|_sbrk_r|malloc|_malloc_r|free|_free_r)([^A-Za-z0-9_]|$$)
 
+# $(call fw_refuse_heap,ELF): the shell command that removes an image whose
+# map links a heap (every board image: this one's and firmware_m3.mk's).
+fw_refuse_heap = if grep -Eq '$(FW_HEAP_SYMBOLS)' $(1:.elf=.map); then \
+    echo "$(1:.elf=.map): the image links a heap (malloc/_sbrk):"; \
+    grep -En '$(FW_HEAP_SYMBOLS)' $(1:.elf=.map) | head; \
+    rm -f $(1); exit 1; fi
+
 # $(call fw_link,ELF,OBJECTS): link, write the map, refuse a heap, and
 # bound the worst-case stack by the stack region (_stack_size): the report
 # is ELF with .stack for .elf.
 define fw_link
 	@mkdir -p $(@D)
 	$(FW_CC) $(FW_LDFLAGS) -Wl,-Map=$(1:.elf=.map) -o $(1) $(2) -lm
-	@if grep -Eq '$(FW_HEAP_SYMBOLS)' $(1:.elf=.map); then \
-	    echo "$(1:.elf=.map): the image links a heap (malloc/_sbrk):"; \
-	    grep -En '$(FW_HEAP_SYMBOLS)' $(1:.elf=.map) | head; \
-	    rm -f $(1); exit 1; fi
+	@$(call fw_refuse_heap,$(1))
 	@tools/stack-depth.sh -i '$(FW_INDIRECT)' -s hal_servo_off_I $(1) $(2:.o=.su) >$(1:.elf=.stack) || \
 	    { cat $(1:.elf=.stack); rm -f $(1); exit 1; }; \
 	echo "$(1): stack $$(tail -n 1 $(1:.elf=.stack))"
@@ -86,16 +92,19 @@ build/fw/%.bin: build/fw/%.elf
 .PHONY: firmware size flash qemu-test
 firmware: build/fw/roll.elf build/fw/roll.bin build/fw/roll-replay.elf
 
-# Flash: the vectors, code, constants and the .data image; RAM: .data,
-# .bss and the stack region, against the F405's 1 MB and 128 KB.
+# $(call fw_size_line,ELF): flash (the vectors, code, constants and the
+# .data image) and RAM (.data, .bss and the stack region) of a board image,
+# against the 1 MB and 128 KB the F405 and the F205xG both have.
+fw_size_line = $(FW_SIZE) -A $(1) | awk -v elf=$(1) ' \
+    $$1 ~ /^\.(isr_vector|text|ARM\.exidx)$$/ { flash += $$2 } \
+    $$1 == ".data" { flash += $$2; ram += $$2 } \
+    $$1 == ".bss" { ram += $$2 } $$1 == ".stack" { stack = $$2; ram += $$2 } \
+    END { printf "%s: flash %d of 1048576 bytes, RAM %d of 131072 bytes (stack %d)\n", \
+        elf, flash, ram, stack }'
+
 size: build/fw/roll.elf build/fw/roll-replay.elf
 	$(FW_SIZE) $^
-	@for elf in $^; do $(FW_SIZE) -A $$elf | awk -v elf=$$elf ' \
-	    $$1 ~ /^\.(isr_vector|text|ARM\.exidx)$$/ { flash += $$2 } \
-	    $$1 == ".data" { flash += $$2; ram += $$2 } \
-	    $$1 == ".bss" { ram += $$2 } $$1 == ".stack" { stack = $$2; ram += $$2 } \
-	    END { printf "%s: flash %d of 1048576 bytes, RAM %d of 131072 bytes (stack %d)\n", \
-	        elf, flash, ram, stack }'; done
+	@for elf in $^; do $(call fw_size_line,$$elf); done
 
 FLASH_CMD := st-flash --reset write build/fw/roll.bin 0x08000000
 FLASH_CMD_OPENOCD := openocd -f interface/stlink.cfg -f target/stm32f4x.cfg \

@@ -14,10 +14,7 @@
 # parsing and the parameter conversion at load.
 
 FW_M3_ARCH := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
-FW_M3_CFLAGS := -std=c11 $(WARN) -O2 -g $(FW_M3_ARCH) -ffp-contract=off -fno-math-errno \
-    -ffunction-sections -fdata-sections -fstack-usage -MMD -MP \
-    -DMODEL_Q_DELAY_CAPACITY=512u
-FW_M3_INCLUDES := -Imodel -Ihal -Ifirmware -Ihal/stm32f4
+FW_M3_CFLAGS := $(FW_BASE_CFLAGS) $(FW_M3_ARCH) -DMODEL_Q_DELAY_CAPACITY=512u
 FW_M3_LDSCRIPT := linker/stm32f205.ld
 FW_M3_LDFLAGS := $(FW_M3_ARCH) -T $(FW_M3_LDSCRIPT) -nostartfiles --specs=nano.specs -Wl,--gc-sections
 FW_M3_DIR := build/fw-m3
@@ -44,13 +41,11 @@ FW_M3_OBJS := $(patsubst %.c,$(FW_M3_DIR)/obj/%.o,$(FW_M3_SRCS))
 
 $(FW_M3_DIR)/obj/%.o: %.c firmware/firmware_m3.mk
 	@mkdir -p $(@D)
-	$(FW_CC) $(FW_M3_CFLAGS) $(FW_M3_INCLUDES) -c $< -o $@
+	$(FW_CC) $(FW_M3_CFLAGS) $(FW_INCLUDES) -c $< -o $@
 
 $(FW_M3_ELF): $(FW_M3_OBJS) $(FW_M3_LDSCRIPT) $(STACK_DEPTH) bench/fixed/softfloat-calls.sh
 	$(FW_CC) $(FW_M3_LDFLAGS) -Wl,-Map=$(@:.elf=.map) -o $@ $(FW_M3_OBJS) -lm
-	@if grep -Eq '$(FW_HEAP_SYMBOLS)' $(@:.elf=.map); then \
-	    echo "$(@:.elf=.map): the image links a heap (malloc/_sbrk):"; \
-	    grep -En '$(FW_HEAP_SYMBOLS)' $(@:.elf=.map) | head; rm -f $@; exit 1; fi
+	@$(call fw_refuse_heap,$@)
 	@tools/stack-depth.sh -f 36 -i '$(FW_INDIRECT)' -s hal_servo_off_I $@ $(FW_M3_OBJS:.o=.su) \
 	    >$(@:.elf=.stack) || { cat $(@:.elf=.stack); rm -f $@; exit 1; }; \
 	echo "$@: stack $$(tail -n 1 $(@:.elf=.stack))"
@@ -65,13 +60,7 @@ $(FW_M3_DIR)/roll-m3.bin: $(FW_M3_ELF)
 .PHONY: firmware-m3 size-m3
 firmware-m3: $(FW_M3_ELF) $(FW_M3_DIR)/roll-m3.bin
 
-# Flash: vectors, code, constants, the .data image; RAM: .data, .bss and the
-# stack region, against the F205xG's 1 MB and 128 KB.
+# Flash and RAM as make size counts them (firmware.mk's fw_size_line).
 size-m3: $(FW_M3_ELF)
 	$(FW_SIZE) $<
-	@$(FW_SIZE) -A $< | awk -v elf=$< ' \
-	    $$1 ~ /^\.(isr_vector|text|ARM\.exidx)$$/ { flash += $$2 } \
-	    $$1 == ".data" { flash += $$2; ram += $$2 } \
-	    $$1 == ".bss" { ram += $$2 } $$1 == ".stack" { stack = $$2; ram += $$2 } \
-	    END { printf "%s: flash %d of 1048576 bytes, RAM %d of 131072 bytes (stack %d)\n", \
-	        elf, flash, ram, stack }'
+	@$(call fw_size_line,$<)
