@@ -6,13 +6,16 @@
 
 #include <string.h>
 
+#include "command_input.h"
+#include "command_staging.h"
 #include "hal.h"
 #include "lookahead.h"
 #include "param_block.h"
-#include "param_keys.h"
+#include "reply.h"
 #include "rmath.h"
 #include "telemetry.h"
 #include "text_out.h"
+#include "tick_watch.h"
 
 #define TWO_PI_F 6.28318530717958647692f
 #define DEFAULT_HORIZON_S 0.05
@@ -27,8 +30,6 @@
 #define DEFAULT_TORQUE_LIMIT_NM 5.0f
 #define DEFAULT_FULL_SCALE_NM 5.0f
 #define DEFAULT_SYSCLK_HZ 168000000u
-/* Ticks missing for this many periods make the loop unhealthy. */
-#define HEALTH_TIMEOUT_PERIODS 4u
 
 /* ---- tick side: everything here runs in the control tick (I) ---------- */
 
@@ -266,13 +267,8 @@ void app_control_tick(app *a)
     a->counters.enc_jumps = a->enc.jumps;
     a->tick++;
     a->counters.ticks = a->tick;
-    const uint32_t cycles = hal_cycles_I() - start_cycles;
-    if (cycles > a->counters.cycles_max) {
-        a->counters.cycles_max = cycles;
-    }
-    if (cycles > a->cfg.sysclk_hz / a->cfg.control_hz) {
-        a->counters.overruns++;
-    }
+    tick_watch_cost_I(start_cycles, a->cfg.sysclk_hz / a->cfg.control_hz,
+                      &a->counters.cycles_max, &a->counters.overruns);
 }
 
 /* ---- main side: everything here runs in the main loop ------------------ */
@@ -311,7 +307,7 @@ void app_init(app *a)
     a->decimation = 1u;
     a->armed.mode = SERVO_OFF;
     line_buffer_init(&a->rx);
-    a->main_seen_tick_cycles = hal_cycles_I();
+    tick_watch_init(&a->main_tick_watch);
 }
 
 int app_load_param_block(app *a, const uint8_t *block, size_t len)
@@ -370,9 +366,7 @@ static bool uart_send(const uint8_t *wire, size_t n)
 
 static void send_reply(app *a, const text_out *t)
 {
-    uint8_t wire[TLM_WIRE_MAX];
-    const size_t n = tlm_encode_reply(a->reply_seq++, t->buf, t->len, wire);
-    if (!uart_send(wire, n)) {
+    if (!reply_send(&a->reply_seq, t, false)) {
         a->main_reply_drops++;
     }
 }
@@ -440,21 +434,10 @@ static void drain_records(app *a)
     }
 }
 
-/* "err CODE NAME: what", and " detail" when detail is not 0. */
 static void reply_error_detail(app *a, int code, const char *what, int32_t detail)
 {
     text_out t;
-    text_init(&t);
-    text_str(&t, "err ");
-    text_int(&t, code);
-    text_str(&t, " ");
-    text_str(&t, command_error_name(code));
-    text_str(&t, ": ");
-    text_str(&t, what);
-    if (detail != 0) {
-        text_str(&t, " ");
-        text_int(&t, detail);
-    }
+    reply_text_error(&t, code, what, detail);
     send_reply(a, &t);
     a->main_cmd_errors++;
 }
@@ -467,45 +450,35 @@ static void reply_error(app *a, int code, const char *what)
 static void reply_ok(app *a, const char *what)
 {
     text_out t;
-    text_init(&t);
-    text_str(&t, "ok ");
-    text_str(&t, what);
+    reply_text_ok(&t, what);
     send_reply(a, &t);
     a->main_cmd_ok++;
-}
-
-static const char *mode_name(servo_mode m)
-{
-    static const char *const names[] = {"off", "step", "chirp", "prbs", "hold"};
-    return (unsigned)m < sizeof names / sizeof names[0] ? names[m] : "?";
 }
 
 static void reply_status(app *a)
 {
     app_snapshot s;
     app_snapshot_take(a, &s);
+    reply_status_values v = {
+        .image_tag = "",
+        .mode = s.mode,
+        .armed = a->armed.mode,
+        .faults = s.faults,
+        .block_error = a->param_block_status != PARAM_BLOCK_OK
+                           ? param_block_error_name(a->param_block_status)
+                           : NULL,
+        .shadow_active = a->shadow.active,
+        .slot = s.active_slot,
+        .control_hz = a->cfg.control_hz,
+        .has_lookahead = true,
+        .horizon_steps = s.horizon_steps,
+        .stride = s.stride,
+        .decimation = s.decimation,
+    };
+    memcpy(&v.phi_bits, &s.phi_rad, sizeof v.phi_bits);
+    memcpy(&v.rate_bits, &s.rate_radps, sizeof v.rate_bits);
     text_out t;
-    text_init(&t);
-    text_str(&t, "ok status mode=");
-    text_str(&t, mode_name(s.mode));
-    text_str(&t, " armed=");
-    text_str(&t, mode_name(a->armed.mode));
-    text_str(&t, " faults=");
-    text_hex(&t, s.faults);
-    if (a->param_block_status != PARAM_BLOCK_OK) {
-        text_str(&t, " block=");
-        text_str(&t, param_block_error_name(a->param_block_status));
-    }
-    text_field_uint(&t, "shadow", a->shadow.active ? 1u : 0u);
-    text_field_uint(&t, "slot", s.active_slot);
-    text_field_uint(&t, "hz", a->cfg.control_hz);
-    text_field_uint(&t, "horizon", s.horizon_steps);
-    text_field_uint(&t, "stride", s.stride);
-    text_field_uint(&t, "decimate", s.decimation);
-    text_str(&t, " phi=");
-    text_float_bits(&t, s.phi_rad);
-    text_str(&t, " rate=");
-    text_float_bits(&t, s.rate_radps);
+    reply_text_status(&t, &v);
     send_reply(a, &t);
     a->main_cmd_ok++;
 }
@@ -515,22 +488,18 @@ static void reply_counters(app *a)
     app_snapshot s;
     app_snapshot_take(a, &s);
     const app_counters *c = &s.counters;
+    /* Frames lost to the ring (the tick) or to the UART (main) alike. */
+    const reply_counter_values v = {
+        .ticks = c->ticks, .sent = a->main_tlm_sent,
+        .dropped = c->tlm_dropped + a->main_tlm_uart_drops,
+        .enc_jumps = c->enc_jumps, .releases = c->releases,
+        .has_lookahead = true, .lookahead_matured = c->lookahead_matured,
+        .shadow_faults = a->main_shadow_faults, .overruns = c->overruns,
+        .cycles_max = c->cycles_max, .cmd_ok = a->main_cmd_ok,
+        .cmd_errors = a->main_cmd_errors, .reply_drops = a->main_reply_drops,
+    };
     text_out t;
-    text_init(&t);
-    text_str(&t, "ok counters");
-    text_field_uint(&t, "ticks", c->ticks);
-    text_field_uint(&t, "sent", a->main_tlm_sent);
-    text_field_uint(&t, "dropped", c->tlm_dropped + a->main_tlm_uart_drops);
-    text_field_uint(&t, "jumps", c->enc_jumps);
-    text_field_uint(&t, "releases", c->releases);
-    text_field_uint(&t, "matured", c->lookahead_matured);
-    text_field_uint(&t, "shadow_faults", a->main_shadow_faults);
-    text_field_uint(&t, "overruns", c->overruns);
-    text_field_uint(&t, "cycles_max", c->cycles_max);
-    text_field_uint(&t, "cmd_ok", a->main_cmd_ok);
-    text_field_uint(&t, "cmd_err", a->main_cmd_errors);
-    text_field_uint(&t, "rx_overflows", hal_uart_rx_overflows());
-    text_field_uint(&t, "reply_drops", a->main_reply_drops);
+    reply_text_counters(&t, &v);
     send_reply(a, &t);
     a->main_cmd_ok++;
 }
@@ -621,20 +590,13 @@ static void execute(app *a, const command *c)
         return;
     }
     case CMD_PRESET:
-        if (model_preset(c->name, &a->staging) != MODEL_OK) {
-            reply_error(a, CMD_EUNKNOWN, "preset: no such preset");
-            return;
-        }
-        reply_ok(a, "preset");
-        return;
     case CMD_PARAM: {
-        const int err = param_key_set(&a->staging, c->name, c->name_len, c->value);
-        if (err == PARAM_KEY_EUNKNOWN) {
-            reply_error(a, CMD_EKEY, "param: no such key");
-        } else if (err != PARAM_KEY_OK) {
-            reply_error(a, CMD_ERANGE, "param: value out of range");
+        const char *what;
+        const int err = command_staging_apply(&a->staging, c, &what);
+        if (err == CMD_OK) {
+            reply_ok(a, what);
         } else {
-            reply_ok(a, "param");
+            reply_error(a, err, what);
         }
         return;
     }
@@ -660,54 +622,36 @@ static void execute(app *a, const command *c)
     }
 }
 
-static void handle_line(app *a, int status)
-{
-    if (status != CMD_OK) {
-        reply_error(a, status, "line rejected");
-        return;
-    }
-    const command_limits lim = {.torque_limit_Nm = a->cfg.torque_limit_Nm,
-                                .control_hz = (float)a->cfg.control_hz};
-    command c;
-    const int err = command_parse(a->rx.buf, a->rx.len, &lim, &c);
-    if (err != CMD_OK) {
-        reply_error(a, err, "command rejected");
-        return;
-    }
-    execute(a, &c);
-}
-
 /* Bytes handled per call: keeps app_background short. */
 #define BACKGROUND_BYTES 64u
 
 void app_background(app *a)
 {
-    const uint32_t tick = a->tick;
-    if (tick != a->main_seen_tick) {
-        a->main_seen_tick = tick;
-        a->main_seen_tick_cycles = hal_cycles_I();
-    }
+    tick_watch_update(&a->main_tick_watch, a->tick);
     drain_records(a);
+    const command_limits lim = {.torque_limit_Nm = a->cfg.torque_limit_Nm,
+                                .control_hz = (float)a->cfg.control_hz};
     for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
         /* One request in flight: the next line waits for the tick. */
         if (request_pending(a)) {
             return;
         }
-        uint8_t byte;
-        if (hal_uart_read(&byte, 1u) != 1u) {
+        command c;
+        int err;
+        const char *why;
+        const command_input_result got = command_input_poll(&a->rx, &lim, &c, &err, &why);
+        if (got == COMMAND_INPUT_EMPTY) {
             return;
         }
-        int status;
-        if (line_buffer_push(&a->rx, byte, &status)) {
-            handle_line(a, status);
-            line_buffer_clear(&a->rx);
+        if (got == COMMAND_INPUT_READY) {
+            execute(a, &c);
+        } else if (got == COMMAND_INPUT_REJECTED) {
+            reply_error(a, err, why);
         }
     }
 }
 
 bool app_healthy(const app *a)
 {
-    const uint32_t since = hal_cycles_I() - a->main_seen_tick_cycles;
-    const uint32_t timeout = a->cfg.sysclk_hz / a->cfg.control_hz * HEALTH_TIMEOUT_PERIODS;
-    return since < timeout;
+    return tick_watch_on_time(&a->main_tick_watch, a->cfg.sysclk_hz, a->cfg.control_hz);
 }
