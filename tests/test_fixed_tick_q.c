@@ -34,6 +34,10 @@
 static app_q a;
 static double ref_phi[REF_STEPS], ref_xvb_r[REF_STEPS], ref_xvb_l[REF_STEPS];
 static int32_t fed[REST_TICKS + REF_STEPS];
+/* After each tick: the shadow's angle, and whether it was at the tick's
+ * time (running, no catch-up step owed). */
+static q31_t shadow_phi_q28[REST_TICKS + REF_STEPS];
+static bool shadow_live[REST_TICKS + REF_STEPS];
 
 static int32_t counts_of(double phi)
 {
@@ -84,6 +88,8 @@ static release_run run_release(const char *preset, double phi0_nominal)
         fed[i] = pos;
         tick_at(pos);
         r.ticks = i + 1u;
+        shadow_live[i] = a.shadow_active && a.shadow_owed == 0u;
+        shadow_phi_q28[i] = a.shadow.x.phi_q28;
         if (!a.shadow_active || a.shadow_owed != 0u) {
             continue;
         }
@@ -175,7 +181,7 @@ static void test_telemetry_decodes(void)
     tlm_stream st;
     tlm_stream_init(&st);
     uint32_t records = 0u, bad = 0u, releases_seen = 0u, pos_wrong = 0u, phi_wrong = 0u,
-             pred_far = 0u, pred_checked = 0u;
+             pred_wrong = 0u, pred_checked = 0u;
     for (size_t i = 0u; i < len; ++i) {
         tlm_frame_kind kind;
         tlm_record rec;
@@ -199,18 +205,20 @@ static void test_telemetry_decodes(void)
             phi_wrong++;
         }
         releases_seen += (rec.flags & TLM_FLAG_RELEASE) != 0u;
-        /* Caught up (the shadow's step equals the plant's, from the run's
-         * dating error 0 or +-1): the prediction near the plant. */
-        if ((rec.flags & TLM_FLAG_SHADOW_ACTIVE) != 0u && records > REST_TICKS + 60u &&
-            records < REST_TICKS + RELEASE_STEPS) {
+        /* Every frame, the catch-up after the release included: the
+         * prediction is the shadow's own angle at that tick, bit for bit,
+         * and flagged active exactly when the shadow was at the tick's
+         * time; 0 and unflagged otherwise. */
+        const bool live = shadow_live[records];
+        const float expected_pred = live ? f32(shadow_phi_q28[records], MODEL_Q_ANGLE_FRAC) : 0.0f;
+        if (((rec.flags & TLM_FLAG_SHADOW_ACTIVE) != 0u) != live ||
+            rec.phi_pred != expected_pred) {
+            pred_wrong++;
+        }
+        if (live) {
             pred_checked++;
-            const double plant = ref_phi[records - REST_TICKS - 1u];
-            /* one tick of dating error moves the wing by at most rate dt */
-            if (fabs((double)rec.phi_pred - plant) > PHI_TOL + 35.0 * DT_S) {
-                pred_far++;
-            }
             if (fabs((double)rec.innovation - ((double)rec.phi_meas - (double)rec.phi_pred)) > 1e-6) {
-                pred_far++;
+                pred_wrong++;
             }
         }
         if (rec.torque_Nm != 0.0f || rec.servo_mode != 0u || rec.period_us != 1000u ||
@@ -226,7 +234,7 @@ static void test_telemetry_decodes(void)
     CHECK_EQ_INT(phi_wrong, 0u);
     CHECK_EQ_INT(releases_seen, 1u);
     CHECK(pred_checked > RELEASE_STEPS - 100u);
-    CHECK_EQ_INT(pred_far, 0u);
+    CHECK_EQ_INT(pred_wrong, 0u);
 }
 
 static void test_hold_law_saturates(void)

@@ -25,7 +25,7 @@ static uint32_t mismatches;
 static void expect_same(int32_t v, unsigned frac)
 {
     const uint32_t want = bits_of(ldexpf((float)v, -(int)frac));
-    const uint32_t got = q_to_f32_bits(v, frac);
+    const uint32_t got = q_to_f32_bits_I(v, frac);
     if (got != want) {
         if (mismatches < 5u) {
             CHECK_EQ_INT(got, want);
@@ -95,14 +95,14 @@ static void test_sweep(void)
 
 static void test_values(void)
 {
-    CHECK(q_to_f32(-(1 << 28), 28u) == -1.0f);
-    CHECK(q_to_f32(3 << 23, 24u) == 1.5f);
-    CHECK(q_to_f32(0, 34u) == 0.0f);
-    CHECK_EQ_INT(q_to_f32_bits(0, 0u), 0u);
-    CHECK_EQ_INT(q_to_f32_bits(1, 0u), 0x3f800000u);
-    CHECK_EQ_INT(q_to_f32_bits(INT32_MIN, 31u), 0xbf800000u);
+    CHECK(q_to_f32_I(-(1 << 28), 28u) == -1.0f);
+    CHECK(q_to_f32_I(3 << 23, 24u) == 1.5f);
+    CHECK(q_to_f32_I(0, 34u) == 0.0f);
+    CHECK_EQ_INT(q_to_f32_bits_I(0, 0u), 0u);
+    CHECK_EQ_INT(q_to_f32_bits_I(1, 0u), 0x3f800000u);
+    CHECK_EQ_INT(q_to_f32_bits_I(INT32_MIN, 31u), 0xbf800000u);
     /* 2^31 - 1 rounds up to 2^31: the carry into the exponent. */
-    CHECK_EQ_INT(q_to_f32_bits(INT32_MAX, 31u), 0x3f800000u);
+    CHECK_EQ_INT(q_to_f32_bits_I(INT32_MAX, 31u), 0x3f800000u);
 }
 
 int main(void)

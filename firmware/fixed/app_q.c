@@ -130,11 +130,19 @@ static void advance_shadow(app_q *a, bool started_now)
     }
 }
 
+/* The shadow runs and is at this tick's time. */
+static bool shadow_caught_up(const app_q *a)
+{
+    return a->shadow_active && a->shadow_owed == 0u;
+}
+
 static void send_telemetry(app_q *a, int32_t position, q31_t phi_meas_q28, q31_t torque_q24,
                            uint32_t flags)
 {
     const model_q_state *s = &a->shadow;
-    const bool active = a->shadow_active;
+    /* A shadow still owing catch-up steps is behind the wing: its fields
+     * would be stale by as many ticks (5-10 counts of innovation). */
+    const bool active = shadow_caught_up(a);
     if (a->tlm_drop_pending) {
         flags |= TLM_FLAG_TLM_DROPPED;
     }
@@ -145,19 +153,19 @@ static void send_telemetry(app_q *a, int32_t position, q31_t phi_meas_q28, q31_t
         .seq = a->tlm_seq,
         .tick = a->tick,
         .enc_position = position,
-        .phi_meas = q_to_f32(phi_meas_q28, MODEL_Q_ANGLE_FRAC),
-        .rate = q_to_f32(a->track.rate_q24, MODEL_Q_RATE_FRAC),
-        .x1 = q_to_f32(active ? s->x.x1_q34 : 0, MODEL_Q_VORTEX_FRAC),
-        .x2 = q_to_f32(active ? s->x.x2_q34 : 0, MODEL_Q_VORTEX_FRAC),
-        .phi_pred = q_to_f32(phi_pred_q28, MODEL_Q_ANGLE_FRAC),
-        .xvb_r = q_to_f32(active ? s->out.xvb_r_q27 : 0, MODEL_Q_X_FRAC),
-        .xvb_l = q_to_f32(active ? s->out.xvb_l_q27 : 0, MODEL_Q_X_FRAC),
-        .cl = q_to_f32(active ? s->out.cl_q29 : 0, MODEL_Q_CL_FRAC),
-        .innovation = q_to_f32(active ? q_sat((q63_t)phi_meas_q28 - phi_pred_q28) : 0,
+        .phi_meas = q_to_f32_I(phi_meas_q28, MODEL_Q_ANGLE_FRAC),
+        .rate = q_to_f32_I(a->track.rate_q24, MODEL_Q_RATE_FRAC),
+        .x1 = q_to_f32_I(active ? s->x.x1_q34 : 0, MODEL_Q_VORTEX_FRAC),
+        .x2 = q_to_f32_I(active ? s->x.x2_q34 : 0, MODEL_Q_VORTEX_FRAC),
+        .phi_pred = q_to_f32_I(phi_pred_q28, MODEL_Q_ANGLE_FRAC),
+        .xvb_r = q_to_f32_I(active ? s->out.xvb_r_q27 : 0, MODEL_Q_X_FRAC),
+        .xvb_l = q_to_f32_I(active ? s->out.xvb_l_q27 : 0, MODEL_Q_X_FRAC),
+        .cl = q_to_f32_I(active ? s->out.cl_q29 : 0, MODEL_Q_CL_FRAC),
+        .innovation = q_to_f32_I(active ? q_sat((q63_t)phi_meas_q28 - phi_pred_q28) : 0,
                                MODEL_Q_ANGLE_FRAC),
-        .lookahead = q_to_f32(0, 0u),
-        .lookahead_err = q_to_f32(0, 0u),
-        .torque_Nm = q_to_f32(torque_q24, MODEL_Q_TORQUE_FRAC),
+        .lookahead = q_to_f32_I(0, 0u),
+        .lookahead_err = q_to_f32_I(0, 0u),
+        .torque_Nm = q_to_f32_I(torque_q24, MODEL_Q_TORQUE_FRAC),
         .flags = flags,
     };
     uint8_t wire[TLM_WIRE_MAX];
@@ -224,10 +232,10 @@ void app_q_control_tick(app_q *a)
         hal_servo_set_I(servo_q_duty_I(torque_q24, a->cfg.duty_per_Nm));
     }
 
-    flags |= a->shadow_active ? TLM_FLAG_SHADOW_ACTIVE : 0u;
+    flags |= shadow_caught_up(a) ? TLM_FLAG_SHADOW_ACTIVE : 0u;
     flags |= accepted ? 0u : TLM_FLAG_ENCODER_JUMP;
     flags |= a->saturated && a->mode != SERVO_OFF ? TLM_FLAG_SATURATED : 0u;
-    flags |= a->shadow_active && (a->shadow.out.flags & (MODEL_FLAG_ENVELOPE_R | MODEL_FLAG_ENVELOPE_L)) != 0u
+    flags |= shadow_caught_up(a) && (a->shadow.out.flags & (MODEL_FLAG_ENVELOPE_R | MODEL_FLAG_ENVELOPE_L)) != 0u
                  ? TLM_FLAG_ENVELOPE
                  : 0u;
     flags |= a->faults != 0u ? TLM_FLAG_FAULT : 0u;

@@ -155,8 +155,8 @@ static void reply_status(app_q *a)
         .slot = s.slot,
         .control_hz = a->cfg.control_hz,
         .decimation = s.decimation,
-        .phi_bits = q_to_f32_bits(s.phi_q28, MODEL_Q_ANGLE_FRAC),
-        .rate_bits = q_to_f32_bits(s.rate_q24, MODEL_Q_RATE_FRAC),
+        .phi_bits = q_to_f32_bits_I(s.phi_q28, MODEL_Q_ANGLE_FRAC),
+        .rate_bits = q_to_f32_bits_I(s.rate_q24, MODEL_Q_RATE_FRAC),
     };
     text_out t;
     reply_text_status(&t, &v);

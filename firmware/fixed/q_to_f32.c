@@ -5,7 +5,7 @@
 #define F32_MANT_BITS 23u
 #define F32_EXP_BIAS 127
 
-uint32_t q_to_f32_bits(int32_t v, unsigned frac)
+uint32_t q_to_f32_bits_I(int32_t v, unsigned frac)
 {
     if (v == 0) {
         return 0u;
@@ -34,9 +34,9 @@ uint32_t q_to_f32_bits(int32_t v, unsigned frac)
     return sign | ((uint32_t)exponent << F32_MANT_BITS) | (significand & ((1u << F32_MANT_BITS) - 1u));
 }
 
-float q_to_f32(int32_t v, unsigned frac)
+float q_to_f32_I(int32_t v, unsigned frac)
 {
-    const uint32_t bits = q_to_f32_bits(v, frac);
+    const uint32_t bits = q_to_f32_bits_I(v, frac);
     float f;
     memcpy(&f, &bits, sizeof f);
     return f;

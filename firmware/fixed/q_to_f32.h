@@ -7,7 +7,7 @@
  * significand - the rule of the C conversion (float)v in the default
  * rounding mode, followed by an exact scaling by 2^-frac. For every int32 v
  * and 0 <= frac <= 126 the result is a normal number or zero (no overflow,
- * no subnormal), so q_to_f32_bits(v, n) equals the bits of
+ * no subnormal), so q_to_f32_bits_I(v, n) equals the bits of
  * ldexpf((float)v, -n) (tests/test_q_to_f32.c checks this on edge cases
  * and a sweep).
  *
@@ -21,9 +21,9 @@
 #define Q_TO_F32_MAX_FRAC 126u
 
 /* The binary32 bits of v / 2^frac; frac <= Q_TO_F32_MAX_FRAC. */
-uint32_t q_to_f32_bits(int32_t v, unsigned frac);
+uint32_t q_to_f32_bits_I(int32_t v, unsigned frac);
 
 /* The same value as a float (its bits moved, no float arithmetic). */
-float q_to_f32(int32_t v, unsigned frac);
+float q_to_f32_I(int32_t v, unsigned frac);
 
 #endif
