@@ -133,6 +133,11 @@ static void queue_record(app *a, int32_t position, float phi_meas, const predict
     tick_record *r = tick_ring_claim_I(&a->ring);
     if (r == NULL) {
         a->ring_gap = true;
+        a->gap_ticks++;
+        if (a->torque_prev_Nm != 0.0f ||
+            (o->events & (TICK_EVENT_RELEASE | TICK_EVENT_RESTART)) != 0u) {
+            a->gap_driven = true;
+        }
         if (send) {
             a->counters.tlm_dropped++;
             a->tlm_drop_pending = true;
@@ -145,9 +150,13 @@ static void queue_record(app *a, int32_t position, float phi_meas, const predict
         flags |= TLM_FLAG_TLM_DROPPED;
         a->tlm_drop_pending = false;
     }
+    uint32_t lost = 0u;
     if (a->ring_gap) {
-        events |= TICK_EVENT_GAP;
+        events |= TICK_EVENT_GAP | (a->gap_driven ? 0u : TICK_EVENT_GAP_FREE);
+        lost = a->gap_ticks;
         a->ring_gap = false;
+        a->gap_ticks = 0u;
+        a->gap_driven = false;
     }
     const model_state *est = &a->est.main;
     tlm_record *t = &r->tlm;
@@ -168,6 +177,7 @@ static void queue_record(app *a, int32_t position, float phi_meas, const predict
     r->phi0_rad = o->phi0_rad;
     r->ticks_out = o->ticks_out;
     r->params_slot = a->active_slot;
+    r->lost_ticks = lost;
     r->events = events;
     tick_ring_publish_I(&a->ring);
 }
@@ -397,8 +407,13 @@ static void complete_record(app *a, tick_record *r)
     if ((r->events & TICK_EVENT_RESTART) != 0u) {
         shadow_init(&a->shadow);
     } else if ((r->events & TICK_EVENT_GAP) != 0u) {
-        /* Lost ticks: their torque, or a release, are unknown. */
-        shadow_stop(&a->shadow);
+        /* Lost ticks of a free roll need only their count: the shadow (and
+         * with it the stuck-encoder check) goes on. Otherwise their torque,
+         * or a release, are unknown. */
+        if ((r->events & TICK_EVENT_GAP_FREE) == 0u ||
+            shadow_skip(&a->shadow, r->lost_ticks) != 0) {
+            shadow_stop(&a->shadow);
+        }
     }
     const bool shadow_was_ok = !a->shadow.fault;
     if ((r->events & TICK_EVENT_RELEASE) != 0u &&

@@ -62,6 +62,18 @@ int shadow_start(shadow *s, const model_params *p, double dt_s, float phi0, floa
     return MODEL_OK;
 }
 
+int shadow_skip(shadow *s, uint32_t ticks)
+{
+    if (ticks > SHADOW_MAX_CATCH_UP) {
+        return SHADOW_ETOO_LONG;
+    }
+    /* Never fresh here: a start is followed by its own tick's update. */
+    for (uint32_t i = 0u; s->active && i < ticks; ++i) {
+        model_step(&s->model, REAL_C(0.0));
+    }
+    return 0;
+}
+
 void shadow_update(shadow *s, bool have_measurement, float phi_meas, float u_prev_Nm,
                    tlm_record *out)
 {

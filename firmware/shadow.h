@@ -57,6 +57,14 @@ int shadow_start(shadow *s, const model_params *p, double dt_s, float phi0, floa
                  uint32_t fallback_ticks, float u_Nm);
 
 /*
+ * Step over `ticks` lost ticks with no torque (a free roll), when active;
+ * the next shadow_update checks the state. Returns 0, or SHADOW_ETOO_LONG
+ * (nothing done) beyond SHADOW_MAX_CATCH_UP ticks.
+ */
+#define SHADOW_ETOO_LONG (-1)
+int shadow_skip(shadow *s, uint32_t ticks);
+
+/*
  * One tick: step over the period just ended with the torque u_prev_Nm
  * applied in it (not in the tick it started), and set out's phi_pred,
  * xvb_r, xvb_l, cl and, with have_measurement, the innovation

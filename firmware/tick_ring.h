@@ -36,6 +36,8 @@ _Static_assert((TICK_RING_SIZE & (TICK_RING_SIZE - 1u)) == 0u, "ring size: power
                                          the shadow stops, before any release */
 #define TICK_EVENT_GAP      (1u << 3) /* records were lost just before this one */
 #define TICK_EVENT_MEASURED (1u << 4) /* this tick's encoder reading was accepted */
+#define TICK_EVENT_GAP_FREE (1u << 5) /* GAP: every lost tick was free (no torque, no
+                                         release, no restart): only their count matters */
 
 typedef struct {
     tlm_record tlm;     /* the shadow's fields (shadow_update) not yet set */
@@ -43,6 +45,7 @@ typedef struct {
     float phi0_rad;     /* RELEASE: the rest angle left (the measured angle if commanded) */
     uint32_t ticks_out; /* RELEASE: ticks out of the rest band, the fallback date */
     uint32_t params_slot; /* the active parameter set: app.params[params_slot] */
+    uint32_t lost_ticks;  /* GAP: records lost just before this one */
     uint32_t events;    /* TICK_EVENT_* */
 } tick_record;
 

@@ -113,6 +113,44 @@ static void test_stuck_encoder_after_release(void)
     CHECK_EQ_INT(a.faults, 0);
 }
 
+/* A main loop that fell behind by more than the tick ring during a free
+ * roll: the shadow steps over the lost ticks, so when the encoder sticks
+ * later the check still has its prediction (it used to stop the shadow,
+ * and with it the check, for the rest of the release). */
+static void test_stuck_encoder_after_a_starved_main_loop(void)
+{
+    hal_fake_reset();
+    app_init(&a);
+    fw_plant plant;
+    CHECK_EQ_INT(fw_plant_init(&plant, "poly5_ic1", 1000u, 10u, -1.12f, 200u), 0);
+    for (int k = 0; k < 220; ++k) {
+        fw_plant_loop_tick(&plant, &a);
+    }
+    CHECK(a.shadow.active);
+    for (uint32_t k = 0u; k < TICK_RING_SIZE + 4u; ++k) {
+        hal_fake_encoder_set_position(fw_plant_counts(&plant));
+        app_control_tick(&a);
+        fw_plant_step(&plant);
+    }
+    CHECK(a.counters.tlm_dropped > 0u);
+    for (int k = 0; k < 30; ++k) {
+        fw_plant_loop_tick(&plant, &a);
+    }
+    CHECK(a.shadow.active);
+    CHECK_EQ_INT(a.faults, 0);
+    int latched_at = -1;
+    for (int k = 0; k < 50 && latched_at < 0; ++k) {
+        ticks(1); /* the encoder stays where the plant left it */
+        if ((a.faults & APP_FAULT_STUCK) != 0u) {
+            latched_at = k;
+        }
+    }
+    printf("  after %u starved ticks: stuck encoder latched %d ticks after it stuck\n",
+           TICK_RING_SIZE + 4u, latched_at);
+    CHECK(latched_at >= 0 && latched_at <= 12);
+    CHECK(!hal_fake_servo_enabled());
+}
+
 /* The same release with the encoder following the wing (the model as the
  * plant): three seconds of motion, no fault. */
 static void test_moving_wing_is_not_stuck(void)
@@ -379,6 +417,7 @@ static void test_watchdog_only_from_healthy_loop(void)
 int main(void)
 {
     RUN_TEST(test_stuck_encoder_after_release);
+    RUN_TEST(test_stuck_encoder_after_a_starved_main_loop);
     RUN_TEST(test_moving_wing_is_not_stuck);
     RUN_TEST(test_envelope_cuts_torque);
     RUN_TEST(test_mechanical_limit_cuts_torque);

@@ -150,12 +150,53 @@ static void test_drops_when_tick_ring_full(void)
     const tlm_record *after = &frames[TICK_RING_SIZE];
     CHECK_EQ_INT(after->seq, first_seq + TICK_RING_SIZE + 4u);
     CHECK((after->flags & TLM_FLAG_TLM_DROPPED) != 0u);
-    CHECK((after->flags & TLM_FLAG_SHADOW_ACTIVE) == 0u);
-    CHECK(!a.shadow.active && !a.shadow.fault);
+    /* A free roll (servo off): the shadow steps over the lost ticks and
+     * goes on where a main loop that kept up would have it, bit for bit. */
+    CHECK((after->flags & TLM_FLAG_SHADOW_ACTIVE) != 0u);
+    CHECK(a.shadow.active && !a.shadow.fault);
+    const float starved_pred = after->phi_pred;
+    const uint32_t starved_tick = after->tick;
     char reply[TLM_REPLY_TEXT_MAX + 1];
     send("counters\n");
     fw_last_reply(reply, sizeof reply);
     CHECK(strstr(reply, " dropped=4 ") != NULL);
+
+    start();
+    ticks(150);
+    send("release\n");
+    hal_fake_uart_tx_clear();
+    ticks((int)TICK_RING_SIZE + 5);
+    const size_t m = fw_decode_tx(frames, 4096u, NULL, NULL);
+    CHECK_EQ_INT(m, TICK_RING_SIZE + 5u);
+    CHECK_EQ_INT(frames[m - 1u].tick, starved_tick);
+    CHECK(frames[m - 1u].phi_pred == starved_pred);
+    CHECK(starved_pred != frames[0].phi_pred); /* the shadow moved meanwhile */
+}
+
+/* Lost ticks with the servo driving: their torque is unknown, so the
+ * shadow stops rather than guess. (The encoder creeps a count a tick, so
+ * that the stuck check, which has the shadow's motion, stays quiet.) */
+static void test_driven_gap_stops_the_shadow(void)
+{
+    start();
+    ticks(150);
+    send("mode hold -1.0\n");
+    send("start\n");
+    ticks(20);
+    send("release\n");
+    CHECK(a.shadow.active);
+    int32_t counts = -2920;
+    for (uint32_t k = 0u; k < TICK_RING_SIZE + 2u; ++k) {
+        hal_fake_encoder_set_position(++counts);
+        app_control_tick(&a);
+    }
+    CHECK(a.torque_prev_Nm != 0.0f);
+    CHECK_EQ_INT(a.faults, 0);
+    app_background(&a);
+    CHECK(a.shadow.active); /* the records that fit */
+    hal_fake_encoder_set_position(++counts);
+    ticks(1);
+    CHECK(!a.shadow.active && !a.shadow.fault);
 }
 
 /* A glitch is rejected and counted, not fed to the estimate; a jump that
@@ -271,6 +312,7 @@ int main(void)
     RUN_TEST(test_main_loop_frames_each_tick);
     RUN_TEST(test_drops_when_uart_full);
     RUN_TEST(test_drops_when_tick_ring_full);
+    RUN_TEST(test_driven_gap_stops_the_shadow);
     RUN_TEST(test_encoder_faults);
     RUN_TEST(test_nonfinite_model_is_a_fault);
     RUN_TEST(test_servo_run_is_not_a_release);
