@@ -25,15 +25,3 @@ bool tick_watch_on_time(const tick_watch *w, uint32_t sysclk_hz, uint32_t contro
     const uint32_t timeout = sysclk_hz / control_hz * HEALTH_TIMEOUT_PERIODS;
     return since < timeout;
 }
-
-void tick_watch_cost_I(uint32_t start_cycles, uint32_t period_cycles, uint32_t *cycles_max,
-                       uint32_t *overruns)
-{
-    const uint32_t cycles = hal_cycles_I() - start_cycles;
-    if (cycles > *cycles_max) {
-        *cycles_max = cycles;
-    }
-    if (cycles > period_cycles) {
-        (*overruns)++;
-    }
-}

@@ -11,6 +11,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "hal_clock.h"
+
 typedef struct {
     uint32_t seen_tick;   /* the tick counter when main last looked */
     uint32_t seen_cycles; /* hal_cycles_I() when it last changed */
@@ -28,8 +30,18 @@ bool tick_watch_on_time(const tick_watch *w, uint32_t sysclk_hz, uint32_t contro
 
 /* One tick's cost, from start_cycles (hal_cycles_I() at its start) to now:
  * raises *cycles_max to it, counts it in *overruns when longer than
- * period_cycles. Integer only. Context: control tick (I). */
-void tick_watch_cost_I(uint32_t start_cycles, uint32_t period_cycles, uint32_t *cycles_max,
-                       uint32_t *overruns);
+ * period_cycles. Integer only; inline, so that the tick costs no call
+ * more than when each tick wrote it out. Context: control tick (I). */
+static inline void tick_watch_cost_I(uint32_t start_cycles, uint32_t period_cycles,
+                                     uint32_t *cycles_max, uint32_t *overruns)
+{
+    const uint32_t cycles = hal_cycles_I() - start_cycles;
+    if (cycles > *cycles_max) {
+        *cycles_max = cycles;
+    }
+    if (cycles > period_cycles) {
+        (*overruns)++;
+    }
+}
 
 #endif
