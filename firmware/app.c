@@ -74,9 +74,7 @@ static uint32_t take_request(app *a)
         events = TICK_EVENT_RELEASE;
         break;
     case APP_REQ_RESET: {
-        const uint32_t jumps = a->enc.jumps;
-        encoder_init_I(&a->enc, a->enc.max_step_counts);
-        a->enc.jumps = jumps;
+        encoder_restart_I(&a->enc);
         a->faults = 0u;
         safety_clear_I(&a->safety);
         restart_estimate(a, a->pred.horizon_steps, a->pred.stride);

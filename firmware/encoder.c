@@ -11,6 +11,13 @@ void encoder_init_I(encoder *e, uint16_t max_step_counts)
     e->fault = false;
 }
 
+void encoder_restart_I(encoder *e)
+{
+    const uint32_t jumps = e->jumps;
+    encoder_init_I(e, e->max_step_counts);
+    e->jumps = jumps;
+}
+
 bool encoder_update_I(encoder *e, uint16_t raw)
 {
     if (!e->primed) {

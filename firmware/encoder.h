@@ -35,6 +35,10 @@ typedef struct {
 /* max_step_counts: from the fastest roll rate the rig can make. */
 void encoder_init_I(encoder *e, uint16_t max_step_counts);
 
+/* Start over at the next reading (a reset), keeping the limit and the
+ * count of rejected readings since boot. */
+void encoder_restart_I(encoder *e);
+
 /*
  * Take one hardware reading. The first reading sets the position to the
  * reading read as a signed 16-bit number (the counter is zero at phi = 0 and

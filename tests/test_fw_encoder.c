@@ -90,6 +90,27 @@ static void test_jump_rejected_and_counted(void)
     CHECK_EQ_INT(e.position, 105);
 }
 
+/* A reset after the fault: the next reading is the position again (as
+ * the first one was), the fault is gone, the jump count and limit stay. */
+static void test_restart_keeps_count_and_limit(void)
+{
+    encoder e;
+    encoder_init_I(&e, 261u);
+    encoder_update_I(&e, 100u);
+    for (uint32_t i = 0u; i <= ENCODER_FAULT_RUN; ++i) {
+        encoder_update_I(&e, 5000u);
+    }
+    CHECK(e.fault);
+    const uint32_t jumps = e.jumps;
+    encoder_restart_I(&e);
+    CHECK(!e.fault);
+    CHECK_EQ_INT(e.jumps, jumps);
+    CHECK_EQ_INT(e.max_step_counts, 261);
+    CHECK(encoder_update_I(&e, 5000u));
+    CHECK_EQ_INT(e.position, 5000);
+    CHECK(!encoder_update_I(&e, 5000u + 262u));
+}
+
 int main(void)
 {
     RUN_TEST(test_max_step_covers_rig);
@@ -98,5 +119,6 @@ int main(void)
     RUN_TEST(test_slow_crossing_each_count);
     RUN_TEST(test_first_reading_is_signed);
     RUN_TEST(test_jump_rejected_and_counted);
+    RUN_TEST(test_restart_keeps_count_and_limit);
     return harness_finish("test_fw_encoder");
 }

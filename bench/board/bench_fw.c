@@ -34,13 +34,6 @@ static uint16_t encoder_raw(float phi)
     return (uint16_t)(int32_t)(counts >= 0.0f ? counts + 0.5f : counts - 0.5f);
 }
 
-static void write_figure(const char *what, uint32_t ticks, uint32_t count, uint32_t calib)
-{
-    semihost_write0(what);
-    counter_write_insns(ticks, count, calib);
-    semihost_write0("\n");
-}
-
 int bench_main(void)
 {
     counter_start();
@@ -91,23 +84,23 @@ int bench_main(void)
     }
     const uint32_t roll_mean_ticks = roll_total / RELEASE_TICKS;
     const uint32_t ahead_mean_ticks = ahead_total / ahead_count;
-    write_figure("fw: control tick at rest, mean insns ", rest_total, REST_TICKS, calib);
-    write_figure("fw: control tick during the release, mean insns ", roll_total, RELEASE_TICKS,
+    counter_write_figure("fw: control tick at rest, mean insns ", rest_total, REST_TICKS, calib);
+    counter_write_figure("fw: control tick during the release, mean insns ", roll_total, RELEASE_TICKS,
                  calib);
-    write_figure("fw: control tick during the release, max insns ", roll_worst, 1u, calib);
+    counter_write_figure("fw: control tick during the release, max insns ", roll_worst, 1u, calib);
     semihost_write0("fw: look-ahead ");
     semihost_write_uint(the_app.pred.horizon_steps);
     semihost_write0(" steps, stride ");
     semihost_write_uint(the_app.pred.stride);
-    write_figure(", model_lookahead alone, mean insns ", ahead_total, ahead_count, calib);
-    write_figure("fw: control tick without the look-ahead, mean insns ",
+    counter_write_figure(", model_lookahead alone, mean insns ", ahead_total, ahead_count, calib);
+    counter_write_figure("fw: control tick without the look-ahead, mean insns ",
                  roll_mean_ticks > ahead_mean_ticks ? roll_mean_ticks - ahead_mean_ticks : 0u, 1u,
                  calib);
-    write_figure("fw: control tick without the look-ahead, max insns (max tick - mean look-ahead) ",
+    counter_write_figure("fw: control tick without the look-ahead, max insns (max tick - mean look-ahead) ",
                  roll_worst > ahead_mean_ticks ? roll_worst - ahead_mean_ticks : 0u, 1u, calib);
-    write_figure("fw: main loop after each tick during the release (shadow, framing), mean insns ",
+    counter_write_figure("fw: main loop after each tick during the release (shadow, framing), mean insns ",
                  main_total, RELEASE_TICKS, calib);
-    write_figure("fw: main loop after each tick during the release, max insns ", main_worst, 1u,
+    counter_write_figure("fw: main loop after each tick during the release, max insns ", main_worst, 1u,
                  calib);
     semihost_write0("fw: releases detected ");
     semihost_write_uint(the_app.counters.releases);

@@ -52,3 +52,10 @@ void counter_write_insns(uint32_t ticks, uint32_t count, uint32_t calibration)
 {
     write_ratio((uint64_t)ticks * COUNTER_CALIBRATION_NOPS, (uint64_t)calibration * count);
 }
+
+void counter_write_figure(const char *what, uint32_t ticks, uint32_t count, uint32_t calibration)
+{
+    semihost_write0(what);
+    counter_write_insns(ticks, count, calibration);
+    semihost_write0("\n");
+}

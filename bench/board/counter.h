@@ -35,4 +35,7 @@ uint32_t counter_calibrate(void);
 /* Print ticks / count as instructions, with two decimals. */
 void counter_write_insns(uint32_t ticks, uint32_t count, uint32_t calibration);
 
+/* One line: `what`, then ticks / count as instructions, then a newline. */
+void counter_write_figure(const char *what, uint32_t ticks, uint32_t count, uint32_t calibration);
+
 #endif

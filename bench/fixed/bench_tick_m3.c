@@ -33,13 +33,6 @@ static uint16_t encoder_raw(q31_t phi_q28)
     return (uint16_t)(int32_t)counts;
 }
 
-static void write_figure(const char *what, uint32_t ticks, uint32_t count, uint32_t calib)
-{
-    semihost_write0(what);
-    counter_write_insns(ticks, count, calib);
-    semihost_write0("\n");
-}
-
 int bench_main(void)
 {
     counter_start();
@@ -67,10 +60,10 @@ int bench_main(void)
         roll_worst = t > roll_worst ? t : roll_worst;
         model_q_step(&plant, 0);
     }
-    write_figure("m3: fixed-point control tick at rest, mean insns ", rest_total, REST_TICKS, calib);
-    write_figure("m3: fixed-point control tick during the release, mean insns ", roll_total,
+    counter_write_figure("m3: fixed-point control tick at rest, mean insns ", rest_total, REST_TICKS, calib);
+    counter_write_figure("m3: fixed-point control tick during the release, mean insns ", roll_total,
                  RELEASE_TICKS, calib);
-    write_figure("m3: fixed-point control tick during the release, max insns ", roll_worst, 1u,
+    counter_write_figure("m3: fixed-point control tick during the release, max insns ", roll_worst, 1u,
                  calib);
     semihost_write0("m3: releases detected ");
     semihost_write_uint(the_app.counters.releases);

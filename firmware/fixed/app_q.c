@@ -53,9 +53,7 @@ static bool take_request(app_q *a)
         release = true;
         break;
     case APP_Q_REQ_RESET: {
-        const uint32_t jumps = a->enc.jumps;
-        encoder_init_I(&a->enc, a->enc.max_step_counts);
-        a->enc.jumps = jumps;
+        encoder_restart_I(&a->enc);
         /* A set that would not convert stays refused until one does. */
         a->faults &= APP_Q_FAULT_PARAMS;
         restart(a);
