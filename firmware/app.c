@@ -56,8 +56,9 @@ static void restart_estimate(app *a, uint32_t horizon_steps, uint32_t stride)
  * after this tick's measurement), else 0. Context: tick. */
 static uint32_t take_request(app *a)
 {
-    const uint32_t seq = a->request_seq;
-    if (seq == a->ack_seq) {
+    /* Acquire: pairs with post()'s release, so the request is complete. */
+    const uint32_t seq = atomic_load_explicit(&a->request_seq, memory_order_acquire);
+    if (seq == atomic_load_explicit(&a->ack_seq, memory_order_relaxed)) {
         return 0u;
     }
     const app_request *r = &a->request;
@@ -97,7 +98,8 @@ static uint32_t take_request(app *a)
     default:
         break;
     }
-    a->ack_seq = seq;
+    /* Release: done with the request before main may write the next. */
+    atomic_store_explicit(&a->ack_seq, seq, memory_order_release);
     return events;
 }
 
@@ -352,15 +354,16 @@ void app_snapshot_take(const app *a, app_snapshot *s)
 
 static bool request_pending(const app *a)
 {
-    const uint32_t ack = a->ack_seq;
-    return ack != a->request_seq;
+    const uint32_t ack = atomic_load_explicit(&a->ack_seq, memory_order_acquire);
+    return ack != atomic_load_explicit(&a->request_seq, memory_order_relaxed);
 }
 
 static void post(app *a, const app_request *r)
 {
     const uint32_t saved = hal_critical_enter_I();
     a->request = *r;
-    a->request_seq++;
+    const uint32_t seq = atomic_load_explicit(&a->request_seq, memory_order_relaxed);
+    atomic_store_explicit(&a->request_seq, seq + 1u, memory_order_release);
     hal_critical_exit_I(saved);
 }
 

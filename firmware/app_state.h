@@ -12,7 +12,8 @@
  *                                    tail to head: main (tick_ring.h)
  *   shadow, main_shadow_rate_radps   main loop (from the ring's records)
  * Main posts a request by filling `request` and then bumping request_seq
- * inside a critical section; the tick takes it at its start when
+ * inside a critical section (C11 atomics, release/acquire, order the two
+ * words against the request); the tick takes it at its start when
  * request_seq != ack_seq and answers by setting ack_seq. Main reads
  * tick-owned values only through app_snapshot (critical section), or a
  * single aligned word read once into a local; the tick reads
@@ -21,6 +22,7 @@
 #ifndef FIRMWARE_APP_STATE_H
 #define FIRMWARE_APP_STATE_H
 
+#include <stdatomic.h>
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -128,7 +130,7 @@ typedef struct app {
     bool gap_driven;        /* one of them had torque, a release or a restart */
     uint32_t faults;
     app_counters counters;
-    uint32_t ack_seq;
+    _Atomic uint32_t ack_seq;
     encoder enc;
     release_detector release;
     servo servo;
@@ -136,7 +138,7 @@ typedef struct app {
 
     /* main, read by the tick */
     float main_shadow_rate_radps; /* the shadow's rate at the last record, 0 idle */
-    uint32_t request_seq;
+    _Atomic uint32_t request_seq;
     app_request request;
 
     /* tick */

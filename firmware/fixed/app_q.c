@@ -34,8 +34,9 @@ static void restart(app_q *a)
 
 static bool take_request(app_q *a)
 {
-    const uint32_t seq = a->request_seq;
-    if (seq == a->ack_seq) {
+    /* Acquire: pairs with post()'s release, so the request is complete. */
+    const uint32_t seq = atomic_load_explicit(&a->request_seq, memory_order_acquire);
+    if (seq == atomic_load_explicit(&a->ack_seq, memory_order_relaxed)) {
         return false;
     }
     const app_q_request *r = &a->request;
@@ -70,7 +71,8 @@ static bool take_request(app_q *a)
     default:
         break;
     }
-    a->ack_seq = seq;
+    /* Release: done with the request before main may write the next. */
+    atomic_store_explicit(&a->ack_seq, seq, memory_order_release);
     return release;
 }
 

@@ -45,6 +45,7 @@
 #ifndef FIRMWARE_FIXED_APP_Q_H
 #define FIRMWARE_FIXED_APP_Q_H
 
+#include <stdatomic.h>
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -136,11 +137,11 @@ typedef struct {
     bool tlm_drop_pending;
     uint32_t faults;
     app_q_counters counters;
-    uint32_t ack_seq;
+    _Atomic uint32_t ack_seq;
 
     /* main */
     app_q_request request;
-    uint32_t request_seq;
+    _Atomic uint32_t request_seq;
     line_buffer rx;
     model_params staging;
     servo_command armed;

@@ -80,15 +80,16 @@ int app_q_init(app_q *a)
 
 static bool request_pending(const app_q *a)
 {
-    const uint32_t ack = a->ack_seq;
-    return ack != a->request_seq;
+    const uint32_t ack = atomic_load_explicit(&a->ack_seq, memory_order_acquire);
+    return ack != atomic_load_explicit(&a->request_seq, memory_order_relaxed);
 }
 
 static void post(app_q *a, const app_q_request *r)
 {
     const uint32_t saved = hal_critical_enter_I();
     a->request = *r;
-    a->request_seq++;
+    const uint32_t seq = atomic_load_explicit(&a->request_seq, memory_order_relaxed);
+    atomic_store_explicit(&a->request_seq, seq + 1u, memory_order_release);
     hal_critical_exit_I(saved);
 }
 
