@@ -4,11 +4,13 @@
  * estimate, model, prediction with its look-ahead, servo law and output,
  * telemetry enqueue) over a release of the default preset, the encoder fed
  * from a plant model run outside the timing, and model_lookahead() alone
- * on the tick's own estimate, so that the tick without it is known too.
+ * on the tick's own estimate; then the same release with the look-ahead
+ * off, which counts the tick without it directly (mean and longest).
  * The main loop's pass after each tick (app_background: the shadow step
  * and the telemetry framing the tick hands it) is counted apart.
  * The HAL is fw_hal_bench.c.
  */
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "app.h"
@@ -32,6 +34,38 @@ static uint16_t encoder_raw(float phi)
 {
     const float counts = phi * COUNTS_PER_RAD;
     return (uint16_t)(int32_t)(counts >= 0.0f ? counts + 0.5f : counts - 0.5f);
+}
+
+/* The same release with the look-ahead off (horizon 0, the state a
+ * `lookahead 0` command leaves): the tick without it, mean and longest,
+ * counted directly. Returns false if the plant would not start. */
+static bool tick_without_lookahead(uint32_t *mean_ticks, uint32_t *worst_ticks)
+{
+    if (model_init(&plant, &plant_params, 0.001, MODEL_INTEGRATOR_RK4, PHI0_RAD) != MODEL_OK) {
+        return false;
+    }
+    app_init(&the_app);
+    predictor_flush_I(&the_app.pred, 0u);
+    uint32_t total = 0u;
+    uint32_t worst = 0u;
+    for (uint32_t tick = 0u; tick < REST_TICKS + RELEASE_TICKS; ++tick) {
+        bench_encoder_raw = encoder_raw(plant.x.phi);
+        __asm volatile("cpsid i" ::: "memory");
+        const uint32_t t0 = ticks_now();
+        app_control_tick(&the_app);
+        const uint32_t t = ticks_since(t0);
+        __asm volatile("cpsie i" ::: "memory");
+        app_background(&the_app);
+        bench_uart_drain();
+        if (tick >= REST_TICKS) {
+            total += t;
+            worst = t > worst ? t : worst;
+            model_step(&plant, REAL_C(0.0));
+        }
+    }
+    *mean_ticks = total;
+    *worst_ticks = worst;
+    return true;
 }
 
 int bench_main(void)
@@ -93,21 +127,34 @@ int bench_main(void)
     semihost_write0(" steps, stride ");
     semihost_write_uint(the_app.pred.stride);
     counter_write_figure(", model_lookahead alone, mean insns ", ahead_total, ahead_count, calib);
-    counter_write_figure("fw: control tick without the look-ahead, mean insns ",
+    counter_write_figure("fw: control tick less the mean look-ahead, mean insns ",
                  roll_mean_ticks > ahead_mean_ticks ? roll_mean_ticks - ahead_mean_ticks : 0u, 1u,
                  calib);
-    counter_write_figure("fw: control tick without the look-ahead, max insns (max tick - mean look-ahead) ",
-                 roll_worst > ahead_mean_ticks ? roll_worst - ahead_mean_ticks : 0u, 1u, calib);
     counter_write_figure("fw: main loop after each tick during the release (shadow, framing), mean insns ",
                  main_total, RELEASE_TICKS, calib);
     counter_write_figure("fw: main loop after each tick during the release, max insns ", main_worst, 1u,
                  calib);
+    const uint32_t releases = the_app.counters.releases;
+    const uint32_t matured = the_app.counters.lookahead_matured;
+    const uint32_t faults = the_app.faults;
+    uint32_t off_total = 0u;
+    uint32_t off_worst = 0u;
+    if (!tick_without_lookahead(&off_total, &off_worst)) {
+        semihost_write0("bench_fw: plant model_init failed\n");
+        return 1;
+    }
+    counter_write_figure("fw: control tick with the look-ahead off, mean insns ", off_total,
+                         RELEASE_TICKS, calib);
+    counter_write_figure("fw: control tick with the look-ahead off, max insns ", off_worst, 1u,
+                         calib);
     semihost_write0("fw: releases detected ");
+    semihost_write_uint(releases);
+    semihost_write0(" and ");
     semihost_write_uint(the_app.counters.releases);
     semihost_write0(", look-ahead predictions matured ");
-    semihost_write_uint(the_app.counters.lookahead_matured);
+    semihost_write_uint(matured);
     semihost_write0(", faults 0x");
-    semihost_write_uint(the_app.faults);
+    semihost_write_uint(faults | the_app.faults);
     semihost_write0("\n");
     return 0;
 }

@@ -31,8 +31,9 @@ if [ -n "$m4f" ]; then
         "$(figure "$m4f" 'fw: control tick during the release, mean insns ')" \
         "$(figure "$m4f" 'fw: control tick during the release, max insns ')" \
         "$(figure "$m4f" 'fw: control tick at rest, mean insns ')"
-    printf '  %-44s %10s\n' "M4F float32, without the look-ahead" \
-        "$(figure "$m4f" 'fw: control tick without the look-ahead, mean insns ')"
+    printf '  %-44s %10s %10s\n' "M4F float32, look-ahead off" \
+        "$(figure "$m4f" 'fw: control tick with the look-ahead off, mean insns ')" \
+        "$(figure "$m4f" 'fw: control tick with the look-ahead off, max insns ')"
 else
     echo "  M4F float32: no bench image (bench/bench.mk's bench_fw.elf)"
 fi
