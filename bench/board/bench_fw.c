@@ -36,55 +36,30 @@ static uint16_t encoder_raw(float phi)
     return (uint16_t)(int32_t)(counts >= 0.0f ? counts + 0.5f : counts - 0.5f);
 }
 
-/* The same release with the look-ahead off (horizon 0, the state a
- * `lookahead 0` command leaves): the tick without it, mean and longest,
- * counted directly. Returns false if the plant would not start. */
-static bool tick_without_lookahead(uint32_t *mean_ticks, uint32_t *worst_ticks)
+/* SysTick ticks of one release pass (REST_TICKS at rest, then RELEASE_TICKS
+ * of roll). */
+typedef struct {
+    uint32_t rest_total;
+    uint32_t roll_total, roll_worst;   /* the control tick */
+    uint32_t main_total, main_worst;   /* app_background after it */
+    uint32_t ahead_total, ahead_count; /* model_lookahead alone, every LOOKAHEAD_EVERY */
+    uint32_t releases, faults;
+} pass_figures;
+
+/* One release of the default preset from PHI0_RAD, the plant outside the
+ * timing; with_lookahead false runs it as a `lookahead 0` command leaves
+ * the app (horizon 0), so that the tick without it is counted directly.
+ * Returns false if the plant would not start. */
+static bool release_pass(bool with_lookahead, pass_figures *f)
 {
     if (model_init(&plant, &plant_params, 0.001, MODEL_INTEGRATOR_RK4, PHI0_RAD) != MODEL_OK) {
         return false;
     }
     app_init(&the_app);
-    predictor_flush_I(&the_app.pred, 0u);
-    uint32_t total = 0u;
-    uint32_t worst = 0u;
-    for (uint32_t tick = 0u; tick < REST_TICKS + RELEASE_TICKS; ++tick) {
-        bench_encoder_raw = encoder_raw(plant.x.phi);
-        __asm volatile("cpsid i" ::: "memory");
-        const uint32_t t0 = ticks_now();
-        app_control_tick(&the_app);
-        const uint32_t t = ticks_since(t0);
-        __asm volatile("cpsie i" ::: "memory");
-        app_background(&the_app);
-        bench_uart_drain();
-        if (tick >= REST_TICKS) {
-            total += t;
-            worst = t > worst ? t : worst;
-            model_step(&plant, REAL_C(0.0));
-        }
+    if (!with_lookahead) {
+        predictor_flush_I(&the_app.pred, 0u);
     }
-    *mean_ticks = total;
-    *worst_ticks = worst;
-    return true;
-}
-
-int bench_main(void)
-{
-    counter_start();
-    const uint32_t calib = counter_calibrate();
-    if (model_preset(APP_DEFAULT_PRESET, &plant_params) != MODEL_OK ||
-        model_init(&plant, &plant_params, 0.001, MODEL_INTEGRATOR_RK4, PHI0_RAD) != MODEL_OK) {
-        semihost_write0("bench_fw: plant model_init failed\n");
-        return 1;
-    }
-    app_init(&the_app);
-    uint32_t rest_total = 0u;
-    uint32_t roll_total = 0u;
-    uint32_t roll_worst = 0u;
-    uint32_t main_total = 0u;
-    uint32_t main_worst = 0u;
-    uint32_t ahead_total = 0u;
-    uint32_t ahead_count = 0u;
+    *f = (pass_figures){0};
     for (uint32_t tick = 0u; tick < REST_TICKS + RELEASE_TICKS; ++tick) {
         bench_encoder_raw = encoder_raw(plant.x.phi);
         /* The tick runs in the highest-priority interrupt on the board. */
@@ -98,63 +73,79 @@ int bench_main(void)
         const uint32_t m = ticks_since(m0);
         bench_uart_drain();
         if (tick < REST_TICKS) {
-            rest_total += t;
+            f->rest_total += t;
             continue;
         }
-        roll_total += t;
-        roll_worst = t > roll_worst ? t : roll_worst;
-        main_total += m;
-        main_worst = m > main_worst ? m : main_worst;
+        f->roll_total += t;
+        f->roll_worst = t > f->roll_worst ? t : f->roll_worst;
+        f->main_total += m;
+        f->main_worst = m > f->main_worst ? m : f->main_worst;
         model_step(&plant, REAL_C(0.0));
-        if (tick % LOOKAHEAD_EVERY == 0u) {
+        if (with_lookahead && tick % LOOKAHEAD_EVERY == 0u) {
             const model_state *est = &the_app.est.main;
             model_x end;
             const uint32_t a0 = ticks_now();
             model_lookahead(est, &est->x, REAL_C(0.0), the_app.pred.horizon_steps,
                             the_app.pred.stride, &end);
-            ahead_total += ticks_since(a0);
-            ahead_count++;
+            f->ahead_total += ticks_since(a0);
+            f->ahead_count++;
         }
     }
-    const uint32_t roll_mean_ticks = roll_total / RELEASE_TICKS;
-    const uint32_t ahead_mean_ticks = ahead_total / ahead_count;
-    counter_write_figure("fw: control tick at rest, mean insns ", rest_total, REST_TICKS, calib);
-    counter_write_figure("fw: control tick during the release, mean insns ", roll_total, RELEASE_TICKS,
-                 calib);
-    counter_write_figure("fw: control tick during the release, max insns ", roll_worst, 1u, calib);
-    semihost_write0("fw: look-ahead ");
-    semihost_write_uint(the_app.pred.horizon_steps);
-    semihost_write0(" steps, stride ");
-    semihost_write_uint(the_app.pred.stride);
-    counter_write_figure(", model_lookahead alone, mean insns ", ahead_total, ahead_count, calib);
-    counter_write_figure("fw: control tick less the mean look-ahead, mean insns ",
-                 roll_mean_ticks > ahead_mean_ticks ? roll_mean_ticks - ahead_mean_ticks : 0u, 1u,
-                 calib);
-    counter_write_figure("fw: main loop after each tick during the release (shadow, framing), mean insns ",
-                 main_total, RELEASE_TICKS, calib);
-    counter_write_figure("fw: main loop after each tick during the release, max insns ", main_worst, 1u,
-                 calib);
-    const uint32_t releases = the_app.counters.releases;
-    const uint32_t matured = the_app.counters.lookahead_matured;
-    const uint32_t faults = the_app.faults;
-    uint32_t off_total = 0u;
-    uint32_t off_worst = 0u;
-    if (!tick_without_lookahead(&off_total, &off_worst)) {
+    f->releases = the_app.counters.releases;
+    f->faults = the_app.faults;
+    return true;
+}
+
+int bench_main(void)
+{
+    counter_start();
+    const uint32_t calib = counter_calibrate();
+    pass_figures on;
+    pass_figures off;
+    if (model_preset(APP_DEFAULT_PRESET, &plant_params) != MODEL_OK || !release_pass(true, &on)) {
         semihost_write0("bench_fw: plant model_init failed\n");
         return 1;
     }
-    counter_write_figure("fw: control tick with the look-ahead off, mean insns ", off_total,
+    const uint32_t horizon_steps = the_app.pred.horizon_steps;
+    const uint32_t stride = the_app.pred.stride;
+    const uint32_t matured = the_app.counters.lookahead_matured;
+    if (!release_pass(false, &off)) {
+        semihost_write0("bench_fw: plant model_init failed\n");
+        return 1;
+    }
+    const uint32_t roll_mean_ticks = on.roll_total / RELEASE_TICKS;
+    const uint32_t ahead_mean_ticks = on.ahead_total / on.ahead_count;
+    counter_write_figure("fw: control tick at rest, mean insns ", on.rest_total, REST_TICKS, calib);
+    counter_write_figure("fw: control tick during the release, mean insns ", on.roll_total,
                          RELEASE_TICKS, calib);
-    counter_write_figure("fw: control tick with the look-ahead off, max insns ", off_worst, 1u,
+    counter_write_figure("fw: control tick during the release, max insns ", on.roll_worst, 1u,
+                         calib);
+    semihost_write0("fw: look-ahead ");
+    semihost_write_uint(horizon_steps);
+    semihost_write0(" steps, stride ");
+    semihost_write_uint(stride);
+    counter_write_figure(", model_lookahead alone, mean insns ", on.ahead_total, on.ahead_count,
+                         calib);
+    counter_write_figure("fw: control tick less the mean look-ahead, mean insns ",
+                         roll_mean_ticks > ahead_mean_ticks ? roll_mean_ticks - ahead_mean_ticks : 0u,
+                         1u, calib);
+    counter_write_figure("fw: main loop after each tick during the release (shadow, framing), "
+                         "mean insns ",
+                         on.main_total, RELEASE_TICKS, calib);
+    counter_write_figure("fw: main loop after each tick during the release, max insns ",
+                         on.main_worst, 1u, calib);
+    counter_write_figure("fw: control tick with the look-ahead off, mean insns ", off.roll_total,
+                         RELEASE_TICKS, calib);
+    counter_write_figure("fw: control tick with the look-ahead off, max insns ", off.roll_worst, 1u,
                          calib);
     semihost_write0("fw: releases detected ");
-    semihost_write_uint(releases);
+    semihost_write_uint(on.releases);
     semihost_write0(" and ");
-    semihost_write_uint(the_app.counters.releases);
+    semihost_write_uint(off.releases);
     semihost_write0(", look-ahead predictions matured ");
     semihost_write_uint(matured);
     semihost_write0(", faults 0x");
-    semihost_write_uint(faults | the_app.faults);
+    semihost_write_uint(on.faults | off.faults);
     semihost_write0("\n");
     return 0;
 }
