@@ -132,7 +132,6 @@ static void queue_record(app *a, int32_t position, float phi_meas, const predict
     }
     tick_record *r = tick_ring_claim_I(&a->ring);
     if (r == NULL) {
-        a->ring_gap = true;
         a->gap_ticks++;
         if (a->torque_prev_Nm != 0.0f ||
             (o->events & (TICK_EVENT_RELEASE | TICK_EVENT_RESTART)) != 0u) {
@@ -151,10 +150,9 @@ static void queue_record(app *a, int32_t position, float phi_meas, const predict
         a->tlm_drop_pending = false;
     }
     uint32_t lost = 0u;
-    if (a->ring_gap) {
+    if (a->gap_ticks != 0u) {
         events |= TICK_EVENT_GAP | (a->gap_driven ? 0u : TICK_EVENT_GAP_FREE);
         lost = a->gap_ticks;
-        a->ring_gap = false;
         a->gap_ticks = 0u;
         a->gap_driven = false;
     }
