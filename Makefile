@@ -15,7 +15,7 @@
 CC := gcc
 WARN := -Wall -Wextra -Werror -Wdouble-promotion -Wshadow
 # -ffp-contract=off and -fno-math-errno: the host build gives the same bits
-# as the board for + - * / and sqrt (README, "Bit-identity").
+# as the board for + - * / and sqrt (docs/performance.md).
 HOST_CFLAGS := -std=c11 $(WARN) -O2 -g -fno-math-errno -ffp-contract=off -MMD -MP
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 LDLIBS := -lm

@@ -1,8 +1,8 @@
 # make bench: host throughput, board instruction counts, accuracy per cost,
-# memory (README, "Performance"). Not part of make test.
+# memory (docs/performance.md). Not part of make test.
 
 ARM_CC := arm-none-eabi-gcc
-# The board's flags (firmware/README): hard-float M4F, no contraction, the
+# The board's flags (docs/firmware.md): hard-float M4F, no contraction, the
 # firmware's delay-line capacity.
 ARM_CFLAGS := -std=c11 $(WARN) -O2 -g -mcpu=cortex-m4 -mthumb -mfloat-abi=hard \
     -mfpu=fpv4-sp-d16 -ffp-contract=off -fno-math-errno -ffunction-sections -fdata-sections \

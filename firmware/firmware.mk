@@ -1,4 +1,4 @@
-# The board image and its emulated twin (README, "Firmware").
+# The board image and its emulated twin (docs/firmware.md).
 #
 #   make firmware    build/fw/roll.elf, .bin, .map (+ the replay image), no heap
 #   make size        flash and RAM of both images

@@ -61,7 +61,7 @@ static void usage(FILE *f)
             "\n"
             "  IN.bin        telemetry bytes as the board sent them (UART capture)\n"
             "  --out FILE    rig-log CSV: t_s,enc_counts,u_Nm and the on-board columns\n"
-            "                (README, \"Telemetry\"); written atomically\n"
+            "                (docs/protocol.md); written atomically\n"
             "  --replies     print the command replies found in the stream\n"
             "  --from-release  only the first release: from the wing's last still frame\n"
             "                before the board flagged it (t_s = 0 there, the log's first\n"

@@ -240,7 +240,7 @@ static void put_report(FILE *f, const demo_result *r)
 {
     fprintf(f,
             "# The paper's release cases, simulated\n\n"
-            "Written by `rollsim demo`. The model follows `shared/MODEL.md` (physical\n"
+            "Written by `rollsim demo`. The model follows `docs/model.md` (physical\n"
             "coefficients = Tables 3 and 4 x 1e-5, reduced roll rate with l_ref = %.7f s).\n"
             "Each case is released at rest from phi0 with no servo torque and simulated for\n"
             "%g s with RK4 at dt = %g s (the default integrator); the paper's forward Euler at\n"

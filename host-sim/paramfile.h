@@ -1,7 +1,7 @@
 /*
  * The parameter file: plain text, one "key = value" per line, '#' comments.
  * simulate --params reads it; identify and trace write it. Keys are listed
- * in paramfile.c and in the README; every key of model_params is written.
+ * in paramfile.c and in docs/host-tools.md; every key of model_params is written.
  */
 #ifndef HOST_SIM_PARAMFILE_H
 #define HOST_SIM_PARAMFILE_H

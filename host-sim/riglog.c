@@ -1,5 +1,5 @@
 /*
- * Rig log reader and writer (shared/MODEL.md, "Rig log format").
+ * Rig log reader and writer (docs/model.md, "Rig log format").
  *
  * The reader takes one line at a time (from memory or from a file read in
  * chunks), so memory is the three sample arrays and one line, whatever the

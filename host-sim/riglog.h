@@ -1,5 +1,5 @@
 /*
- * Rig logs (shared/MODEL.md, "Rig log format"): reading with errors that
+ * Rig logs (docs/model.md, "Rig log format"): reading with errors that
  * name the file, line and reason, and writing.
  *
  * Host only: the arrays are on the heap and owned by the riglog.

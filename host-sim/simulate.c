@@ -21,7 +21,7 @@ static void usage(FILE *f)
             "usage: rollsim simulate (--preset NAME | --params FILE) --phi0 RAD [options]\n"
             "\n"
             "  --preset NAME        linear_ic1, linear_ic2, poly5_ic1 or poly5_ic2\n"
-            "  --params FILE        a parameter file (key = value; README, \"Parameter files\")\n"
+            "  --params FILE        a parameter file (key = value; docs/host-tools.md)\n"
             "  --phi0 RAD           release angle; with --input it defaults to the log's\n"
             "                       first angle\n"
             "  --t-end S            end time, default %g s; with --input, the log's span.\n"

@@ -4,7 +4,7 @@
  *
  * The evaluation runs once per control step on the board, so it is written
  * around one sine/cosine pair (of phi) and two arctangents, from exact
- * identities (README, "Performance"):
+ * identities (docs/performance.md):
  *   tan(alpha) = cos(phi) tan(sigma),  tan(d) = sin(phi) tan(sigma);
  *   sin(alpha) = tan(alpha) / sqrt(1 + tan^2(alpha)), and likewise cos(d),
  *   sin(d), so sin(Lambda) = sin(lambda0 +- d) by angle addition;

@@ -1,6 +1,6 @@
 /*
  * The explicit state-delayed roll model of Gordon, Pakmehr and Rabbath
- * (J. Aircraft 46(5), 2009), as fixed by shared/MODEL.md.
+ * (J. Aircraft 46(5), 2009), as fixed by docs/model.md.
  *
  * States: x1, x2 (unsteady vortex term, J_u = a x1), phi, phidot.
  * Input: servo torque u (N m).
@@ -62,7 +62,7 @@ typedef enum {
 } model_integrator;
 
 /* Default integrator: RK4 reaches one encoder count at 1 ms where Euler
- * needs far below the paper's 0.2 ms (README, "Integrators"). */
+ * needs far below the paper's 0.2 ms (docs/model-library.md, "Integrators"). */
 #define MODEL_INTEGRATOR_DEFAULT MODEL_INTEGRATOR_RK4
 
 /* Rig constants of Table 2, and the reduced-rate length (MODEL.md dev. 1). */
@@ -134,7 +134,7 @@ typedef struct {
 /*
  * Constants of the aerodynamic evaluation that depend on the rig only,
  * derived once by model_aero_prepare(), so that an evaluation needs no
- * transcendental function of a constant (README, "Performance").
+ * transcendental function of a constant (docs/performance.md).
  */
 typedef struct {
     real_t tan_sigma;      /* tan(sigma0 - dalpha) */

@@ -1,4 +1,4 @@
-# Fault-injection tests (README, "Faults"): hostile inputs and failing
+# Fault-injection tests (docs/faults.md): hostile inputs and failing
 # outputs on the host tools, injected faults on the firmware logic.
 
 TESTS += test_faults_output

@@ -1,5 +1,5 @@
 /*
- * An independent transcription of shared/MODEL.md in double precision with
+ * An independent transcription of docs/model.md in double precision with
  * the C library's functions, written apart from model/ and sharing none of
  * its code: the yardstick that the model library and rollsim are held to.
  * Forward Euler only, as in MODEL.md's checkpoints.
