@@ -22,10 +22,10 @@ FW_M3_ELF := $(FW_M3_DIR)/roll-m3.elf
 
 # The fixed-point model and the float code it shares (validation, presets);
 # the application; the chip.
-FW_M3_MODEL_SRCS := $(wildcard model/fixed/*.c) model/params.c model/rmath.c
+FW_M3_MODEL_SRCS := $(wildcard model/fixed/*.c) model/params.c model/effect_table.c model/rmath.c
 FW_M3_APP_SRCS := $(wildcard firmware/fixed/app_q*.c) firmware/fixed/tracker_q.c \
     firmware/fixed/servo_q.c firmware/fixed/q_to_f32.c firmware/encoder.c firmware/release.c \
-    firmware/commands.c firmware/param_keys.c firmware/text_out.c firmware/reply.c \
+    firmware/commands.c model/param_keys.c firmware/text_out.c firmware/reply.c \
     firmware/command_input.c firmware/command_staging.c firmware/tick_watch.c \
     firmware/telemetry.c firmware/cobs.c firmware/crc32.c
 FW_M3_BOARD_SRCS := hal/stm32f2/startup.c hal/stm32f2/clock.c firmware/fixed/main_m3.c \

@@ -46,10 +46,16 @@ static real_t get_real(reader *r)
     return (real_t)f;
 }
 
-/* Every real_t of the set after T_s, in the documented order. */
-#define N_REALS (MODEL_MAX_COEFFS + 10u + 4u + 7u)
+/* The block stores each of these as 4 bytes; a field of another type
+ * needs a layout of its own. */
+_Static_assert(sizeof(model_rig) == 10u * sizeof(real_t), "ten rig constants, each a real_t");
+_Static_assert(sizeof(model_effects) == MODEL_EFFECT_COUNT * sizeof(real_t),
+               "one real_t per row of effects.def");
+_Static_assert(MODEL_EFFECT_COUNT >= 7, "rows of effects.def are appended, never removed");
+_Static_assert(PARAM_BLOCK_PAYLOAD <= 0xFFFFu, "the header gives the payload length in 16 bits");
 
-static void reals_of(model_params *p, real_t *out[N_REALS])
+/* Every real_t of the set after T_s, in the documented order. */
+static void reals_of(model_params *p, real_t *out[PARAM_BLOCK_REALS])
 {
     size_t n = 0u;
     for (uint32_t i = 0u; i < MODEL_MAX_COEFFS; ++i) {
@@ -66,13 +72,8 @@ static void reals_of(model_params *p, real_t *out[N_REALS])
     out[n++] = &p->envelope_r.max;
     out[n++] = &p->envelope_l.min;
     out[n++] = &p->envelope_l.max;
-    model_effects *fx = &p->effects;
-    real_t *const effects[7] = {&fx->coulomb_Nm,          &fx->stiction_band_radps,
-                                &fx->quad_damping_Nms2,   &fx->imbalance_Nm,
-                                &fx->imbalance_phase_rad, &fx->encoder_offset_rad,
-                                &fx->measurement_delay_s};
-    for (size_t i = 0u; i < 7u; ++i) {
-        out[n++] = effects[i];
+    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
+        out[n++] = model_effect_field(&p->effects, i);
     }
 }
 
@@ -90,9 +91,9 @@ size_t param_block_encode(const model_params *p, uint8_t out[PARAM_BLOCK_SIZE])
     memcpy(&t_bits, &p->T_s, sizeof t_bits);
     put_bytes_le(&w, t_bits, 8u);
     model_params copy = *p;
-    real_t *reals[N_REALS];
+    real_t *reals[PARAM_BLOCK_REALS];
     reals_of(&copy, reals);
-    for (size_t i = 0u; i < N_REALS; ++i) {
+    for (size_t i = 0u; i < PARAM_BLOCK_REALS; ++i) {
         put_real(&w, *reals[i]);
     }
     put_bytes_le(&w, crc32_I(out, w.at), 4u);
@@ -138,9 +139,9 @@ int param_block_decode(const uint8_t *in, size_t len, double dt_s, model_params 
     q.has_envelope = envelope == 1u;
     const uint64_t t_bits = get_bytes_le(&r, 8u);
     memcpy(&q.T_s, &t_bits, sizeof q.T_s);
-    real_t *reals[N_REALS];
+    real_t *reals[PARAM_BLOCK_REALS];
     reals_of(&q, reals);
-    for (size_t i = 0u; i < N_REALS; ++i) {
+    for (size_t i = 0u; i < PARAM_BLOCK_REALS; ++i) {
         *reals[i] = get_real(&r);
     }
     const int err = model_params_validate(&q, dt_s);

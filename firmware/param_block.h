@@ -11,8 +11,8 @@
  *     8     n   payload, little-endian; floats as their IEEE-754 bits:
  *               form, order, has_envelope, 0 (one byte each), T_s (64-bit
  *               double), e[0..8], the ten rig constants in model_rig order,
- *               envelope_r min max, envelope_l min max, the seven effects in
- *               model_effects order (32-bit floats)
+ *               envelope_r min max, envelope_l min max, the effects in the
+ *               order of model/effects.def (32-bit floats)
  *   8+n     4   CRC-32 (crc32.h) of bytes 0 .. 8+n-1
  *
  * The checks run in the order of the codes below, so a block damaged
@@ -25,12 +25,18 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "effect_table.h"
 #include "model.h"
 
 #define PARAM_BLOCK_MAGIC 0x42505252u /* "RRPB" little-endian */
-#define PARAM_BLOCK_VERSION 1u
+/* Layout 1 stored the first seven rows of effects.def; rows are only ever
+ * appended, and each one appended is a layout of its own, so that a block
+ * of another table is refused as "version" (not misread). */
+#define PARAM_BLOCK_VERSION (1u + (unsigned)MODEL_EFFECT_COUNT - 7u)
 #define PARAM_BLOCK_HEADER 8u
-#define PARAM_BLOCK_PAYLOAD (4u + 8u + 4u * (MODEL_MAX_COEFFS + 10u + 4u + 7u))
+/* The real_t fields after T_s: e[], the rig, the envelope, the effects. */
+#define PARAM_BLOCK_REALS (MODEL_MAX_COEFFS + 10u + 4u + (unsigned)MODEL_EFFECT_COUNT)
+#define PARAM_BLOCK_PAYLOAD (4u + 8u + 4u * PARAM_BLOCK_REALS)
 #define PARAM_BLOCK_SIZE (PARAM_BLOCK_HEADER + PARAM_BLOCK_PAYLOAD + 4u)
 
 enum param_block_error {

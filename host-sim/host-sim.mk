@@ -1,9 +1,9 @@
 # rollsim, the host tools: simulate and demo (and, from other folders'
 # fragments, the identification and firmware tools).
 HOST_IO_SRCS := host-sim/numtext.c host-sim/textlines.c host-sim/atomic_file.c
-# paramfile.c reads and writes the keys of the firmware's param command
-# (firmware/param_keys.c): one table for both.
-HOST_SIM_SRCS := host-sim/riglog.c host-sim/paramfile.c firmware/param_keys.c host-sim/svgplot.c \
+# paramfile.c reads and writes the keys of the board's param command
+# (model/param_keys.c, in MODEL_SRCS): one table for both.
+HOST_SIM_SRCS := host-sim/riglog.c host-sim/paramfile.c host-sim/svgplot.c \
     host-sim/model_errors.c host-sim/sim.c host-sim/trace_out.c host-sim/release_stats.c \
     $(HOST_IO_SRCS)
 

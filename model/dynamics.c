@@ -1,8 +1,21 @@
 /* State equations (43) and the two integrators. */
 #include <math.h>
 
+#include "effect_table.h"
 #include "model.h"
 #include "rmath.h"
+
+/* A row of kind TORQUE is non-zero (effects.def); a shape alone is none. */
+static bool has_effect_torque(const model_effects *fx)
+{
+    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
+        if (model_effect_rows[i].kind == MODEL_EFFECT_TORQUE &&
+            model_effect_value(fx, i) != REAL_C(0.0)) {
+            return true;
+        }
+    }
+    return false;
+}
 
 int model_init(model_state *s, const model_params *p, double dt_s, model_integrator integrator,
                real_t phi0)
@@ -32,8 +45,7 @@ int model_init(model_state *s, const model_params *p, double dt_s, model_integra
     model_aero_prepare(p, s->k.tan_sigma, &s->k.aero);
     const model_effects *fx = &p->effects;
     s->k.l_ref = r->l_ref_s;
-    s->k.has_effect_torque = fx->coulomb_Nm != REAL_C(0.0) || fx->quad_damping_Nms2 != REAL_C(0.0) ||
-                             fx->imbalance_Nm != REAL_C(0.0);
+    s->k.has_effect_torque = has_effect_torque(fx);
     s->k.plain_euler = integrator == MODEL_INTEGRATOR_EULER && !s->k.has_effect_torque;
     s->x.x1 = REAL_C(0.0);
     s->x.x2 = REAL_C(0.0);

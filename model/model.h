@@ -87,18 +87,15 @@ typedef struct {
 
 /*
  * Effects the paper's model lacks, found by residual tracing (host-sim
- * trace). All zero is the paper's model. Torques add to the roll equation;
- * the two measurement effects change only what the encoder reports.
+ * trace): one real_t per row of effects.def, which says what each is
+ * (effect_table.h gives the rows as data). All zero is the paper's model.
+ * Torques add to the roll equation; the measurement effects change only
+ * what the encoder reports.
  */
 typedef struct {
-    real_t coulomb_Nm;          /* -T_c sign(phidot), T_c >= 0 */
-    real_t stiction_band_radps; /* |phidot| below this the friction ramps
-                                   linearly through zero; 0: a pure sign */
-    real_t quad_damping_Nms2;   /* -c_2 phidot |phidot|, c_2 >= 0 */
-    real_t imbalance_Nm;        /* -m g d sin(phi + phi_0), m g d >= 0 */
-    real_t imbalance_phase_rad; /* phi_0 */
-    real_t encoder_offset_rad;  /* measured = phi + delta */
-    real_t measurement_delay_s; /* measured = phi(t - tau), tau >= 0 */
+#define MODEL_EFFECT(field, unit, kind, sign, q) real_t field;
+#include "effects.def"
+#undef MODEL_EFFECT
 } model_effects;
 
 typedef struct {

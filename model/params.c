@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "effect_table.h"
 #include "model.h"
 #include "rmath.h"
 
@@ -78,19 +79,25 @@ static bool all_finite(const real_t *v, size_t n)
     return true;
 }
 
+static bool effects_finite(const model_effects *f)
+{
+    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
+        if (!rm_isfinite(model_effect_value(f, i))) {
+            return false;
+        }
+    }
+    return true;
+}
+
 static bool params_finite(const model_params *p)
 {
     const model_rig *r = &p->rig;
     const real_t rig[] = {r->lambda0_rad, r->sigma0_rad, r->dalpha_rad, r->b_w_m, r->s_w_m2,
                           r->u_inf_mps, r->rho_kgpm3, r->I_w_kgm2, r->f_c_kgm2ps, r->l_ref_s};
-    const model_effects *f = &p->effects;
-    const real_t fx[] = {f->coulomb_Nm, f->stiction_band_radps, f->quad_damping_Nms2,
-                         f->imbalance_Nm, f->imbalance_phase_rad, f->encoder_offset_rad,
-                         f->measurement_delay_s};
     const real_t env[] = {p->envelope_r.min, p->envelope_r.max, p->envelope_l.min,
                           p->envelope_l.max};
     return isfinite(p->T_s) && all_finite(rig, sizeof rig / sizeof rig[0]) &&
-           all_finite(fx, sizeof fx / sizeof fx[0]) && all_finite(p->e, MODEL_MAX_COEFFS) &&
+           effects_finite(&p->effects) && all_finite(p->e, MODEL_MAX_COEFFS) &&
            (!p->has_envelope || all_finite(env, sizeof env / sizeof env[0]));
 }
 
@@ -104,11 +111,21 @@ static bool rig_physical(const model_rig *r)
            r->f_c_kgm2ps >= REAL_C(0.0) && r->l_ref_s >= REAL_C(0.0);
 }
 
+/* Each row's sign rule (effects.def). */
 static bool effects_physical(const model_effects *f)
 {
-    return f->coulomb_Nm >= REAL_C(0.0) && f->stiction_band_radps >= REAL_C(0.0) &&
-           f->quad_damping_Nms2 >= REAL_C(0.0) && f->imbalance_Nm >= REAL_C(0.0) &&
-           f->measurement_delay_s >= REAL_C(0.0);
+    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
+        const model_effect_row *row = &model_effect_rows[i];
+        const real_t v = model_effect_value(f, i);
+        if (row->sign == MODEL_EFFECT_NONNEG && !(v >= REAL_C(0.0))) {
+            return false;
+        }
+        if (row->at_least != MODEL_EFFECT_NO_ROW && v != REAL_C(0.0) &&
+            !(v >= model_effect_value(f, (size_t)row->at_least))) {
+            return false;
+        }
+    }
+    return true;
 }
 
 int model_params_validate(const model_params *p, double dt_s)

@@ -4,7 +4,7 @@ TESTS += test_riglog
 test_riglog_SRCS := tests/test_riglog.c host-sim/riglog.c $(HOST_IO_SRCS) tests/harness.c
 
 TESTS += test_paramfile
-test_paramfile_SRCS := tests/test_paramfile.c host-sim/paramfile.c firmware/param_keys.c \
+test_paramfile_SRCS := tests/test_paramfile.c host-sim/paramfile.c \
     $(HOST_IO_SRCS) $(MODEL_SRCS) tests/harness.c
 
 TESTS += test_svgplot

@@ -6,7 +6,10 @@
  * the board and on the host.
  */
 #include <math.h>
+#include <stddef.h>
+#include <string.h>
 
+#include "effect_table.h"
 #include "model_q.h"
 #include "qmath.h"
 
@@ -66,22 +69,70 @@ bool model_q_scale_make(double value, int in_frac, int out_frac, q_scale *c)
     return make_scale(value, in_frac, out_frac, 1u, c);
 }
 
-static bool convert_effects(const model_effects *f, model_q_effects *q)
+/* How a row of model/effects.def becomes fixed point: its q column. */
+typedef enum { Q_CONVERT_NONE, Q_CONVERT_SCALE, Q_CONVERT_RATE_BAND, Q_CONVERT_ANGLE } q_convert;
+
+typedef struct {
+    q_convert how;
+    size_t at;      /* member of model_q_effects */
+    size_t inverse; /* Q_CONVERT_RATE_BAND: the member of its inverse */
+    int in_frac, out_frac;
+} effect_conversion;
+
+#define Q_SCALE(member, in_frac, out_frac)                                                        \
+    {Q_CONVERT_SCALE, offsetof(model_q_effects, member), 0u, in_frac, out_frac}
+#define Q_RATE_BAND(member, inverse_member)                                                       \
+    {Q_CONVERT_RATE_BAND, offsetof(model_q_effects, member),                                       \
+     offsetof(model_q_effects, inverse_member), MODEL_Q_RATE_FRAC, 30}
+#define Q_ANGLE(member) {Q_CONVERT_ANGLE, offsetof(model_q_effects, member), 0u, MODEL_Q_ANGLE_FRAC, 0}
+#define Q_NONE {Q_CONVERT_NONE, 0u, 0u, 0, 0}
+
+static const effect_conversion effect_conversions[MODEL_EFFECT_COUNT] = {
+#define MODEL_EFFECT(field, unit, kind, sign, q) q,
+#include "effects.def"
+#undef MODEL_EFFECT
+};
+
+static void *member_at(model_q_effects *q, size_t offset)
 {
+    return (unsigned char *)q + offset;
+}
+
+/* One row into *q: false when it does not fit its format. */
+static bool convert_effect(const effect_conversion *c, double v, model_q_effects *q)
+{
+    switch (c->how) {
+    case Q_CONVERT_SCALE:
+        return make_scale(v, c->in_frac, c->out_frac, 1u, member_at(q, c->at));
+    case Q_CONVERT_RATE_BAND: {
+        q31_t *band = member_at(q, c->at);
+        const bool ok = to_q(v, c->in_frac, band);
+        const double rounded = ldexp((double)*band, -c->in_frac);
+        return ok && make_scale(rounded > 0.0 ? 1.0 / rounded : 0.0, c->in_frac, c->out_frac, 1u,
+                                member_at(q, c->inverse));
+    }
+    case Q_CONVERT_ANGLE:
+        return to_q(remainder(v, 2.0 * PI), c->in_frac, member_at(q, c->at));
+    case Q_CONVERT_NONE:
+    default:
+        return true;
+    }
+}
+
+/* 0, MODEL_Q_ERANGE, or MODEL_Q_EUNSUPPORTED for a non-zero effect the
+ * fixed-point model does not have. */
+static int convert_effects(const model_effects *f, model_q_effects *q)
+{
+    memset(q, 0, sizeof *q);
     bool ok = true;
-    q->has_coulomb = f->coulomb_Nm != 0.0f;
-    ok = ok && make_scale((double)f->coulomb_Nm, 30, MODEL_Q_TORQUE_FRAC, 1u, &q->coulomb);
-    ok = ok && to_q((double)f->stiction_band_radps, MODEL_Q_RATE_FRAC, &q->band_q24);
-    const double band = (double)q->band_q24 / (double)(1 << MODEL_Q_RATE_FRAC);
-    ok = ok && make_scale(band > 0.0 ? 1.0 / band : 0.0, MODEL_Q_RATE_FRAC, 30, 1u, &q->inv_band);
-    q->has_quad = f->quad_damping_Nms2 != 0.0f;
-    ok = ok && make_scale((double)f->quad_damping_Nms2, MODEL_Q_RATE_FRAC, MODEL_Q_TORQUE_FRAC, 1u,
-                          &q->quad);
-    q->has_imbalance = f->imbalance_Nm != 0.0f;
-    ok = ok && make_scale((double)f->imbalance_Nm, 30, MODEL_Q_TORQUE_FRAC, 1u, &q->imbalance);
-    const double phase = remainder((double)f->imbalance_phase_rad, 2.0 * PI);
-    ok = ok && to_q(phase, MODEL_Q_ANGLE_FRAC, &q->imbalance_phase_q28);
-    return ok;
+    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
+        const double v = (double)model_effect_value(f, i);
+        if (effect_conversions[i].how == Q_CONVERT_NONE && v != 0.0) {
+            return MODEL_Q_EUNSUPPORTED;
+        }
+        ok = convert_effect(&effect_conversions[i], v, q) && ok;
+    }
+    return ok ? MODEL_OK : MODEL_Q_ERANGE;
 }
 
 /* The rolling-moment coefficients: e0 at 2^-40, and one scale per power,
@@ -160,7 +211,9 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
     ok = ok && make_scale(dt_s * (double)r->f_c_kgm2ps / I_w, MODEL_Q_RATE_FRAC, MODEL_Q_RATE_FRAC,
                           1u, &k->dt_b);
     ok = ok && make_scale(dt_s / I_w, MODEL_Q_TORQUE_FRAC, MODEL_Q_RATE_FRAC, 1u, &k->dt_inv_I);
-    ok = ok && convert_rolling_moment(p, k) && convert_envelope(p, k) &&
-         convert_effects(&p->effects, &k->effects);
-    return ok ? MODEL_OK : MODEL_Q_ERANGE;
+    ok = ok && convert_rolling_moment(p, k) && convert_envelope(p, k);
+    if (!ok) {
+        return MODEL_Q_ERANGE;
+    }
+    return convert_effects(&p->effects, &k->effects);
 }

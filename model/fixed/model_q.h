@@ -88,6 +88,9 @@ _Static_assert((MODEL_Q_DELAY_CAPACITY & (MODEL_Q_DELAY_CAPACITY - 1u)) == 0u,
 /* A valid parameter set whose fixed-point constant does not fit its format
  * (table above); beside enum model_error. */
 #define MODEL_Q_ERANGE (-32)
+/* A non-zero effect the fixed-point model does not have (Q_NONE in
+ * model/effects.def): refused rather than dropped. */
+#define MODEL_Q_EUNSUPPORTED (-33)
 
 /* Fractional bits of the API's formats. */
 #define MODEL_Q_ANGLE_FRAC 28  /* phi, alpha, d: Q3.28 */
@@ -124,15 +127,13 @@ typedef struct {
     uint32_t newest;
 } model_q_delay_line;
 
-/* The added effects (model_effects) converted; a zero effect is skipped. */
+/* The added effects (model_effects) converted, each as the q column of its
+ * row of model/effects.def says; a zero factor (mantissa 0) is skipped. */
 typedef struct {
-    bool has_coulomb;
     q_scale coulomb;       /* direction Q1.30 -> torque Q7.24 */
     q31_t band_q24;        /* stiction band; 0: a pure sign */
     q_scale inv_band;      /* phidot Q7.24 -> direction Q1.30 */
-    bool has_quad;
     q_scale quad;          /* phidot Q7.24 -> c_2 phidot Q7.24 */
-    bool has_imbalance;
     q_scale imbalance;     /* sin Q1.30 -> torque Q7.24 */
     q31_t imbalance_phase_q28; /* reduced to [-pi, pi] */
 } model_q_effects;
@@ -177,15 +178,17 @@ typedef struct {
 
 /*
  * Validate p (model_params_validate) and convert it for step dt_s into *k.
- * Returns 0, a negative enum model_error, or MODEL_Q_ERANGE. Uses floating
- * point: call it at load time, not in the control path.
+ * Returns 0, a negative enum model_error, MODEL_Q_ERANGE, or
+ * MODEL_Q_EUNSUPPORTED. Uses floating point: call it at load time, not in
+ * the control path.
  */
 int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k);
 
 /*
  * As model_init: convert p (not kept: the constants are copied into *s),
  * and start the release from rest at phi0_rad. Returns 0, a negative enum
- * model_error, or MODEL_Q_ERANGE (phi0 outside Q3.28 too); on error *s is
+ * model_error, MODEL_Q_ERANGE (phi0 outside Q3.28 too), or
+ * MODEL_Q_EUNSUPPORTED; on error *s is
  * unusable. Uses floating point (load time).
  */
 int model_q_init(model_q_state *s, const model_params *p, double dt_s,

@@ -23,7 +23,7 @@ fuzz_riglog_SRCS := tests/fuzz/fuzz_riglog.c host-sim/riglog.c $(FUZZ_HOST_IO)
 endif
 ifneq ($(wildcard host-sim/paramfile.c),)
 ALL_FUZZ_TARGETS += paramfile
-fuzz_paramfile_SRCS := tests/fuzz/fuzz_paramfile.c host-sim/paramfile.c firmware/param_keys.c $(FUZZ_HOST_IO) $(MODEL_SRCS)
+fuzz_paramfile_SRCS := tests/fuzz/fuzz_paramfile.c host-sim/paramfile.c $(FUZZ_HOST_IO) $(MODEL_SRCS)
 endif
 ifneq ($(wildcard firmware/telemetry.c),)
 ALL_FUZZ_TARGETS += telemetry

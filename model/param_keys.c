@@ -48,13 +48,9 @@ const param_scalar_key param_scalar_keys[] = {
     SCALAR_KEY("I_w_kgm2", rig.I_w_kgm2),
     SCALAR_KEY("f_c_kgm2ps", rig.f_c_kgm2ps),
     SCALAR_KEY("l_ref_s", rig.l_ref_s),
-    SCALAR_KEY("effect.coulomb_Nm", effects.coulomb_Nm),
-    SCALAR_KEY("effect.stiction_band_radps", effects.stiction_band_radps),
-    SCALAR_KEY("effect.quad_damping_Nms2", effects.quad_damping_Nms2),
-    SCALAR_KEY("effect.imbalance_Nm", effects.imbalance_Nm),
-    SCALAR_KEY("effect.imbalance_phase_rad", effects.imbalance_phase_rad),
-    SCALAR_KEY("effect.encoder_offset_rad", effects.encoder_offset_rad),
-    SCALAR_KEY("effect.measurement_delay_s", effects.measurement_delay_s),
+#define MODEL_EFFECT(field, unit, kind, sign, q) SCALAR_KEY("effect." #field, effects.field),
+#include "effects.def"
+#undef MODEL_EFFECT
 };
 
 _Static_assert(MODEL_MAX_COEFFS == 9u, "one e key per coefficient");

@@ -7,13 +7,17 @@
  * envelope_xvbl_min, envelope_xvbl_max (setting one marks the envelope as
  * identified; has_envelope 0 clears the mark).
  *
+ * A model-level table: the board's command (firmware/command_staging.c) and
+ * the host's parameter file share it.
+ *
  * Context: main loop (the values are doubles, soft-float on the board).
  */
-#ifndef FIRMWARE_PARAM_KEYS_H
-#define FIRMWARE_PARAM_KEYS_H
+#ifndef MODEL_PARAM_KEYS_H
+#define MODEL_PARAM_KEYS_H
 
 #include <stddef.h>
 
+#include "effect_table.h"
 #include "model.h"
 
 /* Negative codes of param_key_set(). */
@@ -31,10 +35,10 @@ typedef struct {
 } param_scalar_key;
 
 /* The rig constants (model_rig, the first PARAM_RIG_KEY_COUNT), then the
- * effects (model_effects), in the order the parameter file writes them: one
- * table for this command and for host-sim/paramfile.c. */
+ * effects (the rows of effects.def), in the order the parameter file writes
+ * them: one table for this command and for host-sim/paramfile.c. */
 #define PARAM_RIG_KEY_COUNT 10u
-#define PARAM_SCALAR_KEY_COUNT (PARAM_RIG_KEY_COUNT + 7u)
+#define PARAM_SCALAR_KEY_COUNT (PARAM_RIG_KEY_COUNT + (size_t)MODEL_EFFECT_COUNT)
 extern const param_scalar_key param_scalar_keys[];
 
 /* Set the field called key (len bytes, not terminated) of *p to value. */
