@@ -47,6 +47,8 @@ int model_init(model_state *s, const model_params *p, double dt_s, model_integra
     s->k.l_ref = r->l_ref_s;
     s->k.has_effect_torque = has_effect_torque(fx);
     s->k.plain_euler = integrator == MODEL_INTEGRATOR_EULER && !s->k.has_effect_torque;
+    s->k.sticks = fx->breakaway_Nm > REAL_C(0.0);
+    s->stuck = s->k.sticks; /* at rest: the first step decides */
     s->x.x1 = REAL_C(0.0);
     s->x.x2 = REAL_C(0.0);
     s->x.phi = phi0;
@@ -166,10 +168,60 @@ __attribute__((noinline)) static void step_rk4(model_state *s, real_t u_Nm)
     model_rk4_advance(s, &s->x, &s->out, s->k.dt, &p, u_Nm, &s->x);
 }
 
+/*
+ * Stick-slip: a wing at rest at phi, C_l = cl there, is held while the
+ * torques other than its friction, u + I_w Q C_l + the effects at rest,
+ * stay within the breakaway torque (compared as the step's accelerations).
+ */
+static bool held(const model_state *s, real_t phi, real_t cl, real_t u_Nm)
+{
+    const model_x at_rest = {REAL_C(0.0), REAL_C(0.0), phi, REAL_C(0.0)};
+    const real_t accel = s->k.Q * cl + total_torque(s, &at_rest, u_Nm) * s->k.inv_I_w;
+    const real_t limit = s->params->effects.breakaway_Nm * s->k.inv_I_w;
+    return accel <= limit && accel >= -limit;
+}
+
+/*
+ * A step of either integrator with stick-slip. Stuck and held: the step
+ * runs for x1 and x2, and phi and phidot are put back. Moving, with a rate
+ * that passes through zero within the step and the wing held at its new
+ * angle: it sticks there.
+ */
+__attribute__((noinline)) static void step_stick_slip(model_state *s, real_t u_Nm)
+{
+    const model_x before = s->x;
+    const bool stays = s->stuck && held(s, before.phi, s->out.cl, u_Nm);
+    if (s->integrator == MODEL_INTEGRATOR_RK4) {
+        step_rk4(s, u_Nm);
+    } else {
+        step_euler_with_effects(s, u_Nm);
+    }
+    if (stays) {
+        s->x.phi = before.phi;
+        s->x.phidot = REAL_C(0.0);
+        return;
+    }
+    s->stuck = false;
+    const real_t rate = s->x.phidot;
+    const bool through_zero = before.phidot > REAL_C(0.0)   ? rate <= REAL_C(0.0)
+                              : before.phidot < REAL_C(0.0) ? rate >= REAL_C(0.0)
+                                                            : false;
+    if (through_zero) {
+        model_eval at_rest;
+        model_evaluate_prepared(s->params, &s->k.aero, s->x.phi, REAL_C(0.0), s->x.x1, &at_rest);
+        if (held(s, s->x.phi, at_rest.cl, u_Nm)) {
+            s->stuck = true;
+            s->x.phidot = REAL_C(0.0);
+        }
+    }
+}
+
 void model_step(model_state *s, real_t u_Nm)
 {
     if (s->k.plain_euler) {
         step_euler(s, u_Nm);
+    } else if (s->k.sticks) {
+        step_stick_slip(s, u_Nm);
     } else if (s->integrator == MODEL_INTEGRATOR_RK4) {
         step_rk4(s, u_Nm);
     } else {

@@ -160,6 +160,7 @@ typedef struct {
     real_t l_ref;           /* params->rig.l_ref_s, one load nearer */
     bool plain_euler;       /* Euler without effect torques: model_step's
                                fast path */
+    bool sticks;            /* effects.breakaway_Nm > 0: stick-slip */
 } model_consts;
 
 /* The four states, in the paper's order. */
@@ -175,6 +176,7 @@ typedef struct {
     model_consts k;
     model_integrator integrator;
     model_x x;
+    bool stuck;               /* stick-slip holds the wing (effects.def) */
     uint32_t step;            /* steps taken since model_init */
     model_eval out;           /* evaluation at x (kept current by every call) */
     model_delay_line history; /* reduced rate p = l_ref phidot, one per step */

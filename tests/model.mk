@@ -36,3 +36,7 @@ TESTS += test_effect_table
 test_effect_table_SRCS := tests/test_effect_table.c $(sort $(MODEL_SRCS) $(FW_M3_MODEL_SRCS)) \
     host-sim/paramfile.c $(HOST_IO_SRCS) firmware/param_block.c firmware/crc32.c \
     firmware/commands.c firmware/command_staging.c $(HARNESS)
+
+TESTS += test_stick_slip
+test_stick_slip_SRCS := tests/test_stick_slip.c tests/support/reference_model.c \
+    $(sort $(MODEL_SRCS) $(FW_M3_MODEL_SRCS)) $(HARNESS)

@@ -27,7 +27,10 @@
 
 #define DT_S 1e-3
 #define STEPS 1000u /* 1 s of a release */
-#define PHI0 (-1.12f)
+/* Release angles: the paper's, and a small one near the equilibrium,
+ * where the aerodynamic torque is small beside an effect's. */
+static const float releases[] = {-1.12f, 0.01f};
+#define N_RELEASES (sizeof releases / sizeof releases[0])
 /* One count of the 16384-count encoder, rad. */
 #define COUNT_RAD (2.0 * 3.14159265358979323846 / 16384.0)
 
@@ -164,10 +167,11 @@ static void test_sign_rules(void)
     }
 }
 
-/* The float release from PHI0, RK4 or Euler, into phi[]. */
-static void float_release(const model_params *p, model_integrator integrator, float *phi)
+/* The float release from phi0, RK4 or Euler, into phi[]. */
+static void float_release(const model_params *p, model_integrator integrator, float phi0,
+                          float *phi)
 {
-    CHECK_EQ_INT(model_init(&model, p, DT_S, integrator, PHI0), MODEL_OK);
+    CHECK_EQ_INT(model_init(&model, p, DT_S, integrator, phi0), MODEL_OK);
     for (uint32_t k = 0u; k < STEPS; ++k) {
         model_step(&model, 0.0f);
         phi[k] = model.x.phi;
@@ -183,9 +187,9 @@ static double largest_difference(const float *a, const float *b)
     return worst;
 }
 
-/* A torque or a shape moves the release by more than four counts with
- * either integrator, and turns the effect path on; a measurement effect
- * leaves the motion alone. */
+/* A torque or a shape moves one of the releases by more than four counts
+ * with either integrator, and turns the effect path on; a measurement
+ * effect leaves the motion alone. */
 static void test_kinds_act_on_the_model(void)
 {
     const model_integrator integrators[] = {MODEL_INTEGRATOR_RK4, MODEL_INTEGRATOR_EULER};
@@ -194,10 +198,14 @@ static void test_kinds_act_on_the_model(void)
         with_row(i, row_of(i)->kind == MODEL_EFFECT_SHAPE ? SHAPE_VALUE : ROW_VALUE, &with);
         without_row(i, &without);
         for (size_t j = 0u; j < 2u; ++j) {
-            float_release(&with, integrators[j], phi_with);
-            const bool torque_path = model.k.has_effect_torque;
-            float_release(&without, integrators[j], phi_without);
-            const double moved = largest_difference(phi_with, phi_without);
+            double moved = 0.0;
+            bool torque_path = true;
+            for (size_t r = 0u; r < N_RELEASES; ++r) {
+                float_release(&with, integrators[j], releases[r], phi_with);
+                torque_path = torque_path && model.k.has_effect_torque;
+                float_release(&without, integrators[j], releases[r], phi_without);
+                moved = fmax(moved, largest_difference(phi_with, phi_without));
+            }
             if (row_of(i)->kind == MODEL_EFFECT_MEASUREMENT) {
                 CHECK(moved == 0.0);
             } else if (!CHECK(moved > 4.0 * COUNT_RAD && torque_path)) {
@@ -208,7 +216,8 @@ static void test_kinds_act_on_the_model(void)
         model_params only;
         preset(&only);
         *model_effect_field(&only.effects, i) = (real_t)ROW_VALUE;
-        CHECK_EQ_INT(model_init(&alone, &only, DT_S, MODEL_INTEGRATOR_EULER, PHI0), MODEL_OK);
+        CHECK_EQ_INT(model_init(&alone, &only, DT_S, MODEL_INTEGRATOR_EULER, releases[0]),
+                     MODEL_OK);
         CHECK(alone.k.has_effect_torque == (row_of(i)->kind == MODEL_EFFECT_TORQUE));
     }
 }
@@ -244,7 +253,7 @@ static void test_fixed_point_conversion(void)
     for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
         model_params p;
         with_row(i, row_of(i)->kind == MODEL_EFFECT_SHAPE ? SHAPE_VALUE : ROW_VALUE, &p);
-        const int err = model_q_init(&fixed, &p, DT_S, MODEL_INTEGRATOR_RK4, PHI0);
+        const int err = model_q_init(&fixed, &p, DT_S, MODEL_INTEGRATOR_RK4, releases[0]);
         if (row_of(i)->kind == MODEL_EFFECT_MEASUREMENT) {
             CHECK_EQ_INT(err, MODEL_Q_EUNSUPPORTED);
             continue;
@@ -252,15 +261,22 @@ static void test_fixed_point_conversion(void)
         if (!CHECK_EQ_INT(err, MODEL_OK)) {
             continue;
         }
-        float_release(&p, MODEL_INTEGRATOR_RK4, phi_with);
-        double worst = 0.0;
-        for (uint32_t k = 0u; k < STEPS; ++k) {
-            model_q_step(&fixed, 0);
-            const double phi = ldexp((double)fixed.x.phi_q28, -MODEL_Q_ANGLE_FRAC);
-            worst = fmax(worst, fabs(phi - (double)phi_with[k]));
-        }
-        if (!CHECK(worst < 2.0 * COUNT_RAD)) {
-            fprintf(stderr, "  row %s: fixed point %g rad from float\n", row_of(i)->key, worst);
+        const model_integrator integrators[] = {MODEL_INTEGRATOR_RK4, MODEL_INTEGRATOR_EULER};
+        for (size_t j = 0u; j < 2u; ++j) {
+            for (size_t r = 0u; r < N_RELEASES; ++r) {
+                CHECK_EQ_INT(model_q_init(&fixed, &p, DT_S, integrators[j], releases[r]), MODEL_OK);
+                float_release(&p, integrators[j], releases[r], phi_with);
+                double worst = 0.0;
+                for (uint32_t k = 0u; k < STEPS; ++k) {
+                    model_q_step(&fixed, 0);
+                    const double phi = ldexp((double)fixed.x.phi_q28, -MODEL_Q_ANGLE_FRAC);
+                    worst = fmax(worst, fabs(phi - (double)phi_with[k]));
+                }
+                if (!CHECK(worst < 2.0 * COUNT_RAD)) {
+                    fprintf(stderr, "  row %s, integrator %zu, release %g: fixed point %g rad "
+                            "from float\n", row_of(i)->key, j, (double)releases[r], worst);
+                }
+            }
         }
     }
 }

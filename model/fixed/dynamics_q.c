@@ -50,6 +50,7 @@ int model_q_start(model_q_state *s, const model_q_consts *k, model_integrator in
     s->x.phi_q28 = phi0_q28;
     s->x.phidot_q24 = 0;
     s->step = 0u;
+    model_q_stick_start(s);
     delay_line_reset_q(&s->history);
     model_q_evaluate(&s->k, s->x.phi_q28, 0, 0, &s->out);
     return MODEL_OK;
@@ -189,8 +190,10 @@ static uint32_t step_rk4(model_q_state *s, q31_t u_q24)
 
 void model_q_step(model_q_state *s, q31_t u_q24)
 {
+    const model_q_x before = s->x;
     const uint32_t flags =
         s->integrator == MODEL_INTEGRATOR_RK4 ? step_rk4(s, u_q24) : step_euler(s, u_q24);
+    model_q_stick_slip(s, &before, u_q24);
     delay_line_push_q(&s->history, q_scale_apply(s->x.phidot_q24, s->k.lref));
     s->step++;
     evaluate_at(&s->k, &s->x, &s->out);

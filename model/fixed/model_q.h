@@ -136,6 +136,7 @@ typedef struct {
     q_scale quad;          /* phidot Q7.24 -> c_2 phidot Q7.24 */
     q_scale imbalance;     /* sin Q1.30 -> torque Q7.24 */
     q31_t imbalance_phase_q28; /* reduced to [-pi, pi] */
+    q_scale breakaway;     /* stick-slip: 1 in Q1.30 -> torque Q7.24 */
 } model_q_effects;
 
 /* Everything derived from model_params and dt, converted once. */
@@ -171,6 +172,7 @@ typedef struct {
     model_q_consts k;
     model_integrator integrator;
     model_q_x x;
+    bool stuck;                /* stick-slip holds the wing (effects.def) */
     uint32_t step;             /* steps since model_q_init */
     model_q_eval out;          /* evaluation at x */
     model_q_delay_line history; /* p = l_ref phidot in Q0.31, one per step */
@@ -225,5 +227,17 @@ void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, 
 
 /* The torque of the added effects at (phi, phidot), N m in Q7.24. */
 q31_t model_q_effect_torque(const model_q_effects *fx, q31_t phi_q28, q31_t phidot_q24);
+
+/* Stick-slip, as model_step: at the start of a release from rest the wing
+ * is stuck when it can stick at all. Integer only. */
+void model_q_stick_start(model_q_state *s);
+
+/*
+ * Stick-slip after model_q_step's integration from *before (s->out still
+ * the evaluation there) with u_q24 held: a wing stuck and held gets phi and
+ * phidot back; a rate that passed through zero sticks where the wing is
+ * held. Integer only.
+ */
+void model_q_stick_slip(model_q_state *s, const model_q_x *before, q31_t u_q24);
 
 #endif

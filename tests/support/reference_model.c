@@ -64,8 +64,43 @@ void reference_static(double phi, double *xs_r, double *xs_l)
     *xs_l = breakdown(incidence(phi), lambda0 - sweep_change(phi));
 }
 
+/* Eq. (47) at (f, rate = l_ref phidot, x1). */
+static double rolling_moment(const reference_preset *p, double f, double rate, double x1)
+{
+    double xs_r, xs_l;
+    reference_static(f, &xs_r, &xs_l);
+    const double tan_alpha = tan(incidence(f));
+    const double kq = 0.91 / tan_alpha, a = 1.65 / tan_alpha;
+    const double xr = xs_r + xs_r * kq * rate + a * x1;
+    const double xl = xs_l - xs_l * kq * rate - a * x1;
+    double cl = p->e[0] + p->e[1] * f;
+    for (int i = 1; i <= p->order; ++i) {
+        cl += p->e[i + 1] * (pow(xl, i) - pow(xr, i));
+    }
+    return cl;
+}
+
+double reference_rest_torque(const reference_preset *p, double phi)
+{
+    const double Q = 0.5 * rho * u_inf * u_inf * s_w * b_w / I_w;
+    return I_w * Q * rolling_moment(p, phi, 0.0, 0.0);
+}
+
 int reference_euler(const reference_preset *p, double phi0, double dt, size_t n, double *phi,
                     double *phidot)
+{
+    return reference_euler_friction(p, phi0, dt, n, 0.0, 0.0, phi, phidot, NULL, 0u, NULL);
+}
+
+static int sign_of(double v)
+{
+    return (v > 0.0) - (v < 0.0);
+}
+
+int reference_euler_friction(const reference_preset *p, double phi0, double dt, size_t n,
+                             double coulomb_Nm, double breakaway_Nm, double *phi, double *phidot,
+                             reference_reversal *reversals, size_t max_reversals,
+                             size_t *n_reversals)
 {
     const long delay = lround(p->T / dt);
     if (fabs(p->T / dt - (double)delay) > 1e-9 * (double)delay || delay < 1) {
@@ -84,26 +119,45 @@ int reference_euler(const reference_preset *p, double phi0, double dt, size_t n,
     double x1 = 0.0, x2 = 0.0;
     phi[0] = phi0;
     phidot[0] = 0.0;
+    size_t found = 0;
+    int stuck = breakaway_Nm > 0.0; /* at rest since before the release */
     for (size_t k = 0; k < n; ++k) {
         const double f = phi[k], w = phidot[k];
         rate[k] = l_ref * w;
         const double delayed = (long)k >= delay ? rate[k - (size_t)delay] : 0.0;
-        double xs_r, xs_l;
-        reference_static(f, &xs_r, &xs_l);
-        const double tan_alpha = tan(incidence(f));
-        const double kq = 0.91 / tan_alpha, a = 1.65 / tan_alpha;
-        const double xr = xs_r + xs_r * kq * rate[k] + a * x1;
-        const double xl = xs_l - xs_l * kq * rate[k] - a * x1;
-        double cl = p->e[0] + p->e[1] * f;
-        for (int i = 1; i <= p->order; ++i) {
-            cl += p->e[i + 1] * (pow(xl, i) - pow(xr, i));
+        const double cl = rolling_moment(p, f, rate[k], x1);
+        if (stuck && fabs(I_w * Q * cl) > breakaway_Nm) {
+            stuck = 0;
         }
         const double dx1 = c * x2;
         const double dx2 = -c * x1 + rate[k] + delayed;
         x1 += dt * dx1;
         x2 += dt * dx2;
+        if (stuck) {
+            phi[k + 1] = f;
+            phidot[k + 1] = 0.0;
+            continue;
+        }
         phi[k + 1] = f + dt * w;
-        phidot[k + 1] = w + dt * (Q * cl - b * w);
+        phidot[k + 1] = w + dt * (Q * cl - b * w - coulomb_Nm * sign_of(w) / I_w);
+        if (w != 0.0 && sign_of(phidot[k + 1]) != sign_of(w)) {
+            /* the rate passed through zero: the torque on the wing at rest there */
+            const double torque = I_w * Q * rolling_moment(p, phi[k + 1], 0.0, x1);
+            stuck = breakaway_Nm > 0.0 && fabs(torque) <= breakaway_Nm;
+            if (stuck) {
+                phidot[k + 1] = 0.0;
+            }
+            if (found < max_reversals) {
+                reversals[found].t_s = (double)(k + 1) * dt;
+                reversals[found].phi_rad = phi[k + 1];
+                reversals[found].torque_Nm = torque;
+                reversals[found].stuck = stuck;
+            }
+            ++found;
+        }
+    }
+    if (n_reversals != NULL) {
+        *n_reversals = found;
     }
     free(rate);
     return 0;

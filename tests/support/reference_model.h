@@ -27,4 +27,30 @@ void reference_static(double phi, double *xs_r, double *xs_l);
 int reference_euler(const reference_preset *p, double phi0, double dt, size_t n, double *phi,
                     double *phidot);
 
+/* The aerodynamic torque on the wing at rest at phi after a release from
+ * rest (x1 = 0), N m. */
+double reference_rest_torque(const reference_preset *p, double phi);
+
+/* A rate reversal of reference_euler_friction: when and where, the
+ * torque on the wing at rest there, and whether it stuck. */
+typedef struct {
+    double t_s;
+    double phi_rad;
+    double torque_Nm;
+    int stuck;
+} reference_reversal;
+
+/*
+ * reference_euler with bearing friction: -coulomb_Nm sign(phidot) while
+ * moving; stick-slip with breakaway_Nm > 0 (docs/model.md): a rate that
+ * passes through zero stops there when the torque on the wing at rest is
+ * within the breakaway, and the wing stays (x1, x2 move on) until it is
+ * exceeded. The first max_reversals reversals into reversals[] (may be
+ * NULL), their count into *n_reversals (may be NULL).
+ */
+int reference_euler_friction(const reference_preset *p, double phi0, double dt, size_t n,
+                             double coulomb_Nm, double breakaway_Nm, double *phi, double *phidot,
+                             reference_reversal *reversals, size_t max_reversals,
+                             size_t *n_reversals);
+
 #endif
