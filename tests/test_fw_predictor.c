@@ -204,6 +204,60 @@ static void test_shadow_innovation_bounded(void)
     }
 }
 
+/*
+ * Stick-slip (effect.breakaway_Nm) on the board: the plant released from
+ * -0.3 rad with T_c 0.1 and T_B 0.4 N m sticks at 0.786 s (as in
+ * tests/test_stick_slip.c), and the shadow, given the same effects by
+ * `param` and `commit`, sticks with it within two counts and stays; with
+ * the paper's model the shadow is still moving there.
+ */
+static size_t run_stick_slip(bool shadow_knows)
+{
+    hal_fake_reset();
+    app_init(&a);
+    CHECK_EQ_INT(fw_plant_init(&plant, "poly5_ic1", HZ, 8u, -0.3f, HOLD_TICKS), 0);
+    plant.p.effects.coulomb_Nm = 0.1f;
+    plant.p.effects.breakaway_Nm = 0.4f;
+    CHECK_EQ_INT(model_init(&plant.s, &plant.p, 1.0 / (HZ * 8.0), MODEL_INTEGRATOR_RK4, -0.3f),
+                 MODEL_OK);
+    hal_fake_encoder_set_position(fw_plant_counts(&plant));
+    if (shadow_knows) {
+        fw_send(&a, "param effect.coulomb_Nm 0.1\n");
+        fw_send(&a, "param effect.breakaway_Nm 0.4\n");
+        fw_send(&a, "commit\n");
+        char reply[128];
+        fw_last_reply(reply, sizeof reply);
+        CHECK(strncmp(reply, "ok", 2) == 0);
+    }
+    hal_fake_uart_tx_clear();
+    for (uint32_t k = 0u; k < HOLD_TICKS + 1500u; ++k) {
+        fw_plant_loop_tick(&plant, &a);
+    }
+    return fw_decode_tx(frames, sizeof frames / sizeof frames[0], NULL, NULL);
+}
+
+static void test_shadow_sticks_with_the_plant(void)
+{
+    size_t n = run_stick_slip(true);
+    CHECK(plant.s.stuck);
+    CHECK(a.shadow.active && a.shadow.model.stuck);
+    /* from 0.9 s after the release on: the plant stuck (0.786 s) */
+    const size_t from = n - 600u + 200u;
+    bool held = true;
+    for (size_t i = from; i < n; ++i) {
+        held = held && frames[i].phi_pred == frames[n - 1u].phi_pred &&
+               fabs((double)frames[i].innovation) <= 2.0 * COUNT_RAD;
+    }
+    CHECK(held);
+    CHECK_NEAR(frames[n - 1u].phi_pred, plant.s.x.phi, 2.0 * COUNT_RAD);
+    n = run_stick_slip(false);
+    double spread = 0.0;
+    for (size_t i = from; i < n; ++i) {
+        spread = fmax(spread, fabs((double)frames[i].phi_pred - (double)frames[n - 1u].phi_pred));
+    }
+    CHECK(spread > 10.0 * COUNT_RAD);
+}
+
 /* Each matured error is the measured angle of its tick minus the
  * prediction made H ticks earlier, bit for bit. */
 static void test_lookahead_error_is_measured_minus_predicted(void)
@@ -296,6 +350,7 @@ int main(void)
     RUN_TEST(test_no_release_from_jitter_or_creep);
     RUN_TEST(test_commanded_release_starts_at_measured_angle);
     RUN_TEST(test_shadow_innovation_bounded);
+    RUN_TEST(test_shadow_sticks_with_the_plant);
     RUN_TEST(test_lookahead_error_is_measured_minus_predicted);
     RUN_TEST(test_lookahead_accuracy_on_model_log);
     RUN_TEST(test_lookahead_matches_model_steps);

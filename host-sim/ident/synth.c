@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "commands.h"
-#include "ident/candidates.h"
+#include "effect_table.h"
 #include "ident/cli.h"
 #include "ident/sim.h"
 #include "numtext.h"
@@ -33,6 +33,8 @@ static void usage(FILE *f)
             "         [--cpr COUNTS]\n"
             "Writes P1.csv, P2.csv, ... (one rig log per release angle phi0, rad).\n"
             "Effects (SI units): coulomb_friction=T_c[,band=RADPS] (band 0.02 by default),\n"
+            "  stick_slip_friction=T_c,breakaway=T_B (T_B >= T_c: sticks at a rate reversal\n"
+            "  while the other torques stay within T_B),\n"
             "  quadratic_damping=c_2, gravity_imbalance=mgd[,phase=RAD], encoder_offset=RAD,\n"
             "  measurement_delay=S. --disturbance adds AMP sin(2 pi FREQ t) to the roll torque\n"
             "  (not logged, in no model: tunnel unsteadiness). --u-pulse logs and applies a\n"
@@ -53,6 +55,39 @@ static int split_pair(const char *text, size_t len, char *key, size_t key_cap, d
     return parse_number(v, len - (size_t)(v - text), value) == NUMPARSE_OK ? 0 : -1;
 }
 
+/* The --effect names (the trace candidates' names) and the rows of
+ * model/effects.def they set: VALUE into `row`, KEY=VALUE into `key_row`
+ * (key_default when the key is absent; NAN: the key is required). */
+typedef struct {
+    const char *name;
+    size_t row;
+    const char *key;
+    size_t key_row;
+    double key_default;
+} synth_effect;
+
+static const synth_effect synth_effects[] = {
+    {"coulomb_friction", MODEL_EFFECT_ROW_coulomb_Nm, "band", MODEL_EFFECT_ROW_stiction_band_radps,
+     0.02},
+    {"stick_slip_friction", MODEL_EFFECT_ROW_coulomb_Nm, "breakaway", MODEL_EFFECT_ROW_breakaway_Nm,
+     NAN},
+    {"quadratic_damping", MODEL_EFFECT_ROW_quad_damping_Nms2, NULL, 0u, 0.0},
+    {"gravity_imbalance", MODEL_EFFECT_ROW_imbalance_Nm, "phase",
+     MODEL_EFFECT_ROW_imbalance_phase_rad, 0.0},
+    {"encoder_offset", MODEL_EFFECT_ROW_encoder_offset_rad, NULL, 0u, 0.0},
+    {"measurement_delay", MODEL_EFFECT_ROW_measurement_delay_s, NULL, 0u, 0.0},
+};
+
+static const synth_effect *synth_effect_named(const char *name)
+{
+    for (size_t i = 0; i < sizeof synth_effects / sizeof synth_effects[0]; ++i) {
+        if (strcmp(name, synth_effects[i].name) == 0) {
+            return &synth_effects[i];
+        }
+    }
+    return NULL;
+}
+
 static int parse_effect(const char *spec, model_effects *fx)
 {
     char name[64];
@@ -69,35 +104,22 @@ static int parse_effect(const char *spec, model_effects *fx)
         fprintf(stderr, CMD ": --effect: bad KEY=VALUE in '%s'\n", spec);
         return -1;
     }
-    const candidate_kind kind = candidate_by_name(name);
-    const char *allowed = kind == CANDIDATE_COULOMB ? "band"
-                          : kind == CANDIDATE_IMBALANCE ? "phase" : NULL;
-    if (kind == CANDIDATE_NONE) {
+    const synth_effect *e = synth_effect_named(name);
+    if (e == NULL) {
         fprintf(stderr, CMD ": unknown effect '%s'\n", name);
         return -1;
     }
-    if (key[0] != '\0' && (allowed == NULL || strcmp(key, allowed) != 0)) {
+    if (key[0] != '\0' && (e->key == NULL || strcmp(key, e->key) != 0)) {
         fprintf(stderr, CMD ": effect %s takes no key '%s'\n", name, key);
         return -1;
     }
-    switch (kind) {
-    case CANDIDATE_COULOMB:
-        fx->coulomb_Nm = (real_t)value;
-        fx->stiction_band_radps = (real_t)(key[0] != '\0' ? extra : 0.02);
-        break;
-    case CANDIDATE_QUADRATIC:
-        fx->quad_damping_Nms2 = (real_t)value;
-        break;
-    case CANDIDATE_IMBALANCE:
-        fx->imbalance_Nm = (real_t)value;
-        fx->imbalance_phase_rad = (real_t)extra;
-        break;
-    case CANDIDATE_OFFSET:
-        fx->encoder_offset_rad = (real_t)value;
-        break;
-    default:
-        fx->measurement_delay_s = (real_t)value;
-        break;
+    if (e->key != NULL && key[0] == '\0' && isnan(e->key_default)) {
+        fprintf(stderr, CMD ": effect %s needs %s=VALUE\n", name, e->key);
+        return -1;
+    }
+    *model_effect_field(fx, e->row) = (real_t)value;
+    if (e->key != NULL) {
+        *model_effect_field(fx, e->key_row) = (real_t)(key[0] != '\0' ? extra : e->key_default);
     }
     return 0;
 }
