@@ -36,11 +36,9 @@ static void make_params(const fixed_ref_case *c, model_params *p)
             p->e[i] = (float)c->static_e[i];
         }
     }
-    p->effects.coulomb_Nm = (float)c->coulomb_Nm;
-    p->effects.stiction_band_radps = (float)c->stiction_band_radps;
-    p->effects.quad_damping_Nms2 = (float)c->quad_damping_Nms2;
-    p->effects.imbalance_Nm = (float)c->imbalance_Nm;
-    p->effects.imbalance_phase_rad = (float)c->imbalance_phase_rad;
+    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
+        *model_effect_field(&p->effects, i) = (float)c->effects[i];
+    }
 }
 
 /* Largest deviation of the fixed-point run from the float64 run. */
@@ -118,12 +116,25 @@ static void test_presets_positive_release(void)
 static void test_effects_within_two_counts(void)
 {
     const fixed_ref_case c = {.preset = "poly5_ic1",
-                              .coulomb_Nm = 0.002,
-                              .stiction_band_radps = 0.05,
-                              .quad_damping_Nms2 = 0.0004,
-                              .imbalance_Nm = 0.01,
-                              .imbalance_phase_rad = 7.0};
+                              .effects = {[MODEL_EFFECT_ROW_coulomb_Nm] = 0.002,
+                                          [MODEL_EFFECT_ROW_stiction_band_radps] = 0.05,
+                                          [MODEL_EFFECT_ROW_quad_damping_Nms2] = 0.0004,
+                                          [MODEL_EFFECT_ROW_imbalance_Nm] = 0.01,
+                                          [MODEL_EFFECT_ROW_imbalance_phase_rad] = 7.0}};
     check_release(&c, MODEL_INTEGRATOR_RK4, -1.12);
+}
+
+/* Stick-slip: from -0.3 rad the wing sticks at 0.786 s (tests/test_stick_slip.c)
+ * and stays; both integrators follow the float64 model through it. */
+static void test_stick_slip_within_two_counts(void)
+{
+    const fixed_ref_case c = {.preset = "poly5_ic1",
+                              .effects = {[MODEL_EFFECT_ROW_coulomb_Nm] = 0.1,
+                                          [MODEL_EFFECT_ROW_breakaway_Nm] = 0.4}};
+    check_release(&c, MODEL_INTEGRATOR_RK4, -0.3);
+    CHECK(fixed.stuck);
+    check_release(&c, MODEL_INTEGRATOR_EULER, -0.3);
+    CHECK(fixed.stuck);
 }
 
 static void test_static_form_within_two_counts(void)
@@ -334,6 +345,7 @@ int main(void)
     RUN_TEST(test_presets_euler_within_two_counts);
     RUN_TEST(test_presets_positive_release);
     RUN_TEST(test_effects_within_two_counts);
+    RUN_TEST(test_stick_slip_within_two_counts);
     RUN_TEST(test_static_form_within_two_counts);
     RUN_TEST(test_evaluate_reference_values);
     RUN_TEST(test_evaluate_against_float64);

@@ -31,11 +31,9 @@ static int make_params(const fixed_ref_case *c, model_params *p)
             p->e[i] = c->e[i];
         }
     }
-    p->effects.coulomb_Nm = c->coulomb_Nm;
-    p->effects.stiction_band_radps = c->stiction_band_radps;
-    p->effects.quad_damping_Nms2 = c->quad_damping_Nms2;
-    p->effects.imbalance_Nm = c->imbalance_Nm;
-    p->effects.imbalance_phase_rad = c->imbalance_phase_rad;
+    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
+        *model_effect_field(&p->effects, i) = c->effects[i];
+    }
     return err;
 }
 

@@ -9,12 +9,14 @@
 
 #include <stdint.h>
 
+#include "effect_table.h"
+
 /* A parameter set: a preset with optional changes. */
 typedef struct {
     const char *preset;
     int static_form;    /* 1: eq. (50) with e0 .. e3 below instead of the preset's */
     double static_e[4];
-    double coulomb_Nm, stiction_band_radps, quad_damping_Nms2, imbalance_Nm, imbalance_phase_rad;
+    double effects[MODEL_EFFECT_COUNT]; /* by row of model/effects.def */
     /* 1: the rig constants (model_rig's order) and e[] below instead of the
      * preset's, e.g. the float values the fixed-point model converts, so
      * that a comparison sees the arithmetic and not the parameters' rounding */

@@ -55,12 +55,18 @@ static void tick_at(int32_t counts)
     app_q_control_tick(&a);
 }
 
-static void fresh_app(const char *preset)
+/* The app with the set of c (a preset and its effects) active. */
+static const fixed_ref_case poly5_ic1 = {.preset = "poly5_ic1"};
+
+static void fresh_app(const fixed_ref_case *c)
 {
     hal_fake_reset();
     CHECK_EQ_INT(app_q_init(&a), 0);
     model_params p;
-    CHECK_EQ_INT(model_preset(preset, &p), MODEL_OK);
+    CHECK_EQ_INT(model_preset(c->preset, &p), MODEL_OK);
+    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
+        *model_effect_field(&p.effects, i) = (float)c->effects[i];
+    }
     CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &a.consts[0]), MODEL_OK);
 }
 
@@ -73,14 +79,13 @@ typedef struct {
 
 /* Rest, then the plant's release at tick REST_TICKS; the shadow compared
  * to the float64 model from its own start at every step it reaches. */
-static release_run run_release(const char *preset, double phi0_nominal)
+static release_run run_release(const fixed_ref_case *c, double phi0_nominal)
 {
     release_run r = {0.0, 0.0, 0, 0u, 0u};
-    fresh_app(preset);
+    fresh_app(c);
     const int32_t counts0 = counts_of(phi0_nominal);
     const double phi0 = from_q(q_scale_apply(counts0, a.cfg.rad_per_count), MODEL_Q_ANGLE_FRAC);
-    const fixed_ref_case c = {.preset = preset};
-    CHECK_EQ_INT(fixed_ref_trajectory_f64(&c, DT_S, (int)MODEL_INTEGRATOR_RK4, phi0, REF_STEPS,
+    CHECK_EQ_INT(fixed_ref_trajectory_f64(c, DT_S, (int)MODEL_INTEGRATOR_RK4, phi0, REF_STEPS,
                                           ref_phi, ref_xvb_r, ref_xvb_l),
                  MODEL_OK);
     for (uint32_t i = 0u; i < REST_TICKS + REF_STEPS; ++i) {
@@ -108,7 +113,7 @@ static release_run run_release(const char *preset, double phi0_nominal)
     }
     printf("%-10s phi0 %+.2f: shadow vs float64 max |dphi| %.3f counts, |dX_vb| %.3g, "
            "%u steps compared, release dated back %u steps, dating error %d\n",
-           preset, phi0_nominal, r.phi * COUNTS_PER_RAD, r.xvb, r.compared, a.release_lag,
+           c->preset, phi0_nominal, r.phi * COUNTS_PER_RAD, r.xvb, r.compared, a.release_lag,
            r.date_error);
     return r;
 }
@@ -119,18 +124,35 @@ static const struct {
 } releases[] = {
     {"linear_ic1", -1.12}, {"poly5_ic1", -1.12}, {"linear_ic2", -0.89}, {"poly5_ic2", -0.89}};
 
+static void check_prediction(release_run r)
+{
+    CHECK_EQ_INT(a.counters.releases, 1u);
+    CHECK(r.compared >= RELEASE_STEPS - 60u);
+    CHECK(r.phi <= PHI_TOL);
+    CHECK(r.xvb <= XVB_TOL);
+    CHECK(r.date_error >= -1 && r.date_error <= 1);
+    CHECK_EQ_INT(a.faults, 0u);
+    CHECK(!a.shadow_fault);
+}
+
 static void test_prediction_within_two_counts(void)
 {
     for (unsigned i = 0u; i < sizeof releases / sizeof releases[0]; ++i) {
-        const release_run r = run_release(releases[i].preset, releases[i].phi0);
-        CHECK_EQ_INT(a.counters.releases, 1u);
-        CHECK(r.compared >= RELEASE_STEPS - 60u);
-        CHECK(r.phi <= PHI_TOL);
-        CHECK(r.xvb <= XVB_TOL);
-        CHECK(r.date_error >= -1 && r.date_error <= 1);
-        CHECK_EQ_INT(a.faults, 0u);
-        CHECK(!a.shadow_fault);
+        const fixed_ref_case c = {.preset = releases[i].preset};
+        check_prediction(run_release(&c, releases[i].phi0));
     }
+}
+
+/* Stick-slip in the shadow: the plant (float64) sticks at 0.786 s after a
+ * release from -0.3 rad (tests/test_stick_slip.c); the shadow, given the
+ * same effects, follows it within two counts and sticks with it. */
+static void test_stick_slip_shadow_within_two_counts(void)
+{
+    const fixed_ref_case c = {.preset = "poly5_ic1",
+                              .effects = {[MODEL_EFFECT_ROW_coulomb_Nm] = 0.1,
+                                          [MODEL_EFFECT_ROW_breakaway_Nm] = 0.4}};
+    check_prediction(run_release(&c, -0.3));
+    CHECK(a.shadow.stuck && a.shadow.x.phidot_q24 == 0);
 }
 
 /* Why RK4: both fixed-point integrators at the tick's 1 ms against the
@@ -175,7 +197,7 @@ static float f32(q31_t v, int frac)
 
 static void test_telemetry_decodes(void)
 {
-    const release_run run = run_release("poly5_ic1", -1.12);
+    const release_run run = run_release(&poly5_ic1, -1.12);
     size_t len = 0u;
     const uint8_t *wire = hal_fake_uart_tx(&len);
     tlm_stream st;
@@ -297,7 +319,7 @@ static void last_reply(char *text, size_t cap)
 
 static void test_hold_runs_and_fault_latches_torque_zero(void)
 {
-    fresh_app("poly5_ic1");
+    fresh_app(&poly5_ic1);
     char text[TLM_REPLY_TEXT_MAX + 1u];
     for (uint32_t i = 0u; i < 10u; ++i) {
         tick_at(0);
@@ -343,7 +365,7 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
 
 static void test_encoder_fault_latches(void)
 {
-    fresh_app("poly5_ic1");
+    fresh_app(&poly5_ic1);
     tick_at(0);
     send_line("mode hold 0 30\n");
     send_line("start\n");
@@ -371,7 +393,7 @@ static bool same_consts(const model_q_consts *x, const model_q_consts *y)
 
 static void test_preset_commit_and_release_command(void)
 {
-    fresh_app("poly5_ic1");
+    fresh_app(&poly5_ic1);
     char text[TLM_REPLY_TEXT_MAX + 1u];
     tick_at(-2920);
     send_line("preset linear_ic2\n");
@@ -404,6 +426,7 @@ static void test_preset_commit_and_release_command(void)
 int main(void)
 {
     RUN_TEST(test_prediction_within_two_counts);
+    RUN_TEST(test_stick_slip_shadow_within_two_counts);
     RUN_TEST(test_integrator_choice);
     RUN_TEST(test_telemetry_decodes);
     RUN_TEST(test_hold_law_saturates);
