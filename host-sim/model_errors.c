@@ -24,7 +24,8 @@ static const model_error_info errors[] = {
     {MODEL_EFORM, "MODEL_EFORM", "unknown rolling-moment structure"},
     {MODEL_ERIG, "MODEL_ERIG", "a rig constant is outside its physical range"},
     {MODEL_EENVELOPE, "MODEL_EENVELOPE", "an envelope has MIN > MAX"},
-    {MODEL_EEFFECT, "MODEL_EEFFECT", "an added effect has a non-physical sign"},
+    {MODEL_EEFFECT, "MODEL_EEFFECT",
+     "an added effect has a non-physical sign, or a breakaway below the Coulomb torque"},
     {MODEL_EINTEGRATOR, "MODEL_EINTEGRATOR", "unknown integrator"},
     {MODEL_EPRESET, "MODEL_EPRESET", "unknown preset name"},
 };

@@ -18,9 +18,8 @@
  *                                  / u_inf)
  *   envelope_xvbr = MIN MAX        the X_vb ranges of the identification
  *   envelope_xvbl = MIN MAX        data; both or neither
- *   effect.coulomb_Nm effect.stiction_band_radps effect.quad_damping_Nms2
- *   effect.imbalance_Nm effect.imbalance_phase_rad effect.encoder_offset_rad
- *   effect.measurement_delay_s     the model_effects, optional, default 0
+ *   effect.NAME                    one per row of model/effects.def (e.g.
+ *                                  effect.coulomb_Nm), optional, default 0
  *
  * Errors, as "path:line: reason": a line without '=', an unknown or
  * duplicate key, a value that is not a number (no NaN or inf) or does not

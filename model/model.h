@@ -42,7 +42,8 @@ enum model_error {
     MODEL_EFORM = -7,           /* unknown C_l structure */
     MODEL_ERIG = -8,            /* a rig constant outside its physical range */
     MODEL_EENVELOPE = -9,       /* envelope min > max */
-    MODEL_EEFFECT = -10,        /* an added effect with a non-physical sign */
+    MODEL_EEFFECT = -10,        /* an added effect breaks its rule in effects.def
+                                   (a sign, or a floor: breakaway >= coulomb) */
     MODEL_EINTEGRATOR = -11,    /* unknown integrator */
     MODEL_EPRESET = -12,        /* unknown preset name */
 };

@@ -1,8 +1,8 @@
 /*
  * Names of the fields of model_params, for the `param KEY VALUE` command:
  * the parameter file's keys (host-sim/paramfile.c) where they are one
- * number: T_s, order, e0 .. e8, lambda0_rad ... l_ref_s, effect.coulomb_Nm
- * ... effect.measurement_delay_s; and where the file has a word or a pair,
+ * number: T_s, order, e0 .. e8, lambda0_rad ... l_ref_s, and effect.NAME for
+ * each row of effects.def; and where the file has a word or a pair,
  * structure (0 vortex, 1 static), envelope_xvbr_min, envelope_xvbr_max,
  * envelope_xvbl_min, envelope_xvbl_max (setting one marks the envelope as
  * identified; has_envelope 0 clears the mark).

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "crc32.h"
+#include "effect_table.h"
 #include "harness.h"
 #include "model.h"
 #include "param_block.h"
@@ -21,13 +22,11 @@ static void full_set(model_params *p)
     p->has_envelope = true;
     p->envelope_r = (model_range){REAL_C(-0.4), REAL_C(6.5)};
     p->envelope_l = (model_range){REAL_C(-0.3), REAL_C(6.25)};
-    p->effects.coulomb_Nm = REAL_C(0.002);
-    p->effects.stiction_band_radps = REAL_C(0.01);
-    p->effects.quad_damping_Nms2 = REAL_C(1e-4);
-    p->effects.imbalance_Nm = REAL_C(0.001);
-    p->effects.imbalance_phase_rad = REAL_C(0.3);
-    p->effects.encoder_offset_rad = REAL_C(0.001);
-    p->effects.measurement_delay_s = REAL_C(0.0005);
+    /* each row its own value; rising, so that a row bounded below by an
+     * earlier one (breakaway_Nm by coulomb_Nm) passes */
+    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
+        *model_effect_field(&p->effects, i) = REAL_C(0.001) * (real_t)(i + 1u);
+    }
 }
 
 /* A recognisable set that no decode may overwrite on failure. */
@@ -65,7 +64,7 @@ static void test_round_trip_every_preset(void)
     param_block_encode(&p, block);
     CHECK_EQ_INT(param_block_decode(block, sizeof block, DT_S, &q, NULL), PARAM_BLOCK_OK);
     CHECK(q.has_envelope && q.envelope_l.max == p.envelope_l.max);
-    CHECK(q.effects.measurement_delay_s == p.effects.measurement_delay_s);
+    CHECK(memcmp(&q.effects, &p.effects, sizeof q.effects) == 0);
     param_block_encode(&q, again);
     CHECK(memcmp(block, again, sizeof block) == 0);
 }
@@ -154,10 +153,20 @@ static void test_intact_but_wrong(void)
     uint8_t block[PARAM_BLOCK_SIZE + 16u];
     param_block_encode(&p, block);
 
-    put_le(block + 4u, 2u, 2u);
+    put_le(block + 4u, PARAM_BLOCK_VERSION + 1u, 2u);
     reseal(block, PARAM_BLOCK_PAYLOAD);
     sentinel(&q);
     CHECK_EQ_INT(param_block_decode(block, PARAM_BLOCK_SIZE, DT_S, &q, NULL), PARAM_BLOCK_EVERSION);
+    CHECK(is_sentinel(&q));
+
+    /* A block of layout 1, before breakaway_Nm was appended: its payload
+     * one float shorter. */
+    param_block_encode(&p, block);
+    put_le(block + 4u, 1u, 2u);
+    put_le(block + 6u, PARAM_BLOCK_PAYLOAD - 4u, 2u);
+    reseal(block, PARAM_BLOCK_PAYLOAD - 4u);
+    CHECK_EQ_INT(param_block_decode(block, PARAM_BLOCK_SIZE - 4u, DT_S, &q, NULL),
+                 PARAM_BLOCK_EVERSION);
     CHECK(is_sentinel(&q));
 
     param_block_encode(&p, block);
