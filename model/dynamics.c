@@ -183,9 +183,11 @@ static bool held(const model_state *s, real_t phi, real_t cl, real_t u_Nm)
 
 /*
  * A step of either integrator with stick-slip. Stuck and held: the step
- * runs for x1 and x2, and phi and phidot are put back. Moving, with a rate
- * that passes through zero within the step and the wing held at its new
- * angle: it sticks there.
+ * runs for x1 and x2, and phi and phidot are put back (RK4's inner stages
+ * see the rate the unbalanced torque gives within one step: an error in x2
+ * of order l_ref a dt^2, 4e-8 per 1 ms step at 0.4 N m). Moving, with a
+ * rate that passes through zero within the step and the wing held at its
+ * new angle: it sticks there.
  */
 __attribute__((noinline)) static void step_stick_slip(model_state *s, real_t u_Nm)
 {
@@ -203,9 +205,8 @@ __attribute__((noinline)) static void step_stick_slip(model_state *s, real_t u_N
     }
     s->stuck = false;
     const real_t rate = s->x.phidot;
-    const bool through_zero = before.phidot > REAL_C(0.0)   ? rate <= REAL_C(0.0)
-                              : before.phidot < REAL_C(0.0) ? rate >= REAL_C(0.0)
-                                                            : false;
+    const bool through_zero = (before.phidot > REAL_C(0.0) && rate <= REAL_C(0.0)) ||
+                              (before.phidot < REAL_C(0.0) && rate >= REAL_C(0.0));
     if (through_zero) {
         model_eval at_rest;
         model_evaluate_prepared(s->params, &s->k.aero, s->x.phi, REAL_C(0.0), s->x.x1, &at_rest);

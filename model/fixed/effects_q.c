@@ -62,9 +62,8 @@ void model_q_stick_slip(model_q_state *s, const model_q_x *before, q31_t u_q24)
     }
     s->stuck = false;
     const q31_t rate = s->x.phidot_q24;
-    const bool through_zero = before->phidot_q24 > 0   ? rate <= 0
-                              : before->phidot_q24 < 0 ? rate >= 0
-                                                       : false;
+    const bool through_zero =
+        (before->phidot_q24 > 0 && rate <= 0) || (before->phidot_q24 < 0 && rate >= 0);
     if (!through_zero) {
         return;
     }
