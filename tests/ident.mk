@@ -11,4 +11,3 @@ test_ident_SRCS := tests/test_ident.c $(addprefix host-sim/ident/,linalg.c smoot
     outerr.c candidates.c residual.c) $(MODEL_SRCS) tests/harness.c
 
 TEST_SCRIPTS += tests/ident.sh
-TEST_SCRIPTS += tests/synth_stick_slip.sh

@@ -123,5 +123,46 @@ fi
 check "trace: --holdout is required" sh -c "! '$ROLLSIM' trace --log '$work/base1.csv' --out '$work/x' 2>/dev/null"
 check "synth: unknown effect rejected" sh -c "! '$ROLLSIM' synth --preset poly5_ic1 --phi0 0.5 --effect spin=1 --out-prefix '$work/y' 2>/dev/null"
 
+# synth --effect stick_slip_friction=T_C,breakaway=T_B: from -0.3 rad
+# (T_C 0.1, T_B 0.4 N m) the wing sticks at 0.7856 s at 0.028689 rad = 74.8
+# counts (tests/support/reference_model.c at 1 us, as tests/test_stick_slip.c)
+# and stays; with Coulomb friction alone it is still moving then.
+stick_synth() { # prefix, effect
+    "$ROLLSIM" synth --preset poly5_ic1 --phi0 -0.3 --duration 1.5 --effect "$2" \
+        --out-prefix "$work/$1" >/dev/null 2>"$work/$1.err"
+}
+counts_after() { # log, t: "MIN MAX" of the counts from t on
+    awk -F, -v lo="$2" '/^[0-9]/ && $1 + 0 >= lo { if (n++ == 0 || $2 < min) min = $2; if ($2 > max) max = $2 }
+        END { print min, max }' "$1"
+}
+if stick_synth stick stick_slip_friction=0.1,breakaway=0.4; then
+    set -- $(counts_after "$work/stick1.csv" 0.787)
+    check "stick-slip: stuck from 0.787 s on (counts $1 .. $2)" test "$1" = "$2"
+    check "stick-slip: stuck at 75 +- 1 counts (got $1)" test "$1" -ge 74 -a "$1" -le 76
+    set -- $(counts_after "$work/stick1.csv" 0.775)
+    check "stick-slip: still moving at 0.775 s" test "$1" != "$2"
+else
+    bad "synth stick_slip_friction failed: $(cat "$work/stick.err")"
+fi
+if stick_synth slip coulomb_friction=0.1,band=0; then
+    set -- $(counts_after "$work/slip1.csv" 0.787)
+    check "Coulomb friction alone: still moving after 0.787 s" test "$1" != "$2"
+else
+    bad "synth coulomb_friction failed"
+fi
+refused() { # description, effect, expected message part
+    if stick_synth refused "$2"; then
+        bad "$1: accepted"
+    else
+        rc=$?
+        check "$1: exit 2 (got $rc)" test "$rc" -eq 2
+        check "$1: says why" grep -q "$3" "$work/refused.err"
+    fi
+}
+refused "synth: breakaway missing" stick_slip_friction=0.1 "needs breakaway="
+refused "synth: breakaway below T_C" stick_slip_friction=0.1,breakaway=0.05 "model error -10"
+refused "synth: breakaway on coulomb_friction" coulomb_friction=0.1,breakaway=0.4 \
+    "takes no key 'breakaway'"
+
 echo "ident.sh: $pass/$total tests ok"
 [ "$pass" -eq "$total" ]

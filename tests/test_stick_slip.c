@@ -109,47 +109,46 @@ typedef struct {
     double t_s;
     double phi_rad;
     bool stayed;
+    bool moved;
 } stick_event;
+
+/* After step k (at t_s) with the wing at phi_rad, stuck or not. */
+static void watch(stick_event *e, double t_s, double phi_rad, bool stuck)
+{
+    e->moved = e->moved || !stuck;
+    if (e->moved && stuck && e->t_s < 0.0) {
+        e->t_s = t_s;
+        e->phi_rad = phi_rad;
+        e->stayed = true;
+    }
+    e->stayed = e->stayed && stuck && phi_rad == e->phi_rad;
+}
 
 static stick_event run_float(model_integrator integrator, double dt_s)
 {
-    stick_event e = {-1.0, 0.0, false};
+    stick_event e = {-1.0, 0.0, false, false};
     model_params p;
     stick_slip_params(COULOMB_NM, BREAKAWAY_NM, &p);
     CHECK_EQ_INT(model_init(&model, &p, dt_s, integrator, (float)PHI0), MODEL_OK);
     const uint32_t n = (uint32_t)(DURATION_S / dt_s + 0.5);
-    bool moved = false;
     for (uint32_t k = 1u; k <= n; ++k) {
         model_step(&model, 0.0f);
-        moved = moved || !model.stuck;
-        if (moved && model.stuck && e.t_s < 0.0) {
-            e.t_s = (double)k * dt_s;
-            e.phi_rad = (double)model.x.phi;
-            e.stayed = true;
-        }
-        e.stayed = e.stayed && model.stuck && (double)model.x.phi == e.phi_rad;
+        watch(&e, (double)k * dt_s, (double)model.x.phi, model.stuck && model.x.phidot == 0.0f);
     }
     return e;
 }
 
 static stick_event run_fixed(model_integrator integrator, double dt_s)
 {
-    stick_event e = {-1.0, 0.0, false};
+    stick_event e = {-1.0, 0.0, false, false};
     model_params p;
     stick_slip_params(COULOMB_NM, BREAKAWAY_NM, &p);
     CHECK_EQ_INT(model_q_init(&fixed, &p, dt_s, integrator, (float)PHI0), MODEL_OK);
     const uint32_t n = (uint32_t)(DURATION_S / dt_s + 0.5);
-    bool moved = false;
     for (uint32_t k = 1u; k <= n; ++k) {
         model_q_step(&fixed, 0);
-        const double phi = ldexp((double)fixed.x.phi_q28, -MODEL_Q_ANGLE_FRAC);
-        moved = moved || !fixed.stuck;
-        if (moved && fixed.stuck && e.t_s < 0.0) {
-            e.t_s = (double)k * dt_s;
-            e.phi_rad = phi;
-            e.stayed = true;
-        }
-        e.stayed = e.stayed && fixed.stuck && phi == e.phi_rad && fixed.x.phidot_q24 == 0;
+        watch(&e, (double)k * dt_s, ldexp((double)fixed.x.phi_q28, -MODEL_Q_ANGLE_FRAC),
+              fixed.stuck && fixed.x.phidot_q24 == 0);
     }
     return e;
 }
@@ -189,6 +188,7 @@ static void test_sticks_at_the_first_reversal_within_the_breakaway(void)
     check_event("fixed RK4 1 ms", run_fixed(MODEL_INTEGRATOR_RK4, 1e-3), &ref, 1e-3, COUNT_RAD);
     const stick_event euler = run_float(MODEL_INTEGRATOR_EULER, 5e-4);
     const reference_run float_euler = {{euler.t_s, euler.phi_rad, 0.0, 1}, 4u, euler.phi_rad};
+    CHECK(euler.stayed);
     check_event("fixed Euler 0.5 ms", run_fixed(MODEL_INTEGRATOR_EULER, 5e-4), &float_euler, 5e-4,
                 COUNT_RAD);
 }
