@@ -1,20 +1,22 @@
 /* State equations (43) and the two integrators. */
 #include <math.h>
 
-#include "effect_table.h"
 #include "model.h"
 #include "rmath.h"
 
-/* A row of kind TORQUE is non-zero (effects.def); a shape alone is none. */
+/* A row of kind TORQUE is non-zero (effects.def); a shape alone is none.
+ * Straight-line code: model_init runs it at every shadow release. */
+#define IS_TORQUE_TORQUE 1
+#define IS_TORQUE_SHAPE(row) 0
+#define IS_TORQUE_MEASUREMENT 0
+
 static bool has_effect_torque(const model_effects *fx)
 {
-    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
-        if (model_effect_rows[i].kind == MODEL_EFFECT_TORQUE &&
-            model_effect_value(fx, i) != REAL_C(0.0)) {
-            return true;
-        }
-    }
-    return false;
+    return false
+#define MODEL_EFFECT(field, unit, kind, sign, q) || (IS_TORQUE_##kind && fx->field != REAL_C(0.0))
+#include "effects.def"
+#undef MODEL_EFFECT
+        ;
 }
 
 int model_init(model_state *s, const model_params *p, double dt_s, model_integrator integrator,

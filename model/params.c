@@ -2,7 +2,6 @@
 #include <math.h>
 #include <string.h>
 
-#include "effect_table.h"
 #include "model.h"
 #include "rmath.h"
 
@@ -79,14 +78,15 @@ static bool all_finite(const real_t *v, size_t n)
     return true;
 }
 
+/* The effects' checks are generated from effects.def as straight-line
+ * code: model_init runs them at every release the board's shadow starts. */
 static bool effects_finite(const model_effects *f)
 {
-    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
-        if (!rm_isfinite(model_effect_value(f, i))) {
-            return false;
-        }
-    }
-    return true;
+    return true
+#define MODEL_EFFECT(field, unit, kind, sign, q) && rm_isfinite(f->field)
+#include "effects.def"
+#undef MODEL_EFFECT
+        ;
 }
 
 static bool params_finite(const model_params *p)
@@ -111,21 +111,26 @@ static bool rig_physical(const model_rig *r)
            r->f_c_kgm2ps >= REAL_C(0.0) && r->l_ref_s >= REAL_C(0.0);
 }
 
-/* Each row's sign rule (effects.def). */
+/* Each row's sign rule (the sign column of effects.def): RULE_<sign>
+ * names the check and the row it refers to; RULE_HOLDS expands it first,
+ * then applies it to the field. */
+#define RULE_ANY ANY, none
+#define RULE_NONNEG NONNEG, none
+#define RULE_ZERO_OR_AT_LEAST(row) AT_LEAST, row
+#define RULE_HOLDS(f, field, rule) RULE_APPLY(f, field, rule)
+#define RULE_APPLY(f, field, check, row) RULE_##check##_HOLDS(f, field, row)
+#define RULE_ANY_HOLDS(f, field, row) true
+#define RULE_NONNEG_HOLDS(f, field, row) ((f)->field >= REAL_C(0.0))
+#define RULE_AT_LEAST_HOLDS(f, field, row)                                                          \
+    ((f)->field >= REAL_C(0.0) && ((f)->field == REAL_C(0.0) || (f)->field >= (f)->row))
+
 static bool effects_physical(const model_effects *f)
 {
-    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
-        const model_effect_row *row = &model_effect_rows[i];
-        const real_t v = model_effect_value(f, i);
-        if (row->sign == MODEL_EFFECT_NONNEG && !(v >= REAL_C(0.0))) {
-            return false;
-        }
-        if (row->at_least != MODEL_EFFECT_NO_ROW && v != REAL_C(0.0) &&
-            !(v >= model_effect_value(f, (size_t)row->at_least))) {
-            return false;
-        }
-    }
-    return true;
+    return true
+#define MODEL_EFFECT(field, unit, kind, sign, q) && RULE_HOLDS(f, field, RULE_##sign)
+#include "effects.def"
+#undef MODEL_EFFECT
+        ;
 }
 
 int model_params_validate(const model_params *p, double dt_s)
