@@ -1,8 +1,9 @@
 /*
  * The rows of model/effects.def as data: what a tool needs to know about
  * an effect without knowing the effect (keys, units, sign rules, kinds),
- * for validation, the parameter file, the `param` command, residual-trace
- * candidates and the tests that walk every row.
+ * for synth, residual-trace candidates, load-time conversions and the
+ * tests that walk every row. (The model's per-step and per-release checks
+ * are generated from effects.def as code instead: params.c, dynamics.c.)
  *
  * Context: any (constant data).
  */
