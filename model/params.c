@@ -1,5 +1,6 @@
 /* Rig constants, the presets of MODEL.md, and parameter validation. */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "model.h"
@@ -111,23 +112,37 @@ static bool rig_physical(const model_rig *r)
            r->f_c_kgm2ps >= REAL_C(0.0) && r->l_ref_s >= REAL_C(0.0);
 }
 
-/* Each row's sign rule (the sign column of effects.def): RULE_<sign>
- * names the check and the row it refers to; RULE_HOLDS expands it first,
- * then applies it to the field. */
-#define RULE_ANY ANY, none
-#define RULE_NONNEG NONNEG, none
-#define RULE_ZERO_OR_AT_LEAST(row) AT_LEAST, row
-#define RULE_HOLDS(f, field, rule) RULE_APPLY(f, field, rule)
-#define RULE_APPLY(f, field, check, row) RULE_##check##_HOLDS(f, field, row)
-#define RULE_ANY_HOLDS(f, field, row) true
-#define RULE_NONNEG_HOLDS(f, field, row) ((f)->field >= REAL_C(0.0))
-#define RULE_AT_LEAST_HOLDS(f, field, row)                                                          \
-    ((f)->field >= REAL_C(0.0) && ((f)->field == REAL_C(0.0) || (f)->field >= (f)->row))
+/* The sign column of effects.def, taken apart: whether the row must be
+ * >= 0, and whether and which row (by offset) it must reach when
+ * non-zero. */
+#define RULE_NONNEG_ANY false
+#define RULE_NONNEG_NONNEG true
+#define RULE_NONNEG_ZERO_OR_AT_LEAST(row) true
+#define RULE_HAS_FLOOR_ANY false
+#define RULE_HAS_FLOOR_NONNEG false
+#define RULE_HAS_FLOOR_ZERO_OR_AT_LEAST(row) true
+#define RULE_FLOOR_ANY 0u
+#define RULE_FLOOR_NONNEG 0u
+#define RULE_FLOOR_ZERO_OR_AT_LEAST(row) offsetof(model_effects, row)
+
+static real_t effect_at(const model_effects *f, size_t offset)
+{
+    real_t v;
+    memcpy(&v, (const unsigned char *)f + offset, sizeof v);
+    return v;
+}
+
+static bool rule_holds(real_t v, bool nonneg, bool has_floor, real_t floor)
+{
+    return (!nonneg || v >= REAL_C(0.0)) && (!has_floor || v == REAL_C(0.0) || v >= floor);
+}
 
 static bool effects_physical(const model_effects *f)
 {
     return true
-#define MODEL_EFFECT(field, unit, kind, sign, q) && RULE_HOLDS(f, field, RULE_##sign)
+#define MODEL_EFFECT(field, unit, kind, sign, q)                                                  \
+    && rule_holds(f->field, RULE_NONNEG_##sign, RULE_HAS_FLOOR_##sign,                            \
+                  effect_at(f, RULE_FLOOR_##sign))
 #include "effects.def"
 #undef MODEL_EFFECT
         ;
