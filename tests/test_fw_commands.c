@@ -178,12 +178,17 @@ static void test_param_keys(void)
  * the staging set: the board can load whatever identify and trace write. */
 static void test_every_parameter_key_through_the_parser(void)
 {
-    static const char *const keys[] = {
-        "structure", "order", "T_s", "e0", "e8", "lambda0_rad", "sigma0_rad", "dalpha_rad",
-        "b_w_m", "s_w_m2", "u_inf_mps", "rho_kgpm3", "I_w_kgm2", "f_c_kgm2ps", "l_ref_s",
-        "envelope_xvbr_min", "envelope_xvbl_max", "effect.coulomb_Nm",
-        "effect.stiction_band_radps", "effect.quad_damping_Nms2", "effect.imbalance_Nm",
-        "effect.imbalance_phase_rad", "effect.encoder_offset_rad", "effect.measurement_delay_s"};
+    static const char *const other_keys[] = {"structure", "order", "T_s", "e0", "e8",
+                                             "envelope_xvbr_min", "envelope_xvbl_max"};
+    const size_t n_other = sizeof other_keys / sizeof other_keys[0];
+    const char *keys[sizeof other_keys / sizeof other_keys[0] + PARAM_SCALAR_KEY_COUNT];
+    for (size_t i = 0; i < n_other; ++i) {
+        keys[i] = other_keys[i];
+    }
+    /* the rig constants and every row of model/effects.def */
+    for (size_t i = 0; i < PARAM_SCALAR_KEY_COUNT; ++i) {
+        keys[n_other + i] = param_scalar_keys[i].name;
+    }
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
         char line[CMD_LINE_MAX];
         snprintf(line, sizeof line, "param %s 1", keys[i]);
