@@ -30,6 +30,7 @@
 #include "estimator.h"
 #include "fw_commands.h"
 #include "model.h"
+#include "param_store.h"
 #include "predictor.h"
 #include "release.h"
 #include "safety.h"
@@ -75,6 +76,8 @@ typedef enum {
     APP_REQ_PARAMS = 4,    /* switch to params[slot], restart estimate */
     APP_REQ_LOOKAHEAD = 5, /* horizon_steps, stride */
     APP_REQ_DECIMATE = 6,  /* decimation */
+    APP_REQ_RESYNC = 7,    /* main froze the tick (a flash erase): encoder and
+                              estimate restart from the next reading */
 } app_request_kind;
 
 typedef struct {
@@ -164,6 +167,9 @@ typedef struct app {
     uint32_t main_reply_drops;
     tick_watch main_tick_watch;
     int param_block_status;     /* app_load_param_block's result, 0 if none */
+    param_store store;          /* the flash sectors' states */
+    uint32_t boot_sector;       /* where app_init took the set, PARAM_STORE_NONE: the preset */
+    uint32_t boot_seq;          /* that record's sequence number */
 } app;
 
 /* Copy the tick-owned values main reports. Context: main loop. */

@@ -266,7 +266,7 @@ static const struct {
 } bare[] = {
     {"start", CMD_START},   {"stop", CMD_STOP},     {"release", CMD_RELEASE},
     {"reset", CMD_RESET},   {"commit", CMD_COMMIT}, {"status", CMD_STATUS},
-    {"counters", CMD_COUNTERS},
+    {"counters", CMD_COUNTERS}, {"save", CMD_SAVE},
 };
 
 int command_parse(const char *line, size_t len, const command_limits *lim, command *out)
@@ -368,6 +368,7 @@ const char *command_error_name(int code)
     static const char *const names[] = {
         "ok",       "unknown", "args",  "number", "range", "too-long",
         "bad-char", "busy",    "params", "key",   "fault", "empty",
+        "flash",
     };
     const int index = -code;
     if (index < 0 || (size_t)index >= sizeof names / sizeof names[0]) {

@@ -87,7 +87,7 @@ build/fw/fault-probe.elf: $(patsubst %.c,build/fw/replay-obj/%.o,$(FW_PROBE_SRCS
 	$(call fw_link,$@,$(filter %.o,$^))
 
 build/fw/%.bin: build/fw/%.elf
-	$(FW_OBJCOPY) -O binary $< $@
+	$(FW_OBJCOPY) -O binary --gap-fill 0xFF $< $@
 
 .PHONY: firmware size flash qemu-test
 firmware: build/fw/roll.elf build/fw/roll.bin build/fw/roll-replay.elf

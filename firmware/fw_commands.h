@@ -20,6 +20,8 @@
  *                   control step) and make it active; servo must be off
  *   lookahead H_s [STRIDE]   look-ahead horizon and integration stride
  *   decimate N      one telemetry frame every N ticks
+ *   save            write the active set to flash (param_store.h); servo
+ *                   must be off; the board freezes for up to half a second
  *   status | counters        query
  *
  * Replies: "ok NAME ..." or "err CODE NAME: detail" (CODE as below).
@@ -53,6 +55,7 @@ enum command_error {
     CMD_EKEY = -9,      /* unknown parameter key */
     CMD_EFAULT = -10,   /* a latched fault forbids it: reset first */
     CMD_EEMPTY = -11,   /* empty line */
+    CMD_EFLASH = -12,   /* the parameter store could not be written */
 };
 
 typedef enum {
@@ -68,6 +71,7 @@ typedef enum {
     CMD_DECIMATE,
     CMD_STATUS,
     CMD_COUNTERS,
+    CMD_SAVE,
 } command_kind;
 
 /* Bounds the parser checks arguments against. */

@@ -9,10 +9,17 @@
  * emulator, DMA and the debugger's view of SRAM must see every variable, and
  * CCM is invisible to DMA. No heap: there is no .heap section and the image
  * must link neither malloc nor _sbrk (firmware.mk checks the map file).
+ * Flash: the vectors, the two parameter sectors, the code (MEMORY below).
  */
 MEMORY
 {
-    FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 1024K
+    /* Sector 0 (16 KB) holds the vector table alone: the core fetches it
+     * from 0x08000000. Sectors 1 and 2 (16 KB each) are the parameter
+     * store (hal/stm32f4/flash.c erases them by number; nothing is linked
+     * there). The code starts at sector 3. RM0090 table 5. */
+    VECTORS (rx) : ORIGIN = 0x08000000, LENGTH = 16K
+    PARAMS (r)   : ORIGIN = 0x08004000, LENGTH = 32K
+    FLASH (rx)   : ORIGIN = 0x0800C000, LENGTH = 1024K - 48K
     SRAM  (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
     CCM   (rw)  : ORIGIN = 0x10000000, LENGTH = 64K
 }
@@ -23,10 +30,16 @@ ENTRY(Reset_Handler)
 
 SECTIONS
 {
-    .isr_vector ORIGIN(FLASH) :
+    .isr_vector ORIGIN(VECTORS) :
     {
         KEEP(*(.isr_vector))
-    } > FLASH
+    } > VECTORS
+
+    .params (NOLOAD) :
+    {
+        _sparams = .;
+        . = . + LENGTH(PARAMS);
+    } > PARAMS
 
     .text :
     {
@@ -83,5 +96,7 @@ SECTIONS
     }
 }
 
+ASSERT(_sparams == 0x08004000 && LENGTH(PARAMS) == 2 * 16K,
+       "hal/stm32f4/flash.c erases sectors 1 and 2 as the parameter store")
 ASSERT(_estack <= ORIGIN(SRAM) + LENGTH(SRAM), "stack does not fit SRAM")
 ASSERT(_ebss <= ORIGIN(SRAM) + LENGTH(SRAM), ".data + .bss + stack exceed SRAM")

@@ -20,6 +20,10 @@ test_fw_commands_SRCS := tests/test_fw_commands.c $(FW_HOST_TEST_SRCS)
 TESTS += test_fw_app
 test_fw_app_SRCS := tests/test_fw_app.c $(FW_HOST_TEST_SRCS)
 
+# The parameter store on the NOR fake: a save cut at every byte.
+TESTS += test_fw_param_store
+test_fw_param_store_SRCS := tests/test_fw_param_store.c $(FW_HOST_TEST_SRCS)
+
 TEST_SCRIPTS += tests/fw_decode.sh
 
 TESTS += test_fw_estimator

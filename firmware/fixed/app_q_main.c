@@ -280,6 +280,9 @@ static void execute(app_q *a, const command *c)
     case CMD_COUNTERS:
         reply_counters(a);
         return;
+    case CMD_SAVE:
+        reply(a, CMD_EUNKNOWN, "save: no parameter store on this image", 0);
+        return;
     case CMD_LOOKAHEAD:
     default:
         reply(a, CMD_EUNKNOWN, "no look-ahead on this image", 0);

@@ -15,6 +15,7 @@
 #include "clock_plan.h"
 #include "clock_tree.h"
 #include "regs_core.h"
+#include "regs_flash.h"
 #include "regs_rcc.h"
 
 #define HSI_HZ 16000000u

@@ -1,4 +1,4 @@
-/* Reset and clock control, flash interface (RM0090 sections 7.3 and 3.9). */
+/* Reset and clock control (RM0090 section 7.3). */
 #ifndef HAL_STM32F4_REGS_RCC_H
 #define HAL_STM32F4_REGS_RCC_H
 
@@ -44,18 +44,7 @@ _Static_assert(offsetof(rcc_regs, APB2ENR) == 0x44, "RCC APB2ENR");
 _Static_assert(offsetof(rcc_regs, CSR) == 0x74, "RCC CSR");
 _Static_assert(offsetof(rcc_regs, PLLI2SCFGR) == 0x84, "RCC PLLI2SCFGR");
 
-typedef struct {
-    volatile uint32_t ACR;
-    volatile uint32_t KEYR;
-    volatile uint32_t OPTKEYR;
-    volatile uint32_t SR;
-    volatile uint32_t CR;
-    volatile uint32_t OPTCR;
-} flash_regs;
-_Static_assert(offsetof(flash_regs, OPTCR) == 0x14, "FLASH OPTCR");
-
 #define RCC ((rcc_regs *)0x40023800u)
-#define FLASH_IF ((flash_regs *)0x40023C00u)
 
 #define RCC_CR_HSION (1u << 0)
 #define RCC_CR_HSIRDY (1u << 1)
@@ -90,10 +79,5 @@ _Static_assert(offsetof(flash_regs, OPTCR) == 0x14, "FLASH OPTCR");
 
 #define RCC_CSR_RMVF (1u << 24)
 #define RCC_CSR_IWDGRSTF (1u << 29)
-
-#define FLASH_ACR_LATENCY_MASK 0x7u
-#define FLASH_ACR_PRFTEN (1u << 8)
-#define FLASH_ACR_ICEN (1u << 9)
-#define FLASH_ACR_DCEN (1u << 10)
 
 #endif
