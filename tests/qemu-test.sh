@@ -156,6 +156,23 @@ flags=${last##*,}
     [ $((flags & 64)) -ne 0 ] && [ "$(echo "$last" | cut -d, -f6)" = 0 ]
 result $? "the flash image boots and streams $frames valid frames; the free-running TIM3 latches an encoder fault, servo off"
 
+# Parameters in flash under QEMU, which models no flash controller (its
+# registers read 0, the flash stays as loaded): the image boots on the
+# preset, the store's sectors reading 0, and `save` fails at once with an
+# error reply instead of hanging, the board answering on. Commands go in
+# on stdin, a pair every half second so that some arrive after the boot.
+(for k in 1 2 3 4 5 6 7 8; do sleep 0.5; printf 'save\nstatus\n'; done) |
+    timeout 5 "$QEMU" -M netduinoplus2 -nographic -monitor none -icount shift=0,align=off,sleep=off \
+        -serial stdio -kernel build/fw/roll.elf >"$work/save.bin" 2>"$work/save.console"
+"$HOST/rollsim" decode "$work/save.bin" --out "$work/save.csv" --replies >"$work/save.txt" 2>&1
+awk '/: err -12 flash: save: erase A: verify -19$/ { saves++; next }
+     /: ok save/ { bad++ }
+     / params=preset store=magic,magic$/ { if (saves) answered++ }
+     END { exit !(saves >= 1 && answered >= 1 && !bad) }' "$work/save.txt"
+status=$?
+[ $status -eq 0 ] || sed 's/^/    /' "$work/save.txt"
+result $status "under QEMU the image boots on the preset and save answers 'err -12 flash: save: erase A: verify -19' at once"
+
 # The fault paths of the vector table (tests/fw_fault_probe.c).
 for probe in "fault 3 HardFault" "irq 4 an unhandled interrupt" "return 5 main returning"; do
     set -- $probe

@@ -43,6 +43,11 @@ void flash_fake_on_erase(void (*hook)(void))
     fake.on_erase = hook;
 }
 
+void flash_fake_fill(uint8_t value)
+{
+    memset(fake.inverted, (uint8_t)~value, sizeof fake.inverted);
+}
+
 uint8_t flash_fake_peek(uint32_t sector, uint32_t offset)
 {
     return (uint8_t)~fake.inverted[sector][offset];

@@ -36,6 +36,10 @@ uint64_t flash_fake_ops(void);
  * does while the board is frozen, e.g. the wing rolling on. */
 void flash_fake_on_erase(void (*hook)(void));
 
+/* Every byte of both sectors set to value, as an emulator's flash reads
+ * where the image loads nothing. */
+void flash_fake_fill(uint8_t value);
+
 /* What a byte reads, and a byte set to anything (damage in storage). */
 uint8_t flash_fake_peek(uint32_t sector, uint32_t offset);
 void flash_fake_poke(uint32_t sector, uint32_t offset, uint8_t value);

@@ -22,6 +22,7 @@
 
 #include "app.h"
 #include "atomic_file.h"
+#include "host/flash_fake.h"
 #include "host/hal_fake.h"
 #include "numtext.h"
 #include "riglog.h"
@@ -151,6 +152,10 @@ int main(int argc, char **argv)
         return 1;
     }
     hal_fake_reset();
+    /* The emulated board's parameter sectors read 0 (QEMU fills what the
+     * image does not load with zeros): the twin's too, so that both boot
+     * alike and their status replies compare equal. */
+    flash_fake_fill(0x00u);
     app_init(&the_app);
     const double hz = (double)the_app.cfg.control_hz;
     if (fabs(log.sample_hz - hz) > 1e-6 * hz) {
