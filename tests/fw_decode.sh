@@ -66,10 +66,15 @@ result $? "--from-release: 3001 rows, t_s from 0, the original log's counts"
 [ $? -eq 2 ] && [ ! -e "$work/norelease.csv" ] && grep -q 'no release' "$work/nr.err"
 result $? "--from-release without a release (log not held first): exit 2, no output"
 
-# Garbage between frames: 300 bytes at offset 100000 (mid-frame).
-head -c 100000 "$work/tlm.bin" >"$work/garbage.bin"
+# Garbage between frames: 300 bytes mid-frame, at the first offset from
+# 100000 on between two non-zero bytes (wherever the replies' lengths put
+# the frame boundaries).
+at=$(od -An -v -tu1 -j 99999 -N 100 "$work/tlm.bin" |
+    awk '{ for (i = 1; i <= NF; ++i) b[n++] = $i }
+         END { for (i = 1; i < n; ++i) if (b[i - 1] && b[i]) { print 99999 + i; exit } }')
+head -c "$at" "$work/tlm.bin" >"$work/garbage.bin"
 head -c 300 /dev/urandom >>"$work/garbage.bin"
-tail -c +100001 "$work/tlm.bin" >>"$work/garbage.bin"
+tail -c +$((at + 1)) "$work/tlm.bin" >>"$work/garbage.bin"
 "$ROLLSIM" decode "$work/garbage.bin" --out "$work/garbage.csv" 2>"$work/garbage.err"
 status=$?
 n=$(rows "$work/garbage.csv")
