@@ -24,6 +24,9 @@
 #include "param_store.h"
 
 #define DT_S 0.001
+/* A record as param_store.h lays it out: magic, sequence, the block
+ * padded to a word, CRC. */
+#define RECORD_BYTES (8u + (PARAM_BLOCK_SIZE + 3u) / 4u * 4u + 4u)
 
 /* Three distinct valid sets. */
 static model_params set_of(const char *preset, float e0_scale)
@@ -96,8 +99,8 @@ static void cut_every_byte(const model_params *prior, size_t n_prior, const mode
     const uint64_t ops_before = flash_fake_ops();
     CHECK_EQ_INT(param_store_save(&s, next, DT_S), PARAM_STORE_OK);
     const uint64_t cost = flash_fake_ops() - ops_before;
-    /* An erase, then the record's bytes: more than the block alone. */
-    CHECK(cost > PARAM_BLOCK_SIZE + 1u);
+    /* An erase, then the record's bytes. */
+    CHECK_EQ_INT(cost, 1u + RECORD_BYTES);
 
     int wrong = 0;
     int new_before_end = 0;
@@ -152,7 +155,7 @@ static void test_torn_save_over_an_older_record(void)
 /* A record written as param_store.h lays it out, into sector k. */
 static void write_record(uint32_t k, uint32_t seq, const model_params *p)
 {
-    uint8_t r[8u + (PARAM_BLOCK_SIZE + 3u) / 4u * 4u + 4u];
+    uint8_t r[RECORD_BYTES];
     memset(r, 0xFF, sizeof r);
     const uint32_t head[2] = {PARAM_STORE_MAGIC, seq};
     for (size_t i = 0; i < 8u; ++i) {
@@ -266,11 +269,11 @@ static void test_fake_is_nor(void)
 {
     flash_fake_reset();
     CHECK_EQ_INT(flash_fake_peek(1u, 100u), 0xFF);
-    const uint8_t a[4] = {0x0F, 0xF0, 0x00, 0xFF};
-    CHECK_EQ_INT(hal_flash_program(1u, 100u, a, 4u), HAL_OK);
+    const uint8_t first[4] = {0x0F, 0xF0, 0x00, 0xFF};
+    CHECK_EQ_INT(hal_flash_program(1u, 100u, first, 4u), HAL_OK);
     /* A 1 over a 0 has no effect: the AND stays, and the check says so. */
-    const uint8_t b[4] = {0xFF, 0x3C, 0x55, 0x81};
-    CHECK_EQ_INT(hal_flash_program(1u, 100u, b, 4u), HAL_FLASH_EVERIFY);
+    const uint8_t second[4] = {0xFF, 0x3C, 0x55, 0x81};
+    CHECK_EQ_INT(hal_flash_program(1u, 100u, second, 4u), HAL_FLASH_EVERIFY);
     uint8_t got[4];
     CHECK_EQ_INT(hal_flash_read(1u, 100u, got, 4u), HAL_OK);
     CHECK_EQ_INT(got[0], 0x0F);
@@ -279,9 +282,9 @@ static void test_fake_is_nor(void)
     CHECK_EQ_INT(got[3], 0x81);
     CHECK_EQ_INT(hal_flash_erase(1u), HAL_OK);
     CHECK_EQ_INT(flash_fake_peek(1u, 101u), 0xFF);
-    CHECK_EQ_INT(hal_flash_program(1u, 102u, a, 4u), HAL_EINVAL);
-    CHECK_EQ_INT(hal_flash_program(1u, 100u, a, 3u), HAL_EINVAL);
-    CHECK_EQ_INT(hal_flash_program(1u, HAL_FLASH_SECTOR_BYTES - 4u, a, 8u), HAL_EINVAL);
+    CHECK_EQ_INT(hal_flash_program(1u, 102u, first, 4u), HAL_EINVAL);
+    CHECK_EQ_INT(hal_flash_program(1u, 100u, first, 3u), HAL_EINVAL);
+    CHECK_EQ_INT(hal_flash_program(1u, HAL_FLASH_SECTOR_BYTES - 4u, first, 8u), HAL_EINVAL);
     CHECK_EQ_INT(hal_flash_erase(HAL_FLASH_SECTORS), HAL_EINVAL);
 
     /* A cut after 5 bytes: exactly 5 written, then nothing reaches it. */
