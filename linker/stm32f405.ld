@@ -35,11 +35,9 @@ SECTIONS
         KEEP(*(.isr_vector))
     } > VECTORS
 
-    .params (NOLOAD) :
-    {
-        _sparams = .;
-        . = . + LENGTH(PARAMS);
-    } > PARAMS
+    /* PARAMS gets no output section: a loader (QEMU's, a debugger's)
+     * would zero-fill one, and programming the image must leave the saved
+     * set alone. */
 
     .text :
     {
@@ -96,7 +94,7 @@ SECTIONS
     }
 }
 
-ASSERT(_sparams == 0x08004000 && LENGTH(PARAMS) == 2 * 16K,
+ASSERT(ORIGIN(PARAMS) == 0x08004000 && LENGTH(PARAMS) == 2 * 16K,
        "hal/stm32f4/flash.c erases sectors 1 and 2 as the parameter store")
 ASSERT(_estack <= ORIGIN(SRAM) + LENGTH(SRAM), "stack does not fit SRAM")
 ASSERT(_ebss <= ORIGIN(SRAM) + LENGTH(SRAM), ".data + .bss + stack exceed SRAM")

@@ -407,8 +407,9 @@ static void test_save_failure_reply(void)
 }
 
 /* The erase freezes the board while the wing rolls on (0.77 rad in the
- * half second, eight times what a tick may believe): the tick must come back in step, neither
- * rejecting the new angle as a jump run nor latching the encoder fault. */
+ * half second, eight times what a tick may believe): the tick must come
+ * back in step, neither rejecting the new angle as a jump run nor
+ * latching the encoder fault. */
 static void wing_rolls_on(void)
 {
     hal_fake_encoder_set_position(2000);

@@ -44,7 +44,7 @@
 
 static volatile uint32_t *word_at(uint32_t sector, uint32_t offset)
 {
-    return (volatile uint32_t *)(STORE_BASE + sector * HAL_FLASH_SECTOR_BYTES + offset);
+    return (volatile uint32_t *)(uintptr_t)(STORE_BASE + sector * HAL_FLASH_SECTOR_BYTES + offset);
 }
 
 static bool in_store(uint32_t sector, uint32_t offset, size_t len)
@@ -202,6 +202,7 @@ int hal_flash_read(uint32_t sector, uint32_t offset, uint8_t *out, size_t len)
     if (!in_store(sector, offset, len)) {
         return HAL_EINVAL;
     }
-    memcpy(out, (const void *)(STORE_BASE + sector * HAL_FLASH_SECTOR_BYTES + offset), len);
+    memcpy(out, (const void *)(uintptr_t)(STORE_BASE + sector * HAL_FLASH_SECTOR_BYTES + offset),
+           len);
     return HAL_OK;
 }
