@@ -1,6 +1,8 @@
 #include "fw_plant.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <string.h>
 
 #include "host/hal_fake.h"
 
@@ -96,6 +98,37 @@ void fw_last_reply(char *text, size_t cap)
         text[i] = last.text[i];
     }
     text[n] = '\0';
+}
+
+typedef enum { MATCH_ALL, MATCH_START, MATCH_ANYWHERE } match_kind;
+
+static bool reply_matches(const char *want, match_kind kind)
+{
+    char reply[TLM_REPLY_TEXT_MAX + 1];
+    fw_last_reply(reply, sizeof reply);
+    const bool ok = kind == MATCH_ALL     ? strcmp(reply, want) == 0
+                    : kind == MATCH_START ? strncmp(reply, want, strlen(want)) == 0
+                                          : strstr(reply, want) != NULL;
+    if (!ok) {
+        static const char *const how[] = {"", "...", " somewhere"};
+        fprintf(stderr, "  reply '%s', expected '%s'%s\n", reply, want, how[kind]);
+    }
+    return ok;
+}
+
+bool fw_reply_is(const char *want)
+{
+    return reply_matches(want, MATCH_ALL);
+}
+
+bool fw_reply_starts(const char *prefix)
+{
+    return reply_matches(prefix, MATCH_START);
+}
+
+bool fw_reply_has(const char *fragment)
+{
+    return reply_matches(fragment, MATCH_ANYWHERE);
 }
 
 void fw_ticks(app *a, int n)

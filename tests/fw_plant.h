@@ -7,6 +7,7 @@
 #ifndef TESTS_FW_PLANT_H
 #define TESTS_FW_PLANT_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "app.h"
@@ -50,6 +51,12 @@ size_t fw_decode_tx(tlm_record *out, size_t cap, size_t *replies, size_t *bad_fr
 
 /* The text of the last reply sent (terminated), "" if none. */
 void fw_last_reply(char *text, size_t cap);
+
+/* The last reply is `want`, starts with it, or contains it; when not, the
+ * reply and what was expected go to stderr. */
+bool fw_reply_is(const char *want);
+bool fw_reply_starts(const char *prefix);
+bool fw_reply_has(const char *fragment);
 
 /* n control periods, each followed by a main-loop pass. */
 void fw_ticks(app *a, int n);

@@ -38,28 +38,6 @@ static void send(const char *line)
     fw_send(&a, line);
 }
 
-static bool reply_starts(const char *prefix)
-{
-    char reply[TLM_REPLY_TEXT_MAX + 1];
-    fw_last_reply(reply, sizeof reply);
-    const bool ok = strncmp(reply, prefix, strlen(prefix)) == 0;
-    if (!ok) {
-        fprintf(stderr, "  reply '%s', expected '%s...'\n", reply, prefix);
-    }
-    return ok;
-}
-
-static bool reply_has(const char *fragment)
-{
-    char reply[TLM_REPLY_TEXT_MAX + 1];
-    fw_last_reply(reply, sizeof reply);
-    const bool ok = strstr(reply, fragment) != NULL;
-    if (!ok) {
-        fprintf(stderr, "  reply '%s' lacks '%s'\n", reply, fragment);
-    }
-    return ok;
-}
-
 static int32_t duty_for(float torque_Nm)
 {
     return servo_duty(&a.servo, torque_Nm);
@@ -104,10 +82,10 @@ static void test_stuck_encoder_after_release(void)
     CHECK((last_frame().flags & TLM_FLAG_FAULT) != 0u);
     CHECK(app_healthy(&a)); /* latched and safe: the watchdog keeps the latch */
     send("status\n");
-    CHECK(reply_has("faults=0x00000020"));
+    CHECK(fw_reply_has("faults=0x00000020"));
     send("mode step 1 1\n");
     send("start\n");
-    CHECK(reply_starts("err -10 fault"));
+    CHECK(fw_reply_starts("err -10 fault"));
     CHECK(!hal_fake_servo_enabled());
     send("reset\n");
     CHECK_EQ_INT(a.faults, 0);
@@ -201,7 +179,7 @@ static void test_envelope_cuts_torque(void)
     send("param envelope_xvbl_min -1\n");
     send("param envelope_xvbl_max 3\n");
     send("commit\n");
-    CHECK(reply_starts("ok commit"));
+    CHECK(fw_reply_starts("ok commit"));
     ticks(5);
     CHECK(a.params[a.active_slot].has_envelope);
     /* servo off: reported, not latched */
@@ -347,10 +325,10 @@ static void test_stored_parameter_block(void)
         CHECK((a.faults & APP_FAULT_PARAMS) != 0u);
         CHECK(a.params[a.active_slot].T_s == 0.11); /* the default set stays */
         send("status\n");
-        CHECK(reply_has(damage[i].name));
+        CHECK(fw_reply_has(damage[i].name));
         send("mode step 1 1\n");
         send("start\n");
-        CHECK(reply_starts("err -10 fault"));
+        CHECK(fw_reply_starts("err -10 fault"));
         CHECK(!hal_fake_servo_enabled());
     }
     uint8_t erased[PARAM_BLOCK_SIZE];
@@ -360,7 +338,7 @@ static void test_stored_parameter_block(void)
     send("reset\n");
     CHECK_EQ_INT(a.faults, 0);
     send("start\n");
-    CHECK(reply_starts("ok start"));
+    CHECK(fw_reply_starts("ok start"));
 }
 
 /* Two overrunning ticks are counted and show in the counters reply. */
@@ -372,7 +350,7 @@ static void test_overrun_reported(void)
     ticks(2);
     hal_fake_cycles_per_call(1u);
     send("counters\n");
-    CHECK(reply_has(" overruns=2"));
+    CHECK(fw_reply_has(" overruns=2"));
 }
 
 /* n passes of the board's main loop (firmware/main.c), each after a tick

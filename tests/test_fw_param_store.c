@@ -311,28 +311,6 @@ static void test_fake_is_nor(void)
 
 static app a;
 
-static bool reply_is(const char *want)
-{
-    char reply[TLM_REPLY_TEXT_MAX + 1];
-    fw_last_reply(reply, sizeof reply);
-    const bool ok = strcmp(reply, want) == 0;
-    if (!ok) {
-        fprintf(stderr, "  reply '%s', expected '%s'\n", reply, want);
-    }
-    return ok;
-}
-
-static bool reply_has(const char *fragment)
-{
-    char reply[TLM_REPLY_TEXT_MAX + 1];
-    fw_last_reply(reply, sizeof reply);
-    const bool ok = strstr(reply, fragment) != NULL;
-    if (!ok) {
-        fprintf(stderr, "  reply '%s' lacks '%s'\n", reply, fragment);
-    }
-    return ok;
-}
-
 static void boot(int32_t position)
 {
     hal_fake_reset();
@@ -346,27 +324,27 @@ static void test_app_boots_on_the_saved_set(void)
     flash_fake_reset();
     boot(-2920);
     fw_send(&a, "status\n");
-    CHECK(reply_has(" params=preset store=erased,erased"));
+    CHECK(fw_reply_has(" params=preset store=erased,erased"));
 
     /* A committed set, saved, is what the next boot runs. */
     fw_send(&a, "preset poly5_ic2\n");
     fw_send(&a, "commit\n");
     fw_send(&a, "save\n");
-    CHECK(reply_is("ok save A:1"));
+    CHECK(fw_reply_is("ok save A:1"));
     fw_send(&a, "save\n");
-    CHECK(reply_is("ok save B:2"));
+    CHECK(fw_reply_is("ok save B:2"));
     boot(-2920);
     CHECK(a.params[a.active_slot].T_s == 0.12);
     CHECK_EQ_INT(a.faults, 0);
     fw_send(&a, "status\n");
-    CHECK(reply_has(" params=B:2 store=1,2"));
+    CHECK(fw_reply_has(" params=B:2 store=1,2"));
 
     /* Sector B damaged: boot falls back to A's record, and says so. */
     flash_fake_poke(1u, 60u, (uint8_t)(flash_fake_peek(1u, 60u) ^ 0x80u));
     boot(-2920);
     CHECK(a.params[a.active_slot].T_s == 0.12);
     fw_send(&a, "status\n");
-    CHECK(reply_has(" params=A:1 store=1,crc"));
+    CHECK(fw_reply_has(" params=A:1 store=1,crc"));
     flash_fake_reset();
 }
 
@@ -376,15 +354,17 @@ static void test_save_refused_with_the_servo_on(void)
     boot(0);
     fw_send(&a, "mode hold 0\n");
     fw_send(&a, "start\n");
-    CHECK(reply_is("ok start"));
+    CHECK(fw_reply_is("ok start"));
     const uint64_t ops = flash_fake_ops();
     fw_send(&a, "save\n");
-    CHECK(reply_is("err -7 busy: save: servo running, stop first"));
+    CHECK(fw_reply_is("err -7 busy: save: servo running, stop first"));
     CHECK_EQ_INT(flash_fake_ops(), ops); /* the flash untouched */
     CHECK(hal_fake_servo_enabled());
     fw_send(&a, "stop\n");
+    fw_send(&a, "save A\n");
+    CHECK(fw_reply_starts("err -2 args"));
     fw_send(&a, "save\n");
-    CHECK(reply_is("ok save A:1"));
+    CHECK(fw_reply_is("ok save A:1"));
     flash_fake_reset();
 }
 
@@ -395,14 +375,14 @@ static void test_save_failure_reply(void)
     flash_fake_reset();
     boot(0);
     fw_send(&a, "save\n");
-    CHECK(reply_is("ok save A:1"));
+    CHECK(fw_reply_is("ok save A:1"));
     flash_fake_cut_after(40u);
     fw_send(&a, "save\n");
-    CHECK(reply_is("err -12 flash: save: program B: power -20"));
+    CHECK(fw_reply_is("err -12 flash: save: program B: power -20"));
     flash_fake_power_on();
     boot(0);
     fw_send(&a, "status\n");
-    CHECK(reply_has(" params=A:1 store=1,crc"));
+    CHECK(fw_reply_has(" params=A:1 store=1,crc"));
     flash_fake_reset();
 }
 
@@ -421,7 +401,7 @@ static void test_tick_resyncs_after_the_erase(void)
     boot(0);
     flash_fake_on_erase(wing_rolls_on);
     fw_send(&a, "save\n");
-    CHECK(reply_is("ok save A:1"));
+    CHECK(fw_reply_is("ok save A:1"));
     fw_ticks(&a, 20);
     CHECK_EQ_INT(a.faults, 0);
     CHECK_EQ_INT(a.enc.position, 2000);
