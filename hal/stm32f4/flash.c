@@ -99,14 +99,16 @@ static int begin(void)
 }
 
 /* Lock, and drop the data cache's lines: they may hold what the sector
- * read before (RM0090 3.5.2). DCRST works only with the cache off. */
+ * read before (RM0090 3.5.2). DCRST works only with the cache off, and
+ * is cleared before the cache is enabled again. */
 static void end(void)
 {
     FLASH_IF->CR = FLASH_CR_LOCK;
-    const uint32_t acr = FLASH_IF->ACR;
+    const uint32_t acr = FLASH_IF->ACR & ~FLASH_ACR_DCRST;
     FLASH_IF->ACR = acr & ~FLASH_ACR_DCEN;
     FLASH_IF->ACR = (acr & ~FLASH_ACR_DCEN) | FLASH_ACR_DCRST;
-    FLASH_IF->ACR = acr & ~FLASH_ACR_DCRST;
+    FLASH_IF->ACR = acr & ~FLASH_ACR_DCEN;
+    FLASH_IF->ACR = acr;
 }
 
 typedef struct {
