@@ -12,8 +12,10 @@
 
 #include "app_state.h"
 
-/* Reset *a to the safe state (servo off, shadow idle, default parameter
- * set, default configuration). Context: main, before the tick starts. */
+/* Reset *a to the safe state (servo off, shadow idle, default
+ * configuration) with the newest parameter set saved in flash
+ * (param_store.h), or the default preset when none is valid. Context:
+ * main, before the tick starts. */
 void app_init(app *a);
 
 /*
