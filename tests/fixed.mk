@@ -2,7 +2,7 @@
 # (firmware/fixed/, built by firmware/firmware_m3.mk) for cores without an
 # FPU: host tests, the Cortex-M3 bench images, make bench-fixed.
 # (tests/harness.c spelled out: this fragment is read before model.mk.)
-FIXED_QMATH_SRCS := model/fixed/qmath.c
+FIXED_QMATH_SRCS := model/fixed/qmath.c model/fixed/qtables.c
 
 TESTS += test_fixed_qmath
 test_fixed_qmath_SRCS := tests/test_fixed_qmath.c $(FIXED_QMATH_SRCS) tests/harness.c

@@ -102,6 +102,77 @@ static void test_atan_odd(void)
     }
 }
 
+static void test_atan_q30_bound(void)
+{
+    double worst = 0.0;
+    for (int64_t x = -INT32_MAX; x <= INT32_MAX; x += STRIDE) {
+        const q31_t t = (q31_t)x;
+        const double err = fabs(q_to_double(q_atan_q30(t), 30) - atan(q_to_double(t, 30)));
+        worst = err > worst ? err : worst;
+        CHECK(q_atan_q30(-t) == -q_atan_q30(t));
+    }
+    const q31_t edges[] = {1 << 30, (1 << 30) + 1, (1 << 30) - 1, INT32_MAX, -INT32_MAX, 1, 0};
+    for (unsigned i = 0u; i < sizeof edges / sizeof edges[0]; ++i) {
+        const double err = fabs(q_to_double(q_atan_q30(edges[i]), 30) - atan(q_to_double(edges[i], 30)));
+        worst = err > worst ? err : worst;
+    }
+    printf("q_atan_q30 worst error %.3g\n", worst);
+    CHECK(worst <= 1.5e-9);
+}
+
+/* Relative error of f(m) against exact(M), M = m 2^-32, over [lo, 2^32). */
+static double worst_norm_error(uint32_t (*f)(uint32_t), double (*exact)(double), uint32_t lo)
+{
+    double worst = 0.0;
+    for (uint64_t m = lo; m <= UINT32_MAX; m += 1009u) {
+        const double ref = exact(ldexp((double)m, -32));
+        const double err = fabs(ldexp((double)f((uint32_t)m), -30) / ref - 1.0);
+        worst = err > worst ? err : worst;
+    }
+    const uint32_t edges[] = {lo, lo + 1u, UINT32_MAX, UINT32_MAX - 1u, 0xC0000000u, 0x80000001u};
+    for (unsigned i = 0u; i < sizeof edges / sizeof edges[0]; ++i) {
+        const double ref = exact(ldexp((double)edges[i], -32));
+        const double err = fabs(ldexp((double)f(edges[i]), -30) / ref - 1.0);
+        worst = err > worst ? err : worst;
+    }
+    return worst;
+}
+
+static uint32_t recip_norm(uint32_t m)
+{
+    return q_recip_norm(m);
+}
+
+static double recip(double x)
+{
+    return 1.0 / x;
+}
+
+static uint32_t rsqrt_norm(uint32_t m)
+{
+    return q_rsqrt_norm(m);
+}
+
+static double rsqrt(double x)
+{
+    return 1.0 / sqrt(x);
+}
+
+static void test_recip_norm_bound(void)
+{
+    const double worst = worst_norm_error(recip_norm, recip, 0x80000000u);
+    printf("q_recip_norm worst relative error %.3g\n", worst);
+    CHECK(worst <= 1.0e-9);
+    CHECK_EQ_INT(q_recip_norm(0x80000000u), 0x80000000u); /* 1/(1/2) = 2 exactly */
+}
+
+static void test_rsqrt_norm_bound(void)
+{
+    const double worst = worst_norm_error(rsqrt_norm, rsqrt, 0x40000000u);
+    printf("q_rsqrt_norm worst relative error %.3g\n", worst);
+    CHECK(worst <= 1.0e-9);
+}
+
 static void test_sqrt_bound(void)
 {
     double worst_excess = 0.0;
@@ -161,6 +232,9 @@ int main(void)
     RUN_TEST(test_angle_wrap);
     RUN_TEST(test_atan_bound);
     RUN_TEST(test_atan_odd);
+    RUN_TEST(test_atan_q30_bound);
+    RUN_TEST(test_recip_norm_bound);
+    RUN_TEST(test_rsqrt_norm_bound);
     RUN_TEST(test_sqrt_bound);
     RUN_TEST(test_div_bound);
     RUN_TEST(test_div_signs_and_saturation);

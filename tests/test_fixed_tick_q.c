@@ -382,11 +382,11 @@ static void test_encoder_fault_latches(void)
 /* The constants that differ between presets. */
 static bool same_consts(const model_q_consts *x, const model_q_consts *y)
 {
-    bool same = x->delay_steps == y->delay_steps && x->order == y->order &&
-                x->cl_e0_q40 == y->cl_e0_q40 && x->cl_phi.mant == y->cl_phi.mant;
-    for (unsigned i = 0u; i < MODEL_MAX_ORDER; ++i) {
-        same = same && x->cl_power[i].mant == y->cl_power[i].mant &&
-               x->cl_power[i].shift == y->cl_power[i].shift;
+    bool same = x->delay_steps == y->delay_steps && x->cl.order == y->cl.order &&
+                x->cl.e0 == y->cl.e0 && x->cl.e1 == y->cl.e1 && x->cl.first == y->cl.first &&
+                x->cl.shift == y->cl.shift;
+    for (unsigned i = 0u; i + 1u < MODEL_MAX_ORDER; ++i) {
+        same = same && x->cl.horner[i] == y->cl.horner[i];
     }
     return same;
 }

@@ -27,6 +27,7 @@
 #define NOPS 20000u
 #define STEPS 3000u
 #define DT_S 1e-3
+#define STEP_LABEL ": instructions/step mean "
 
 static model_q_state fixed_state;
 static model_state float_state;
@@ -80,6 +81,22 @@ static step_ticks time_fixed_steps(void)
     return t;
 }
 
+/* model_q_evaluate alone at every state of the release (the steps untimed). */
+static step_ticks time_fixed_evaluations(void)
+{
+    const uint32_t overhead = timing_overhead();
+    step_ticks t = {0u, UINT32_MAX, 0u};
+    model_q_eval ev;
+    for (uint32_t i = 0u; i < STEPS; ++i) {
+        model_q_step(&fixed_state, 0);
+        const model_q_x *x = &fixed_state.x;
+        const uint32_t t0 = SYST_CVR;
+        model_q_evaluate(&fixed_state.k, x->phi_q28, x->phidot_q24, x->x1_q34, &ev);
+        record(&t, ticks_between(t0, SYST_CVR), overhead);
+    }
+    return t;
+}
+
 static step_ticks time_float_steps(void)
 {
     const uint32_t overhead = timing_overhead();
@@ -103,13 +120,13 @@ static void put_instructions(uint64_t ticks, uint32_t divisor, uint32_t calibrat
 }
 
 static void report(const char *label, const char *preset, model_integrator integrator,
-                   step_ticks t, uint32_t calibration)
+                   const char *what, step_ticks t, uint32_t calibration)
 {
     semihost_write0(label);
     semihost_write0(" ");
     semihost_write0(preset);
     semihost_write0(integrator == MODEL_INTEGRATOR_RK4 ? " rk4" : " euler");
-    semihost_write0(": instructions/step mean ");
+    semihost_write0(what);
     put_instructions(t.sum, STEPS, calibration);
     semihost_write0(" min ");
     put_instructions(t.min, 1u, calibration);
@@ -142,9 +159,17 @@ int bench_main(void)
                 semihost_write0("m3: model_q_init failed\n");
                 return 1;
             }
-            report("fixed-q31", preset, integrator, time_fixed_steps(), calibration);
+            report("fixed-q31", preset, integrator, STEP_LABEL, time_fixed_steps(), calibration);
         }
     }
+    model_params p;
+    if (model_preset("poly5_ic1", &p) != MODEL_OK ||
+        model_q_init(&fixed_state, &p, DT_S, MODEL_INTEGRATOR_RK4, REAL_C(-1.12)) != MODEL_OK) {
+        semihost_write0("m3: model_q_init failed\n");
+        return 1;
+    }
+    report("fixed-q31", "poly5_ic1", MODEL_INTEGRATOR_RK4, ": evaluation alone, instructions mean ",
+           time_fixed_evaluations(), calibration);
     for (int rk4 = 0; rk4 <= 1; ++rk4) {
         const model_integrator integrator = rk4 ? MODEL_INTEGRATOR_RK4 : MODEL_INTEGRATOR_EULER;
         if (model_preset("poly5_ic1", &float_params) != MODEL_OK ||
@@ -152,7 +177,7 @@ int bench_main(void)
             semihost_write0("m3: model_init failed\n");
             return 1;
         }
-        report("float32-softfp", "poly5_ic1", integrator, time_float_steps(), calibration);
+        report("float32-softfp", "poly5_ic1", integrator, STEP_LABEL, time_float_steps(), calibration);
     }
     for (uint32_t i = 0u; model_preset_name(i) != NULL; ++i) {
         for (int rk4 = 0; rk4 <= 1; ++rk4) {

@@ -1,25 +1,22 @@
 /*
  * Aerodynamics in fixed point: angles (7), (9)-(11), static breakdown
  * locations (12)-(18), vortex terms (41)-(42), rolling moment (47) or (50),
- * as model/aero.c. Formats: model_q.h.
+ * by the route of model/aero.c: one sine/cosine pair (of phi) and two
+ * arctangents per evaluation, everything else from exact identities
+ * (tan alpha = cos phi tan sigma, tan d = sin phi tan sigma; cos alpha,
+ * cos d by a reciprocal square root; sin Lambda by angle addition,
+ * cos 4 (Lambda - Lambda_e) by double angles; X_s = 2 -+ sqrt|V / A|),
+ * with the rig-only constants prepared at load (model_q_aero) and C_l by
+ * Horner in formats chosen at load (model_q_cl). Formats: model_q.h.
  */
 #include "model_q.h"
 #include "qmath.h"
 
-/* Constants of eqs. (12)-(16), the paper's degrees-over-57.3 form
- * (Lambda_e = 20/57.3 is folded into model_q_consts). */
-#define LAMBDA_OFFSET_Q28 Q_LIT(2.65 / 57.3, 28)
-#define ALPHA_OFFSET_Q28 Q_LIT(3.5 / 57.3, 28)
-#define K_A_Q30 Q_LIT(1.1, 30)
-#define K_GC_Q30 Q_LIT(0.8, 30)
-#define K_G_Q28 Q_LIT(5.11, 28)
+#define ALPHA_OFFSET_Q30 Q_LIT(3.5 / 57.3, 30)
 #define K_KQ_Q30 Q_LIT(0.91, 30)
 #define K_A1_Q30 Q_LIT(1.65, 30)
-#define ONE_Q28 ((q31_t)1 << 28)
+#define ONE_Q30 ((q31_t)1 << 30)
 #define TWO_Q27 ((q63_t)1 << 28)
-#define SAT62 (((uint64_t)1 << 62) - 1u)
-/* C_l is summed at 2^-40 and reported in Q2.29. */
-#define CL_ACC_TO_Q29 11u
 
 static q31_t sat_noting(q63_t x, uint32_t *flags)
 {
@@ -30,56 +27,147 @@ static q31_t sat_noting(q63_t x, uint32_t *flags)
     return y;
 }
 
+/* a b / 2^30 rounded, for products known to fit. */
+static q31_t mul_q30(q31_t a, q31_t b)
+{
+    return (q31_t)((q_mul64(a, b) + (1 << 29)) >> 30);
+}
+
+/* The leading 32 bits of x != 0 and the count of leading zeros. */
+static uint32_t top32(uint64_t x, unsigned *zeros)
+{
+    const uint32_t hi = (uint32_t)(x >> 32);
+    const uint32_t lo = (uint32_t)x;
+    if (hi != 0u) {
+        const unsigned z = q_clz32(hi);
+        *zeros = z;
+        return (hi << z) | ((lo >> 1) >> (31u - z));
+    }
+    const unsigned z = q_clz32(lo);
+    *zeros = 32u + z;
+    return lo << z;
+}
+
+static uint64_t magnitude64(q63_t x)
+{
+    return x < 0 ? 0u - (uint64_t)x : (uint64_t)x;
+}
+
 /*
- * X_s of one side with sweep Lambda, given sin(alpha), sin(Lambda) and
- * cos 4 (Lambda - Lambda_e). With B = 4 A, eqs. (15)-(18) give D = 4 A V
- * with V = G + A - Gc, and both branches become
- * X_s = 2 - sign(V) sqrt(|V| / |A|) (model_q.h).
+ * X_s = 2 - sign(V) sqrt(|V / A|) (model_q.h) of V, A at 2^-61, as
+ * |V| / sqrt(|V| |A|): both normalised to 32-bit mantissas, one reciprocal
+ * square root of their product, one multiply.
  */
-static q31_t static_breakdown_q27(q31_t alpha_q28, q31_t lambda_q28, q31_t sin_alpha_q30,
-                                  q31_t sin_lambda_q30, q31_t cos4_q30, uint32_t *flags)
+static q31_t static_breakdown_q27(q63_t V_q61, q63_t A_q61, uint32_t *flags)
 {
-    const q31_t A_q30 = q_mul(K_A_Q30, q_mul(sin_alpha_q30, sin_lambda_q30, 30u), 30u);
-    const q31_t sweep_q27 = q_mul(q_sat((q63_t)lambda_q28 + LAMBDA_OFFSET_Q28), K_G_Q28, 29u);
-    const q63_t G_q55 = (q63_t)sweep_q27 * q_sat((q63_t)alpha_q28 - ALPHA_OFFSET_Q28);
-    const q63_t Gc_q55 = q_round_shift((q63_t)cos4_q30 * K_GC_Q30, 5u);
-    const q63_t V_q55 = G_q55 + (q63_t)A_q30 * ((q63_t)1 << 25) - Gc_q55;
-
-    const uint64_t V_mag = V_q55 < 0 ? 0u - (uint64_t)V_q55 : (uint64_t)V_q55;
-    const uint32_t A_mag = A_q30 < 0 ? 0u - (uint32_t)A_q30 : (uint32_t)A_q30;
-    const uint64_t ratio_q54 = q_div_u64(V_mag, 55u, A_mag, 30u, 54u);
-    if (ratio_q54 == SAT62) {
-        *flags |= MODEL_Q_FLAG_SATURATED;
+    const uint64_t v = magnitude64(V_q61);
+    const uint64_t a = magnitude64(A_q61);
+    if (v == 0u) {
+        return (q31_t)TWO_Q27;
     }
-    const q63_t root_q27 = (q63_t)q_sqrt_u64(ratio_q54);
-    return sat_noting(V_q55 < 0 ? TWO_Q27 + root_q27 : TWO_Q27 - root_q27, flags);
+    uint64_t root = UINT32_MAX; /* beyond Q4.27: A = 0, or X_s >= 16 */
+    if (a != 0u) {
+        unsigned zv, za;
+        const uint32_t mv = top32(v, &zv); /* |V| = mv 2^-(29 + zv) */
+        const uint32_t ma = top32(a, &za);
+        /* |V| |A| = M 2^n, M = m 2^-32 in [1/4, 1), n made even */
+        uint32_t m = (uint32_t)(q_umul64(mv, ma) >> 32);
+        int n = 6 - (int)(zv + za);
+        if ((n & 1) != 0) {
+            const bool high = (m >> 31) != 0u;
+            m = high ? m >> 1 : m << 1;
+            n += high ? 1 : -1;
+        }
+        /* X = |V| / sqrt(|V| |A|) = mv y 2^-(59 + zv + n/2), y = M^-1/2 in
+         * Q30: X in Q27 is the high word of mv y shifted right by s */
+        const int s = (int)zv + n / 2;
+        const uint32_t high_word = (uint32_t)(q_umul64(mv, q_rsqrt_norm(m)) >> 32);
+        if (s >= 32) {
+            root = 0u;
+        } else if (s >= 1) {
+            root = ((uint64_t)(high_word >> (s - 1)) + 1u) >> 1;
+        } else if (s == 0) {
+            root = high_word;
+        } else if (s == -1) {
+            root = (uint64_t)high_word << 1;
+        }
+    }
+    return sat_noting(V_q61 < 0 ? TWO_Q27 + (q63_t)root : TWO_Q27 - (q63_t)root, flags);
 }
 
-/* sum_{i=1..order} c_i x^i at 2^-40; x^i is formed in the format the
- * coefficient's scale was made for (model_q.h: one shift of 31 per order). */
-static q63_t power_series_q40(const q_scale *c, uint32_t order, q31_t x)
+/*
+ * x h(x) for the C_l polynomial h(x) = c_1 + c_2 x + ... + c_N x^(N-1), by
+ * Horner: the levels above the first in 32 bits (one multiply-accumulate
+ * each, formats from model_q_cl), the first in 64 bits (its rounding would
+ * be the largest), in the accumulator's format.
+ */
+static q63_t horner(const model_q_cl *cl, q31_t x)
 {
-    q63_t sum = q_scale_apply64(x, c[0]);
-    q31_t power = x;
-    for (uint32_t i = 1u; i < order; ++i) {
-        power = q_mul(power, x, 31u);
-        sum += q_scale_apply64(power, c[i]);
+    const uint32_t n = cl->order;
+    q63_t level1 = cl->first;
+    if (n >= 2u) {
+        q31_t h = cl->horner[n - 2u];
+        for (uint32_t i = n - 2u; i > 0u; --i) {
+            h = q_mla_hi(cl->horner[i - 1u], x, h);
+        }
+        level1 = q_mla64(level1, x, h);
     }
-    return sum;
+    const q31_t high = (q31_t)(level1 >> 32);
+    const q31_t low_half = (q31_t)((uint32_t)level1 >> 1);
+    return q_mla64(q_mul64(x, low_half) >> 31, x, high);
 }
 
-static q31_t rolling_moment_q29(const model_q_consts *k, q31_t phi_q28, q31_t xvb_r_q27,
+static q31_t rolling_moment_q29(const model_q_cl *cl, q31_t phi_q28, q31_t xvb_r_q27,
                                 q31_t xvb_l_q27, uint32_t *flags)
 {
-    q63_t cl_q40 = k->cl_e0_q40;
-    if (k->form == MODEL_CL_STATIC) {
-        cl_q40 += power_series_q40(k->cl_power, k->order, phi_q28);
+    q63_t acc = cl->e0;
+    if (cl->form == MODEL_CL_STATIC) {
+        acc += horner(cl, phi_q28);
     } else {
-        cl_q40 += q_scale_apply64(phi_q28, k->cl_phi) +
-                  power_series_q40(k->cl_power, k->order, xvb_l_q27) -
-                  power_series_q40(k->cl_power, k->order, xvb_r_q27);
+        acc = q_mla64(acc, phi_q28, cl->e1) + horner(cl, xvb_l_q27) - horner(cl, xvb_r_q27);
     }
-    return sat_noting(q_round_shift(cl_q40, CL_ACC_TO_Q29), flags);
+    return sat_noting(acc >> cl->shift, flags);
+}
+
+/* 1/sqrt(x) in Q1.30 of x in [1, 8) in Q3.28. */
+static q31_t rsqrt_q28(uint32_t x_q28)
+{
+    const unsigned zeros = q_clz32(x_q28) & ~1u; /* 0 or 2 */
+    return (q31_t)(q_rsqrt_norm(x_q28 << zeros) >> (2u - zeros / 2u));
+}
+
+/* 1/t in Q7.24 of t in Q1.30, saturated (|t| < 2^-7) and flagged. */
+static q31_t reciprocal_q24(q31_t t_q30, uint32_t *flags)
+{
+    const uint32_t magnitude = t_q30 < 0 ? 0u - (uint32_t)t_q30 : (uint32_t)t_q30;
+    const unsigned zeros = magnitude != 0u ? q_clz32(magnitude) : 32u;
+    q31_t inverse = INT32_MAX;
+    if (zeros < 8u) { /* 1/t = (1/M) 2^(zeros - 2), M = t 2^(zeros - 2) in [1/2, 1) */
+        const unsigned shift = 8u - zeros;
+        inverse = (q31_t)((q_recip_norm(magnitude << zeros) + (1u << (shift - 1u))) >> shift);
+    } else {
+        *flags |= MODEL_Q_FLAG_SATURATED;
+    }
+    return t_q30 < 0 ? -inverse : inverse;
+}
+
+/* Eqs. (41)-(42): X_vb of both sides from X_s, k_q p and a x1. */
+static void vortex_breakdown(const model_q_consts *k, q31_t tan_alpha_q30, q31_t phidot_q24,
+                             q31_t x1_q34, model_q_eval *ev)
+{
+    const q31_t inv_tan_q24 = reciprocal_q24(tan_alpha_q30, &ev->flags);
+    const q31_t k_q_q24 = q_mul(inv_tan_q24, K_KQ_Q30, 30u);
+    const q31_t a_q24 = q_mul(inv_tan_q24, K_A1_Q30, 30u);
+    if (a_q24 == INT32_MAX || a_q24 == INT32_MIN) {
+        ev->flags |= MODEL_Q_FLAG_SATURATED;
+    }
+    const q31_t p_q31 = q_scale_apply(phidot_q24, k->lref);
+    const q31_t quasi_q27 = q_mul(k_q_q24, p_q31, 28u);
+    const q63_t a_x1_q27 = q_round_shift(q_mul64(a_q24, x1_q34), 31u);
+    const q63_t r_quasi_q27 = q_round_shift(q_mul64(ev->xs_r_q27, quasi_q27), 27u);
+    const q63_t l_quasi_q27 = q_round_shift(q_mul64(ev->xs_l_q27, quasi_q27), 27u);
+    ev->xvb_r_q27 = sat_noting(ev->xs_r_q27 + r_quasi_q27 + a_x1_q27, &ev->flags);
+    ev->xvb_l_q27 = sat_noting(ev->xs_l_q27 - l_quasi_q27 - a_x1_q27, &ev->flags);
 }
 
 static bool outside(q31_t x, q31_t min, q31_t max)
@@ -87,71 +175,50 @@ static bool outside(q31_t x, q31_t min, q31_t max)
     return x < min || x > max;
 }
 
-/* What each side's X_s needs of its sweep Lambda = lambda0 +- d. */
-typedef struct {
-    q31_t sin_lambda_q30;
-    q31_t cos4_q30; /* cos 4 (Lambda - Lambda_e) */
-} side_trig;
-
-/*
- * Both sides from sin d, cos d and sin 4d, cos 4d by angle addition
- * (4 (Lambda - Lambda_e) = 4 (lambda0 - Lambda_e) +- 4d, the lambda0 part
- * converted at load). |d| < pi/2, so 4d fits Q3.28.
- */
-static void side_trig_of(const model_q_consts *k, q31_t d_q28, side_trig *right, side_trig *left)
-{
-    q31_t sin_d_q30, cos_d_q30, sin_4d_q30, cos_4d_q30;
-    q_sincos_q28(d_q28, &sin_d_q30, &cos_d_q30);
-    q_sincos_q28(d_q28 * 4, &sin_4d_q30, &cos_4d_q30);
-    const q63_t sc_q60 = (q63_t)k->sin_lambda0_q30 * cos_d_q30;
-    const q63_t cs_q60 = (q63_t)k->cos_lambda0_q30 * sin_d_q30;
-    const q63_t cc_q60 = (q63_t)k->cos_4lambda0_e_q30 * cos_4d_q30;
-    const q63_t ss_q60 = (q63_t)k->sin_4lambda0_e_q30 * sin_4d_q30;
-    right->sin_lambda_q30 = q_sat(q_round_shift(sc_q60 + cs_q60, 30u));
-    right->cos4_q30 = q_sat(q_round_shift(cc_q60 - ss_q60, 30u));
-    left->sin_lambda_q30 = q_sat(q_round_shift(sc_q60 - cs_q60, 30u));
-    left->cos4_q30 = q_sat(q_round_shift(cc_q60 + ss_q60, 30u));
-}
-
-/* Eqs. (41)-(42): X_vb of both sides from X_s, k_q p and a x1. */
-static void vortex_breakdown(const model_q_consts *k, q31_t tan_alpha_q28, q31_t phidot_q24,
-                             q31_t x1_q34, model_q_eval *ev)
-{
-    const q31_t inv_tan_q24 = q_div(ONE_Q28, 28u, tan_alpha_q28, 28u, 24u);
-    const q31_t k_q_q24 = q_mul(inv_tan_q24, K_KQ_Q30, 30u);
-    const q31_t a_q24 = q_mul(inv_tan_q24, K_A1_Q30, 30u);
-    if (inv_tan_q24 == INT32_MAX || inv_tan_q24 == -INT32_MAX || a_q24 == INT32_MAX ||
-        a_q24 == INT32_MIN) {
-        ev->flags |= MODEL_Q_FLAG_SATURATED;
-    }
-    const q31_t p_q31 = q_scale_apply(phidot_q24, k->lref);
-    const q31_t quasi_q27 = q_mul(k_q_q24, p_q31, 28u);
-    const q63_t a_x1_q27 = q_round_shift((q63_t)a_q24 * x1_q34, 31u);
-    const q63_t r_quasi_q27 = q_round_shift((q63_t)ev->xs_r_q27 * quasi_q27, 27u);
-    const q63_t l_quasi_q27 = q_round_shift((q63_t)ev->xs_l_q27 * quasi_q27, 27u);
-    ev->xvb_r_q27 = sat_noting(ev->xs_r_q27 + r_quasi_q27 + a_x1_q27, &ev->flags);
-    ev->xvb_l_q27 = sat_noting(ev->xs_l_q27 - l_quasi_q27 - a_x1_q27, &ev->flags);
-}
-
 void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, q31_t x1_q34,
                       model_q_eval *out)
 {
+    const model_q_aero *g = &k->aero;
     model_q_eval ev = {0};
     q31_t sin_phi_q30, cos_phi_q30;
     q_sincos_q28(phi_q28, &sin_phi_q30, &cos_phi_q30);
-    const q31_t tan_alpha_q28 = q_mul(cos_phi_q30, k->tan_sigma_q28, 30u);
-    ev.alpha_q28 = q_atan_q28(tan_alpha_q28);
-    ev.d_q28 = q_atan_q28(q_mul(k->tan_sigma_q28, sin_phi_q30, 30u));
-    const q31_t sin_alpha_q30 = q_sin_q28(ev.alpha_q28);
-    side_trig right, left;
-    side_trig_of(k, ev.d_q28, &right, &left);
-    /* 0 < lambda0 < pi/2 and |d| < pi/2: the sweeps fit Q3.28. */
-    ev.xs_r_q27 = static_breakdown_q27(ev.alpha_q28, k->lambda0_q28 + ev.d_q28, sin_alpha_q30,
-                                       right.sin_lambda_q30, right.cos4_q30, &ev.flags);
-    ev.xs_l_q27 = static_breakdown_q27(ev.alpha_q28, k->lambda0_q28 - ev.d_q28, sin_alpha_q30,
-                                       left.sin_lambda_q30, left.cos4_q30, &ev.flags);
-    vortex_breakdown(k, tan_alpha_q28, phidot_q24, x1_q34, &ev);
-    ev.cl_q29 = rolling_moment_q29(k, phi_q28, ev.xvb_r_q27, ev.xvb_l_q27, &ev.flags);
+    /* |tan sigma| < 2 (model_q_consts_make): both tangents fit Q1.30 */
+    const q31_t tan_alpha_q30 = mul_q30(cos_phi_q30, g->tan_sigma_q30);
+    const q31_t tan_d_q30 = mul_q30(sin_phi_q30, g->tan_sigma_q30);
+    const q31_t alpha_q30 = q_atan_q30(tan_alpha_q30);
+    const q31_t d_q30 = q_atan_q30(tan_d_q30);
+    ev.alpha_q28 = (alpha_q30 + 2) >> 2;
+    ev.d_q28 = (d_q30 + 2) >> 2;
+
+    /* cos alpha, cos d = (1 + tan^2)^-1/2; sin(alpha) cos(d) */
+    const q63_t tan2_d_q60 = q_mul64(tan_d_q30, tan_d_q30);
+    const q31_t cos_alpha_q30 =
+        rsqrt_q28((uint32_t)((q_mul64(tan_alpha_q30, tan_alpha_q30) >> 32) + (1 << 28)));
+    const q31_t cos_d_q30 = rsqrt_q28((uint32_t)((tan2_d_q60 >> 32) + (1 << 28)));
+    const q31_t sa_cd_q30 = mul_q30(mul_q30(tan_alpha_q30, cos_alpha_q30), cos_d_q30);
+    /* cos 2d = 2 cos^2 d - 1, sin 2d = 2 tan d cos^2 d, and once more */
+    const q31_t cos2_d_q30 = mul_q30(cos_d_q30, cos_d_q30);
+    const q31_t cos_2d_q30 = cos2_d_q30 + (cos2_d_q30 - ONE_Q30);
+    const q31_t sin_2d_q30 = (q31_t)((q_mul64(tan_d_q30, cos2_d_q30) + (1 << 28)) >> 29);
+    const q31_t sin_4d_q30 = (q31_t)((q_mul64(sin_2d_q30, cos_2d_q30) + (1 << 28)) >> 29);
+    const q31_t cos_4d_q30 = ONE_Q30 - (q31_t)((q_mul64(sin_2d_q30, sin_2d_q30) + (1 << 28)) >> 29);
+
+    /* All of eqs. (12)-(16) over 5.11 (model_q_aero), at 2^-61, split
+     * into the parts even and odd in d: right = even + odd, left = even - odd.
+     * A = sin(alpha) cos(d) (a_sin +- a_cos tan d). */
+    const q31_t g_alpha_q30 = alpha_q30 - ALPHA_OFFSET_Q30;
+    const q31_t a_cos_tan_d_q31 = q_mla_hi(0, g->a_cos_q33, tan_d_q30);
+    const q63_t a_even = q_mul64(sa_cd_q30, g->a_sin_q31);
+    const q63_t a_odd = q_mul64(sa_cd_q30, a_cos_tan_d_q31);
+    const q63_t g_even = q_mul64(g->lambda_g_q30, g_alpha_q30);
+    const q63_t g_odd = q_mul64(d_q30, g_alpha_q30);
+    const q63_t v_even = q_mla64(a_even + 2 * g_even, g->gc_cos_q31, -cos_4d_q30);
+    const q63_t v_odd = q_mla64(a_odd + 2 * g_odd, g->gc_sin_q31, sin_4d_q30);
+    ev.xs_r_q27 = static_breakdown_q27(v_even + v_odd, a_even + a_odd, &ev.flags);
+    ev.xs_l_q27 = static_breakdown_q27(v_even - v_odd, a_even - a_odd, &ev.flags);
+
+    vortex_breakdown(k, tan_alpha_q30, phidot_q24, x1_q34, &ev);
+    ev.cl_q29 = rolling_moment_q29(&k->cl, phi_q28, ev.xvb_r_q27, ev.xvb_l_q27, &ev.flags);
     if (k->has_envelope) {
         if (outside(ev.xvb_r_q27, k->envelope_r_min_q27, k->envelope_r_max_q27)) {
             ev.flags |= MODEL_FLAG_ENVELOPE_R;

@@ -14,12 +14,6 @@
 #include "qmath.h"
 
 #define PI 3.14159265358979323846
-/* Accumulator of C_l (model_q.h) and the least shift of its terms: 16
- * terms below 2^58 each cannot overflow the 64-bit sum. */
-#define CL_ACC_FRAC 40
-#define CL_TERM_MIN_SHIFT 4u
-/* Lambda_e of eq. (14). */
-#define LAMBDA_E_Q28 Q_LIT(20.0 / 57.3, 28)
 
 static double round_half_away(double x)
 {
@@ -135,29 +129,96 @@ static int convert_effects(const model_effects *f, model_q_effects *q)
     return ok ? MODEL_OK : MODEL_Q_ERANGE;
 }
 
-/* The rolling-moment coefficients: e0 at 2^-40, and one scale per power,
- * whose argument format is Q(k i).(31 - k i) with k = 4 for X_vb (Q4.27)
- * and k = 3 for phi (Q3.28). */
-static bool convert_rolling_moment(const model_params *p, model_q_consts *k)
+/* sin and cos of |x| <= 1.6 in double from + - * / only, so the same bits
+ * on every target: the Taylor series to x^29, below 1e-16 there. */
+static void sincos_series(double x, double *s, double *c)
 {
-    const bool vortex = p->form == MODEL_CL_VORTEX;
-    const int int_bits = vortex ? 31 - MODEL_Q_X_FRAC : 31 - MODEL_Q_ANGLE_FRAC;
-    const uint32_t first_power = vortex ? 2u : 1u; /* index in e[] of the coefficient of x^1 */
-    const double e0 = round_half_away(ldexp((double)p->e[0], CL_ACC_FRAC));
-    bool ok = fabs(e0) < ldexp(1.0, 58);
-    k->cl_e0_q40 = ok ? (q63_t)e0 : 0;
-    k->form = p->form;
-    k->order = p->order;
-    ok = ok && make_scale(vortex ? (double)p->e[1] : 0.0, MODEL_Q_ANGLE_FRAC, CL_ACC_FRAC,
-                          CL_TERM_MIN_SHIFT, &k->cl_phi);
-    for (uint32_t i = 0u; i < MODEL_MAX_ORDER; ++i) {
-        const double e = i < p->order ? (double)p->e[first_power + i] : 0.0;
-        ok = ok && make_scale(e, 31 - int_bits * (int)(i + 1u), CL_ACC_FRAC, CL_TERM_MIN_SHIFT,
-                              &k->cl_power[i]);
+    const double z = x * x;
+    double sin_term = x, cos_term = 1.0;
+    *s = x;
+    *c = 1.0;
+    for (int n = 1; n <= 14; ++n) {
+        sin_term *= -z / ((2.0 * n) * (2.0 * n + 1.0));
+        cos_term *= -z / ((2.0 * n - 1.0) * (2.0 * n));
+        *s += sin_term;
+        *c += cos_term;
     }
+}
+
+/* The rig-only constants of the evaluation (model_q_aero). */
+static bool convert_aero(const model_rig *r, model_q_aero *a)
+{
+    double s, c;
+    sincos_series((double)r->sigma0_rad - (double)r->dalpha_rad, &s, &c);
+    const double tan_sigma = s / c;
+    bool ok = fabs(tan_sigma) < 2.0 && to_q(tan_sigma, 30, &a->tan_sigma_q30);
+    const double lambda0 = (double)r->lambda0_rad;
+    ok = ok && to_q(lambda0 + 2.65 / 57.3, 30, &a->lambda_g_q30);
+    sincos_series(lambda0, &s, &c);
+    ok = ok && to_q(1.1 / 5.11 * s, 31, &a->a_sin_q31) && to_q(1.1 / 5.11 * c, 33, &a->a_cos_q33);
+    /* 4 (lambda0 - Lambda_e) by two double angles */
+    sincos_series(lambda0 - 20.0 / 57.3, &s, &c);
+    const double s2 = 2.0 * s * c, c2 = c * c - s * s;
+    ok = ok && to_q(0.8 / 5.11 * (c2 * c2 - s2 * s2), 31, &a->gc_cos_q31) &&
+         to_q(0.8 / 5.11 * (2.0 * s2 * c2), 31, &a->gc_sin_q31);
     return ok;
 }
 
+/* round(v 2^frac) in 64 bits; false when |v 2^frac| >= 2^62. */
+static bool to_q63(double v, int frac, q63_t *out)
+{
+    const double scaled = round_half_away(ldexp(v, frac));
+    const bool ok = fabs(scaled) < ldexp(1.0, 62);
+    *out = ok ? (q63_t)scaled : 0;
+    return ok;
+}
+
+/*
+ * The rolling moment's Horner constants (model_q_cl): the coefficients
+ * c_k of x^k (e_{k+1} for X_vb, e_k for phi), and the largest F with which
+ * every level k >= 2, bounded by sum_{j >= k} |c_j| x_max^(j - k), fits 31
+ * bits in Q(F + drop (k - 1)), and the sum (e0, e1 phi, both sides) 62.
+ */
+static bool convert_rolling_moment(const model_params *p, model_q_cl *cl)
+{
+    const bool vortex = p->form == MODEL_CL_VORTEX;
+    const int x_frac = vortex ? MODEL_Q_X_FRAC : MODEL_Q_ANGLE_FRAC;
+    const int drop = 32 - x_frac;
+    const double x_max = ldexp(1.0, 31 - x_frac);
+    const uint32_t n = p->order;
+    double c[MODEL_MAX_ORDER + 1u] = {0.0}, bound[MODEL_MAX_ORDER + 2u];
+    for (uint32_t k = 1u; k <= n; ++k) {
+        c[k] = (double)p->e[vortex ? k + 1u : k];
+    }
+    bound[n + 1u] = 0.0;
+    for (uint32_t k = n; k >= 1u; --k) {
+        bound[k] = fabs(c[k]) + x_max * bound[k + 1u];
+    }
+    const double e1 = vortex ? fabs((double)p->e[1]) : 0.0;
+    const double total = fabs((double)p->e[0]) + e1 * 8.0 + (vortex ? 2.0 : 1.0) * x_max * bound[1];
+    int f = 40;
+    bool fits = false;
+    while (!fits && f + x_frac >= 30) {
+        fits = ldexp(total, f + x_frac) < ldexp(1.0, 61);
+        for (uint32_t k = 2u; k <= n; ++k) {
+            fits = fits && ldexp(bound[k], f + drop * (int)(k - 1u)) < ldexp(1.0, 31) - 64.0;
+        }
+        f -= fits ? 0 : 1;
+    }
+    cl->form = p->form;
+    cl->order = n;
+    cl->shift = (uint32_t)(f + x_frac - MODEL_Q_CL_FRAC);
+    bool ok = fits && to_q63((double)p->e[0], f + x_frac, &cl->e0) &&
+              to_q(vortex ? (double)p->e[1] : 0.0, f + x_frac - MODEL_Q_ANGLE_FRAC, &cl->e1) &&
+              to_q63(c[1], f + 32, &cl->first);
+    if (ok) {
+        cl->e0 += (q63_t)1 << (cl->shift - 1u);
+    }
+    for (uint32_t k = 2u; k <= MODEL_MAX_ORDER; ++k) {
+        ok = ok && to_q(k <= n ? c[k] : 0.0, f + drop * (int)(k - 1u), &cl->horner[k - 2u]);
+    }
+    return ok;
+}
 static bool convert_envelope(const model_params *p, model_q_consts *k)
 {
     k->has_envelope = p->has_envelope;
@@ -186,16 +247,7 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
     k->delay_steps = (uint32_t)steps;
 
     const model_rig *r = &p->rig;
-    q31_t sigma_q28;
-    bool ok = to_q((double)r->sigma0_rad - (double)r->dalpha_rad, MODEL_Q_ANGLE_FRAC, &sigma_q28);
-    /* tan(sigma) from the fixed-point functions: integer, so bit-identical. */
-    k->tan_sigma_q28 = q_div(q_sin_q28(sigma_q28), 30u, q_cos_q28(sigma_q28), 30u, 28u);
-    ok = ok && k->tan_sigma_q28 < INT32_MAX;
-    ok = ok && to_q((double)r->lambda0_rad, MODEL_Q_ANGLE_FRAC, &k->lambda0_q28);
-    q_sincos_q28(k->lambda0_q28, &k->sin_lambda0_q30, &k->cos_lambda0_q30);
-    /* 0 < lambda0 < pi/2: |4 (lambda0 - Lambda_e)| < 7.7 fits Q3.28 */
-    q_sincos_q28((k->lambda0_q28 - LAMBDA_E_Q28) * 4, &k->sin_4lambda0_e_q30,
-                 &k->cos_4lambda0_e_q30);
+    bool ok = convert_aero(r, &k->aero);
 
     const double l_ref = (double)r->l_ref_s;
     const double I_w = (double)r->I_w_kgm2;
@@ -211,7 +263,7 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
     ok = ok && make_scale(dt_s * (double)r->f_c_kgm2ps / I_w, MODEL_Q_RATE_FRAC, MODEL_Q_RATE_FRAC,
                           1u, &k->dt_b);
     ok = ok && make_scale(dt_s / I_w, MODEL_Q_TORQUE_FRAC, MODEL_Q_RATE_FRAC, 1u, &k->dt_inv_I);
-    ok = ok && convert_rolling_moment(p, k) && convert_envelope(p, k);
+    ok = ok && convert_rolling_moment(p, &k->cl) && convert_envelope(p, k);
     if (!ok) {
         return MODEL_Q_ERANGE;
     }

@@ -139,20 +139,40 @@ typedef struct {
     q_scale breakaway;     /* stick-slip: 1 in Q1.30 -> torque Q7.24 */
 } model_q_effects;
 
-/* Everything derived from model_params and dt, converted once. */
+/*
+ * The rig-only constants of the evaluation, as model_aero_prepare: eqs.
+ * (12)-(16) all divided by 5.11 (X_s depends only on V / A), so that G
+ * needs no multiplication.
+ */
 typedef struct {
-    /* aerodynamics */
-    q31_t tan_sigma_q28;
-    q31_t lambda0_q28;
-    q31_t sin_lambda0_q30, cos_lambda0_q30;
-    /* 4 (lambda0 - Lambda_e): cos 4 (Lambda - Lambda_e) by angle addition */
-    q31_t sin_4lambda0_e_q30, cos_4lambda0_e_q30;
-    q_scale lref;                 /* phidot Q7.24 -> p Q0.31 */
+    q31_t tan_sigma_q30;          /* |tan(sigma)| < 2 */
+    q31_t lambda_g_q30;           /* lambda0 + 2.65/57.3 */
+    q31_t a_sin_q31, a_cos_q33;   /* (1.1/5.11) sin(lambda0), cos(lambda0) */
+    q31_t gc_cos_q31, gc_sin_q31; /* (0.8/5.11) cos, sin of 4 (lambda0 - Lambda_e) */
+} model_q_aero;
+
+/*
+ * C_l = e0 (+ e1 phi) + x h(x) (left minus right), h by Horner: x is X_vb
+ * (Q4.27) or, in the static form, phi (Q3.28). The level of the
+ * coefficient of x^k is in Q(F + (32 - x_frac)(k - 1)), F the largest
+ * with which no level can overflow for any x of the format; the sum is at
+ * 2^-(F + x_frac), `shift` bits above C_l's Q2.29.
+ */
+typedef struct {
     model_cl_form form;
     uint32_t order;
-    q63_t cl_e0_q40;
-    q_scale cl_phi;               /* vortex form: e1, phi Q3.28 -> Q40 */
-    q_scale cl_power[MODEL_MAX_ORDER]; /* coefficient of the power i + 1 -> Q40 */
+    q63_t e0;                          /* e0 and half an LSB of C_l */
+    q31_t e1;                          /* vortex form: times phi Q3.28 */
+    q63_t first;                       /* coefficient of x^1 at 2^-(F + 32) */
+    q31_t horner[MODEL_MAX_ORDER - 1]; /* coefficient of x^(i + 2) */
+    uint32_t shift;
+} model_q_cl;
+
+/* Everything derived from model_params and dt, converted once. */
+typedef struct {
+    model_q_aero aero;
+    q_scale lref; /* phidot Q7.24 -> p Q0.31 */
+    model_q_cl cl;
     bool has_envelope;
     q31_t envelope_r_min_q27, envelope_r_max_q27;
     q31_t envelope_l_min_q27, envelope_l_max_q27;

@@ -32,6 +32,49 @@ typedef int64_t q63_t;
  * no floating-point code is ever emitted for it. Only for literals. */
 #define Q_LIT(x, n) ((q31_t)((x) * (double)(1LL << (n)) + ((x) < 0.0 ? -0.5 : 0.5)))
 
+/*
+ * a b exactly in 64 bits, acc + a b, and the unsigned a b. On ARMv7-M one
+ * SMULL, SMLAL or UMULL each, written out: GCC 12 widens an operand that
+ * was the high word of an earlier product to 64 bits and multiplies
+ * 64 x 64 (three multiplies). Elsewhere (the host, the M0) plain C; the
+ * same bits either way.
+ */
+#if defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_7EM__)
+#define Q_ARM_LONG_MULTIPLY 1
+#endif
+
+static inline q63_t q_mul64(q31_t a, q31_t b)
+{
+#ifdef Q_ARM_LONG_MULTIPLY
+    q63_t p;
+    __asm__("smull %Q0, %R0, %1, %2" : "=r"(p) : "r"(a), "r"(b));
+    return p;
+#else
+    return (q63_t)a * b;
+#endif
+}
+
+static inline q63_t q_mla64(q63_t acc, q31_t a, q31_t b)
+{
+#ifdef Q_ARM_LONG_MULTIPLY
+    __asm__("smlal %Q0, %R0, %1, %2" : "+r"(acc) : "r"(a), "r"(b));
+    return acc;
+#else
+    return acc + (q63_t)a * b;
+#endif
+}
+
+static inline uint64_t q_umul64(uint32_t a, uint32_t b)
+{
+#ifdef Q_ARM_LONG_MULTIPLY
+    uint64_t p;
+    __asm__("umull %Q0, %R0, %1, %2" : "=r"(p) : "r"(a), "r"(b));
+    return p;
+#else
+    return (uint64_t)a * b;
+#endif
+}
+
 /* Saturate to the q31_t range. */
 static inline q31_t q_sat(q63_t x)
 {
@@ -53,7 +96,7 @@ static inline q63_t q_round_shift(q63_t x, unsigned n)
 /* a b / 2^n, rounded and saturated; 1 <= n <= 62. */
 static inline q31_t q_mul(q31_t a, q31_t b, unsigned n)
 {
-    return q_sat(q_round_shift((q63_t)a * b, n));
+    return q_sat(q_round_shift(q_mul64(a, b), n));
 }
 
 /*
@@ -72,7 +115,7 @@ typedef struct {
 /* x c, in the result format c was made for, rounded, not saturated. */
 static inline q63_t q_scale_apply64(q31_t x, q_scale c)
 {
-    return q_round_shift((q63_t)x * c.mant, c.shift);
+    return q_round_shift(q_mul64(x, c.mant), c.shift);
 }
 
 /* x c, in the result format c was made for, rounded and saturated. */

@@ -1,29 +1,30 @@
 /*
  * Elementary functions in fixed point, integer arithmetic only (no FPU, no
- * soft-float library), same bits on every target.
+ * soft-float library), same bits on every target. The ones the evaluation
+ * calls per step are inline here, on the tables of qtables.h.
  *
  * Error bounds (tests/test_fixed_qmath.c measures them against the C
  * library in double over the whole stated domain):
  *   q_sin_q28, q_cos_q28,  |x| < 8 rad (all of Q3.28)    |err| <= 2.0e-9
  *   q_sincos_q28
  *   q_atan_q28             all of Q3.28                   |err| <= 4.0e-9
+ *   q_atan_q30             |t| < 2                        |err| <= 1.5e-9
+ *   q_recip_norm           M in [1/2, 1)                  relative <= 1.0e-9
+ *   q_rsqrt_norm           M in [1/4, 1)                  relative <= 1.0e-9
  *   q_sqrt_u64             all of uint64                  |err| <= 2^-29 sqrt(x) + 1
  *   q_div_u64              quotient below 2^62            |err| <= 2^-28 relative + 1 LSB
  * (an LSB of Q1.30 is 9.3e-10, of Q3.28 3.7e-9).
  *
- * Method: sin/cos reduce x by the nearest multiple k pi/2 (pi/2 held in
- * Q59, so the reduced argument is exact to its Q31 rounding), then Taylor
- * polynomials to x^11 (sin) and x^12 (cos) on |r| <= pi/4 evaluated by
- * Horner in Q31 (truncation below 1e-11). atan: atan(t) = pi/2 - atan(1/t)
- * for t > 1, then atan(t) = pi/6 + atan((sqrt3 t - 1)/(sqrt3 + t)) for
- * t > tan(pi/12), then the Taylor series to t^15 on |t| <= tan(pi/12)
- * (truncation 1e-11). Division: the divisor normalised to [1/2, 1) by a
- * count of leading zeros, a 16-bit reciprocal from the hardware 32-bit
- * divide, two Newton steps. Square root: the argument normalised to
- * [1/4, 1), four Newton steps on 1/sqrt from a linear seed (error 13% ->
- * 2.6e-2 -> 1.0e-3 -> 1.6e-6 -> below the rounding), times the argument.
- * Every path has a fixed number of steps: the time does not depend on the
- * data beyond the branch of a reduction.
+ * Method. sin/cos: x = k 2 pi/512 + r with |r| <= pi/512 (k from one
+ * multiply, r exact in wrapping 32-bit arithmetic from 2 pi/512 held to 52
+ * bits), then sin(a + r) = S (1 - r^2/2) + C (r - r^3/6) with S, C =
+ * sin a, cos a from the 512-entry table; the terms dropped are below
+ * 6e-11. atan: on [0, 1] a degree-4 polynomial per 1/32 segment (Horner,
+ * one multiply-accumulate per term); above 1, pi/2 - atan(1/t).
+ * Reciprocal and reciprocal square root of a normalised M: the best line
+ * on M's 1/256 segment (error 7.6e-6 and 1.1e-5 relative), then one
+ * Newton step, which squares it. No data-dependent loop anywhere: the time
+ * depends on the data only through a reduction's branch.
  *
  * Context: pure functions, any context.
  */
@@ -33,12 +34,107 @@
 #include <stdint.h>
 
 #include "qformat.h"
+#include "qtables.h"
+
+/* Leading zeros of x != 0 (one CLZ on the M3; a short routine on the M0). */
+static inline unsigned q_clz32(uint32_t x)
+{
+    return (unsigned)__builtin_clz(x);
+}
+
+/* (c 2^32 + a b) / 2^32 rounded: one SMLAL. The caller's formats keep the
+ * sum inside 64 bits. */
+static inline q31_t q_mla_hi(q31_t c, q31_t a, q31_t b)
+{
+    return (q31_t)(q_mla64((q63_t)c * ((q63_t)1 << 32) + 0x80000000, a, b) >> 32);
+}
+
+/* 512 / (2 pi) in Q24, and 2 pi / 512 in Q31 as an integer part and the
+ * fraction in Q21 (the remainder's two-part constant). */
+#define Q_TABLE_STEPS_PER_RAD_Q24 1367130551
+#define Q_TABLE_STEP_Q31 26353589u
+#define Q_TABLE_STEP_FRAC_Q21 559194
 
 /* sin(x) and cos(x) in Q1.30 of an angle x in Q3.28. */
-q31_t q_sin_q28(q31_t x_q28);
-q31_t q_cos_q28(q31_t x_q28);
-/* Both, from one reduction. */
-void q_sincos_q28(q31_t x_q28, q31_t *sin_q30, q31_t *cos_q30);
+static inline void q_sincos_q28(q31_t x_q28, q31_t *sin_q30, q31_t *cos_q30)
+{
+    const int32_t k =
+        ((int32_t)(q_mul64(x_q28, Q_TABLE_STEPS_PER_RAD_Q24) >> 32) + (1 << 19)) >> 20;
+    /* x - k 2 pi/512 in Q31: exact modulo 2^32, and the result is small. */
+    const q31_t r = (q31_t)(((uint32_t)x_q28 << 3) - (uint32_t)k * Q_TABLE_STEP_Q31 -
+                            (uint32_t)((k * Q_TABLE_STEP_FRAC_Q21 + (1 << 20)) >> 21));
+    const q31_t s = q_sin_table[(uint32_t)k & (Q_SIN_TABLE_SIZE - 1u)];
+    const q31_t c = q_sin_table[((uint32_t)k + Q_SIN_TABLE_SIZE / 4u) & (Q_SIN_TABLE_SIZE - 1u)];
+    const q31_t half_r2 = q_mla_hi(0, r, r); /* r^2/2 in Q31 */
+    const q31_t third = (q31_t)(q_umul64((uint32_t)half_r2, 0xAAAAAAABu) >> 33);
+    const q31_t r_less_cube = r - (q31_t)((q_mul64(r, third) + (1 << 30)) >> 31);
+    const q63_t half = (q63_t)1 << 31;
+    *sin_q30 = (q31_t)(q_mla64(q_mla64((q63_t)s * half + half, c, r_less_cube), s, -half_r2) >> 32);
+    *cos_q30 = (q31_t)(q_mla64(q_mla64((q63_t)c * half + half, s, -r_less_cube), c, -half_r2) >> 32);
+}
+
+static inline q31_t q_sin_q28(q31_t x_q28)
+{
+    q31_t s, c;
+    q_sincos_q28(x_q28, &s, &c);
+    return s;
+}
+
+static inline q31_t q_cos_q28(q31_t x_q28)
+{
+    q31_t s, c;
+    q_sincos_q28(x_q28, &s, &c);
+    return c;
+}
+
+/* 1/M in Q30 (in (1, 2]) of M = m 2^-32, m in [2^31, 2^32). */
+static inline uint32_t q_recip_norm(uint32_t m)
+{
+    const uint32_t *seed = q_recip_seed[(m >> 24) & (Q_RECIP_SEGMENTS - 1u)];
+    const uint32_t y = seed[0] - (uint32_t)(q_umul64(seed[1], m << 8) >> 32);
+    /* 1 - M y in Q62, small: Q45 in 32 bits; y (1 + e) in Q30 */
+    const q63_t e_q62 = (q63_t)(((uint64_t)1 << 62) - q_umul64(m, y));
+    const q31_t e_q45 = (q31_t)(e_q62 >> 17);
+    return y + (uint32_t)(q31_t)((q_mul64((q31_t)(y >> 1), e_q45) + ((q63_t)1 << 43)) >> 44);
+}
+
+/* 1/sqrt(M) in Q30 (in (1, 2]) of M = m 2^-32, m in [2^30, 2^32). */
+static inline uint32_t q_rsqrt_norm(uint32_t m)
+{
+    const uint32_t *seed = q_rsqrt_seed[(m >> 24) - 64u];
+    const uint32_t y = seed[0] - (uint32_t)(q_umul64(seed[1], m << 8) >> 32);
+    /* e = 1 - M y^2 from M y in Q31; y (1 + e/2) */
+    const uint32_t my_q31 = (uint32_t)((q_umul64(m, y) + ((uint64_t)1 << 30)) >> 31);
+    const q63_t e_q61 = (q63_t)(((uint64_t)1 << 61) - q_umul64(my_q31, y));
+    const q31_t e_q45 = (q31_t)(e_q61 >> 16);
+    return y + (uint32_t)(q31_t)((q_mul64((q31_t)(y >> 1), e_q45) + ((q63_t)1 << 44)) >> 45);
+}
+
+/* atan(t) in Q31 of t in [0, 33/32) in Q31 (unsigned). */
+static inline q31_t q_atan_unit_q31(uint32_t t_q31)
+{
+    const q31_t *c = q_atan_table[t_q31 >> 26];
+    const q31_t u_q36 = ((q31_t)(t_q31 & 0x3FFFFFFu) - (1 << 25)) * 32;
+    q31_t h = q_mla_hi(c[3], u_q36, c[4]);
+    h = q_mla_hi(c[2], u_q36, h);
+    h = q_mla_hi(c[1], u_q36, h);
+    return q_mla_hi(c[0], u_q36, h);
+}
+
+#define Q_HALF_PI_Q30 1686629713
+
+/* atan(t) in Q1.30 of t in Q1.30, |t| < 2; odd. */
+static inline q31_t q_atan_q30(q31_t t_q30)
+{
+    const uint32_t magnitude = t_q30 < 0 ? 0u - (uint32_t)t_q30 : (uint32_t)t_q30;
+    q31_t angle_q30;
+    if (magnitude <= (1u << 30)) {
+        angle_q30 = (q_atan_unit_q31(magnitude << 1) + 1) >> 1;
+    } else { /* 1/t in Q31 is 1/M in Q30 with M = t/2 */
+        angle_q30 = Q_HALF_PI_Q30 - ((q_atan_unit_q31(q_recip_norm(magnitude << 1)) + 1) >> 1);
+    }
+    return t_q30 < 0 ? -angle_q30 : angle_q30;
+}
 
 /* atan(t) in Q3.28 of t in Q3.28; odd: q_atan_q28(-t) == -q_atan_q28(t). */
 q31_t q_atan_q28(q31_t t_q28);
