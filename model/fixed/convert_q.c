@@ -53,6 +53,31 @@ static bool make_scale(double value, int in_frac, int out_frac, unsigned min_shi
     return to_q(target, (int)shift, &c->mant);
 }
 
+/*
+ * The row sum_i value[i] v_i, v_i with in_frac[i] fractional bits, into
+ * out_frac: the largest shift (at most 62) at which every mantissa fits.
+ */
+static bool make_row(const double value[3], const int in_frac[3], int out_frac, model_q_row *row)
+{
+    unsigned shift = 62u;
+    bool fits = false;
+    while (!fits && shift >= 1u) {
+        fits = true;
+        for (int i = 0; i < 3; ++i) {
+            const double m = round_half_away(ldexp(value[i], out_frac - in_frac[i] + (int)shift));
+            fits = fits && fabs(m) <= (double)INT32_MAX;
+        }
+        shift -= fits ? 0u : 1u;
+    }
+    row->shift = shift;
+    row->round = fits ? (q63_t)1 << (shift - 1u) : 0;
+    bool ok = fits;
+    for (int i = 0; i < 3; ++i) {
+        ok = ok && to_q(value[i], out_frac - in_frac[i] + (int)shift, &row->m[i]);
+    }
+    return ok;
+}
+
 bool model_q_from_double(double value, int frac, q31_t *out)
 {
     return to_q(value, frac, out);
@@ -255,13 +280,18 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
     const double Q = 0.5 * (double)r->rho_kgpm3 * u_inf * u_inf * (double)r->s_w_m2 *
                      (double)r->b_w_m / I_w;
     ok = ok && make_scale(l_ref, MODEL_Q_RATE_FRAC, MODEL_Q_P_FRAC, 1u, &k->lref);
-    ok = ok && make_scale(dt_s * PI / p->T_s, MODEL_Q_VORTEX_FRAC, MODEL_Q_VORTEX_FRAC, 1u, &k->dt_c);
-    ok = ok && make_scale(dt_s * l_ref, MODEL_Q_RATE_FRAC, MODEL_Q_VORTEX_FRAC, 1u, &k->dt_lref);
-    ok = ok && make_scale(dt_s, MODEL_Q_P_FRAC, MODEL_Q_VORTEX_FRAC, 1u, &k->dt_p);
-    ok = ok && make_scale(dt_s, MODEL_Q_RATE_FRAC, MODEL_Q_ANGLE_FRAC, 1u, &k->dt_rate);
+    const double c = dt_s * PI / p->T_s;
+    const double x1_row[3] = {c, 0.0, 0.0}, x2_row[3] = {-c, dt_s * l_ref, dt_s};
+    const double phi_row[3] = {dt_s, 0.0, 0.0};
+    const double phidot_row[3] = {dt_s * Q, -dt_s * (double)r->f_c_kgm2ps / I_w, dt_s / I_w};
+    const int x_fracs[3] = {MODEL_Q_VORTEX_FRAC, MODEL_Q_RATE_FRAC, MODEL_Q_P_FRAC};
+    const int rate_fracs[3] = {MODEL_Q_RATE_FRAC, 0, 0};
+    const int phidot_fracs[3] = {MODEL_Q_CL_FRAC, MODEL_Q_RATE_FRAC, MODEL_Q_TORQUE_FRAC};
+    ok = ok && make_row(x1_row, x_fracs, MODEL_Q_VORTEX_FRAC, &k->dt_x1) &&
+         make_row(x2_row, x_fracs, MODEL_Q_VORTEX_FRAC, &k->dt_x2) &&
+         make_row(phi_row, rate_fracs, MODEL_Q_ANGLE_FRAC, &k->dt_phi) &&
+         make_row(phidot_row, phidot_fracs, MODEL_Q_RATE_FRAC, &k->dt_phidot);
     ok = ok && make_scale(dt_s * Q, MODEL_Q_CL_FRAC, MODEL_Q_RATE_FRAC, 1u, &k->dt_Q);
-    ok = ok && make_scale(dt_s * (double)r->f_c_kgm2ps / I_w, MODEL_Q_RATE_FRAC, MODEL_Q_RATE_FRAC,
-                          1u, &k->dt_b);
     ok = ok && make_scale(dt_s / I_w, MODEL_Q_TORQUE_FRAC, MODEL_Q_RATE_FRAC, 1u, &k->dt_inv_I);
     ok = ok && convert_rolling_moment(p, &k->cl) && convert_envelope(p, k);
     if (!ok) {

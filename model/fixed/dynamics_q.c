@@ -77,31 +77,46 @@ int model_q_init(model_q_state *s, const model_params *p, double dt_s,
                          (q31_t)(phi0_q28 < 0.0 ? phi0_q28 - 0.5 : phi0_q28 + 0.5));
 }
 
+/* A row's sum (its rounding included), shifted down; from a shift of 32
+ * on it cannot leave 32 bits. */
+static q31_t row_value(const model_q_row *row, q63_t sum)
+{
+    if (row->shift >= 32u) {
+        return (q31_t)(sum >> 32) >> (row->shift - 32u);
+    }
+    return q_sat(sum >> row->shift);
+}
+
 /* dt f(x): the increment of every state over one step at the slope of x. */
 static void increment(const model_q_consts *k, const model_q_x *x, q31_t p_delayed_q31,
                       q31_t u_q24, const model_q_eval *ev, model_q_x *dx)
 {
     const q31_t torque_q24 =
         q_sat((q63_t)u_q24 + model_q_effect_torque(&k->effects, x->phi_q28, x->phidot_q24));
-    dx->x1_q34 = q_scale_apply(x->x2_q34, k->dt_c);
-    dx->x2_q34 = q_sat(-q_scale_apply64(x->x1_q34, k->dt_c) +
-                       q_scale_apply64(x->phidot_q24, k->dt_lref) +
-                       q_scale_apply64(p_delayed_q31, k->dt_p));
-    dx->phi_q28 = q_scale_apply(x->phidot_q24, k->dt_rate);
-    dx->phidot_q24 = q_sat(q_scale_apply64(ev->cl_q29, k->dt_Q) -
-                           q_scale_apply64(x->phidot_q24, k->dt_b) +
-                           q_scale_apply64(torque_q24, k->dt_inv_I));
+    const model_q_row *r = &k->dt_x1;
+    dx->x1_q34 = row_value(r, q_mla64(r->round, x->x2_q34, r->m[0]));
+    r = &k->dt_x2;
+    dx->x2_q34 = row_value(r, q_mla64(q_mla64(q_mla64(r->round, x->x1_q34, r->m[0]), x->phidot_q24,
+                                              r->m[1]),
+                                      p_delayed_q31, r->m[2]));
+    r = &k->dt_phi;
+    dx->phi_q28 = row_value(r, q_mla64(r->round, x->phidot_q24, r->m[0]));
+    r = &k->dt_phidot;
+    dx->phidot_q24 = row_value(r, q_mla64(q_mla64(q_mla64(r->round, ev->cl_q29, r->m[0]),
+                                                  x->phidot_q24, r->m[1]),
+                                          torque_q24, r->m[2]));
 }
 
 /* x + dx / 2^halvings, rounded and saturated (halvings 0 or 1). */
 static q31_t advance1(q31_t x, q31_t dx, unsigned halvings, uint32_t *flags)
 {
-    const q63_t y = (q63_t)x + (halvings == 0u ? (q63_t)dx : q_round_shift(dx, halvings));
-    const q31_t sat = q_sat(y);
-    if (sat != y) {
+    const q31_t step = halvings == 0u ? dx : (dx >> 1) + (dx & 1);
+    q31_t y;
+    if (__builtin_add_overflow(x, step, &y)) {
         *flags |= MODEL_Q_FLAG_SATURATED;
+        y = step < 0 ? INT32_MIN : INT32_MAX;
     }
-    return sat;
+    return y;
 }
 
 static model_q_x advance(const model_q_x *x, const model_q_x *dx, unsigned halvings,

@@ -168,6 +168,16 @@ typedef struct {
     uint32_t shift;
 } model_q_cl;
 
+/*
+ * One row of dt f(x): sum_i m[i] v_i at 2^-shift, the terms as listed
+ * (unused ones zero), with `round` = 2^(shift - 1) added once.
+ */
+typedef struct {
+    q31_t m[3];
+    uint32_t shift;
+    q63_t round;
+} model_q_row;
+
 /* Everything derived from model_params and dt, converted once. */
 typedef struct {
     model_q_aero aero;
@@ -176,14 +186,14 @@ typedef struct {
     bool has_envelope;
     q31_t envelope_r_min_q27, envelope_r_max_q27;
     q31_t envelope_l_min_q27, envelope_l_max_q27;
-    /* dynamics: every constant times dt, giving increments dt f(x) */
-    q_scale dt_c;     /* x Q34 -> Q34: dt pi / T */
-    q_scale dt_lref;  /* phidot Q7.24 -> x2 Q34: dt l_ref */
-    q_scale dt_p;     /* p Q0.31 -> x2 Q34: dt */
-    q_scale dt_rate;  /* phidot Q7.24 -> phi Q3.28: dt */
-    q_scale dt_Q;     /* C_l Q2.29 -> phidot Q7.24: dt q s_w b_w / I_w */
-    q_scale dt_b;     /* phidot Q7.24 -> Q7.24: dt f_c / I_w */
-    q_scale dt_inv_I; /* torque Q7.24 -> phidot Q7.24: dt / I_w */
+    /* dynamics: each row of eq. (43) times dt, giving increments dt f(x) */
+    model_q_row dt_x1;     /* x2 Q-3.34 -> dx1 */
+    model_q_row dt_x2;     /* -x1, phidot Q7.24, p(t - T) Q0.31 -> dx2 */
+    model_q_row dt_phi;    /* phidot -> dphi Q3.28 */
+    model_q_row dt_phidot; /* C_l Q2.29, phidot, torque Q7.24 -> dphidot Q7.24 */
+    /* the stick-slip test and the firmware's release dating: */
+    q_scale dt_Q;          /* C_l Q2.29 -> phidot Q7.24: dt q s_w b_w / I_w */
+    q_scale dt_inv_I;      /* torque Q7.24 -> phidot Q7.24: dt / I_w */
     uint32_t delay_steps; /* n = round(T / dt) */
     model_q_effects effects;
 } model_q_consts;
