@@ -69,7 +69,30 @@ $(M3_TICK_ELF): $(M3_TICK_OBJS) bench/fixed/link.ld
 	$(M3_CC) $(M3_CFLAGS) -nostartfiles -T bench/fixed/link.ld -Wl,--gc-sections \
 	    -Wl,-Map=$(M3_DIR)/bench_tick_m3.map -o $@ $(M3_TICK_OBJS) -lm -lc -lgcc
 
-.PHONY: m3-fixed check-fixed-softfloat bench-fixed
+
+# The fixed-point model alone on a Cortex-M0 (no divide, no long multiply),
+# for QEMU microbit (nRF51822): its release hashes against the host's
+# (tests/test_fixed_m3.sh), its instructions counted exactly from QEMU's
+# instruction log (bench/fixed/count-m0.sh, make bench-fixed).
+M0_CFLAGS := -std=c11 $(WARN) -O2 -g -mcpu=cortex-m0 -mthumb -mfloat-abi=soft \
+    -ffunction-sections -fdata-sections -ffp-contract=off -fno-math-errno \
+    -DMODEL_Q_DELAY_CAPACITY=512u
+M0_DIR := build/m0
+M0_ELF := $(M0_DIR)/bench_m0.elf
+M0_SRCS := bench/fixed/startup.c hal/replay/semihost.c bench/fixed/bench_m0.c \
+    bench/fixed/release_hash.c $(FIXED_MODEL_SRCS)
+M0_OBJS := $(patsubst %.c,$(M0_DIR)/obj/%.o,$(M0_SRCS))
+
+$(M0_DIR)/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(M3_CC) $(M0_CFLAGS) $(INCLUDES) -Ihal/replay -Ibench/fixed -MMD -MP -c $< -o $@
+
+$(M0_ELF): $(M0_OBJS) bench/fixed/link_m0.ld
+	$(M3_CC) $(M0_CFLAGS) -nostartfiles -T bench/fixed/link_m0.ld -Wl,--gc-sections \
+	    -Wl,-Map=$(M0_DIR)/bench_m0.map -o $@ $(M0_OBJS) -lm -lc -lgcc
+
+.PHONY: m3-fixed m0-fixed check-fixed-softfloat bench-fixed
+m0-fixed: $(M0_ELF)
 m3-fixed: $(M3_ELF) $(M3_TICK_ELF)
 
 check-fixed-softfloat: $(M3_ELF) $(FW_M3_ELF)
@@ -78,13 +101,15 @@ check-fixed-softfloat: $(M3_ELF) $(FW_M3_ELF)
 
 # Instructions per fixed-point step on the M3 (and float32 soft-float),
 # then the M3's fixed-point control tick beside the M4F's float32 one.
-bench-fixed: $(M3_ELF) $(M3_TICK_ELF) $(BENCH_FW_ELF) $(FW_M3_ELF)
+bench-fixed: $(M3_ELF) $(M3_TICK_ELF) $(BENCH_FW_ELF) $(FW_M3_ELF) $(M0_ELF)
 	@out=$$(bench/fixed/run-qemu.sh $(M3_ELF)); status=$$?; \
 	    printf '%s\n' "$$out" | grep -v '^hash '; [ $$status -eq 0 ] || exit $$status
+	@echo "fixed point on the Cortex-M0 (QEMU microbit, counted from the instruction log):"
+	@bench/fixed/count-m0.sh $(M0_ELF)
 	@bench/fixed/compare-ticks.sh $(M3_TICK_ELF) $(BENCH_FW_ELF)
 	@echo "memory: FPU-less board image (make size-m3):"
 	@$(MAKE) --no-print-directory size-m3 | tail -n 1
 
-TEST_EXTRA_DEPS += $(M3_ELF) $(FIXED_HASH_HOST) $(FW_M3_ELF) $(M3_TICK_ELF)
+TEST_EXTRA_DEPS += $(M3_ELF) $(FIXED_HASH_HOST) $(FW_M3_ELF) $(M3_TICK_ELF) $(M0_ELF)
 TEST_EXTRA_RUNS += "env M3_ELF=$(M3_ELF) HASH_HOST=$(FIXED_HASH_HOST) FW_M3_ELF=$(FW_M3_ELF) \
-    M3_TICK_ELF=$(M3_TICK_ELF) tests/test_fixed_m3.sh"
+    M3_TICK_ELF=$(M3_TICK_ELF) M0_ELF=$(M0_ELF) tests/test_fixed_m3.sh"

@@ -16,7 +16,9 @@
 #   handling; a tick handler pointed at the parameter conversion);
 # - the image is built for a core without FPU and links no heap;
 # - the tick runs a release on the emulated M3 (bench/fixed/bench_tick_m3.c).
-# Needs M3_ELF, HASH_HOST, FW_M3_ELF and M3_TICK_ELF (tests/fixed.mk).
+# The Cortex-M0 image of the model alone (bench/fixed/bench_m0.c): its
+# release hashes equal the host's, and it has no long multiply or divide.
+# Needs M3_ELF, HASH_HOST, FW_M3_ELF, M3_TICK_ELF and M0_ELF (tests/fixed.mk).
 passed=0
 failed=0
 check() { # name, status (0: pass)
@@ -52,6 +54,23 @@ host_hashes=$("$HASH_HOST")
 status=$?
 [ $status -ne 0 ] && printf 'board:\n%s\nhost:\n%s\n' "$board_hashes" "$host_hashes"
 check "release hashes equal on the M3 and on the host" $status
+
+
+# The Cortex-M0 image (bench/fixed/bench_m0.c, QEMU microbit): built for
+# ARMv6-M, with no long multiply or divide instruction anywhere (libgcc's
+# routines instead), and every preset's release, both integrators, has the
+# host's bits.
+m0=$(bench/fixed/run-qemu.sh "$M0_ELF" microbit hash)
+check "the M0 image runs its releases under QEMU microbit" $?
+m0_hashes=$(printf '%s\n' "$m0" | grep '^hash ')
+[ -n "$m0_hashes" ] && [ "$m0_hashes" = "$host_hashes" ]
+status=$?
+[ $status -ne 0 ] && printf 'M0:\n%s\nhost:\n%s\n' "$m0_hashes" "$host_hashes"
+check "release hashes equal on the M0 and on the host" $status
+arm-none-eabi-readelf -A "$M0_ELF" | grep -q 'Tag_CPU_arch: v6S-M$'
+check "the M0 image is built for ARMv6-M" $?
+! arm-none-eabi-objdump -d "$M0_ELF" | grep -Eq '[[:space:]](smull|umull|smlal|umlal|sdiv|udiv)[[:space:]]'
+check "no long multiply or divide instruction in the M0 image" $?
 
 found=$(walk -i TIM5_IRQHandler:control_tick "$FW_M3_ELF" TIM5_IRQHandler USART1_IRQHandler)
 status=$?
