@@ -58,7 +58,8 @@ static uint64_t magnitude64(q63_t x)
  * |V| / sqrt(|V| |A|): both normalised to 32-bit mantissas, one reciprocal
  * square root of their product, one multiply.
  */
-static q31_t static_breakdown_q27(q63_t V_q61, q63_t A_q61, uint32_t *flags)
+static inline __attribute__((always_inline)) q31_t static_breakdown_q27(q63_t V_q61, q63_t A_q61,
+                                                                      uint32_t *flags)
 {
     const uint64_t v = magnitude64(V_q61);
     const uint64_t a = magnitude64(A_q61);
@@ -103,15 +104,17 @@ static q31_t static_breakdown_q27(q63_t V_q61, q63_t A_q61, uint32_t *flags)
  */
 static q63_t horner(const model_q_cl *cl, q31_t x)
 {
-    const uint32_t n = cl->order;
-    q63_t level1 = cl->first;
-    if (n >= 2u) {
-        q31_t h = cl->horner[n - 2u];
-        for (uint32_t i = n - 2u; i > 0u; --i) {
-            h = q_mla_hi(cl->horner[i - 1u], x, h);
-        }
-        level1 = q_mla64(level1, x, h);
+    const q31_t *c = cl->horner;
+    q31_t h = cl->order >= 2u ? c[cl->order - 2u] : 0;
+    switch (cl->order) {
+    case 7u: h = q_mla_hi(c[4], x, h); /* fall through */
+    case 6u: h = q_mla_hi(c[3], x, h); /* fall through */
+    case 5u: h = q_mla_hi(c[2], x, h); /* fall through */
+    case 4u: h = q_mla_hi(c[1], x, h); /* fall through */
+    case 3u: h = q_mla_hi(c[0], x, h); /* fall through */
+    default: break;
     }
+    const q63_t level1 = q_mla64(cl->first, x, h);
     const q31_t high = (q31_t)(level1 >> 32);
     const q31_t low_half = (q31_t)((uint32_t)level1 >> 1);
     return q_mla64(q_mul64(x, low_half) >> 31, x, high);
@@ -153,21 +156,21 @@ static q31_t reciprocal_q24(q31_t t_q30, uint32_t *flags)
 
 /* Eqs. (41)-(42): X_vb of both sides from X_s, k_q p and a x1. */
 static void vortex_breakdown(const model_q_consts *k, q31_t tan_alpha_q30, q31_t phidot_q24,
-                             q31_t x1_q34, model_q_eval *ev)
+                             q31_t x1_q34, model_q_eval *ev, uint32_t *flags)
 {
-    const q31_t inv_tan_q24 = reciprocal_q24(tan_alpha_q30, &ev->flags);
-    const q31_t k_q_q24 = q_mul(inv_tan_q24, K_KQ_Q30, 30u);
+    const q31_t inv_tan_q24 = reciprocal_q24(tan_alpha_q30, flags);
+    const q31_t k_q_q24 = mul_q30(inv_tan_q24, K_KQ_Q30); /* 0.91 / tan: fits */
     const q31_t a_q24 = q_mul(inv_tan_q24, K_A1_Q30, 30u);
     if (a_q24 == INT32_MAX || a_q24 == INT32_MIN) {
-        ev->flags |= MODEL_Q_FLAG_SATURATED;
+        *flags |= MODEL_Q_FLAG_SATURATED;
     }
-    const q31_t p_q31 = q_scale_apply(phidot_q24, k->lref);
+    const q31_t p_q31 = model_q_row_apply1(&k->lref, phidot_q24);
     const q31_t quasi_q27 = q_mul(k_q_q24, p_q31, 28u);
     const q63_t a_x1_q27 = q_round_shift(q_mul64(a_q24, x1_q34), 31u);
     const q63_t r_quasi_q27 = q_round_shift(q_mul64(ev->xs_r_q27, quasi_q27), 27u);
     const q63_t l_quasi_q27 = q_round_shift(q_mul64(ev->xs_l_q27, quasi_q27), 27u);
-    ev->xvb_r_q27 = sat_noting(ev->xs_r_q27 + r_quasi_q27 + a_x1_q27, &ev->flags);
-    ev->xvb_l_q27 = sat_noting(ev->xs_l_q27 - l_quasi_q27 - a_x1_q27, &ev->flags);
+    ev->xvb_r_q27 = sat_noting(ev->xs_r_q27 + r_quasi_q27 + a_x1_q27, flags);
+    ev->xvb_l_q27 = sat_noting(ev->xs_l_q27 - l_quasi_q27 - a_x1_q27, flags);
 }
 
 static bool outside(q31_t x, q31_t min, q31_t max)
@@ -175,11 +178,11 @@ static bool outside(q31_t x, q31_t min, q31_t max)
     return x < min || x > max;
 }
 
-void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, q31_t x1_q34,
-                      model_q_eval *out)
+void model_q_evaluate(const model_q_consts *restrict k, q31_t phi_q28, q31_t phidot_q24,
+                      q31_t x1_q34, model_q_eval *restrict out)
 {
     const model_q_aero *g = &k->aero;
-    model_q_eval ev = {0};
+    uint32_t flags = 0u;
     q31_t sin_phi_q30, cos_phi_q30;
     q_sincos_q28(phi_q28, &sin_phi_q30, &cos_phi_q30);
     /* |tan sigma| < 2 (model_q_consts_make): both tangents fit Q1.30 */
@@ -187,8 +190,8 @@ void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, 
     const q31_t tan_d_q30 = mul_q30(sin_phi_q30, g->tan_sigma_q30);
     const q31_t alpha_q30 = q_atan_q30(tan_alpha_q30);
     const q31_t d_q30 = q_atan_q30(tan_d_q30);
-    ev.alpha_q28 = (alpha_q30 + 2) >> 2;
-    ev.d_q28 = (d_q30 + 2) >> 2;
+    out->alpha_q28 = (alpha_q30 + 2) >> 2;
+    out->d_q28 = (d_q30 + 2) >> 2;
 
     /* cos alpha, cos d = (1 + tan^2)^-1/2; sin(alpha) cos(d) */
     const q63_t tan2_d_q60 = q_mul64(tan_d_q30, tan_d_q30);
@@ -214,18 +217,18 @@ void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, 
     const q63_t g_odd = q_mul64(d_q30, g_alpha_q30);
     const q63_t v_even = q_mla64(a_even + 2 * g_even, g->gc_cos_q31, -cos_4d_q30);
     const q63_t v_odd = q_mla64(a_odd + 2 * g_odd, g->gc_sin_q31, sin_4d_q30);
-    ev.xs_r_q27 = static_breakdown_q27(v_even + v_odd, a_even + a_odd, &ev.flags);
-    ev.xs_l_q27 = static_breakdown_q27(v_even - v_odd, a_even - a_odd, &ev.flags);
+    out->xs_r_q27 = static_breakdown_q27(v_even + v_odd, a_even + a_odd, &flags);
+    out->xs_l_q27 = static_breakdown_q27(v_even - v_odd, a_even - a_odd, &flags);
 
-    vortex_breakdown(k, tan_alpha_q30, phidot_q24, x1_q34, &ev);
-    ev.cl_q29 = rolling_moment_q29(&k->cl, phi_q28, ev.xvb_r_q27, ev.xvb_l_q27, &ev.flags);
+    vortex_breakdown(k, tan_alpha_q30, phidot_q24, x1_q34, out, &flags);
+    out->cl_q29 = rolling_moment_q29(&k->cl, phi_q28, out->xvb_r_q27, out->xvb_l_q27, &flags);
     if (k->has_envelope) {
-        if (outside(ev.xvb_r_q27, k->envelope_r_min_q27, k->envelope_r_max_q27)) {
-            ev.flags |= MODEL_FLAG_ENVELOPE_R;
+        if (outside(out->xvb_r_q27, k->envelope_r_min_q27, k->envelope_r_max_q27)) {
+            flags |= MODEL_FLAG_ENVELOPE_R;
         }
-        if (outside(ev.xvb_l_q27, k->envelope_l_min_q27, k->envelope_l_max_q27)) {
-            ev.flags |= MODEL_FLAG_ENVELOPE_L;
+        if (outside(out->xvb_l_q27, k->envelope_l_min_q27, k->envelope_l_max_q27)) {
+            flags |= MODEL_FLAG_ENVELOPE_L;
         }
     }
-    *out = ev;
+    out->flags = flags;
 }

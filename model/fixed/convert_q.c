@@ -279,7 +279,6 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
     const double u_inf = (double)r->u_inf_mps;
     const double Q = 0.5 * (double)r->rho_kgpm3 * u_inf * u_inf * (double)r->s_w_m2 *
                      (double)r->b_w_m / I_w;
-    ok = ok && make_scale(l_ref, MODEL_Q_RATE_FRAC, MODEL_Q_P_FRAC, 1u, &k->lref);
     const double c = dt_s * PI / p->T_s;
     const double x1_row[3] = {c, 0.0, 0.0}, x2_row[3] = {-c, dt_s * l_ref, dt_s};
     const double phi_row[3] = {dt_s, 0.0, 0.0};
@@ -287,6 +286,8 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
     const int x_fracs[3] = {MODEL_Q_VORTEX_FRAC, MODEL_Q_RATE_FRAC, MODEL_Q_P_FRAC};
     const int rate_fracs[3] = {MODEL_Q_RATE_FRAC, 0, 0};
     const int phidot_fracs[3] = {MODEL_Q_CL_FRAC, MODEL_Q_RATE_FRAC, MODEL_Q_TORQUE_FRAC};
+    const double lref_row[3] = {l_ref, 0.0, 0.0};
+    ok = ok && make_row(lref_row, rate_fracs, MODEL_Q_P_FRAC, &k->lref);
     ok = ok && make_row(x1_row, x_fracs, MODEL_Q_VORTEX_FRAC, &k->dt_x1) &&
          make_row(x2_row, x_fracs, MODEL_Q_VORTEX_FRAC, &k->dt_x2) &&
          make_row(phi_row, rate_fracs, MODEL_Q_ANGLE_FRAC, &k->dt_phi) &&

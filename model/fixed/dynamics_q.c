@@ -77,16 +77,6 @@ int model_q_init(model_q_state *s, const model_params *p, double dt_s,
                          (q31_t)(phi0_q28 < 0.0 ? phi0_q28 - 0.5 : phi0_q28 + 0.5));
 }
 
-/* A row's sum (its rounding included), shifted down; from a shift of 32
- * on it cannot leave 32 bits. */
-static q31_t row_value(const model_q_row *row, q63_t sum)
-{
-    if (row->shift >= 32u) {
-        return (q31_t)(sum >> 32) >> (row->shift - 32u);
-    }
-    return q_sat(sum >> row->shift);
-}
-
 /* dt f(x): the increment of every state over one step at the slope of x. */
 static void increment(const model_q_consts *k, const model_q_x *x, q31_t p_delayed_q31,
                       q31_t u_q24, const model_q_eval *ev, model_q_x *dx)
@@ -94,15 +84,15 @@ static void increment(const model_q_consts *k, const model_q_x *x, q31_t p_delay
     const q31_t torque_q24 =
         q_sat((q63_t)u_q24 + model_q_effect_torque(&k->effects, x->phi_q28, x->phidot_q24));
     const model_q_row *r = &k->dt_x1;
-    dx->x1_q34 = row_value(r, q_mla64(r->round, x->x2_q34, r->m[0]));
+    dx->x1_q34 = model_q_row_apply1(r, x->x2_q34);
     r = &k->dt_x2;
-    dx->x2_q34 = row_value(r, q_mla64(q_mla64(q_mla64(r->round, x->x1_q34, r->m[0]), x->phidot_q24,
+    dx->x2_q34 = model_q_row_value(r, q_mla64(q_mla64(q_mla64(r->round, x->x1_q34, r->m[0]), x->phidot_q24,
                                               r->m[1]),
                                       p_delayed_q31, r->m[2]));
     r = &k->dt_phi;
-    dx->phi_q28 = row_value(r, q_mla64(r->round, x->phidot_q24, r->m[0]));
+    dx->phi_q28 = model_q_row_apply1(r, x->phidot_q24);
     r = &k->dt_phidot;
-    dx->phidot_q24 = row_value(r, q_mla64(q_mla64(q_mla64(r->round, ev->cl_q29, r->m[0]),
+    dx->phidot_q24 = model_q_row_value(r, q_mla64(q_mla64(q_mla64(r->round, ev->cl_q29, r->m[0]),
                                                   x->phidot_q24, r->m[1]),
                                           torque_q24, r->m[2]));
 }
@@ -209,7 +199,7 @@ void model_q_step(model_q_state *s, q31_t u_q24)
     const uint32_t flags =
         s->integrator == MODEL_INTEGRATOR_RK4 ? step_rk4(s, u_q24) : step_euler(s, u_q24);
     model_q_stick_slip(s, &before, u_q24);
-    delay_line_push_q(&s->history, q_scale_apply(s->x.phidot_q24, s->k.lref));
+    delay_line_push_q(&s->history, model_q_row_apply1(&s->k.lref, s->x.phidot_q24));
     s->step++;
     evaluate_at(&s->k, &s->x, &s->out);
     s->out.flags |= flags;

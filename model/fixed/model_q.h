@@ -178,10 +178,26 @@ typedef struct {
     q63_t round;
 } model_q_row;
 
+/* A row's sum (its rounding included), shifted down; from a shift of 32
+ * on it cannot leave 32 bits. */
+static inline q31_t model_q_row_value(const model_q_row *row, q63_t sum)
+{
+    if (row->shift >= 32u) {
+        return (q31_t)(sum >> 32) >> (row->shift - 32u);
+    }
+    return q_sat(sum >> row->shift);
+}
+
+/* A one-term row applied to x. */
+static inline q31_t model_q_row_apply1(const model_q_row *row, q31_t x)
+{
+    return model_q_row_value(row, q_mla64(row->round, x, row->m[0]));
+}
+
 /* Everything derived from model_params and dt, converted once. */
 typedef struct {
     model_q_aero aero;
-    q_scale lref; /* phidot Q7.24 -> p Q0.31 */
+    model_q_row lref; /* phidot Q7.24 -> p Q0.31 */
     model_q_cl cl;
     bool has_envelope;
     q31_t envelope_r_min_q27, envelope_r_max_q27;

@@ -67,7 +67,7 @@ static inline void q_sincos_q28(q31_t x_q28, q31_t *sin_q30, q31_t *cos_q30)
     const q31_t c = q_sin_table[((uint32_t)k + Q_SIN_TABLE_SIZE / 4u) & (Q_SIN_TABLE_SIZE - 1u)];
     const q31_t half_r2 = q_mla_hi(0, r, r); /* r^2/2 in Q31 */
     const q31_t third = (q31_t)(q_umul64((uint32_t)half_r2, 0xAAAAAAABu) >> 33);
-    const q31_t r_less_cube = r - (q31_t)((q_mul64(r, third) + (1 << 30)) >> 31);
+    const q31_t r_less_cube = r - q_mla_hi(0, r, 2 * third); /* r - r^3/6 */
     const q63_t half = (q63_t)1 << 31;
     *sin_q30 = (q31_t)(q_mla64(q_mla64((q63_t)s * half + half, c, r_less_cube), s, -half_r2) >> 32);
     *cos_q30 = (q31_t)(q_mla64(q_mla64((q63_t)c * half + half, s, -r_less_cube), c, -half_r2) >> 32);
