@@ -13,7 +13,6 @@
 #include "qmath.h"
 
 #define ALPHA_OFFSET_Q30 Q_LIT(3.5 / 57.3, 30)
-#define K_KQ_Q30 Q_LIT(0.91, 30)
 #define K_A1_Q30 Q_LIT(1.65, 30)
 #define ONE_Q30 ((q31_t)1 << 30)
 #define TWO_Q27 ((q63_t)1 << 28)
@@ -27,8 +26,14 @@ static q31_t sat_noting(q63_t x, uint32_t *flags)
     return y;
 }
 
-/* a b / 2^30 rounded, for products known to fit. */
+/* a b / 2^30 (truncated: at most 9.3e-10 low), for products known to fit. */
 static q31_t mul_q30(q31_t a, q31_t b)
+{
+    return (q31_t)(q_mul64(a, b) >> 30);
+}
+
+/* a b / 2^30 rounded: the tangents, on which the angles and V rest. */
+static q31_t mul_q30_rounded(q31_t a, q31_t b)
 {
     return (q31_t)((q_mul64(a, b) + (1 << 29)) >> 30);
 }
@@ -154,19 +159,16 @@ static q31_t reciprocal_q24(q31_t t_q30, uint32_t *flags)
     return t_q30 < 0 ? -inverse : inverse;
 }
 
-/* Eqs. (41)-(42): X_vb of both sides from X_s, k_q p and a x1. */
+/* Eqs. (41)-(42): X_vb of both sides from X_s, k_q p = 0.91 p / tan(alpha)
+ * and a x1 = 1.65 x1 / tan(alpha). */
 static void vortex_breakdown(const model_q_consts *k, q31_t tan_alpha_q30, q31_t phidot_q24,
                              q31_t x1_q34, model_q_eval *ev, uint32_t *flags)
 {
     const q31_t inv_tan_q24 = reciprocal_q24(tan_alpha_q30, flags);
-    const q31_t k_q_q24 = mul_q30(inv_tan_q24, K_KQ_Q30); /* 0.91 / tan: fits */
-    const q31_t a_q24 = q_mul(inv_tan_q24, K_A1_Q30, 30u);
-    if (a_q24 == INT32_MAX || a_q24 == INT32_MIN) {
-        *flags |= MODEL_Q_FLAG_SATURATED;
-    }
-    const q31_t p_q31 = model_q_row_apply1(&k->lref, phidot_q24);
-    const q31_t quasi_q27 = q_mul(k_q_q24, p_q31, 28u);
-    const q63_t a_x1_q27 = q_round_shift(q_mul64(a_q24, x1_q34), 31u);
+    const q31_t kp_q31 = model_q_row_apply1(&k->quasi_per_rate, phidot_q24); /* 0.91 p */
+    const q31_t quasi_q27 = q_mul(inv_tan_q24, kp_q31, 28u);
+    const q31_t a1_x1_q32 = (q31_t)(q_mul64(x1_q34, K_A1_Q30) >> 32); /* |1.65 x1| < 1/4 */
+    const q63_t a_x1_q27 = q_round_shift(q_mul64(inv_tan_q24, a1_x1_q32), 29u);
     const q63_t r_quasi_q27 = q_round_shift(q_mul64(ev->xs_r_q27, quasi_q27), 27u);
     const q63_t l_quasi_q27 = q_round_shift(q_mul64(ev->xs_l_q27, quasi_q27), 27u);
     ev->xvb_r_q27 = sat_noting(ev->xs_r_q27 + r_quasi_q27 + a_x1_q27, flags);
@@ -186,8 +188,8 @@ void model_q_evaluate(const model_q_consts *restrict k, q31_t phi_q28, q31_t phi
     q31_t sin_phi_q30, cos_phi_q30;
     q_sincos_q28(phi_q28, &sin_phi_q30, &cos_phi_q30);
     /* |tan sigma| < 2 (model_q_consts_make): both tangents fit Q1.30 */
-    const q31_t tan_alpha_q30 = mul_q30(cos_phi_q30, g->tan_sigma_q30);
-    const q31_t tan_d_q30 = mul_q30(sin_phi_q30, g->tan_sigma_q30);
+    const q31_t tan_alpha_q30 = mul_q30_rounded(cos_phi_q30, g->tan_sigma_q30);
+    const q31_t tan_d_q30 = mul_q30_rounded(sin_phi_q30, g->tan_sigma_q30);
     const q31_t alpha_q30 = q_atan_q30(tan_alpha_q30);
     const q31_t d_q30 = q_atan_q30(tan_d_q30);
     out->alpha_q28 = (alpha_q30 + 2) >> 2;
@@ -199,12 +201,13 @@ void model_q_evaluate(const model_q_consts *restrict k, q31_t phi_q28, q31_t phi
         rsqrt_q28((uint32_t)((q_mul64(tan_alpha_q30, tan_alpha_q30) >> 32) + (1 << 28)));
     const q31_t cos_d_q30 = rsqrt_q28((uint32_t)((tan2_d_q60 >> 32) + (1 << 28)));
     const q31_t sa_cd_q30 = mul_q30(mul_q30(tan_alpha_q30, cos_alpha_q30), cos_d_q30);
-    /* cos 2d = 2 cos^2 d - 1, sin 2d = 2 tan d cos^2 d, and once more */
+    /* cos 2d = 2 cos^2 d - 1, sin 2d = 2 tan d cos^2 d, and once more
+     * (truncated: they enter V times 0.8/5.11) */
     const q31_t cos2_d_q30 = mul_q30(cos_d_q30, cos_d_q30);
     const q31_t cos_2d_q30 = cos2_d_q30 + (cos2_d_q30 - ONE_Q30);
-    const q31_t sin_2d_q30 = (q31_t)((q_mul64(tan_d_q30, cos2_d_q30) + (1 << 28)) >> 29);
-    const q31_t sin_4d_q30 = (q31_t)((q_mul64(sin_2d_q30, cos_2d_q30) + (1 << 28)) >> 29);
-    const q31_t cos_4d_q30 = ONE_Q30 - (q31_t)((q_mul64(sin_2d_q30, sin_2d_q30) + (1 << 28)) >> 29);
+    const q31_t sin_2d_q30 = (q31_t)(q_mul64(tan_d_q30, cos2_d_q30) >> 29);
+    const q31_t sin_4d_q30 = (q31_t)(q_mul64(sin_2d_q30, cos_2d_q30) >> 29);
+    const q31_t cos_4d_q30 = ONE_Q30 - (q31_t)(q_mul64(sin_2d_q30, sin_2d_q30) >> 29);
 
     /* All of eqs. (12)-(16) over 5.11 (model_q_aero), at 2^-61, split
      * into the parts even and odd in d: right = even + odd, left = even - odd.

@@ -287,7 +287,9 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
     const int rate_fracs[3] = {MODEL_Q_RATE_FRAC, 0, 0};
     const int phidot_fracs[3] = {MODEL_Q_CL_FRAC, MODEL_Q_RATE_FRAC, MODEL_Q_TORQUE_FRAC};
     const double lref_row[3] = {l_ref, 0.0, 0.0};
+    const double quasi_row[3] = {0.91 * l_ref, 0.0, 0.0};
     ok = ok && make_row(lref_row, rate_fracs, MODEL_Q_P_FRAC, &k->lref);
+    ok = ok && make_row(quasi_row, rate_fracs, MODEL_Q_P_FRAC, &k->quasi_per_rate);
     ok = ok && make_row(x1_row, x_fracs, MODEL_Q_VORTEX_FRAC, &k->dt_x1) &&
          make_row(x2_row, x_fracs, MODEL_Q_VORTEX_FRAC, &k->dt_x2) &&
          make_row(phi_row, rate_fracs, MODEL_Q_ANGLE_FRAC, &k->dt_phi) &&

@@ -12,8 +12,9 @@
 
 #include "model_q.h"
 
-/* 1/6 in Q31, for the RK4 sum (k1 + 2 k2 + 2 k3 + k4) / 6. */
-#define ONE_SIXTH_Q31 Q_LIT(1.0 / 6.0, 31)
+/* 1/6 and 1/3 in Q32, the RK4 weights. */
+#define SIXTH_Q32 Q_LIT(1.0 / 6.0, 32)
+#define THIRD_Q32 Q_LIT(1.0 / 3.0, 32)
 
 static void delay_line_reset_q(model_q_delay_line *d)
 {
@@ -134,11 +135,16 @@ static uint32_t step_euler(model_q_state *s, q31_t u_q24)
     return flags;
 }
 
-/* x + (k1 + 2 k2 + 2 k3 + k4) / 6: |sum| < 6 2^31, times 1/6 < 2^62. */
+/* x + (k1 + 2 k2 + 2 k3 + k4) / 6: the weights 1/6 and 1/3 at 2^-32, one
+ * multiply-accumulate per stage, the rounding in the high word. */
 static q31_t rk4_combine(q31_t x, q31_t k1, q31_t k2, q31_t k3, q31_t k4, uint32_t *flags)
 {
-    const q63_t sum = (q63_t)k1 + 2 * ((q63_t)k2 + k3) + k4;
-    return advance1(x, q_sat(q_round_shift(sum * ONE_SIXTH_Q31, 31u)), 0u, flags);
+    q63_t sum = (q63_t)1 << 31;
+    sum = q_mla64(sum, k1, SIXTH_Q32);
+    sum = q_mla64(sum, k2, THIRD_Q32);
+    sum = q_mla64(sum, k3, THIRD_Q32);
+    sum = q_mla64(sum, k4, SIXTH_Q32);
+    return advance1(x, (q31_t)(sum >> 32), 0u, flags);
 }
 
 /*

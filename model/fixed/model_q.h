@@ -179,11 +179,18 @@ typedef struct {
 } model_q_row;
 
 /* A row's sum (its rounding included), shifted down; from a shift of 32
- * on it cannot leave 32 bits. */
+ * on it cannot leave 32 bits, at 31 it is the high word and one bit. */
 static inline q31_t model_q_row_value(const model_q_row *row, q63_t sum)
 {
     if (row->shift >= 32u) {
         return (q31_t)(sum >> 32) >> (row->shift - 32u);
+    }
+    if (row->shift == 31u) {
+        const q31_t high = (q31_t)(sum >> 32);
+        if (high >= (1 << 30) || high < -(1 << 30)) {
+            return high < 0 ? INT32_MIN : INT32_MAX;
+        }
+        return (q31_t)(((uint32_t)high << 1) | ((uint32_t)sum >> 31));
     }
     return q_sat(sum >> row->shift);
 }
@@ -197,7 +204,8 @@ static inline q31_t model_q_row_apply1(const model_q_row *row, q31_t x)
 /* Everything derived from model_params and dt, converted once. */
 typedef struct {
     model_q_aero aero;
-    model_q_row lref; /* phidot Q7.24 -> p Q0.31 */
+    model_q_row lref;           /* phidot Q7.24 -> p Q0.31 */
+    model_q_row quasi_per_rate; /* phidot Q7.24 -> 0.91 p Q0.31 (k_q p tan alpha) */
     model_q_cl cl;
     bool has_envelope;
     q31_t envelope_r_min_q27, envelope_r_max_q27;
