@@ -259,6 +259,18 @@ static bool convert_envelope(const model_params *p, model_q_consts *k)
     return true;
 }
 
+/* Whether a TORQUE row of effects.def is non-zero: model_q_effect_torque
+ * is zero otherwise, and the step skips it. */
+static bool any_effect_torque(const model_effects *f)
+{
+    bool any = false;
+    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
+        any = any || (model_effect_rows[i].kind == MODEL_EFFECT_TORQUE &&
+                      model_effect_value(f, i) != REAL_C(0.0));
+    }
+    return any;
+}
+
 int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
 {
     const int err = model_params_validate(p, dt_s);
@@ -300,5 +312,6 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
     if (!ok) {
         return MODEL_Q_ERANGE;
     }
+    k->effect_torque = any_effect_torque(&p->effects);
     return convert_effects(&p->effects, &k->effects);
 }

@@ -83,7 +83,9 @@ static void increment(const model_q_consts *k, const model_q_x *x, q31_t p_delay
                       q31_t u_q24, const model_q_eval *ev, model_q_x *dx)
 {
     const q31_t torque_q24 =
-        q_sat((q63_t)u_q24 + model_q_effect_torque(&k->effects, x->phi_q28, x->phidot_q24));
+        k->effect_torque
+            ? q_sat((q63_t)u_q24 + model_q_effect_torque(&k->effects, x->phi_q28, x->phidot_q24))
+            : u_q24;
     const model_q_row *r = &k->dt_x1;
     dx->x1_q34 = model_q_row_apply1(r, x->x2_q34);
     r = &k->dt_x2;
