@@ -112,11 +112,11 @@ static q63_t horner(const model_q_cl *cl, q31_t x)
     const q31_t *c = cl->horner;
     q31_t h = cl->order >= 2u ? c[cl->order - 2u] : 0;
     switch (cl->order) {
-    case 7u: h = q_mla_hi(c[4], x, h); /* fall through */
-    case 6u: h = q_mla_hi(c[3], x, h); /* fall through */
-    case 5u: h = q_mla_hi(c[2], x, h); /* fall through */
-    case 4u: h = q_mla_hi(c[1], x, h); /* fall through */
-    case 3u: h = q_mla_hi(c[0], x, h); /* fall through */
+    case 7u: h = q_mla_hi_floor(c[4], x, h); /* fall through */
+    case 6u: h = q_mla_hi_floor(c[3], x, h); /* fall through */
+    case 5u: h = q_mla_hi_floor(c[2], x, h); /* fall through */
+    case 4u: h = q_mla_hi_floor(c[1], x, h); /* fall through */
+    case 3u: h = q_mla_hi_floor(c[0], x, h); /* fall through */
     default: break;
     }
     const q63_t level1 = q_mla64(cl->first, x, h);

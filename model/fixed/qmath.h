@@ -49,6 +49,13 @@ static inline q31_t q_mla_hi(q31_t c, q31_t a, q31_t b)
     return (q31_t)(q_mla64((q63_t)c * ((q63_t)1 << 32) + 0x80000000, a, b) >> 32);
 }
 
+/* c + a b / 2^32 rounded down: one SMULL and an add, where the level's
+ * rounding is far below the result's. */
+static inline q31_t q_mla_hi_floor(q31_t c, q31_t a, q31_t b)
+{
+    return c + (q31_t)(q_mul64(a, b) >> 32);
+}
+
 /* 512 / (2 pi) in Q24, and 2 pi / 512 in Q31 as an integer part and the
  * fraction in Q21 (the remainder's two-part constant). */
 #define Q_TABLE_STEPS_PER_RAD_Q24 1367130551
@@ -115,9 +122,9 @@ static inline q31_t q_atan_unit_q31(uint32_t t_q31)
 {
     const q31_t *c = q_atan_table[t_q31 >> 26];
     const q31_t u_q36 = ((q31_t)(t_q31 & 0x3FFFFFFu) - (1 << 25)) * 32;
-    q31_t h = q_mla_hi(c[3], u_q36, c[4]);
-    h = q_mla_hi(c[2], u_q36, h);
-    h = q_mla_hi(c[1], u_q36, h);
+    q31_t h = q_mla_hi_floor(c[3], u_q36, c[4]);
+    h = q_mla_hi_floor(c[2], u_q36, h);
+    h = q_mla_hi_floor(c[1], u_q36, h);
     return q_mla_hi(c[0], u_q36, h);
 }
 
