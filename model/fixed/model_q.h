@@ -18,52 +18,46 @@
  * fractional bits; "in:out" for a load-time q_scale constant):
  *
  *   quantity                        format      range           LSB
- *   phi, alpha, d, Lambda, angles   Q3.28       +-8 rad         3.7e-9 rad
+ *   phi, alpha, d (outputs)         Q3.28       +-8 rad         3.7e-9 rad
+ *   alpha, d, tangents (inside)     Q1.30       +-2             9.3e-10
  *   phidot                          Q7.24       +-128 rad/s     6.0e-8 rad/s
  *   x1, x2                          Q-3.34      +-0.125         5.8e-11
  *   p = l_ref phidot, delay line    Q0.31       +-1             4.7e-10
  *   u, effect torques               Q7.24       +-128 N m       6.0e-8 N m
- *   sin, cos                        Q1.30       +-2             9.3e-10
- *   tan(sigma), tan(alpha)          Q3.28       +-8
- *   1/tan(alpha), k_q, a            Q7.24       +-128
+ *   sin, cos, cos alpha, cos d      Q1.30       +-2             9.3e-10
+ *   1/tan(alpha)                    Q7.24       +-128
  *   k_q p                           Q4.27       +-16
- *   A = 1.1 sin(alpha) sin(Lambda)  Q1.30       +-2
- *   G, V = G + A - Gc               q63_t Q55   +-256
- *   |V| / |A|                       uint64 Q54  < 256
+ *   A, G, Gc, V over 5.11           q63_t Q61   +-4
  *   X_s, X_vb                       Q4.27       +-16            7.5e-9
- *   X_vb^i (i = 1..7)               Q(4i).(31-4i): X^5 in Q20.11, never overflows
- *   phi^i  (static form)            Q(3i).(31-3i)
- *   C_l accumulator                 q63_t Q40
+ *   C_l Horner levels, sum          chosen at load (model_q_cl)
  *   C_l                             Q2.29       +-4             1.9e-9
  *   increments dt f(x) (RK4 k_i)    the format of their state
  *
  * Dynamic range of the rolling moment. The fifth-order C_l sums terms
- * e_{i+1} X^i of up to 0.3 (X_vbr reaches 7 at phi = -1.12: X^5 ~ 1.7e4
- * times e_6 = 2.5e-6) that cancel to C_l ~ 0.01. Each power gets its own
- * format, four integer bits more per order, so no power can overflow
- * while |X| < 16; each coefficient gets its own exponent at load (a
- * q_scale: 31 significant bits whatever its size, 2.5e-6 or 8e-3), and
- * the products are summed exactly in 64 bits at 2^-40. The coarse LSB of a
- * high power (X^5: 4.9e-4) is multiplied by the small coefficient that goes
- * with it (2.5e-6): 1.2e-9 in C_l.
+ * e_{i+1} X^i of up to 0.3 (X_vbr reaches 7 at phi = -1.12) that cancel
+ * to C_l ~ 0.01. Horner's level of X^k is kept five bits finer than the
+ * level below it, and the finest format chosen at load in which no level
+ * can overflow for any |X| < 16; the first level, whose rounding would
+ * dominate, is 64 bits wide (model_q_cl).
  *
  * Dynamic range of X_s. With B = 4A the quadratic (17)/(18) reduces
  * exactly to X_s = 2 - sign(V) sqrt(|V| / |A|), V = G + A - Gc (D = 4 A V):
  * no cancellation between B and sqrt(|D|), no division of a difference
- * by a small A (Lambda_r -> 0 at phi = -1.1, where X_sr ~ 6.7). V and the
- * ratio are kept in 64 bits, the root rounded once into Q4.27. Near V = 0
- * (X_s = 2, the branch point of eqs. 17/18) the root of the rounding of V
- * shows: about 1e-4 in X_s, over a few steps per crossing.
+ * by a small A (Lambda_r -> 0 at phi = -1.1, where X_sr ~ 6.7). V and A
+ * are kept in 64 bits, normalised, and X_s = |V| / sqrt(|V| |A|) rounded
+ * once into Q4.27. Near V = 0 (X_s = 2, the branch point of eqs. 17/18)
+ * the root of the rounding of V shows: about 5e-5 in X_s, over a few
+ * steps per crossing.
  *
- * Supported domain: the validated parameters with tan(sigma) < 8 and each
+ * Supported domain: the validated parameters with tan(sigma) < 2 and each
  * converted constant inside its format (else MODEL_Q_ERANGE at init), and
  * states inside the table's ranges. A value that leaves its format is
  * saturated, never wrapped, and flagged MODEL_Q_FLAG_SATURATED (the bit of
  * MODEL_FLAG_NONFINITE: what a float result would be, a saturated one is).
  *
- * Trigonometry per evaluation: one sincos each of phi, d and 4d (both
- * sides' sin(Lambda) and cos 4 (Lambda - Lambda_e) by angle addition with
- * the lambda0 terms converted at load), sin(alpha), two atans.
+ * Per evaluation (model/fixed/aero_q.c, docs/fixed-point.md): one sincos
+ * (of phi), two atans, three reciprocal square roots and one reciprocal,
+ * all from tables and one Newton step (qmath.h); no division.
  *
  * Context: as model.h; reentrant on distinct states, no FPU needed, so the
  * control interrupt may call model_q_step without saving FPU state.
