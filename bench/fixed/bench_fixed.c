@@ -179,19 +179,8 @@ int bench_main(void)
         }
         report("float32-softfp", "poly5_ic1", integrator, STEP_LABEL, time_float_steps(), calibration);
     }
-    for (uint32_t i = 0u; model_preset_name(i) != NULL; ++i) {
-        for (int rk4 = 0; rk4 <= 1; ++rk4) {
-            uint32_t hash = 0u;
-            const model_integrator integrator = rk4 ? MODEL_INTEGRATOR_RK4 : MODEL_INTEGRATOR_EULER;
-            if (release_hash(&fixed_state, model_preset_name(i), integrator, DT_S, STEPS, &hash) != 0) {
-                return 1;
-            }
-            semihost_write0("hash ");
-            semihost_write0(model_preset_name(i));
-            semihost_write0(rk4 ? " rk4 " : " euler ");
-            semihost_write_hex32(hash);
-            semihost_write0("\n");
-        }
+    if (release_hashes_report(&fixed_state, DT_S, STEPS, semihost_write0) != MODEL_OK) {
+        return 1;
     }
     semihost_write0("m3: sizeof(model_q_state) ");
     semihost_write_uint((uint32_t)sizeof(model_q_state));

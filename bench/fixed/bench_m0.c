@@ -37,21 +37,7 @@ __attribute__((noinline)) void count_end(void)
 
 static int hashes(void)
 {
-    for (uint32_t i = 0u; model_preset_name(i) != NULL; ++i) {
-        for (int rk4 = 0; rk4 <= 1; ++rk4) {
-            uint32_t hash = 0u;
-            const model_integrator integrator = rk4 ? MODEL_INTEGRATOR_RK4 : MODEL_INTEGRATOR_EULER;
-            if (release_hash(&state, model_preset_name(i), integrator, DT_S, HASH_STEPS, &hash) != 0) {
-                return 1;
-            }
-            semihost_write0("hash ");
-            semihost_write0(model_preset_name(i));
-            semihost_write0(rk4 ? " rk4 " : " euler ");
-            semihost_write_hex32(hash);
-            semihost_write0("\n");
-        }
-    }
-    return 0;
+    return release_hashes_report(&state, DT_S, HASH_STEPS, semihost_write0) == MODEL_OK ? 0 : 1;
 }
 
 static int count_steps(model_integrator integrator)

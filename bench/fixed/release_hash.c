@@ -1,3 +1,4 @@
+#include <stdbool.h>
 #include <string.h>
 
 #include "release_hash.h"
@@ -40,5 +41,45 @@ int release_hash(model_q_state *s, const char *preset, model_integrator integrat
         }
     }
     *hash = h;
+    return MODEL_OK;
+}
+
+/* "hash PRESET INTEGRATOR xxxxxxxx\n" into line (cap >= 64). */
+static void format_line(char *line, const char *preset, bool rk4, uint32_t hash)
+{
+    static const char digits[] = "0123456789abcdef";
+    char *at = line;
+    const char *parts[] = {"hash ", preset, rk4 ? " rk4 " : " euler "};
+    for (unsigned i = 0u; i < 3u; ++i) {
+        const size_t n = strlen(parts[i]);
+        memcpy(at, parts[i], n);
+        at += n;
+    }
+    for (int shift = 28; shift >= 0; shift -= 4) {
+        *at++ = digits[(hash >> shift) & 0xFu];
+    }
+    *at++ = '\n';
+    *at = '\0';
+}
+
+int release_hashes_report(model_q_state *s, double dt_s, uint32_t steps, void (*put)(const char *))
+{
+    for (uint32_t i = 0u; model_preset_name(i) != NULL; ++i) {
+        const char *preset = model_preset_name(i);
+        if (strlen(preset) > 32u) {
+            return MODEL_EPRESET;
+        }
+        for (int rk4 = 0; rk4 <= 1; ++rk4) {
+            uint32_t hash = 0u;
+            const int err = release_hash(s, preset, rk4 ? MODEL_INTEGRATOR_RK4 : MODEL_INTEGRATOR_EULER,
+                                         dt_s, steps, &hash);
+            if (err != MODEL_OK) {
+                return err;
+            }
+            char line[64];
+            format_line(line, preset, rk4 != 0, hash);
+            put(line);
+        }
+    }
     return MODEL_OK;
 }

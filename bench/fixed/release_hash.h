@@ -21,4 +21,12 @@ real_t release_angle(const char *preset);
 int release_hash(model_q_state *s, const char *preset, model_integrator integrator, double dt_s,
                  uint32_t steps, uint32_t *hash);
 
+/*
+ * Every preset's release with both integrators, each hash given to put as
+ * one line "hash PRESET euler|rk4 xxxxxxxx\n" (the form the M3, the M0 and
+ * the host print, tests/test_fixed_m3.sh compares). Returns 0 or the first
+ * error of release_hash.
+ */
+int release_hashes_report(model_q_state *s, double dt_s, uint32_t steps, void (*put)(const char *));
+
 #endif
