@@ -92,7 +92,7 @@ static int simulate_set(const model_params *p, const ident_run *runs, size_t fro
 {
     int status = 0;
     for (size_t r = from; r < to; ++r) {
-        const int err = oe_simulate(p, &runs[r], substeps, sim[r]);
+        const int err = oe_simulate_released(p, &runs[r], substeps, sim[r]);
         for (size_t i = 0; i < runs[r].n; ++i) {
             if (err != 0) {
                 sim[r][i] = NAN;
@@ -187,7 +187,7 @@ static double signature_share(const trace_result *t, candidate_kind kind)
         candidate_apply(kind, theta, t->stiction_band_radps, &p.effects);
         size_t at = 0;
         for (size_t r = 0; r < n_runs && ok; ++r) {
-            ok = oe_simulate(&p, &t->runs[r], t->base->substeps, sim + at) == 0;
+            ok = oe_simulate_released(&p, &t->runs[r], t->base->substeps, sim + at) == 0;
             for (size_t i = 0; ok && i < t->runs[r].n; ++i) {
                 sig[j][at + i] = (sim[at + i] - t->sim_before[r][i]) / h;
                 resid[at + i] = t->resid_before[r][i];
