@@ -270,6 +270,30 @@ static int cholesky_scaled(const double *G, size_t p, double *scale, double *R)
     return LS_OK;
 }
 
+/* With D G D = R^T R (cholesky_scaled): z = R^-1 R^-T D c, so that
+ * G^-1 c = D z; returns |R^-T D c|^2 = c^T G^-1 c. */
+static double cholesky_solve(const double *R, const double *scale, size_t p, const double *c,
+                             double *z)
+{
+    double zz = 0.0;
+    for (size_t j = 0; j < p; ++j) {
+        double s = c[j] * scale[j];
+        for (size_t i = 0; i < j; ++i) {
+            s -= R[i * p + j] * z[i];
+        }
+        z[j] = s / R[j * p + j];
+        zz += z[j] * z[j];
+    }
+    for (size_t j = p; j-- > 0u;) {
+        double s = z[j];
+        for (size_t k = j + 1u; k < p; ++k) {
+            s -= R[j * p + k] * z[k];
+        }
+        z[j] = s / R[j * p + j];
+    }
+    return zz;
+}
+
 void ls_gram(const double *A, size_t m, size_t p, const double *b, double *G, double *c)
 {
     const double zero[LS_MAX_P] = {0};
@@ -286,21 +310,7 @@ int ls_spd_solve(const double *G, size_t p, const double *c, double *x)
     if (cholesky_scaled(G, p, scale, R) != LS_OK) {
         return LS_ERANK;
     }
-    /* D G D y = D c by R^T z = D c, R y = z; x = D y. */
-    for (size_t j = 0; j < p; ++j) {
-        double s = c[j] * scale[j];
-        for (size_t i = 0; i < j; ++i) {
-            s -= R[i * p + j] * z[i];
-        }
-        z[j] = s / R[j * p + j];
-    }
-    for (size_t j = p; j-- > 0u;) {
-        double s = z[j];
-        for (size_t k = j + 1u; k < p; ++k) {
-            s -= R[j * p + k] * z[k];
-        }
-        z[j] = s / R[j * p + j];
-    }
+    cholesky_solve(R, scale, p, c, z);
     for (size_t j = 0; j < p; ++j) {
         x[j] = z[j] * scale[j];
     }
@@ -339,23 +349,9 @@ int ls_sse_refined(const double *A, size_t m, size_t p, const double *b, double 
         if (pass > 0) {
             residual_pass(A, m, p, b, xr, c, &rr);
         }
-        /* z = R^-T D c; then |A dx|^2 = z^T z and dx = D R^-1 z. */
-        double z[LS_MAX_P], zz = 0.0;
-        for (size_t j = 0; j < p; ++j) {
-            double s = c[j] * scale[j];
-            for (size_t i = 0; i < j; ++i) {
-                s -= R[i * p + j] * z[i];
-            }
-            z[j] = s / R[j * p + j];
-            zz += z[j] * z[j];
-        }
-        for (size_t j = p; j-- > 0u;) {
-            double s = z[j];
-            for (size_t k = j + 1u; k < p; ++k) {
-                s -= R[j * p + k] * z[k];
-            }
-            z[j] = s / R[j * p + j];
-        }
+        /* dx = D z and |A dx|^2 = c^T G^-1 c (cholesky_solve). */
+        double z[LS_MAX_P];
+        const double zz = cholesky_solve(R, scale, p, c, z);
         for (size_t j = 0; j < p; ++j) {
             xr[j] += z[j] * scale[j];
         }

@@ -13,14 +13,14 @@
 #define DIVERGED_ERROR_RAD 10.0
 /* Stop when an accepted step lowers the SSE by less than this fraction. */
 #define OE_GAIN_MIN 1e-4
-/* Damped solves per iteration before giving up (lambda grows 4x each). */
+/* Damped solves per iteration before giving up (lambda grows 10x each). */
 #define LM_TRIES_MAX 8
 /* The 95 % point of chi-square with one degree of freedom: the profile
  * likelihood interval of T. */
 #define CHI2_1_95 3.841
-/* The profile of T: Newton steps at most, each at most this many grid steps;
- * the iterations of a refit at a new T (it starts from the linear
- * prediction, so it has little left to do); tries per interval edge. */
+/* The profile of T: Newton steps at most, each at most this long (s); the
+ * iterations of a refit at a new T (it starts from the linear prediction,
+ * so it has little left to do); tries per interval edge. */
 #define T_NEWTON_MAX 4
 #define T_STEP_MAX_S 0.01
 #define T_REFIT_ITERATIONS 3
@@ -301,7 +301,7 @@ static int lm(problem *P, double *theta, double T, int max_it, bool final_J, dou
         for (size_t j = 0; j < n; ++j) {
             fixed[j] = !(G[j * n + j] > 0.0);
         }
-        double sse_new = *sse, t[LS_MAX_P];
+        double sse_new = *sse, t[LS_MAX_P] = {0.0};
         for (int tries = 0; !accepted && tries < LM_TRIES_MAX; ++tries) {
             double M[LS_MAX_P * LS_MAX_P], rhs[LS_MAX_P], x[LS_MAX_P];
             for (size_t i = 0; i < n; ++i) {
@@ -556,7 +556,8 @@ static int profile_T(problem *P, double *theta, double *T, double *sse, oe_resul
 {
     profile_point best = {*T, {0}, *sse};
     memcpy(best.theta, theta, P->n * sizeof *theta);
-    double x[LS_MAX_P], curv = 0.0, lo = best.T, hi = best.T;
+    /* Until the edges are found, the interval is the range. */
+    double x[LS_MAX_P], curv = 0.0, lo = P->T_lo, hi = P->T_hi;
     bool open_lo = false, open_hi = false;
     int err = LS_OK;
     /* A lower point found while looking for the edges restarts the search there. */

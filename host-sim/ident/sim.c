@@ -393,7 +393,7 @@ int ident_simulate_sens(const model_params *p, double phi0, const double *u, siz
         real_t y = REAL_C(0.0);
         for (unsigned k = 0; k < substeps; ++k) {
             step_sens(&c, s, torque, &hist, ts);
-            double rate[IDENT_SENS_MAX];
+            double rate[IDENT_SENS_MAX] = {0.0};
             for (size_t w = 0; w < n_wrt; ++w) {
                 rate[w] = (double)s->k.l_ref * ts[3][w];
             }
