@@ -27,9 +27,9 @@ static void report(const char *what, const sens_report *r, double tol, double t_
  * square-root singularity) and the rate passes through the friction band,
  * every effect on. */
 static const sens_case free_release = {
-    "poly5_ic1", -1.0, 2000u, 2u, 0.0, 0.03, 0.05, 0.004, 0.02, -0.01, 0.005, 0.00225, 1e-8};
+    "poly5_ic1", -1.0, 2000u, 2u, 0.0, 0.03, 0.05, 0.004, 0.02, -0.01, 0.005, 0.00225, 1e-8, 0.0};
 static const sens_case servo_run = {
-    "linear_ic2", 0.4, 2000u, 2u, 0.3, 0.02, 0.05, 0.002, -0.01, 0.03, -0.004, 0.00125, 1e-8};
+    "linear_ic2", 0.4, 2000u, 2u, 0.3, 0.02, 0.05, 0.002, -0.01, 0.03, -0.004, 0.00125, 1e-8, 0.0};
 
 /* float64, differences of 1e-8 of each size (the friction's ramp through
  * its 0.05 rad/s band is so curved that at 1e-7 the difference itself is
@@ -48,6 +48,25 @@ static void test_sens_f64(void)
     CHECK_EQ_INT(sens_check_f64(&servo_run, &r), 0);
     CHECK(r.same_samples);
     report("f64 servo", &r, 1e-5, 5e-3);
+}
+
+/* Stick-slip (breakaway 0.3 N m over a running 0.05 N m, no band): the
+ * samples still the library's bit for bit, and the sensitivities the
+ * derivative between sticking events (differences of 1e-8 do not move an
+ * event): 2e-5 of each column; T's whole-step difference (0.5 ms) does move
+ * them: 2e-2. Across an event no derivative exists (the instant of sticking
+ * moves with the parameters, which the sensitivities leave out), so
+ * differences of 1 % part from them by 10-20 %. */
+static void test_sens_stick_slip(void)
+{
+    const sens_case c = {"poly5_ic1", -1.0, 3000u, 2u, 0.0, 0.05, 0.0, 0.002, 0.01, 0.01,
+                         0.002, 0.00125, 1e-8, 0.3};
+    sens_report r;
+    CHECK_EQ_INT(sens_check_f64(&c, &r), 0);
+    CHECK(r.same_samples);
+    report("f64 stick-slip", &r, 2e-5, 2e-2);
+    CHECK_EQ_INT(sens_check(&c, &r), 0);
+    CHECK(r.same_samples);
 }
 
 /* float32, what the fit uses, on a release that stay clear of the X_s
@@ -73,5 +92,6 @@ int main(void)
 {
     RUN_TEST(test_sens_f64);
     RUN_TEST(test_sens_f32);
+    RUN_TEST(test_sens_stick_slip);
     return harness_finish("test_sens");
 }

@@ -2,6 +2,7 @@
 #include "ident/sim.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -268,11 +269,11 @@ static void advance_sens(double ts[4][IDENT_SENS_MAX], double h, double d[4][IDE
 }
 
 /*
- * One step of model_step's RK4 (model_rk4_advance, the same operations in
- * the same order, so the same bits) with the sensitivities carried along.
+ * One RK4 step of model_step (model_rk4_advance, the same operations in the
+ * same order, so the same bits) with the sensitivities carried along.
  */
-static void step_sens(const sens_ctx *c, model_state *s, real_t u, const sens_ring *hist,
-                      double ts[4][IDENT_SENS_MAX])
+static void rk4_sens(const sens_ctx *c, model_state *s, real_t u, const sens_ring *hist,
+                     double ts[4][IDENT_SENS_MAX])
 {
     const uint32_t n = s->k.delay_steps;
     const model_delayed_rates p = {delay_line_at(&s->history, n), model_delayed_rate_midpoint(s, n),
@@ -319,7 +320,56 @@ static void step_sens(const sens_ctx *c, model_state *s, real_t u, const sens_ri
             ts[i][w] += hs * (d1[i][w] + 2.0 * (d2[i][w] + d3[i][w]) + d4[i][w]);
         }
     }
-    /* The rest of model_step: the delay line, the step count, the evaluation. */
+}
+
+/* The wing at rest at phi (C_l = cl there) is held by stick-slip
+ * friction: the other torques within the breakaway (model/dynamics.c). */
+static bool held(const model_state *s, real_t phi, real_t cl, real_t u)
+{
+    const real_t others = s->k.has_effect_torque
+                              ? u + model_effect_torque(&s->params->effects, phi, REAL_C(0.0))
+                              : u;
+    const real_t accel = s->k.Q * cl + others * s->k.inv_I_w;
+    const real_t limit = s->params->effects.breakaway_Nm * s->k.inv_I_w;
+    return accel <= limit && accel >= -limit;
+}
+
+/*
+ * model_step with the sensitivities: the RK4 step, stick-slip as
+ * model/dynamics.c has it (held: phi and its sensitivities stay, the rate
+ * and its sensitivities are zero; the instant of sticking or breaking away
+ * moves with the parameters, which these sensitivities leave out), then the
+ * delay line, the step count and the evaluation.
+ */
+static void step_sens(const sens_ctx *c, model_state *s, real_t u, const sens_ring *hist,
+                      double ts[4][IDENT_SENS_MAX])
+{
+    const model_x before = s->x;
+    double phi_before[IDENT_SENS_MAX];
+    memcpy(phi_before, ts[2], sizeof phi_before);
+    const bool stays = s->k.sticks && s->stuck && held(s, before.phi, s->out.cl, u);
+    rk4_sens(c, s, u, hist, ts);
+    if (stays) {
+        s->x.phi = before.phi;
+        s->x.phidot = REAL_C(0.0);
+        memcpy(ts[2], phi_before, sizeof phi_before);
+        memset(ts[3], 0, sizeof ts[3]);
+    } else if (s->k.sticks) {
+        s->stuck = false;
+        const real_t rate = s->x.phidot;
+        const bool through_zero = (before.phidot > REAL_C(0.0) && rate <= REAL_C(0.0)) ||
+                                  (before.phidot < REAL_C(0.0) && rate >= REAL_C(0.0));
+        if (through_zero) {
+            model_eval at_rest;
+            model_evaluate_prepared(s->params, &s->k.aero, s->x.phi, REAL_C(0.0), s->x.x1,
+                                    &at_rest);
+            if (held(s, s->x.phi, at_rest.cl, u)) {
+                s->stuck = true;
+                s->x.phidot = REAL_C(0.0);
+                memset(ts[3], 0, sizeof ts[3]);
+            }
+        }
+    }
     delay_line_push(&s->history, s->k.l_ref * s->x.phidot);
     s->step++;
     model_evaluate_prepared(s->params, &s->k.aero, s->x.phi, s->x.phidot, s->x.x1, &s->out);

@@ -21,6 +21,7 @@ static void set_effects(const sens_case *c, const double *v, model_params *p)
     p->effects.imbalance_phase_rad = (real_t)atan2(v[3], v[2]);
     p->effects.encoder_offset_rad = (real_t)v[4];
     p->effects.measurement_delay_s = (real_t)v[5];
+    p->effects.breakaway_Nm = (real_t)c->breakaway_Nm;
 }
 
 /* Simulate with parameter k moved by h (k < ne: e_k; ne: T in whole steps;

@@ -23,6 +23,7 @@ typedef struct {
     double coulomb_Nm, band_radps, quad_Nms2, imbalance_sin_Nm, imbalance_cos_Nm;
     double offset_rad, delay_s;
     double rel_step;      /* difference step of e_j and of the effects, relative to their size */
+    double breakaway_Nm;  /* stick-slip (0: none); the friction is then the running coulomb_Nm */
 } sens_case;
 
 typedef struct {
