@@ -156,7 +156,6 @@ static void test_output_error_reaches_floor(void)
     oe_setup setup;
     memset(&setup, 0, sizeof setup);
     setup.start = shape;
-    setup.candidate = CANDIDATE_NONE;
     setup.substeps = 1u;
     for (size_t j = 0; j < fit.p; ++j) {
         setup.e_scale[j] = fmax(fabs(fit.x[j]), 1e-5 / (fit.colnorm[j] / sqrt(6000.0)));

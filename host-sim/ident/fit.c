@@ -91,8 +91,7 @@ static double step_error(const model_params *p, const ident_run *run, unsigned k
     return worst;
 }
 
-void ident_oe_setup(const ident_fit_result *res, const model_params *start,
-                    candidate_kind candidate, oe_setup *setup)
+void ident_oe_setup(const ident_fit_result *res, const model_params *start, oe_setup *setup)
 {
     memset(setup, 0, sizeof *setup);
     setup->start = *start;
@@ -103,7 +102,6 @@ void ident_oe_setup(const ident_fit_result *res, const model_params *start,
         const double rms = res->eqfit.colnorm[j] / sqrt((double)res->eqfit_rows);
         setup->e_scale[j] = fmax(fabs((double)start->e[j]), 1e-5 / rms);
     }
-    setup->candidate = candidate;
     setup->stiction_band_radps = IDENT_STICTION_BAND_RADPS;
     setup->substeps = res->substeps;
     setup->max_iterations = 20;
@@ -236,7 +234,7 @@ int ident_fit(const ident_run *runs, size_t n_runs, const model_rig *rig, const 
         res->final = res->eq;
         if (o->refine) {
             oe_setup setup;
-            ident_oe_setup(res, &res->eq, CANDIDATE_NONE, &setup);
+            ident_oe_setup(res, &res->eq, &setup);
             setup.max_iterations = o->max_iterations;
             if (oe_fit(&setup, runs, n_runs, &res->oe) == 0) {
                 res->refined = true;

@@ -67,9 +67,8 @@ int ident_fit(const ident_run *runs, size_t n_runs, const model_rig *rig, const 
               ident_fit_result *res, char err[IDENT_ERR_LEN]);
 
 /* Output-error setup that starts at model `start` with the scales of the
- * equation-error fit of res, for candidate (or CANDIDATE_NONE). */
-void ident_oe_setup(const ident_fit_result *res, const model_params *start,
-                    candidate_kind candidate, oe_setup *setup);
+ * equation-error fit of res, without candidates (oe_add_candidate adds them). */
+void ident_oe_setup(const ident_fit_result *res, const model_params *start, oe_setup *setup);
 
 /* Parse "linear", "polyN", "staticN" into o; 0 or -1. */
 int ident_parse_structure(const char *text, ident_options *o);

@@ -15,15 +15,34 @@
 /* Stop when an accepted step lowers the SSE by less than this fraction. */
 #define OE_GAIN_MIN 1e-4
 
+int oe_add_candidate(oe_setup *setup, candidate_kind kind, const double *theta0)
+{
+    if (setup->n_candidates >= OE_MAX_CANDIDATES || candidate_get(kind) == NULL) {
+        return LS_ESHAPE;
+    }
+    for (size_t k = 0; k < setup->n_candidates; ++k) {
+        if (setup->candidates[k] == kind) {
+            return LS_ESHAPE;
+        }
+    }
+    setup->candidates[setup->n_candidates] = kind;
+    memcpy(setup->candidate_start[setup->n_candidates], theta0,
+           sizeof setup->candidate_start[0]);
+    ++setup->n_candidates;
+    return 0;
+}
+
 void oe_params(const oe_setup *setup, const double *theta, model_params *p)
 {
     *p = setup->start;
-    const size_t ne = eqerr_coeff_count(p->form, p->order);
-    for (size_t j = 0; j < ne; ++j) {
+    size_t at = eqerr_coeff_count(p->form, p->order);
+    for (size_t j = 0; j < at; ++j) {
         p->e[j] = (real_t)theta[j];
     }
-    if (setup->candidate != CANDIDATE_NONE) {
-        candidate_apply(setup->candidate, theta + ne, setup->stiction_band_radps, &p->effects);
+    for (size_t k = 0; k < setup->n_candidates; ++k) {
+        candidate_apply(setup->candidates[k], theta + at, setup->stiction_band_radps,
+                        &p->effects);
+        at += candidate_get(setup->candidates[k])->n_params;
     }
 }
 
@@ -57,8 +76,10 @@ static double residuals(const oe_setup *setup, const double *theta, const ident_
 
 static void project(const oe_setup *setup, size_t ne, double *theta)
 {
-    if (setup->candidate != CANDIDATE_NONE) {
-        candidate_project(setup->candidate, theta + ne);
+    size_t at = ne;
+    for (size_t k = 0; k < setup->n_candidates; ++k) {
+        candidate_project(setup->candidates[k], theta + at);
+        at += candidate_get(setup->candidates[k])->n_params;
     }
 }
 
@@ -66,9 +87,11 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
 {
     memset(out, 0, sizeof *out);
     const size_t ne = eqerr_coeff_count(setup->start.form, setup->start.order);
-    const size_t nc = setup->candidate == CANDIDATE_NONE ? 0u
-                                                         : candidate_get(setup->candidate)->n_params;
-    const size_t n = ne + nc;
+    size_t n = ne;
+    for (size_t k = 0; k < setup->n_candidates; ++k) {
+        out->candidate_at[k] = n;
+        n += candidate_get(setup->candidates[k])->n_params;
+    }
     size_t m = 0;
     for (size_t k = 0; k < n_runs; ++k) {
         m += runs[k].n;
@@ -81,9 +104,12 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
         theta[j] = (double)setup->start.e[j];
         scale[j] = setup->e_scale[j];
     }
-    for (size_t j = 0; j < nc; ++j) {
-        theta[ne + j] = setup->candidate_start[j];
-        scale[ne + j] = candidate_get(setup->candidate)->scale[j];
+    for (size_t k = 0; k < setup->n_candidates; ++k) {
+        const candidate_info *info = candidate_get(setup->candidates[k]);
+        for (size_t j = 0; j < info->n_params; ++j) {
+            theta[out->candidate_at[k] + j] = setup->candidate_start[k][j];
+            scale[out->candidate_at[k] + j] = info->scale[j];
+        }
     }
     project(setup, ne, theta);
 
@@ -197,6 +223,9 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
     out->n_samples = m;
     out->iterations = it;
     out->simulations = sims;
+    out->T_s = setup->start.T_s;
+    out->T_lo_s = out->T_hi_s = out->T_s;
+    out->T_warning = NULL;
     oe_params(setup, theta, &out->params);
     free(r);
     free(r_try);

@@ -1,13 +1,15 @@
 /*
  * Output-error refinement: Levenberg-Marquardt on the simulated roll angle
  * (measured minus simulated, every sample of every run), from the
- * equation-error fit. The parameters are the e_i and, optionally, one
- * candidate effect; T, the structure and the rig stay as given. The
- * Jacobian is by forward differences, each column one simulation per run.
+ * equation-error fit. The parameters are the e_i and the parameters of up
+ * to OE_MAX_CANDIDATES candidate effects fitted together; the structure and
+ * the rig stay as given, T too unless fit_T. The Jacobian is by forward
+ * differences, each column one simulation per run.
  */
 #ifndef HOST_SIM_IDENT_OUTERR_H
 #define HOST_SIM_IDENT_OUTERR_H
 
+#include <stdbool.h>
 #include <stddef.h>
 
 #include "ident/candidates.h"
@@ -15,18 +17,25 @@
 #include "ident/run.h"
 #include "model.h"
 
+/* Candidate effects one fit can hold. */
+#define OE_MAX_CANDIDATES 3u
+
 typedef struct {
     model_params start;     /* structure, rig, T, e to start from, effects held fixed */
     double e_scale[MODEL_MAX_COEFFS]; /* typical size of each e (scaling, steps), > 0 */
-    candidate_kind candidate;         /* CANDIDATE_NONE: the e only */
-    double candidate_start[CANDIDATE_MAX_PARAMS];
+    size_t n_candidates;              /* 0: the e only */
+    candidate_kind candidates[OE_MAX_CANDIDATES]; /* distinct kinds */
+    double candidate_start[OE_MAX_CANDIDATES][CANDIDATE_MAX_PARAMS];
+    bool fit_T;             /* T free in [T_min_s, T_max_s]; false: start.T_s held */
+    double T_min_s, T_max_s;
     double stiction_band_radps;
     unsigned substeps;      /* RK4 steps per sample */
     int max_iterations;
 } oe_setup;
 
 typedef struct {
-    size_t n_theta;                    /* e count + candidate params */
+    size_t n_theta;                    /* e count + every candidate's params (T is apart) */
+    size_t candidate_at[OE_MAX_CANDIDATES]; /* theta index of candidate k's first param */
     double theta[LS_MAX_P];
     double cov[LS_MAX_P * LS_MAX_P];
     double se[LS_MAX_P];
@@ -34,8 +43,16 @@ typedef struct {
     size_t n_samples;
     int iterations;
     int simulations;
+    double T_s;                        /* T of the fit (start.T_s unless fit_T) */
+    double T_lo_s, T_hi_s;             /* interval of T within the cost's noise (outerr.c) */
+    const char *T_warning;             /* NULL, or why T is not to be trusted (static text) */
     model_params params;               /* the fitted model */
 } oe_result;
+
+/* Append candidate kind with start parameters theta0 (CANDIDATE_MAX_PARAMS
+ * values, those past its count ignored). Returns 0, or LS_ESHAPE when the
+ * list is full or kind is already in it or not a candidate. */
+int oe_add_candidate(oe_setup *setup, candidate_kind kind, const double *theta0);
 
 /* The model of theta under setup. */
 void oe_params(const oe_setup *setup, const double *theta, model_params *p);

@@ -419,8 +419,8 @@ static void evaluate_candidate(trace_result *t, trace_candidate *c, double **sim
         c->why = "the equation-error start failed";
         return;
     }
-    ident_oe_setup(t->base, &start, c->kind, &setup);
-    memcpy(setup.candidate_start, theta, sizeof theta);
+    ident_oe_setup(t->base, &start, &setup);
+    oe_add_candidate(&setup, c->kind, theta);
     setup.stiction_band_radps = t->stiction_band_radps;
     setup.max_iterations = CANDIDATE_ITERATIONS;
     int err = oe_fit(&setup, t->runs, t->n_fit, &c->oe);
@@ -439,7 +439,7 @@ static void evaluate_candidate(trace_result *t, trace_candidate *c, double **sim
         return;
     }
     c->fitted = true;
-    const size_t ne = c->oe.n_theta - info->n_params;
+    const size_t ne = c->oe.candidate_at[0];
     double cov[CANDIDATE_MAX_PARAMS * CANDIDATE_MAX_PARAMS];
     for (size_t i = 0; i < info->n_params; ++i) {
         for (size_t j = 0; j < info->n_params; ++j) {
