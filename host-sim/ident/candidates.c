@@ -1,104 +1,55 @@
-/* The candidate effects (candidates.h). */
+/* The candidate effects (candidates.h): one row of the table per effect. */
 #include "ident/candidates.h"
 
 #include <math.h>
 #include <string.h>
 
-
-static const candidate_info library[CANDIDATE_COUNT] = {
-    {"coulomb_friction", "constant bearing torque opposing the motion, -T_c sign(phi')", 1u,
-     {0.1, 0.0}},
-    {"quadratic_damping", "damping torque growing with the square of the rate, -c_2 phi'|phi'|",
-     1u, {0.01, 0.0}},
-    {"gravity_imbalance", "off-axis centre of mass, -m g d sin(phi + phi_0)", 2u, {0.1, 0.1}},
-    {"encoder_offset", "the encoder's zero is off: measured = phi + delta", 1u, {0.01, 0.0}},
-    {"measurement_delay", "the angle arrives late: measured = phi(t - tau)", 1u, {0.01, 0.0}},
-};
-
-static const char *const value_names[CANDIDATE_COUNT][CANDIDATE_MAX_PARAMS] = {
-    {"coulomb_Nm", NULL},
-    {"quad_damping_Nms2", NULL},
-    {"imbalance_Nm", "imbalance_phase_rad"},
-    {"encoder_offset_rad", NULL},
-    {"measurement_delay_s", NULL},
-};
-
-const candidate_info *candidate_get(candidate_kind kind)
+static void nonnegative(double *theta)
 {
-    return kind < CANDIDATE_COUNT ? &library[kind] : NULL;
+    theta[0] = theta[0] > 0.0 ? theta[0] : 0.0;
 }
 
-candidate_kind candidate_by_name(const char *name)
+static void coulomb_apply(const double *theta, double stiction_band, model_effects *fx)
 {
-    for (int k = 0; k < CANDIDATE_COUNT; ++k) {
-        if (strcmp(name, library[k].name) == 0) {
-            return (candidate_kind)k;
-        }
-    }
-    return CANDIDATE_NONE;
+    fx->coulomb_Nm = (real_t)theta[0];
+    fx->stiction_band_radps = (real_t)stiction_band;
 }
 
-void candidate_project(candidate_kind kind, double *theta)
+static void coulomb_unit(size_t j, double stiction_band, model_effects *unit)
 {
-    if (kind == CANDIDATE_COULOMB || kind == CANDIDATE_QUADRATIC || kind == CANDIDATE_DELAY) {
-        theta[0] = theta[0] > 0.0 ? theta[0] : 0.0;
-    }
+    (void)j;
+    coulomb_apply((const double[]){1.0}, stiction_band, unit);
 }
 
-bool candidate_at_bound(candidate_kind kind, const double *theta)
+static void quadratic_apply(const double *theta, double stiction_band, model_effects *fx)
 {
-    return (kind == CANDIDATE_COULOMB || kind == CANDIDATE_QUADRATIC ||
-            kind == CANDIDATE_DELAY) && !(theta[0] > 0.0);
+    (void)stiction_band;
+    fx->quad_damping_Nms2 = (real_t)theta[0];
 }
 
-void candidate_apply(candidate_kind kind, const double *theta, double stiction_band,
-                     model_effects *fx)
+static void quadratic_unit(size_t j, double stiction_band, model_effects *unit)
 {
-    double t[CANDIDATE_MAX_PARAMS] = {theta[0], kind == CANDIDATE_IMBALANCE ? theta[1] : 0.0};
-    candidate_project(kind, t);
-    switch (kind) {
-    case CANDIDATE_COULOMB:
-        fx->coulomb_Nm = (real_t)t[0];
-        fx->stiction_band_radps = (real_t)stiction_band;
-        break;
-    case CANDIDATE_QUADRATIC:
-        fx->quad_damping_Nms2 = (real_t)t[0];
-        break;
-    case CANDIDATE_IMBALANCE:
-        /* -(A sin phi + B cos phi): linear in (A, B), so the fit is smooth
-         * through zero size, where the phase is undefined. */
-        fx->imbalance_Nm = (real_t)hypot(t[0], t[1]);
-        fx->imbalance_phase_rad = (real_t)atan2(t[1], t[0]);
-        break;
-    case CANDIDATE_OFFSET:
-        fx->encoder_offset_rad = (real_t)t[0];
-        break;
-    case CANDIDATE_DELAY:
-        fx->measurement_delay_s = (real_t)t[0];
-        break;
-    default:
-        break;
-    }
+    (void)j;
+    quadratic_apply((const double[]){1.0}, stiction_band, unit);
 }
 
-size_t candidate_value_count(candidate_kind kind)
+/* -(A sin phi + B cos phi): linear in theta = (A, B), so the fit is smooth
+ * through zero size, where the phase is undefined. */
+static void imbalance_apply(const double *theta, double stiction_band, model_effects *fx)
 {
-    return kind < CANDIDATE_COUNT ? library[kind].n_params : 0u;
+    (void)stiction_band;
+    fx->imbalance_Nm = (real_t)hypot(theta[0], theta[1]);
+    fx->imbalance_phase_rad = (real_t)atan2(theta[1], theta[0]);
 }
 
-const char *candidate_value_name(candidate_kind kind, size_t i)
+static void imbalance_unit(size_t j, double stiction_band, model_effects *unit)
 {
-    return kind < CANDIDATE_COUNT && i < CANDIDATE_MAX_PARAMS ? value_names[kind][i] : NULL;
+    const double theta[2] = {j == 0u ? 1.0 : 0.0, j == 0u ? 0.0 : 1.0};
+    imbalance_apply(theta, stiction_band, unit);
 }
 
-void candidate_values(candidate_kind kind, const double *theta, const double *cov, double *value,
-                      double *se)
+static void imbalance_values(const double *theta, const double *cov, double *value, double *se)
 {
-    if (kind != CANDIDATE_IMBALANCE) {
-        value[0] = theta[0] > 0.0 || kind == CANDIDATE_OFFSET ? theta[0] : 0.0;
-        se[0] = sqrt(cov[0]);
-        return;
-    }
     const double A = theta[0], B = theta[1];
     const double r2 = A * A + B * B;
     const double r = sqrt(r2);
@@ -120,4 +71,158 @@ void candidate_values(candidate_kind kind, const double *theta, const double *co
     }
     se[0] = sqrt(vr);
     se[1] = sqrt(vp);
+}
+
+static void offset_apply(const double *theta, double stiction_band, model_effects *fx)
+{
+    (void)stiction_band;
+    fx->encoder_offset_rad = (real_t)theta[0];
+}
+
+/* measured = phi + delta: the wing was at measured - delta. */
+static void offset_view(const double *theta, const ident_run *in, double *phi_buf, ident_run *out)
+{
+    *out = *in;
+    for (size_t i = 0; i < in->n; ++i) {
+        phi_buf[i] = in->phi[i] - theta[0];
+    }
+    out->phi = phi_buf;
+}
+
+static void delay_apply(const double *theta, double stiction_band, model_effects *fx)
+{
+    (void)stiction_band;
+    fx->measurement_delay_s = (real_t)theta[0];
+}
+
+/* measured = phi(t - tau): the wing's angle at sample i is the measured one
+ * at i + k, k the nearest whole number of samples; the servo torque moves
+ * with it so that both stay at the wing's time. */
+static void delay_view(const double *theta, const ident_run *in, double *phi_buf, ident_run *out)
+{
+    (void)phi_buf;
+    *out = *in;
+    const double k = floor(theta[0] / in->dt + 0.5);
+    const size_t shift = k > 0.0 ? (size_t)k : 0u;
+    out->phi += shift;
+    out->u += shift;
+    out->n -= shift < in->n ? shift : in->n;
+}
+
+/*
+ * Plausible sizes. A bearing, an imbalance or a rate-squared damping torque
+ * that rivals the aerodynamic torque (a tenth of its largest value) would
+ * change the rig's motion at sight and is not a small added effect of the
+ * paper's model: a fit that wants one is more likely trading it against the
+ * e_i. An encoder zero off by more than 0.1 rad (5.7 deg) is seen by eye on
+ * the wing; a logging delay beyond 25 ms means a broken logger, not a
+ * property to model.
+ */
+#define TORQUE_SHARE_MAX 0.1
+
+static const candidate_info library[CANDIDATE_COUNT] = {
+    [CANDIDATE_COULOMB] = {
+        .name = "coulomb_friction",
+        .what = "constant bearing torque opposing the motion, -T_c sign(phi')",
+        .n_params = 1u, .scale = {0.1, 0.0}, .value_name = {"coulomb_Nm", NULL},
+        .plausibility = PLAUSIBLE_TORQUE_SHARE, .plausible = TORQUE_SHARE_MAX,
+        .n_regressors = 1u, .apply = coulomb_apply, .project = nonnegative,
+        .unit_torque = coulomb_unit,
+    },
+    [CANDIDATE_QUADRATIC] = {
+        .name = "quadratic_damping",
+        .what = "damping torque growing with the square of the rate, -c_2 phi'|phi'|",
+        .n_params = 1u, .scale = {0.01, 0.0}, .value_name = {"quad_damping_Nms2", NULL},
+        .plausibility = PLAUSIBLE_TORQUE_SHARE, .plausible = TORQUE_SHARE_MAX,
+        .n_regressors = 1u, .apply = quadratic_apply, .project = nonnegative,
+        .unit_torque = quadratic_unit,
+    },
+    [CANDIDATE_IMBALANCE] = {
+        .name = "gravity_imbalance",
+        .what = "off-axis centre of mass, -m g d sin(phi + phi_0)",
+        .n_params = 2u, .scale = {0.1, 0.1},
+        .value_name = {"imbalance_Nm", "imbalance_phase_rad"},
+        .plausibility = PLAUSIBLE_TORQUE_SHARE, .plausible = TORQUE_SHARE_MAX,
+        .n_regressors = 2u, .apply = imbalance_apply, .unit_torque = imbalance_unit,
+        .values = imbalance_values,
+    },
+    [CANDIDATE_OFFSET] = {
+        .name = "encoder_offset",
+        .what = "the encoder's zero is off: measured = phi + delta",
+        .n_params = 1u, .scale = {0.01, 0.0}, .value_name = {"encoder_offset_rad", NULL},
+        .plausibility = PLAUSIBLE_ABS_VALUE, .plausible = 0.1,
+        .grid_lo = -0.05, .grid_step = 0.0025, .grid_hi = 0.05,
+        .apply = offset_apply, .view = offset_view,
+    },
+    [CANDIDATE_DELAY] = {
+        .name = "measurement_delay",
+        .what = "the angle arrives late: measured = phi(t - tau)",
+        .n_params = 1u, .scale = {0.01, 0.0}, .value_name = {"measurement_delay_s", NULL},
+        .plausibility = PLAUSIBLE_ABS_VALUE, .plausible = 0.025,
+        .grid_lo = 0.0, .grid_step = 0.001, .grid_hi = 0.025,
+        .apply = delay_apply, .project = nonnegative, .view = delay_view,
+    },
+};
+
+const candidate_info *candidate_get(candidate_kind kind)
+{
+    return kind < CANDIDATE_COUNT ? &library[kind] : NULL;
+}
+
+candidate_kind candidate_by_name(const char *name)
+{
+    for (int k = 0; k < CANDIDATE_COUNT; ++k) {
+        if (strcmp(name, library[k].name) == 0) {
+            return (candidate_kind)k;
+        }
+    }
+    return CANDIDATE_NONE;
+}
+
+void candidate_project(candidate_kind kind, double *theta)
+{
+    if (library[kind].project != NULL) {
+        library[kind].project(theta);
+    }
+}
+
+bool candidate_at_bound(candidate_kind kind, const double *theta)
+{
+    return library[kind].project != NULL && !(theta[0] > 0.0);
+}
+
+void candidate_apply(candidate_kind kind, const double *theta, double stiction_band,
+                     model_effects *fx)
+{
+    double t[CANDIDATE_MAX_PARAMS] = {0.0, 0.0};
+    memcpy(t, theta, library[kind].n_params * sizeof *t);
+    candidate_project(kind, t);
+    library[kind].apply(t, stiction_band, fx);
+}
+
+size_t candidate_value_count(candidate_kind kind)
+{
+    return kind < CANDIDATE_COUNT ? library[kind].n_params : 0u;
+}
+
+const char *candidate_value_name(candidate_kind kind, size_t i)
+{
+    return kind < CANDIDATE_COUNT && i < CANDIDATE_MAX_PARAMS ? library[kind].value_name[i] : NULL;
+}
+
+void candidate_values(candidate_kind kind, const double *theta, const double *cov, double *value,
+                      double *se)
+{
+    const candidate_info *c = &library[kind];
+    if (c->values != NULL) {
+        c->values(theta, cov, value, se);
+        return;
+    }
+    double t[CANDIDATE_MAX_PARAMS] = {0.0, 0.0};
+    memcpy(t, theta, c->n_params * sizeof *t);
+    candidate_project(kind, t);
+    for (size_t j = 0; j < c->n_params; ++j) {
+        value[j] = t[j];
+        se[j] = sqrt(cov[j * c->n_params + j]);
+    }
 }

@@ -3,6 +3,19 @@
  * physical term of model_effects (model/model.h, model/measurement.h) with
  * the sign physics allows. An effect's fit parameters map onto the model's
  * fields; sizes are reported in SI units under the names of summary.json.
+ *
+ * The library is one const table of rows (candidates.c): a row holds the
+ * effect's names, scales and plausible sizes and the hooks every user
+ * calls, so a new candidate is one row plus its functions:
+ *   apply       theta -> the model's effect fields (the fitted model),
+ *   project     theta onto what physics allows (NULL: no constraint),
+ *   unit_torque the equation-error regressors of a torque effect (NULL for
+ *               a measurement effect): the effect at unit size of one
+ *               regressor, whose torque enters eq. (40) linearly,
+ *   from_regressors theta from the regressors' coefficients (NULL: equal),
+ *   view        a measurement effect undone on a measured run (NULL for a
+ *               torque effect): the angle the wing had, given theta,
+ *   values      the reported quantities and standard errors (NULL: theta).
  */
 #ifndef HOST_SIM_IDENT_CANDIDATES_H
 #define HOST_SIM_IDENT_CANDIDATES_H
@@ -10,6 +23,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "ident/run.h"
 #include "model.h"
 
 typedef enum {
@@ -24,11 +38,33 @@ typedef enum {
 
 #define CANDIDATE_MAX_PARAMS 2u
 
+/* What bounds a plausible size of a candidate on this rig. */
+typedef enum {
+    /* The effect's largest torque over the runs, as a share of the largest
+     * aerodynamic roll torque q s_w b_w |C_l| the runs show. */
+    PLAUSIBLE_TORQUE_SHARE,
+    PLAUSIBLE_ABS_VALUE,     /* |value[0]| at most `plausible` in its unit */
+} candidate_plausibility;
+
 typedef struct {
     const char *name;        /* the summary.json "effect" value */
     const char *what;        /* one line for the report */
     size_t n_params;         /* fit parameters */
     double scale[CANDIDATE_MAX_PARAMS]; /* a typical size: fit scaling, difference steps */
+    const char *value_name[CANDIDATE_MAX_PARAMS]; /* reported quantities (SI unit in the name) */
+    candidate_plausibility plausibility;
+    double plausible;        /* the bound of `plausibility` (candidates.c says why) */
+    /* Measurement effects: the start's grid over theta[0] (lo, step, hi). */
+    double grid_lo, grid_step, grid_hi;
+    size_t n_regressors;     /* unit_torque regressors, <= n_params */
+    void (*apply)(const double *theta, double stiction_band, model_effects *fx);
+    void (*project)(double *theta);
+    void (*unit_torque)(size_t j, double stiction_band, model_effects *unit);
+    void (*from_regressors)(const double *coef, double *theta);
+    /* Fill out (a view of in; phi_buf[in->n] may carry its angle) as in
+     * would be without the effect; out->n may be shorter. */
+    void (*view)(const double *theta, const ident_run *in, double *phi_buf, ident_run *out);
+    void (*values)(const double *theta, const double *cov, double *value, double *se);
 } candidate_info;
 
 const candidate_info *candidate_get(candidate_kind kind);

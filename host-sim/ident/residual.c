@@ -201,26 +201,78 @@ void resid_spectrum_free(resid_spectrum *s)
     memset(s, 0, sizeof *s);
 }
 
-double resid_explained(const double *r, const double *const *sig, size_t k, size_t n)
+int resid_project_off(double *r, const double *const *cols, size_t k, size_t n)
 {
     double *A = calloc(n * k, sizeof *A);
     if (A == NULL) {
-        return NAN;
+        return -1;
     }
     for (size_t i = 0; i < n; ++i) {
         for (size_t j = 0; j < k; ++j) {
-            A[i * k + j] = sig[j][i];
+            A[i * k + j] = cols[j][i];
         }
-    }
-    double total = 0.0;
-    for (size_t i = 0; i < n; ++i) {
-        total += r[i] * r[i];
     }
     ls_result fit;
     const int err = ls_solve(A, n, k, r, &fit);
     free(A);
-    if (err != LS_OK || !(total > 0.0)) {
+    if (err != LS_OK) {
+        return -1;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        double fitted = 0.0;
+        for (size_t j = 0; j < k; ++j) {
+            fitted += cols[j][i] * fit.x[j];
+        }
+        r[i] -= fitted;
+    }
+    return 0;
+}
+
+double resid_explained(const double *r, const double *const *sig, size_t k, size_t n)
+{
+    double *left = malloc(n * sizeof *left);
+    if (left == NULL) {
+        return NAN;
+    }
+    memcpy(left, r, n * sizeof *left);
+    double total = 0.0, rest = 0.0;
+    const int err = resid_project_off(left, sig, k, n);
+    for (size_t i = 0; i < n; ++i) {
+        total += r[i] * r[i];
+        rest += left[i] * left[i];
+    }
+    free(left);
+    if (err != 0 || !(total > 0.0)) {
         return 0.0;
     }
-    return 1.0 - fit.sse / total;
+    return 1.0 - rest / total;
+}
+
+double resid_spectrum_energy(const resid_spectrum *s)
+{
+    double e = 0.0;
+    for (size_t k = 0; k < s->n_freq; ++k) {
+        e += s->psd[k] * s->df_hz;
+    }
+    return e;
+}
+
+double resid_peak_energy(const resid_spectrum *s, double hz)
+{
+    size_t at = (size_t)floor(hz / s->df_hz + 0.5);
+    if (at >= s->n_freq) {
+        return 0.0;
+    }
+    size_t lo = at, hi = at;
+    while (lo > 0u && s->psd[lo - 1u] < s->psd[lo]) {
+        --lo;
+    }
+    while (hi + 1u < s->n_freq && s->psd[hi + 1u] < s->psd[hi]) {
+        ++hi;
+    }
+    double e = 0.0;
+    for (size_t k = lo; k <= hi; ++k) {
+        e += s->psd[k] * s->df_hz;
+    }
+    return e;
 }

@@ -55,6 +55,20 @@ void resid_spectrum_free(resid_spectrum *s);
  */
 double resid_explained(const double *r, const double *const *sig, size_t k, size_t n);
 
+/*
+ * Remove from r[n] its least-squares fit by the k columns cols[j][n]: what
+ * is left is orthogonal to their span. Returns 0 or -1 (out of memory or
+ * rank-deficient columns).
+ */
+int resid_project_off(double *r, const double *const *cols, size_t k, size_t n);
+
+/* The energy (variance) a spectrum holds: its PSD integrated, rad^2. */
+double resid_spectrum_energy(const resid_spectrum *s);
+
+/* The energy of the spectral lobe around hz (between the minima either
+ * side of its bin), rad^2. */
+double resid_peak_energy(const resid_spectrum *s, double hz);
+
 /* In-place radix-2 complex FFT of length n (a power of two). */
 void resid_fft(double *re, double *im, size_t n);
 

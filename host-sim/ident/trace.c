@@ -1,28 +1,22 @@
 /*
  * rollsim trace: fit the paper's model on the --log runs, simulate every
- * run, analyse the residual, refit with each candidate effect, and keep the
- * one the evidence supports.
+ * run, analyse the residual, then forward stepwise selection: at each step
+ * every candidate not yet kept is added to the current model and all of it
+ * (the e_i, T and every kept effect with the new one) is refitted by output
+ * error; the rule of trace_select.c decides whether the best one is a
+ * discovery; selection stops when none is, or when the model is at the
+ * noise floor, or when OE_MAX_CANDIDATES effects are kept.
  *
- * Selection rule. Each candidate model contains the baseline (effect size
- * zero), but the candidates are not nested in one another and differ in
- * parameter count (imbalance has two), so they are compared by an
- * information criterion, BIC = N_eff ln(SSE / N_eff) + k ln(N_eff), rather
- * than by pairwise F-tests. The residual of an output-error fit is strongly
- * autocorrelated, so N is replaced by the effective sample count
- * N (1 - r1) / (1 + r1) of the candidate's own fit residual (r1 its lag-1
- * autocorrelation); with raw N every candidate would look significant. A
- * candidate is kept when
- *   - its fit did not end on the physical bound (T_c, c_2, tau >= 0),
- *   - BIC falls by more than 10 (very strong evidence on the usual scale),
- *   - and the held-out RMS error falls by at least 20 %: the effect must
- *     predict runs it was not fitted to, not only absorb fit residual.
- * Of the kept candidates the one with the lowest BIC wins. When the
- * baseline residual RMS (fit and held-out) is within 2 quantization floors
- * q / sqrt(12), nothing is kept and the verdict is `none`: what is left is
- * quantization and the fit error of the 1 ms integrator, which a candidate
- * can mimic (a tiny quadratic damping lowers BIC there, but barely helps
- * the held-out runs). Otherwise, with none kept, the verdict is
- * `unexplained`, naming the strongest peak of the residual spectrum.
+ * Outcome: `effect` names the first kept effect; with none kept it is
+ * `none` when the baseline residual (fit and held-out) is within
+ * TRACE_FLOOR_FACTOR quantization floors q / sqrt(12), `unexplained`
+ * otherwise. The result is `partly explained` when effects were kept but
+ * the model's residual stays above TRACE_PARTLY_FACTOR floors. For
+ * `unexplained` and `partly explained` the residual is first projected off
+ * the span of the model's parameter sensitivities (what re-tuning the e_i,
+ * T and the kept effects could produce), and the strongest peaks of what
+ * is left are reported with their share of the residual energy; the
+ * model's own oscillation frequency is never one of them.
  */
 #include <errno.h>
 #include <math.h>
@@ -35,14 +29,20 @@
 #include "ident/cli.h"
 #include "ident/logs.h"
 #include "ident/trace.h"
+#include "ident/trace_select.h"
 
 #define CMD "trace"
 #define CANDIDATE_ITERATIONS 12
 /* Step of the signature (sensitivity) of a candidate, relative to its scale. */
 #define SIGNATURE_STEP 0.01
+/* Step of the e_i sensitivities of the peak projection, relative to their scale. */
+#define SENSITIVITY_STEP 1e-3
 /* Welch segment, samples, and the lowest frequency a peak may have, Hz. */
 #define SPECTRUM_SEGMENT 1024u
 #define SPECTRUM_MIN_HZ 0.5
+/* A residual peak this close (relative) to the model's own oscillation is
+ * the model's frequency, not one it cannot produce. */
+#define MODEL_HZ_BAND 0.2
 
 static void usage(FILE *f)
 {
@@ -50,13 +50,14 @@ static void usage(FILE *f)
             "usage: rollsim trace --log FILE [--log FILE ...] --holdout FILE [--holdout FILE ...]\n"
             "         --out DIR [--structure linear|polyN|staticN] [--t-grid MIN:STEP:MAX]\n"
             "         [--candidates NAME,NAME,...] [--stiction-band RADPS]\n"
-            "Fits on the --log runs, judges on the --holdout runs. Candidates (default all):\n"
-            "coulomb_friction, quadratic_damping, gravity_imbalance, encoder_offset,\n"
+            "Fits on the --log runs, judges on the --holdout runs and by leaving each run out\n"
+            "in turn; adds candidate effects one at a time (up to 3). Candidates (default\n"
+            "all): coulomb_friction, quadratic_damping, gravity_imbalance, encoder_offset,\n"
             "measurement_delay. Writes DIR/report.md, DIR/summary.json, the SVG plots and\n"
             "DIR/params_before.txt, DIR/params_after.txt.\n");
 }
 
-static double **alloc_rows(const ident_run *runs, size_t n)
+double **trace_rows(const ident_run *runs, size_t n)
 {
     double **rows = calloc(n, sizeof *rows);
     if (rows == NULL) {
@@ -65,17 +66,14 @@ static double **alloc_rows(const ident_run *runs, size_t n)
     for (size_t r = 0; r < n; ++r) {
         rows[r] = calloc(runs[r].n, sizeof **rows);
         if (rows[r] == NULL) {
-            for (size_t k = 0; k < r; ++k) {
-                free(rows[k]);
-            }
-            free(rows);
+            trace_rows_free(rows, r);
             return NULL;
         }
     }
     return rows;
 }
 
-static void free_rows(double **rows, size_t n)
+void trace_rows_free(double **rows, size_t n)
 {
     if (rows == NULL) {
         return;
@@ -86,9 +84,8 @@ static void free_rows(double **rows, size_t n)
     free(rows);
 }
 
-/* Simulate runs[from .. to-1] with p into sim[], residuals into res[]. */
-static int simulate_set(const model_params *p, const ident_run *runs, size_t from, size_t to,
-                        unsigned substeps, double **sim, double **res)
+int trace_simulate_set(const model_params *p, const ident_run *runs, size_t from, size_t to,
+                       unsigned substeps, double **sim, double **res)
 {
     int status = 0;
     for (size_t r = from; r < to; ++r) {
@@ -104,7 +101,7 @@ static int simulate_set(const model_params *p, const ident_run *runs, size_t fro
     return status;
 }
 
-static trace_errors set_errors(const ident_run *runs, size_t from, size_t to, double **res)
+trace_errors trace_set_errors(const ident_run *runs, size_t from, size_t to, double **res)
 {
     trace_errors e = {0.0, 0.0, 0.0};
     double sse = 0.0, fit_sum = 0.0;
@@ -160,393 +157,432 @@ static double sum_squares(double **res, const ident_run *runs, size_t from, size
     return s;
 }
 
-/* Share of the baseline residual (all runs) that the candidate's
- * sensitivity columns explain. */
-static double signature_share(const trace_result *t, candidate_kind kind)
+static size_t total_samples(const trace_result *t)
 {
-    const candidate_info *info = candidate_get(kind);
-    const size_t n_runs = t->n_fit + t->n_hold;
     size_t total = 0;
-    for (size_t r = 0; r < n_runs; ++r) {
+    for (size_t r = 0; r < t->n_fit + t->n_hold; ++r) {
         total += t->runs[r].n;
     }
-    double *sig[CANDIDATE_MAX_PARAMS] = {NULL, NULL};
-    double *resid = malloc(total * sizeof *resid);
-    double *sim = malloc(total * sizeof *sim);
-    double share = NAN;
-    bool ok = resid != NULL && sim != NULL;
-    for (size_t j = 0; ok && j < info->n_params; ++j) {
-        sig[j] = malloc(total * sizeof *sig[j]);
-        ok = sig[j] != NULL;
+    return total;
+}
+
+/* Column j of a sensitivity matrix over every run: (sim(p) - base) / h. */
+static int sensitivity_column(const trace_result *t, const model_params *p, double **base,
+                              double h, double *col)
+{
+    size_t at = 0;
+    for (size_t r = 0; r < t->n_fit + t->n_hold; ++r) {
+        if (oe_simulate(p, &t->runs[r], t->base->substeps, col + at) != 0) {
+            return -1;
+        }
+        for (size_t i = 0; i < t->runs[r].n; ++i) {
+            col[at + i] = (col[at + i] - base[r][i]) / h;
+        }
+        at += t->runs[r].n;
     }
+    return 0;
+}
+
+static double *stack_rows(const trace_result *t, double **rows)
+{
+    double *all = malloc(total_samples(t) * sizeof *all);
+    size_t at = 0;
+    for (size_t r = 0; all != NULL && r < t->n_fit + t->n_hold; ++r) {
+        memcpy(all + at, rows[r], t->runs[r].n * sizeof *all);
+        at += t->runs[r].n;
+    }
+    return all;
+}
+
+/* Share of the model's residual (all runs) that the candidate's
+ * sensitivity columns explain. */
+static double signature_share(const trace_result *t, const trace_model *m, candidate_kind kind)
+{
+    const candidate_info *info = candidate_get(kind);
+    const size_t total = total_samples(t);
+    double *sig[CANDIDATE_MAX_PARAMS] = {NULL, NULL};
+    double *resid = stack_rows(t, m->res);
+    bool ok = resid != NULL;
     for (size_t j = 0; ok && j < info->n_params; ++j) {
         double theta[CANDIDATE_MAX_PARAMS] = {0.0, 0.0};
         const double h = SIGNATURE_STEP * info->scale[j];
         theta[j] = h;
-        model_params p = t->before;
+        model_params p = m->params;
         candidate_apply(kind, theta, t->stiction_band_radps, &p.effects);
-        size_t at = 0;
-        for (size_t r = 0; r < n_runs && ok; ++r) {
-            ok = oe_simulate(&p, &t->runs[r], t->base->substeps, sim + at) == 0;
-            for (size_t i = 0; ok && i < t->runs[r].n; ++i) {
-                sig[j][at + i] = (sim[at + i] - t->sim_before[r][i]) / h;
-                resid[at + i] = t->resid_before[r][i];
-            }
-            at += t->runs[r].n;
-        }
+        sig[j] = malloc(total * sizeof *sig[j]);
+        ok = sig[j] != NULL && sensitivity_column(t, &p, m->sim, h, sig[j]) == 0;
     }
-    if (ok) {
-        share = resid_explained(resid, (const double *const *)sig, info->n_params, total);
-    }
+    const double share =
+        ok ? resid_explained(resid, (const double *const *)sig, info->n_params, total) : (double)NAN;
     for (size_t j = 0; j < CANDIDATE_MAX_PARAMS; ++j) {
         free(sig[j]);
     }
     free(resid);
-    free(sim);
     return share;
 }
 
-/* Grids of the equation-error start for the measurement candidates. */
-#define OFFSET_GRID_RAD 0.05
-#define OFFSET_GRID_STEP_RAD 0.0025
-#define DELAY_GRID_SAMPLES 25u
-/* Coarse step of the candidate's T sweep, in steps of the baseline grid. */
-#define COARSE 5.0
-
-static double qsb_of(const model_rig *r)
+/* The candidate's parameters and their covariance block in its fit. */
+static void candidate_result(trace_candidate *c)
 {
-    return 0.5 * (double)r->rho_kgpm3 * (double)r->u_inf_mps * (double)r->u_inf_mps *
-           (double)r->s_w_m2 * (double)r->b_w_m;
-}
-
-/* Equation-error SSE of the fit runs at the baseline T, or INFINITY. */
-static double mse_at(const eqerr_signals *sig, size_t n_runs, model_params *shape)
-{
-    double x[LS_MAX_P] = {0}, sse;
-    if (eqerr_sse(sig, n_runs, shape, x, &sse) != LS_OK) {
-        return INFINITY;
-    }
-    return sse;
-}
-
-/*
- * Start of a candidate's output-error refit: the equation-error fit with the
- * effect included and T swept again, so that the e_i need not first unlearn
- * what they absorbed of the effect. Torque effects are linear in eq. (40):
- * one regressor per parameter (the model's own effect torque at unit size).
- * The measurement effects change the angle itself: a grid over the offset,
- * or over whole-sample delays, at the baseline T, then the sweep.
- * Returns 0 (start and theta filled) or -1.
- */
-static int candidate_start(const trace_result *t, candidate_kind kind, model_params *start,
-                           double *theta)
-{
-    const ident_fit_result *b = t->base;
-    const size_t n = t->n_fit;
-    eqerr_signals sig[IDENT_MAX_RUNS];
-    ident_run shifted[IDENT_MAX_RUNS];
-    double *extra[IDENT_MAX_RUNS][EQERR_MAX_EXTRA];
-    double *phi_copy[IDENT_MAX_RUNS];
-    memset(extra, 0, sizeof extra);
-    memset(phi_copy, 0, sizeof phi_copy);
-    size_t prepared = 0, shift = 0;
-    int status = 0;
-    const double qsb = qsb_of(&t->before.rig);
-    *start = t->before;
-    memset(theta, 0, CANDIDATE_MAX_PARAMS * sizeof *theta);
-
-    if (kind == CANDIDATE_DELAY) {
-        /* Whole-sample shifts: the true angle at i is the measured one at i + k. */
-        double best = INFINITY;
-        for (size_t k = 0; k <= DELAY_GRID_SAMPLES && status == 0; ++k) {
-            for (size_t r = 0; r < n; ++r) {
-                shifted[r] = t->runs[r];
-                shifted[r].phi += k;
-                shifted[r].u += k;
-                shifted[r].n -= k;
-            }
-            for (prepared = 0; prepared < n; ++prepared) {
-                if (eqerr_prepare(&shifted[prepared], b->sg_half, b->cl_window, &start->rig,
-                                  &sig[prepared]) != 0) {
-                    status = -1;
-                    break;
-                }
-            }
-            const double mse = status == 0 ? mse_at(sig, n, start) : HUGE_VAL;
-            if (mse < best) {
-                best = mse;
-                shift = k;
-            }
-            for (size_t r = 0; r < prepared; ++r) {
-                eqerr_signals_free(&sig[r]);
-            }
-            prepared = 0;
-        }
-        theta[0] = (double)shift * t->runs[0].dt;
-    }
-    for (size_t r = 0; r < n; ++r) {
-        shifted[r] = t->runs[r];
-        shifted[r].phi += shift;
-        shifted[r].u += shift;
-        shifted[r].n -= shift;
-    }
-    for (prepared = 0; status == 0 && prepared < n; ++prepared) {
-        if (eqerr_prepare(&shifted[prepared], b->sg_half, b->cl_window, &start->rig,
-                          &sig[prepared]) != 0) {
-            status = -1;
-            break;
-        }
-    }
-    const size_t n_extra = kind == CANDIDATE_IMBALANCE ? 2u
-                           : (kind == CANDIDATE_COULOMB || kind == CANDIDATE_QUADRATIC) ? 1u : 0u;
-    for (size_t r = 0; status == 0 && r < n; ++r) {
-        for (size_t j = 0; j < n_extra && status == 0; ++j) {
-            extra[r][j] = malloc(sig[r].run->n * sizeof(double));
-            if (extra[r][j] == NULL) {
-                status = -1;
-                break;
-            }
-            model_effects unit;
-            memset(&unit, 0, sizeof unit);
-            if (kind == CANDIDATE_COULOMB) {
-                unit.coulomb_Nm = 1.0f;
-                unit.stiction_band_radps = (real_t)t->stiction_band_radps;
-            } else if (kind == CANDIDATE_QUADRATIC) {
-                unit.quad_damping_Nms2 = 1.0f;
-            } else {
-                /* -sin(phi) and -cos(phi): theta = (A, B) of candidates.c */
-                unit.imbalance_Nm = 1.0f;
-                unit.imbalance_phase_rad = j == 0u ? 0.0f : 1.5707963f;
-            }
-            for (size_t i = 0; i < sig[r].run->n; ++i) {
-                extra[r][j][i] = (double)model_effect_torque(&unit, (real_t)sig[r].phi[i],
-                                                             (real_t)sig[r].phidot[i]) / qsb;
-            }
-            sig[r].extra[j] = extra[r][j];
-        }
-        sig[r].n_extra = n_extra;
-    }
-    if (status == 0 && kind == CANDIDATE_OFFSET) {
-        /* measured = phi + delta: the regressors see phi = measured - delta. */
-        for (size_t r = 0; r < n && status == 0; ++r) {
-            phi_copy[r] = malloc(sig[r].run->n * sizeof(double));
-            status = phi_copy[r] == NULL ? -1 : 0;
-        }
-        double best = INFINITY, best_delta = 0.0;
-        const int steps = (int)floor(OFFSET_GRID_RAD / OFFSET_GRID_STEP_RAD + 0.5);
-        for (int k = -steps; k <= steps && status == 0; ++k) {
-            const double delta = (double)k * OFFSET_GRID_STEP_RAD;
-            eqerr_signals moved[IDENT_MAX_RUNS];
-            for (size_t r = 0; r < n; ++r) {
-                moved[r] = sig[r];
-                for (size_t i = 0; i < sig[r].run->n; ++i) {
-                    phi_copy[r][i] = sig[r].phi[i] - delta;
-                }
-                moved[r].phi = phi_copy[r];
-            }
-            /* The T-independent X_vb follows the shifted angle (the cache is
-             * shared with sig and refreshed again for the best offset below). */
-            for (size_t r = 0; r < n; ++r) {
-                eqerr_refresh(&moved[r], &start->rig);
-            }
-            const double mse = mse_at(moved, n, start);
-            if (mse < best) {
-                best = mse;
-                best_delta = delta;
-            }
-        }
-        for (size_t r = 0; r < n && status == 0; ++r) {
-            for (size_t i = 0; i < sig[r].run->n; ++i) {
-                sig[r].phi[i] -= best_delta;
-            }
-            eqerr_refresh(&sig[r], &start->rig);
-        }
-        theta[0] = best_delta;
-    }
-    if (status == 0) {
-        /* T again, coarse to fine: steps of COARSE grid steps over the whole
-         * grid, then single steps around the best. */
-        const ident_fit_result *res = b;
-        const double lo = res->sweep[0].T_s, hi = res->sweep[res->n_sweep - 1u].T_s;
-        const double step = res->n_sweep > 1u ? res->sweep[1].T_s - res->sweep[0].T_s
-                                              : t->runs[0].dt;
-        eqerr_sweep_point *sweep = malloc(IDENT_MAX_SWEEP * sizeof *sweep);
-        ls_result fit;
-        size_t np;
-        status = sweep == NULL ||
-                         eqerr_sweep(sig, n, lo, COARSE * step, hi, start, &fit, sweep,
-                                     IDENT_MAX_SWEEP, &np) != LS_OK
-                     ? -1
-                     : 0;
-        if (status == 0) {
-            const double fine_lo = fmax(lo, start->T_s - COARSE * step);
-            const double fine_hi = fmin(hi, start->T_s + COARSE * step);
-            status = eqerr_sweep(sig, n, fine_lo, step, fine_hi, start, &fit, sweep,
-                                 IDENT_MAX_SWEEP, &np) != LS_OK
-                         ? -1
-                         : 0;
-        }
-        const size_t ne = eqerr_coeff_count(start->form, start->order);
-        for (size_t j = 0; status == 0 && j < n_extra; ++j) {
-            theta[j] = fit.x[ne + j];
-        }
-        free(sweep);
-    }
-    candidate_project(kind, theta);
-    for (size_t r = 0; r < prepared; ++r) {
-        eqerr_signals_free(&sig[r]);
-    }
-    for (size_t r = 0; r < n; ++r) {
-        free(phi_copy[r]);
-        for (size_t j = 0; j < EQERR_MAX_EXTRA; ++j) {
-            free(extra[r][j]);
-        }
-    }
-    return status;
-}
-
-/* Refit with candidate kind added and judge it on every run. */
-static void evaluate_candidate(trace_result *t, trace_candidate *c, double **sim, double **res)
-{
-    const size_t n_runs = t->n_fit + t->n_hold;
     const candidate_info *info = candidate_get(c->kind);
-    c->explained = signature_share(t, c->kind);
-    oe_setup setup;
-    model_params start;
-    double theta[CANDIDATE_MAX_PARAMS];
-    if (candidate_start(t, c->kind, &start, theta) != 0) {
-        c->fitted = false;
-        c->why = "the equation-error start failed";
-        return;
-    }
-    ident_oe_setup(t->base, &start, &setup);
-    oe_add_candidate(&setup, c->kind, theta);
-    setup.stiction_band_radps = t->stiction_band_radps;
-    setup.max_iterations = CANDIDATE_ITERATIONS;
-    int err = oe_fit(&setup, t->runs, t->n_fit, &c->oe);
-    if (err == 0 && c->oe.sse > t->base->oe.sse) {
-        /* The candidate model contains the baseline (size zero); a refit that
-         * ended worse than that is replaced by it. */
-        setup.start = t->before;
-        memset(setup.candidate_start, 0, sizeof setup.candidate_start);
-        setup.max_iterations = 0;
-        err = oe_fit(&setup, t->runs, t->n_fit, &c->oe);
-    }
-    if (err != 0 ||
-        simulate_set(&c->oe.params, t->runs, 0, n_runs, t->base->substeps, sim, res) != 0) {
-        c->fitted = false;
-        c->why = "the refit failed";
-        return;
-    }
-    c->fitted = true;
-    const size_t ne = c->oe.candidate_at[0];
+    const size_t at = c->oe.candidate_at[c->step], n = c->oe.n_theta;
     double cov[CANDIDATE_MAX_PARAMS * CANDIDATE_MAX_PARAMS];
     for (size_t i = 0; i < info->n_params; ++i) {
         for (size_t j = 0; j < info->n_params; ++j) {
-            cov[i * info->n_params + j] = c->oe.cov[(ne + i) * c->oe.n_theta + ne + j];
+            cov[i * info->n_params + j] = c->oe.cov[(at + i) * n + at + j];
         }
     }
-    candidate_values(c->kind, c->oe.theta + ne, cov, c->value, c->se);
-    c->at_bound = candidate_at_bound(c->kind, c->oe.theta + ne);
-    c->fit = set_errors(t->runs, 0, t->n_fit, res);
-    c->hold = set_errors(t->runs, t->n_fit, n_runs, res);
+    candidate_values(c->kind, c->oe.theta + at, cov, c->value, c->se);
+    c->at_bound = candidate_at_bound(c->kind, c->oe.theta + at);
+}
 
+/* BIC(with) - BIC(without) with the effective sample count of the fit
+ * residual: shown for comparison with the rule it replaced, not used. */
+static double delta_bic(const trace_result *t, const trace_model *m, double **res, size_t k)
+{
     size_t n = 0;
     for (size_t r = 0; r < t->n_fit; ++r) {
         n += t->runs[r].n;
     }
     const double r1 = lag1(res, t->runs, 0, t->n_fit);
     double n_eff = (double)n * (1.0 - r1) / (1.0 + r1);
-    n_eff = fmin(fmax(n_eff, (double)info->n_params + 2.0), (double)n);
-    const double sse0 = sum_squares(t->resid_before, t->runs, 0, t->n_fit);
+    n_eff = fmin(fmax(n_eff, (double)k + 2.0), (double)n);
+    const double sse0 = sum_squares(m->res, t->runs, 0, t->n_fit);
     const double sse1 = sum_squares(res, t->runs, 0, t->n_fit);
-    c->delta_bic = n_eff * log(sse1 / sse0) + (double)info->n_params * log(n_eff);
-
-    const bool significant = c->delta_bic < TRACE_DBIC_MAX;
-    const bool predicts = c->hold.rms_rad < (1.0 - TRACE_HOLD_GAIN_MIN) * t->hold_before.rms_rad;
-    c->accepted = !t->at_floor && !c->at_bound && significant && predicts;
-    c->why = c->at_bound       ? "rejected: the fit wants the unphysical sign (ends at zero)"
-             : !significant    ? "rejected: not significant (BIC falls by less than 10)"
-             : !predicts       ? "rejected: held-out error falls by less than 20 %"
-             : t->at_floor     ? "rejected: the baseline is already at the noise floor"
-                               : "kept: significant, physical, predicts the held-out runs";
+    return n_eff * log(sse1 / sse0) + (double)k * log(n_eff);
 }
 
-static void decide(trace_result *t)
+/* Fit m with candidate c added, from the equation-error start. */
+static int fit_candidate(trace_result *t, const trace_model *m, trace_candidate *c)
 {
-    t->chosen = -1;
-    for (size_t k = 0; k < t->n_cand; ++k) {
-        const trace_candidate *c = &t->cand[k];
-        if (c->accepted && (t->chosen < 0 || c->delta_bic < t->cand[t->chosen].delta_bic)) {
-            t->chosen = (int)k;
+    const trace_start_ctx ctx = {t->base, t->runs, t->n_fit, t->stiction_band_radps};
+    model_params start;
+    trace_effects fx = m->effects;
+    if (trace_start(&ctx, &m->params, &m->effects, c->kind, &start, fx.theta[fx.n]) != 0) {
+        c->why = "the equation-error start failed";
+        return -1;
+    }
+    fx.kind[fx.n++] = c->kind;
+    oe_setup setup;
+    trace_oe_setup(t, &start, &fx, CANDIDATE_ITERATIONS, &setup);
+    int err = oe_fit(&setup, t->runs, t->n_fit, &c->oe);
+    if (err == 0 && c->oe.sse > m->oe->sse) {
+        /* The model with the candidate contains m (size zero); a refit that
+         * ended worse than m is replaced by it. */
+        memset(fx.theta[fx.n - 1u], 0, sizeof fx.theta[0]);
+        trace_oe_setup(t, &m->params, &fx, 0, &setup);
+        err = oe_fit(&setup, t->runs, t->n_fit, &c->oe);
+    }
+    if (err != 0) {
+        c->why = "the refit failed";
+    }
+    return err;
+}
+
+/* Add candidate c to m, refit, judge it on every run (not yet cross-validated). */
+static void evaluate_candidate(trace_result *t, trace_model *m, trace_candidate *c, double **sim,
+                               double **res)
+{
+    const size_t n_runs = t->n_fit + t->n_hold;
+    c->explained = signature_share(t, m, c->kind);
+    c->fitted = fit_candidate(t, m, c) == 0 &&
+                trace_simulate_set(&c->oe.params, t->runs, 0, n_runs, t->base->substeps, sim,
+                                   res) == 0;
+    if (!c->fitted) {
+        c->why = c->why != NULL ? c->why : "the refitted model cannot simulate every run";
+        return;
+    }
+    candidate_result(c);
+    c->fit = trace_set_errors(t->runs, 0, t->n_fit, res);
+    c->hold = trace_set_errors(t->runs, t->n_fit, n_runs, res);
+    c->hold_gain = 1.0 - c->hold.rms_rad / m->hold.rms_rad;
+    c->delta_bic = delta_bic(t, m, res, candidate_get(c->kind)->n_params);
+    select_size(t, c);
+    if (select_e_shift(t, m, c) != 0) {
+        c->fitted = false;
+        c->why = "the re-tuned model cannot simulate every run";
+    }
+}
+
+static bool model_at_floor(const trace_result *t, const trace_model *m)
+{
+    const double floor = TRACE_FLOOR_FACTOR * t->noise_floor_rad;
+    return m->fit.rms_rad <= floor && m->hold.rms_rad <= floor;
+}
+
+/* Simulate m on every run, its errors; the cross-validation of the new
+ * step has yet to run. */
+static int settle_model(const trace_result *t, trace_model *m)
+{
+    const size_t n_runs = t->n_fit + t->n_hold;
+    const int err = trace_simulate_set(&m->params, t->runs, 0, n_runs, t->base->substeps, m->sim,
+                                       m->res);
+    m->fit = trace_set_errors(t->runs, 0, t->n_fit, m->res);
+    m->hold = trace_set_errors(t->runs, t->n_fit, n_runs, m->res);
+    m->cv_ready = false;
+    return err;
+}
+
+/* c becomes part of m: every effect at its value in c's fit. */
+static int keep(trace_result *t, trace_model *m, size_t eval)
+{
+    const trace_candidate *c = &t->eval[eval];
+    t->kept_eval[m->effects.n] = eval;
+    m->effects.kind[m->effects.n++] = c->kind;
+    for (size_t k = 0; k < m->effects.n; ++k) {
+        memcpy(m->effects.theta[k], c->oe.theta + c->oe.candidate_at[k],
+               candidate_get(m->effects.kind[k])->n_params * sizeof(double));
+    }
+    m->params = c->oe.params;
+    m->oe = &c->oe;
+    return settle_model(t, m);
+}
+
+static bool is_kept(const trace_model *m, candidate_kind kind)
+{
+    for (size_t k = 0; k < m->effects.n; ++k) {
+        if (m->effects.kind[k] == kind) {
+            return true;
         }
     }
-    t->peak_hz = NAN;
-    if (t->chosen >= 0) {
-        t->effect = candidate_get(t->cand[t->chosen].kind)->name;
-        t->after = t->cand[t->chosen].oe.params;
-    } else if (t->at_floor) {
-        t->effect = "none";
-        t->after = t->before;
-    } else {
-        t->effect = "unexplained";
-        t->after = t->before;
-        if (t->spectrum.n_peaks > 0u) {
-            t->peak_hz = t->spectrum.peak_hz[0];
+    return false;
+}
+
+/* One step: try every candidate not kept, cross-validate the screened ones
+ * in order of held-out gain until one passes. Returns its eval index or -1. */
+static int step(trace_result *t, trace_model *m, double **sim, double **res)
+{
+    const size_t first = t->n_eval;
+    bool screened[TRACE_MAX_EVALS] = {false};
+    for (size_t k = 0; k < t->n_allowed; ++k) {
+        if (is_kept(m, t->allowed[k])) {
+            continue;
+        }
+        trace_candidate *c = &t->eval[t->n_eval];
+        c->kind = t->allowed[k];
+        c->step = m->effects.n;
+        evaluate_candidate(t, m, c, sim, res);
+        screened[t->n_eval++] = select_screen(t, c);
+    }
+    for (;;) {
+        int best = -1;
+        for (size_t e = first; e < t->n_eval; ++e) {
+            if (screened[e] && (best < 0 || t->eval[e].hold_gain > t->eval[best].hold_gain)) {
+                best = (int)e;
+            }
+        }
+        if (best < 0) {
+            return -1;
+        }
+        screened[best] = false;
+        trace_candidate *c = &t->eval[best];
+        if (select_cross_validate(t, m, c) != 0) {
+            c->cv.done = false;
+        }
+        select_judge(c);
+        if (c->accepted) {
+            return best;
         }
     }
 }
 
-/* Baseline residual: whiteness and spectrum over all runs, C_l residual. */
+/* Forward stepwise selection from the baseline. */
+static int select_effects(trace_result *t, trace_model *m)
+{
+    const size_t n_runs = t->n_fit + t->n_hold;
+    double **sim = trace_rows(t->runs, n_runs), **res = trace_rows(t->runs, n_runs);
+    int status = sim == NULL || res == NULL ? -1 : 0;
+    while (status == 0 && !t->at_floor && m->effects.n < OE_MAX_CANDIDATES &&
+           !model_at_floor(t, m)) {
+        const int chosen = step(t, m, sim, res);
+        if (chosen < 0) {
+            break;
+        }
+        status = keep(t, m, (size_t)chosen);
+    }
+    trace_rows_free(sim, n_runs);
+    trace_rows_free(res, n_runs);
+    return status;
+}
+
+/* The columns of the model's parameter sensitivities over every run: the
+ * e_i, T, and every parameter of every kept effect. Returns their count, or
+ * 0 when a simulation failed. */
+static size_t sensitivities(const trace_result *t, const trace_model *m, double **cols)
+{
+    const size_t total = total_samples(t);
+    oe_setup setup;
+    trace_oe_setup(t, &m->params, &m->effects, 0, &setup);
+    const size_t ne = eqerr_coeff_count(m->params.form, m->params.order);
+    size_t k = 0;
+    bool ok = true;
+    for (size_t j = 0; ok && j < ne; ++j) {
+        model_params p = m->params;
+        const double h = SENSITIVITY_STEP * setup.e_scale[j];
+        p.e[j] = (real_t)((double)p.e[j] + h);
+        cols[k] = malloc(total * sizeof **cols);
+        ok = cols[k] != NULL && sensitivity_column(t, &p, m->sim, h, cols[k]) == 0;
+        k += cols[k] != NULL;
+    }
+    if (ok) {
+        /* T by one sample step, towards the inside of its grid. */
+        model_params p = m->params;
+        const double dt = t->runs[0].dt;
+        const double h = p.T_s + dt <= setup.T_max_s ? dt : -dt;
+        p.T_s += h;
+        cols[k] = malloc(total * sizeof **cols);
+        ok = cols[k] != NULL && sensitivity_column(t, &p, m->sim, h, cols[k]) == 0;
+        k += cols[k] != NULL;
+    }
+    for (size_t e = 0; ok && e < m->effects.n; ++e) {
+        const candidate_info *info = candidate_get(m->effects.kind[e]);
+        for (size_t j = 0; ok && j < info->n_params; ++j) {
+            model_params p = m->params;
+            double theta[CANDIDATE_MAX_PARAMS];
+            memcpy(theta, m->effects.theta[e], sizeof theta);
+            const double h = SIGNATURE_STEP * info->scale[j];
+            theta[j] += h;
+            candidate_apply(m->effects.kind[e], theta, t->stiction_band_radps, &p.effects);
+            cols[k] = malloc(total * sizeof **cols);
+            ok = cols[k] != NULL && sensitivity_column(t, &p, m->sim, h, cols[k]) == 0;
+            k += cols[k] != NULL;
+        }
+    }
+    if (!ok) {
+        for (size_t j = 0; j < k; ++j) {
+            free(cols[j]);
+        }
+        return 0;
+    }
+    return k;
+}
+
+/* The strongest frequency of the model's own simulated angle, or NAN. */
+static double model_frequency(const trace_result *t, const trace_model *m)
+{
+    const size_t n_runs = t->n_fit + t->n_hold;
+    size_t lens[IDENT_MAX_RUNS];
+    for (size_t r = 0; r < n_runs; ++r) {
+        lens[r] = t->runs[r].n;
+    }
+    resid_spectrum s;
+    double hz = NAN;
+    if (resid_spectrum_of((const double *const *)m->sim, lens, n_runs, t->runs[0].dt,
+                          SPECTRUM_SEGMENT, SPECTRUM_MIN_HZ, &s) == 0 &&
+        s.n_peaks > 0u) {
+        hz = s.peak_hz[0];
+    }
+    resid_spectrum_free(&s);
+    return hz;
+}
+
+/* Peaks of the residual that re-tuning the model cannot produce. */
+static int unexplained_peaks(trace_result *t, const trace_model *m)
+{
+    const size_t n_runs = t->n_fit + t->n_hold, total = total_samples(t);
+    double *cols[LS_MAX_P] = {NULL};
+    const size_t k = sensitivities(t, m, cols);
+    double *resid = stack_rows(t, m->res), *left = stack_rows(t, m->res);
+    int status = k == 0u || resid == NULL || left == NULL
+                     ? -1
+                     : resid_project_off(left, (const double *const *)cols, k, total);
+    const double *rows_all[IDENT_MAX_RUNS], *rows_left[IDENT_MAX_RUNS];
+    size_t lens[IDENT_MAX_RUNS], at = 0;
+    double e_all = 0.0, e_left = 0.0;
+    for (size_t r = 0; status == 0 && r < n_runs; ++r) {
+        rows_all[r] = resid + at;
+        rows_left[r] = left + at;
+        lens[r] = t->runs[r].n;
+        at += t->runs[r].n;
+    }
+    for (size_t i = 0; status == 0 && i < total; ++i) {
+        e_all += resid[i] * resid[i];
+        e_left += left[i] * left[i];
+    }
+    resid_spectrum s_all, s_left;
+    memset(&s_all, 0, sizeof s_all);
+    memset(&s_left, 0, sizeof s_left);
+    if (status == 0) {
+        status = resid_spectrum_of(rows_all, lens, n_runs, t->runs[0].dt, SPECTRUM_SEGMENT,
+                                   SPECTRUM_MIN_HZ, &s_all) |
+                 resid_spectrum_of(rows_left, lens, n_runs, t->runs[0].dt, SPECTRUM_SEGMENT,
+                                   SPECTRUM_MIN_HZ, &s_left);
+    }
+    t->model_hz = model_frequency(t, m);
+    t->projected_share = e_all > 0.0 ? e_left / e_all : 0.0;
+    t->n_peaks = 0;
+    const double energy = status == 0 ? resid_spectrum_energy(&s_all) : 0.0;
+    for (size_t p = 0; status == 0 && energy > 0.0 && p < s_left.n_peaks; ++p) {
+        const double hz = s_left.peak_hz[p];
+        if (isfinite(t->model_hz) && fabs(hz - t->model_hz) <= MODEL_HZ_BAND * t->model_hz) {
+            continue;
+        }
+        const double share = resid_peak_energy(&s_left, hz) / energy;
+        size_t at_peak = t->n_peaks++;
+        while (at_peak > 0u && t->peak_share[at_peak - 1u] < share) {
+            t->peak_hz[at_peak] = t->peak_hz[at_peak - 1u];
+            t->peak_share[at_peak] = t->peak_share[at_peak - 1u];
+            --at_peak;
+        }
+        t->peak_hz[at_peak] = hz;
+        t->peak_share[at_peak] = share;
+    }
+    resid_spectrum_free(&s_all);
+    resid_spectrum_free(&s_left);
+    for (size_t j = 0; j < k; ++j) {
+        free(cols[j]);
+    }
+    free(resid);
+    free(left);
+    return status;
+}
+
+/* Baseline residual: whiteness and spectrum over all runs; C_l residual,
+ * smoothed angle and rate, and the torque scale of the runs. */
 static int analyse_baseline(trace_result *t)
 {
     const size_t n_runs = t->n_fit + t->n_hold;
-    size_t total = 0;
+    double *all = stack_rows(t, t->resid_before);
+    size_t lens[IDENT_MAX_RUNS];
     for (size_t r = 0; r < n_runs; ++r) {
-        total += t->runs[r].n;
+        lens[r] = t->runs[r].n;
     }
-    double *all = malloc(total * sizeof *all);
-    const double **rows = malloc(n_runs * sizeof *rows);
-    size_t *lens = malloc(n_runs * sizeof *lens);
-    int status = (all == NULL || rows == NULL || lens == NULL) ? -1 : 0;
+    int status = all == NULL ? -1 : 0;
     if (status == 0) {
-        size_t at = 0;
-        for (size_t r = 0; r < n_runs; ++r) {
-            memcpy(all + at, t->resid_before[r], t->runs[r].n * sizeof *all);
-            at += t->runs[r].n;
-            rows[r] = t->resid_before[r];
-            lens[r] = t->runs[r].n;
-        }
-        resid_whiteness_of(all, total, RESID_MAX_LAG, 20u, &t->white);
-        status = resid_spectrum_of(rows, lens, n_runs, t->runs[0].dt, SPECTRUM_SEGMENT,
-                                   SPECTRUM_MIN_HZ, &t->spectrum);
+        resid_whiteness_of(all, total_samples(t), RESID_MAX_LAG, 20u, &t->white);
+        status = resid_spectrum_of((const double *const *)t->resid_before, lens, n_runs,
+                                   t->runs[0].dt, SPECTRUM_SEGMENT, SPECTRUM_MIN_HZ, &t->spectrum);
     }
-    /* The equation-error residual in C_l of the baseline, every run. */
+    const model_rig *rig = &t->before.rig;
+    const double qsb = 0.5 * (double)rig->rho_kgpm3 * (double)rig->u_inf_mps *
+                       (double)rig->u_inf_mps * (double)rig->s_w_m2 * (double)rig->b_w_m;
     double sum = 0.0;
     size_t count = 0;
+    t->torque_scale_Nm = 0.0;
     for (size_t r = 0; status == 0 && r < n_runs; ++r) {
         eqerr_signals sig;
-        if (eqerr_prepare(&t->runs[r], t->base->sg_half, 0u, &t->before.rig, &sig) != 0) {
+        if (eqerr_prepare(&t->runs[r], t->base->sg_half, 0u, rig, &sig) != 0) {
             status = -1;
             break;
         }
         eqerr_residual(&sig, &t->before, t->cl_resid[r]);
         for (size_t i = 0; i < t->runs[r].n; ++i) {
             sum += t->cl_resid[r][i] * t->cl_resid[r][i];
+            t->phi_s[r][i] = sig.phi[i];
+            t->phidot_s[r][i] = sig.phidot[i];
+            t->torque_scale_Nm = fmax(t->torque_scale_Nm, fabs(qsb * sig.cl[i]));
         }
         count += t->runs[r].n;
         eqerr_signals_free(&sig);
     }
     t->cl_resid_rms = count > 0u ? sqrt(sum / (double)count) : (double)NAN;
     free(all);
-    free(rows);
-    free(lens);
     return status;
 }
 
 static int parse_candidates(const char *text, trace_result *t)
 {
-    t->n_cand = 0;
+    t->n_allowed = 0;
     const char *p = text;
     while (*p != '\0') {
         const char *comma = strchr(p, ',');
@@ -558,18 +594,18 @@ static int parse_candidates(const char *text, trace_result *t)
         memcpy(name, p, len);
         name[len] = '\0';
         const candidate_kind kind = candidate_by_name(name);
-        if (kind == CANDIDATE_NONE || t->n_cand == CANDIDATE_COUNT) {
+        if (kind == CANDIDATE_NONE || t->n_allowed == CANDIDATE_COUNT) {
             return -1;
         }
-        for (size_t k = 0; k < t->n_cand; ++k) {
-            if (t->cand[k].kind == kind) {
+        for (size_t k = 0; k < t->n_allowed; ++k) {
+            if (t->allowed[k] == kind) {
                 return -1;
             }
         }
-        t->cand[t->n_cand++].kind = kind;
+        t->allowed[t->n_allowed++] = kind;
         p += len + (comma != NULL);
     }
-    return t->n_cand > 0u ? 0 : -1;
+    return t->n_allowed > 0u ? 0 : -1;
 }
 
 static int make_dir(const char *dir)
@@ -651,13 +687,37 @@ static int parse_args(int argc, char **argv, trace_args *a, ident_options *o, tr
 
 static void free_result(trace_result *t, size_t n_runs)
 {
-    free_rows(t->resid_before, n_runs);
-    free_rows(t->resid_after, n_runs);
-    free_rows(t->sim_before, n_runs);
-    free_rows(t->sim_after, n_runs);
-    free_rows(t->cl_resid, n_runs);
+    trace_rows_free(t->resid_before, n_runs);
+    trace_rows_free(t->resid_after, n_runs);
+    trace_rows_free(t->sim_before, n_runs);
+    trace_rows_free(t->sim_after, n_runs);
+    trace_rows_free(t->cl_resid, n_runs);
+    trace_rows_free(t->phi_s, n_runs);
+    trace_rows_free(t->phidot_s, n_runs);
     resid_spectrum_free(&t->spectrum);
     free(t->base);
+}
+
+/* The outcome from the final model m. */
+static void decide(trace_result *t, trace_model *m)
+{
+    t->kept = m->effects;
+    t->model_oe = m->oe;
+    t->after = m->params;
+    t->effect = m->effects.n > 0u ? candidate_get(m->effects.kind[0])->name
+                : t->at_floor     ? "none"
+                                  : "unexplained";
+    const double partly = TRACE_PARTLY_FACTOR * t->noise_floor_rad;
+    t->partly_explained =
+        m->effects.n > 0u && (m->fit.rms_rad > partly || m->hold.rms_rad > partly);
+    t->n_peaks = 0;
+    t->model_hz = NAN;
+    if (!t->at_floor && (m->effects.n == 0u || t->partly_explained) &&
+        unexplained_peaks(t, m) != 0) {
+        t->n_peaks = 0;
+        fprintf(stderr, CMD ": warning: the residual could not be projected off the model's "
+                        "sensitivities; no unexplained peak reported\n");
+    }
 }
 
 static int run_trace(trace_result *t, const ident_options *o)
@@ -682,28 +742,43 @@ static int run_trace(trace_result *t, const ident_options *o)
     }
     t->quantum = t->quantum > 0.0 ? t->quantum : 2.0 * 3.14159265358979323846 / 16384.0;
     t->noise_floor_rad = t->quantum / sqrt(12.0);
-    if (simulate_set(&t->before, runs, 0, n_runs, t->base->substeps, t->sim_before,
-                     t->resid_before) != 0) {
+    if (trace_simulate_set(&t->before, runs, 0, n_runs, t->base->substeps, t->sim_before,
+                           t->resid_before) != 0) {
         fprintf(stderr, CMD ": the fitted baseline cannot simulate every run\n");
         return -1;
     }
-    t->fit_before = set_errors(runs, 0, t->n_fit, t->resid_before);
-    t->hold_before = set_errors(runs, t->n_fit, n_runs, t->resid_before);
+    t->fit_before = trace_set_errors(runs, 0, t->n_fit, t->resid_before);
+    t->hold_before = trace_set_errors(runs, t->n_fit, n_runs, t->resid_before);
     const double floor = TRACE_FLOOR_FACTOR * t->noise_floor_rad;
     t->at_floor = t->fit_before.rms_rad <= floor && t->hold_before.rms_rad <= floor;
     if (analyse_baseline(t) != 0) {
         fprintf(stderr, CMD ": out of memory in the residual analysis\n");
         return -1;
     }
-    for (size_t k = 0; k < t->n_cand; ++k) {
-        evaluate_candidate(t, &t->cand[k], t->sim_after, t->resid_after);
+    trace_model m;
+    memset(&m, 0, sizeof m);
+    m.params = t->before;
+    m.oe = &t->base->oe;
+    m.sim = trace_rows(runs, n_runs);
+    m.res = trace_rows(runs, n_runs);
+    int status = m.sim == NULL || m.res == NULL || settle_model(t, &m) != 0 ||
+                         select_effects(t, &m) != 0
+                     ? -1
+                     : 0;
+    if (status == 0) {
+        decide(t, &m);
+        /* The outputs show the final model's simulation. */
+        trace_simulate_set(&t->after, runs, 0, n_runs, t->base->substeps, t->sim_after,
+                           t->resid_after);
+        t->fit_after = trace_set_errors(runs, 0, t->n_fit, t->resid_after);
+        t->hold_after = trace_set_errors(runs, t->n_fit, n_runs, t->resid_after);
+    } else {
+        fprintf(stderr, CMD ": a refitted model could not be simulated (or out of memory)\n");
     }
-    decide(t);
-    /* The outputs show the chosen model's simulation (the baseline's otherwise). */
-    simulate_set(&t->after, runs, 0, n_runs, t->base->substeps, t->sim_after, t->resid_after);
-    t->fit_after = set_errors(runs, 0, t->n_fit, t->resid_after);
-    t->hold_after = set_errors(runs, t->n_fit, n_runs, t->resid_after);
-    return 0;
+    trace_rows_free(m.sim, n_runs);
+    trace_rows_free(m.res, n_runs);
+    trace_rows_free(m.cv_res, n_runs);
+    return status;
 }
 
 int cmd_trace(int argc, char **argv)
@@ -719,9 +794,9 @@ int cmd_trace(int argc, char **argv)
         return 1;
     }
     t->stiction_band_radps = IDENT_STICTION_BAND_RADPS;
-    t->n_cand = CANDIDATE_COUNT;
+    t->n_allowed = CANDIDATE_COUNT;
     for (size_t k = 0; k < CANDIDATE_COUNT; ++k) {
-        t->cand[k].kind = (candidate_kind)k;
+        t->allowed[k] = (candidate_kind)k;
     }
     if (parse_args(argc, argv, &a, &o, t) != 0) {
         free(t);
@@ -739,14 +814,17 @@ int cmd_trace(int argc, char **argv)
     t->n_hold = a.n_hold;
     model_rig_default(&t->before.rig);
     t->base = malloc(sizeof *t->base);
-    t->resid_before = alloc_rows(runs, n_runs);
-    t->resid_after = alloc_rows(runs, n_runs);
-    t->sim_before = alloc_rows(runs, n_runs);
-    t->sim_after = alloc_rows(runs, n_runs);
-    t->cl_resid = alloc_rows(runs, n_runs);
+    t->resid_before = trace_rows(runs, n_runs);
+    t->resid_after = trace_rows(runs, n_runs);
+    t->sim_before = trace_rows(runs, n_runs);
+    t->sim_after = trace_rows(runs, n_runs);
+    t->cl_resid = trace_rows(runs, n_runs);
+    t->phi_s = trace_rows(runs, n_runs);
+    t->phidot_s = trace_rows(runs, n_runs);
     int status = 0;
     if (t->base == NULL || t->resid_before == NULL || t->resid_after == NULL ||
-        t->sim_before == NULL || t->sim_after == NULL || t->cl_resid == NULL) {
+        t->sim_before == NULL || t->sim_after == NULL || t->cl_resid == NULL ||
+        t->phi_s == NULL || t->phidot_s == NULL) {
         fprintf(stderr, CMD ": out of memory\n");
         status = 1;
     }
@@ -755,9 +833,10 @@ int cmd_trace(int argc, char **argv)
         status = 1;
     }
     if (status == 0) {
-        printf("%s: effect %s; held-out RMS %.3g -> %.3g rad, fit runs %.3g -> %.3g rad\n",
-               a.out, t->effect, t->hold_before.rms_rad, t->hold_after.rms_rad,
-               t->fit_before.rms_rad, t->fit_after.rms_rad);
+        printf("%s: effect %s%s; held-out RMS %.3g -> %.3g rad, fit runs %.3g -> %.3g rad\n",
+               a.out, t->effect, t->partly_explained ? " (partly explained)" : "",
+               t->hold_before.rms_rad, t->hold_after.rms_rad, t->fit_before.rms_rad,
+               t->fit_after.rms_rad);
     }
     free_result(t, n_runs);
     free(t);

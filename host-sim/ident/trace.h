@@ -1,8 +1,10 @@
 /*
  * Residual tracing (rollsim trace): fit the paper's model, look at what it
- * leaves, try every candidate effect, keep the one the evidence supports.
- * The analysis lives in trace.c, the outputs (report.md, SVG, summary.json)
- * in trace_report.c.
+ * leaves, add candidate effects one at a time (forward stepwise, every kept
+ * effect refitted with each new one), keep those the held-out runs support.
+ * The flow lives in trace.c, the equation-error starts in trace_start.c,
+ * the selection rule in trace_select.c, the outputs (report.md, SVG,
+ * summary.json) in trace_report.c.
  */
 #ifndef HOST_SIM_IDENT_TRACE_H
 #define HOST_SIM_IDENT_TRACE_H
@@ -13,6 +15,7 @@
 #include "ident/candidates.h"
 #include "ident/fit.h"
 #include "ident/residual.h"
+#include "ident/trace_start.h"
 
 /* Error of a simulated angle against the measured one over a set of runs. */
 typedef struct {
@@ -21,19 +24,39 @@ typedef struct {
     double fit_pct;   /* 100 (1 - |y - yhat| / |y - mean(y)|), means per run */
 } trace_errors;
 
+/* Leave-one-run-out cross-validation of one candidate against the model
+ * without it: every run predicted by both models fitted on the others. */
+typedef struct {
+    bool done;
+    size_t n_runs;
+    size_t runs_better;   /* runs whose left-out squared error fell */
+    double gain;          /* 1 - sqrt(sum SSE with / sum SSE without), left-out runs */
+    double boot_lo;       /* lower 5 % bound of the mean left-out loss difference, rad^2 */
+    double block_s;       /* bootstrap block length */
+} trace_cv;
+
+/* One candidate tried at one step of the selection. */
 typedef struct {
     candidate_kind kind;
+    size_t step;          /* 0: added to the baseline; k: to the k effects kept before */
     bool fitted;          /* the refit ran */
-    oe_result oe;
+    oe_result oe;         /* the model with the effects kept before and this one */
     double value[CANDIDATE_MAX_PARAMS]; /* reported size, SI */
     double se[CANDIDATE_MAX_PARAMS];
-    double explained;     /* share of the baseline residual energy its signature explains */
+    double explained;     /* share of the step's residual energy its signature explains */
     trace_errors fit, hold;
-    double delta_bic;     /* BIC(candidate) - BIC(baseline), effective sample count */
+    double hold_gain;     /* 1 - held-out RMS / the step's held-out RMS */
+    double delta_bic;     /* BIC(with) - BIC(without), effective sample count: shown only */
+    double size_share;    /* torque share or |value| / its plausible bound (candidates.h) */
+    double e_shift;       /* how far the re-tuned e_i alone move the angle (trace_select.c) */
     bool at_bound;        /* the fit wanted the unphysical sign */
+    trace_cv cv;
     bool accepted;
     const char *why;      /* verdict in words */
 } trace_candidate;
+
+#define TRACE_MAX_EVALS (OE_MAX_CANDIDATES * CANDIDATE_COUNT)
+#define TRACE_MAX_PEAKS RESID_MAX_PEAKS
 
 typedef struct {
     size_t n_fit, n_hold;          /* runs[0 .. n_fit-1] fit, then held-out */
@@ -42,6 +65,8 @@ typedef struct {
     double quantum;                /* encoder count, rad */
     double noise_floor_rad;        /* quantization RMS q / sqrt(12) */
     double stiction_band_radps;    /* given to the Coulomb candidate */
+    double torque_scale_Nm;        /* largest |I phi'' + f_c phi' - u| of the runs */
+    double **phi_s, **phidot_s;    /* smoothed angle and rate, [run][i] */
     double **resid_before;         /* [run][i] measured - simulated, baseline */
     double **resid_after;
     double **sim_before, **sim_after;
@@ -49,21 +74,41 @@ typedef struct {
     double cl_resid_rms;
     resid_whiteness white;         /* of the baseline residual, all runs */
     resid_spectrum spectrum;
-    double n_eff;                  /* effective sample count of the fit residual */
-    trace_candidate cand[CANDIDATE_COUNT];
-    size_t n_cand;
-    int chosen;                    /* index into cand, or -1 */
-    const char *effect;            /* summary "effect" */
-    bool at_floor;
-    double peak_hz;                /* NAN unless unexplained with a peak */
+    candidate_kind allowed[CANDIDATE_COUNT]; /* the candidates to try */
+    size_t n_allowed;
+    trace_candidate eval[TRACE_MAX_EVALS]; /* every candidate tried, in order */
+    size_t n_eval;
+    trace_effects kept;            /* the final model's effects, in the order kept */
+    size_t kept_eval[OE_MAX_CANDIDATES]; /* eval index that kept each */
+    const oe_result *model_oe;     /* the final model's fit */
+    const char *effect;            /* summary "effect": the first kept, none, unexplained */
+    bool at_floor;                 /* the baseline is within TRACE_FLOOR_FACTOR floors */
+    bool partly_explained;
+    size_t n_peaks;                /* unexplained peaks, strongest first */
+    double peak_hz[TRACE_MAX_PEAKS], peak_share[TRACE_MAX_PEAKS];
+    double model_hz;               /* the model's own oscillation, never a peak */
+    double projected_share;        /* residual energy left off the sensitivity span */
     model_params before, after;
     trace_errors fit_before, fit_after, hold_before, hold_after;
 } trace_result;
 
-/* Thresholds of the selection rule (trace.c explains them). */
-#define TRACE_DBIC_MAX (-10.0)
+/* Thresholds of the selection rule (trace_select.c explains them). */
 #define TRACE_HOLD_GAIN_MIN 0.2
 #define TRACE_FLOOR_FACTOR 2.0
+#define TRACE_PARTLY_FACTOR 5.0
+#define TRACE_E_SHIFT_MAX 0.5
+
+/* Rows [run][i] of zeros for runs[0..n-1], or NULL; freed by trace_rows_free. */
+double **trace_rows(const ident_run *runs, size_t n);
+void trace_rows_free(double **rows, size_t n);
+
+/* Simulate runs[from .. to-1] with p into sim[], residuals into res[]
+ * (NAN after a divergence). Returns 0 or the last simulation error. */
+int trace_simulate_set(const model_params *p, const ident_run *runs, size_t from, size_t to,
+                       unsigned substeps, double **sim, double **res);
+
+/* The errors of res over runs[from .. to-1]. */
+trace_errors trace_set_errors(const ident_run *runs, size_t from, size_t to, double **res);
 
 /* Write report.md, summary.json, params files and the SVG plots into dir
  * (which exists). Returns 0 or -1 (message printed). */

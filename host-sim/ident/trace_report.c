@@ -30,25 +30,142 @@ static void json_errors(FILE *f, const char *key, const trace_errors *e)
     fprintf(f, "}");
 }
 
-static const trace_candidate *chosen(const trace_result *t)
+/* Kept effect k of the final model: its values and standard errors in the
+ * final (joint) fit. */
+static void kept_values(const trace_result *t, size_t k, double *value, double *se)
 {
-    return t->chosen >= 0 ? &t->cand[t->chosen] : NULL;
+    const oe_result *oe = t->model_oe;
+    const candidate_kind kind = t->kept.kind[k];
+    const size_t np = candidate_get(kind)->n_params, at = oe->candidate_at[k];
+    double cov[CANDIDATE_MAX_PARAMS * CANDIDATE_MAX_PARAMS];
+    for (size_t i = 0; i < np; ++i) {
+        for (size_t j = 0; j < np; ++j) {
+            cov[i * np + j] = oe->cov[(at + i) * oe->n_theta + at + j];
+        }
+    }
+    candidate_values(kind, oe->theta + at, cov, value, se);
+}
+
+static void json_values(FILE *f, candidate_kind kind, const double *v)
+{
+    fprintf(f, "{");
+    for (size_t j = 0; j < candidate_value_count(kind); ++j) {
+        fprintf(f, "%s\"%s\": ", j ? ", " : "", candidate_value_name(kind, j));
+        json_number(f, v[j]);
+    }
+    fprintf(f, "}");
+}
+
+static void json_string_or_null(FILE *f, const char *s)
+{
+    if (s != NULL) {
+        fprintf(f, "\"%s\"", s);
+    } else {
+        fprintf(f, "null");
+    }
+}
+
+static size_t coeff_count(const model_params *p)
+{
+    return eqerr_coeff_count(p->form, p->order);
+}
+
+static void write_summary_effects(FILE *f, const trace_result *t)
+{
+    double value[CANDIDATE_MAX_PARAMS] = {0}, se[CANDIDATE_MAX_PARAMS] = {0};
+    fprintf(f, "{\n  \"effect\": \"%s\",\n  \"effect_params\": ", t->effect);
+    if (t->kept.n > 0u) {
+        kept_values(t, 0, value, se);
+    }
+    const candidate_kind first = t->kept.n > 0u ? t->kept.kind[0] : CANDIDATE_NONE;
+    json_values(f, first, value);
+    fprintf(f, ",\n  \"effect_params_se\": ");
+    json_values(f, first, se);
+    fprintf(f, ",\n  \"effects\": [");
+    for (size_t k = 0; k < t->kept.n; ++k) {
+        kept_values(t, k, value, se);
+        fprintf(f, "%s\n    {\"name\": \"%s\", \"params\": ", k ? "," : "",
+                candidate_get(t->kept.kind[k])->name);
+        json_values(f, t->kept.kind[k], value);
+        fprintf(f, ", \"se\": ");
+        json_values(f, t->kept.kind[k], se);
+        fprintf(f, "}");
+    }
+    fprintf(f, "%s],\n  \"partly_explained\": %s", t->kept.n > 0u ? "\n  " : "",
+            t->partly_explained ? "true" : "false");
+    fprintf(f, ",\n  \"unexplained_peaks\": [");
+    for (size_t k = 0; k < t->n_peaks; ++k) {
+        fprintf(f, "%s{\"hz\": ", k ? ", " : "");
+        json_number(f, t->peak_hz[k]);
+        fprintf(f, ", \"share\": ");
+        json_number(f, t->peak_share[k]);
+        fprintf(f, "}");
+    }
+    fprintf(f, "],\n  \"unexplained_peak_hz\": ");
+    json_number(f, t->n_peaks > 0u ? t->peak_hz[0] : (double)NAN);
+}
+
+static void write_summary_model(FILE *f, const trace_result *t)
+{
+    fprintf(f, ",\n  \"T_s\": ");
+    json_number(f, t->after.T_s);
+    fprintf(f, ",\n  \"T_interval_s\": [");
+    json_number(f, t->model_oe->T_lo_s);
+    fprintf(f, ", ");
+    json_number(f, t->model_oe->T_hi_s);
+    fprintf(f, "],\n  \"T_warning\": ");
+    json_string_or_null(f, t->model_oe->T_warning);
+    fprintf(f, ",\n  \"e\": [");
+    for (size_t j = 0; j < coeff_count(&t->after); ++j) {
+        fprintf(f, "%s", j ? ", " : "");
+        json_number(f, (double)t->after.e[j]);
+    }
+    fprintf(f, "],\n  \"e_se\": [");
+    for (size_t j = 0; j < coeff_count(&t->after); ++j) {
+        fprintf(f, "%s", j ? ", " : "");
+        json_number(f, t->model_oe->se[j]);
+    }
+    fprintf(f, "],\n  \"noise_floor_rad\": ");
+    json_number(f, t->noise_floor_rad);
+}
+
+static void write_summary_candidates(FILE *f, const trace_result *t)
+{
+    fprintf(f, ",\n  \"candidates\": [\n");
+    for (size_t k = 0; k < t->n_eval; ++k) {
+        const trace_candidate *d = &t->eval[k];
+        fprintf(f, "    {\"name\": \"%s\", \"step\": %zu, \"fitted\": %s, \"accepted\": %s",
+                candidate_get(d->kind)->name, d->step, d->fitted ? "true" : "false",
+                d->accepted ? "true" : "false");
+        fprintf(f, ", \"delta_bic\": ");
+        json_number(f, d->fitted ? d->delta_bic : (double)NAN);
+        fprintf(f, ", \"holdout_rms_rad\": ");
+        json_number(f, d->fitted ? d->hold.rms_rad : (double)NAN);
+        fprintf(f, ", \"holdout_gain\": ");
+        json_number(f, d->fitted ? d->hold_gain : (double)NAN);
+        fprintf(f, ", \"size_share\": ");
+        json_number(f, d->fitted ? d->size_share : (double)NAN);
+        fprintf(f, ", \"e_shift\": ");
+        json_number(f, d->fitted ? d->e_shift : (double)NAN);
+        fprintf(f, ", \"cv_gain\": ");
+        json_number(f, d->cv.done ? d->cv.gain : (double)NAN);
+        fprintf(f, ", \"cv_runs_better\": %zu, \"cv_boot_lo\": ", d->cv.runs_better);
+        json_number(f, d->cv.done ? d->cv.boot_lo : (double)NAN);
+        fprintf(f, ", \"signature_share\": ");
+        json_number(f, d->explained);
+        fprintf(f, ", \"iterations\": %d, \"simulations\": %d, \"params\": ", d->oe.iterations,
+                d->oe.simulations);
+        json_values(f, d->fitted ? d->kind : CANDIDATE_NONE, d->value);
+        fprintf(f, ", \"why\": \"%s\"}%s\n", d->why != NULL ? d->why : "",
+                k + 1u < t->n_eval ? "," : "");
+    }
+    fprintf(f, "  ]\n}\n");
 }
 
 static void write_summary(FILE *f, const trace_result *t)
 {
-    const trace_candidate *c = chosen(t);
-    fprintf(f, "{\n  \"effect\": \"%s\",\n  \"effect_params\": {", t->effect);
-    for (size_t j = 0; c != NULL && j < candidate_value_count(c->kind); ++j) {
-        fprintf(f, "%s\"%s\": ", j ? ", " : "", candidate_value_name(c->kind, j));
-        json_number(f, c->value[j]);
-    }
-    fprintf(f, "},\n  \"effect_params_se\": {");
-    for (size_t j = 0; c != NULL && j < candidate_value_count(c->kind); ++j) {
-        fprintf(f, "%s\"%s\": ", j ? ", " : "", candidate_value_name(c->kind, j));
-        json_number(f, c->se[j]);
-    }
-    fprintf(f, "},\n  \"rms_before_rad\": ");
+    write_summary_effects(f, t);
+    fprintf(f, ",\n  \"rms_before_rad\": ");
     json_number(f, t->hold_before.rms_rad);
     fprintf(f, ",\n  \"rms_after_rad\": ");
     json_number(f, t->hold_after.rms_rad);
@@ -56,18 +173,7 @@ static void write_summary(FILE *f, const trace_result *t)
     json_number(f, t->fit_before.rms_rad);
     fprintf(f, ",\n  \"fit_rms_after_rad\": ");
     json_number(f, t->fit_after.rms_rad);
-    fprintf(f, ",\n  \"unexplained_peak_hz\": ");
-    json_number(f, t->peak_hz);
-    fprintf(f, ",\n  \"T_s\": ");
-    json_number(f, t->after.T_s);
-    fprintf(f, ",\n  \"e\": [");
-    const size_t ne = eqerr_coeff_count(t->after.form, t->after.order);
-    for (size_t j = 0; j < ne; ++j) {
-        fprintf(f, "%s", j ? ", " : "");
-        json_number(f, (double)t->after.e[j]);
-    }
-    fprintf(f, "],\n  \"noise_floor_rad\": ");
-    json_number(f, t->noise_floor_rad);
+    write_summary_model(f, t);
     fprintf(f, ",\n  \"errors\": {\n");
     json_errors(f, "fit_before", &t->fit_before);
     fprintf(f, ",\n");
@@ -83,27 +189,8 @@ static void write_summary(FILE *f, const trace_result *t)
         fprintf(f, "%s", k ? ", " : "");
         json_number(f, t->spectrum.peak_hz[k]);
     }
-    fprintf(f, "],\n  \"candidates\": [\n");
-    for (size_t k = 0; k < t->n_cand; ++k) {
-        const trace_candidate *d = &t->cand[k];
-        fprintf(f, "    {\"name\": \"%s\", \"fitted\": %s, \"accepted\": %s, \"delta_bic\": ",
-                candidate_get(d->kind)->name, d->fitted ? "true" : "false",
-                d->accepted ? "true" : "false");
-        json_number(f, d->fitted ? d->delta_bic : (double)NAN);
-        fprintf(f, ", \"holdout_rms_rad\": ");
-        json_number(f, d->fitted ? d->hold.rms_rad : (double)NAN);
-        fprintf(f, ", \"signature_share\": ");
-        json_number(f, d->explained);
-        fprintf(f, ", \"iterations\": %d, \"simulations\": %d", d->oe.iterations,
-                d->oe.simulations);
-        fprintf(f, ", \"params\": {");
-        for (size_t j = 0; d->fitted && j < candidate_value_count(d->kind); ++j) {
-            fprintf(f, "%s\"%s\": ", j ? ", " : "", candidate_value_name(d->kind, j));
-            json_number(f, d->value[j]);
-        }
-        fprintf(f, "}}%s\n", k + 1u < t->n_cand ? "," : "");
-    }
-    fprintf(f, "  ]\n}\n");
+    fprintf(f, "]");
+    write_summary_candidates(f, t);
 }
 
 static void errors_row(FILE *f, const char *set, const trace_errors *b, const trace_errors *a)
@@ -112,11 +199,144 @@ static void errors_row(FILE *f, const char *set, const trace_errors *b, const tr
             b->max_rad, a->max_rad, b->fit_pct, a->fit_pct);
 }
 
+/* The final model at the top: effects, T, e_i, each with its standard error. */
+static void report_model(FILE *f, const trace_result *t)
+{
+    fprintf(f, "## Final model\n\n");
+    if (t->kept.n == 0u) {
+        fprintf(f, "The paper's model with no added effect.\n\n");
+    }
+    for (size_t k = 0; k < t->kept.n; ++k) {
+        double value[CANDIDATE_MAX_PARAMS], se[CANDIDATE_MAX_PARAMS];
+        kept_values(t, k, value, se);
+        const candidate_kind kind = t->kept.kind[k];
+        fprintf(f, "- **%s** (%s):", candidate_get(kind)->name, candidate_get(kind)->what);
+        for (size_t j = 0; j < candidate_value_count(kind); ++j) {
+            fprintf(f, " %s = %.5g +- %.2g%s", candidate_value_name(kind, j), value[j], se[j],
+                    j + 1u < candidate_value_count(kind) ? "," : "\n");
+        }
+    }
+    fprintf(f, "%sT = %.4f s (within the cost's noise: %.4f .. %.4f s)%s%s\n\n",
+            t->kept.n > 0u ? "\n" : "", t->after.T_s, t->model_oe->T_lo_s, t->model_oe->T_hi_s,
+            t->model_oe->T_warning != NULL ? "; warning: " : "",
+            t->model_oe->T_warning != NULL ? t->model_oe->T_warning : "");
+    fprintf(f, "| coefficient | value | standard error |\n|---|---|---|\n");
+    for (size_t j = 0; j < coeff_count(&t->after); ++j) {
+        fprintf(f, "| e%zu (%s) | %.6g | %.2g |\n", j, report_coeff_unit(&t->after, j),
+                (double)t->after.e[j], t->model_oe->se[j]);
+    }
+    fprintf(f, "\nStandard errors assume a white residual and are optimistic.\n\n");
+}
+
+static void report_peaks(FILE *f, const trace_result *t)
+{
+    if (t->n_peaks == 0u) {
+        fprintf(f, "What re-tuning the model cannot produce has no dominant spectral peak.\n\n");
+        return;
+    }
+    fprintf(f, "Removing what re-tuning the model (its e_i, T and kept effects) could produce\n"
+               "leaves %.0f %% of the residual energy; its strongest peaks:",
+            100.0 * t->projected_share);
+    for (size_t k = 0; k < t->n_peaks; ++k) {
+        fprintf(f, " **%.2f Hz** (%.1f %% of the residual energy)%s", t->peak_hz[k],
+                100.0 * t->peak_share[k], k + 1u < t->n_peaks ? "," : ".");
+    }
+    fprintf(f, " Nothing in the model produces these: look for a forcing or a mode there\n"
+               "(tunnel unsteadiness, a structural mode, a drive).");
+    if (isfinite(t->model_hz)) {
+        fprintf(f, " The model's own oscillation (%.2f Hz) is not among them.", t->model_hz);
+    }
+    fprintf(f, "\n\n");
+}
+
+static void report_finding(FILE *f, const trace_result *t)
+{
+    fprintf(f, "## Finding: `%s`%s\n\n", t->effect,
+            t->partly_explained ? ", partly explained" : "");
+    if (t->kept.n > 0u) {
+        fprintf(f, "The model lacks");
+        for (size_t k = 0; k < t->kept.n; ++k) {
+            fprintf(f, "%s **%s**", k == 0u ? "" : k + 1u < t->kept.n ? "," : " and",
+                    candidate_get(t->kept.kind[k])->name);
+        }
+        fprintf(f, " (kept in this order, all refitted together). The effects are now part of\n"
+                   "the model (params_after.txt); the board runs them through the same model\n"
+                   "library.\n\n");
+        if (t->partly_explained) {
+            fprintf(f, "**Partly explained**: the residual left (RMS %.3g rad fit, %.3g rad "
+                       "held-out) stays\nabove %.0f quantization floors (q/sqrt(12) = %.3g rad). ",
+                    t->fit_after.rms_rad, t->hold_after.rms_rad, TRACE_PARTLY_FACTOR,
+                    t->noise_floor_rad);
+            report_peaks(f, t);
+        }
+    } else if (t->at_floor) {
+        fprintf(f, "The residual is at the noise floor: RMS %.3g rad (fit) and %.3g rad\n"
+                   "(held-out) against a quantization floor q/sqrt(12) = %.3g rad. Nothing is\n"
+                   "missing that these runs can show; no candidate was tried.\n\n",
+                t->fit_before.rms_rad, t->hold_before.rms_rad, t->noise_floor_rad);
+    } else {
+        fprintf(f, "No candidate explains the residual, and it is well above the noise floor\n"
+                   "(RMS %.3g rad held-out against q/sqrt(12) = %.3g rad). ",
+                t->hold_before.rms_rad, t->noise_floor_rad);
+        report_peaks(f, t);
+    }
+}
+
+static void report_candidates(FILE *f, const trace_result *t)
+{
+    fprintf(f, "### Candidates\n\n"
+               "Step k adds a candidate to the k effects kept before; all are refitted together\n"
+               "with the e_i and T. Signature share: the part of the step's residual energy that\n"
+               "a least-squares combination of the effect's sensitivity explains. Size share:\n"
+               "the size against its plausible bound (above 1: implausible). e shift: how far the\n"
+               "re-tuned e_i and T alone move the simulated angle, over the motion's RMS (above\n"
+               "%.2f: the effect is cancelled by them). CV: leave-one-run-out over every run, gain and runs better; boot: lower 5 %%\n"
+               "bound of the mean left-out loss difference (rad^2).\n\n"
+               "| step | candidate | signature share | size | held-out RMS (rad) | held-out gain |"
+               " size share | e shift | CV gain (runs better) | boot | dBIC | verdict |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+            TRACE_E_SHIFT_MAX);
+    for (size_t k = 0; k < t->n_eval; ++k) {
+        const trace_candidate *d = &t->eval[k];
+        fprintf(f, "| %zu | %s | %.3f | ", d->step, candidate_get(d->kind)->name, d->explained);
+        if (!d->fitted) {
+            fprintf(f, "- | - | - | - | - | - | - | - | %s |\n", d->why);
+            continue;
+        }
+        for (size_t j = 0; j < candidate_value_count(d->kind); ++j) {
+            fprintf(f, "%s%s = %.4g", j ? ", " : "", candidate_value_name(d->kind, j), d->value[j]);
+            if (isfinite(d->se[j])) {
+                fprintf(f, " +- %.2g", d->se[j]);
+            }
+        }
+        fprintf(f, " | %.3g | %.2f | %.2f | %.2f | ", d->hold.rms_rad, d->hold_gain,
+                d->size_share, d->e_shift);
+        if (d->cv.done) {
+            fprintf(f, "%.2f (%zu of %zu) | %.3g | ", d->cv.gain, d->cv.runs_better, d->cv.n_runs,
+                    d->cv.boot_lo);
+        } else {
+            fprintf(f, "- | - | ");
+        }
+        fprintf(f, "%.1f | %s |\n", d->delta_bic, d->why);
+    }
+    fprintf(f,
+            "\nSelection rule (forward stepwise): a candidate is screened on the held-out runs\n"
+            "(size not on its physical bound, plausible for the rig, not cancelled by the e_i,\n"
+            "held-out RMS down by at least %.0f %%), then the best screened one is\n"
+            "cross-validated: each run predicted by the models with and without it fitted on\n"
+            "the other runs; kept when the left-out RMS falls by at least %.0f %%, on every run,\n"
+            "and the block bootstrap's lower bound of the mean improvement is above zero. The\n"
+            "dBIC column (effective sample count) is shown for comparison only: on a smooth\n"
+            "residual it rejects real effects. When the baseline RMS is within %.0f\n"
+            "quantization floors nothing is tried (`none`).\n\n",
+            100.0 * TRACE_HOLD_GAIN_MIN, 100.0 * TRACE_HOLD_GAIN_MIN, TRACE_FLOOR_FACTOR);
+}
+
 static void write_report(FILE *f, const trace_result *t)
 {
     const size_t n_runs = t->n_fit + t->n_hold;
-    const trace_candidate *c = chosen(t);
     fprintf(f, "# Residual tracing\n\n");
+    report_model(f, t);
     fprintf(f, "Fit runs:");
     for (size_t r = 0; r < t->n_fit; ++r) {
         fprintf(f, " `%s` (run%zu.svg)", t->runs[r].name, r + 1u);
@@ -125,34 +345,8 @@ static void write_report(FILE *f, const trace_result *t)
     for (size_t r = t->n_fit; r < n_runs; ++r) {
         fprintf(f, " `%s` (run%zu.svg)", t->runs[r].name, r + 1u);
     }
-    fprintf(f, ".\n\n## Finding: `%s`\n\n", t->effect);
-    if (c != NULL) {
-        fprintf(f, "The model lacks **%s**: %s. Identified size:", candidate_get(c->kind)->name,
-                candidate_get(c->kind)->what);
-        for (size_t j = 0; j < candidate_value_count(c->kind); ++j) {
-            fprintf(f, " %s = %.5g +- %.2g (standard error)%s", candidate_value_name(c->kind, j),
-                    c->value[j], c->se[j], j + 1u < candidate_value_count(c->kind) ? "," : ".");
-        }
-        fprintf(f, " The effect is now part of the model (params_after.txt); the\n"
-                   "board runs it through the same model library.\n\n");
-    } else if (t->at_floor) {
-        fprintf(f, "No candidate is supported and the residual is at the noise floor: RMS %.3g rad\n"
-                   "(fit) and %.3g rad (held-out) against a quantization floor q/sqrt(12) = %.3g rad.\n"
-                   "Nothing is missing that these runs can show.\n\n",
-                t->fit_before.rms_rad, t->hold_before.rms_rad, t->noise_floor_rad);
-    } else {
-        fprintf(f, "No candidate explains the residual, and it is well above the noise floor\n"
-                   "(RMS %.3g rad held-out against q/sqrt(12) = %.3g rad). ",
-                t->hold_before.rms_rad, t->noise_floor_rad);
-        if (isfinite(t->peak_hz)) {
-            fprintf(f, "Its spectrum peaks at **%.2f Hz** (%.0fx the median level), a frequency\n"
-                       "that nothing in the model or the library produces: look for a forcing at that\n"
-                       "frequency (tunnel unsteadiness, a structural mode).\n\n",
-                    t->peak_hz, t->spectrum.peak_ratio[0]);
-        } else {
-            fprintf(f, "Its spectrum has no dominant peak.\n\n");
-        }
-    }
+    fprintf(f, ".\n\n");
+    report_finding(f, t);
     fprintf(f, "## Error before and after\n\n"
                "| runs | RMS before (rad) | RMS after (rad) | max before (rad) | max after (rad) |"
                " fit %% before | fit %% after |\n|---|---|---|---|---|---|---|\n");
@@ -168,7 +362,7 @@ static void write_report(FILE *f, const trace_result *t)
             t->white.lb_lags, t->white.lb_p_value,
             t->white.lb_p_value < 0.05 ? "not white: structure is left" : "white");
     fprintf(f, "Equation-error residual in C_l (pointwise eq. 40): RMS %.3g.\n", t->cl_resid_rms);
-    fprintf(f, "Spectrum (spectrum.svg, Welch, Hann window):");
+    fprintf(f, "Spectrum (spectrum.svg, Welch, Hann window, before any projection):");
     if (t->spectrum.n_peaks == 0u) {
         fprintf(f, " no peak 10x above the median.\n\n");
     }
@@ -176,37 +370,7 @@ static void write_report(FILE *f, const trace_result *t)
         fprintf(f, " %.2f Hz (%.0fx median)%s", t->spectrum.peak_hz[k], t->spectrum.peak_ratio[k],
                 k + 1u < t->spectrum.n_peaks ? "," : ".\n\n");
     }
-    fprintf(f, "### Candidates\n\n"
-               "Signature share: the part of the baseline residual energy that a least-squares\n"
-               "combination of the effect's sensitivity (d simulated angle / d size) explains.\n"
-               "Each candidate is then refitted with the e_i (output error) and judged.\n\n"
-               "| candidate | signature share | size | fit RMS (rad) | held-out RMS (rad) | dBIC |"
-               " verdict |\n|---|---|---|---|---|---|---|\n");
-    for (size_t k = 0; k < t->n_cand; ++k) {
-        const trace_candidate *d = &t->cand[k];
-        fprintf(f, "| %s | %.3f | ", candidate_get(d->kind)->name, d->explained);
-        if (!d->fitted) {
-            fprintf(f, "- | - | - | - | %s |\n", d->why);
-            continue;
-        }
-        for (size_t j = 0; j < candidate_value_count(d->kind); ++j) {
-            fprintf(f, "%s%s = %.4g", j ? ", " : "", candidate_value_name(d->kind, j), d->value[j]);
-            if (isfinite(d->se[j])) {
-                fprintf(f, " +- %.2g", d->se[j]);
-            }
-        }
-        fprintf(f, " | %.3g | %.3g | %.1f | %s |\n", d->fit.rms_rad, d->hold.rms_rad, d->delta_bic,
-                d->why);
-    }
-    fprintf(f,
-            "\nSelection rule: BIC with the effective sample count N (1 - r1)/(1 + r1) of the\n"
-            "candidate's fit residual, because the candidates are not nested in each other and\n"
-            "differ in parameter count (an F-test only compares each with the baseline), and\n"
-            "because output-error residuals are autocorrelated (raw N would make everything\n"
-            "significant). Kept: dBIC < %.0f, held-out RMS down by at least %.0f %%, and the size\n"
-            "not on its physical bound. When the baseline RMS is within %.0f quantization floors\n"
-            "nothing is kept (`none`); otherwise, without a kept candidate, `unexplained`.\n\n",
-            TRACE_DBIC_MAX, 100.0 * TRACE_HOLD_GAIN_MIN, TRACE_FLOOR_FACTOR);
+    report_candidates(f, t);
     fprintf(f, "## Plots\n\n");
     for (size_t r = 0; r < n_runs; ++r) {
         fprintf(f, "![run %zu](run%zu.svg)\n", r + 1u, r + 1u);
@@ -382,7 +546,8 @@ int trace_write_outputs(const char *dir, const trace_result *t)
                            "rollsim trace: the paper's model fitted to the --log runs");
     if (err == 0) {
         char comment[256];
-        snprintf(comment, sizeof comment, "rollsim trace: after tracing (effect: %s)", t->effect);
+        snprintf(comment, sizeof comment, "rollsim trace: after tracing (effect: %s%s)", t->effect,
+                 t->partly_explained ? ", partly explained" : "");
         err = write_params(dir, "params_after.txt", &t->after, comment);
     }
     for (size_t r = 0; err == 0 && r < n_runs; ++r) {

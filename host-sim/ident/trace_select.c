@@ -1,0 +1,315 @@
+/*
+ * The selection rule of rollsim trace.
+ *
+ * The residual of an output-error fit is smooth: its samples are nowhere
+ * near independent (lag-1 autocorrelation near 1), so no count of samples,
+ * raw or "effective", makes a likelihood test of it trustworthy: with the
+ * raw count everything is significant, with N (1 - r1)/(1 + r1) nothing
+ * that leaves a residual is. The rule therefore asks the user's question
+ * directly, on runs the fit never saw, and judges the answer against its own
+ * variability. A candidate added to the current model (the baseline, or the
+ * effects kept so far, every one refitted with it and with T) is a
+ * discovery when
+ *  1. screen, on the user's --holdout runs:
+ *     - its size is not on its physical bound (T_c, c_2, tau >= 0),
+ *     - its size is plausible for this rig (candidates.c gives the bounds),
+ *     - it is not cancelled by a large shift of the e_i: the e_i and T
+ *       re-tuned with it, alone (the effects of the step before), move the
+ *       simulated angle by at most TRACE_E_SHIFT_MAX of the motion's RMS.
+ *       An effect nearly collinear with the model's own parameters, e.g.
+ *       the odd part of an imbalance against the stiffness e1, can grow
+ *       large while a shift of the e_i undoes most of it; a real effect
+ *       only gives back to the e_i what the step before had made them
+ *       absorb, a small change of the motion,
+ *     - the held-out RMS falls by at least TRACE_HOLD_GAIN_MIN;
+ *  2. leave-one-run-out cross-validation over every run (fit and held-out):
+ *     each run predicted by both models fitted on the other runs,
+ *     - the pooled left-out RMS falls by at least TRACE_HOLD_GAIN_MIN,
+ *     - it falls on every run (stable across runs, not carried by one),
+ *     - the mean left-out loss difference (squared error without minus
+ *       with, per sample) has its lower 5 % bound above zero, by a circular
+ *       block bootstrap within each run whose blocks are twice the
+ *       difference's correlation time (the first lag from which its
+ *       autocorrelation stays below 1/e), so that the bound reflects the
+ *       residual's real correlation rather than a sample count.
+ * The cross-validation runs only for the screened candidate with the
+ * largest held-out gain (then the next, until one passes), so a step costs
+ * one fit per candidate plus 2 fits per run for the one confirmed.
+ */
+#include "ident/trace_select.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Iterations of a cross-validation fit: it starts from the fit on the
+ * --log runs, a few steps away. */
+#define CV_ITERATIONS 8
+#define BOOT_REPLICATES 1000u
+#define BOOT_QUANTILE 0.05
+
+void trace_oe_setup(const trace_result *t, const model_params *params, const trace_effects *fx,
+                    int max_iterations, oe_setup *setup)
+{
+    ident_oe_setup(t->base, params, setup);
+    for (size_t k = 0; k < fx->n; ++k) {
+        oe_add_candidate(setup, fx->kind[k], fx->theta[k]);
+    }
+    setup->fit_T = true;
+    setup->T_min_s = t->base->sweep[0].T_s;
+    setup->T_max_s = t->base->sweep[t->base->n_sweep - 1u].T_s;
+    setup->stiction_band_radps = t->stiction_band_radps;
+    setup->max_iterations = max_iterations;
+}
+
+static const double *candidate_theta(const trace_candidate *c)
+{
+    return c->oe.theta + c->oe.candidate_at[c->step];
+}
+
+void select_size(const trace_result *t, trace_candidate *c)
+{
+    const candidate_info *info = candidate_get(c->kind);
+    if (info->plausibility == PLAUSIBLE_ABS_VALUE) {
+        c->size_share = fabs(c->value[0]) / info->plausible;
+        return;
+    }
+    model_effects fx;
+    memset(&fx, 0, sizeof fx);
+    candidate_apply(c->kind, candidate_theta(c), t->stiction_band_radps, &fx);
+    double worst = 0.0;
+    for (size_t r = 0; r < t->n_fit + t->n_hold; ++r) {
+        for (size_t i = 0; i < t->runs[r].n; ++i) {
+            worst = fmax(worst, fabs((double)model_effect_torque(&fx, (real_t)t->phi_s[r][i],
+                                                                (real_t)t->phidot_s[r][i])));
+        }
+    }
+    c->size_share = worst / (info->plausible * t->torque_scale_Nm);
+}
+
+int select_e_shift(const trace_result *t, const trace_model *m, trace_candidate *c)
+{
+    /* c's e_i and T with m's effects: what the re-tuned aerodynamics alone do. */
+    model_params retuned = m->params;
+    memcpy(retuned.e, c->oe.params.e, sizeof retuned.e);
+    retuned.T_s = c->oe.params.T_s;
+    double change = 0.0, motion = 0.0;
+    for (size_t r = 0; r < t->n_fit; ++r) {
+        const size_t n = t->runs[r].n;
+        double *sim = malloc(n * sizeof *sim);
+        if (sim == NULL || oe_simulate(&retuned, &t->runs[r], t->base->substeps, sim) != 0) {
+            free(sim);
+            return -1;
+        }
+        double mean = 0.0;
+        for (size_t i = 0; i < n; ++i) {
+            mean += t->runs[r].phi[i] / (double)n;
+        }
+        for (size_t i = 0; i < n; ++i) {
+            const double d = sim[i] - m->sim[r][i], y = t->runs[r].phi[i] - mean;
+            change += d * d;
+            motion += y * y;
+        }
+        free(sim);
+    }
+    c->e_shift = motion > 0.0 ? sqrt(change / motion) : 0.0;
+    return 0;
+}
+
+/* Fit setup with m's effects and, when c is given, c's, all started from
+ * the fit on the --log runs (c's when given). */
+static void cv_setup(const trace_result *t, const trace_model *m, const trace_candidate *c,
+                     oe_setup *setup)
+{
+    trace_effects fx = m->effects;
+    const oe_result *from = m->oe;
+    if (c != NULL) {
+        fx.kind[fx.n++] = c->kind;
+        from = &c->oe;
+    }
+    for (size_t k = 0; from->n_theta > 0u && k < fx.n; ++k) {
+        memcpy(fx.theta[k], from->theta + from->candidate_at[k],
+               candidate_get(fx.kind[k])->n_params * sizeof(double));
+    }
+    trace_oe_setup(t, c != NULL ? &c->oe.params : &m->params, &fx, CV_ITERATIONS, setup);
+}
+
+/* Fit setup on every run but `out`, predict run `out` into res[out]. */
+static int predict_left_out(const trace_result *t, const oe_setup *setup, size_t out, double **sim,
+                            double **res)
+{
+    const size_t n_runs = t->n_fit + t->n_hold;
+    ident_run others[IDENT_MAX_RUNS];
+    size_t n = 0;
+    for (size_t r = 0; r < n_runs; ++r) {
+        if (r != out) {
+            others[n++] = t->runs[r];
+        }
+    }
+    oe_result *fit = malloc(sizeof *fit);
+    int err = fit == NULL ? -1 : oe_fit(setup, others, n, fit);
+    if (err == 0) {
+        err = trace_simulate_set(&fit->params, t->runs, out, out + 1u, t->base->substeps, sim, res);
+    }
+    free(fit);
+    return err != 0 ? -1 : 0;
+}
+
+size_t select_correlation_time(const double *x, size_t n)
+{
+    const size_t max_lag = n / 4u;
+    double mean = 0.0, c0 = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        mean += x[i] / (double)n;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        c0 += (x[i] - mean) * (x[i] - mean);
+    }
+    if (!(c0 > 0.0)) {
+        return 1u;
+    }
+    size_t last = 0;
+    for (size_t k = 1; k <= max_lag; ++k) {
+        double ck = 0.0;
+        for (size_t i = k; i < n; ++i) {
+            ck += (x[i] - mean) * (x[i - k] - mean);
+        }
+        if (fabs(ck / c0) >= exp(-1.0)) {
+            last = k;
+        }
+    }
+    return last + 1u;
+}
+
+static int compare_doubles(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+double select_block_bootstrap(double *const *d, const size_t *lens, size_t n_runs, size_t block)
+{
+    double *means = malloc(BOOT_REPLICATES * sizeof *means);
+    if (means == NULL) {
+        return NAN;
+    }
+    block = block > 0u ? block : 1u;
+    uint64_t state = 0x9E3779B97F4A7C15u; /* fixed seed: the same data give the same bound */
+    for (size_t b = 0; b < BOOT_REPLICATES; ++b) {
+        double sum = 0.0;
+        size_t count = 0;
+        for (size_t r = 0; r < n_runs; ++r) {
+            const size_t n = lens[r];
+            for (size_t drawn = 0; drawn < n;) {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                const size_t start = (size_t)(state % n);
+                for (size_t j = 0; j < block && drawn < n; ++j, ++drawn) {
+                    sum += d[r][(start + j) % n];
+                }
+            }
+            count += n;
+        }
+        means[b] = count > 0u ? sum / (double)count : 0.0;
+    }
+    qsort(means, BOOT_REPLICATES, sizeof *means, compare_doubles);
+    const double lo = means[(size_t)(BOOT_QUANTILE * (double)BOOT_REPLICATES)];
+    free(means);
+    return lo;
+}
+
+/* The left-out loss differences of c's fold predictions against m's. */
+static void cv_statistics(const trace_result *t, const trace_model *m, double **res_with,
+                          double **d, trace_candidate *c)
+{
+    const size_t n_runs = t->n_fit + t->n_hold;
+    size_t lens[IDENT_MAX_RUNS], block = 1u;
+    double sse0 = 0.0, sse1 = 0.0;
+    c->cv.runs_better = 0;
+    for (size_t r = 0; r < n_runs; ++r) {
+        double run0 = 0.0, run1 = 0.0;
+        lens[r] = t->runs[r].n;
+        for (size_t i = 0; i < lens[r]; ++i) {
+            const double e0 = m->cv_res[r][i], e1 = res_with[r][i];
+            d[r][i] = e0 * e0 - e1 * e1;
+            run0 += e0 * e0;
+            run1 += e1 * e1;
+        }
+        c->cv.runs_better += run1 < run0;
+        sse0 += run0;
+        sse1 += run1;
+        const size_t tau = select_correlation_time(d[r], lens[r]);
+        block = 2u * tau > block ? 2u * tau : block;
+    }
+    c->cv.n_runs = n_runs;
+    c->cv.gain = sse0 > 0.0 ? 1.0 - sqrt(sse1 / sse0) : 0.0;
+    c->cv.block_s = (double)block * t->runs[0].dt;
+    c->cv.boot_lo = select_block_bootstrap(d, lens, n_runs, block);
+    c->cv.done = true;
+}
+
+int select_cross_validate(const trace_result *t, trace_model *m, trace_candidate *c)
+{
+    const size_t n_runs = t->n_fit + t->n_hold;
+    double **sim = trace_rows(t->runs, n_runs), **res = trace_rows(t->runs, n_runs);
+    double **d = trace_rows(t->runs, n_runs);
+    if (m->cv_res == NULL) {
+        m->cv_res = trace_rows(t->runs, n_runs);
+    }
+    int status = sim == NULL || res == NULL || d == NULL || m->cv_res == NULL ? -1 : 0;
+    oe_setup setup;
+    if (status == 0 && !m->cv_ready) {
+        cv_setup(t, m, NULL, &setup);
+        for (size_t r = 0; status == 0 && r < n_runs; ++r) {
+            status = predict_left_out(t, &setup, r, sim, m->cv_res);
+        }
+        m->cv_ready = status == 0;
+    }
+    if (status == 0) {
+        cv_setup(t, m, c, &setup);
+        for (size_t r = 0; status == 0 && r < n_runs; ++r) {
+            status = predict_left_out(t, &setup, r, sim, res);
+        }
+    }
+    if (status == 0) {
+        cv_statistics(t, m, res, d, c);
+    }
+    trace_rows_free(sim, n_runs);
+    trace_rows_free(res, n_runs);
+    trace_rows_free(d, n_runs);
+    return status;
+}
+
+bool select_screen(const trace_result *t, trace_candidate *c)
+{
+    (void)t;
+    if (!c->fitted) {
+        return false;
+    }
+    c->why = c->at_bound ? "rejected: the fit wants the unphysical sign (ends at zero)"
+             : c->size_share > 1.0
+                 ? "rejected: a size implausible for this rig"
+             : c->e_shift > TRACE_E_SHIFT_MAX
+                 ? "rejected: cancelled by a large shift of the e_i (near-collinear with them)"
+             : c->hold_gain < TRACE_HOLD_GAIN_MIN
+                 ? "rejected: held-out error falls by less than 20 %"
+                 : "screened in: physical, plausible, predicts the held-out runs";
+    return !c->at_bound && c->size_share <= 1.0 && c->e_shift <= TRACE_E_SHIFT_MAX &&
+           c->hold_gain >= TRACE_HOLD_GAIN_MIN;
+}
+
+void select_judge(trace_candidate *c)
+{
+    const trace_cv *v = &c->cv;
+    c->accepted = v->done && v->gain >= TRACE_HOLD_GAIN_MIN && v->runs_better == v->n_runs &&
+                  v->boot_lo > 0.0;
+    c->why = !v->done ? "rejected: the cross-validation fits failed"
+             : v->gain < TRACE_HOLD_GAIN_MIN
+                 ? "rejected: left-out error (every run in turn) falls by less than 20 %"
+             : v->runs_better < v->n_runs ? "rejected: not better on every left-out run"
+             : !(v->boot_lo > 0.0)
+                 ? "rejected: left-out gain within its own variability (block bootstrap)"
+                 : "kept: physical, plausible, predicts every run it was not fitted to";
+}

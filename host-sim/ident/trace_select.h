@@ -1,0 +1,56 @@
+/*
+ * The selection rule of rollsim trace (trace_select.c explains it): is a
+ * candidate, added to the model of the current step, a discovery?
+ */
+#ifndef HOST_SIM_IDENT_TRACE_SELECT_H
+#define HOST_SIM_IDENT_TRACE_SELECT_H
+
+#include "ident/trace.h"
+
+/* The model of one step: fitted on the fit runs, simulated on all. */
+typedef struct {
+    model_params params;
+    trace_effects effects;
+    const oe_result *oe;         /* its fit (the baseline's or a candidate's) */
+    double **sim, **res;         /* [run][i], every run */
+    trace_errors fit, hold;
+    double **cv_res;             /* [run][i] each run predicted by the model fitted on the
+                                    others; filled by the first cross-validation of a step */
+    bool cv_ready;
+} trace_model;
+
+/* Output-error setup for params with the given effects (their theta the
+ * start), T free over the identification grid. */
+void trace_oe_setup(const trace_result *t, const model_params *params, const trace_effects *fx,
+                    int max_iterations, oe_setup *setup);
+
+/* Plausibility of c's size (candidates.h): c->size_share, 1 at the bound. */
+void select_size(const trace_result *t, trace_candidate *c);
+
+/* c->e_shift: how far c's re-tuned e_i and T alone move the simulated angle
+ * from m's, over the RMS of the measured motion (fit runs). 0 or -1. */
+int select_e_shift(const trace_result *t, const trace_model *m, trace_candidate *c);
+
+/* Leave-one-run-out cross-validation of c against m over every run (fills
+ * m->cv_res once per step). 0 or -1 (out of memory, or a fit failed). */
+int select_cross_validate(const trace_result *t, trace_model *m, trace_candidate *c);
+
+/* The screening verdict on the user's held-out runs (c->why set): may the
+ * candidate go on to cross-validation? */
+bool select_screen(const trace_result *t, trace_candidate *c);
+
+/* The verdict after cross-validation: c->accepted and c->why. */
+void select_judge(trace_candidate *c);
+
+/*
+ * Lower 5 % bound of the mean of d over all runs (d[run][i], lens[run]) by a
+ * circular block bootstrap within each run with blocks of `block` samples;
+ * deterministic. Returns NAN when out of memory.
+ */
+double select_block_bootstrap(double *const *d, const size_t *lens, size_t n_runs, size_t block);
+
+/* Correlation time of x[n] in samples: the first lag from which the
+ * autocorrelation's magnitude stays below 1/e (at most n / 4). */
+size_t select_correlation_time(const double *x, size_t n);
+
+#endif
