@@ -311,6 +311,140 @@ static void test_explained_share(void)
     CHECK(resid_explained(r, other, 1, N) < 0.1);
 }
 
+static void test_projection_is_orthogonal(void)
+{
+    enum { N = 800 };
+    static double r[N], a[N], b[N], c[N];
+    for (int i = 0; i < N; ++i) {
+        a[i] = sin(0.05 * i);
+        b[i] = 1.0 + 0.001 * i;
+        c[i] = 0.3 * sin(0.9 * i);
+        r[i] = 2.0 * a[i] - 3.0 * b[i] + c[i];
+    }
+    const double *cols[2] = {a, b};
+    CHECK_EQ_INT(resid_project_off(r, cols, 2, N), 0);
+    double ra = 0.0, rb = 0.0, left = 0.0, cc = 0.0;
+    for (int i = 0; i < N; ++i) {
+        ra += r[i] * a[i];
+        rb += r[i] * b[i];
+        left += r[i] * r[i];
+        cc += c[i] * c[i];
+    }
+    CHECK(fabs(ra) < 1e-9 && fabs(rb) < 1e-9);
+    /* c is nearly orthogonal to a and b: almost all of it stays. */
+    CHECK_NEAR(left / cc, 1.0, 0.02);
+}
+
+static void test_peak_energy_is_the_line_power(void)
+{
+    enum { N = 6000 };
+    static double x[N];
+    for (int i = 0; i < N; ++i) {
+        x[i] = 2e-3 * sin(2.0 * PI * 7.3 * i * DT) + 5e-4 * sin(2.0 * PI * 23.0 * i * DT + 1.0);
+    }
+    const double *rows[1] = {x};
+    const size_t lens[1] = {N};
+    resid_spectrum sp;
+    CHECK_EQ_INT(resid_spectrum_of(rows, lens, 1, DT, 1024, 0.5, &sp), 0);
+    /* A sine of amplitude A holds A^2 / 2; the lobes of Hann windowing hold
+     * nearly all of it. */
+    CHECK_NEAR(resid_peak_energy(&sp, 7.3) / 2e-6, 1.0, 0.1);
+    CHECK_NEAR(resid_peak_energy(&sp, 23.0) / 1.25e-7, 1.0, 0.1);
+    CHECK_NEAR(resid_spectrum_energy(&sp) / (2e-6 + 1.25e-7), 1.0, 0.1);
+    resid_spectrum_free(&sp);
+}
+
+/* Standard normal by Box-Muller from the test's LCG. */
+static double gauss(unsigned long *s)
+{
+    const double u1 = (lcg(s) + 0.5) * 0.999998 + 1e-6, u2 = lcg(s) + 0.5;
+    return sqrt(-2.0 * log(u1)) * cos(2.0 * PI * u2);
+}
+
+static void test_correlation_time_of_ar1(void)
+{
+    enum { N = 20000 };
+    static double x[N];
+    unsigned long s = 7u;
+    /* AR(1) with a = exp(-1/50): the autocorrelation a^k falls to 1/e at k = 50. */
+    const double a = exp(-1.0 / 50.0);
+    x[0] = 0.0;
+    for (int i = 1; i < N; ++i) {
+        x[i] = a * x[i - 1] + gauss(&s);
+    }
+    const size_t tau = resid_correlation_time(x, N);
+    CHECK(tau >= 40u && tau <= 65u);
+    for (int i = 0; i < N; ++i) {
+        x[i] = gauss(&s);
+    }
+    CHECK(resid_correlation_time(x, N) <= 3u);
+}
+
+static void test_block_bootstrap_bound(void)
+{
+    enum { N = 4000 };
+    static double w[N], c[N];
+    unsigned long s = 11u;
+    double mean_w = 0.0, mean_c = 0.0;
+    const double a = exp(-1.0 / 100.0);
+    c[0] = 0.0;
+    for (int i = 0; i < N; ++i) {
+        w[i] = 0.1 + gauss(&s);
+        c[i] = (i > 0 ? a * c[i - 1] : 0.0) + sqrt(1.0 - a * a) * gauss(&s);
+        mean_w += w[i] / N;
+    }
+    for (int i = 0; i < N; ++i) {
+        c[i] += 0.1;
+        mean_c += c[i] / N;
+    }
+    double *rw[1] = {w}, *rc[1] = {c};
+    const size_t lens[1] = {N};
+    /* White: the bound is the mean less 1.645 standard errors (1 / sqrt(N)). */
+    const double lo_w = resid_bootstrap_mean_lo(rw, lens, 1, 1);
+    CHECK_NEAR(mean_w - lo_w, 1.645 / sqrt((double)N), 0.25 * 1.645 / sqrt((double)N));
+    /* Correlated over 100 samples: blocks of 200 see the real spread, about
+     * sqrt(2 * 100) times wider than what blocks of one pretend. */
+    const double spread_1 = mean_c - resid_bootstrap_mean_lo(rc, lens, 1, 1);
+    const double spread_200 = mean_c - resid_bootstrap_mean_lo(rc, lens, 1, 200);
+    CHECK(spread_200 > 5.0 * spread_1);
+    CHECK(resid_bootstrap_mean_lo(rc, lens, 1, 200) < 0.0);
+    CHECK(lo_w > 0.0);
+}
+
+static void test_candidate_table(void)
+{
+    for (int k = 0; k < CANDIDATE_COUNT; ++k) {
+        const candidate_info *c = candidate_get((candidate_kind)k);
+        CHECK(c->name != NULL && c->apply != NULL && c->n_params >= 1u &&
+              c->n_params <= CANDIDATE_MAX_PARAMS && c->plausible > 0.0);
+        CHECK(candidate_by_name(c->name) == (candidate_kind)k);
+        for (size_t j = 0; j < c->n_params; ++j) {
+            CHECK(candidate_value_name((candidate_kind)k, j) != NULL && c->scale[j] > 0.0);
+        }
+        /* Exactly one way into the equation-error start. */
+        CHECK((c->unit_torque != NULL) != (c->view != NULL));
+        CHECK(c->unit_torque == NULL || (c->n_regressors >= 1u && c->n_regressors <= c->n_params));
+        CHECK(c->view == NULL || c->grid_step > 0.0);
+    }
+    /* Coulomb's regressor: -1 N m moving forward, outside the stiction band. */
+    model_effects unit;
+    memset(&unit, 0, sizeof unit);
+    candidate_get(CANDIDATE_COULOMB)->unit_torque(0, 0.05, &unit);
+    CHECK_NEAR(model_effect_torque(&unit, 0.3f, 1.0f), -1.0, 1e-6);
+    /* The delay view: 3 ms at 1 kHz moves the angle and the torque 3 samples. */
+    static double phi[10], u[10], buf[10];
+    for (int i = 0; i < 10; ++i) {
+        phi[i] = 0.1 * i;
+        u[i] = -0.2 * i;
+    }
+    const ident_run run = {"r", 10, 0.001, phi, u, QUANTUM};
+    ident_run view;
+    candidate_get(CANDIDATE_DELAY)->view((const double[]){0.003}, &run, buf, &view);
+    CHECK(view.n == 7u && view.phi[0] == phi[3] && view.u[0] == u[3]);
+    candidate_get(CANDIDATE_OFFSET)->view((const double[]){0.02}, &run, buf, &view);
+    CHECK(view.n == 10u && fabs(view.phi[4] - (phi[4] - 0.02)) < 1e-15 && view.u == u);
+}
+
 int main(void)
 {
     RUN_TEST(test_unsteady_recursion_equals_convolution);
@@ -325,5 +459,10 @@ int main(void)
     RUN_TEST(test_whiteness);
     RUN_TEST(test_spectrum_peak);
     RUN_TEST(test_explained_share);
+    RUN_TEST(test_projection_is_orthogonal);
+    RUN_TEST(test_peak_energy_is_the_line_power);
+    RUN_TEST(test_correlation_time_of_ar1);
+    RUN_TEST(test_block_bootstrap_bound);
+    RUN_TEST(test_candidate_table);
     return harness_finish("test_ident");
 }

@@ -2,12 +2,15 @@
 #include "ident/residual.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "ident/linalg.h"
 
 #define PI 3.14159265358979323846
+#define BOOT_REPLICATES 1000u
+#define BOOT_QUANTILE 0.05
 
 void resid_whiteness_of(const double *x, size_t n, size_t max_lag, size_t lb_lags,
                         resid_whiteness *w)
@@ -275,4 +278,62 @@ double resid_peak_energy(const resid_spectrum *s, double hz)
         e += s->psd[k] * s->df_hz;
     }
     return e;
+}
+
+size_t resid_correlation_time(const double *x, size_t n)
+{
+    const size_t max_lag = n / 4u;
+    double mean = 0.0, c0 = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        mean += x[i] / (double)n;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        c0 += (x[i] - mean) * (x[i] - mean);
+    }
+    if (!(c0 > 0.0)) {
+        return 1u;
+    }
+    size_t last = 0;
+    for (size_t k = 1; k <= max_lag; ++k) {
+        double ck = 0.0;
+        for (size_t i = k; i < n; ++i) {
+            ck += (x[i] - mean) * (x[i - k] - mean);
+        }
+        if (fabs(ck / c0) >= exp(-1.0)) {
+            last = k;
+        }
+    }
+    return last + 1u;
+}
+
+double resid_bootstrap_mean_lo(double *const *d, const size_t *lens, size_t n_runs, size_t block)
+{
+    double *means = malloc(BOOT_REPLICATES * sizeof *means);
+    if (means == NULL) {
+        return NAN;
+    }
+    block = block > 0u ? block : 1u;
+    uint64_t state = 0x9E3779B97F4A7C15u; /* fixed seed: the same data give the same bound */
+    for (size_t b = 0; b < BOOT_REPLICATES; ++b) {
+        double sum = 0.0;
+        size_t count = 0;
+        for (size_t r = 0; r < n_runs; ++r) {
+            const size_t n = lens[r];
+            for (size_t drawn = 0; drawn < n;) {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                const size_t start = (size_t)(state % n);
+                for (size_t j = 0; j < block && drawn < n; ++j, ++drawn) {
+                    sum += d[r][(start + j) % n];
+                }
+            }
+            count += n;
+        }
+        means[b] = count > 0u ? sum / (double)count : 0.0;
+    }
+    qsort(means, BOOT_REPLICATES, sizeof *means, compare_double);
+    const double lo = means[(size_t)(BOOT_QUANTILE * (double)BOOT_REPLICATES)];
+    free(means);
+    return lo;
 }

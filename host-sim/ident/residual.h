@@ -69,6 +69,17 @@ double resid_spectrum_energy(const resid_spectrum *s);
  * side of its bin), rad^2. */
 double resid_peak_energy(const resid_spectrum *s, double hz);
 
+/*
+ * Lower 5 % bound of the mean of d over all runs (d[run][i], lens[run]) by a
+ * circular block bootstrap within each run with blocks of `block` samples;
+ * deterministic. Returns NAN when out of memory.
+ */
+double resid_bootstrap_mean_lo(double *const *d, const size_t *lens, size_t n_runs, size_t block);
+
+/* Correlation time of x[n] in samples: the first lag from which the
+ * autocorrelation's magnitude stays below 1/e (at most n / 4). */
+size_t resid_correlation_time(const double *x, size_t n);
+
 /* In-place radix-2 complex FFT of length n (a power of two). */
 void resid_fft(double *re, double *im, size_t n);
 

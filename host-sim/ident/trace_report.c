@@ -108,7 +108,7 @@ static void write_summary_effects(FILE *f, const trace_result *t)
 static void write_summary_model(FILE *f, const trace_result *t)
 {
     fprintf(f, ",\n  \"T_s\": ");
-    json_number(f, t->after.T_s);
+    json_number(f, t->model_oe->T_s);
     fprintf(f, ",\n  \"T_interval_s\": [");
     json_number(f, t->model_oe->T_lo_s);
     fprintf(f, ", ");

@@ -39,15 +39,12 @@
 #include "ident/trace_select.h"
 
 #include <math.h>
-#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 /* Iterations of a cross-validation fit: it starts from the fit on the
  * --log runs, a few steps away. */
 #define CV_ITERATIONS 8
-#define BOOT_REPLICATES 1000u
-#define BOOT_QUANTILE 0.05
 
 void trace_oe_setup(const trace_result *t, const model_params *params, const trace_effects *fx,
                     int max_iterations, oe_setup *setup)
@@ -156,70 +153,6 @@ static int predict_left_out(const trace_result *t, const oe_setup *setup, size_t
     return err != 0 ? -1 : 0;
 }
 
-size_t select_correlation_time(const double *x, size_t n)
-{
-    const size_t max_lag = n / 4u;
-    double mean = 0.0, c0 = 0.0;
-    for (size_t i = 0; i < n; ++i) {
-        mean += x[i] / (double)n;
-    }
-    for (size_t i = 0; i < n; ++i) {
-        c0 += (x[i] - mean) * (x[i] - mean);
-    }
-    if (!(c0 > 0.0)) {
-        return 1u;
-    }
-    size_t last = 0;
-    for (size_t k = 1; k <= max_lag; ++k) {
-        double ck = 0.0;
-        for (size_t i = k; i < n; ++i) {
-            ck += (x[i] - mean) * (x[i - k] - mean);
-        }
-        if (fabs(ck / c0) >= exp(-1.0)) {
-            last = k;
-        }
-    }
-    return last + 1u;
-}
-
-static int compare_doubles(const void *a, const void *b)
-{
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-double select_block_bootstrap(double *const *d, const size_t *lens, size_t n_runs, size_t block)
-{
-    double *means = malloc(BOOT_REPLICATES * sizeof *means);
-    if (means == NULL) {
-        return NAN;
-    }
-    block = block > 0u ? block : 1u;
-    uint64_t state = 0x9E3779B97F4A7C15u; /* fixed seed: the same data give the same bound */
-    for (size_t b = 0; b < BOOT_REPLICATES; ++b) {
-        double sum = 0.0;
-        size_t count = 0;
-        for (size_t r = 0; r < n_runs; ++r) {
-            const size_t n = lens[r];
-            for (size_t drawn = 0; drawn < n;) {
-                state ^= state << 13;
-                state ^= state >> 7;
-                state ^= state << 17;
-                const size_t start = (size_t)(state % n);
-                for (size_t j = 0; j < block && drawn < n; ++j, ++drawn) {
-                    sum += d[r][(start + j) % n];
-                }
-            }
-            count += n;
-        }
-        means[b] = count > 0u ? sum / (double)count : 0.0;
-    }
-    qsort(means, BOOT_REPLICATES, sizeof *means, compare_doubles);
-    const double lo = means[(size_t)(BOOT_QUANTILE * (double)BOOT_REPLICATES)];
-    free(means);
-    return lo;
-}
-
 /* The left-out loss differences of c's fold predictions against m's. */
 static void cv_statistics(const trace_result *t, const trace_model *m, double **res_with,
                           double **d, trace_candidate *c)
@@ -240,13 +173,13 @@ static void cv_statistics(const trace_result *t, const trace_model *m, double **
         c->cv.runs_better += run1 < run0;
         sse0 += run0;
         sse1 += run1;
-        const size_t tau = select_correlation_time(d[r], lens[r]);
+        const size_t tau = resid_correlation_time(d[r], lens[r]);
         block = 2u * tau > block ? 2u * tau : block;
     }
     c->cv.n_runs = n_runs;
     c->cv.gain = sse0 > 0.0 ? 1.0 - sqrt(sse1 / sse0) : 0.0;
     c->cv.block_s = (double)block * t->runs[0].dt;
-    c->cv.boot_lo = select_block_bootstrap(d, lens, n_runs, block);
+    c->cv.boot_lo = resid_bootstrap_mean_lo(d, lens, n_runs, block);
     c->cv.done = true;
 }
 

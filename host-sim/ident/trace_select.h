@@ -42,15 +42,4 @@ bool select_screen(const trace_result *t, trace_candidate *c);
 /* The verdict after cross-validation: c->accepted and c->why. */
 void select_judge(trace_candidate *c);
 
-/*
- * Lower 5 % bound of the mean of d over all runs (d[run][i], lens[run]) by a
- * circular block bootstrap within each run with blocks of `block` samples;
- * deterministic. Returns NAN when out of memory.
- */
-double select_block_bootstrap(double *const *d, const size_t *lens, size_t n_runs, size_t block);
-
-/* Correlation time of x[n] in samples: the first lag from which the
- * autocorrelation's magnitude stays below 1/e (at most n / 4). */
-size_t select_correlation_time(const double *x, size_t n);
-
 #endif
