@@ -108,8 +108,43 @@ if synth dist --disturbance 0.2@7 && trace dist; then
     check "dist: effect is unexplained (got $got)" test "$got" = unexplained
     hz=$(json_num "$s" unexplained_peak_hz)
     check "dist: peak $hz Hz within 0.3 Hz of 7" awk -v f="$hz" 'BEGIN { exit !(f != "null" && f >= 6.7 && f <= 7.3) }'
+    check "dist: no effect listed" grep -q '"effects": \[\]' "$s"
 else
     bad "dist: synth or trace failed"
+fi
+
+# Two effects at once: both named, in the order kept, refitted together.
+if synth two --effect coulomb_friction=0.05 --effect measurement_delay=0.003 && trace two; then
+    s="$work/two/summary.json"
+    names=$(sed -n '/"effects"/,/\]/p' "$s" | sed -n 's/.*"name": "\([a-z_]*\)".*/\1/p' | sort | tr '\n' ' ')
+    check "two: effects are coulomb_friction and measurement_delay (got $names)" \
+        test "$names" = "coulomb_friction measurement_delay "
+    tc=$(sed -n '/"effects"/,/\]/p' "$s" | sed -n 's/.*"params": {[^}]*"coulomb_Nm": \([-+0-9.e]*\).*/\1/p' | head -n 1)
+    tau=$(sed -n '/"effects"/,/\]/p' "$s" | sed -n 's/.*"params": {[^}]*"measurement_delay_s": \([-+0-9.e]*\).*/\1/p' | head -n 1)
+    check "two: T_c = $tc within 10 % of 0.05" within "$tc" 0.05 0.10
+    check "two: tau = $tau within 10 % of 0.003" within "$tau" 0.003 0.10
+    check "two: not partly explained" grep -q '"partly_explained": false' "$s"
+    before=$(json_num "$s" rms_before_rad)
+    check "two: held-out RMS $before -> $(json_num "$s" rms_after_rad), below a tenth" less \
+        "$(json_num "$s" rms_after_rad)" "$(awk -v b="$before" 'BEGIN { print b / 10 }')"
+else
+    bad "two: synth or trace failed"
+fi
+
+# A library effect with a disturbance no model has: the effect is kept, the
+# result is partly explained, and the unexplained peak is the disturbance's
+# 7 Hz, not the roll oscillation (about 3.5 Hz).
+if synth part --effect coulomb_friction=0.05 --disturbance 0.2@7 && trace part; then
+    s="$work/part/summary.json"
+    got=$(json_str "$s" effect)
+    check "part: effect is coulomb_friction (got $got)" test "$got" = coulomb_friction
+    check "part: partly explained" grep -q '"partly_explained": true' "$s"
+    hz=$(json_num "$s" unexplained_peak_hz)
+    check "part: first unexplained peak $hz Hz within 0.3 Hz of 7" awk -v f="$hz" 'BEGIN { exit !(f != "null" && f >= 6.7 && f <= 7.3) }'
+    share=$(sed -n 's/.*"unexplained_peaks": \[{"hz": [-+0-9.e]*, "share": \([-+0-9.e]*\)}.*/\1/p' "$s")
+    check "part: the 7 Hz peak holds $share of the residual energy, over half" less 0.5 "$share"
+else
+    bad "part: synth or trace failed"
 fi
 
 # Bad input: a clear error and no output.

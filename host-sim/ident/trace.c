@@ -40,9 +40,13 @@
 /* Welch segment, samples, and the lowest frequency a peak may have, Hz. */
 #define SPECTRUM_SEGMENT 1024u
 #define SPECTRUM_MIN_HZ 0.5
-/* A residual peak this close (relative) to the model's own oscillation is
- * the model's frequency, not one it cannot produce. */
-#define MODEL_HZ_BAND 0.2
+/* A residual peak where the model's own simulated angle has at least this
+ * share of its peak spectral density is at a frequency the model produces
+ * (its roll oscillation, which drifts with the amplitude, and its band),
+ * never one "nothing in the model produces". */
+#define MODEL_BAND_SHARE 0.01
+/* A peak holding less of the residual energy than this is not worth naming. */
+#define PEAK_SHARE_MIN 0.01
 
 static void usage(FILE *f)
 {
@@ -457,23 +461,28 @@ static size_t sensitivities(const trace_result *t, const trace_model *m, double 
     return k;
 }
 
-/* The strongest frequency of the model's own simulated angle, or NAN. */
-static double model_frequency(const trace_result *t, const trace_model *m)
+/* The spectrum of the model's own simulated angle (every run). 0 or -1. */
+static int model_spectrum(const trace_result *t, const trace_model *m, resid_spectrum *s)
 {
     const size_t n_runs = t->n_fit + t->n_hold;
     size_t lens[IDENT_MAX_RUNS];
     for (size_t r = 0; r < n_runs; ++r) {
         lens[r] = t->runs[r].n;
     }
-    resid_spectrum s;
-    double hz = NAN;
-    if (resid_spectrum_of((const double *const *)m->sim, lens, n_runs, t->runs[0].dt,
-                          SPECTRUM_SEGMENT, SPECTRUM_MIN_HZ, &s) == 0 &&
-        s.n_peaks > 0u) {
-        hz = s.peak_hz[0];
+    return resid_spectrum_of((const double *const *)m->sim, lens, n_runs, t->runs[0].dt,
+                             SPECTRUM_SEGMENT, SPECTRUM_MIN_HZ, s);
+}
+
+/* True when the model's own angle has at least MODEL_BAND_SHARE of its
+ * peak spectral density at hz: a frequency the model produces. */
+static bool model_produces(const resid_spectrum *model, double hz)
+{
+    double peak = 0.0;
+    for (size_t k = 0; k < model->n_freq; ++k) {
+        peak = fmax(peak, model->psd[k]);
     }
-    resid_spectrum_free(&s);
-    return hz;
+    const size_t bin = (size_t)floor(hz / model->df_hz + 0.5);
+    return bin < model->n_freq && model->psd[bin] >= MODEL_BAND_SHARE * peak;
 }
 
 /* Peaks of the residual that re-tuning the model cannot produce. */
@@ -508,16 +517,24 @@ static int unexplained_peaks(trace_result *t, const trace_model *m)
                  resid_spectrum_of(rows_left, lens, n_runs, t->runs[0].dt, SPECTRUM_SEGMENT,
                                    SPECTRUM_MIN_HZ, &s_left);
     }
-    t->model_hz = model_frequency(t, m);
+    resid_spectrum s_model;
+    memset(&s_model, 0, sizeof s_model);
+    if (status == 0) {
+        status = model_spectrum(t, m, &s_model);
+    }
+    t->model_hz = status == 0 && s_model.n_peaks > 0u ? s_model.peak_hz[0] : (double)NAN;
     t->projected_share = e_all > 0.0 ? e_left / e_all : 0.0;
     t->n_peaks = 0;
     const double energy = status == 0 ? resid_spectrum_energy(&s_all) : 0.0;
     for (size_t p = 0; status == 0 && energy > 0.0 && p < s_left.n_peaks; ++p) {
         const double hz = s_left.peak_hz[p];
-        if (isfinite(t->model_hz) && fabs(hz - t->model_hz) <= MODEL_HZ_BAND * t->model_hz) {
+        if (model_produces(&s_model, hz)) {
             continue;
         }
         const double share = resid_peak_energy(&s_left, hz) / energy;
+        if (share < PEAK_SHARE_MIN) {
+            continue;
+        }
         size_t at_peak = t->n_peaks++;
         while (at_peak > 0u && t->peak_share[at_peak - 1u] < share) {
             t->peak_hz[at_peak] = t->peak_hz[at_peak - 1u];
@@ -529,6 +546,7 @@ static int unexplained_peaks(trace_result *t, const trace_model *m)
     }
     resid_spectrum_free(&s_all);
     resid_spectrum_free(&s_left);
+    resid_spectrum_free(&s_model);
     for (size_t j = 0; j < k; ++j) {
         free(cols[j]);
     }

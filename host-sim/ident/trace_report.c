@@ -244,7 +244,8 @@ static void report_peaks(FILE *f, const trace_result *t)
     fprintf(f, " Nothing in the model produces these: look for a forcing or a mode there\n"
                "(tunnel unsteadiness, a structural mode, a drive).");
     if (isfinite(t->model_hz)) {
-        fprintf(f, " The model's own oscillation (%.2f Hz) is not among them.", t->model_hz);
+        fprintf(f, " The model's own oscillation (%.2f Hz) and its band are not among them.",
+                t->model_hz);
     }
     fprintf(f, "\n\n");
 }
