@@ -11,3 +11,9 @@ test_ident_SRCS := tests/test_ident.c $(addprefix host-sim/ident/,linalg.c smoot
     outerr.c candidates.c residual.c) $(MODEL_SRCS) tests/harness.c
 
 TEST_SCRIPTS += tests/ident.sh
+
+# Forward sensitivities against differences of the simulation, float32 and float64.
+TESTS += test_sens
+test_sens_SRCS := tests/test_sens.c tests/support/sens_check.c host-sim/ident/sim.c $(MODEL_SRCS) \
+    tests/harness.c
+test_sens_F64_SRCS := tests/support/sens_check.c host-sim/ident/sim.c $(MODEL_SRCS)
