@@ -103,6 +103,10 @@ void ident_oe_setup(const ident_fit_result *res, const model_params *start, oe_s
         setup->e_scale[j] = fmax(fabs((double)start->e[j]), 1e-5 / rms);
     }
     setup->stiction_band_radps = IDENT_STICTION_BAND_RADPS;
+    /* T free over the equation-error sweep's range. */
+    setup->fit_T = res->n_sweep > 0u;
+    setup->T_min_s = res->n_sweep > 0u ? res->sweep[0].T_s : start->T_s;
+    setup->T_max_s = res->n_sweep > 0u ? res->sweep[res->n_sweep - 1u].T_s : start->T_s;
     setup->substeps = res->substeps;
     setup->max_iterations = 20;
 }

@@ -105,6 +105,14 @@ void report_identification(FILE *f, const ident_fit_result *res, const ident_run
     for (size_t j = 0; j < oe->n_theta; ++j) {
         fprintf(f, "| e%zu | %.6g | %.3g |\n", j, oe->theta[j], oe->se[j]);
     }
+    fprintf(f,
+            "\nT, refitted with the output error (its profile over the simulation step's\n"
+            "multiples): **T = %.4f s**, within the cost's noise over %.4f .. %.4f s\n"
+            "(docs/identification.md, \"How T is estimated\").\n",
+            oe->T_s, oe->T_lo_s, oe->T_hi_s);
+    if (oe->T_warning != NULL) {
+        fprintf(f, "\n**Warning: %s.**\n", oe->T_warning);
+    }
     fprintf(f, "\nStandard errors assume white residuals; the residual analysis says how far\n"
                "that holds.\n\n");
 }

@@ -47,14 +47,15 @@ int ident_simulate(const model_params *p, double phi0, const double *u, size_t n
     return err;
 }
 
-/* Step of the central difference of C_l in phi, rad. X_s has a square-root
- * singularity where it crosses the trailing edge (X_s = 2, E = 0 in aero.c),
- * so near a crossing the difference is a secant over this step: in float32
- * 2e-3 (its rounding, about 1e-9 / 2e-3 of C_l's scale, then stays near 1e-6
- * of the derivative, and the secant is within a few per cent of the
- * derivative across a crossing); in the float64 build 1e-7, where it matches
- * differences of the simulation to 1e-6 (tests/test_sens.c). */
-#define CL_PHI_STEP ((real_t)(sizeof(real_t) == sizeof(float) ? 2e-3 : 1e-7))
+/* Step of the forward difference of C_l in phi, rad (one evaluation more per
+ * stage). X_s has a square-root singularity where it crosses the trailing
+ * edge (X_s = 2, E = 0 in aero.c), so near a crossing the difference is a
+ * secant over this step. In float32 5e-4: its rounding (about 1e-9 / 5e-4 of
+ * C_l's scale) and its truncation (h / 2 of the second derivative over the
+ * first) both stay near 1e-4..1e-3 of the derivative; in the float64 build
+ * 1e-9, where it matches differences of the simulation to 1e-6
+ * (tests/test_sens.c). */
+#define CL_PHI_STEP ((real_t)(sizeof(real_t) == sizeof(float) ? 5e-4 : 1e-9))
 
 /* A ring of sensitivity rows (n_wrt doubles each), newest at `newest`. */
 typedef struct {
@@ -143,7 +144,9 @@ static void effect_partials(const model_effects *fx, double phi, double phidot, 
         *d_phidot -= (double)fx->coulomb_Nm / band;
     }
     *d_phidot -= 2.0 * (double)fx->quad_damping_Nms2 * fabs(phidot);
-    *d_phi -= (double)fx->imbalance_Nm * cos(phi + (double)fx->imbalance_phase_rad);
+    if (fx->imbalance_Nm != REAL_C(0.0)) {
+        *d_phi -= (double)fx->imbalance_Nm * cos(phi + (double)fx->imbalance_phase_rad);
+    }
 }
 
 /* The derivative of the effects' torque with respect to the parameter w. */
@@ -193,10 +196,9 @@ static void stage_sens(const sens_ctx *c, const model_x *y, const model_eval *ev
     const double phi = (double)y->phi, phidot = (double)y->phidot;
     double reg[MODEL_MAX_COEFFS];
     double cl_pd = 0.0, cl_x1 = 0.0;
-    model_eval plus, minus;
+    model_eval plus;
     model_evaluate_prepared(p, &k->aero, y->phi + CL_PHI_STEP, y->phidot, y->x1, &plus);
-    model_evaluate_prepared(p, &k->aero, y->phi - CL_PHI_STEP, y->phidot, y->x1, &minus);
-    const double cl_phi = ((double)plus.cl - (double)minus.cl) / (2.0 * (double)CL_PHI_STEP);
+    const double cl_phi = ((double)plus.cl - (double)ev->cl) / (double)CL_PHI_STEP;
     if (p->form == MODEL_CL_STATIC) {
         double power = 1.0;
         for (size_t j = 0; j < c->ne; ++j) {
