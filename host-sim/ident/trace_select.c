@@ -130,6 +130,9 @@ static void cv_setup(const trace_result *t, const trace_model *m, const trace_ca
                candidate_get(fx.kind[k])->n_params * sizeof(double));
     }
     trace_oe_setup(t, c != NULL ? &c->oe.params : &m->params, &fx, CV_ITERATIONS, setup);
+    /* T stays where the fit on the --log runs put it: the folds judge the
+     * effect, and T's profile would cost a refit per point in each. */
+    setup->fit_T = false;
 }
 
 /* Fit setup on every run but `out`, predict run `out` into res[out]. */
