@@ -100,6 +100,10 @@ effect_case imbalance gravity_imbalance imbalance_Nm 0.2 0.10 \
     --effect gravity_imbalance=0.2,phase=1.5707963
 effect_case offset encoder_offset encoder_offset_rad 0.02 0.05 --effect encoder_offset=0.02
 effect_case delay measurement_delay measurement_delay_s 0.005 0.05 --effect measurement_delay=0.005
+# Under a logged servo torque pulse (the board's own excitations, chirp and
+# PRBS too, are in the truth suite and tests/trace_rates.sh).
+effect_case pulse_quad quadratic_damping quad_damping_Nms2 0.002 0.10 \
+    --effect quadratic_damping=0.002 --u-pulse 0.5@1.0:1.5
 
 # Out of the library: a 7 Hz disturbance torque of 0.2 N m.
 if synth dist --disturbance 0.2@7 && trace dist; then

@@ -302,7 +302,7 @@ static void evaluate_candidate(trace_result *t, trace_model *m, trace_candidate 
     c->hold_gain = 1.0 - c->hold.rms_rad / m->hold.rms_rad;
     c->delta_bic = delta_bic(t, m, res, candidate_get(c->kind)->n_params);
     select_size(t, c);
-    if (select_e_shift(t, m, c) != 0) {
+    if (select_angle_changes(t, m, c, sim) != 0) {
         c->fitted = false;
         c->why = "the re-tuned model cannot simulate every run";
     }

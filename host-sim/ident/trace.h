@@ -49,6 +49,7 @@ typedef struct {
     double delta_bic;     /* BIC(with) - BIC(without), effective sample count: shown only */
     double size_share;    /* torque share or |value| / its plausible bound (candidates.h) */
     double e_shift;       /* how far the re-tuned e_i alone move the angle (trace_select.c) */
+    double own_rad;       /* RMS change of the angle the effect itself makes, fit runs */
     bool at_bound;        /* the fit wanted the unphysical sign */
     trace_cv cv;
     bool accepted;
@@ -97,6 +98,7 @@ typedef struct {
 #define TRACE_FLOOR_FACTOR 2.0
 #define TRACE_PARTLY_FACTOR 5.0
 #define TRACE_E_SHIFT_MAX 0.5
+#define TRACE_OWN_FLOORS_MIN 1.0
 
 /* Rows [run][i] of zeros for runs[0..n-1], or NULL; freed by trace_rows_free. */
 double **trace_rows(const ident_run *runs, size_t n);

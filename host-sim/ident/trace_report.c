@@ -147,6 +147,8 @@ static void write_summary_candidates(FILE *f, const trace_result *t)
         json_number(f, d->fitted ? d->size_share : (double)NAN);
         fprintf(f, ", \"e_shift\": ");
         json_number(f, d->fitted ? d->e_shift : (double)NAN);
+        fprintf(f, ", \"own_rad\": ");
+        json_number(f, d->fitted ? d->own_rad : (double)NAN);
         fprintf(f, ", \"cv_gain\": ");
         json_number(f, d->cv.done ? d->cv.gain : (double)NAN);
         fprintf(f, ", \"cv_runs_better\": %zu, \"cv_boot_lo\": ", d->cv.runs_better);
@@ -288,20 +290,22 @@ static void report_candidates(FILE *f, const trace_result *t)
     fprintf(f, "### Candidates\n\n"
                "Step k adds a candidate to the k effects kept before; all are refitted together\n"
                "with the e_i and T. Signature share: the part of the step's residual energy that\n"
-               "a least-squares combination of the effect's sensitivity explains. Size share:\n"
-               "the size against its plausible bound (above 1: implausible). e shift: how far the\n"
-               "re-tuned e_i and T alone move the simulated angle, over the motion's RMS (above\n"
-               "%.2f: the effect is cancelled by them). CV: leave-one-run-out over every run, gain and runs better; boot: lower 5 %%\n"
-               "bound of the mean left-out loss difference (rad^2).\n\n"
+               "a least-squares combination of the effect's sensitivity explains. Own: the RMS\n"
+               "change of the simulated angle the effect itself makes, in quantization floors\n"
+               "(below %.0f: too small to matter). Size share: the size against its plausible\n"
+               "bound (above 1: implausible). e shift: how far the re-tuned e_i and T alone move\n"
+               "the simulated angle, over the motion's RMS (above %.2f: the effect is cancelled\n"
+               "by them). CV: leave-one-run-out over every run, gain and runs better; boot: lower\n"
+               "5 %% bound of the mean left-out loss difference (rad^2).\n\n"
                "| step | candidate | signature share | size | held-out RMS (rad) | held-out gain |"
-               " size share | e shift | CV gain (runs better) | boot | dBIC | verdict |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-            TRACE_E_SHIFT_MAX);
+               " own | size share | e shift | CV gain (runs better) | boot | dBIC | verdict |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+            TRACE_OWN_FLOORS_MIN, TRACE_E_SHIFT_MAX);
     for (size_t k = 0; k < t->n_eval; ++k) {
         const trace_candidate *d = &t->eval[k];
         fprintf(f, "| %zu | %s | %.3f | ", d->step, candidate_get(d->kind)->name, d->explained);
         if (!d->fitted) {
-            fprintf(f, "- | - | - | - | - | - | - | - | %s |\n", d->why);
+            fprintf(f, "- | - | - | - | - | - | - | - | - | %s |\n", d->why);
             continue;
         }
         for (size_t j = 0; j < candidate_value_count(d->kind); ++j) {
@@ -310,8 +314,8 @@ static void report_candidates(FILE *f, const trace_result *t)
                 fprintf(f, " +- %.2g", d->se[j]);
             }
         }
-        fprintf(f, " | %.3g | %.2f | %.2f | %.2f | ", d->hold.rms_rad, d->hold_gain,
-                d->size_share, d->e_shift);
+        fprintf(f, " | %.3g | %.2f | %.1f | %.2f | %.2f | ", d->hold.rms_rad, d->hold_gain,
+                d->own_rad / t->noise_floor_rad, d->size_share, d->e_shift);
         if (d->cv.done) {
             fprintf(f, "%.2f (%zu of %zu) | %.3g | ", d->cv.gain, d->cv.runs_better, d->cv.n_runs,
                     d->cv.boot_lo);
@@ -322,13 +326,14 @@ static void report_candidates(FILE *f, const trace_result *t)
     }
     fprintf(f,
             "\nSelection rule (forward stepwise): a candidate is screened on the held-out runs\n"
-            "(size not on its physical bound, plausible for the rig, not cancelled by the e_i,\n"
-            "held-out RMS down by at least %.0f %%), then the best screened one is\n"
+            "(size not on its physical bound, large enough to move the angle, plausible for the\n"
+            "rig, not cancelled by the e_i, held-out RMS down by at least %.0f %%), then the best\n"
+            "screened one is\n"
             "cross-validated: each run predicted by the models with and without it fitted on\n"
             "the other runs; kept when the left-out RMS falls by at least %.0f %%, on every run,\n"
             "and the block bootstrap's lower bound of the mean improvement is above zero. The\n"
             "dBIC column (effective sample count) is shown for comparison only: on a smooth\n"
-            "residual it rejects real effects. When the baseline RMS is within %.0f\n"
+            "residual it rejects real effects. When the baseline RMS is within %.1f\n"
             "quantization floors nothing is tried (`none`).\n\n",
             100.0 * TRACE_HOLD_GAIN_MIN, 100.0 * TRACE_HOLD_GAIN_MIN, TRACE_FLOOR_FACTOR);
 }

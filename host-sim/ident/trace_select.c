@@ -12,6 +12,10 @@
  * discovery when
  *  1. screen, on the user's --holdout runs:
  *     - its size is not on its physical bound (T_c, c_2, tau >= 0),
+ *     - it matters: the effect itself (c's model with and without it)
+ *       moves the simulated angle by at least TRACE_OWN_FLOORS_MIN
+ *       quantization floors RMS; otherwise a gain is the refit of the e_i
+ *       from a new start, not the effect,
  *     - its size is plausible for this rig (candidates.c gives the bounds),
  *     - it is not cancelled by a large shift of the e_i: the e_i and T
  *       re-tuned with it, alone (the effects of the step before), move the
@@ -85,17 +89,17 @@ void select_size(const trace_result *t, trace_candidate *c)
     c->size_share = worst / (info->plausible * t->torque_scale_Nm);
 }
 
-int select_e_shift(const trace_result *t, const trace_model *m, trace_candidate *c)
+/* RMS over the fit runs of p's simulation less sim_ref; *motion the RMS
+ * of the measured motion. 0 or -1. */
+static int angle_change(const trace_result *t, const model_params *p, double **sim_ref,
+                        double *rms, double *motion)
 {
-    /* c's e_i and T with m's effects: what the re-tuned aerodynamics alone do. */
-    model_params retuned = m->params;
-    memcpy(retuned.e, c->oe.params.e, sizeof retuned.e);
-    retuned.T_s = c->oe.params.T_s;
-    double change = 0.0, motion = 0.0;
+    double change = 0.0, spread = 0.0;
+    size_t count = 0;
     for (size_t r = 0; r < t->n_fit; ++r) {
         const size_t n = t->runs[r].n;
         double *sim = malloc(n * sizeof *sim);
-        if (sim == NULL || oe_simulate(&retuned, &t->runs[r], t->base->substeps, sim) != 0) {
+        if (sim == NULL || oe_simulate(p, &t->runs[r], t->base->substeps, sim) != 0) {
             free(sim);
             return -1;
         }
@@ -104,13 +108,35 @@ int select_e_shift(const trace_result *t, const trace_model *m, trace_candidate 
             mean += t->runs[r].phi[i] / (double)n;
         }
         for (size_t i = 0; i < n; ++i) {
-            const double d = sim[i] - m->sim[r][i], y = t->runs[r].phi[i] - mean;
+            const double d = sim[i] - sim_ref[r][i], y = t->runs[r].phi[i] - mean;
             change += d * d;
-            motion += y * y;
+            spread += y * y;
         }
+        count += n;
         free(sim);
     }
-    c->e_shift = motion > 0.0 ? sqrt(change / motion) : 0.0;
+    *rms = count > 0u ? sqrt(change / (double)count) : 0.0;
+    *motion = count > 0u ? sqrt(spread / (double)count) : 0.0;
+    return 0;
+}
+
+int select_angle_changes(const trace_result *t, const trace_model *m, trace_candidate *c,
+                         double **sim_with)
+{
+    /* c's e_i and T with m's effects: what the re-tuned aerodynamics alone do. */
+    model_params retuned = m->params;
+    memcpy(retuned.e, c->oe.params.e, sizeof retuned.e);
+    retuned.T_s = c->oe.params.T_s;
+    /* c's model less c: what the effect itself does. */
+    model_params without = c->oe.params;
+    const double zero[CANDIDATE_MAX_PARAMS] = {0.0, 0.0};
+    candidate_apply(c->kind, zero, t->stiction_band_radps, &without.effects);
+    double shift, motion;
+    if (angle_change(t, &retuned, m->sim, &shift, &motion) != 0 ||
+        angle_change(t, &without, sim_with, &c->own_rad, &motion) != 0) {
+        return -1;
+    }
+    c->e_shift = motion > 0.0 ? shift / motion : 0.0;
     return 0;
 }
 
@@ -220,11 +246,12 @@ int select_cross_validate(const trace_result *t, trace_model *m, trace_candidate
 
 bool select_screen(const trace_result *t, trace_candidate *c)
 {
-    (void)t;
     if (!c->fitted) {
         return false;
     }
     c->why = c->at_bound ? "rejected: the fit wants the unphysical sign (ends at zero)"
+             : c->own_rad < TRACE_OWN_FLOORS_MIN * t->noise_floor_rad
+                 ? "rejected: too small to matter (moves the angle less than the noise floor)"
              : c->size_share > 1.0
                  ? "rejected: a size implausible for this rig"
              : c->e_shift > TRACE_E_SHIFT_MAX
@@ -232,7 +259,8 @@ bool select_screen(const trace_result *t, trace_candidate *c)
              : c->hold_gain < TRACE_HOLD_GAIN_MIN
                  ? "rejected: held-out error falls by less than 20 %"
                  : "screened in: physical, plausible, predicts the held-out runs";
-    return !c->at_bound && c->size_share <= 1.0 && c->e_shift <= TRACE_E_SHIFT_MAX &&
+    return !c->at_bound && c->own_rad >= TRACE_OWN_FLOORS_MIN * t->noise_floor_rad &&
+           c->size_share <= 1.0 && c->e_shift <= TRACE_E_SHIFT_MAX &&
            c->hold_gain >= TRACE_HOLD_GAIN_MIN;
 }
 

@@ -27,9 +27,12 @@ void trace_oe_setup(const trace_result *t, const model_params *params, const tra
 /* Plausibility of c's size (candidates.h): c->size_share, 1 at the bound. */
 void select_size(const trace_result *t, trace_candidate *c);
 
-/* c->e_shift: how far c's re-tuned e_i and T alone move the simulated angle
- * from m's, over the RMS of the measured motion (fit runs). 0 or -1. */
-int select_e_shift(const trace_result *t, const trace_model *m, trace_candidate *c);
+/* On the fit runs: c->e_shift, how far c's re-tuned e_i and T alone move
+ * the simulated angle from m's, over the RMS of the measured motion; and
+ * c->own_rad, the RMS change the effect itself makes (sim_with[run][i] is
+ * c's model simulated, against c's model without the effect). 0 or -1. */
+int select_angle_changes(const trace_result *t, const trace_model *m, trace_candidate *c,
+                         double **sim_with);
 
 /* Leave-one-run-out cross-validation of c against m over every run (fills
  * m->cv_res once per step). 0 or -1 (out of memory, or a fit failed). */
