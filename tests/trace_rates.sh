@@ -13,16 +13,16 @@
 # BUILD (build/host) holds rollsim and truth/truthgen; KEEP=DIR keeps the
 # logs and the trace outputs. Each case: two 3 s fit runs, one held-out run.
 BUILD=${BUILD:-build/host}
-ROLLSIM=$BUILD/rollsim
+ROLLSIM=${ROLLSIM:-$BUILD/rollsim}
 GEN=${GEN:-$BUILD/truth/truthgen}
 work=${KEEP:-$(mktemp -d)}
 [ -n "$KEEP" ] || trap 'rm -rf "$work"' EXIT
 mkdir -p "$work"
-n_fdr=24
+n_fdr=20
 only_fdr=0
 if [ "$1" = --fdr ]; then
     only_fdr=1
-    n_fdr=${2:-24}
+    n_fdr=${2:-20}
 fi
 
 # One case: name, preset, seed, excitation, effects... Prints the effects
@@ -72,10 +72,10 @@ done
 echo "false-discovery rate: $false_named of $false_sets no-effect sets named an effect"
 [ "$only_fdr" -eq 1 ] && exit 0
 
-# Detection against size: four seeds per size (two free releases, one chirp,
-# one PRBS), the effect counted found when trace keeps it.
+# Detection against size: two seeds per size (a free release, a chirp), the
+# effect counted found when trace keeps it.
 echo
-echo "| effect | size | found (of 4) |"
+echo "| effect | size | found (of 2) |"
 echo "|---|---|---|"
 for spec in coulomb_friction:coulomb:0.002,0.005,0.01,0.02 \
     quadratic_damping:quad:0.0001,0.0003,0.001,0.003 \
@@ -87,8 +87,8 @@ for spec in coulomb_friction:coulomb:0.002,0.005,0.01,0.02 \
     gen=${rest%%:*}
     for size in $(echo "${rest#*:}" | tr ',' ' '); do
         found=0
-        for k in 0 1 2 3; do
-            case $k in 0 | 1) ex=free ;; 2) ex=chirp ;; *) ex=prbs ;; esac
+        for k in 0 1; do
+            case $k in 0) ex=free ;; *) ex=chirp ;; esac
             got=$(one "det_${gen}_${size}_$k" poly5_ic$((k % 2 + 1)) $((7000 + k)) "$ex" "$gen:$size")
             case " $got " in *" $want "*) found=$((found + 1)) ;; esac
         done

@@ -57,9 +57,6 @@ void trace_oe_setup(const trace_result *t, const model_params *params, const tra
     for (size_t k = 0; k < fx->n; ++k) {
         oe_add_candidate(setup, fx->kind[k], fx->theta[k]);
     }
-    setup->fit_T = true;
-    setup->T_min_s = t->base->sweep[0].T_s;
-    setup->T_max_s = t->base->sweep[t->base->n_sweep - 1u].T_s;
     setup->stiction_band_radps = t->stiction_band_radps;
     setup->max_iterations = max_iterations;
 }

@@ -20,7 +20,7 @@ typedef struct {
 } trace_model;
 
 /* Output-error setup for params with the given effects (their theta the
- * start), T free over the identification grid. */
+ * start), T free over the identification grid (ident_oe_setup). */
 void trace_oe_setup(const trace_result *t, const model_params *params, const trace_effects *fx,
                     int max_iterations, oe_setup *setup);
 
