@@ -368,6 +368,7 @@ static int step(trace_result *t, trace_model *m, double **sim, double **res)
         evaluate_candidate(t, m, c, sim, res);
         screened[t->n_eval++] = select_screen(t, c);
     }
+    select_ambiguity(t, t->eval + first, t->n_eval - first, screened + first);
     for (;;) {
         int best = -1;
         for (size_t e = first; e < t->n_eval; ++e) {

@@ -36,6 +36,12 @@
  *       difference's correlation time (the first lag from which its
  *       autocorrelation stays below 1/e), so that the bound reflects the
  *       residual's real correlation rather than a sample count.
+ * A screened candidate whose held-out gain is below that of a candidate
+ * rejected only for an implausible size or e_i shift is not kept either:
+ * the residual then looks most like an effect the library has at a size the
+ * rig cannot have, and naming the runner-up would be a guess (a true
+ * imbalance under chirp excitation, whose fit ran along the e1 valley to
+ * 35 N m, was otherwise named a 1.3 mrad encoder offset).
  * The cross-validation runs only for the screened candidate with the
  * largest held-out gain (then the next, until one passes), so a step costs
  * one fit per candidate plus 2 fits per run for the one confirmed.
@@ -259,6 +265,29 @@ bool select_screen(const trace_result *t, trace_candidate *c)
     return !c->at_bound && c->own_rad >= TRACE_OWN_FLOORS_MIN * t->noise_floor_rad &&
            c->size_share <= 1.0 && c->e_shift <= TRACE_E_SHIFT_MAX &&
            c->hold_gain >= TRACE_HOLD_GAIN_MIN;
+}
+
+/* Screened out only for its size or for its shift of the e_i: a fit that
+ * the data liked, at a size physics does not allow. */
+static bool implausible(const trace_candidate *c, const trace_result *t)
+{
+    return c->fitted && !c->at_bound && c->own_rad >= TRACE_OWN_FLOORS_MIN * t->noise_floor_rad &&
+           (c->size_share > 1.0 || c->e_shift > TRACE_E_SHIFT_MAX);
+}
+
+void select_ambiguity(const trace_result *t, trace_candidate *c, size_t n, bool *screened)
+{
+    double rival = -HUGE_VAL;
+    for (size_t k = 0; k < n; ++k) {
+        rival = implausible(&c[k], t) ? fmax(rival, c[k].hold_gain) : rival;
+    }
+    for (size_t k = 0; k < n; ++k) {
+        if (screened[k] && c[k].hold_gain <= rival) {
+            screened[k] = false;
+            c[k].why = "rejected: an implausible fit of another candidate predicts the held-out "
+                       "runs better (ambiguous)";
+        }
+    }
 }
 
 void select_judge(trace_candidate *c)

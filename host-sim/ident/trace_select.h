@@ -42,6 +42,11 @@ int select_cross_validate(const trace_result *t, trace_model *m, trace_candidate
  * candidate go on to cross-validation? */
 bool select_screen(const trace_result *t, trace_candidate *c);
 
+/* Among the n candidates of one step, screened[k] false (c[k].why says
+ * so) for every screened one that predicts the held-out runs no better
+ * than a candidate rejected only for an implausible size or e_i shift. */
+void select_ambiguity(const trace_result *t, trace_candidate *c, size_t n, bool *screened);
+
 /* The verdict after cross-validation: c->accepted and c->why. */
 void select_judge(trace_candidate *c);
 
