@@ -240,26 +240,11 @@ static void residual_pass(const double *A, size_t m, size_t p, const double *b, 
     *rr = sum;
 }
 
-/* Passes of ls_sse_refined: one after a fair guess, two from zero. */
-#define GRAM_MAX_PASSES 4
-/*
- * Accept the pass when |A dx|^2 cond^2 <= GRAM_ACCEPT |r|^2: the normal
- * equations get |A dx|^2 to about cond^2 eps of itself (2e-13 |r|^2 then),
- * and the rounding of A^T r adds about 2 sqrt(GRAM_ACCEPT m) eps |r|^2
- * (1.5e-12 at m = 12000): of the order of QR's own.
- */
-#define GRAM_ACCEPT 1e3
-
-int ls_sse_refined(const double *A, size_t m, size_t p, const double *b, double *x, double *sse)
+/* Cholesky D G D = R^T R of the unit-diagonal form of G (upper triangle
+ * read), D = diag(1 / sqrt(G_jj)). 0 or LS_ERANK (not positive definite). */
+static int cholesky_scaled(const double *G, size_t p, double *scale, double *R)
 {
-    if (p == 0u || p > LS_MAX_P || m < p) {
-        return LS_ESHAPE;
-    }
-    double G[LS_MAX_P * LS_MAX_P], c[LS_MAX_P], rr, xr[LS_MAX_P];
-    memcpy(xr, x, p * sizeof *xr);
-    gram_and_residual(A, m, p, b, xr, G, c, &rr);
-    /* Cholesky D G D = R^T R of the unit-column Gram matrix, D = diag(1 / |a_j|). */
-    double scale[LS_MAX_P], R[LS_MAX_P * LS_MAX_P] = {0};
+    memset(R, 0, p * p * sizeof *R);
     for (size_t j = 0; j < p; ++j) {
         if (!(G[j * p + j] > 0.0) || !isfinite(G[j * p + j])) {
             return LS_ERANK;
@@ -281,6 +266,68 @@ int ls_sse_refined(const double *A, size_t m, size_t p, const double *b, double 
                 R[j * p + k] = s / R[j * p + j];
             }
         }
+    }
+    return LS_OK;
+}
+
+void ls_gram(const double *A, size_t m, size_t p, const double *b, double *G, double *c)
+{
+    const double zero[LS_MAX_P] = {0};
+    double rr;
+    gram_and_residual(A, m, p, b, zero, G, c, &rr);
+}
+
+int ls_spd_solve(const double *G, size_t p, const double *c, double *x)
+{
+    if (p == 0u || p > LS_MAX_P) {
+        return LS_ESHAPE;
+    }
+    double scale[LS_MAX_P], R[LS_MAX_P * LS_MAX_P], z[LS_MAX_P];
+    if (cholesky_scaled(G, p, scale, R) != LS_OK) {
+        return LS_ERANK;
+    }
+    /* D G D y = D c by R^T z = D c, R y = z; x = D y. */
+    for (size_t j = 0; j < p; ++j) {
+        double s = c[j] * scale[j];
+        for (size_t i = 0; i < j; ++i) {
+            s -= R[i * p + j] * z[i];
+        }
+        z[j] = s / R[j * p + j];
+    }
+    for (size_t j = p; j-- > 0u;) {
+        double s = z[j];
+        for (size_t k = j + 1u; k < p; ++k) {
+            s -= R[j * p + k] * z[k];
+        }
+        z[j] = s / R[j * p + j];
+    }
+    for (size_t j = 0; j < p; ++j) {
+        x[j] = z[j] * scale[j];
+    }
+    return LS_OK;
+}
+
+/* Passes of ls_sse_refined: one after a fair guess, two from zero. */
+#define GRAM_MAX_PASSES 4
+/*
+ * Accept the pass when |A dx|^2 cond^2 <= GRAM_ACCEPT |r|^2: the normal
+ * equations get |A dx|^2 to about cond^2 eps of itself (2e-13 |r|^2 then),
+ * and the rounding of A^T r adds about 2 sqrt(GRAM_ACCEPT m) eps |r|^2
+ * (1.5e-12 at m = 12000): of the order of QR's own.
+ */
+#define GRAM_ACCEPT 1e3
+
+int ls_sse_refined(const double *A, size_t m, size_t p, const double *b, double *x, double *sse)
+{
+    if (p == 0u || p > LS_MAX_P || m < p) {
+        return LS_ESHAPE;
+    }
+    double G[LS_MAX_P * LS_MAX_P], c[LS_MAX_P], rr, xr[LS_MAX_P];
+    memcpy(xr, x, p * sizeof *xr);
+    gram_and_residual(A, m, p, b, xr, G, c, &rr);
+    double scale[LS_MAX_P], R[LS_MAX_P * LS_MAX_P];
+    if (cholesky_scaled(G, p, scale, R) != LS_OK) {
+        return LS_ERANK;
     }
     double sv[LS_MAX_P];
     ls_singular_values(R, p, sv);

@@ -58,6 +58,19 @@ int ls_sse_refined(const double *A, size_t m, size_t p, const double *b, double 
  */
 int ls_pseudo_inverse(const double *A, size_t m, size_t p, double *pinv);
 
+/* The upper triangle of G = A^T A (p x p, row-major; the lower is left
+ * alone) and c = A^T b. */
+void ls_gram(const double *A, size_t m, size_t p, const double *b, double *G, double *c);
+
+/*
+ * Solve G x = c for a symmetric positive definite G (upper triangle read),
+ * by the Cholesky factor of its unit-diagonal form: the damped normal
+ * equations of a Levenberg-Marquardt step, where the squared condition
+ * number costs only the step's last digits. Returns 0, LS_ESHAPE, or
+ * LS_ERANK when G is not positive definite.
+ */
+int ls_spd_solve(const double *G, size_t p, const double *c, double *x);
+
 /* Singular values of the p x p matrix R (row-major), descending, by
  * one-sided Jacobi; p <= LS_MAX_P. */
 void ls_singular_values(const double *R, size_t p, double *sv);

@@ -20,10 +20,12 @@
 #define CHI2_1_95 3.841
 /* The profile of T: Newton steps at most, each at most this many grid steps;
  * the iterations of a refit at a new T (it starts from the linear
- * prediction, so it has little left to do); tries per interval edge. */
+ * prediction, so it has little left to do), and at an interval edge, where
+ * only the cost is wanted; tries per interval edge. */
 #define T_NEWTON_MAX 8
 #define T_STEP_MAX 25
 #define T_REFIT_ITERATIONS 3
+#define T_EDGE_ITERATIONS 1
 #define T_EDGE_TRIES 6
 /* An interval wider than this share of the T range is a flat profile. */
 #define T_FLAT_SHARE 0.5
@@ -104,11 +106,23 @@ typedef struct {
     double h_T;        /* simulation step: the grid of T, s */
     double T_lo, T_hi; /* the T range on that grid */
     double *sens;      /* one run's sensitivities, n + 1 per sample */
-    double *r, *r_try; /* residuals; r_try also holds the damped system's right side */
-    double *J;         /* d sim / d z (z = theta / scale), m + n rows (Marquardt rows) */
+    double *r, *r_try; /* residuals at the point and at a trial */
+    double *J;         /* d sim / d z (z = theta / scale), m x n */
     double *g;         /* d sim / d T */
+    double *keep_r, *keep_J, *keep_g; /* r, J, g at the best point of T's profile */
     int sims;
 } problem;
+
+/* Keep r, J, g of the point just evaluated, or bring the kept ones back
+ * (cheaper than simulating the point again). */
+static void keep(problem *P, bool back)
+{
+    double *const from[3] = {P->r, P->J, P->g}, *const to[3] = {P->keep_r, P->keep_J, P->keep_g};
+    const size_t len[3] = {P->m, P->m * P->n, P->m};
+    for (int k = 0; k < 3; ++k) {
+        memcpy(back ? from[k] : to[k], back ? to[k] : from[k], len[k] * sizeof(double));
+    }
+}
 
 /* The residuals at theta and T into res (and the Jacobian into J and g when
  * J is not NULL); returns the sum of squares. */
@@ -164,32 +178,32 @@ static int lm(problem *P, double *theta, double T, int max_it, double *sse)
         if (done || it >= max_it || !isfinite(*sse)) {
             break;
         }
-        double colnorm[LS_MAX_P];
-        for (size_t j = 0; j < n; ++j) {
-            double s = 0.0;
-            for (size_t i = 0; i < m; ++i) {
-                s += P->J[i * n + j] * P->J[i * n + j];
-            }
-            colnorm[j] = sqrt(s);
-        }
+        /* The damped normal equations (G + lambda diag G) x = J^T r; a
+         * parameter without effect, or held on its bound, gets x = 0. */
+        double G[LS_MAX_P * LS_MAX_P], c[LS_MAX_P];
+        ls_gram(P->J, m, n, P->r, G, c);
         bool accepted = false, fixed[LS_MAX_P] = {false};
+        for (size_t j = 0; j < n; ++j) {
+            fixed[j] = !(G[j * n + j] > 0.0);
+        }
         double sse_new = *sse, t[LS_MAX_P];
         for (int tries = 0; !accepted && tries < LM_TRIES_MAX; ++tries) {
+            double M[LS_MAX_P * LS_MAX_P], rhs[LS_MAX_P], x[LS_MAX_P];
             for (size_t i = 0; i < n; ++i) {
-                for (size_t j = 0; j < n; ++j) {
-                    P->J[(m + i) * n + j] = i != j ? 0.0 : fixed[j] ? 1.0 : sqrt(lambda) * colnorm[j];
+                for (size_t j = i; j < n; ++j) {
+                    M[i * n + j] = fixed[i] || fixed[j] ? (i == j ? 1.0 : 0.0)
+                                   : i == j          ? G[i * n + i] * (1.0 + lambda)
+                                                     : G[i * n + j];
                 }
+                rhs[i] = fixed[i] ? 0.0 : c[i];
             }
-            memcpy(P->r_try, P->r, m * sizeof *P->r_try);
-            memset(P->r_try + m, 0, n * sizeof *P->r_try);
-            ls_result step;
-            if (ls_solve(P->J, m + n, n, P->r_try, &step) != LS_OK) {
+            if (ls_spd_solve(M, n, rhs, x) != LS_OK) {
                 lambda *= 10.0;
                 continue;
             }
             bool clipped = false;
             for (size_t j = 0; j < n; ++j) {
-                t[j] = theta[j] + step.x[j] * P->scale[j];
+                t[j] = theta[j] + x[j] * P->scale[j];
             }
             double free_t[LS_MAX_P];
             memcpy(free_t, t, sizeof free_t);
@@ -200,9 +214,6 @@ static int lm(problem *P, double *theta, double T, int max_it, double *sse)
                      * for this step (its column out), so that the others
                      * still get a Gauss-Newton step. */
                     fixed[j] = clipped = true;
-                    for (size_t i = 0; i < m; ++i) {
-                        P->J[i * n + j] = 0.0;
-                    }
                 }
             }
             if (clipped) {
@@ -227,23 +238,23 @@ static int lm(problem *P, double *theta, double T, int max_it, double *sse)
 }
 
 /* x = J^+ v (scaled parameters) and the part of v that J cannot produce
- * into perp (may be NULL); 0 or a negative enum ls_error. */
+ * into perp; 0 or a negative enum ls_error. */
 static int split(const problem *P, const double *v, double *x, double *perp)
 {
-    ls_result fit;
-    const int err = ls_solve(P->J, P->m, P->n, v, &fit);
+    double G[LS_MAX_P * LS_MAX_P], c[LS_MAX_P];
+    ls_gram(P->J, P->m, P->n, v, G, c);
+    const int err = ls_spd_solve(G, P->n, c, x);
     if (err != LS_OK) {
         return err;
     }
-    memcpy(x, fit.x, P->n * sizeof *x);
-    if (perp != NULL) {
-        for (size_t i = 0; i < P->m; ++i) {
-            double s = v[i];
-            for (size_t j = 0; j < P->n; ++j) {
-                s -= P->J[i * P->n + j] * x[j];
-            }
-            perp[i] = s;
+    /* Formed explicitly: |perp|^2 is stationary in x, so the normal
+     * equations' error in x hardly reaches it. */
+    for (size_t i = 0; i < P->m; ++i) {
+        double s = v[i];
+        for (size_t j = 0; j < P->n; ++j) {
+            s -= P->J[i * P->n + j] * x[j];
         }
+        perp[i] = s;
     }
     return LS_OK;
 }
@@ -290,14 +301,14 @@ typedef struct {
 /* The profile at T from the best point b: the parameters moved by the linear
  * prediction x (d z / d T = -x), then refitted. */
 static void profile_at(problem *P, const profile_point *b, const double *x, double T,
-                       profile_point *out)
+                       int iterations, profile_point *out)
 {
     out->T = T;
     for (size_t j = 0; j < P->n; ++j) {
         out->theta[j] = b->theta[j] - x[j] * (T - b->T) * P->scale[j];
     }
     project(P->setup, P->ne, out->theta);
-    lm(P, out->theta, T, T_REFIT_ITERATIONS, &out->sse);
+    lm(P, out->theta, T, iterations, &out->sse);
 }
 
 static double on_grid(const problem *P, double T)
@@ -315,6 +326,7 @@ static double on_grid(const problem *P, double T)
 static int newton_T(problem *P, profile_point *best, double *x, double *curv)
 {
     double *gp = P->r_try;
+    keep(P, false);
     for (int k = 0; k < T_NEWTON_MAX; ++k) {
         int err = split(P, P->g, x, gp);
         if (err != LS_OK) {
@@ -333,17 +345,17 @@ static int newton_T(problem *P, profile_point *best, double *x, double *curv)
                 break;
             }
             profile_point tried;
-            profile_at(P, best, x, T, &tried);
+            profile_at(P, best, x, T, T_REFIT_ITERATIONS, &tried);
             if (tried.sse < best->sse) {
                 *best = tried;
+                keep(P, false);
                 moved = true;
             } else {
                 steps = steps / 2.0;
                 steps = steps > 0.0 ? floor(steps) : ceil(steps);
             }
         }
-        /* P->r, J, g belong to the last point tried: back to the best. */
-        lm(P, best->theta, best->T, 0, &best->sse);
+        keep(P, true);
         if (!moved) {
             err = split(P, P->g, x, gp);
             *curv = dot(gp, gp, P->m);
@@ -376,7 +388,7 @@ static double interval_edge(problem *P, const profile_point *best, const double 
             return end;
         }
         profile_point tried;
-        profile_at(P, best, x, T, &tried);
+        profile_at(P, best, x, T, T_EDGE_ITERATIONS, &tried);
         if (tried.sse < best->sse && (!*found || tried.sse < lower->sse)) {
             *lower = tried;
             *found = true;
@@ -419,8 +431,9 @@ static int profile_T(problem *P, double *theta, double *T, double *sse, oe_resul
         }
         best = lower;
         lm(P, best.theta, best.T, 0, &best.sse);
+        keep(P, false);
     }
-    lm(P, best.theta, best.T, 0, &best.sse);
+    keep(P, true);
     memcpy(theta, best.theta, P->n * sizeof *theta);
     *T = best.T;
     *sse = best.sse;
@@ -525,10 +538,14 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
     project(setup, P.ne, theta);
     P.sens = malloc(longest * (n + 1u) * sizeof *P.sens);
     P.r = malloc(P.m * sizeof *P.r);
-    P.r_try = malloc((P.m + n) * sizeof *P.r_try);
-    P.J = malloc((P.m + n) * n * sizeof *P.J);
+    P.r_try = malloc(P.m * sizeof *P.r_try);
+    P.J = malloc(P.m * n * sizeof *P.J);
     P.g = malloc(P.m * sizeof *P.g);
-    int err = P.sens == NULL || P.r == NULL || P.r_try == NULL || P.J == NULL || P.g == NULL
+    P.keep_r = malloc(P.m * sizeof *P.keep_r);
+    P.keep_J = malloc(P.m * n * sizeof *P.keep_J);
+    P.keep_g = malloc(P.m * sizeof *P.keep_g);
+    int err = P.sens == NULL || P.r == NULL || P.r_try == NULL || P.J == NULL || P.g == NULL ||
+                      P.keep_r == NULL || P.keep_J == NULL || P.keep_g == NULL
                   ? LS_ENOMEM
                   : LS_OK;
     double sse = 0.0;
@@ -556,5 +573,8 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
     free(P.r_try);
     free(P.J);
     free(P.g);
+    free(P.keep_r);
+    free(P.keep_J);
+    free(P.keep_g);
     return err;
 }
