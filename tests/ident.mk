@@ -17,3 +17,8 @@ TESTS += test_sens
 test_sens_SRCS := tests/test_sens.c tests/support/sens_check.c host-sim/ident/sim.c $(MODEL_SRCS) \
     tests/harness.c
 test_sens_F64_SRCS := tests/support/sens_check.c host-sim/ident/sim.c $(MODEL_SRCS)
+
+# T of the output-error fit on logs from the independent reference transcription.
+TESTS += test_oe_T
+test_oe_T_SRCS := tests/test_oe_T.c tests/support/reference_model.c $(addprefix host-sim/ident/,\
+    linalg.c smooth.c eqerr.c sim.c outerr.c candidates.c fit.c) $(MODEL_SRCS) tests/harness.c

@@ -9,8 +9,11 @@
 #include "ident/sim.h"
 #include "ident/smooth.h"
 
-/* Halve the simulation step until it changes the angle by less than this. */
-#define STEP_ERROR_MAX_COUNTS 0.5
+/* Halve the simulation step until it changes the angle by less than this:
+ * an integration error of a few tenths of a count, systematic and smooth,
+ * moves the output-error T by several ms (tests/test_oe_T.c: 0.3 counts at
+ * 1 ms gave T 0.084 s for a true 0.080 s; at 0.5 ms, 0.02 counts, 0.078 s). */
+#define STEP_ERROR_MAX_COUNTS 0.1
 #define MAX_SUBSTEPS 16u
 
 void ident_options_default(ident_options *o)

@@ -14,18 +14,16 @@
 /* Stop when an accepted step lowers the SSE by less than this fraction. */
 #define OE_GAIN_MIN 1e-4
 /* Damped solves per iteration before giving up (lambda grows 4x each). */
-#define LM_TRIES_MAX 12
+#define LM_TRIES_MAX 6
 /* The 95 % point of chi-square with one degree of freedom: the profile
  * likelihood interval of T. */
 #define CHI2_1_95 3.841
 /* The profile of T: Newton steps at most, each at most this many grid steps;
  * the iterations of a refit at a new T (it starts from the linear
- * prediction, so it has little left to do), and at an interval edge, where
- * only the cost is wanted; tries per interval edge. */
-#define T_NEWTON_MAX 8
-#define T_STEP_MAX 25
+ * prediction, so it has little left to do); tries per interval edge. */
+#define T_NEWTON_MAX 4
+#define T_STEP_MAX_S 0.01
 #define T_REFIT_ITERATIONS 3
-#define T_EDGE_ITERATIONS 1
 #define T_EDGE_TRIES 6
 /* An interval wider than this share of the T range is a flat profile. */
 #define T_FLAT_SHARE 0.5
@@ -68,6 +66,37 @@ int oe_simulate(const model_params *p, const ident_run *run, unsigned substeps, 
 }
 
 
+int oe_simulate_released(const model_params *p, const ident_run *run, unsigned substeps,
+                         double *sim)
+{
+    double *s = malloc(run->n * sizeof *s);
+    if (s == NULL) {
+        return IDENT_SIM_ENOMEM;
+    }
+    /* One Gauss-Newton step, exact to second order in the fraction of a
+     * count it moves: the sensitivity one RK4 step per sample, T on that
+     * grid (evaluate() says why that is enough), the angle at substeps. */
+    model_params coarse = *p;
+    coarse.T_s = fmax(run->dt * floor(p->T_s / run->dt + 0.5), 2.0 * run->dt);
+    const ident_sens_param release = {IDENT_SENS_RELEASE, 0u};
+    const double phi0 = run->phi[0] - (double)p->effects.encoder_offset_rad;
+    int err = ident_simulate_sens(&coarse, phi0, run->u, run->n, run->dt, 1u, &release, 1u, sim, s);
+    if (err == 0) {
+        err = oe_simulate(p, run, substeps, sim);
+    }
+    double ss = 0.0, sr = 0.0;
+    for (size_t i = 0; err == 0 && i < run->n; ++i) {
+        ss += s[i] * s[i];
+        sr += s[i] * (run->phi[i] - sim[i]);
+    }
+    const double d = ss > 0.0 ? sr / ss : 0.0;
+    for (size_t i = 0; err == 0 && i < run->n; ++i) {
+        sim[i] += s[i] * d;
+    }
+    free(s);
+    return err;
+}
+
 /* Each candidate's parameters onto what physics allows. */
 static void project(const oe_setup *setup, size_t ne, double *theta)
 {
@@ -102,79 +131,147 @@ typedef struct {
     size_t n_runs;
     size_t ne, n, m;   /* e count, parameters, samples */
     double scale[LS_MAX_P];
-    ident_sens_param wrt[LS_MAX_P + 1u]; /* theta's, then T */
+    ident_sens_param wrt[LS_MAX_P + 2u]; /* theta's, T, the release angle */
     double h_T;        /* simulation step: the grid of T, s */
     double T_lo, T_hi; /* the T range on that grid */
     double *sens;      /* one run's sensitivities, n + 1 per sample */
     double *r, *r_try; /* residuals at the point and at a trial */
     double *J;         /* d sim / d z (z = theta / scale), m x n */
     double *g;         /* d sim / d T */
-    double *keep_r, *keep_J, *keep_g; /* r, J, g at the best point of T's profile */
+    double *raw;       /* the simulated angles of the last trial, before the residual */
+    double raw_theta[LS_MAX_P], raw_T;
+    bool raw_valid;    /* raw is for raw_theta, raw_T and the kept release angles */
+    double *s;         /* d sim / d release angle, each run's own */
+    double *release;   /* each run's release angle, rad */
+    double *keep_r, *keep_J, *keep_g, *keep_s, *keep_release; /* all at the best point of T's profile */
     int sims;
+    bool diverged;     /* a run of the last evaluation diverged */
+    unsigned substeps; /* RK4 steps per sample of the residual */
 } problem;
 
 /* Keep r, J, g of the point just evaluated, or bring the kept ones back
  * (cheaper than simulating the point again). */
 static void keep(problem *P, bool back)
 {
-    double *const from[3] = {P->r, P->J, P->g}, *const to[3] = {P->keep_r, P->keep_J, P->keep_g};
-    const size_t len[3] = {P->m, P->m * P->n, P->m};
-    for (int k = 0; k < 3; ++k) {
+    double *const from[5] = {P->r, P->J, P->g, P->s, P->release};
+    double *const to[5] = {P->keep_r, P->keep_J, P->keep_g, P->keep_s, P->keep_release};
+    const size_t len[5] = {P->m, P->m * P->n, P->m, P->m, P->n_runs};
+    for (int k = 0; k < 5; ++k) {
         memcpy(back ? from[k] : to[k], back ? to[k] : from[k], len[k] * sizeof(double));
     }
+    P->raw_valid = P->raw_valid && !back;
 }
 
-/* The residuals at theta and T into res (and the Jacobian into J and g when
- * J is not NULL); returns the sum of squares. */
+/*
+ * The residuals at theta and T into res (and the Jacobian into J and g when
+ * J is not NULL); returns the sum of squares. The release angle of each run
+ * is a parameter too (the log gives it only to an encoder count, and half a
+ * count at the release biases T by milliseconds), eliminated by variable
+ * projection: at every point it is at its optimum for that run, by a
+ * Gauss-Newton step along its sensitivity s (one step is exact to second
+ * order in a fraction of a count), and J and g are the parts orthogonal to
+ * s. A Jacobian evaluation moves the kept angles and s; a trial uses them.
+ */
 static double evaluate(problem *P, const double *theta, double T, double *res, double *J,
                        double *g)
 {
     model_params p;
     oe_params(P->setup, theta, &p);
     p.T_s = T;
-    const size_t nw = P->n + 1u;
+    const size_t nw = P->n + 2u;
+    /* A Jacobian at the trial just accepted: its angles are simulated already. */
+    const bool reuse = J != NULL && P->raw_valid && T == P->raw_T &&
+                       memcmp(theta, P->raw_theta, P->n * sizeof *theta) == 0;
     double sse = 0.0;
     size_t at = 0;
+    P->diverged = false;
     for (size_t k = 0; k < P->n_runs; ++k) {
         const ident_run *run = &P->runs[k];
-        int err;
+        double *y = res + at, *s = P->s + at;
+        int err = 0;
+        const double T_coarse = fmax(run->dt * floor(T / run->dt + 0.5), 2.0 * run->dt);
         if (J != NULL) {
-            const double phi0 = run->phi[0] - (double)p.effects.encoder_offset_rad;
-            err = ident_simulate_sens(&p, phi0, run->u, run->n, run->dt, P->setup->substeps,
-                                      P->wrt, nw, res + at, P->sens);
-        } else {
-            err = oe_simulate(&p, run, P->setup->substeps, res + at);
+            /* The sensitivities one RK4 step per sample, T on that grid: the
+             * Jacobian needs a few digits, not the residual's accuracy
+             * (Gauss-Newton with it still converges to the fine model's
+             * optimum, since the residual is noise there). */
+            model_params coarse = p;
+            coarse.T_s = T_coarse;
+            err = ident_simulate_sens(&coarse, P->release[k], run->u, run->n, run->dt, 1u, P->wrt,
+                                      nw, y, P->sens);
+            ++P->sims;
         }
-        ++P->sims;
+        if (err == 0 && reuse) {
+            memcpy(y, P->raw + at, run->n * sizeof *y);
+        } else if (err == 0 && (J == NULL || P->substeps != 1u || T_coarse != T)) {
+            err = ident_simulate(&p, P->release[k], run->u, run->n, run->dt, P->substeps, y);
+            ++P->sims;
+        }
+        if (J == NULL) {
+            memcpy(P->raw + at, y, run->n * sizeof *y);
+        }
+        P->diverged = P->diverged || err != 0;
+        double ss = 0.0, sr = 0.0;
         for (size_t i = 0; i < run->n; ++i) {
-            const double d = err == 0 ? run->phi[i] - res[at + i] : DIVERGED_ERROR_RAD;
-            res[at + i] = d;
-            sse += d * d;
+            y[i] = err == 0 ? run->phi[i] - y[i] : DIVERGED_ERROR_RAD;
             if (J != NULL) {
+                s[i] = err == 0 ? P->sens[i * nw + P->n + 1u] : 0.0;
+            }
+            ss += s[i] * s[i];
+            sr += s[i] * y[i];
+        }
+        const double d = err == 0 && ss > 0.0 ? sr / ss : 0.0;
+        for (size_t i = 0; i < run->n; ++i) {
+            y[i] -= s[i] * d;
+            sse += y[i] * y[i];
+        }
+        if (J != NULL) {
+            P->release[k] += d;
+            P->raw_valid = false;
+            double *Jk = J + at * P->n, *gk = g + at;
+            double along[LS_MAX_P + 1u] = {0};
+            for (size_t i = 0; i < run->n; ++i) {
                 for (size_t j = 0; j < P->n; ++j) {
-                    J[(at + i) * P->n + j] = err == 0 ? P->sens[i * nw + j] * P->scale[j] : 0.0;
+                    Jk[i * P->n + j] = err == 0 ? P->sens[i * nw + j] * P->scale[j] : 0.0;
+                    along[j] += s[i] * Jk[i * P->n + j];
                 }
-                g[at + i] = err == 0 ? P->sens[i * nw + P->n] : 0.0;
+                gk[i] = err == 0 ? P->sens[i * nw + P->n] : 0.0;
+                along[P->n] += s[i] * gk[i];
+            }
+            for (size_t j = 0; ss > 0.0 && j <= P->n; ++j) {
+                along[j] /= ss;
+            }
+            for (size_t i = 0; ss > 0.0 && i < run->n; ++i) {
+                for (size_t j = 0; j < P->n; ++j) {
+                    Jk[i * P->n + j] -= s[i] * along[j];
+                }
+                gk[i] -= s[i] * along[P->n];
             }
         }
         at += run->n;
+    }
+    if (J == NULL) {
+        memcpy(P->raw_theta, theta, P->n * sizeof *theta);
+        P->raw_T = T;
+        P->raw_valid = true;
     }
     return sse;
 }
 
 /*
  * Levenberg-Marquardt from theta at T for at most max_it accepted steps.
- * Leaves theta, *sse, and P->r, P->J, P->g at the final theta. Returns the
+ * Leaves theta and *sse at the final theta, and P->r, P->J, P->g there too
+ * when final_J (else they may belong to the step before). Returns the
  * accepted steps.
  */
-static int lm(problem *P, double *theta, double T, int max_it, double *sse)
+static int lm(problem *P, double *theta, double T, int max_it, bool final_J, double *sse)
 {
     const size_t m = P->m, n = P->n;
     double lambda = 1e-3;
     int it = 0;
     bool done = false;
+    *sse = evaluate(P, theta, T, P->r, P->J, P->g);
     for (;;) {
-        *sse = evaluate(P, theta, T, P->r, P->J, P->g);
         if (done || it >= max_it || !isfinite(*sse)) {
             break;
         }
@@ -233,6 +330,11 @@ static int lm(problem *P, double *theta, double T, int max_it, double *sse)
         memcpy(theta, t, n * sizeof *theta);
         ++it;
         done = (*sse - sse_new) / *sse < OE_GAIN_MIN;
+        if ((done || it >= max_it) && !final_J) {
+            *sse = sse_new;
+            break;
+        }
+        *sse = evaluate(P, theta, T, P->r, P->J, P->g);
     }
     return it;
 }
@@ -301,14 +403,14 @@ typedef struct {
 /* The profile at T from the best point b: the parameters moved by the linear
  * prediction x (d z / d T = -x), then refitted. */
 static void profile_at(problem *P, const profile_point *b, const double *x, double T,
-                       int iterations, profile_point *out)
+                       int iterations, bool final_J, profile_point *out)
 {
     out->T = T;
     for (size_t j = 0; j < P->n; ++j) {
         out->theta[j] = b->theta[j] - x[j] * (T - b->T) * P->scale[j];
     }
     project(P->setup, P->ne, out->theta);
-    lm(P, out->theta, T, iterations, &out->sse);
+    lm(P, out->theta, T, iterations, final_J, &out->sse);
 }
 
 static double on_grid(const problem *P, double T)
@@ -337,7 +439,8 @@ static int newton_T(problem *P, profile_point *best, double *x, double *curv)
             return LS_OK;
         }
         const double d = dot(gp, P->r, P->m) / *curv;
-        double steps = fmin(fmax(floor(d / P->h_T + 0.5), -T_STEP_MAX), T_STEP_MAX);
+        const double most = floor(T_STEP_MAX_S / P->h_T + 0.5);
+        double steps = fmin(fmax(floor(d / P->h_T + 0.5), -most), most);
         bool moved = false;
         while (!moved && steps != 0.0) {
             const double T = on_grid(P, best->T + steps * P->h_T);
@@ -345,7 +448,7 @@ static int newton_T(problem *P, profile_point *best, double *x, double *curv)
                 break;
             }
             profile_point tried;
-            profile_at(P, best, x, T, T_REFIT_ITERATIONS, &tried);
+            profile_at(P, best, x, T, T_REFIT_ITERATIONS, true, &tried);
             if (tried.sse < best->sse) {
                 *best = tried;
                 keep(P, false);
@@ -366,16 +469,40 @@ static int newton_T(problem *P, profile_point *best, double *x, double *curv)
 }
 
 /*
+ * The profile at T from the best point b (P->J, r, g still b's), for the
+ * interval's edges where only the cost is wanted: the parameters moved by
+ * the linear prediction x, the residual simulated there, and the
+ * Gauss-Newton step from it taken in the model, with b's Jacobian:
+ * SSE - c^T G^-1 c, c = J^T r, G = J^T J. Exact to second order in the
+ * distance, one simulation per run.
+ */
+static double profile_predicted(problem *P, const profile_point *b, const double *x,
+                                const double *G, double T)
+{
+    double theta[LS_MAX_P], c[LS_MAX_P], dz[LS_MAX_P], unused[LS_MAX_P * LS_MAX_P];
+    for (size_t j = 0; j < P->n; ++j) {
+        theta[j] = b->theta[j] - x[j] * (T - b->T) * P->scale[j];
+    }
+    project(P->setup, P->ne, theta);
+    const double sse = evaluate(P, theta, T, P->r_try, NULL, NULL);
+    ls_gram(P->J, P->m, P->n, P->r_try, unused, c);
+    if (ls_spd_solve(G, P->n, c, dz) != LS_OK) {
+        return sse;
+    }
+    return fmax(sse - dot(c, dz, P->n), 0.0);
+}
+
+/*
  * One edge of the interval of T (side -1 or +1) around best: where the
  * profile rises by delta above best->sse, between the grid points tried
  * (from the Gauss-Newton half-width w, doubling), by the quadratic through
- * the minimum. A lower point found on the way is returned in *lower
- * (then *found is true). Returns the edge, or the range's end when the
- * profile stays within delta up to it (*open set).
+ * the minimum. A lower point found on the way sets *lower_T (then *found).
+ * Returns the edge, or the range's end when the profile stays within delta
+ * up to it (*open set).
  */
-static double interval_edge(problem *P, const profile_point *best, const double *x, double w,
-                            double delta, int side, bool *open, profile_point *lower,
-                            bool *found)
+static double interval_edge(problem *P, const profile_point *best, const double *x,
+                            const double *G, double w, double delta, int side, bool *open,
+                            double *lower_T, double *lower_sse, bool *found)
 {
     const double end = side < 0 ? P->T_lo : P->T_hi;
     double inside = best->T;
@@ -387,13 +514,13 @@ static double interval_edge(problem *P, const profile_point *best, const double 
             *open = true;
             return end;
         }
-        profile_point tried;
-        profile_at(P, best, x, T, T_EDGE_ITERATIONS, &tried);
-        if (tried.sse < best->sse && (!*found || tried.sse < lower->sse)) {
-            *lower = tried;
+        const double sse = profile_predicted(P, best, x, G, T);
+        if (sse < best->sse && (!*found || sse < *lower_sse)) {
+            *lower_T = T;
+            *lower_sse = sse;
             *found = true;
         }
-        const double rise = tried.sse - best->sse;
+        const double rise = sse - best->sse;
         if (rise >= delta) {
             const double edge = best->T + (T - best->T) * sqrt(delta / rise);
             return side < 0 ? fmin(fmax(edge, T), inside) : fmax(fmin(edge, T), inside);
@@ -409,13 +536,13 @@ static double interval_edge(problem *P, const profile_point *best, const double 
  * P->r, J, g at the minimum. Returns 0 or a negative enum ls_error. */
 static int profile_T(problem *P, double *theta, double *T, double *sse, oe_result *out)
 {
-    profile_point best = {*T, {0}, *sse}, lower;
+    profile_point best = {*T, {0}, *sse};
     memcpy(best.theta, theta, P->n * sizeof *theta);
     double x[LS_MAX_P], curv = 0.0, lo = best.T, hi = best.T;
     bool open_lo = false, open_hi = false;
     int err = LS_OK;
     /* A lower point found while looking for the edges restarts the search there. */
-    for (int restart = 0; restart < 3 && err == LS_OK; ++restart) {
+    for (int restart = 0; restart < 2 && err == LS_OK; ++restart) {
         err = newton_T(P, &best, x, &curv);
         if (err != LS_OK) {
             break;
@@ -423,14 +550,21 @@ static int profile_T(problem *P, double *theta, double *T, double *sse, oe_resul
         const double n_eff = effective_samples(P);
         const double delta = best.sse * expm1(CHI2_1_95 / n_eff);
         const double w = curv > 0.0 ? sqrt(delta / curv) : P->T_hi - P->T_lo;
+        double G[LS_MAX_P * LS_MAX_P], unused[LS_MAX_P], lower_T = best.T, lower_sse = best.sse;
+        ls_gram(P->J, P->m, P->n, P->r, G, unused);
         bool found = false;
-        lo = interval_edge(P, &best, x, w, delta, -1, &open_lo, &lower, &found);
-        hi = interval_edge(P, &best, x, w, delta, +1, &open_hi, &lower, &found);
+        lo = interval_edge(P, &best, x, G, w, delta, -1, &open_lo, &lower_T, &lower_sse, &found);
+        hi = interval_edge(P, &best, x, G, w, delta, +1, &open_hi, &lower_T, &lower_sse, &found);
         if (!found) {
             break;
         }
+        profile_point lower;
+        profile_at(P, &best, x, lower_T, T_REFIT_ITERATIONS, true, &lower);
+        if (!(lower.sse < best.sse)) {
+            keep(P, true);
+            break;
+        }
         best = lower;
-        lm(P, best.theta, best.T, 0, &best.sse);
         keep(P, false);
     }
     keep(P, true);
@@ -514,16 +648,17 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
     }
     P.n = n;
     P.wrt[n].kind = IDENT_SENS_T;
-    P.wrt[n].index = 0u;
+    P.wrt[n + 1u].kind = IDENT_SENS_RELEASE;
     size_t longest = 0;
     for (size_t k = 0; k < n_runs; ++k) {
         P.m += runs[k].n;
         longest = runs[k].n > longest ? runs[k].n : longest;
     }
-    if (n_runs == 0u || n + 1u > LS_MAX_P || P.m <= n + 1u || setup->substeps == 0u) {
+    if (n_runs == 0u || n + 1u > LS_MAX_P || P.m <= n + 1u + n_runs || setup->substeps == 0u) {
         return LS_ESHAPE;
     }
     P.h_T = runs[0].dt / (double)setup->substeps;
+    P.substeps = setup->substeps;
     /* The range on the simulation's grid, T >= 2 steps (model_init). */
     P.T_lo = fmax(ceil(setup->T_min_s / P.h_T - 1e-9), 2.0) * P.h_T;
     P.T_hi = fmin(floor(setup->T_max_s / P.h_T + 1e-9), floor(MODEL_T_MAX_S / P.h_T + 1e-9)) *
@@ -536,7 +671,7 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
         T = on_grid(&P, T);
     }
     project(setup, P.ne, theta);
-    P.sens = malloc(longest * (n + 1u) * sizeof *P.sens);
+    P.sens = malloc(longest * (n + 2u) * sizeof *P.sens);
     P.r = malloc(P.m * sizeof *P.r);
     P.r_try = malloc(P.m * sizeof *P.r_try);
     P.J = malloc(P.m * n * sizeof *P.J);
@@ -544,17 +679,27 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
     P.keep_r = malloc(P.m * sizeof *P.keep_r);
     P.keep_J = malloc(P.m * n * sizeof *P.keep_J);
     P.keep_g = malloc(P.m * sizeof *P.keep_g);
+    P.s = calloc(P.m, sizeof *P.s);
+    P.raw = malloc(P.m * sizeof *P.raw);
+    P.keep_s = malloc(P.m * sizeof *P.keep_s);
+    P.release = malloc(n_runs * sizeof *P.release);
+    P.keep_release = malloc(n_runs * sizeof *P.keep_release);
     int err = P.sens == NULL || P.r == NULL || P.r_try == NULL || P.J == NULL || P.g == NULL ||
-                      P.keep_r == NULL || P.keep_J == NULL || P.keep_g == NULL
+                      P.keep_r == NULL || P.keep_J == NULL || P.keep_g == NULL || P.s == NULL || P.raw == NULL ||
+                      P.keep_s == NULL || P.release == NULL || P.keep_release == NULL
                   ? LS_ENOMEM
                   : LS_OK;
+    for (size_t k = 0; err == LS_OK && k < n_runs; ++k) {
+        P.release[k] = runs[k].phi[0] - (double)setup->start.effects.encoder_offset_rad;
+    }
     double sse = 0.0;
     out->T_lo_s = out->T_hi_s = T;
     if (err == LS_OK) {
-        out->iterations = lm(&P, theta, T, setup->max_iterations, &sse);
+        out->iterations = lm(&P, theta, T, setup->max_iterations, true, &sse);
         err = isfinite(sse) ? LS_OK : LS_ERANK;
     }
-    if (err == LS_OK && setup->fit_T) {
+    /* A model that diverges has no profile in T worth the search. */
+    if (err == LS_OK && setup->fit_T && !P.diverged) {
         err = profile_T(&P, theta, &T, &sse, out);
     }
     if (err == LS_OK) {
@@ -576,5 +721,10 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
     free(P.keep_r);
     free(P.keep_J);
     free(P.keep_g);
+    free(P.s);
+    free(P.raw);
+    free(P.keep_s);
+    free(P.release);
+    free(P.keep_release);
     return err;
 }

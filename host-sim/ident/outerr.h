@@ -2,9 +2,12 @@
  * Output-error refinement: Levenberg-Marquardt on the simulated roll angle
  * (measured minus simulated, every sample of every run), from the
  * equation-error fit. The parameters are the e_i and the parameters of up
- * to OE_MAX_CANDIDATES candidate effects fitted together; the structure and
- * the rig stay as given, T too unless fit_T. The Jacobian is by forward
- * differences, each column one simulation per run.
+ * to OE_MAX_CANDIDATES candidate effects fitted together, and each run's
+ * release angle (outerr.c); the structure and the rig stay as given, T too
+ * unless fit_T, when T is fitted by its profile on the simulation step's
+ * grid with the interval where the cost stays within its noise
+ * (docs/identification.md). The Jacobian is by forward sensitivities
+ * (ident_simulate_sens).
  */
 #ifndef HOST_SIM_IDENT_OUTERR_H
 #define HOST_SIM_IDENT_OUTERR_H
@@ -62,6 +65,16 @@ void oe_params(const oe_setup *setup, const double *theta, model_params *p);
  * p) into sim[run->n]. Returns 0 or the error of ident_simulate().
  */
 int oe_simulate(const model_params *p, const ident_run *run, unsigned substeps, double *sim);
+
+/*
+ * oe_simulate with the release angle fitted to the run (Gauss-Newton on
+ * it alone, from the measured one), as oe_fit fits it: the log gives it only
+ * to an encoder count. The prediction of a run, fitted or held out, for
+ * residuals consistent with oe_fit's. Returns 0 or the error of
+ * ident_simulate().
+ */
+int oe_simulate_released(const model_params *p, const ident_run *run, unsigned substeps,
+                         double *sim);
 
 /* Fit. Returns 0, or a negative error (model, simulation, or enum ls_error)
  * when even the start cannot be simulated or the Jacobian is rank deficient. */

@@ -355,12 +355,14 @@ int ident_simulate_sens(const model_params *p, double phi0, const double *u, siz
     }
     double start[IDENT_SENS_MAX] = {0};
     for (size_t w = 0; w < n_wrt; ++w) {
-        if (wrt[w].kind > IDENT_SENS_DELAY ||
+        if (wrt[w].kind > IDENT_SENS_RELEASE ||
             (wrt[w].kind == IDENT_SENS_E && wrt[w].index >= ne)) {
             return IDENT_SIM_ESENS;
         }
         /* phi0 = measured at release - offset */
-        start[w] = wrt[w].kind == IDENT_SENS_OFFSET ? -1.0 : 0.0;
+        start[w] = wrt[w].kind == IDENT_SENS_OFFSET    ? -1.0
+                   : wrt[w].kind == IDENT_SENS_RELEASE ? 1.0
+                                                       : 0.0;
     }
     model_state *s = malloc(sizeof *s);
     model_measurement *meas = malloc(sizeof *meas);

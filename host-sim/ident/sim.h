@@ -39,6 +39,7 @@ typedef enum {
     IDENT_SENS_IMBALANCE_COS, /* B of it */
     IDENT_SENS_OFFSET,        /* effects.encoder_offset_rad; phi0 moves with it (below) */
     IDENT_SENS_DELAY,         /* effects.measurement_delay_s */
+    IDENT_SENS_RELEASE,       /* the release angle phi0 itself */
 } ident_sens_kind;
 
 typedef struct {

@@ -162,3 +162,77 @@ int reference_euler_friction(const reference_preset *p, double phi0, double dt, 
     free(rate);
     return 0;
 }
+
+/* The state derivative of eq. (43) with the delayed reduced rate given. */
+static void rk4_derivative(const reference_preset *p, const reference_torques *fx, double c,
+                           double l_ref, const double x[4], double delayed, double u, double dx[4])
+{
+    const double Q = 0.5 * rho * u_inf * u_inf * s_w * b_w / I_w;
+    const double f = x[2], w = x[3], rate = l_ref * w;
+    double xs_r, xs_l;
+    reference_static(f, &xs_r, &xs_l);
+    const double tan_alpha = tan(incidence(f));
+    const double kq = 0.91 / tan_alpha, a = 1.65 / tan_alpha;
+    const double xr = xs_r + xs_r * kq * rate + a * x[0];
+    const double xl = xs_l - xs_l * kq * rate - a * x[0];
+    double cl = p->e[0] + p->e[1] * f;
+    for (int i = 1; i <= p->order; ++i) {
+        cl += p->e[i + 1] * (pow(xl, i) - pow(xr, i));
+    }
+    const double torque = u - fx->quad_damping * w * fabs(w) -
+                          fx->imbalance * sin(f + fx->imbalance_phase);
+    dx[0] = c * x[1];
+    dx[1] = -c * x[0] + rate + delayed;
+    dx[2] = w;
+    dx[3] = Q * cl - (f_c / I_w) * w + torque / I_w;
+}
+
+int reference_rk4(const reference_preset *p, const reference_torques *fx, double phi0, double h,
+                  unsigned per_sample, const double *u, size_t n, double *phi)
+{
+    const long delay = lround(p->T / h);
+    if (fabs(p->T / h - (double)delay) > 1e-9 * (double)delay || delay < 2 || n == 0u) {
+        return -1;
+    }
+    const size_t steps = (n - 1u) * per_sample;
+    double *rate = calloc(steps + 1u, sizeof *rate);
+    if (rate == NULL) {
+        return -1;
+    }
+    const double tan_l0 = tan(lambda0);
+    const double l_ref = tan_l0 * sqrt(s_w / tan_l0) / u_inf;
+    const double c = acos(-1.0) / p->T;
+    double x[4] = {0.0, 0.0, phi0, 0.0};
+    phi[0] = phi0;
+    for (size_t k = 0; k < steps; ++k) {
+        /* p(t - T) at the step's start, middle and end; zero before release. */
+        const long at = (long)k - delay;
+        const double d0 = at >= 0 ? rate[at] : 0.0;
+        const double d1 = at + 1 >= 0 ? rate[at + 1] : 0.0;
+        const double dm = 0.5 * (d0 + d1);
+        const double torque = u != NULL ? u[k / per_sample] : 0.0;
+        double k1[4], k2[4], k3[4], k4[4], y[4];
+        rk4_derivative(p, fx, c, l_ref, x, d0, torque, k1);
+        for (int i = 0; i < 4; ++i) {
+            y[i] = x[i] + 0.5 * h * k1[i];
+        }
+        rk4_derivative(p, fx, c, l_ref, y, dm, torque, k2);
+        for (int i = 0; i < 4; ++i) {
+            y[i] = x[i] + 0.5 * h * k2[i];
+        }
+        rk4_derivative(p, fx, c, l_ref, y, dm, torque, k3);
+        for (int i = 0; i < 4; ++i) {
+            y[i] = x[i] + h * k3[i];
+        }
+        rk4_derivative(p, fx, c, l_ref, y, d1, torque, k4);
+        for (int i = 0; i < 4; ++i) {
+            x[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        }
+        rate[k + 1u] = l_ref * x[3];
+        if ((k + 1u) % per_sample == 0u) {
+            phi[(k + 1u) / per_sample] = x[2];
+        }
+    }
+    free(rate);
+    return 0;
+}

@@ -2,7 +2,9 @@
  * An independent transcription of docs/model.md in double precision with
  * the C library's functions, written apart from model/ and sharing none of
  * its code: the yardstick that the model library and rollsim are held to.
- * Forward Euler only, as in MODEL.md's checkpoints.
+ * Forward Euler, as in MODEL.md's checkpoints; and a fine-step RK4 with a
+ * servo torque and physical extra torques, for identification tests that
+ * need data the model library did not make.
  */
 #ifndef TESTS_REFERENCE_MODEL_H
 #define TESTS_REFERENCE_MODEL_H
@@ -52,5 +54,22 @@ int reference_euler_friction(const reference_preset *p, double phi0, double dt, 
                              double coulomb_Nm, double breakaway_Nm, double *phi, double *phidot,
                              reference_reversal *reversals, size_t max_reversals,
                              size_t *n_reversals);
+
+/* Extra torques of reference_rk4, as physics (N m, N m s^2). */
+typedef struct {
+    double quad_damping;  /* -c2 phidot |phidot| */
+    double imbalance;     /* -m g d sin(phi + phase) */
+    double imbalance_phase;
+} reference_torques;
+
+/*
+ * Classical RK4 from rest at phi0 with step h over `per_sample` steps per
+ * sample for n samples (phi[i] at t = i h per_sample), servo torque u[i]
+ * (N m, may be NULL) held over sample i, the delayed rate linearly
+ * interpolated between steps at the half step. T / h must be a whole
+ * number >= 2. 0, or -1 when T / h is not whole or memory runs out.
+ */
+int reference_rk4(const reference_preset *p, const reference_torques *fx, double phi0, double h,
+                  unsigned per_sample, const double *u, size_t n, double *phi);
 
 #endif
