@@ -14,7 +14,7 @@
 /* Stop when an accepted step lowers the SSE by less than this fraction. */
 #define OE_GAIN_MIN 1e-4
 /* Damped solves per iteration before giving up (lambda grows 4x each). */
-#define LM_TRIES_MAX 6
+#define LM_TRIES_MAX 8
 /* The 95 % point of chi-square with one degree of freedom: the profile
  * likelihood interval of T. */
 #define CHI2_1_95 3.841
@@ -320,7 +320,7 @@ static int lm(problem *P, double *theta, double T, int max_it, bool final_J, dou
             if (sse_new < *sse) {
                 accepted = true;
             } else {
-                lambda *= 4.0;
+                lambda *= 10.0;
             }
         }
         if (!accepted) {
@@ -698,8 +698,9 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
         out->iterations = lm(&P, theta, T, setup->max_iterations, true, &sse);
         err = isfinite(sse) ? LS_OK : LS_ERANK;
     }
-    /* A model that diverges has no profile in T worth the search. */
-    if (err == LS_OK && setup->fit_T && !P.diverged) {
+    /* A model that diverges has no profile in T worth the search; with no
+     * iterations asked for, the model is only evaluated, T as given. */
+    if (err == LS_OK && setup->fit_T && setup->max_iterations > 0 && !P.diverged) {
         err = profile_T(&P, theta, &T, &sse, out);
     }
     if (err == LS_OK) {

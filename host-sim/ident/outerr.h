@@ -33,7 +33,7 @@ typedef struct {
     double T_min_s, T_max_s;
     double stiction_band_radps;
     unsigned substeps;      /* RK4 steps per sample */
-    int max_iterations;
+    int max_iterations;     /* 0: the start only evaluated (T too, even with fit_T) */
 } oe_setup;
 
 typedef struct {

@@ -93,7 +93,7 @@ int trace_simulate_set(const model_params *p, const ident_run *runs, size_t from
 {
     int status = 0;
     for (size_t r = from; r < to; ++r) {
-        const int err = oe_simulate(p, &runs[r], substeps, sim[r]);
+        const int err = oe_simulate_released(p, &runs[r], substeps, sim[r]);
         for (size_t i = 0; i < runs[r].n; ++i) {
             if (err != 0) {
                 sim[r][i] = NAN;
