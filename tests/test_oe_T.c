@@ -166,6 +166,19 @@ static void test_with_effect(void)
      * right: within 20 % and 0.1 rad. */
     CHECK(fabs(value[0] - 0.4) < 0.08);
     CHECK(fabs(value[1] - 0.3) < 0.1);
+
+    /* The same with the cos phi part held at its truth: out of theta, kept. */
+    setup.candidate_start[0][1] = 0.4 * sin(0.3);
+    setup.candidate_held[0][1] = true;
+    static oe_result held;
+    CHECK_EQ_INT(oe_fit(&setup, L.runs, MAX_RUNS, &held), 0);
+    CHECK_EQ_INT((int)held.n_theta, (int)oe.n_theta - 1);
+    const model_effects *fx = &held.params.effects;
+    CHECK_NEAR((double)fx->imbalance_Nm * sin((double)fx->imbalance_phase_rad), 0.4 * sin(0.3),
+               1e-6);
+    printf("  held B: A %.3f (true %.3f), T %.4f s\n", held.theta[held.candidate_at[0]],
+           0.4 * cos(0.3), held.T_s);
+    CHECK(fabs(held.T_s - 0.10) <= T_TOL);
 }
 
 int main(void)

@@ -41,8 +41,19 @@ int oe_add_candidate(oe_setup *setup, candidate_kind kind, const double *theta0)
     setup->candidates[setup->n_candidates] = kind;
     memcpy(setup->candidate_start[setup->n_candidates], theta0,
            sizeof setup->candidate_start[0]);
+    memset(setup->candidate_held[setup->n_candidates], 0, sizeof setup->candidate_held[0]);
     ++setup->n_candidates;
     return 0;
+}
+
+/* Candidate k's parameters: the free ones from theta (from *at on, which
+ * moves past them), the held ones from its start. */
+static void candidate_full(const oe_setup *setup, size_t k, const double *theta, size_t *at,
+                           double *full)
+{
+    for (size_t j = 0; j < candidate_get(setup->candidates[k])->n_params; ++j) {
+        full[j] = setup->candidate_held[k][j] ? setup->candidate_start[k][j] : theta[(*at)++];
+    }
 }
 
 void oe_params(const oe_setup *setup, const double *theta, model_params *p)
@@ -53,9 +64,9 @@ void oe_params(const oe_setup *setup, const double *theta, model_params *p)
         p->e[j] = (real_t)theta[j];
     }
     for (size_t k = 0; k < setup->n_candidates; ++k) {
-        candidate_apply(setup->candidates[k], theta + at, setup->stiction_band_radps,
-                        &p->effects);
-        at += candidate_get(setup->candidates[k])->n_params;
+        double full[CANDIDATE_MAX_PARAMS] = {0.0};
+        candidate_full(setup, k, theta, &at, full);
+        candidate_apply(setup->candidates[k], full, setup->stiction_band_radps, &p->effects);
     }
 }
 
@@ -102,8 +113,15 @@ static void project(const oe_setup *setup, size_t ne, double *theta)
 {
     size_t at = ne;
     for (size_t k = 0; k < setup->n_candidates; ++k) {
-        candidate_project(setup->candidates[k], theta + at);
-        at += candidate_get(setup->candidates[k])->n_params;
+        const size_t from = at;
+        double full[CANDIDATE_MAX_PARAMS] = {0.0};
+        candidate_full(setup, k, theta, &at, full);
+        candidate_project(setup->candidates[k], full);
+        for (size_t j = 0, i = from; j < candidate_get(setup->candidates[k])->n_params; ++j) {
+            if (!setup->candidate_held[k][j]) {
+                theta[i++] = full[j];
+            }
+        }
     }
 }
 
@@ -639,11 +657,15 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
     for (size_t k = 0; k < setup->n_candidates; ++k) {
         const candidate_info *info = candidate_get(setup->candidates[k]);
         out->candidate_at[k] = n;
-        for (size_t j = 0; j < info->n_params && n < LS_MAX_P; ++j, ++n) {
+        for (size_t j = 0; j < info->n_params && n < LS_MAX_P; ++j) {
+            if (setup->candidate_held[k][j]) {
+                continue;
+            }
             P.wrt[n].kind = candidate_sens(setup->candidates[k], j);
             P.wrt[n].index = 0u;
             theta[n] = setup->candidate_start[k][j];
             P.scale[n] = info->scale[j];
+            ++n;
         }
     }
     P.n = n;

@@ -29,6 +29,9 @@ typedef struct {
     size_t n_candidates;              /* 0: the e only */
     candidate_kind candidates[OE_MAX_CANDIDATES]; /* distinct kinds */
     double candidate_start[OE_MAX_CANDIDATES][CANDIDATE_MAX_PARAMS];
+    /* Held at its start, out of theta and cov (a parameter without a useful
+     * sensitivity, which the caller grids by simulation). */
+    bool candidate_held[OE_MAX_CANDIDATES][CANDIDATE_MAX_PARAMS];
     bool fit_T;             /* T free in [T_min_s, T_max_s]; false: start.T_s held */
     double T_min_s, T_max_s;
     double stiction_band_radps;
@@ -37,8 +40,8 @@ typedef struct {
 } oe_setup;
 
 typedef struct {
-    size_t n_theta;                    /* e count + every candidate's params (T is apart) */
-    size_t candidate_at[OE_MAX_CANDIDATES]; /* theta index of candidate k's first param */
+    size_t n_theta;                    /* e count + every candidate's free params (T is apart) */
+    size_t candidate_at[OE_MAX_CANDIDATES]; /* theta index of candidate k's first free param */
     double theta[LS_MAX_P];
     double cov[LS_MAX_P * LS_MAX_P];
     double se[LS_MAX_P];
@@ -53,8 +56,8 @@ typedef struct {
 } oe_result;
 
 /* Append candidate kind with start parameters theta0 (CANDIDATE_MAX_PARAMS
- * values, those past its count ignored). Returns 0, or LS_ESHAPE when the
- * list is full or kind is already in it or not a candidate. */
+ * values, those past its count ignored), none held. Returns 0, or LS_ESHAPE
+ * when the list is full or kind is already in it or not a candidate. */
 int oe_add_candidate(oe_setup *setup, candidate_kind kind, const double *theta0);
 
 /* The model of theta under setup. */
