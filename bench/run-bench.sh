@@ -74,13 +74,22 @@ if [ -x "$rollsim" ] && has_command identify && has_command trace && has_command
         >/dev/null || echo "ident: synth failed"
     t0=$(now)
     "$rollsim" identify --log "$work/log1.csv" --log "$work/log2.csv" --log "$work/log3.csv" \
-        --log "$work/log4.csv" --out "$work/fit.params" >/dev/null || echo "ident: identify failed"
+        --log "$work/log4.csv" --out "$work/fit.params" >"$work/identify.md" ||
+        echo "ident: identify failed"
     t1=$(now)
     "$rollsim" trace --log "$work/log1.csv" --log "$work/log2.csv" --log "$work/log3.csv" \
         --holdout "$work/log4.csv" --out "$work/trace" >/dev/null || echo "ident: trace failed"
     t2=$(now)
     echo "ident: four 3 s logs at 1 kHz: identify $(elapsed "$t0" "$t1") s, trace" \
         "(three fitted, one held out) $(elapsed "$t1" "$t2") s wall time"
+    # T of those logs (poly5_ic1: 0.110 s): the sweep's, and the output-error
+    # fit's with its interval and the RK4 steps per sample it simulated with.
+    sweep_T=$(sed -n 's/.*at \*\*T = \([0-9.]*\) s\*\*.*/\1/p' "$work/identify.md" | head -n 1)
+    oe_T=$(sed -n 's/.*multiples): \*\*T = \([0-9.]*\) s\*\*.*/\1/p' "$work/identify.md")
+    oe_interval=$(sed -n 's/.*noise over \([0-9.]*\) \.\. \([0-9.]*\) s.*/\1 .. \2/p' "$work/identify.md")
+    substeps=$(sed -n 's/^Simulation: RK4, \([0-9]*\) step.*/\1/p' "$work/identify.md")
+    echo "ident: T of those logs (true 0.110 s): sweep ${sweep_T:-?} s, output error ${oe_T:-?} s" \
+        "within ${oe_interval:-?} s, ${substeps:-?} RK4 steps per sample"
 else
     echo "ident: rollsim identify/trace/synth absent: no identification wall times"
 fi

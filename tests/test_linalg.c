@@ -197,6 +197,33 @@ static void test_sse_refined_declines(void)
     CHECK(sse == -1.0);
 }
 
+/* The normal equations by ls_gram and ls_spd_solve give the least-squares
+ * solution of a known system (an exact one: x comes back to 1e-10 with a
+ * condition number of about 1e3, squared by the normal equations to 1e6),
+ * and an indefinite matrix is refused. */
+static void test_normal_equations(void)
+{
+    enum { M = 30, P = 4 };
+    double A[M * P], b[M];
+    const double x_true[P] = {1.5, -2.0, 0.25, 3.0};
+    for (int i = 0; i < M; ++i) {
+        const double t = (double)i / (M - 1);
+        b[i] = 0.0;
+        for (int j = 0; j < P; ++j) {
+            A[i * P + j] = pow(t, j) * (j + 1.0);
+            b[i] += A[i * P + j] * x_true[j];
+        }
+    }
+    double G[P * P], c[P], x[P];
+    ls_gram(A, M, P, b, G, c);
+    CHECK_EQ_INT(ls_spd_solve(G, P, c, x), LS_OK);
+    for (int j = 0; j < P; ++j) {
+        CHECK_NEAR(x[j], x_true[j], 1e-10 * fabs(x_true[j]) + 1e-10);
+    }
+    const double indefinite[4] = {1.0, 2.0, 2.0, 1.0};
+    CHECK_EQ_INT(ls_spd_solve(indefinite, 2, c, x), LS_ERANK);
+}
+
 int main(void)
 {
     RUN_TEST(test_exact_solution);
@@ -207,5 +234,6 @@ int main(void)
     RUN_TEST(test_singular_values_diagonal_and_rotation);
     RUN_TEST(test_sse_refined_matches_qr);
     RUN_TEST(test_sse_refined_declines);
+    RUN_TEST(test_normal_equations);
     return harness_finish("test_linalg");
 }

@@ -24,12 +24,12 @@ static void set_effects(const sens_case *c, const double *v, model_params *p)
 }
 
 /* Simulate with parameter k moved by h (k < ne: e_k; ne: T in whole steps;
- * then the six effect values). */
+ * then the six effect values and the release angle). */
 static int simulate_moved(const sens_case *c, const model_params *base, const double *fx, size_t ne,
                           size_t k, double h, const double *u, double *out)
 {
     model_params p = *base;
-    double v[6];
+    double v[7];
     memcpy(v, fx, sizeof v);
     if (k < ne) {
         p.e[k] = (real_t)((double)p.e[k] + h);
@@ -39,16 +39,16 @@ static int simulate_moved(const sens_case *c, const model_params *base, const do
         v[k - ne - 1u] += h;
     }
     set_effects(c, v, &p);
-    return ident_simulate(&p, c->phi0 - v[4], u, c->n, DT, c->substeps, out);
+    return ident_simulate(&p, c->phi0 - v[4] + v[6], u, c->n, DT, c->substeps, out);
 }
 
 int sens_check(const sens_case *c, sens_report *out)
 {
-    static const char *const effect_names[6] = {"coulomb", "quadratic", "imbalance_sin",
-                                                "imbalance_cos", "offset", "delay"};
-    static const ident_sens_kind effect_kinds[6] = {
+    static const char *const effect_names[7] = {"coulomb", "quadratic", "imbalance_sin",
+                                                "imbalance_cos", "offset", "delay", "release"};
+    static const ident_sens_kind effect_kinds[7] = {
         IDENT_SENS_COULOMB, IDENT_SENS_QUADRATIC, IDENT_SENS_IMBALANCE_SIN,
-        IDENT_SENS_IMBALANCE_COS, IDENT_SENS_OFFSET, IDENT_SENS_DELAY};
+        IDENT_SENS_IMBALANCE_COS, IDENT_SENS_OFFSET, IDENT_SENS_DELAY, IDENT_SENS_RELEASE};
     static const char *const e_names[MODEL_MAX_COEFFS] = {"e0", "e1", "e2", "e3", "e4",
                                                           "e5", "e6", "e7", "e8"};
     memset(out, 0, sizeof *out);
@@ -57,12 +57,13 @@ int sens_check(const sens_case *c, sens_report *out)
     if (err != 0) {
         return err;
     }
-    const double fx[6] = {c->coulomb_Nm, c->quad_Nms2, c->imbalance_sin_Nm, c->imbalance_cos_Nm,
-                          c->offset_rad, c->delay_s};
-    const double fx_scale[6] = {0.1, 0.01, 0.1, 0.1, 0.01, 0.01};
+    /* The effects, then the release angle's move (the phi0 given is at 0). */
+    const double fx[7] = {c->coulomb_Nm, c->quad_Nms2, c->imbalance_sin_Nm, c->imbalance_cos_Nm,
+                          c->offset_rad, c->delay_s, 0.0};
+    const double fx_scale[7] = {0.1, 0.01, 0.1, 0.1, 0.01, 0.01, 0.01};
     set_effects(c, fx, &p);
     const size_t ne = p.form == MODEL_CL_STATIC ? p.order + 1u : p.order + 2u;
-    const size_t nw = ne + 7u;
+    const size_t nw = ne + 8u;
     ident_sens_param wrt[SENS_CHECK_MAX];
     for (size_t k = 0; k < nw; ++k) {
         wrt[k].kind = k < ne ? IDENT_SENS_E : k == ne ? IDENT_SENS_T : effect_kinds[k - ne - 1u];

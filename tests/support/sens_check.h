@@ -26,7 +26,7 @@ typedef struct {
 } sens_case;
 
 typedef struct {
-    size_t count;                        /* parameters checked: every e_j, T, then the effects */
+    size_t count;                        /* parameters checked: every e_j, T, the effects, the release angle */
     const char *name[SENS_CHECK_MAX];
     double error[SENS_CHECK_MAX];        /* max_i |sens - difference| / max_i |difference| */
     double size[SENS_CHECK_MAX];         /* max_i |difference|, rad per unit */
