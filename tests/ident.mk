@@ -22,3 +22,9 @@ test_sens_F64_SRCS := tests/support/sens_check.c host-sim/ident/sim.c $(MODEL_SR
 TESTS += test_oe_T
 test_oe_T_SRCS := tests/test_oe_T.c tests/support/reference_model.c $(addprefix host-sim/ident/,\
     linalg.c smooth.c eqerr.c sim.c outerr.c candidates.c fit.c) $(MODEL_SRCS) tests/harness.c
+
+# The selection rule's false-discovery and detection rates on the
+# independent truth (docs/trace.md quotes them; minutes, not in make test).
+.PHONY: trace-rates
+trace-rates: build/host/truth/truthgen build/host/rollsim
+	@BUILD=build/host tests/trace_rates.sh
