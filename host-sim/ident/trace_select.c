@@ -179,7 +179,12 @@ static int predict_left_out(const trace_result *t, const oe_setup *setup, size_t
     oe_result *fit = malloc(sizeof *fit);
     int err = fit == NULL ? -1 : oe_fit(setup, others, n, fit);
     if (err == 0) {
-        err = trace_simulate_set(&fit->params, t->runs, out, out + 1u, t->base->substeps, sim, res);
+        /* A prediction that diverges is worth no more than the wing at rest
+         * at zero: its error from there on is the measured angle. */
+        trace_simulate_set(&fit->params, t->runs, out, out + 1u, t->base->substeps, sim, res);
+        for (size_t i = 0; i < t->runs[out].n; ++i) {
+            res[out][i] = isfinite(res[out][i]) ? res[out][i] : t->runs[out].phi[i];
+        }
     }
     free(fit);
     return err != 0 ? -1 : 0;
