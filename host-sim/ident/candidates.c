@@ -1,6 +1,8 @@
 /* The candidate effects (candidates.h): one row of the table per effect. */
 #include "ident/candidates.h"
 
+#include "effect_table.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -109,6 +111,55 @@ static void delay_view(const double *theta, const ident_run *in, double *phi_buf
     out->n -= shift < in->n ? shift : in->n;
 }
 
+/* Stick-slip: theta = (T_c, T_B), the running friction a pure sign. */
+static void stick_apply(const double *theta, double stiction_band, model_effects *fx)
+{
+    (void)stiction_band;
+    fx->coulomb_Nm = (real_t)theta[0];
+    fx->stiction_band_radps = 0.0f;
+    fx->breakaway_Nm = (real_t)theta[1];
+}
+
+/* T_c >= 0 and T_B >= T_c: a wing at rest holds at least what it meets moving. */
+static void stick_project(double *theta)
+{
+    nonnegative(theta);
+    theta[1] = theta[1] > theta[0] ? theta[1] : theta[0];
+}
+
+/* While moving, the running friction: the regressor of eq. (40). */
+static void stick_unit(size_t j, double stiction_band, model_effects *unit)
+{
+    (void)j;
+    (void)stiction_band;
+    coulomb_apply((const double[]){1.0}, 0.0, unit);
+}
+
+static void stick_from_regressors(const double *coef, double *theta)
+{
+    theta[0] = coef[0];
+    theta[1] = coef[0];
+}
+
+/* Both parameters are held in the output-error fit (the simulated angle's
+ * sensitivity to the running friction of a wing that sticks is not among
+ * those the fit has) and found by trials from the equation-error start:
+ * T_c at 1 to 2.5 times the start (the pure-sign regressor of eq. 40 sees
+ * the stuck intervals as friction at rest and comes out low: 0.014 N m for
+ * a true 0.03), the breakaway from equal to T_c (the wing sticks only where
+ * the torque at rest is within it) to three times it. The e_i and T are
+ * then fitted with the best trial held. */
+#define STICK_SCALES 4u
+#define STICK_RATIOS 4u
+
+static void stick_trial(size_t k, double *theta)
+{
+    static const double scale[STICK_SCALES] = {1.0, 1.5, 2.0, 2.5};
+    static const double ratio[STICK_RATIOS] = {1.0, 1.5, 2.0, 3.0};
+    theta[0] *= scale[k / STICK_RATIOS];
+    theta[1] = ratio[k % STICK_RATIOS] * theta[0];
+}
+
 /*
  * Plausible sizes. A bearing, an imbalance or a rate-squared damping torque
  * that rivals the aerodynamic torque (a tenth of its largest value) would
@@ -161,6 +212,18 @@ static const candidate_info library[CANDIDATE_COUNT] = {
         .plausibility = PLAUSIBLE_ABS_VALUE, .plausible = 0.025,
         .grid_lo = 0.0, .grid_step = 0.001, .grid_hi = 0.025,
         .apply = delay_apply, .project = nonnegative, .view = delay_view,
+    },
+    [CANDIDATE_STICK_SLIP] = {
+        .name = "stick_slip_friction",
+        .what = "bearing friction -T_c sign(phi') that holds the wing at a rate reversal while the "
+                "other torques stay within the breakaway T_B",
+        .n_params = 2u, .scale = {0.1, 0.1}, .value_name = {"coulomb_Nm", "breakaway_Nm"},
+        .plausibility = PLAUSIBLE_TORQUE_SHARE, .plausible = TORQUE_SHARE_MAX,
+        .n_regressors = 1u, .apply = stick_apply, .project = stick_project,
+        .unit_torque = stick_unit,
+        .from_regressors = stick_from_regressors, .held = {true, true},
+        .n_trials = STICK_SCALES * STICK_RATIOS,
+        .trial = stick_trial,
     },
 };
 
@@ -225,4 +288,20 @@ void candidate_values(candidate_kind kind, const double *theta, const double *co
         value[j] = t[j];
         se[j] = sqrt(cov[j * c->n_params + j]);
     }
+}
+
+bool candidate_overlaps(candidate_kind a, candidate_kind b)
+{
+    const double unit[CANDIDATE_MAX_PARAMS] = {1.0, 1.0};
+    model_effects fa, fb;
+    memset(&fa, 0, sizeof fa);
+    memset(&fb, 0, sizeof fb);
+    candidate_apply(a, unit, 1.0, &fa);
+    candidate_apply(b, unit, 1.0, &fb);
+    for (size_t row = 0; row < MODEL_EFFECT_COUNT; ++row) {
+        if (*model_effect_field(&fa, row) != 0.0f && *model_effect_field(&fb, row) != 0.0f) {
+            return true;
+        }
+    }
+    return false;
 }

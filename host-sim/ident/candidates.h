@@ -16,6 +16,9 @@
  *   view        a measurement effect undone on a measured run (NULL for a
  *               torque effect): the angle the wing had, given theta,
  *   values      the reported quantities and standard errors (NULL: theta).
+ * A parameter the simulated angle has no useful derivative for (the
+ * breakaway torque: sticking is an event) is `held` in the output-error fit
+ * and found by simulating the start at each of n_trials values (`trial`).
  */
 #ifndef HOST_SIM_IDENT_CANDIDATES_H
 #define HOST_SIM_IDENT_CANDIDATES_H
@@ -32,6 +35,7 @@ typedef enum {
     CANDIDATE_IMBALANCE,     /* -m g d sin(phi + phi_0) */
     CANDIDATE_OFFSET,        /* measured = phi + delta */
     CANDIDATE_DELAY,         /* measured = phi(t - tau) */
+    CANDIDATE_STICK_SLIP,    /* -T_c sign(phidot) moving; sticks within T_B at a reversal */
     CANDIDATE_COUNT,
     CANDIDATE_NONE = CANDIDATE_COUNT,
 } candidate_kind;
@@ -65,6 +69,9 @@ typedef struct {
      * would be without the effect; out->n may be shorter. */
     void (*view)(const double *theta, const ident_run *in, double *phi_buf, ident_run *out);
     void (*values)(const double *theta, const double *cov, double *value, double *se);
+    bool held[CANDIDATE_MAX_PARAMS];
+    size_t n_trials;
+    void (*trial)(size_t k, double *theta);  /* the held parameters of trial k */
 } candidate_info;
 
 const candidate_info *candidate_get(candidate_kind kind);
@@ -96,5 +103,9 @@ const char *candidate_value_name(candidate_kind kind, size_t i);
  */
 void candidate_values(candidate_kind kind, const double *theta, const double *cov, double *value,
                       double *se);
+
+/* True when a and b set a field of model_effects in common (smooth Coulomb
+ * and stick-slip friction: one model cannot hold both). */
+bool candidate_overlaps(candidate_kind a, candidate_kind b);
 
 #endif

@@ -33,6 +33,8 @@
 
 #define CMD "trace"
 #define CANDIDATE_ITERATIONS 12
+/* Iterations of the fit of each trial of a held parameter (T held). */
+#define TRIAL_ITERATIONS 3
 /* Step of the signature (sensitivity) of a candidate, relative to its scale. */
 #define SIGNATURE_STEP 0.01
 /* Step of the e_i sensitivities of the peak projection, relative to their scale. */
@@ -207,17 +209,22 @@ static double signature_share(const trace_result *t, const trace_model *m, candi
     double *sig[CANDIDATE_MAX_PARAMS] = {NULL, NULL};
     double *resid = stack_rows(t, m->res);
     bool ok = resid != NULL;
+    size_t k = 0;
     for (size_t j = 0; ok && j < info->n_params; ++j) {
+        if (info->held[j]) {
+            continue;
+        }
         double theta[CANDIDATE_MAX_PARAMS] = {0.0, 0.0};
         const double h = SIGNATURE_STEP * info->scale[j];
         theta[j] = h;
         model_params p = m->params;
         candidate_apply(kind, theta, t->stiction_band_radps, &p.effects);
-        sig[j] = malloc(total * sizeof *sig[j]);
-        ok = sig[j] != NULL && sensitivity_column(t, &p, m->sim, h, sig[j]) == 0;
+        sig[k] = malloc(total * sizeof *sig[k]);
+        ok = sig[k] != NULL && sensitivity_column(t, &p, m->sim, h, sig[k]) == 0;
+        ++k;
     }
     const double share =
-        ok ? resid_explained(resid, (const double *const *)sig, info->n_params, total) : (double)NAN;
+        ok ? resid_explained(resid, (const double *const *)sig, k, total) : (double)NAN;
     for (size_t j = 0; j < CANDIDATE_MAX_PARAMS; ++j) {
         free(sig[j]);
     }
@@ -225,19 +232,12 @@ static double signature_share(const trace_result *t, const trace_model *m, candi
     return share;
 }
 
-/* The candidate's parameters and their covariance block in its fit. */
+/* The candidate's parameters, their standard errors, its bound. */
 static void candidate_result(trace_candidate *c)
 {
-    const candidate_info *info = candidate_get(c->kind);
-    const size_t at = c->oe.candidate_at[c->step], n = c->oe.n_theta;
-    double cov[CANDIDATE_MAX_PARAMS * CANDIDATE_MAX_PARAMS];
-    for (size_t i = 0; i < info->n_params; ++i) {
-        for (size_t j = 0; j < info->n_params; ++j) {
-            cov[i * info->n_params + j] = c->oe.cov[(at + i) * n + at + j];
-        }
-    }
-    candidate_values(c->kind, c->oe.theta + at, cov, c->value, c->se);
-    c->at_bound = candidate_at_bound(c->kind, c->oe.theta + at);
+    trace_fitted_effects(&c->oe, &c->fx);
+    trace_effect_values(&c->oe, &c->fx, c->step, c->value, c->se);
+    c->at_bound = candidate_at_bound(c->kind, c->fx.theta[c->step]);
 }
 
 /* BIC(with) - BIC(without) with the effective sample count of the fit
@@ -256,6 +256,38 @@ static double delta_bic(const trace_result *t, const trace_model *m, double **re
     return n_eff * log(sse1 / sse0) + (double)k * log(n_eff);
 }
 
+/* The held parameters of the last effect of fx: the trial whose model,
+ * its e_i and T refitted in a few steps, fits the fit runs best (they have
+ * no useful derivative; the e_i of the start still hold what the effect
+ * should explain, so a trial is judged after they adapt). */
+static int choose_trial(const trace_result *t, const model_params *start, trace_effects *fx)
+{
+    const size_t k = fx->n - 1u;
+    const candidate_info *info = candidate_get(fx->kind[k]);
+    oe_result *fit = malloc(sizeof *fit);
+    double best = INFINITY, best_theta[CANDIDATE_MAX_PARAMS];
+    memcpy(best_theta, fx->theta[k], sizeof best_theta);
+    const trace_effects from = *fx;
+    for (size_t i = 0; fit != NULL && i < info->n_trials; ++i) {
+        trace_effects trial = from;
+        info->trial(i, trial.theta[k]);
+        candidate_project(trial.kind[k], trial.theta[k]);
+        model_params p = *start;
+        candidate_apply(trial.kind[k], trial.theta[k], t->stiction_band_radps, &p.effects);
+        oe_setup setup;
+        trace_oe_setup(t, &p, &trial, TRIAL_ITERATIONS, &setup);
+        setup.fit_T = false;
+        if (oe_fit(&setup, t->runs, t->n_fit, fit) == 0 && fit->sse < best) {
+            best = fit->sse;
+            memcpy(best_theta, trial.theta[k], sizeof best_theta);
+        }
+    }
+    memcpy(fx->theta[k], best_theta, sizeof best_theta);
+    const int status = fit == NULL ? -1 : 0;
+    free(fit);
+    return status;
+}
+
 /* Fit m with candidate c added, from the equation-error start. */
 static int fit_candidate(trace_result *t, const trace_model *m, trace_candidate *c)
 {
@@ -267,6 +299,11 @@ static int fit_candidate(trace_result *t, const trace_model *m, trace_candidate 
         return -1;
     }
     fx.kind[fx.n++] = c->kind;
+    if (candidate_get(c->kind)->n_trials > 0u && choose_trial(t, &start, &fx) != 0) {
+        c->why = "out of memory";
+        return -1;
+    }
+    candidate_apply(c->kind, fx.theta[fx.n - 1u], t->stiction_band_radps, &start.effects);
     oe_setup setup;
     trace_oe_setup(t, &start, &fx, CANDIDATE_ITERATIONS, &setup);
     int err = oe_fit(&setup, t->runs, t->n_fit, &c->oe);
@@ -277,6 +314,7 @@ static int fit_candidate(trace_result *t, const trace_model *m, trace_candidate 
         trace_oe_setup(t, &m->params, &fx, 0, &setup);
         err = oe_fit(&setup, t->runs, t->n_fit, &c->oe);
     }
+    c->fx = fx;
     if (err != 0) {
         c->why = "the refit failed";
     }
@@ -332,20 +370,17 @@ static int keep(trace_result *t, trace_model *m, size_t eval)
 {
     const trace_candidate *c = &t->eval[eval];
     t->kept_eval[m->effects.n] = eval;
-    m->effects.kind[m->effects.n++] = c->kind;
-    for (size_t k = 0; k < m->effects.n; ++k) {
-        memcpy(m->effects.theta[k], c->oe.theta + c->oe.candidate_at[k],
-               candidate_get(m->effects.kind[k])->n_params * sizeof(double));
-    }
+    m->effects = c->fx;
     m->params = c->oe.params;
     m->oe = &c->oe;
     return settle_model(t, m);
 }
 
+/* kind, or one that sets the same model field, is kept already. */
 static bool is_kept(const trace_model *m, candidate_kind kind)
 {
     for (size_t k = 0; k < m->effects.n; ++k) {
-        if (m->effects.kind[k] == kind) {
+        if (candidate_overlaps(m->effects.kind[k], kind)) {
             return true;
         }
     }
@@ -442,6 +477,9 @@ static size_t sensitivities(const trace_result *t, const trace_model *m, double 
     for (size_t e = 0; ok && e < m->effects.n; ++e) {
         const candidate_info *info = candidate_get(m->effects.kind[e]);
         for (size_t j = 0; ok && j < info->n_params; ++j) {
+            if (info->held[j]) {
+                continue;
+            }
             model_params p = m->params;
             double theta[CANDIDATE_MAX_PARAMS];
             memcpy(theta, m->effects.theta[e], sizeof theta);

@@ -41,6 +41,7 @@ typedef struct {
     size_t step;          /* 0: added to the baseline; k: to the k effects kept before */
     bool fitted;          /* the refit ran */
     oe_result oe;         /* the model with the effects kept before and this one */
+    trace_effects fx;     /* its effects, every parameter fitted (or held) */
     double value[CANDIDATE_MAX_PARAMS]; /* reported size, SI */
     double se[CANDIDATE_MAX_PARAMS];
     double explained;     /* share of the step's residual energy its signature explains */
@@ -108,6 +109,15 @@ void trace_rows_free(double **rows, size_t n);
  * (NAN after a divergence). Returns 0 or the last simulation error. */
 int trace_simulate_set(const model_params *p, const ident_run *runs, size_t from, size_t to,
                        unsigned substeps, double **sim, double **res);
+
+/* fx's parameters from its fit oe: the free ones fitted, the held ones
+ * (candidate_info.held) as they were. */
+void trace_fitted_effects(const oe_result *oe, trace_effects *fx);
+
+/* Effect k of fx fitted by oe: its reported values and standard errors
+ * (NAN for a held parameter). */
+void trace_effect_values(const oe_result *oe, const trace_effects *fx, size_t k, double *value,
+                         double *se);
 
 /* The errors of res over runs[from .. to-1]. */
 trace_errors trace_set_errors(const ident_run *runs, size_t from, size_t to, double **res);

@@ -34,16 +34,7 @@ static void json_errors(FILE *f, const char *key, const trace_errors *e)
  * final (joint) fit. */
 static void kept_values(const trace_result *t, size_t k, double *value, double *se)
 {
-    const oe_result *oe = t->model_oe;
-    const candidate_kind kind = t->kept.kind[k];
-    const size_t np = candidate_get(kind)->n_params, at = oe->candidate_at[k];
-    double cov[CANDIDATE_MAX_PARAMS * CANDIDATE_MAX_PARAMS];
-    for (size_t i = 0; i < np; ++i) {
-        for (size_t j = 0; j < np; ++j) {
-            cov[i * np + j] = oe->cov[(at + i) * oe->n_theta + at + j];
-        }
-    }
-    candidate_values(kind, oe->theta + at, cov, value, se);
+    trace_effect_values(t->model_oe, &t->kept, k, value, se);
 }
 
 static void json_values(FILE *f, candidate_kind kind, const double *v)

@@ -49,6 +49,7 @@
 #include "ident/trace_select.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -62,14 +63,45 @@ void trace_oe_setup(const trace_result *t, const model_params *params, const tra
     ident_oe_setup(t->base, params, setup);
     for (size_t k = 0; k < fx->n; ++k) {
         oe_add_candidate(setup, fx->kind[k], fx->theta[k]);
+        memcpy(setup->candidate_held[k], candidate_get(fx->kind[k])->held,
+               sizeof setup->candidate_held[k]);
     }
     setup->stiction_band_radps = t->stiction_band_radps;
     setup->max_iterations = max_iterations;
 }
 
-static const double *candidate_theta(const trace_candidate *c)
+void trace_fitted_effects(const oe_result *oe, trace_effects *fx)
 {
-    return c->oe.theta + c->oe.candidate_at[c->step];
+    for (size_t k = 0; k < fx->n; ++k) {
+        const candidate_info *info = candidate_get(fx->kind[k]);
+        size_t at = oe->candidate_at[k];
+        for (size_t j = 0; j < info->n_params; ++j) {
+            fx->theta[k][j] = info->held[j] ? fx->theta[k][j] : oe->theta[at++];
+        }
+    }
+}
+
+void trace_effect_values(const oe_result *oe, const trace_effects *fx, size_t k, double *value,
+                         double *se)
+{
+    const candidate_info *info = candidate_get(fx->kind[k]);
+    const size_t np = info->n_params;
+    size_t index[CANDIDATE_MAX_PARAMS], at = oe->candidate_at[k];
+    for (size_t j = 0; j < np; ++j) {
+        index[j] = info->held[j] ? SIZE_MAX : at++;
+    }
+    double cov[CANDIDATE_MAX_PARAMS * CANDIDATE_MAX_PARAMS];
+    for (size_t i = 0; i < np; ++i) {
+        for (size_t j = 0; j < np; ++j) {
+            cov[i * np + j] = index[i] == SIZE_MAX || index[j] == SIZE_MAX
+                                  ? 0.0
+                                  : oe->cov[index[i] * oe->n_theta + index[j]];
+        }
+    }
+    candidate_values(fx->kind[k], fx->theta[k], cov, value, se);
+    for (size_t j = 0; j < np; ++j) {
+        se[j] = info->held[j] ? (double)NAN : se[j];
+    }
 }
 
 void select_size(const trace_result *t, trace_candidate *c)
@@ -81,8 +113,9 @@ void select_size(const trace_result *t, trace_candidate *c)
     }
     model_effects fx;
     memset(&fx, 0, sizeof fx);
-    candidate_apply(c->kind, candidate_theta(c), t->stiction_band_radps, &fx);
-    double worst = 0.0;
+    candidate_apply(c->kind, c->fx.theta[c->step], t->stiction_band_radps, &fx);
+    /* A breakaway is a torque the bearing holds at rest: it counts too. */
+    double worst = (double)fx.breakaway_Nm;
     for (size_t r = 0; r < t->n_fit + t->n_hold; ++r) {
         for (size_t i = 0; i < t->runs[r].n; ++i) {
             worst = fmax(worst, fabs((double)model_effect_torque(&fx, (real_t)t->phi_s[r][i],
@@ -148,17 +181,8 @@ int select_angle_changes(const trace_result *t, const trace_model *m, trace_cand
 static void cv_setup(const trace_result *t, const trace_model *m, const trace_candidate *c,
                      oe_setup *setup)
 {
-    trace_effects fx = m->effects;
-    const oe_result *from = m->oe;
-    if (c != NULL) {
-        fx.kind[fx.n++] = c->kind;
-        from = &c->oe;
-    }
-    for (size_t k = 0; from->n_theta > 0u && k < fx.n; ++k) {
-        memcpy(fx.theta[k], from->theta + from->candidate_at[k],
-               candidate_get(fx.kind[k])->n_params * sizeof(double));
-    }
-    trace_oe_setup(t, c != NULL ? &c->oe.params : &m->params, &fx, CV_ITERATIONS, setup);
+    trace_oe_setup(t, c != NULL ? &c->oe.params : &m->params, c != NULL ? &c->fx : &m->effects,
+                   CV_ITERATIONS, setup);
     /* T stays where the fit on the --log runs put it: the folds judge the
      * effect, and T's profile would cost a refit per point in each. */
     setup->fit_T = false;
