@@ -59,8 +59,8 @@ static void usage(FILE *f)
             "Fits on the --log runs, judges on the --holdout runs and by leaving each run out\n"
             "in turn; adds candidate effects one at a time (up to 3). Candidates (default\n"
             "all): coulomb_friction, quadratic_damping, gravity_imbalance, encoder_offset,\n"
-            "measurement_delay. Writes DIR/report.md, DIR/summary.json, the SVG plots and\n"
-            "DIR/params_before.txt, DIR/params_after.txt.\n");
+            "measurement_delay, stick_slip_friction. Writes DIR/report.md, DIR/summary.json,\n"
+            "the SVG plots and DIR/params_before.txt, DIR/params_after.txt.\n");
 }
 
 double **trace_rows(const ident_run *runs, size_t n)
