@@ -73,7 +73,8 @@ echo "false-discovery rate: $false_named of $false_sets no-effect sets named an 
 [ "$only_fdr" -eq 1 ] && exit 0
 
 # Detection against size: two seeds per size (a free release, a chirp), the
-# effect counted found when trace keeps it.
+# effect counted found when trace keeps it or one the truth file accepts for
+# it (accept.NAME=A,B: a truth Coulomb bearing sticks, so stick-slip counts).
 echo
 echo "| effect | size | found (of 2) |"
 echo "|---|---|---|"
@@ -89,8 +90,12 @@ for spec in coulomb_friction:coulomb:0.002,0.005,0.01,0.02 \
         found=0
         for k in 0 1; do
             case $k in 0) ex=free ;; *) ex=chirp ;; esac
-            got=$(one "det_${gen}_${size}_$k" poly5_ic$((k % 2 + 1)) $((7000 + k)) "$ex" "$gen:$size")
-            case " $got " in *" $want "*) found=$((found + 1)) ;; esac
+            name=det_${gen}_${size}_$k
+            got=$(one "$name" poly5_ic$((k % 2 + 1)) $((7000 + k)) "$ex" "$gen:$size")
+            accept=$(sed -n "s/^accept\.$want=//p" "$work/$name/$name.truth" | tr ',' ' ')
+            for a in ${accept:-$want}; do
+                case " $got " in *" $a "*) found=$((found + 1)); break ;; esac
+            done
         done
         echo "| $want | $size | $found |"
     done
