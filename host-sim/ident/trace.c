@@ -178,7 +178,7 @@ static int sensitivity_column(const trace_result *t, const model_params *p, doub
 {
     size_t at = 0;
     for (size_t r = 0; r < t->n_fit + t->n_hold; ++r) {
-        if (oe_simulate(p, &t->runs[r], t->base->substeps, col + at) != 0) {
+        if (oe_simulate_released(p, &t->runs[r], t->base->substeps, col + at) != 0) {
             return -1;
         }
         for (size_t i = 0; i < t->runs[r].n; ++i) {

@@ -135,7 +135,7 @@ static int angle_change(const trace_result *t, const model_params *p, double **s
     for (size_t r = 0; r < t->n_fit; ++r) {
         const size_t n = t->runs[r].n;
         double *sim = malloc(n * sizeof *sim);
-        if (sim == NULL || oe_simulate(p, &t->runs[r], t->base->substeps, sim) != 0) {
+        if (sim == NULL || oe_simulate_released(p, &t->runs[r], t->base->substeps, sim) != 0) {
             free(sim);
             return -1;
         }
