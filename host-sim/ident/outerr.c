@@ -130,6 +130,7 @@ static ident_sens_kind candidate_sens(candidate_kind kind, size_t j)
 {
     switch (kind) {
     case CANDIDATE_COULOMB:
+    case CANDIDATE_STICK_SLIP: /* the running torque; the breakaway is held */
         return IDENT_SENS_COULOMB;
     case CANDIDATE_QUADRATIC:
         return IDENT_SENS_QUADRATIC;
@@ -137,6 +138,7 @@ static ident_sens_kind candidate_sens(candidate_kind kind, size_t j)
         return j == 0u ? IDENT_SENS_IMBALANCE_SIN : IDENT_SENS_IMBALANCE_COS;
     case CANDIDATE_OFFSET:
         return IDENT_SENS_OFFSET;
+    case CANDIDATE_DELAY:
     default:
         return IDENT_SENS_DELAY;
     }
