@@ -1,9 +1,4 @@
-    if [ $status -ne 0 ] || [ ! -s "$dir/trace/summary.json" ]; then
-        "$SCORE" "$dir/$name.truth" --failed "rollsim trace exit $status: $(head -c 200 "$dir/trace.err" | tr '\n' ' ')" \
-            >"$work/$name.row" 2>"$dir/score.err"
-    else
-        "$SCORE" "$dir/$name.truth" "$dir/trace/summary.json" >"$work/$name.row" 2>"$dir/score.err"
-    fi ||#!/bin/sh
+#!/bin/sh
 # The scored suite of rollsim trace on independent truth (docs/trace-suite.md).
 #
 #   tests/truth/suite.sh              every case of cases.txt: the score table

@@ -231,9 +231,6 @@ int main(int argc, char **argv)
     const json_value *interval = json_member(summary, "T_interval_s");
 
     char why[512] = "", got[512] = "", size[256] = "";
-    if (failed) {
-        append(why, sizeof why, "%s; ", argv[3]);
-    }
     bool used[MAX_NAMED] = {false};
     bool verdict_ok = true;
     const bool has_lib = strcmp(lib, "none") != 0;
@@ -306,7 +303,11 @@ int main(int argc, char **argv)
     if (has_outside && isfinite(peak_true)) {
         if (!(fabs(peak - peak_true) <= 0.1 * peak_true)) {
             verdict_ok = false;
-            append(why, sizeof why, "peak %.2f Hz not within 10 %% of %.2f Hz; ", peak, peak_true);
+            if (isfinite(peak)) {
+                append(why, sizeof why, "peak %.2f Hz not within 10 %% of %.2f Hz; ", peak, peak_true);
+            } else {
+                append(why, sizeof why, "no unexplained peak (truth %.2f Hz); ", peak_true);
+            }
         }
     }
     if (has_lib && has_outside && partly != NULL && !partly_true) {
@@ -344,6 +345,9 @@ int main(int argc, char **argv)
         snprintf(truth_desc, sizeof truth_desc, "none");
     }
     const bool pass = !failed && verdict_ok && T_ok && rms_ok;
+    if (failed) {
+        snprintf(why, sizeof why, "%s; ", argv[3]); /* the only reason that counts */
+    }
     size_t wl = strlen(why);
     if (wl >= 2u) {
         why[wl - 2u] = '\0';
