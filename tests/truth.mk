@@ -6,8 +6,8 @@ TRUTH_SIM_SRCS := tests/truth/truth_aero.c tests/truth/truth_sim.c
 TRUTHGEN_SRCS := tests/truth/truthgen.c tests/truth/truth_rng.c $(TRUTH_SIM_SRCS)
 TRUTHSCORE_SRCS := tests/truth/truthscore.c tests/truth/truth_json.c
 
-# The transcription against MODEL.md (X_s, the Euler checkpoints), the
-# integrator's convergence, the NIRISS identity, the bearing's events.
+# The transcription against MODEL.md (X_s, Q, b, l_ref, the Euler
+# checkpoints), the integrator's convergence, the bearing and the encoder.
 TESTS += test_truth_sim
 test_truth_sim_SRCS := tests/truth/test_truth_sim.c $(TRUTH_SIM_SRCS) tests/harness.c
 
@@ -20,13 +20,24 @@ $(foreach v,$(VARIANTS),$(eval $(call truth_tool,$(v),truthgen,$(TRUTHGEN_SRCS))
 $(foreach v,$(VARIANTS),$(eval $(call truth_tool,$(v),truthscore,$(TRUTHSCORE_SRCS))))
 TRUTH_TOOLS = build/$(1)/truth/truthgen build/$(1)/truth/truthscore
 
+# The generator's command line and the scorer on hand-written summaries
+# (both builds).
+TEST_SCRIPTS += tests/truth/gen_test.sh tests/truth/score_test.sh
+TEST_EXTRA_DEPS += $(foreach v,$(VARIANTS),$(call TRUTH_TOOLS,$(v)))
+
 # The gate runs once, on the plain build (trace under ASan is covered by
-# tests/ident.sh; the suite would not fit in the time): the cases marked gate
-# in tests/truth/cases.txt must pass and no no-effect set may name an
-# effect. Cases expected to pass once trace's selection rule is fixed are
-# marked later there (all the single library effects on free releases and
-# under servo excitation, the pairs, the out-of-library cases); promote one
-# by writing gate in its line.
+# tests/ident.sh; the suite would not fit in the time): the cases marked
+# gate in tests/truth/cases.txt must pass (today: every single library
+# effect on a free release but stick_high and quad_large, buffet_12, 13
+# no-effect sets) and no no-effect set marked gate or fdr may name an effect.
+# Expected to pass once trace's selection rule and its T are fixed (issue
+# 11), marked later there: stick_high, quad_large (T 19.5 ms off), every
+# servo-excited case (T on the grid's edge, 0.05 s), the five pairs,
+# sting_25, detent_6, eccentricity (a library effect named), prbs_detent_3,
+# chirp_motor_lag (trace fails), the peaks of coulomb_sting and
+# quad_tunnel, tunnel_7, chirp_sting_40, sting_tunnel, prbs_motor_lag
+# (T off), none_chirp_1, none_prbs_1, none_pulses_2. Promote a case by
+# writing gate in its line of cases.txt.
 TEST_EXTRA_DEPS += $(call TRUTH_TOOLS,host) build/host/rollsim
 TEST_EXTRA_RUNS += "env BUILD=build/host tests/truth/suite.sh --gate"
 
