@@ -4,15 +4,7 @@
 # seed gives the same bytes, and bad usage is refused with exit 2.
 BUILD=${BUILD:-build/host}
 GEN=$BUILD/truth/truthgen
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-pass=0
-total=0
-check() { # description, then a shell condition
-    desc=$1; shift
-    total=$((total + 1))
-    if "$@"; then pass=$((pass + 1)); else echo "FAIL: $desc"; fi
-}
+. "$(dirname "$0")/checks.sh"
 gen() { "$GEN" --preset poly5_ic1 --seed 7 --duration 1 --out "$work" "$@"; }
 
 gen --case a --excite prbs --effect delay:0.003 --effect sting:30:0.001
@@ -35,7 +27,7 @@ if [ -x "$BUILD/rollsim" ]; then
     check "rollsim identify reads the logs" test -s "$work/a.params"
 fi
 for bad in "--effect nonsense:1" "--effect quad:-1" "--effect detent:0.1:1" "--effect stick_slip:0.05:0.01" \
-    "--effect motor_lag:0.01" "--excite sine" "--preset no_such"; do
+    "--effect motor_lag:0.01" "--excite sine" "--preset no_such" "--seed 12x"; do
     # shellcheck disable=SC2086
     "$GEN" --case b --preset poly5_ic1 --seed 1 --excite free --out "$work" $bad >/dev/null 2>"$work/err"
     check "refused with exit 2: $bad" test $? -eq 2 -a -s "$work/err"

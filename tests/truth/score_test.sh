@@ -5,15 +5,7 @@
 # "unexplained_peak_hz"), each way a case can fail.
 BUILD=${BUILD:-build/host}
 SCORE=$BUILD/truth/truthscore
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-pass=0
-total=0
-check() { # description, then a shell condition
-    desc=$1; shift
-    total=$((total + 1))
-    if "$@"; then pass=$((pass + 1)); else echo "FAIL: $desc"; fi
-}
+. "$(dirname "$0")/checks.sh"
 field() { printf '%s\n' "$1" | awk -F '\t' -v k="$2" '$1 == "ROW" { print $k }'; }
 
 cat >"$work/two.truth" <<'T'

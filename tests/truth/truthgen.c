@@ -305,7 +305,11 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--out") == 0) {
             out = v;
         } else if (strcmp(a, "--seed") == 0) {
-            seed = strtoll(v, NULL, 10);
+            char *end;
+            seed = strtoll(v, &end, 10);
+            if (end == v || *end != '\0') {
+                return usage("--seed: a whole number >= 0");
+            }
         } else if (strcmp(a, "--fit-runs") == 0) {
             fit_runs = atoi(v);
         } else if (strcmp(a, "--holdout-runs") == 0) {
