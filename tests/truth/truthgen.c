@@ -1,6 +1,6 @@
 /*
  * truthgen: rig logs made outside the project, with a truth file saying what
- * is in them (tests/truth/README in docs/trace-suite.md).
+ * is in them (docs/trace-suite.md).
  *
  *   truthgen --case NAME --preset P --seed N --excite free|chirp|prbs|pulses
  *            --out DIR [--effect SPEC]... [--fit-runs K] [--holdout-runs K]
@@ -29,13 +29,13 @@
 
 #define MAX_EFFECTS 4
 #define MAX_RUNS 8
-#define TRUTH_LINES 4096
+#define TRUTH_TEXT_BYTES 4096
 
 static const double PI = 3.14159265358979323846;
 static const double CPR = 16384.0;
 
 typedef struct {
-    char text[TRUTH_LINES];
+    char text[TRUTH_TEXT_BYTES];
     size_t used;
 } truth_text;
 
