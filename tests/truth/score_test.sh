@@ -42,6 +42,15 @@ check "a library effect with one outside it must be partly explained" \
 sed 's/{"hz": 31.5, "share": 0.4}, {"hz": 3.3/{"hz": 3.3, "share": 0.4}, {"hz": 31.5/' "$work/new.json" >"$work/peak.json"
 row=$("$SCORE" "$work/two.truth" "$work/peak.json")
 check "the strongest peak is the one scored" test "$(field "$row" 18)" = FAIL
+sed 's/"rms_after_rad": 0.004/"rms_after_rad": 0.0061, "noise_floor_rad": 0.006/' "$work/new.json" >"$work/floor.json"
+row=$("$SCORE" "$work/two.truth" "$work/floor.json")
+check "an outside effect too: lowered is enough" test "$(field "$row" 17)" = 1
+sed 's/^outside=.*/outside=none/; /^peak_hz/d' "$work/two.truth" >"$work/lib.truth"
+row=$("$SCORE" "$work/lib.truth" "$work/floor.json")
+check "library effects alone: x0.61 down to the floor passes" test "$(field "$row" 17)" = 1
+sed 's/"noise_floor_rad": 0.006/"noise_floor_rad": 0.005/' "$work/floor.json" >"$work/above.json"
+row=$("$SCORE" "$work/lib.truth" "$work/above.json")
+check "library effects alone: x0.61, 1.22 floors, fails" test "$(field "$row" 17)$(field "$row" 18)" = 0FAIL
 sed 's/"T_s": 0.098/"T_s": 0.115/' "$work/new.json" >"$work/T.json"
 row=$("$SCORE" "$work/two.truth" "$work/T.json")
 check "T 15 ms off fails" test "$(field "$row" 16)$(field "$row" 18)" = 0FAIL

@@ -10,7 +10,8 @@
 #   tests/truth/suite.sh --only A,B   just those cases
 #
 # BUILD (build/host) holds rollsim and truth/truthgen, truth/truthscore;
-# JOBS (2) cases run at once; KEEP=DIR keeps the logs and trace outputs.
+# JOBS (2) cases run at once; KEEP=DIR keeps the logs and trace outputs;
+# RESCORE=1 with KEEP scores what DIR holds again without running anything.
 BUILD=${BUILD:-build/host}
 JOBS=${JOBS:-2}
 here=$(dirname "$0")
@@ -30,16 +31,21 @@ if [ "$1" = --one ]; then
     done
     dir=$work/$name
     mkdir -p "$dir"
-    # shellcheck disable=SC2086
-    if ! "$GEN" --case "$name" --preset "$preset" --seed "$seed" --excite "$excite" --out "$dir" \
-        $effects 2>"$dir/gen.err"; then
-        printf 'ROW\t%s\t%s\t-\t-\t-\t-\t-\t-\t-\t-\t-\t-\t0\t0\t0\t0\tFAIL\ttruthgen failed: %s\n' \
-            "$name" "$excite" "$(tr '\n' ' ' <"$dir/gen.err")" >"$work/$name.row"
-        exit 0
+    if [ -n "$RESCORE" ] && [ -s "$dir/$name.truth" ]; then
+        status=$(cat "$dir/trace.status" 2>/dev/null || echo 0)
+    else
+        # shellcheck disable=SC2086
+        if ! "$GEN" --case "$name" --preset "$preset" --seed "$seed" --excite "$excite" --out "$dir" \
+            $effects 2>"$dir/gen.err"; then
+            printf 'ROW\t%s\t%s\t-\t-\t-\t-\t-\t-\t-\t-\t-\t-\t0\t0\t0\t0\tFAIL\ttruthgen failed: %s\n' \
+                "$name" "$excite" "$(tr '\n' ' ' <"$dir/gen.err")" >"$work/$name.row"
+            exit 0
+        fi
+        "$ROLLSIM" trace --log "$dir/${name}1.csv" --log "$dir/${name}2.csv" --holdout "$dir/${name}3.csv" \
+            --out "$dir/trace" >"$dir/trace.out" 2>"$dir/trace.err"
+        status=$?
+        echo $status >"$dir/trace.status"
     fi
-    "$ROLLSIM" trace --log "$dir/${name}1.csv" --log "$dir/${name}2.csv" --holdout "$dir/${name}3.csv" \
-        --out "$dir/trace" >"$dir/trace.out" 2>"$dir/trace.err"
-    status=$?
     if [ $status -ne 0 ] || [ ! -s "$dir/trace/summary.json" ]; then
         set -- --failed "rollsim trace exit $status: $(head -c 200 "$dir/trace.err" | tr '\n' ' ')"
     else

@@ -318,11 +318,14 @@ int main(int argc, char **argv)
     if (!T_ok) {
         append(why, sizeof why, "T off by %.1f ms; ", 1e3 * (T_got - T_true));
     }
-    /* Library effects alone: the held-out RMS at least halved; with an
-     * effect outside the library too, lowered. */
+    /* Library effects alone: the held-out RMS at least halved, or brought
+     * down to the quantization floor (an effect worth less than two floors
+     * cannot be halved: the floor stays); with an effect outside the
+     * library too, lowered. */
+    const double floor_rad = json_number(json_member(summary, "noise_floor_rad"));
     bool rms_ok = true;
     if (has_lib) {
-        rms_ok = has_outside ? after < before : after <= 0.5 * before;
+        rms_ok = has_outside ? after < before : after <= 0.5 * before || after <= 1.1 * floor_rad;
         if (!rms_ok) {
             append(why, sizeof why, "held-out RMS only x%.2f; ", after / before);
         }
