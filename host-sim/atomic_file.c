@@ -359,6 +359,23 @@ int atomic_check_distinct(const char *cmd, const char *const *inputs, size_t n_i
     return 0;
 }
 
+int atomic_check_inputs_distinct(const char *cmd, const char *const *inputs, size_t n_inputs)
+{
+    for (size_t i = 1; i < n_inputs; ++i) {
+        file_identity a, b;
+        identify_file(inputs[i], &a);
+        for (size_t j = 0; j < i; ++j) {
+            identify_file(inputs[j], &b);
+            if (same_file(&a, &b)) {
+                fprintf(stderr, "rollsim %s: %s: is the same file as %s: give each log once\n",
+                        cmd, inputs[i], inputs[j]);
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
 /* ---- sets of files ---------------------------------------------------- */
 
 /* Apply f to every entry of dir but . and ..; stops at the first failure. */

@@ -47,6 +47,9 @@ void atomic_abort(atomic_file *af);
 int atomic_check_distinct(const char *cmd, const char *const *inputs, size_t n_inputs,
                           const char *const *outputs, size_t n_outputs);
 
+/* Refuse the same input file given twice (-1 after printing), as above. */
+int atomic_check_inputs_distinct(const char *cmd, const char *const *inputs, size_t n_inputs);
+
 /*
  * A set of files written together (a report directory, numbered logs):
  * each file is written into a temporary directory and only when all are

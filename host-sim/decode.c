@@ -1,14 +1,22 @@
 /*
  * rollsim decode: telemetry bytes from the board (firmware/telemetry.h) to
- * a rig-log CSV with the on-board estimate and predictions as extra
+ * rig-log CSVs with the on-board estimate and predictions as extra
  * columns, so that a flight log goes straight into identify and trace.
  *
- * Two passes over the input: the first counts frames and dates them
- * (control period, decimation), the second writes the rows. The stream's
- * defects are reported on stderr with byte offsets: garbage or a cut frame
- * (resync), a CRC failure, frames missing (a gap in seq) or repeated (seq
- * not increasing: the repeat is not written).
+ * The input is read once, front to back (a pipe, a FIFO or standard input
+ * work as a file does); the valid frames are kept in memory (about 80 bytes
+ * each) and written when the input ends. The stream's defects are reported
+ * on stderr with byte offsets: garbage or a cut frame (resync), a CRC
+ * failure, frames missing (a gap in seq) or repeated (seq not increasing:
+ * the repeat is not written).
+ *
+ * Every log written reads back through the project's rig-log reader: a
+ * capture whose time base breaks (frames dropped, the decimation or the
+ * period changed, the tick went back) is cut there into numbered logs
+ * OUT-1.csv, OUT-2.csv, ..., and decode says so.
  */
+#include "decode.h"
+
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,35 +25,11 @@
 #include "atomic_file.h"
 #include "commands.h"
 #include "numtext.h"
-#include "telemetry.h"
 
 #define DEFECTS_SHOWN 10
-/* Frames kept to look back from a release to the wing's last still frame:
- * longer than the release detector's 30 ms window at 1 kHz. */
-#define RECENT 64u
 #define ENCODER_CPR 16384
-
-typedef struct {
-    unsigned long long records;   /* valid telemetry frames */
-    unsigned long long written;   /* records in the CSV */
-    unsigned long long replies;
-    unsigned long long resyncs;   /* invalid frames of any kind */
-    unsigned long long crc_failures;
-    unsigned long long dropped;   /* missing seq numbers */
-    unsigned long long duplicated;/* seq not above the last written */
-    unsigned defects_shown;
-    uint16_t period_us;
-    uint32_t decimation;          /* ticks between consecutive frames */
-    bool period_changed;
-    /* --from-release: the run from the first release to the next */
-    bool have_release;
-    uint32_t release_start_tick;  /* the wing's last still frame before it */
-    bool have_run_end;
-    uint32_t run_end_tick;        /* the next release, not included */
-    uint32_t recent_tick[RECENT];
-    int32_t recent_enc[RECENT];
-    unsigned recent_n;
-} decode_stats;
+/* Logs one capture may be cut into; beyond, decode refuses the capture. */
+#define MAX_PARTS 1000u
 
 typedef struct {
     const char *in_path;
@@ -59,9 +43,12 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: rollsim decode IN.bin --out OUT.csv [--replies] [--from-release]\n"
             "\n"
-            "  IN.bin        telemetry bytes as the board sent them (UART capture)\n"
+            "  IN.bin        telemetry bytes as the board sent them (UART capture); a\n"
+            "                pipe, a FIFO or - (standard input) too: read once\n"
             "  --out FILE    rig-log CSV: t_s,enc_counts,u_Nm and the on-board columns\n"
-            "                (docs/protocol.md); written atomically\n"
+            "                (docs/protocol.md); written atomically; - for standard\n"
+            "                output. A capture whose time base breaks is cut there into\n"
+            "                FILE-1.csv, FILE-2.csv, ... (each a regular rig log)\n"
             "  --replies     print the command replies found in the stream\n"
             "  --from-release  only the first release: from the wing's last still frame\n"
             "                before the board flagged it (t_s = 0 there, the log's first\n"
@@ -69,21 +56,22 @@ static void usage(FILE *f)
             "                identify and trace expect\n"
             "\n"
             "Exit status: 0 a clean stream; 1 the stream had defects (resyncs, CRC\n"
-            "failures, dropped or duplicated frames: counted on stderr, the CSV holds\n"
-            "every good frame once); 2 bad usage, unreadable input, no telemetry frame,\n"
-            "or the output could not be written (nothing is left behind).\n");
+            "failures, dropped or duplicated frames: counted on stderr, the logs hold\n"
+            "every good frame once), or the input could not be read, held no telemetry\n"
+            "frame, or the output could not be written (nothing is left behind);\n"
+            "2 bad command line.\n");
 }
 
-static void defect(decode_stats *st, const char *path, unsigned long long offset, const char *what)
+static void defect(decode_capture *c, unsigned long long offset, const char *what)
 {
-    if (st->defects_shown < DEFECTS_SHOWN) {
-        fprintf(stderr, "%s: byte %llu: %s\n", path, offset, what);
-    } else if (st->defects_shown == DEFECTS_SHOWN) {
-        fprintf(stderr, "%s: (further defects only counted)\n", path);
+    decode_stats *st = &c->st;
+    if (c->name != NULL && st->defects_shown < DEFECTS_SHOWN) {
+        fprintf(stderr, "%s: byte %llu: %s\n", c->name, offset, what);
+    } else if (c->name != NULL && st->defects_shown == DEFECTS_SHOWN) {
+        fprintf(stderr, "%s: (further defects only counted)\n", c->name);
     }
     st->defects_shown++;
 }
-
 static const char *frame_defect(tlm_frame_kind kind)
 {
     switch (kind) {
@@ -99,10 +87,10 @@ static const char *frame_defect(tlm_frame_kind kind)
     }
 }
 
-static void write_row(FILE *out, const tlm_record *r, uint16_t period_us, uint32_t tick0)
+static void write_row(FILE *out, const tlm_record *r, uint16_t period_us, uint64_t ticks)
 {
     char t[NUMTEXT_LEN];
-    format_double((double)(r->tick - tick0) * (double)period_us / 1e6, t);
+    format_double((double)ticks * (double)period_us / 1e6, t);
     const float values[] = {r->torque_Nm, r->phi_meas,   r->rate,      r->x1,
                             r->x2,        r->phi_pred,   r->xvb_r,     r->xvb_l,
                             r->cl,        r->innovation, r->lookahead, r->lookahead_err};
@@ -119,143 +107,200 @@ static void write_row(FILE *out, const tlm_record *r, uint16_t period_us, uint32
     fprintf(out, ",%lu\n", (unsigned long)r->flags);
 }
 
-/* The last frame before the newest in which the wing had not moved since
- * the frame before it: where the release began. */
-static uint32_t last_still_tick(const decode_stats *st)
+void decode_init(decode_capture *c, const char *name, FILE *replies)
 {
-    const unsigned n = st->recent_n < RECENT ? st->recent_n : RECENT;
-    /* cppcheck's whole-program pass follows only the zeroed stats. */
-    /* cppcheck-suppress knownConditionTrueFalse */
-    for (unsigned back = 1u; back + 1u < n; ++back) {
-        const unsigned i = (st->recent_n - 1u - back) % RECENT;
-        const unsigned before = (st->recent_n - 2u - back) % RECENT;
-        if (st->recent_enc[i] == st->recent_enc[before]) {
-            return st->recent_tick[i];
-        }
-    }
-    return st->recent_tick[(st->recent_n - n) % RECENT];
+    memset(c, 0, sizeof *c);
+    c->name = name;
+    c->replies = replies;
+    tlm_stream_init(&c->s);
 }
 
-static void note_release(decode_stats *st, const tlm_record *r)
+void decode_free(decode_capture *c)
 {
-    st->recent_tick[st->recent_n % RECENT] = r->tick;
-    st->recent_enc[st->recent_n % RECENT] = r->enc_position;
-    st->recent_n++;
-    if ((r->flags & TLM_FLAG_RELEASE) == 0u) {
+    free(c->rec);
+    c->rec = NULL;
+    c->n = c->cap = 0u;
+}
+
+static void keep(decode_capture *c, const tlm_record *r)
+{
+    if (c->n == c->cap) {
+        const size_t cap = c->cap == 0u ? 4096u : 2u * c->cap;
+        tlm_record *grown = realloc(c->rec, cap * sizeof *grown);
+        if (grown == NULL) {
+            c->out_of_memory = true;
+            return;
+        }
+        c->rec = grown;
+        c->cap = cap;
+    }
+    c->rec[c->n++] = *r;
+}
+
+static void take_frame(decode_capture *c, tlm_frame_kind kind, const tlm_record *rec,
+                       const tlm_reply *reply, uint64_t start)
+{
+    decode_stats *st = &c->st;
+    if (kind == TLM_FRAME_REPLY) {
+        st->replies++;
+        if (c->replies != NULL) {
+            fprintf(c->replies, "reply %u: %.*s\n", (unsigned)reply->seq, (int)reply->len,
+                    reply->text);
+        }
         return;
     }
-    if (!st->have_release) {
-        st->have_release = true;
-        st->release_start_tick = last_still_tick(st);
-    } else if (!st->have_run_end) {
-        st->have_run_end = true;
-        st->run_end_tick = r->tick;
+    if (kind != TLM_FRAME_RECORD) {
+        st->resyncs++;
+        st->crc_failures += kind == TLM_FRAME_BAD_CRC;
+        defect(c, (unsigned long long)start, frame_defect(kind));
+        return;
     }
+    const tlm_record *last = c->n > 0u ? &c->rec[c->n - 1u] : NULL;
+    if (last != NULL && (int32_t)(rec->seq - last->seq) <= 0) {
+        st->duplicated++;
+        defect(c, (unsigned long long)start, "frame repeated (seq not increasing): not written");
+        return;
+    }
+    if (last != NULL && rec->seq != last->seq + 1u) {
+        st->dropped += rec->seq - last->seq - 1u;
+        defect(c, (unsigned long long)start, "frames missing before this one (gap in seq)");
+    }
+    st->records++;
+    keep(c, rec);
 }
 
-static bool in_run(const decode_options *o, const decode_stats *st, uint32_t tick)
+void decode_feed(decode_capture *c, const uint8_t *data, size_t len)
 {
-    if (!o->from_release) {
-        return true;
-    }
-    return tick >= st->release_start_tick && (!st->have_run_end || tick < st->run_end_tick);
-}
-
-/*
- * One pass over the input; with out, the rows are written. Returns 0, or
- * -1 after printing why the input could not be read.
- */
-static int pass(const decode_options *o, decode_stats *st, FILE *out)
-{
-    FILE *in = fopen(o->in_path, "rb");
-    if (in == NULL) {
-        fprintf(stderr, "rollsim decode: %s: %s\n", o->in_path, strerror(errno));
-        return -1;
-    }
-    const bool report = out == NULL; /* defects are told once, in pass 1 */
-    tlm_stream s;
-    tlm_stream_init(&s);
-    bool have_last = false;
-    uint32_t last_seq = 0u, last_tick = 0u;
-    static uint8_t chunk[1u << 16];
-    size_t n;
-    while ((n = fread(chunk, 1u, sizeof chunk, in)) > 0u) {
-        for (size_t i = 0u; i < n; ++i) {
-            tlm_frame_kind kind;
-            tlm_record rec;
-            tlm_reply reply;
-            uint64_t start;
-            if (!tlm_stream_push(&s, chunk[i], &kind, &rec, &reply, &start)) {
-                continue;
-            }
-            if (kind == TLM_FRAME_REPLY) {
-                if (report) {
-                    st->replies++;
-                    if (o->print_replies) {
-                        printf("reply %u: %.*s\n", (unsigned)reply.seq, (int)reply.len,
-                               reply.text);
-                    }
-                }
-                continue;
-            }
-            if (kind != TLM_FRAME_RECORD) {
-                if (report) {
-                    st->resyncs++;
-                    st->crc_failures += kind == TLM_FRAME_BAD_CRC;
-                    defect(st, o->in_path, (unsigned long long)start, frame_defect(kind));
-                }
-                continue;
-            }
-            if (have_last && (int32_t)(rec.seq - last_seq) <= 0) {
-                if (report) {
-                    st->duplicated++;
-                    defect(st, o->in_path, (unsigned long long)start,
-                           "frame repeated (seq not increasing): not written");
-                }
-                continue;
-            }
-            if (report) {
-                st->records++;
-                if (have_last && rec.seq != last_seq + 1u) {
-                    st->dropped += rec.seq - last_seq - 1u;
-                    defect(st, o->in_path, (unsigned long long)start,
-                           "frames missing before this one (gap in seq)");
-                } else if (have_last && st->decimation == 0u) {
-                    st->decimation = rec.tick - last_tick;
-                }
-                if (st->records == 1u) {
-                    st->period_us = rec.period_us;
-                } else if (rec.period_us != st->period_us) {
-                    st->period_changed = true;
-                }
-                note_release(st, &rec);
-            } else if (in_run(o, st, rec.tick)) {
-                write_row(out, &rec, st->period_us, o->from_release ? st->release_start_tick : 0u);
-                st->written++;
-            }
-            have_last = true;
-            last_seq = rec.seq;
-            last_tick = rec.tick;
+    for (size_t i = 0u; i < len && !c->out_of_memory; ++i) {
+        tlm_frame_kind kind;
+        tlm_record rec;
+        tlm_reply reply;
+        uint64_t start;
+        if (tlm_stream_push(&c->s, data[i], &kind, &rec, &reply, &start)) {
+            take_frame(c, kind, &rec, &reply, start);
         }
     }
-    if (report && (s.len > 0u || s.overflow)) {
-        st->resyncs++;
-        defect(st, o->in_path, (unsigned long long)s.frame_start,
-               "the file ends inside a frame: skipped");
-    }
-    const bool failed = ferror(in) != 0;
-    fclose(in);
-    if (failed) {
-        fprintf(stderr, "rollsim decode: %s: read error\n", o->in_path);
-        return -1;
-    }
-    return 0;
 }
+
+void decode_finish(decode_capture *c)
+{
+    if (c->s.len > 0u || c->s.overflow) {
+        c->st.resyncs++;
+        defect(c, (unsigned long long)c->s.frame_start, "the input ends inside a frame: skipped");
+    }
+}
+
+/* The last frame before rec[i] in which the wing had not moved since the
+ * frame before it, looking back at most DECODE_RECENT frames: where the
+ * release began. */
+static size_t last_still(const decode_capture *c, size_t i)
+{
+    const size_t oldest = i + 1u > DECODE_RECENT ? i + 1u - DECODE_RECENT : 0u;
+    for (size_t k = i; k > oldest + 1u; --k) {
+        if (c->rec[k - 1u].enc_position == c->rec[k - 2u].enc_position) {
+            return k - 1u;
+        }
+    }
+    return oldest;
+}
+
+bool decode_select(const decode_capture *c, bool from_release, size_t *first, size_t *n)
+{
+    *first = 0u;
+    *n = c->n;
+    if (!from_release) {
+        return true;
+    }
+    size_t k = 0u;
+    while (k < c->n && (c->rec[k].flags & TLM_FLAG_RELEASE) == 0u) {
+        ++k;
+    }
+    if (k == c->n) {
+        return false;
+    }
+    *first = last_still(c, k);
+    size_t end = k + 1u;
+    while (end < c->n && (c->rec[end].flags & TLM_FLAG_RELEASE) == 0u) {
+        ++end;
+    }
+    *n = end - *first;
+    return true;
+}
+
+size_t decode_split(const decode_capture *c, size_t first, size_t n, decode_segment *seg,
+                    size_t max)
+{
+    size_t count = 0u;
+    decode_segment cur = {first, 0u, 0u, 0u};
+    for (size_t i = first; i < first + n; ++i) {
+        const tlm_record *r = &c->rec[i];
+        if (cur.n > 0u) {
+            const tlm_record *prev = &c->rec[i - 1u];
+            const uint32_t step = r->tick - prev->tick; /* a 2^32 wrap is a step like any */
+            const bool regular = r->period_us == cur.period_us && (int32_t)step > 0 &&
+                                 (cur.n == 1u || step == cur.decimation);
+            if (regular) {
+                cur.decimation = step;
+                cur.n++;
+                continue;
+            }
+            if (count < max) {
+                seg[count] = cur;
+            }
+            count++;
+        }
+        cur = (decode_segment){i, 1u, 0u, r->period_us};
+    }
+    if (cur.n > 0u) {
+        if (count < max) {
+            seg[count] = cur;
+        }
+        count++;
+    }
+    for (size_t k = 0u; k < count && k < max; ++k) {
+        if (seg[k].n == 1u) {
+            /* One row has no step of its own: its neighbours' or 1. */
+            seg[k].decimation = k > 0u ? seg[k - 1u].decimation
+                                       : (k + 1u < count && k + 1u < max ? seg[k + 1u].decimation : 1u);
+            seg[k].decimation = seg[k].decimation == 0u ? 1u : seg[k].decimation;
+        }
+    }
+    return count;
+}
+
+int decode_write(FILE *out, const decode_capture *c, const decode_segment *seg, const char *source,
+                 size_t part, size_t parts)
+{
+    const decode_stats *st = &c->st;
+    char hz[NUMTEXT_LEN];
+    format_double(1e6 / ((double)seg->period_us * (double)seg->decimation), hz);
+    fprintf(out,
+            "# rollrig-log 1\n"
+            "# sample_hz=%s\n"
+            "# encoder_cpr=%d\n"
+            "# source=rollsim decode %s\n"
+            "# part=%zu of %zu: frames %zu..%zu of the capture\n"
+            "# frames=%llu dropped=%llu duplicated=%llu crc_failures=%llu resyncs=%llu\n"
+            "t_s,enc_counts,u_Nm,tick,seq,servo_mode,phi_meas_rad,rate_radps,x1,x2,"
+            "phi_pred_rad,xvb_r,xvb_l,cl,innovation_rad,lookahead_rad,lookahead_err_rad,flags\n",
+            hz, ENCODER_CPR, source, part, parts, seg->first + 1u, seg->first + seg->n, st->records,
+            st->dropped, st->duplicated, st->crc_failures, st->resyncs);
+    uint64_t ticks = 0u;
+    for (size_t i = seg->first; i < seg->first + seg->n; ++i) {
+        if (i > seg->first) {
+            ticks += (uint32_t)(c->rec[i].tick - c->rec[i - 1u].tick);
+        }
+        write_row(out, &c->rec[i], seg->period_us, ticks);
+    }
+    return ferror(out);
+}
+
+/* ---- the command ------------------------------------------------------ */
 
 static int parse_args(int argc, char **argv, decode_options *o)
 {
     for (int i = 1; i < argc; ++i) {
-        if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+        if (strcmp(argv[i], "--out") == 0 && i + 1 < argc && o->out_path == NULL) {
             o->out_path = argv[++i];
         } else if (strcmp(argv[i], "--replies") == 0) {
             o->print_replies = true;
@@ -264,11 +309,11 @@ static int parse_args(int argc, char **argv, decode_options *o)
         } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             usage(stdout);
             return 1;
-        } else if (argv[i][0] != '-' && o->in_path == NULL) {
+        } else if ((argv[i][0] != '-' || strcmp(argv[i], "-") == 0) && o->in_path == NULL) {
             o->in_path = argv[i];
         } else {
-            fprintf(stderr, "rollsim decode: unexpected argument '%s'\n", argv[i]);
-            usage(stderr);
+            fprintf(stderr, "rollsim decode: unexpected argument '%s' (--out, --replies, "
+                            "--from-release, --help)\n", argv[i]);
             return -1;
         }
     }
@@ -280,6 +325,120 @@ static int parse_args(int argc, char **argv, decode_options *o)
     return 0;
 }
 
+/* Read the whole input once into c; 0, or -1 after a message. */
+static int read_input(const decode_options *o, decode_capture *c)
+{
+    const bool is_stdin = strcmp(o->in_path, "-") == 0;
+    FILE *in = is_stdin ? stdin : fopen(o->in_path, "rb");
+    if (in == NULL) {
+        fprintf(stderr, "rollsim decode: %s: %s\n", o->in_path, strerror(errno));
+        return -1;
+    }
+    static uint8_t chunk[1u << 16];
+    size_t n;
+    while ((n = fread(chunk, 1u, sizeof chunk, in)) > 0u && !c->out_of_memory) {
+        decode_feed(c, chunk, n);
+    }
+    decode_finish(c);
+    const bool failed = ferror(in) != 0;
+    if (!is_stdin) {
+        fclose(in);
+    }
+    if (failed || c->out_of_memory) {
+        fprintf(stderr, "rollsim decode: %s: %s\n", o->in_path,
+                failed ? "read error" : "out of memory for the frames");
+        return -1;
+    }
+    return 0;
+}
+
+/* OUT.csv -> OUT-K.csv (OUT -> OUT-K without an extension). */
+static int part_path(char out[ATOMIC_PATH_MAX], const char *path, size_t k)
+{
+    const char *slash = strrchr(path, '/');
+    const char *dot = strrchr(path, '.');
+    const size_t stem = dot != NULL && (slash == NULL || dot > slash + 1) ? (size_t)(dot - path)
+                                                                          : strlen(path);
+    const int len = snprintf(out, ATOMIC_PATH_MAX, "%.*s-%zu%s", (int)stem, path, k, path + stem);
+    return len > 0 && len < ATOMIC_PATH_MAX ? 0 : -1;
+}
+
+static int write_one(const decode_options *o, const decode_capture *c, const decode_segment *seg)
+{
+    atomic_file af;
+    FILE *out = atomic_open(&af, o->out_path);
+    if (out == NULL) {
+        fprintf(stderr, "rollsim decode: %s: %s\n", o->out_path, strerror(errno));
+        return -1;
+    }
+    if (decode_write(out, c, seg, o->in_path, 1u, 1u) != 0) {
+        atomic_abort(&af);
+        fprintf(stderr, "rollsim decode: %s: write failed\n", o->out_path);
+        return -1;
+    }
+    if (atomic_commit(&af) != 0) {
+        fprintf(stderr, "rollsim decode: %s: %s\n", o->out_path, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+/* The numbered logs, together or none. */
+static int write_parts(const decode_options *o, const decode_capture *c, const decode_segment *seg,
+                       size_t parts)
+{
+    char dir[ATOMIC_PATH_MAX];
+    const char *slash = strrchr(o->out_path, '/');
+    const char *base = slash != NULL ? slash + 1 : o->out_path;
+    snprintf(dir, sizeof dir, "%.*s", slash == NULL ? 1 : slash == o->out_path ? 1 : (int)(slash - o->out_path),
+             slash == NULL ? "." : o->out_path);
+    char first[ATOMIC_PATH_MAX], last[ATOMIC_PATH_MAX];
+    if (part_path(first, o->out_path, 1u) != 0 || part_path(last, o->out_path, parts) != 0) {
+        fprintf(stderr, "rollsim decode: %s: path too long for the numbered logs\n", o->out_path);
+        return -1;
+    }
+    for (size_t k = 1u; k <= parts; ++k) {
+        char p[ATOMIC_PATH_MAX];
+        part_path(p, o->out_path, k);
+        const char *outputs[] = {p};
+        if (atomic_check_distinct("decode", &o->in_path, 1, outputs, 1) != 0) {
+            return -1;
+        }
+    }
+    atomic_set set;
+    const char *set_dir = atomic_set_begin(&set, dir);
+    if (set_dir == NULL) {
+        fprintf(stderr, "rollsim decode: %s: %s\n", dir, strerror(errno));
+        return -1;
+    }
+    for (size_t k = 1u; k <= parts; ++k) {
+        char name[ATOMIC_PATH_MAX], p[ATOMIC_PATH_MAX + 64];
+        part_path(name, base, k);
+        snprintf(p, sizeof p, "%s/%s", set_dir, name);
+        atomic_file af;
+        FILE *out = atomic_open(&af, p);
+        if (out == NULL || decode_write(out, c, &seg[k - 1u], o->in_path, k, parts) != 0 ||
+            atomic_commit(&af) != 0) {
+            fprintf(stderr, "rollsim decode: %s: %s: no log written\n", dir, strerror(errno));
+            if (out != NULL) {
+                atomic_abort(&af);
+            }
+            atomic_set_abort(&set);
+            return -1;
+        }
+    }
+    if (atomic_set_commit(&set) != 0) {
+        fprintf(stderr, "rollsim decode: %s: %s: no log written\n", dir, strerror(errno));
+        return -1;
+    }
+    fprintf(stderr,
+            "rollsim decode: %s: the time base breaks %zu times (frames dropped, the decimation "
+            "or the period changed, the tick went back): cut into %zu logs, %s .. %s, each "
+            "regular\n",
+            o->in_path, parts - 1u, parts, first, last);
+    return 0;
+}
+
 int cmd_decode(int argc, char **argv)
 {
     decode_options o = {0};
@@ -287,61 +446,51 @@ int cmd_decode(int argc, char **argv)
     if (args != 0) {
         return args > 0 ? 0 : 2;
     }
-    decode_stats st = {0};
-    if (pass(&o, &st, NULL) != 0) {
+    const char *outputs[] = {o.out_path};
+    if (atomic_check_distinct("decode", &o.in_path, 1, outputs, 1) != 0) {
         return 2;
     }
-    if (st.records == 0u) {
+    const bool to_stdout = strcmp(o.out_path, "-") == 0;
+    decode_capture c;
+    decode_init(&c, o.in_path, o.print_replies ? (to_stdout ? stderr : stdout) : NULL);
+    int status = read_input(&o, &c) != 0 ? 1 : 0;
+    size_t first = 0u, n = 0u;
+    if (status == 0 && c.n == 0u) {
         fprintf(stderr, "rollsim decode: %s: no telemetry frame in %s\n", o.in_path,
-                st.resyncs > 0u ? "the garbage" : "the file");
-        return 2;
+                c.st.resyncs > 0u ? "the garbage" : "the input");
+        status = 1;
     }
-    if (st.period_us == 0u || st.period_changed) {
-        fprintf(stderr, "rollsim decode: %s: the control period is %s: no time column\n",
-                o.in_path, st.period_changed ? "not the same in every frame" : "zero");
-        return 2;
-    }
-    if (o.from_release && !st.have_release) {
+    if (status == 0 && !decode_select(&c, o.from_release, &first, &n)) {
         fprintf(stderr, "rollsim decode: %s: --from-release: no release flagged in the stream\n",
                 o.in_path);
-        return 2;
+        status = 1;
     }
-    const uint32_t decimation = st.decimation == 0u ? 1u : st.decimation;
-    atomic_file af;
-    FILE *out = atomic_open(&af, o.out_path);
-    if (out == NULL) {
-        fprintf(stderr, "rollsim decode: %s: %s\n", o.out_path, strerror(errno));
-        return 2;
+    static decode_segment seg[MAX_PARTS];
+    const size_t parts = status == 0 ? decode_split(&c, first, n, seg, MAX_PARTS) : 0u;
+    if (parts > MAX_PARTS) {
+        fprintf(stderr, "rollsim decode: %s: the time base breaks %zu times: more than the %u "
+                        "logs decode cuts a capture into\n", o.in_path, parts - 1u, MAX_PARTS);
+        status = 1;
+    } else if (parts > 1u && to_stdout) {
+        fprintf(stderr, "rollsim decode: %s: the time base breaks %zu times: %zu logs do not go "
+                        "to one standard output; give --out a file name\n",
+                o.in_path, parts - 1u, parts);
+        status = 1;
     }
-    char hz[NUMTEXT_LEN];
-    snprintf(hz, sizeof hz, "%.10g", 1e6 / ((double)st.period_us * (double)decimation));
-    fprintf(out,
-            "# rollrig-log 1\n"
-            "# sample_hz=%s\n"
-            "# encoder_cpr=%d\n"
-            "# source=rollsim decode %s\n"
-            "# frames=%llu dropped=%llu duplicated=%llu crc_failures=%llu resyncs=%llu\n"
-            "t_s,enc_counts,u_Nm,tick,seq,servo_mode,phi_meas_rad,rate_radps,x1,x2,"
-            "phi_pred_rad,xvb_r,xvb_l,cl,innovation_rad,lookahead_rad,lookahead_err_rad,flags\n",
-            hz, ENCODER_CPR, o.in_path, st.records, st.dropped, st.duplicated, st.crc_failures,
-            st.resyncs);
-    if (pass(&o, &st, out) != 0 || ferror(out) != 0) {
-        atomic_abort(&af);
-        return 2;
+    if (status == 0) {
+        status = (parts == 1u ? write_one(&o, &c, &seg[0]) : write_parts(&o, &c, seg, parts)) != 0;
     }
-    if (atomic_commit(&af) != 0) {
-        fprintf(stderr, "rollsim decode: %s: %s\n", o.out_path, strerror(errno));
-        return 2;
+    if (status == 0) {
+        const decode_stats *st = &c.st;
+        fprintf(stderr,
+                "%s: %zu frames written, %llu replies, %llu dropped, %llu duplicated, "
+                "%llu CRC failures, %llu resyncs\n",
+                o.in_path, n, st->replies, st->dropped, st->duplicated, st->crc_failures,
+                st->resyncs);
+        const bool clean = st->resyncs == 0u && st->dropped == 0u && st->duplicated == 0u &&
+                           parts == 1u;
+        status = clean ? 0 : 1;
     }
-    fprintf(stderr,
-            "%s: %llu frames written, %llu replies, %llu dropped, %llu duplicated, "
-            "%llu CRC failures, %llu resyncs\n",
-            o.in_path, st.written, st.replies, st.dropped, st.duplicated, st.crc_failures,
-            st.resyncs);
-    if (st.dropped > 0u) {
-        fprintf(stderr, "%s: the CSV has gaps where frames were dropped: identify and trace "
-                        "need a regular time column\n", o.in_path);
-    }
-    const bool clean = st.resyncs == 0u && st.dropped == 0u && st.duplicated == 0u;
-    return clean ? 0 : 1;
+    decode_free(&c);
+    return status;
 }

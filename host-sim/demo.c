@@ -71,33 +71,24 @@ static void usage(FILE *f)
             DEMO_T_END, DEMO_DT_RK4, DEMO_DT_EULER);
 }
 
-/* mkdir -p */
-static int make_dirs(const char *dir)
+/* mkdir -p of everything above dir (dir itself is the set's to create). */
+static int make_parent_dirs(const char *dir)
 {
     char path[4096];
     const size_t len = strlen(dir);
     if (len == 0 || len >= sizeof path) {
-        errno = ENAMETOOLONG;
+        errno = len == 0 ? ENOENT : ENAMETOOLONG;
         return -1;
     }
     memcpy(path, dir, len + 1);
-    for (size_t i = 1; i <= len; ++i) {
-        if (path[i] == '/' || path[i] == '\0') {
-            const char saved = path[i];
+    for (size_t i = 1; i < len; ++i) {
+        if (path[i] == '/') {
             path[i] = '\0';
             if (mkdir(path, 0777) != 0 && errno != EEXIST) {
                 return -1;
             }
-            path[i] = saved;
+            path[i] = '/';
         }
-    }
-    struct stat st;
-    if (stat(dir, &st) != 0) {
-        return -1;
-    }
-    if (!S_ISDIR(st.st_mode)) {
-        errno = ENOTDIR;
-        return -1;
     }
     return 0;
 }
@@ -386,7 +377,11 @@ int cmd_demo(int argc, char **argv)
         usage(stderr);
         return 2;
     }
-    if (make_dirs(dir) != 0) {
+    if (strcmp(dir, "-") == 0) {
+        fprintf(stderr, "rollsim demo: --out names a directory; '-' (standard output) cannot hold one\n");
+        return 2;
+    }
+    if (make_parent_dirs(dir) != 0) {
         fprintf(stderr, "rollsim demo: %s: cannot create the directory: %s\n", dir,
                 strerror(errno));
         return 1;
@@ -396,17 +391,31 @@ int cmd_demo(int argc, char **argv)
         fprintf(stderr, "rollsim demo: out of memory\n");
         return 1;
     }
+    /* Every file of the set, or none: a failure leaves the old set. */
+    atomic_set set;
+    const char *set_dir = atomic_set_begin(&set, dir);
     int status = 0;
+    if (set_dir == NULL) {
+        fprintf(stderr, "rollsim demo: %s: %s\n", dir, strerror(errno));
+        status = 1;
+    }
     for (size_t i = 0; i < N_CASES && status == 0; ++i) {
         if (simulate_case(&cases[i], &results[i]) != 0 ||
-            write_case_files(dir, &cases[i], &results[i]) != 0) {
+            write_case_files(set_dir, &cases[i], &results[i]) != 0) {
             status = 1;
         } else {
             analyse(&results[i]);
         }
     }
-    if (status == 0 && (write_overview(dir, results) != 0 || write_report(dir, results) != 0)) {
+    if (status == 0 &&
+        (write_overview(set_dir, results) != 0 || write_report(set_dir, results) != 0)) {
         status = 1;
+    }
+    if (status == 0 && atomic_set_commit(&set) != 0) {
+        fprintf(stderr, "rollsim demo: %s: %s: nothing there changed\n", dir, strerror(errno));
+        status = 1;
+    } else if (status != 0 && set_dir != NULL) {
+        atomic_set_abort(&set);
     }
     if (status == 0) {
         printf("rollsim demo: %zu cases in %s (report.md, overview.svg, CASE.csv, CASE.svg)\n",

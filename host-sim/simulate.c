@@ -1,8 +1,10 @@
 /* rollsim simulate: one release of the model, CSV and SVG out. */
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "atomic_file.h"
 #include "commands.h"
 #include "model.h"
 #include "numtext.h"
@@ -34,7 +36,7 @@ static void usage(FILE *f)
             "                       of dt\n"
             "  --out FILE.csv       CSV with the header\n"
             "                       %s and one\n"
-            "                       row per step from t = 0 (default: standard output)\n"
+            "                       row per step from t = 0 (default, or -: standard output)\n"
             "  --svg FILE.svg       roll angle and breakdown locations against time\n"
             "\n"
             "Warns when X_vb leaves the parameter set's envelope; stops with an error when the\n"
@@ -68,7 +70,11 @@ static int parse_options(int argc, char **argv, options *opt)
             ++k;
         }
         if (k == sizeof table / sizeof table[0]) {
-            fprintf(stderr, "rollsim simulate: unknown option '%s' (see --help)\n", arg);
+            fprintf(stderr, "rollsim simulate: unknown option '%.*s' (", (int)name_len, arg);
+            for (size_t j = 0; j < sizeof table / sizeof table[0]; ++j) {
+                fprintf(stderr, "%s%s", j ? ", " : "", table[j].name);
+            }
+            fprintf(stderr, ")\n");
             return -1;
         }
         if (*table[k].value != NULL) {
@@ -87,7 +93,9 @@ static int parse_options(int argc, char **argv, options *opt)
     return 0;
 }
 
-static int number_option(const char *name, const char *text, double fallback, double *out)
+/* A number option; positive: it must be a positive number of seconds. */
+static int number_option(const char *name, const char *text, double fallback, bool positive,
+                         double *out)
 {
     if (text == NULL) {
         *out = fallback;
@@ -96,6 +104,11 @@ static int number_option(const char *name, const char *text, double fallback, do
     const int e = parse_number_str(text, out);
     if (e != NUMPARSE_OK) {
         fprintf(stderr, "rollsim simulate: %s '%s' is %s\n", name, text, numparse_reason(e));
+        return -1;
+    }
+    if (positive && !(*out > 0.0)) {
+        fprintf(stderr, "rollsim simulate: %s '%s' must be a positive number of seconds\n", name,
+                text);
         return -1;
     }
     return 0;
@@ -140,7 +153,7 @@ static int configure(const options *opt, riglog *input, sim_config *cfg)
     }
     const double dt_default =
         cfg->integrator == MODEL_INTEGRATOR_RK4 ? DT_RK4_DEFAULT : DT_EULER_DEFAULT;
-    if (number_option("--dt", opt->dt, dt_default, &cfg->dt_s) != 0) {
+    if (number_option("--dt", opt->dt, dt_default, true, &cfg->dt_s) != 0) {
         return 2;
     }
     cfg->input = NULL;
@@ -160,8 +173,8 @@ static int configure(const options *opt, riglog *input, sim_config *cfg)
         t_end_default = input->t_s[input->n - 1] - input->t_s[0];
         phi0_default = input->phi_rad[0];
     }
-    if (number_option("--t-end", opt->t_end, t_end_default, &cfg->t_end_s) != 0 ||
-        number_option("--phi0", opt->phi0, phi0_default, &cfg->phi0_rad) != 0) {
+    if (number_option("--t-end", opt->t_end, t_end_default, true, &cfg->t_end_s) != 0 ||
+        number_option("--phi0", opt->phi0, phi0_default, false, &cfg->phi0_rad) != 0) {
         return 2;
     }
     if (isnan(cfg->phi0_rad)) {
@@ -192,6 +205,11 @@ int cmd_simulate(int argc, char **argv)
     options opt;
     memset(&opt, 0, sizeof opt);
     if (parse_options(argc, argv, &opt) != 0) {
+        return 2;
+    }
+    const char *inputs[] = {opt.params, opt.input};
+    const char *outputs[] = {opt.out, opt.svg};
+    if (atomic_check_distinct("simulate", inputs, 2, outputs, 2) != 0) {
         return 2;
     }
     model_params params;

@@ -5,7 +5,10 @@
  * frame cut short, frames lost (a gap in seq), frames repeated, seq
  * wrapping past 2^32. The decoder must resynchronise, write every good
  * frame once, count each kind of defect right, name byte offsets, and exit
- * 1 (defects) or 2 (nothing usable, no file left) as documented.
+ * 1 (defects, or nothing usable: no file left) as documented. It reads its
+ * input once (a pipe and a FIFO work), and every log it writes reads back
+ * through riglog_read: a capture whose time base breaks is cut into
+ * numbered logs.
  *
  * Runs the rollsim next to this test binary (build/VARIANT/rollsim).
  */
@@ -90,13 +93,21 @@ static int write_stream(void)
     return fclose(f) == 0 && n == stream_len ? 0 : -1;
 }
 
-/* rollsim decode IN --out OUT, stderr to a file; the exit status. */
-static int run_decode(void)
+static void remove_parts(void);
+
+/*
+ * rollsim decode IN --out OUT, stderr to a file; the exit status (-1 when
+ * it did not exit within 20 s: a decoder waiting for a second read of a
+ * FIFO). stdin_fd >= 0 becomes its standard input.
+ */
+static int run_decode_from(const char *in, const char *out, int stdin_fd)
 {
     unlink(out_path);
+    remove_parts();
     fflush(NULL);
     const pid_t pid = fork();
     if (pid == 0) {
+        alarm(20);
         const int fd = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
         if (fd < 0 || dup2(fd, 2) < 0) {
             _exit(127);
@@ -105,14 +116,43 @@ static int run_decode(void)
         if (null_fd >= 0) {
             dup2(null_fd, 1);
         }
-        execl(rollsim, rollsim, "decode", in_path, "--out", out_path, (char *)NULL);
+        if (stdin_fd >= 0) {
+            dup2(stdin_fd, 0);
+            close(stdin_fd);
+        }
+        execl(rollsim, rollsim, "decode", in, "--out", out, (char *)NULL);
         _exit(127);
     }
+    return pid;
+}
+
+static int wait_decode(int pid)
+{
     int status;
     if (pid < 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status)) {
         return -1;
     }
     return WEXITSTATUS(status);
+}
+
+static int run_decode(void)
+{
+    return wait_decode(run_decode_from(in_path, out_path, -1));
+}
+
+/* OUT-K.csv beside OUT */
+static void part_name(char *p, size_t cap, size_t k)
+{
+    snprintf(p, cap, "%.*s-%zu.csv", (int)(strlen(out_path) - 4u), out_path, k);
+}
+
+static void remove_parts(void)
+{
+    for (size_t k = 1; k < 64; ++k) {
+        char p[160];
+        part_name(p, sizeof p, k);
+        unlink(p);
+    }
 }
 
 static char stderr_text[1u << 16];
@@ -160,15 +200,43 @@ static bool read_summary(summary *s)
                   &s->resyncs) == 6;
 }
 
-/* The CSV is a rig log the reader accepts; its seq column (5th) read back. */
-static size_t csv_seqs(uint32_t *seqs, size_t cap)
+/* Each log written is one rig_read accepts: the one output, or the
+ * numbered parts; how many (0: none, or one the reader refuses). */
+static size_t logs_written(void)
 {
-    FILE *f = fopen(out_path, "r");
+    char err[RIGLOG_ERR_LEN];
+    riglog log;
+    if (access(out_path, F_OK) == 0) {
+        const int ok = riglog_read(out_path, &log, err) == 0;
+        if (!ok) {
+            fprintf(stderr, "  %s\n", err);
+        }
+        riglog_free(&log);
+        return ok ? 1u : 0u;
+    }
+    size_t k = 1;
+    for (;; ++k) {
+        char p[160];
+        part_name(p, sizeof p, k);
+        if (access(p, F_OK) != 0) {
+            return k - 1u;
+        }
+        if (riglog_read(p, &log, err) != 0) {
+            fprintf(stderr, "  %s\n", err);
+            return 0;
+        }
+        riglog_free(&log);
+    }
+}
+
+/* The seq column (5th) of one CSV, appended to seqs. */
+static size_t csv_seqs_of(const char *path, uint32_t *seqs, size_t n, size_t cap)
+{
+    FILE *f = fopen(path, "r");
     if (f == NULL) {
-        return 0;
+        return n;
     }
     char line[1024];
-    size_t n = 0;
     while (fgets(line, sizeof line, f) != NULL) {
         if (line[0] == '#' || line[0] == 't') {
             continue;
@@ -183,6 +251,18 @@ static size_t csv_seqs(uint32_t *seqs, size_t cap)
         }
     }
     fclose(f);
+    return n;
+}
+
+/* The seq column of everything written, parts in order. */
+static size_t csv_seqs(uint32_t *seqs, size_t cap)
+{
+    size_t n = csv_seqs_of(out_path, seqs, 0, cap);
+    for (size_t k = 1; k < 64; ++k) {
+        char p[160];
+        part_name(p, sizeof p, k);
+        n = csv_seqs_of(p, seqs, n, cap);
+    }
     return n;
 }
 
@@ -256,6 +336,9 @@ static void test_resync_after_garbage(void)
     CHECK(says(where));
     snprintf(where, sizeof where, "byte %zu: ", cut_at + 1u);
     CHECK(says(where));
+    /* frames 3 and 4 lost: the time base breaks once, two logs */
+    CHECK_EQ_INT(logs_written(), 2);
+    CHECK(says("cut into 2 logs"));
     uint32_t seqs[16];
     const size_t n = csv_seqs(seqs, 16);
     CHECK_EQ_INT(n, 8);
@@ -285,6 +368,7 @@ static void test_dropped_and_duplicated_counted(void)
     }
     CHECK(says("frames missing before this one"));
     CHECK(says("frame repeated"));
+    CHECK_EQ_INT(logs_written(), 3); /* a break after 102 and after 107 */
     uint32_t out[32];
     const size_t n = csv_seqs(out, 32);
     CHECK_EQ_INT(n, 9);
@@ -311,7 +395,7 @@ static void test_seq_wraps(void)
     }
 }
 
-/* Nothing usable: exit 2, a reason, and no output file. */
+/* Nothing usable: exit 1, a reason, and no output file. */
 static void test_nothing_usable(void)
 {
     reset_stream();
@@ -320,38 +404,168 @@ static void test_nothing_usable(void)
         put(&b, 1);
     }
     CHECK(write_stream() == 0);
-    CHECK_EQ_INT(run_decode(), 2);
+    CHECK_EQ_INT(run_decode(), 1);
     CHECK(says("no telemetry frame"));
     CHECK(access(out_path, F_OK) != 0);
 
     reset_stream();
     CHECK(write_stream() == 0);
-    CHECK_EQ_INT(run_decode(), 2);
+    CHECK_EQ_INT(run_decode(), 1);
     CHECK(says("no telemetry frame"));
     CHECK(access(out_path, F_OK) != 0);
 
     reset_stream();
     put_reply("ok status");
     CHECK(write_stream() == 0);
-    CHECK_EQ_INT(run_decode(), 2);
+    CHECK_EQ_INT(run_decode(), 1);
     CHECK(access(out_path, F_OK) != 0);
 
     unlink(in_path);
-    CHECK_EQ_INT(run_decode(), 2);
+    CHECK_EQ_INT(run_decode(), 1);
     CHECK(says(in_path));
     CHECK(access(out_path, F_OK) != 0);
 }
 
 /* A long capture that is nothing but garbage with no delimiter at all:
- * bounded memory (one frame buffer), still exit 2. */
+ * bounded memory (one frame buffer), still exit 1. */
 static void test_long_garbage_without_delimiter(void)
 {
     reset_stream();
     memset(stream, 0xA5, sizeof stream);
     stream_len = sizeof stream;
     CHECK(write_stream() == 0);
-    CHECK_EQ_INT(run_decode(), 2);
+    CHECK_EQ_INT(run_decode(), 1);
     CHECK(access(out_path, F_OK) != 0);
+}
+
+
+static void put_clean(uint32_t n)
+{
+    reset_stream();
+    for (uint32_t i = 0; i < n; ++i) {
+        put_record(i, i);
+    }
+}
+
+/* A pipe on standard input: read once, every frame written (on main the
+ * second pass found the pipe empty: a header counting 300 frames, 0 rows). */
+static void test_pipe_read_once(void)
+{
+    put_clean(300);
+    int fds[2];
+    if (!CHECK(pipe(fds) == 0)) {
+        return;
+    }
+    fcntl(fds[1], F_SETFD, FD_CLOEXEC); /* the decoder must see the end of the pipe */
+    const int pid = run_decode_from("/dev/stdin", out_path, fds[0]);
+    close(fds[0]);
+    CHECK(write(fds[1], stream, stream_len) == (ssize_t)stream_len);
+    close(fds[1]);
+    CHECK_EQ_INT(wait_decode(pid), 0);
+    uint32_t seqs[512];
+    CHECK_EQ_INT(csv_seqs(seqs, 512), 300);
+    CHECK_EQ_INT(logs_written(), 1);
+}
+
+/* A FIFO (on main the second open waited for a writer that never came). */
+static void test_fifo_read_once(void)
+{
+    put_clean(300);
+    char fifo[128];
+    snprintf(fifo, sizeof fifo, "%s/capture.fifo", dir);
+    if (!CHECK(mkfifo(fifo, 0644) == 0)) {
+        return;
+    }
+    const int pid = run_decode_from(fifo, out_path, -1);
+    const int fd = open(fifo, O_WRONLY);
+    CHECK(fd >= 0 && write(fd, stream, stream_len) == (ssize_t)stream_len);
+    if (fd >= 0) {
+        close(fd);
+    }
+    CHECK_EQ_INT(wait_decode(pid), 0);
+    uint32_t seqs[512];
+    CHECK_EQ_INT(csv_seqs(seqs, 512), 300);
+    unlink(fifo);
+}
+
+static void put_timed(uint32_t seq, uint32_t tick, uint16_t period_us)
+{
+    tlm_record r;
+    memset(&r, 0, sizeof r);
+    r.period_us = period_us;
+    r.seq = seq;
+    r.tick = tick;
+    r.enc_position = (int32_t)(seq % 100u);
+    uint8_t wire[TLM_WIRE_MAX];
+    put(wire, tlm_encode_record_I(&r, wire));
+}
+
+/* The decimation changes, the tick goes back, the period changes: each
+ * break starts a new log and every log reads back (on main one CSV that
+ * the reader refused: "irregular time"). */
+static void test_time_base_breaks(void)
+{
+    reset_stream();
+    uint32_t seq = 0;
+    for (uint32_t i = 0; i < 50; ++i) {
+        put_timed(seq++, 1000u + i, 1000);          /* every tick */
+    }
+    for (uint32_t i = 0; i < 50; ++i) {
+        put_timed(seq++, 1100u + 4u * i, 1000);     /* decimate 4 */
+    }
+    for (uint32_t i = 0; i < 50; ++i) {
+        put_timed(seq++, 10u + 4u * i, 1000);       /* the tick went back (a reset) */
+    }
+    for (uint32_t i = 0; i < 50; ++i) {
+        put_timed(seq++, 500u + 4u * i, 500);       /* another control period */
+    }
+    CHECK(write_stream() == 0);
+    CHECK_EQ_INT(run_decode(), 1);
+    CHECK_EQ_INT(logs_written(), 4);
+    CHECK(says("breaks 3 times"));
+    uint32_t seqs[256];
+    CHECK_EQ_INT(csv_seqs(seqs, 256), 200);
+    char p[160];
+    part_name(p, sizeof p, 2);
+    riglog log;
+    char err[RIGLOG_ERR_LEN];
+    if (CHECK(riglog_read(p, &log, err) == 0)) {
+        CHECK_NEAR(log.sample_hz, 250.0, 1e-9);
+        CHECK_NEAR(log.t_s[49], 49 * 4e-3, 1e-12);
+        riglog_free(&log);
+    }
+}
+
+/* The 32-bit tick wrapping is no break: one log, time running on. */
+static void test_tick_wrap_is_regular(void)
+{
+    reset_stream();
+    for (uint32_t i = 0; i < 40; ++i) {
+        put_timed(i, 0xFFFFFFF0u + 2u * i, 1000);
+    }
+    CHECK(write_stream() == 0);
+    CHECK_EQ_INT(run_decode(), 0);
+    riglog log;
+    char err[RIGLOG_ERR_LEN];
+    if (CHECK(riglog_read(out_path, &log, err) == 0)) {
+        CHECK_EQ_INT(log.n, 40);
+        CHECK_NEAR(log.t_s[39], 39 * 2e-3, 1e-12);
+        riglog_free(&log);
+    } else {
+        fprintf(stderr, "  %s\n", err);
+    }
+}
+
+/* decode X --out X: refused before anything is read, X intact (on main
+ * the capture was replaced by its CSV, exit 0). */
+static void test_output_is_input(void)
+{
+    put_clean(20);
+    CHECK(write_stream() == 0);
+    CHECK_EQ_INT(wait_decode(run_decode_from(in_path, in_path, -1)), 2);
+    CHECK(says("same file"));
+    struct stat st;
+    CHECK(stat(in_path, &st) == 0 && (size_t)st.st_size == stream_len);
 }
 
 int main(int argc, char **argv)
@@ -380,8 +594,14 @@ int main(int argc, char **argv)
     RUN_TEST(test_seq_wraps);
     RUN_TEST(test_nothing_usable);
     RUN_TEST(test_long_garbage_without_delimiter);
+    RUN_TEST(test_pipe_read_once);
+    RUN_TEST(test_fifo_read_once);
+    RUN_TEST(test_time_base_breaks);
+    RUN_TEST(test_tick_wrap_is_regular);
+    RUN_TEST(test_output_is_input);
     unlink(in_path);
     unlink(out_path);
+    remove_parts();
     unlink(err_path);
     rmdir(dir);
     return harness_finish("test_faults_decode");

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "ident/candidates.h"
 #include "numtext.h"
 
 int cli_number(const char *cmd, const char *opt, const char *text, double *out)
@@ -44,4 +45,13 @@ const char *cli_value(const char *cmd, int argc, char **argv, int *i)
     }
     ++*i;
     return argv[*i];
+}
+
+void cli_list_candidates(FILE *f)
+{
+    fprintf(f, "(");
+    for (size_t k = 0; k < CANDIDATE_COUNT; ++k) {
+        fprintf(f, "%s%s", k ? ", " : "", candidate_get((candidate_kind)k)->name);
+    }
+    fprintf(f, ")");
 }

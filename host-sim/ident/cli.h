@@ -3,6 +3,7 @@
 #define HOST_SIM_IDENT_CLI_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 /* Parse text as a number for option opt; prints "CMD: bad OPT 'text'" and
  * returns -1 when it is not one. */
@@ -14,5 +15,8 @@ int cli_number_list(const char *cmd, const char *opt, const char *text, double *
 
 /* The value after argv[*i] (advancing *i), or NULL after printing that it is missing. */
 const char *cli_value(const char *cmd, int argc, char **argv, int *i);
+
+/* "(a, b, c)": the names the candidate library knows, for an unknown-name message. */
+void cli_list_candidates(FILE *f);
 
 #endif

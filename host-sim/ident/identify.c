@@ -19,12 +19,12 @@
 #include "ident/report.h"
 #include "paramfile.h"
 
-#define CMD "identify"
+#define CMD "rollsim identify"
 
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: rollsim identify --log FILE [--log FILE ...] --out PARAMS\n"
+            "usage: rollsim identify --log FILE [--log FILE ...] --out PARAMS (- for stdout)\n"
             "         [--structure linear|polyN|staticN] [--t-grid MIN:STEP:MAX]\n"
             "         [--sg-half H] [--cl-window S] [--no-refine] [--sweep-csv FILE]\n"
             "Defaults: poly5, T grid 0.05:0.001:0.2 s, derivative window chosen from the\n"
@@ -98,9 +98,16 @@ int cmd_identify(int argc, char **argv)
         usage(stderr);
         return 2;
     }
+    const char *outputs[] = {out, sweep_csv};
+    if (atomic_check_inputs_distinct("identify", logs, n_logs) != 0 ||
+        atomic_check_distinct("identify", logs, n_logs, outputs, 2) != 0) {
+        return 2;
+    }
+    /* With the parameter file on standard output, the report goes to stderr. */
+    FILE *report = strcmp(out, "-") == 0 ? stderr : stdout;
     riglog rl[IDENT_MAX_RUNS];
     ident_run runs[IDENT_MAX_RUNS];
-    if (ident_load_runs(logs, n_logs, rl, runs) != 0) {
+    if (ident_load_runs("identify", logs, n_logs, rl, runs) != 0) {
         return 1;
     }
     model_rig rig;
@@ -113,7 +120,7 @@ int cmd_identify(int argc, char **argv)
         status = 1;
     }
     if (status == 0) {
-        report_identification(stdout, res, runs, n_logs);
+        report_identification(report, res, runs, n_logs);
         char comment[512];
         snprintf(comment, sizeof comment,
                  "identified by rollsim identify from %zu log(s); T by the equation-error sweep,\n"
@@ -121,7 +128,7 @@ int cmd_identify(int argc, char **argv)
                  n_logs, res->refined ? "refined by output error" : "by equation error");
         char perr[PARAMFILE_ERR_LEN];
         if (paramfile_write(out, &res->final, comment, perr) != 0) {
-            fprintf(stderr, "%s\n", perr);
+            fprintf(stderr, CMD ": %s\n", perr);
             status = 1;
         }
     }

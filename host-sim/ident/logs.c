@@ -9,20 +9,21 @@
  * run for hours; a rig log of a session is cut into its releases first. */
 #define IDENT_MAX_RUN_SAMPLES 200000u
 
-int ident_load_runs(const char *const *paths, size_t n, riglog *logs, ident_run *runs)
+int ident_load_runs(const char *cmd, const char *const *paths, size_t n, riglog *logs,
+                    ident_run *runs)
 {
     for (size_t i = 0; i < n; ++i) {
         char err[RIGLOG_ERR_LEN];
         if (riglog_read(paths[i], &logs[i], err) != 0) {
-            fprintf(stderr, "%s\n", err);
+            fprintf(stderr, "rollsim %s: %s\n", cmd, err);
             ident_free_runs(logs, i);
             return -1;
         }
         const riglog *g = &logs[i];
         if (g->n > IDENT_MAX_RUN_SAMPLES) {
-            fprintf(stderr, "%s: %zu samples: more than the %u a run may have (cut the log into "
+            fprintf(stderr, "rollsim %s: %s: %zu samples: more than the %u a run may have (cut the log into "
                             "its releases)\n",
-                    paths[i], g->n, IDENT_MAX_RUN_SAMPLES);
+                    cmd, paths[i], g->n, IDENT_MAX_RUN_SAMPLES);
             ident_free_runs(logs, i + 1u);
             return -1;
         }

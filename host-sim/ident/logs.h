@@ -9,10 +9,11 @@
 
 /*
  * Read paths[0..n-1] into logs[] and runs[] (runs point into logs). On a
- * bad file prints its diagnostic to stderr, frees what was read and
+ * bad file prints "rollsim CMD: " and its diagnostic to stderr, frees what was read and
  * returns -1; else 0.
  */
-int ident_load_runs(const char *const *paths, size_t n, riglog *logs, ident_run *runs);
+int ident_load_runs(const char *cmd, const char *const *paths, size_t n, riglog *logs,
+                    ident_run *runs);
 
 void ident_free_runs(riglog *logs, size_t n);
 

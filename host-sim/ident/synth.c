@@ -6,21 +6,24 @@
  * quantized to encoder counts. Deterministic: there is no random noise, the
  * quantization is the only measurement error.
  */
+#include <errno.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "atomic_file.h"
 #include "commands.h"
 #include "effect_table.h"
 #include "ident/cli.h"
 #include "ident/sim.h"
+#include "model_errors.h"
 #include "numtext.h"
 #include "paramfile.h"
 #include "riglog.h"
 
-#define CMD "synth"
+#define CMD "rollsim synth"
 #define MAX_RELEASES 32u
 #define PI 3.14159265358979323846
 
@@ -106,7 +109,11 @@ static int parse_effect(const char *spec, model_effects *fx)
     }
     const synth_effect *e = synth_effect_named(name);
     if (e == NULL) {
-        fprintf(stderr, CMD ": unknown effect '%s'\n", name);
+        fprintf(stderr, CMD ": unknown effect '%s' (", name);
+        for (size_t i = 0; i < sizeof synth_effects / sizeof synth_effects[0]; ++i) {
+            fprintf(stderr, "%s%s", i ? ", " : "", synth_effects[i].name);
+        }
+        fprintf(stderr, ")\n");
         return -1;
     }
     if (key[0] != '\0' && (e->key == NULL || strcmp(key, e->key) != 0)) {
@@ -146,6 +153,7 @@ typedef struct {
     double phi0[MAX_RELEASES];
     size_t n_releases;
     const char *prefix;
+    const char *params_path;     /* --params, or NULL */
     double duration_s, rate_hz, cpr;
     double substeps;
     double dist_amp, dist_hz;
@@ -176,15 +184,21 @@ static int parse_args(int argc, char **argv, synth_options *o)
         if (strcmp(a, "--preset") == 0) {
             bad = model_preset(v, &o->params) != 0;
             if (bad) {
-                fprintf(stderr, CMD ": unknown preset '%s'\n", v);
+                fprintf(stderr, CMD ": unknown preset '%s' (", v);
+                for (uint32_t k = 0; model_preset_name(k) != NULL; ++k) {
+                    fprintf(stderr, "%s%s", k ? ", " : "", model_preset_name(k));
+                }
+                fprintf(stderr, ")\n");
             }
             have_model = !bad;
         } else if (strcmp(a, "--params") == 0) {
             char err[PARAMFILE_ERR_LEN];
             bad = paramfile_read(v, &o->params, err) != 0;
             if (bad) {
-                fprintf(stderr, "%s\n", err);
+                fprintf(stderr, CMD ": %s\n", err);
+                return 1;
             }
+            o->params_path = v;
             have_model = !bad;
         } else if (strcmp(a, "--effect") == 0) {
             bad = parse_effect(v, &fx);
@@ -224,10 +238,11 @@ static int parse_args(int argc, char **argv, synth_options *o)
         fprintf(stderr, CMD ": a value is out of range (see --help)\n");
         return -1;
     }
-    const int err = model_params_validate(&o->params, 1.0 / (o->rate_hz * o->substeps));
+    const double dt = 1.0 / (o->rate_hz * o->substeps);
+    const int err = model_params_validate(&o->params, dt);
     if (err != MODEL_OK) {
-        fprintf(stderr, CMD ": the model cannot run at step %g s (model error %d)\n",
-                1.0 / (o->rate_hz * o->substeps), err);
+        fprintf(stderr, CMD ": the model rejects the parameters at dt = %.9g s: %s (%s)\n", dt,
+                model_error_name(err), model_error_text(err));
         return -1;
     }
     return 0;
@@ -268,32 +283,85 @@ static int synthesize(const synth_options *o, double phi0, riglog *log)
     return err;
 }
 
-int cmd_synth(int argc, char **argv)
+/* The prefix's directory ("." without one) and its file-name part. */
+static int split_prefix(const char *prefix, char dir[ATOMIC_PATH_MAX], const char **base)
 {
-    synth_options o;
-    if (parse_args(argc, argv, &o) != 0) {
-        return 2;
+    const char *slash = strrchr(prefix, '/');
+    *base = slash != NULL ? slash + 1 : prefix;
+    const size_t n = slash == NULL ? 0u : slash == prefix ? 1u : (size_t)(slash - prefix);
+    if (n >= ATOMIC_PATH_MAX || **base == '\0') {
+        fprintf(stderr, CMD ": --out-prefix '%s' names no file\n", prefix);
+        return -1;
     }
-    for (size_t r = 0; r < o.n_releases; ++r) {
-        char path[4096];
-        snprintf(path, sizeof path, "%s%zu.csv", o.prefix, r + 1u);
+    memcpy(dir, n > 0u ? prefix : ".", n > 0u ? n : 1u);
+    dir[n > 0u ? n : 1u] = '\0';
+    return 0;
+}
+
+/* Every log into the set's directory; 0, or 1 after a message. */
+static int write_logs(const synth_options *o, const char *set_dir, const char *base)
+{
+    for (size_t r = 0; r < o->n_releases; ++r) {
+        char path[ATOMIC_PATH_MAX];
+        snprintf(path, sizeof path, "%s/%s%zu.csv", set_dir, base, r + 1u);
         riglog log;
         memset(&log, 0, sizeof log);
-        const int err = synthesize(&o, o.phi0[r], &log);
+        const int err = synthesize(o, o->phi0[r], &log);
         if (err != 0) {
-            fprintf(stderr, CMD ": release from %g rad: simulation failed (error %d)\n", o.phi0[r],
+            fprintf(stderr, CMD ": release from %g rad: simulation failed (error %d)\n", o->phi0[r],
                     err);
             riglog_free(&log);
             return 1;
         }
         char werr[RIGLOG_ERR_LEN];
-        if (riglog_write(path, &log, werr) != 0) {
-            fprintf(stderr, "%s\n", werr);
-            riglog_free(&log);
+        const int rc = riglog_write(path, &log, werr);
+        riglog_free(&log);
+        if (rc != 0) {
+            fprintf(stderr, CMD ": %s\n", werr);
             return 1;
         }
-        riglog_free(&log);
-        printf("%s\n", path);
+    }
+    return 0;
+}
+
+int cmd_synth(int argc, char **argv)
+{
+    synth_options o;
+    const int args = parse_args(argc, argv, &o);
+    if (args != 0) {
+        return args > 0 ? 1 : 2;
+    }
+    char dir[ATOMIC_PATH_MAX];
+    const char *base;
+    if (split_prefix(o.prefix, dir, &base) != 0) {
+        return 2;
+    }
+    char paths[MAX_RELEASES][ATOMIC_PATH_MAX];
+    const char *outputs[MAX_RELEASES];
+    for (size_t r = 0; r < o.n_releases; ++r) {
+        snprintf(paths[r], sizeof paths[r], "%s%zu.csv", o.prefix, r + 1u);
+        outputs[r] = paths[r];
+    }
+    if (atomic_check_distinct("synth", &o.params_path, 1, outputs, o.n_releases) != 0) {
+        return 2;
+    }
+    /* The logs of a set together or none: a failure leaves the old ones. */
+    atomic_set set;
+    const char *set_dir = atomic_set_begin(&set, dir);
+    if (set_dir == NULL) {
+        fprintf(stderr, CMD ": %s: %s\n", dir, strerror(errno));
+        return 1;
+    }
+    if (write_logs(&o, set_dir, base) != 0) {
+        atomic_set_abort(&set);
+        return 1;
+    }
+    if (atomic_set_commit(&set) != 0) {
+        fprintf(stderr, CMD ": %s: %s: no log written\n", dir, strerror(errno));
+        return 1;
+    }
+    for (size_t r = 0; r < o.n_releases; ++r) {
+        printf("%s\n", paths[r]);
     }
     return 0;
 }

@@ -29,14 +29,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
+#include "atomic_file.h"
 #include "commands.h"
 #include "ident/cli.h"
 #include "ident/logs.h"
 #include "ident/trace.h"
 
-#define CMD "trace"
+#define CMD "rollsim trace"
 #define CANDIDATE_ITERATIONS 12
 /* Step of the signature (sensitivity) of a candidate, relative to its scale. */
 #define SIGNATURE_STEP 0.01
@@ -572,15 +572,6 @@ static int parse_candidates(const char *text, trace_result *t)
     return t->n_cand > 0u ? 0 : -1;
 }
 
-static int make_dir(const char *dir)
-{
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-        fprintf(stderr, CMD ": cannot create %s: %s\n", dir, strerror(errno));
-        return -1;
-    }
-    return 0;
-}
-
 typedef struct {
     const char *logs[IDENT_MAX_RUNS];
     size_t n_fit, n_hold;
@@ -628,8 +619,9 @@ static int parse_args(int argc, char **argv, trace_args *a, ident_options *o, tr
             }
         } else if (strcmp(opt, "--candidates") == 0) {
             if (parse_candidates(v, t) != 0) {
-                fprintf(stderr, CMD ": --candidates wants distinct names of the library, not '%s'\n",
-                        v);
+                fprintf(stderr, CMD ": --candidates wants distinct names of the library ");
+                cli_list_candidates(stderr);
+                fprintf(stderr, ", not '%s'\n", v);
                 return -1;
             }
         } else if (strcmp(opt, "--stiction-band") == 0) {
@@ -644,6 +636,10 @@ static int parse_args(int argc, char **argv, trace_args *a, ident_options *o, tr
     }
     if (a->n_fit == 0u || a->n_hold == 0u || a->out == NULL) {
         fprintf(stderr, CMD ": --log, --holdout and --out are required\n");
+        return -1;
+    }
+    if (strcmp(a->out, "-") == 0) {
+        fprintf(stderr, CMD ": --out names a directory; '-' (standard output) cannot hold one\n");
         return -1;
     }
     return 0;
@@ -730,7 +726,11 @@ int cmd_trace(int argc, char **argv)
     const size_t n_runs = a.n_fit + a.n_hold;
     riglog logs[IDENT_MAX_RUNS];
     ident_run runs[IDENT_MAX_RUNS];
-    if (ident_load_runs(a.logs, n_runs, logs, runs) != 0) {
+    if (atomic_check_inputs_distinct("trace", a.logs, n_runs) != 0) {
+        free(t);
+        return 2;
+    }
+    if (ident_load_runs("trace", a.logs, n_runs, logs, runs) != 0) {
         free(t);
         return 1;
     }
@@ -750,9 +750,22 @@ int cmd_trace(int argc, char **argv)
         fprintf(stderr, CMD ": out of memory\n");
         status = 1;
     }
-    if (status == 0 && (run_trace(t, &o) != 0 || make_dir(a.out) != 0 ||
-                        trace_write_outputs(a.out, t) != 0)) {
+    if (status == 0 && run_trace(t, &o) != 0) {
         status = 1;
+    }
+    if (status == 0) {
+        /* The whole set or none: a failure leaves the old outputs as they were. */
+        atomic_set set;
+        const char *set_dir = atomic_set_begin(&set, a.out);
+        errno = 0;
+        if (set_dir == NULL || trace_write_outputs(set_dir, t) != 0 || atomic_set_commit(&set) != 0) {
+            fprintf(stderr, CMD ": %s: %s: nothing there changed\n", a.out,
+                    errno != 0 ? strerror(errno) : "the outputs could not be written");
+            if (set_dir != NULL) {
+                atomic_set_abort(&set);
+            }
+            status = 1;
+        }
     }
     if (status == 0) {
         printf("%s: effect %s; held-out RMS %.3g -> %.3g rad, fit runs %.3g -> %.3g rad\n",
