@@ -18,6 +18,7 @@
 #include "decode.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -155,15 +156,24 @@ static void take_frame(decode_capture *c, tlm_frame_kind kind, const tlm_record 
         defect(c, (unsigned long long)start, frame_defect(kind));
         return;
     }
-    const tlm_record *last = c->n > 0u ? &c->rec[c->n - 1u] : NULL;
-    if (last != NULL && (int32_t)(rec->seq - last->seq) <= 0) {
+    if (c->have_seq && (int32_t)(rec->seq - c->last_seq) <= 0) {
         st->duplicated++;
         defect(c, (unsigned long long)start, "frame repeated (seq not increasing): not written");
         return;
     }
-    if (last != NULL && rec->seq != last->seq + 1u) {
-        st->dropped += rec->seq - last->seq - 1u;
+    if (c->have_seq && rec->seq != c->last_seq + 1u) {
+        st->dropped += rec->seq - c->last_seq - 1u;
         defect(c, (unsigned long long)start, "frames missing before this one (gap in seq)");
+    }
+    c->have_seq = true;
+    c->last_seq = rec->seq;
+    if (rec->period_us == 0u || !isfinite(rec->torque_Nm)) {
+        /* No time column, or a torque no rig log may hold: a gap instead. */
+        st->unusable++;
+        defect(c, (unsigned long long)start,
+               rec->period_us == 0u ? "control period 0: frame not written"
+                                    : "torque not finite: frame not written");
+        return;
     }
     st->records++;
     keep(c, rec);
@@ -278,13 +288,20 @@ int decode_write(FILE *out, const decode_capture *c, const decode_segment *seg, 
             "# rollrig-log 1\n"
             "# sample_hz=%s\n"
             "# encoder_cpr=%d\n"
-            "# source=rollsim decode %s\n"
-            "# part=%zu of %zu: frames %zu..%zu of the capture\n"
-            "# frames=%llu dropped=%llu duplicated=%llu crc_failures=%llu resyncs=%llu\n"
+            "# source=rollsim decode ",
+            hz, ENCODER_CPR);
+    for (const char *ch = source; *ch != '\0'; ++ch) {
+        /* a path is free text: a control byte would end the comment line */
+        fputc((unsigned char)*ch < 0x20u ? '?' : *ch, out);
+    }
+    fprintf(out,
+            "\n# part=%zu of %zu: frames %zu..%zu of the capture\n"
+            "# frames=%llu dropped=%llu duplicated=%llu crc_failures=%llu resyncs=%llu "
+            "unusable=%llu\n"
             "t_s,enc_counts,u_Nm,tick,seq,servo_mode,phi_meas_rad,rate_radps,x1,x2,"
             "phi_pred_rad,xvb_r,xvb_l,cl,innovation_rad,lookahead_rad,lookahead_err_rad,flags\n",
-            hz, ENCODER_CPR, source, part, parts, seg->first + 1u, seg->first + seg->n, st->records,
-            st->dropped, st->duplicated, st->crc_failures, st->resyncs);
+            part, parts, seg->first + 1u, seg->first + seg->n, st->records, st->dropped,
+            st->duplicated, st->crc_failures, st->resyncs, st->unusable);
     uint64_t ticks = 0u;
     for (size_t i = seg->first; i < seg->first + seg->n; ++i) {
         if (i > seg->first) {
@@ -484,11 +501,11 @@ int cmd_decode(int argc, char **argv)
         const decode_stats *st = &c.st;
         fprintf(stderr,
                 "%s: %zu frames written, %llu replies, %llu dropped, %llu duplicated, "
-                "%llu CRC failures, %llu resyncs\n",
+                "%llu CRC failures, %llu resyncs, %llu unusable\n",
                 o.in_path, n, st->replies, st->dropped, st->duplicated, st->crc_failures,
-                st->resyncs);
+                st->resyncs, st->unusable);
         const bool clean = st->resyncs == 0u && st->dropped == 0u && st->duplicated == 0u &&
-                           parts == 1u;
+                           st->unusable == 0u && parts == 1u;
         status = clean ? 0 : 1;
     }
     decode_free(&c);

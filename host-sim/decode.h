@@ -23,7 +23,8 @@ typedef struct {
     unsigned long long resyncs;   /* invalid frames of any kind */
     unsigned long long crc_failures;
     unsigned long long dropped;   /* missing seq numbers */
-    unsigned long long duplicated;/* seq not above the last kept */
+    unsigned long long duplicated;/* seq not above the last one */
+    unsigned long long unusable;  /* a zero control period or a non-finite torque */
     unsigned defects_shown;
 } decode_stats;
 
@@ -34,6 +35,8 @@ typedef struct {
     decode_stats st;
     tlm_record *rec;          /* the kept frames, in order */
     size_t n, cap;
+    bool have_seq;
+    uint32_t last_seq;        /* of the last valid frame, kept or not */
     bool out_of_memory;
 } decode_capture;
 

@@ -29,6 +29,11 @@ ifneq ($(wildcard firmware/telemetry.c),)
 ALL_FUZZ_TARGETS += telemetry
 fuzz_telemetry_SRCS := tests/fuzz/fuzz_telemetry.c firmware/telemetry.c firmware/cobs.c firmware/crc32.c
 endif
+ifneq ($(wildcard host-sim/decode.h),)
+ALL_FUZZ_TARGETS += decode
+fuzz_decode_SRCS := tests/fuzz/fuzz_decode.c host-sim/decode.c host-sim/riglog.c $(FUZZ_HOST_IO) \
+    firmware/telemetry.c firmware/cobs.c firmware/crc32.c
+endif
 ifneq ($(wildcard firmware/commands.c firmware/app.c hal/host/hal_fake.c),)
 ALL_FUZZ_TARGETS += commands
 fuzz_commands_SRCS := tests/fuzz/fuzz_commands.c $(FW_APP_SRCS) $(HAL_HOST_SRCS) $(MODEL_SRCS) \
