@@ -20,7 +20,9 @@ typedef enum {
  * command (its own copy: lb is ready for the next line); on
  * COMMAND_INPUT_REJECTED, *error is the negative enum command_error and
  * *why names the step that refused it ("line rejected": too long or a bad
- * byte; "command rejected": the parser). */
+ * byte; "line discarded: bytes lost (CAUSE)": the UART lost or damaged
+ * bytes inside the line, which is dropped whole up to its newline;
+ * "command rejected": the parser). */
 command_input_result command_input_poll(line_buffer *lb, const command_limits *lim, command *c,
                                         int *error, const char **why);
 

@@ -368,7 +368,7 @@ const char *command_error_name(int code)
     static const char *const names[] = {
         "ok",       "unknown", "args",  "number", "range", "too-long",
         "bad-char", "busy",    "params", "key",   "fault", "empty",
-        "flash",
+        "flash",   "lost",
     };
     const int index = -code;
     if (index < 0 || (size_t)index >= sizeof names / sizeof names[0]) {
@@ -387,12 +387,16 @@ void line_buffer_clear(line_buffer *lb)
     lb->len = 0u;
     lb->overflow = false;
     lb->bad_char = false;
+    lb->lost = 0u;
 }
 
 bool line_buffer_push(line_buffer *lb, uint8_t byte, int *status)
 {
     if (byte == '\n') {
-        *status = lb->overflow ? CMD_ETOOLONG : lb->bad_char ? CMD_EBADCHAR : CMD_OK;
+        *status = lb->lost != 0u  ? CMD_ELOST
+                  : lb->overflow ? CMD_ETOOLONG
+                  : lb->bad_char ? CMD_EBADCHAR
+                                 : CMD_OK;
         return true;
     }
     if (byte == '\r') {

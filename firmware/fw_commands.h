@@ -56,6 +56,7 @@ enum command_error {
     CMD_EFAULT = -10,   /* a latched fault forbids it: reset first */
     CMD_EEMPTY = -11,   /* empty line */
     CMD_EFLASH = -12,   /* the parameter store could not be written */
+    CMD_ELOST = -13,    /* bytes of the line were lost in reception: discarded whole */
 };
 
 typedef enum {
@@ -102,14 +103,15 @@ typedef struct {
     size_t len;
     bool overflow; /* the line outgrew buf: discarded up to its '\n' */
     bool bad_char;
+    uint32_t lost; /* HAL_UART_RX_* causes of bytes lost inside the line: discarded */
 } line_buffer;
 
 void line_buffer_init(line_buffer *lb);
 
 /*
  * Add one byte. Returns true when it ended a line: then *status is 0 and
- * buf[0..len) holds it, or CMD_ETOOLONG / CMD_EBADCHAR; the caller handles
- * it and calls line_buffer_clear().
+ * buf[0..len) holds it, or CMD_ELOST / CMD_ETOOLONG / CMD_EBADCHAR; the
+ * caller handles it and calls line_buffer_clear().
  */
 bool line_buffer_push(line_buffer *lb, uint8_t byte, int *status);
 

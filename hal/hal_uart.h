@@ -13,8 +13,17 @@ int hal_uart_init(uint32_t baud);
  * Context: any, one writer at a time (I). */
 size_t hal_uart_write_I(const uint8_t *data, size_t len);
 
-/* Take up to cap received bytes; returns how many. Context: main loop. */
-size_t hal_uart_read(uint8_t *data, size_t cap);
+/* Why bytes were lost (or damaged and dropped) before a received byte. */
+enum hal_uart_rx_loss {
+    HAL_UART_RX_OVERFLOW = 1u, /* the receive ring was full, or the hardware overran */
+    HAL_UART_RX_FRAMING = 2u,  /* a byte without its stop bit */
+    HAL_UART_RX_NOISE = 4u,    /* a byte sampled with noise */
+};
+
+/* Take one received byte, if one is waiting (returns 1, else 0); *loss is
+ * 0, or the HAL_UART_RX_* causes of bytes lost between the previous byte
+ * taken and this one. Context: main loop. */
+size_t hal_uart_read_byte(uint8_t *byte, uint32_t *loss);
 
 /* Bytes dropped because the receive ring was full, since init. */
 uint32_t hal_uart_rx_overflows(void);

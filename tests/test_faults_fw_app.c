@@ -4,7 +4,8 @@
  * result: a stuck encoder, an estimate outside the identified envelope, a
  * roll beyond the mechanical limits, the torque's saturation and slew, a
  * refused stored parameter block, the counter wrap at top speed, an
- * overrun reported, and the watchdog rule of the main loop.
+ * overrun reported, the watchdog rule of the main loop, and command lines
+ * that lost bytes in reception (discarded whole, one error reply).
  */
 #include <math.h>
 #include <stdio.h>
@@ -392,6 +393,84 @@ static void test_watchdog_only_from_healthy_loop(void)
     CHECK(a.faults != 0u);
 }
 
+
+/* Main-loop passes until the receive ring is empty (no tick is needed:
+ * '\r' and parameter edits are handled in the main loop). */
+static void drain_rx(void)
+{
+    for (int i = 0; i < 200; ++i) {
+        app_background(&a);
+    }
+}
+
+static size_t replies_sent(void)
+{
+    size_t replies = 0u;
+    fw_decode_tx(frames, 64u, &replies, NULL);
+    return replies;
+}
+
+/*
+ * "param e0 1" + bytes lost + "5" must not become "param e0 15": with the
+ * receive ring full after "param e0 1", the "0\n" that follows is lost,
+ * and "5\n" ends the damaged line. The loss falls at every index of the
+ * fake's ring in turn (the filler '\r' bytes before the command shift it).
+ * Every time: e0 unchanged, exactly one error reply naming the overflow,
+ * and the next intact line is executed. (On main: "ok param", e0 = 15.)
+ */
+static void test_rx_overflow_discards_line_at_every_ring_position(void)
+{
+    static uint8_t filler[HAL_FAKE_RX_CAP];
+    memset(filler, '\r', sizeof filler);
+    const char *cmd = "param e0 1";
+    size_t failures = 0u;
+    for (size_t pos = 0u; pos < HAL_FAKE_RX_CAP && failures < 3u; ++pos) {
+        start(0);
+        hal_fake_uart_inject(filler, pos); /* move the ring's tail to pos */
+        drain_rx();
+        const float e0_before = a.staging.e[0];
+        hal_fake_uart_tx_clear();
+        const size_t fill = HAL_FAKE_RX_CAP - strlen(cmd);
+        hal_fake_uart_inject(filler, fill);
+        hal_fake_uart_inject_str(cmd);
+        hal_fake_uart_inject_str("0\n"); /* the ring is full: lost */
+        drain_rx();
+        hal_fake_uart_inject_str("5\n");
+        drain_rx();
+        const bool ok = a.staging.e[0] == e0_before && replies_sent() == 1u &&
+                        reply_starts("err -13 lost") && reply_has("receive overflow");
+        if (!CHECK(ok)) {
+            fprintf(stderr, "  ring position %zu\n", pos);
+            failures++;
+        }
+        send("param e0 2\n");
+        if (!CHECK(reply_starts("ok") && a.staging.e[0] == 2.0f)) {
+            failures++;
+        }
+    }
+}
+
+/* A byte with a framing or a noise error: its line is dropped whole. */
+static void test_damaged_byte_discards_line(void)
+{
+    const uint32_t causes[] = {HAL_UART_RX_FRAMING, HAL_UART_RX_NOISE};
+    const char *names[] = {"framing error", "noise error"};
+    for (size_t k = 0; k < 2; ++k) {
+        start(0);
+        const float e0_before = a.staging.e[0];
+        hal_fake_uart_tx_clear();
+        hal_fake_uart_inject_str("param e0 1");
+        hal_fake_uart_inject_damaged(causes[k]);
+        hal_fake_uart_inject_str("5\n");
+        drain_rx();
+        CHECK(a.staging.e[0] == e0_before);
+        CHECK_EQ_INT(replies_sent(), 1);
+        CHECK(reply_has(names[k]));
+        send("status\n");
+        CHECK(reply_starts("ok status"));
+    }
+}
+
 int main(void)
 {
     RUN_TEST(test_stuck_encoder_after_release);
@@ -404,5 +483,7 @@ int main(void)
     RUN_TEST(test_stored_parameter_block);
     RUN_TEST(test_overrun_reported);
     RUN_TEST(test_watchdog_only_from_healthy_loop);
+    RUN_TEST(test_rx_overflow_discards_line_at_every_ring_position);
+    RUN_TEST(test_damaged_byte_discards_line);
     return harness_finish("test_faults_fw_app");
 }

@@ -1,5 +1,6 @@
 /* The host fakes behind the hal/ headers: state in file statics, host tests only. */
 #include "hal_fake.h"
+#include "uart_rx_loss.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -18,8 +19,9 @@ static struct {
     uint32_t pwm_hz;
 
     uint8_t rx[HAL_FAKE_RX_CAP];
-    size_t rx_head, rx_len;
+    uint32_t rx_head, rx_tail; /* bytes stored and taken since the reset */
     uint32_t rx_overflows;
+    uart_rx_loss rx_loss;
     uint8_t *tx;
     size_t tx_len, tx_cap;
     size_t tx_room_limit, tx_room;
@@ -166,15 +168,15 @@ size_t hal_uart_write_I(const uint8_t *data, size_t len)
     return n;
 }
 
-size_t hal_uart_read(uint8_t *data, size_t cap)
+size_t hal_uart_read_byte(uint8_t *byte, uint32_t *loss)
 {
-    size_t n = 0u;
-    while (n < cap && fake.rx_len > 0u) {
-        data[n++] = fake.rx[fake.rx_head];
-        fake.rx_head = (fake.rx_head + 1u) % HAL_FAKE_RX_CAP;
-        fake.rx_len--;
+    if (fake.rx_head == fake.rx_tail) {
+        return 0u;
     }
-    return n;
+    *byte = fake.rx[fake.rx_tail % HAL_FAKE_RX_CAP];
+    *loss = uart_rx_loss_take(&fake.rx_loss, fake.rx_tail);
+    fake.rx_tail++;
+    return 1u;
 }
 
 uint32_t hal_uart_rx_overflows(void)
@@ -185,12 +187,20 @@ uint32_t hal_uart_rx_overflows(void)
 size_t hal_fake_uart_inject(const uint8_t *data, size_t len)
 {
     size_t n = 0u;
-    for (; n < len && fake.rx_len < HAL_FAKE_RX_CAP; ++n) {
-        fake.rx[(fake.rx_head + fake.rx_len) % HAL_FAKE_RX_CAP] = data[n];
-        fake.rx_len++;
+    for (; n < len && fake.rx_head - fake.rx_tail < HAL_FAKE_RX_CAP; ++n) {
+        fake.rx[fake.rx_head % HAL_FAKE_RX_CAP] = data[n];
+        fake.rx_head++;
     }
-    fake.rx_overflows += (uint32_t)(len - n);
+    if (n < len) {
+        fake.rx_overflows += (uint32_t)(len - n);
+        uart_rx_loss_note_I(&fake.rx_loss, fake.rx_head, HAL_UART_RX_OVERFLOW);
+    }
     return n;
+}
+
+void hal_fake_uart_inject_damaged(uint32_t cause)
+{
+    uart_rx_loss_note_I(&fake.rx_loss, fake.rx_head, cause);
 }
 
 size_t hal_fake_uart_inject_str(const char *s)

@@ -38,6 +38,9 @@ uint32_t hal_fake_servo_pwm_hz(void);
 #define HAL_FAKE_RX_CAP 4096u
 size_t hal_fake_uart_inject(const uint8_t *data, size_t len);
 size_t hal_fake_uart_inject_str(const char *s);
+/* A byte received with a framing or noise error (HAL_UART_RX_FRAMING or
+ * _NOISE): the driver drops it; the next byte injected follows the loss. */
+void hal_fake_uart_inject_damaged(uint32_t cause);
 /* Transmit room: at most `room` bytes accepted until the next drain;
  * SIZE_MAX (the default) for unlimited. */
 void hal_fake_uart_tx_room(size_t room);

@@ -20,6 +20,8 @@ _Static_assert(offsetof(usart_regs, GTPR) == 0x18, "USART GTPR");
 
 #define USART1 ((usart_regs *)0x40011000u)
 
+#define USART_SR_FE (1u << 1)
+#define USART_SR_NF (1u << 2)
 #define USART_SR_ORE (1u << 3)
 #define USART_SR_RXNE (1u << 5)
 #define USART_SR_TC (1u << 6)

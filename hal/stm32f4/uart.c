@@ -8,6 +8,7 @@
 #include "hal_uart.h"
 
 #include "board.h"
+#include "uart_rx_loss.h"
 #include "clock_tree.h"
 #include "hal_critical.h"
 #include "hal_errors.h"
@@ -49,6 +50,7 @@ typedef struct {
     volatile uint32_t rx_head; /* written by the interrupt */
     volatile uint32_t rx_tail; /* written by the main loop */
     volatile uint32_t rx_overflows;
+    volatile uart_rx_loss rx_loss; /* written by the interrupt, cleared by the main loop */
 } uart_state;
 
 static uart_state state;
@@ -76,6 +78,7 @@ int hal_uart_init(uint32_t baud)
     state.tx_head = state.tx_tail = 0;
     state.rx_head = state.rx_tail = 0;
     state.rx_overflows = 0;
+    state.rx_loss.pending = false;
     RCC->APB2ENR |= config.rcc_apb2_bit;
     (void)RCC->APB2ENR;
     board_pin_alternate(config.tx, 0u);
@@ -114,18 +117,20 @@ size_t hal_uart_write_I(const uint8_t *data, size_t len)
     return n;
 }
 
-size_t hal_uart_read(uint8_t *data, size_t cap)
+size_t hal_uart_read_byte(uint8_t *byte, uint32_t *loss)
 {
     const uint32_t tail = state.rx_tail;
-    const uint32_t available = state.rx_head - tail;
-    const size_t n = cap < available ? cap : available;
-    memory_barrier();
-    for (size_t i = 0; i < n; ++i) {
-        data[i] = state.rx[(tail + (uint32_t)i) & (BOARD_UART_RX_RING - 1u)];
+    if (state.rx_head == tail) {
+        return 0u;
     }
     memory_barrier();
-    state.rx_tail = tail + (uint32_t)n;
-    return n;
+    *byte = state.rx[tail & (BOARD_UART_RX_RING - 1u)];
+    const uint32_t saved = hal_critical_enter_I();
+    *loss = uart_rx_loss_take(&state.rx_loss, tail);
+    hal_critical_exit_I(saved);
+    memory_barrier();
+    state.rx_tail = tail + 1u;
+    return 1u;
 }
 
 uint32_t hal_uart_rx_overflows(void)
@@ -142,6 +147,7 @@ void board_uart_receive_I(uint8_t byte)
         state.rx_head = head + 1u;
     } else {
         state.rx_overflows = state.rx_overflows + 1u;
+        uart_rx_loss_note_I(&state.rx_loss, head, HAL_UART_RX_OVERFLOW);
     }
 }
 
@@ -153,8 +159,19 @@ bool board_uart_tx_idle_I(void)
 void USART1_IRQHandler(void)
 {
     usart_regs *u = config.usart;
-    if ((u->SR & (USART_SR_RXNE | USART_SR_ORE)) != 0u) {
-        board_uart_receive_I((uint8_t)u->DR); /* SR then DR also clears ORE */
+    const uint32_t sr = u->SR;
+    if ((sr & (USART_SR_RXNE | USART_SR_ORE)) != 0u) {
+        const uint8_t byte = (uint8_t)u->DR; /* SR then DR also clears ORE, FE, NF */
+        if ((sr & (USART_SR_FE | USART_SR_NF)) != 0u) {
+            /* A damaged byte is not stored: its line is discarded instead. */
+            uart_rx_loss_note_I(&state.rx_loss, state.rx_head,
+                                (sr & USART_SR_FE) != 0u ? HAL_UART_RX_FRAMING : HAL_UART_RX_NOISE);
+        } else {
+            board_uart_receive_I(byte);
+        }
+        if ((sr & USART_SR_ORE) != 0u) {
+            uart_rx_loss_note_I(&state.rx_loss, state.rx_head, HAL_UART_RX_OVERFLOW);
+        }
     }
     if ((u->CR1 & USART_CR1_TXEIE) == 0u) {
         return;
