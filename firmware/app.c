@@ -725,7 +725,9 @@ void app_background(app *a)
     tick_watch_update(&a->main_tick_watch, a->tick);
     drain_records(a);
     const command_limits lim = {.torque_limit_Nm = a->cfg.torque_limit_Nm,
-                                .control_hz = (float)a->cfg.control_hz};
+                                .control_hz = (float)a->cfg.control_hz,
+                                .phi_min_rad = a->safety.cfg.phi_min_rad,
+                                .phi_max_rad = a->safety.cfg.phi_max_rad};
     for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
         /* One request in flight: the next line waits for the tick. */
         if (request_pending(a)) {

@@ -151,7 +151,6 @@ static int numbers(const token *tok, size_t first, size_t n, double *v)
 
 /* Longest open-loop profile: 10 minutes. */
 #define MAX_DURATION_S 600.0
-#define MAX_HOLD_RAD 3.2
 #define MIN_HOLD_BANDWIDTH 1.0
 #define MAX_HOLD_BANDWIDTH 200.0
 #define DEFAULT_HOLD_BANDWIDTH 20.0f
@@ -236,7 +235,8 @@ static int parse_mode(const token *tok, size_t n, const command_limits *lim, ser
         if (err != CMD_OK) {
             return err;
         }
-        if (!finite_in(v[0], -MAX_HOLD_RAD, MAX_HOLD_RAD) ||
+        /* Beyond the angle limit the hold would drive into it and latch a fault. */
+        if (!finite_in(v[0], (double)lim->phi_min_rad, (double)lim->phi_max_rad) ||
             (n == 4u && !finite_in(v[1], MIN_HOLD_BANDWIDTH, MAX_HOLD_BANDWIDTH))) {
             return CMD_ERANGE;
         }

@@ -79,6 +79,7 @@ typedef enum {
 typedef struct {
     float torque_limit_Nm;
     float control_hz;
+    float phi_min_rad, phi_max_rad; /* the rig's angle limits: a hold setpoint stays inside */
 } command_limits;
 
 typedef struct {

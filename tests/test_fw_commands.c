@@ -10,7 +10,8 @@
 #include "telemetry.h"
 #include "fw_plant.h"
 
-static const command_limits limits = {.torque_limit_Nm = 5.0f, .control_hz = 1000.0f};
+static const command_limits limits = {.torque_limit_Nm = 5.0f, .control_hz = 1000.0f,
+                                      .phi_min_rad = -1.4f, .phi_max_rad = 1.4f};
 
 static int parse(const char *line, command *c)
 {
@@ -121,6 +122,10 @@ static void test_every_parse_error(void)
     CHECK_EQ_INT(parse("mode chirp 1 1 10 0", &c), CMD_ERANGE);
     CHECK_EQ_INT(parse("mode prbs 1 0.0001 10", &c), CMD_ERANGE);
     CHECK_EQ_INT(parse("mode hold 4 20", &c), CMD_ERANGE);
+    /* beyond the +-1.4 rad angle limit (on main: accepted up to 3.2) */
+    CHECK_EQ_INT(parse("mode hold 1.5 20", &c), CMD_ERANGE);
+    CHECK_EQ_INT(parse("mode hold -1.41", &c), CMD_ERANGE);
+    CHECK_EQ_INT(parse("mode hold 1.39", &c), CMD_OK);
     CHECK_EQ_INT(parse("mode hold 0.1 500", &c), CMD_ERANGE);
     CHECK_EQ_INT(parse("mode step 0x7fc00000 1", &c), CMD_ERANGE); /* NaN bits */
     CHECK_EQ_INT(parse("mode step 0x7f800000 1", &c), CMD_ERANGE); /* +inf bits */

@@ -293,8 +293,11 @@ static void execute(app_q *a, const command *c)
 void app_q_background(app_q *a)
 {
     tick_watch_update(&a->main_tick_watch, a->tick);
+    const float rad_per_count = 6.28318531f / (float)a->cfg.counts_per_rev;
     const command_limits lim = {.torque_limit_Nm = (float)a->cfg.torque_limit_Nm,
-                                .control_hz = (float)a->cfg.control_hz};
+                                .control_hz = (float)a->cfg.control_hz,
+                                .phi_min_rad = (float)a->cfg.limit_min_counts * rad_per_count,
+                                .phi_max_rad = (float)a->cfg.limit_max_counts * rad_per_count};
     for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
         if (request_pending(a)) {
             return;

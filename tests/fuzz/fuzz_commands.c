@@ -50,7 +50,7 @@ static void check_parsed(const command *c)
 
 static void parse_lines(const uint8_t *data, size_t size)
 {
-    const command_limits lim = {LIMIT_NM, 1000.0f};
+    const command_limits lim = {LIMIT_NM, 1000.0f, -1.4f, 1.4f};
     size_t start = 0u;
     for (size_t i = 0u; i <= size; ++i) {
         if (i < size && data[i] != '\n') {
