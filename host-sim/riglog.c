@@ -698,3 +698,20 @@ int riglog_write(const char *path, const riglog *log, char err[RIGLOG_ERR_LEN])
     }
     return 0;
 }
+
+int riglog_counts(const char *name, const riglog *log, double counts_per_rad, int32_t *counts,
+                  char err[RIGLOG_ERR_LEN])
+{
+    for (size_t i = 0; i < log->n; ++i) {
+        const double c = round(log->phi_rad[i] * counts_per_rad);
+        if (!(c >= (double)INT32_MIN && c <= (double)INT32_MAX)) {
+            snprintf(err, RIGLOG_ERR_LEN,
+                     "%s: sample %zu (t = %.9g s): angle %.9g rad is %.17g counts, beyond the "
+                     "board's 32-bit encoder position",
+                     name, i + 1u, log->t_s[i], log->phi_rad[i], c);
+            return -1;
+        }
+        counts[i] = (int32_t)c;
+    }
+    return 0;
+}

@@ -8,6 +8,7 @@
 #define HOST_SIM_RIGLOG_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 /* Longest diagnostic: "path:line: reason". */
 #define RIGLOG_ERR_LEN 512
@@ -47,5 +48,13 @@ int riglog_write(const char *path, const riglog *log, char err[RIGLOG_ERR_LEN]);
 int riglog_alloc(riglog *log, size_t n);
 
 void riglog_free(riglog *log);
+
+/*
+ * The angles as whole encoder counts (rounded) into counts[log->n]; 0, or
+ * -1 with err "name: sample K (t = T s): ..." when an angle is not finite
+ * or its count does not fit the board's 32-bit position.
+ */
+int riglog_counts(const char *name, const riglog *log, double counts_per_rad, int32_t *counts,
+                  char err[RIGLOG_ERR_LEN]);
 
 #endif

@@ -197,8 +197,12 @@ int main(int argc, char **argv)
         riglog_free(&log);
         return 1;
     }
-    for (size_t k = 0; k < log.n; ++k) {
-        counts[k] = (int32_t)lround(log.phi_rad[k] * (double)cpr / TWO_PI);
+    if (riglog_counts(o.from_log != NULL ? o.from_log : "the synthesised log", &log,
+                      (double)cpr / TWO_PI, counts, err) != 0) {
+        fprintf(stderr, "replaylog: %s\n", err);
+        free(counts);
+        riglog_free(&log);
+        return 1;
     }
     status = write_replay(o.out, &h, counts);
     if (status == 0 && o.csv != NULL && riglog_write(o.csv, &log, err) != 0) {

@@ -16,6 +16,7 @@
  */
 #include <errno.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -115,6 +116,23 @@ static int write_output(const char *path)
     return 0;
 }
 
+/* The timer counts 16 bits: between two ticks the wing may move less than
+ * half its range, or the firmware reads the step the wrong way round. */
+static bool counter_follows(const char *path, const riglog *log, const int32_t *counts)
+{
+    for (size_t i = 1u; i < log->n; ++i) {
+        const double step = (double)counts[i] - (double)counts[i - 1u];
+        if (fabs(step) > 32767.0) {
+            fprintf(stderr,
+                    "fw_replay: %s: sample %zu (t = %.9g s): a step of %.0f counts in one tick, "
+                    "more than the 16-bit encoder counter can follow (32767)\n",
+                    path, i + 1u, log->t_s[i], step);
+            return false;
+        }
+    }
+    return true;
+}
+
 int main(int argc, char **argv)
 {
     const char *log_path = NULL, *out_path = NULL, *script_path = NULL;
@@ -171,6 +189,23 @@ int main(int argc, char **argv)
         return 1;
     }
     const double counts_per_rad = (double)the_app.cfg.counts_per_rev / (2.0 * 3.14159265358979);
+    /* enc_counts logs convert back exactly; phi_rad logs are quantised
+     * here as the encoder would. */
+    int32_t *counts = malloc((log.n > 0u ? log.n : 1u) * sizeof *counts);
+    bool usable = counts != NULL;
+    if (!usable) {
+        fprintf(stderr, "fw_replay: out of memory\n");
+    } else if (riglog_counts(log_path, &log, counts_per_rad, counts, err) != 0) {
+        fprintf(stderr, "fw_replay: %s\n", err);
+        usable = false;
+    } else {
+        usable = counter_follows(log_path, &log, counts);
+    }
+    if (!usable) {
+        free(counts);
+        riglog_free(&log);
+        return 1;
+    }
     const size_t hold_ticks = (size_t)lround(hold_s * hz);
     long next = 0;
     for (size_t k = 0u; k < hold_ticks + log.n; ++k) {
@@ -181,12 +216,11 @@ int main(int argc, char **argv)
             app_background(&the_app);
             next++;
         }
-        /* enc_counts logs convert back exactly; phi_rad logs are quantised
-         * here as the encoder would. */
-        hal_fake_encoder_set_position((int32_t)lround(log.phi_rad[sample] * counts_per_rad));
+        hal_fake_encoder_set_position(counts[sample]);
         app_control_tick(&the_app);
         app_background(&the_app);
     }
+    free(counts);
     riglog_free(&log);
     if (next < n_script) {
         fprintf(stderr, "fw_replay: %s: %ld commands come after the end of the log\n",
