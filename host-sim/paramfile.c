@@ -75,13 +75,9 @@ typedef struct {
 
 static int fail(reader *r, size_t line, const char *fmt, ...)
 {
-    int used = snprintf(r->err, PARAMFILE_ERR_LEN, "%s:%zu: ", r->name, line);
-    if (used < 0 || used >= (int)PARAMFILE_ERR_LEN) {
-        return -1;
-    }
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(r->err + used, PARAMFILE_ERR_LEN - (size_t)used, fmt, ap);
+    text_vdiag(r->err, PARAMFILE_ERR_LEN, r->name, line, fmt, ap);
     va_end(ap);
     return -1;
 }
@@ -327,6 +323,11 @@ int paramfile_parse(const char *name, const char *text, size_t len, model_params
     r.p = p;
     memset(p, 0, sizeof *p);
     model_rig_default(&p->rig);
+    /* A UTF-8 byte-order mark, as a rig log may carry: skipped alike. */
+    if (len >= 3u && memcmp(text, "\xEF\xBB\xBF", 3u) == 0) {
+        text += 3;
+        len -= 3u;
+    }
     size_t pos = 0;
     const char *line;
     size_t line_len;
@@ -350,13 +351,13 @@ int paramfile_read(const char *path, model_params *p, char err[PARAMFILE_ERR_LEN
 {
     FILE *f = fopen(path, "rb");
     if (f == NULL) {
-        snprintf(err, PARAMFILE_ERR_LEN, "%s: cannot open: %s", path, strerror(errno));
+        text_diag(err, PARAMFILE_ERR_LEN, path, 0, "cannot open: %s", strerror(errno));
         return -1;
     }
     char *text = malloc(PARAMFILE_MAX_BYTES + 1u);
     if (text == NULL) {
         fclose(f);
-        snprintf(err, PARAMFILE_ERR_LEN, "%s: out of memory", path);
+        text_diag(err, PARAMFILE_ERR_LEN, path, 0, "out of memory");
         return -1;
     }
     const size_t len = fread(text, 1, PARAMFILE_MAX_BYTES + 1u, f);
@@ -364,9 +365,9 @@ int paramfile_read(const char *path, model_params *p, char err[PARAMFILE_ERR_LEN
     fclose(f);
     int rc = -1;
     if (read_error) {
-        snprintf(err, PARAMFILE_ERR_LEN, "%s: read error", path);
+        text_diag(err, PARAMFILE_ERR_LEN, path, 0, "read error");
     } else if (len > PARAMFILE_MAX_BYTES) {
-        snprintf(err, PARAMFILE_ERR_LEN, "%s: larger than %u bytes: not a parameter file", path,
+        text_diag(err, PARAMFILE_ERR_LEN, path, 0, "larger than %u bytes: not a parameter file",
                  PARAMFILE_MAX_BYTES);
     } else {
         rc = paramfile_parse(path, text, len, p, err);
@@ -434,13 +435,13 @@ int paramfile_write(const char *path, const model_params *p, const char *comment
 {
     const char *why = unwritable(p);
     if (why != NULL) {
-        snprintf(err, PARAMFILE_ERR_LEN, "%s: cannot write: %s", path, why);
+        text_diag(err, PARAMFILE_ERR_LEN, path, 0, "cannot write: %s", why);
         return -1;
     }
     atomic_file af;
     FILE *f = atomic_open(&af, path);
     if (f == NULL) {
-        snprintf(err, PARAMFILE_ERR_LEN, "%s: cannot create: %s", path, strerror(errno));
+        text_diag(err, PARAMFILE_ERR_LEN, path, 0, "cannot create: %s", strerror(errno));
         return -1;
     }
     if (comment != NULL) {
@@ -469,7 +470,7 @@ int paramfile_write(const char *path, const model_params *p, const char *comment
         put_real(f, param_scalar_keys[i].name, real_of(p, param_scalar_keys[i].offset));
     }
     if (atomic_commit(&af) != 0) {
-        snprintf(err, PARAMFILE_ERR_LEN, "%s: write failed: %s", path, strerror(errno));
+        text_diag(err, PARAMFILE_ERR_LEN, path, 0, "write failed: %s", strerror(errno));
         return -1;
     }
     return 0;

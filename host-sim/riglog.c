@@ -66,17 +66,13 @@ typedef struct {
     double *t, *angle, *u;
 } parser;
 
-/* "name:line: reason", or "name: reason" for line 0; truncated to fit. */
+/* "name:line: reason", or "name: reason" for line 0 (text_diag: a long
+ * name is shortened, never the line or the reason). */
 static int fail(parser *p, size_t line, const char *fmt, ...)
 {
-    int used = line > 0 ? snprintf(p->err, RIGLOG_ERR_LEN, "%s:%zu: ", p->name, line)
-                        : snprintf(p->err, RIGLOG_ERR_LEN, "%s: ", p->name);
-    if (used < 0 || used >= (int)RIGLOG_ERR_LEN) {
-        return -1;
-    }
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(p->err + used, RIGLOG_ERR_LEN - (size_t)used, fmt, ap);
+    text_vdiag(p->err, RIGLOG_ERR_LEN, p->name, line, fmt, ap);
     va_end(ap);
     return -1;
 }
@@ -633,7 +629,7 @@ static int time_decimals(double dt)
 
 static int write_fail(char *err, const char *path, const char *reason)
 {
-    snprintf(err, RIGLOG_ERR_LEN, "%s: %s", path, reason);
+    text_diag(err, RIGLOG_ERR_LEN, path, 0, "%s", reason);
     return -1;
 }
 
@@ -705,10 +701,10 @@ int riglog_counts(const char *name, const riglog *log, double counts_per_rad, in
     for (size_t i = 0; i < log->n; ++i) {
         const double c = round(log->phi_rad[i] * counts_per_rad);
         if (!(c >= (double)INT32_MIN && c <= (double)INT32_MAX)) {
-            snprintf(err, RIGLOG_ERR_LEN,
-                     "%s: sample %zu (t = %.9g s): angle %.9g rad is %.17g counts, beyond the "
-                     "board's 32-bit encoder position",
-                     name, i + 1u, log->t_s[i], log->phi_rad[i], c);
+            text_diag(err, RIGLOG_ERR_LEN, name, 0,
+                      "sample %zu (t = %.9g s): angle %.9g rad is %.17g counts, beyond the "
+                      "board's 32-bit encoder position",
+                      i + 1u, log->t_s[i], log->phi_rad[i], c);
             return -1;
         }
         counts[i] = (int32_t)c;

@@ -1,6 +1,7 @@
 /* Line splitting, trimming and message excerpts for the host readers. */
 #include "textlines.h"
 
+#include <stdio.h>
 #include <string.h>
 
 int text_next_line(const char *text, size_t len, size_t *pos, const char **line,
@@ -58,4 +59,36 @@ const char *text_excerpt(const char *s, size_t len, char out[TEXT_EXCERPT_LEN])
         out[n] = '\0';
     }
     return out;
+}
+
+void text_vdiag(char *err, size_t cap, const char *name, size_t line, const char *fmt, va_list ap)
+{
+    if (cap == 0u) {
+        return;
+    }
+    char reason[1024];
+    const size_t reason_cap = cap / 2u < sizeof reason ? cap / 2u : sizeof reason;
+    vsnprintf(reason, reason_cap, fmt, ap);
+    char where[32] = "";
+    if (line > 0u) {
+        snprintf(where, sizeof where, ":%zu", line);
+    }
+    const size_t fixed = strlen(where) + 2u + strlen(reason); /* where ": " reason */
+    const size_t name_len = strlen(name);
+    if (name_len + fixed < cap) {
+        snprintf(err, cap, "%s%s: %s", name, where, reason);
+        return;
+    }
+    /* Keep the start and the end (the file's own name) of a long path. */
+    const size_t room = cap - 1u - fixed - 3u;
+    const size_t head = room / 3u, tail = room - head;
+    snprintf(err, cap, "%.*s...%s%s: %s", (int)head, name, name + name_len - tail, where, reason);
+}
+
+void text_diag(char *err, size_t cap, const char *name, size_t line, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    text_vdiag(err, cap, name, line, fmt, ap);
+    va_end(ap);
 }

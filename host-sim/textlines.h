@@ -3,6 +3,7 @@
 #ifndef HOST_SIM_TEXTLINES_H
 #define HOST_SIM_TEXTLINES_H
 
+#include <stdarg.h>
 #include <stddef.h>
 
 /*
@@ -24,5 +25,15 @@ int text_equals(const char *s, size_t len, const char *word);
 /* At most 32 bytes of s fit for a message: non-printables as '?', "..."
  * after a cut. Returns out. */
 const char *text_excerpt(const char *s, size_t len, char out[TEXT_EXCERPT_LEN]);
+
+/*
+ * err = "name:line: reason" ("name: reason" for line 0), reason from fmt:
+ * when it does not fit cap, the name loses its middle ("...") and never
+ * the line or the reason (a reason itself is cut to half of cap).
+ */
+void text_diag(char *err, size_t cap, const char *name, size_t line, const char *fmt, ...)
+    __attribute__((format(printf, 5, 6)));
+void text_vdiag(char *err, size_t cap, const char *name, size_t line, const char *fmt,
+                va_list ap);
 
 #endif

@@ -233,6 +233,44 @@ static void test_file_errors(void)
     CHECK(strstr(err, "cannot create") != NULL);
 }
 
+/* Saved by an editor that writes a byte-order mark: read like without it
+ * (a rig log with one always was; on main the file was refused). */
+static void test_byte_order_mark(void)
+{
+    char text[1024];
+    snprintf(text, sizeof text, "\xEF\xBB\xBF%s", poly5);
+    model_params with, without;
+    char err[PARAMFILE_ERR_LEN] = "";
+    if (!CHECK_EQ_INT(parse(text, &with, err), 0)) {
+        fprintf(stderr, "  %s\n", err);
+    }
+    CHECK_EQ_INT(parse(poly5, &without, err), 0);
+    CHECK(with.T_s == without.T_s && with.e[5] == without.e[5] && with.order == without.order);
+    /* only at the very start */
+    snprintf(text, sizeof text, "%s\xEF\xBB\xBF", poly5);
+    CHECK_EQ_INT(parse(text, &with, err), -1);
+}
+
+/* A path of 600 characters: the message keeps its line and its reason
+ * (on main the 512-byte buffer held the path alone). */
+static void test_long_path_keeps_line_and_reason(void)
+{
+    char name[601];
+    memset(name, 'd', 600);
+    name[600] = '\0';
+    for (size_t i = 50; i < 600; i += 50) {
+        name[i] = '/';
+    }
+    const char text[] = "format = rollsim-params 1\nT_s = fast\n";
+    model_params p;
+    char err[PARAMFILE_ERR_LEN] = "";
+    CHECK_EQ_INT(paramfile_parse(name, text, sizeof text - 1, &p, err), -1);
+    CHECK(strstr(err, ":2: ") != NULL && strstr(err, "T_s") != NULL);
+    CHECK(strncmp(err, name, 40) == 0);     /* the start of the path */
+    CHECK(strstr(err, "ddd:2: ") != NULL);  /* and its end, before the line */
+    CHECK(strlen(err) < PARAMFILE_ERR_LEN);
+}
+
 int main(void)
 {
     strcpy(tmpdir, "/tmp/test_paramfile.XXXXXX");
@@ -248,6 +286,8 @@ int main(void)
     RUN_TEST(test_round_trip_presets);
     RUN_TEST(test_round_trip_random);
     RUN_TEST(test_file_errors);
+    RUN_TEST(test_byte_order_mark);
+    RUN_TEST(test_long_path_keeps_line_and_reason);
     rmdir(tmpdir);
     return harness_finish("test_paramfile");
 }

@@ -488,6 +488,22 @@ static void remove_tmpdir(void)
     rmdir(tmpdir);
 }
 
+/* A path of 3000 characters: the message keeps the line and the reason. */
+static void test_long_path_keeps_line_and_reason(void)
+{
+    static char name[3001];
+    memset(name, 'r', 3000);
+    name[3000] = '\0';
+    const char text[] = "# rollrig-log 1\nt_s,phi_rad\n0,0\n0.001,x\n";
+    riglog log;
+    char err[RIGLOG_ERR_LEN] = "";
+    CHECK_EQ_INT(riglog_parse(name, text, sizeof text - 1, &log, err), -1);
+    if (!CHECK(strstr(err, "rrr:4: phi_rad") != NULL)) {
+        fprintf(stderr, "  %s\n", err);
+    }
+    CHECK(strstr(err, "...") != NULL && strlen(err) < RIGLOG_ERR_LEN);
+}
+
 int main(void)
 {
     make_tmpdir();
@@ -508,5 +524,6 @@ int main(void)
     RUN_TEST(test_file_reader_matches_parser);
     RUN_TEST(test_mutations);
     remove_tmpdir();
+    RUN_TEST(test_long_path_keeps_line_and_reason);
     return harness_finish("test_riglog");
 }
