@@ -40,12 +40,17 @@
  * tick, or main before the tick runs. */
 static void restart_estimate(app *a, uint32_t horizon_steps, uint32_t stride)
 {
-    const model_params *p = &a->params[a->active_slot];
+    const uint32_t slot = a->active_slot;
     servo_stop_I(&a->servo);
     release_init_I(&a->release, &a->cfg.release);
     predictor_init(&a->pred, horizon_steps, stride);
-    a->model_ready =
-        estimator_init(&a->est, p, a->cfg.dt_s, a->cfg.rate_bandwidth_radps) == MODEL_OK;
+    /* Validated by main when the set came (prepare_slot): the tick only
+     * starts from the constants, no double-precision check here. */
+    a->model_ready = a->prepared_status[slot] == MODEL_OK;
+    if (a->model_ready) {
+        estimator_start_I(&a->est, &a->params[slot], &a->prepared[slot],
+                          a->cfg.rate_bandwidth_radps);
+    }
     if (!a->model_ready ||
         model_lookahead_check(&a->est.main, horizon_steps, stride) != MODEL_LOOKAHEAD_OK) {
         a->faults |= APP_FAULT_PARAMS;
@@ -289,6 +294,19 @@ void app_control_tick(app *a)
 
 /* ---- main side: everything here runs in the main loop ------------------ */
 
+/* params[0] into both slots, active, prepared (validated) here in main,
+ * and the staging set. Context: main, the tick not running or not yet
+ * told of a new slot. */
+static void use_in_both_slots(app *a)
+{
+    a->prepared_status[0] = estimator_prepare(&a->prepared[0], &a->params[0], a->cfg.dt_s);
+    a->params[1] = a->params[0];
+    a->prepared[1] = a->prepared[0];
+    a->prepared_status[1] = a->prepared_status[0];
+    a->staging = a->params[0];
+    a->active_slot = 0u;
+}
+
 void app_init(app *a)
 {
     memset(a, 0, sizeof *a);
@@ -310,9 +328,7 @@ void app_init(app *a)
         a->boot_sector = a->store.newest;
         a->boot_seq = a->store.seq[a->store.newest];
     }
-    a->params[1] = a->params[0];
-    a->staging = a->params[0];
-    a->active_slot = 0u;
+    use_in_both_slots(a);
     a->rad_per_count = TWO_PI_F / (float)c->counts_per_rev;
     encoder_init_I(&a->enc, encoder_max_step(c->max_rate_radps, c->counts_per_rev, c->control_hz));
     servo_init(&a->servo, (float)c->dt_s, c->torque_limit_Nm, c->full_scale_Nm);
@@ -341,9 +357,7 @@ int app_load_param_block(app *a, const uint8_t *block, size_t len)
         a->faults |= APP_FAULT_PARAMS;
         return status;
     }
-    a->params[1] = a->params[0];
-    a->staging = a->params[0];
-    a->active_slot = 0u;
+    use_in_both_slots(a);
     restart_estimate(a, a->pred.horizon_steps, a->pred.stride);
     shadow_init(&a->shadow);
     return status;
@@ -567,7 +581,8 @@ static void do_commit(app *a)
         reply_error(a, CMD_EBUSY, "commit: servo running");
         return;
     }
-    const int err = model_params_validate(&a->staging, a->cfg.dt_s);
+    model_consts k;
+    const int err = estimator_prepare(&k, &a->staging, a->cfg.dt_s);
     if (err != MODEL_OK) {
         reply_error_detail(a, CMD_EPARAMS, "commit: model_params_validate", err);
         return;
@@ -579,6 +594,8 @@ static void do_commit(app *a)
     }
     const uint32_t slot = 1u - s.active_slot;
     a->params[slot] = a->staging;
+    a->prepared[slot] = k;
+    a->prepared_status[slot] = MODEL_OK;
     const app_request r = {.kind = APP_REQ_PARAMS, .slot = slot};
     post(a, &r);
     reply_ok(a, "commit");

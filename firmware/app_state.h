@@ -126,7 +126,7 @@ typedef struct app {
     uint32_t tlm_seq;
     uint32_t decimation;
     uint16_t period_us;     /* the telemetry's control period field */
-    bool model_ready;       /* the active set passed estimator_init */
+    bool model_ready;       /* the active set passed estimator_prepare */
     bool tlm_drop_pending;  /* a frame was lost to the ring since the last queued */
     uint32_t gap_ticks;     /* records lost since the last queued (0: none) */
     bool gap_driven;        /* one of them had torque, a release or a restart */
@@ -151,6 +151,11 @@ typedef struct app {
     tick_ring ring;
 
     model_params params[2];
+    /* Written by main before it posts the slot, read by the tick: each
+     * slot's constants, validated in main (the tick only starts from them),
+     * and estimator_prepare's status (a set that failed is never started). */
+    model_consts prepared[2];
+    int prepared_status[2];
 
     /* main */
     shadow shadow;

@@ -36,30 +36,43 @@ static void prepare_vortex_map(estimator *e)
     }
 }
 
-int estimator_init(estimator *e, const model_params *p, double dt_s, float bandwidth_radps)
+int estimator_prepare(model_consts *k, const model_params *p, double dt_s)
 {
-    const int err = model_init(&e->main, p, dt_s, MODEL_INTEGRATOR_RK4, REAL_C(0.0));
-    if (err != MODEL_OK) {
-        return err;
-    }
+    return model_prepare(k, p, dt_s, MODEL_INTEGRATOR_RK4);
+}
+
+void estimator_start_I(estimator *e, const model_params *p, const model_consts *k,
+                       float bandwidth_radps)
+{
+    model_start_I(&e->main, p, k, MODEL_INTEGRATOR_RK4, REAL_C(0.0));
     /* Double pole at z = exp(-w dt): (z - r)^2 = z^2 - (2 - alpha - beta) z
      * + (1 - alpha) gives alpha = 1 - r^2, beta = (1 - r)^2. exp() from its
      * series: w dt is small and libm is not linked into the firmware. */
-    const float x = bandwidth_radps * (float)dt_s;
+    const float dt = (float)k->dt;
+    const float x = bandwidth_radps * dt;
     float r = 1.0f;
     float term = 1.0f;
-    for (int k = 1; k <= 12; ++k) {
-        term *= -x / (float)k;
+    for (int i = 1; i <= 12; ++i) {
+        term *= -x / (float)i;
         r += term;
     }
     e->alpha = 1.0f - r * r;
     e->beta = (1.0f - r) * (1.0f - r);
-    e->dt = (float)dt_s;
+    e->dt = dt;
     e->beta_per_dt = e->beta / e->dt;
     e->primed = false;
     e->held_seen = false;
     prepare_vortex_map(e);
-    return MODEL_OK;
+}
+
+int estimator_init(estimator *e, const model_params *p, double dt_s, float bandwidth_radps)
+{
+    model_consts k;
+    const int err = estimator_prepare(&k, p, dt_s);
+    if (err == MODEL_OK) {
+        estimator_start_I(e, p, &k, bandwidth_radps);
+    }
+    return err;
 }
 
 /* model_derivative()'s roll row, eq. (43), in its order (the same bits),

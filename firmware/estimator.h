@@ -68,6 +68,14 @@ typedef struct {
  * enum model_error. Context: any, not concurrently with the tick. */
 int estimator_init(estimator *e, const model_params *p, double dt_s, float bandwidth_radps);
 
+/* estimator_init in the halves model_prepare and model_start_I split
+ * model_init into: prepare (validates p at dt_s; 0 or a negative enum
+ * model_error) where time does not matter, start in the control tick from
+ * constants prepare made for p. */
+int estimator_prepare(model_consts *k, const model_params *p, double dt_s);
+void estimator_start_I(estimator *e, const model_params *p, const model_consts *k,
+                       float bandwidth_radps);
+
 /*
  * A release from rest at phi0_rad was detected with the wing now at
  * phi_now_rad, torque u_Nm applied since: start the estimate on the motion

@@ -5,7 +5,7 @@
 #include "rmath.h"
 
 /* A row of kind TORQUE is non-zero (effects.def); a shape alone is none.
- * Straight-line code: model_init runs it at every shadow release. */
+ * Straight-line code: model_prepare runs it at every shadow release. */
 #define IS_TORQUE_TORQUE 1
 #define IS_TORQUE_SHAPE(row) 0
 #define IS_TORQUE_MEASUREMENT 0
@@ -19,8 +19,7 @@ static bool has_effect_torque(const model_effects *fx)
         ;
 }
 
-int model_init(model_state *s, const model_params *p, double dt_s, model_integrator integrator,
-               real_t phi0)
+int model_prepare(model_consts *k, const model_params *p, double dt_s, model_integrator integrator)
 {
     const int err = model_params_validate(p, dt_s);
     if (err != MODEL_OK) {
@@ -29,27 +28,31 @@ int model_init(model_state *s, const model_params *p, double dt_s, model_integra
     if (integrator != MODEL_INTEGRATOR_EULER && integrator != MODEL_INTEGRATOR_RK4) {
         return MODEL_EINTEGRATOR;
     }
-    if (!rm_isfinite(phi0)) {
-        return MODEL_ENONFINITE;
-    }
     const model_rig *r = &p->rig;
     const real_t sigma = r->sigma0_rad - r->dalpha_rad;
     const real_t dynamic_pressure = REAL_C(0.5) * r->rho_kgpm3 * r->u_inf_mps * r->u_inf_mps;
+    k->dt = (real_t)dt_s;
+    k->c = (real_t)(3.14159265358979323846 / p->T_s);
+    k->Q = dynamic_pressure * r->s_w_m2 * r->b_w_m / r->I_w_kgm2;
+    k->b = r->f_c_kgm2ps / r->I_w_kgm2;
+    k->inv_I_w = REAL_C(1.0) / r->I_w_kgm2;
+    k->tan_sigma = rm_sin(sigma) / rm_cos(sigma);
+    k->delay_steps = (uint32_t)floor(p->T_s / dt_s + 0.5);
+    model_aero_prepare(p, k->tan_sigma, &k->aero);
+    const model_effects *fx = &p->effects;
+    k->l_ref = r->l_ref_s;
+    k->has_effect_torque = has_effect_torque(fx);
+    k->plain_euler = integrator == MODEL_INTEGRATOR_EULER && !k->has_effect_torque;
+    k->sticks = fx->breakaway_Nm > REAL_C(0.0);
+    return MODEL_OK;
+}
+
+void model_start_I(model_state *s, const model_params *p, const model_consts *k,
+                   model_integrator integrator, real_t phi0)
+{
     s->params = p;
     s->integrator = integrator;
-    s->k.dt = (real_t)dt_s;
-    s->k.c = (real_t)(3.14159265358979323846 / p->T_s);
-    s->k.Q = dynamic_pressure * r->s_w_m2 * r->b_w_m / r->I_w_kgm2;
-    s->k.b = r->f_c_kgm2ps / r->I_w_kgm2;
-    s->k.inv_I_w = REAL_C(1.0) / r->I_w_kgm2;
-    s->k.tan_sigma = rm_sin(sigma) / rm_cos(sigma);
-    s->k.delay_steps = (uint32_t)floor(p->T_s / dt_s + 0.5);
-    model_aero_prepare(p, s->k.tan_sigma, &s->k.aero);
-    const model_effects *fx = &p->effects;
-    s->k.l_ref = r->l_ref_s;
-    s->k.has_effect_torque = has_effect_torque(fx);
-    s->k.plain_euler = integrator == MODEL_INTEGRATOR_EULER && !s->k.has_effect_torque;
-    s->k.sticks = fx->breakaway_Nm > REAL_C(0.0);
+    s->k = *k;
     s->stuck = s->k.sticks; /* at rest: the first step decides */
     s->x.x1 = REAL_C(0.0);
     s->x.x2 = REAL_C(0.0);
@@ -58,6 +61,20 @@ int model_init(model_state *s, const model_params *p, double dt_s, model_integra
     s->step = 0u;
     delay_line_reset(&s->history, REAL_C(0.0));
     model_evaluate_prepared(p, &s->k.aero, phi0, REAL_C(0.0), REAL_C(0.0), &s->out);
+}
+
+int model_init(model_state *s, const model_params *p, double dt_s, model_integrator integrator,
+               real_t phi0)
+{
+    model_consts k;
+    const int err = model_prepare(&k, p, dt_s, integrator);
+    if (err != MODEL_OK) {
+        return err;
+    }
+    if (!rm_isfinite(phi0)) {
+        return MODEL_ENONFINITE;
+    }
+    model_start_I(s, p, &k, integrator, phi0);
     return MODEL_OK;
 }
 

@@ -4,6 +4,8 @@
 #   gate_stack     the stack check of every firmware link (tools/stack-depth.sh)
 #                  on a rule-breaking image, which it must refuse, then on the
 #                  firmware images against _stack_size, figures printed
+#   gate_tick_calls  the control tick reaches no validation and no double
+#                  arithmetic (tests/gate_tick_calls.sh)
 # The firmware gates print a notice and check nothing of the firmware while
 # the tree has no firmware tests or image.
 
@@ -17,6 +19,7 @@ ifdef FW_CFLAGS
 FW_STACK_IMAGES := build/fw/roll.elf build/fw/roll-replay.elf build/fw/fault-probe.elf
 TEST_EXTRA_DEPS += $(FW_STACK_IMAGES)
 TEST_EXTRA_RUNS += "env FW_INDIRECT='$(FW_INDIRECT)' tests/gate_stack.sh $(FW_STACK_IMAGES)"
+TEST_EXTRA_RUNS += "env FW_INDIRECT='$(FW_INDIRECT)' tests/gate_tick_calls.sh build/fw/roll.elf"
 else
 TEST_EXTRA_RUNS += tests/gate_stack.sh
 endif
