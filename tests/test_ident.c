@@ -6,6 +6,7 @@
  * effects, the candidates' parametrisation, and the residual statistics.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -61,6 +62,17 @@ static void fit_preset(const char *name, model_params *truth, model_params *shap
     size_t n_points = 0;
     CHECK_EQ_INT(eqerr_sweep(sig, 2, 0.05, 0.001, 0.2, shape, fit, sweep, 200, &n_points), 0);
     CHECK_EQ_INT(n_points, 151);
+    /* Each T is the decimal of the grid, 0.05 + k 0.001 s written with
+     * three decimals, not its sum's binary rounding (on main T = 0.107 was
+     * 0.10700000000000001 and went so into params_after.txt). */
+    for (size_t k = 0; k < n_points; ++k) {
+        char text[16];
+        snprintf(text, sizeof text, "%.3f", 0.05 + 0.001 * (double)k);
+        if (!CHECK(sweep[k].T_s == strtod(text, NULL))) {
+            fprintf(stderr, "  grid point %zu: %.17g\n", k, sweep[k].T_s);
+            break;
+        }
+    }
     for (int k = 0; k < 2; ++k) {
         eqerr_signals_free(&sig[k]);
     }

@@ -2,6 +2,7 @@
 #include "ident/eqerr.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -333,6 +334,16 @@ int eqerr_sse(const eqerr_signals *sig, size_t n_runs, model_params *shape, doub
     return err;
 }
 
+/* Point k of the grid as the decimal it stands for: the sum's binary
+ * rounding (0.05 + 57 * 0.001 = 0.10700000000000001) would otherwise go
+ * into every parameter file written from it. */
+static double grid_point(double t_min, double t_step, size_t k)
+{
+    char text[32];
+    snprintf(text, sizeof text, "%.12g", t_min + (double)k * t_step);
+    return strtod(text, NULL);
+}
+
 int eqerr_sweep(const eqerr_signals *sig, size_t n_runs, double t_min, double t_step, double t_max,
                 model_params *shape, ls_result *fit, eqerr_sweep_point *sweep, size_t max_points,
                 size_t *n_points)
@@ -343,7 +354,7 @@ int eqerr_sweep(const eqerr_signals *sig, size_t n_runs, double t_min, double t_
     const size_t rows = system_rows(sig, n_runs);
     double x[LS_MAX_P] = {0}; /* the last point's solution: the next one's start */
     for (size_t k = 0; count < max_points; ++k) {
-        const double T = t_min + (double)k * t_step;
+        const double T = grid_point(t_min, t_step, k);
         if (T > t_max + 1e-9 * t_step) {
             break;
         }
