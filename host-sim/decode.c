@@ -283,7 +283,7 @@ int decode_write(FILE *out, const decode_capture *c, const decode_segment *seg, 
 {
     const decode_stats *st = &c->st;
     char hz[NUMTEXT_LEN];
-    format_double(1e6 / ((double)seg->period_us * (double)seg->decimation), hz);
+    snprintf(hz, sizeof hz, "%.10g", 1e6 / ((double)seg->period_us * (double)seg->decimation));
     fprintf(out,
             "# rollrig-log 1\n"
             "# sample_hz=%s\n"

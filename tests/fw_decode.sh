@@ -16,6 +16,16 @@ result() { # result STATUS DESCRIPTION
     if [ "$1" -eq 0 ]; then passed=$((passed + 1)); else echo "  FAIL: $2"; fi
 }
 rows() { grep -v '^#' "$1" | sed 1d | wc -l; }
+# Rows of OUT.csv, or of the numbered logs OUT-1.csv ... a broken time base
+# cut it into (each a rig log of its own).
+rows_all() {
+    if [ -e "$1" ]; then rows "$1"; return; fi
+    total_rows=0
+    for part in "${1%.csv}"-*.csv; do
+        [ -e "$part" ] && total_rows=$((total_rows + $(rows "$part")))
+    done
+    echo "$total_rows"
+}
 
 # A 3 s release of poly5_ic1 from -1.12 rad, as a rig log.
 "$ROLLSIM" simulate --preset poly5_ic1 --phi0 -1.12 --t-end 3 --out "$work/sim.csv"
@@ -63,8 +73,8 @@ cmp -s "$work/run_counts.txt" "$work/sim_counts.txt"
 result $? "--from-release: 3001 rows, t_s from 0, the original log's counts"
 "$REPLAY" "$work/log.csv" "$work/norelease.bin" 2>/dev/null
 "$ROLLSIM" decode "$work/norelease.bin" --out "$work/norelease.csv" --from-release 2>"$work/nr.err"
-[ $? -eq 2 ] && [ ! -e "$work/norelease.csv" ] && grep -q 'no release' "$work/nr.err"
-result $? "--from-release without a release (log not held first): exit 2, no output"
+[ $? -eq 1 ] && [ ! -e "$work/norelease.csv" ] && grep -q 'no release' "$work/nr.err"
+result $? "--from-release without a release (log not held first): exit 1, no output"
 
 # Garbage between frames: 300 bytes mid-frame, at the first offset from
 # 100000 on between two non-zero bytes (wherever the replies' lengths put
@@ -77,7 +87,7 @@ head -c 300 /dev/urandom >>"$work/garbage.bin"
 tail -c +$((at + 1)) "$work/tlm.bin" >>"$work/garbage.bin"
 "$ROLLSIM" decode "$work/garbage.bin" --out "$work/garbage.csv" 2>"$work/garbage.err"
 status=$?
-n=$(rows "$work/garbage.csv")
+n=$(rows_all "$work/garbage.csv")
 [ $status -eq 1 ] && [ "$n" -ge 3295 ] && [ "$n" -le 3300 ] && grep -q 'resynchronised' "$work/garbage.err"
 result $? "garbage: exit 1, resynchronised, the rest of the stream kept ($n rows)"
 
@@ -93,8 +103,10 @@ printf "$(printf '\\%03o' $((value + 1)))" | dd of="$work/flip.bin" bs=1 seek="$
 "$ROLLSIM" decode "$work/flip.bin" --out "$work/flip.csv" 2>"$work/flip.err"
 status=$?
 [ $status -eq 1 ] && grep -q ', 1 dropped, 0 duplicated, 1 CRC failures, 1 resyncs' "$work/flip.err" &&
-    [ "$(rows "$work/flip.csv")" -eq 3300 ]
-result $? "a flipped byte: one CRC failure, one frame dropped, exit 1"
+    grep -q 'cut into 2 logs' "$work/flip.err" && [ ! -e "$work/flip.csv" ] &&
+    [ "$(rows_all "$work/flip.csv")" -eq 3300 ] &&
+    "$ROLLSIM" simulate --preset poly5_ic1 --input "$work/flip-2.csv" --out /dev/null 2>/dev/null
+result $? "a flipped byte: one CRC failure, one frame dropped, cut there into two logs that read back, exit 1"
 
 # A frame sent twice (the first 75 bytes are frame 0): counted, written once.
 head -c 75 "$work/tlm.bin" >"$work/frame0.bin"
@@ -110,17 +122,17 @@ head -c $((size - 30)) "$work/tlm.bin" >"$work/cut.bin"
 [ $? -eq 1 ] && grep -q 'ends inside a frame' "$work/cut.err" && [ "$(rows "$work/cut.csv")" -eq 3300 ]
 result $? "a cut end: reported, the complete frames kept"
 
-# Bad input: nothing written, exit 2.
+# Bad input: nothing written, exit 1 (2 is for a bad command line).
 "$ROLLSIM" decode "$work/none.bin" --out "$work/none.csv" 2>/dev/null
-[ $? -eq 2 ] && [ ! -e "$work/none.csv" ]
-result $? "a missing input: exit 2, no output"
+[ $? -eq 1 ] && [ ! -e "$work/none.csv" ]
+result $? "a missing input: exit 1, no output"
 head -c 5000 /dev/urandom | tr -d '\000' >"$work/noise.bin"
 "$ROLLSIM" decode "$work/noise.bin" --out "$work/noise.csv" 2>"$work/noise.err"
-[ $? -eq 2 ] && [ ! -e "$work/noise.csv" ] && grep -q 'no telemetry frame' "$work/noise.err"
-result $? "noise only: exit 2, no output"
+[ $? -eq 1 ] && [ ! -e "$work/noise.csv" ] && grep -q 'no telemetry frame' "$work/noise.err"
+result $? "noise only: exit 1, no output"
 "$ROLLSIM" decode "$work/tlm.bin" --out "$work/no/such/dir.csv" 2>/dev/null
-[ $? -eq 2 ]
-result $? "an unwritable output: exit 2"
+[ $? -eq 1 ]
+result $? "an unwritable output: exit 1"
 "$ROLLSIM" decode "$work/tlm.bin" 2>/dev/null
 [ $? -eq 2 ]
 result $? "no --out: usage, exit 2"

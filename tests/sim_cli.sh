@@ -131,7 +131,7 @@ expect_fail "bad integrator" "'rk2' is neither rk4 nor euler" simulate --preset 
     --phi0 0 --integrator rk2
 expect_fail "dt not dividing T" "MODEL_EDT_DIVIDE" simulate --preset poly5_ic1 --phi0 0 \
     --dt 0.0007 --out "$T/out.csv"
-expect_fail "negative t-end" "t-end must be a positive" simulate --preset poly5_ic1 --phi0 0 \
+expect_fail "negative t-end" "t-end '-1' must be a positive" simulate --preset poly5_ic1 --phi0 0 \
     --t-end -1 --out "$T/out.csv"
 expect_fail "params line" "$DATA/bad_key.params:4: unknown key 'speed'" simulate \
     --params "$DATA/bad_key.params" --phi0 0 --out "$T/out.csv"
