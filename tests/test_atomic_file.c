@@ -31,10 +31,10 @@ static int entries(void)
     return n;
 }
 
-static int contents_are(const char *want)
+static int file_is(const char *path, const char *want)
 {
     char buf[64] = "";
-    FILE *f = fopen(target, "r");
+    FILE *f = fopen(path, "r");
     if (f == NULL) {
         return 0;
     }
@@ -42,6 +42,11 @@ static int contents_are(const char *want)
     buf[n] = '\0';
     fclose(f);
     return strcmp(buf, want) == 0;
+}
+
+static int contents_are(const char *want)
+{
+    return file_is(target, want);
 }
 
 static void test_commit_replaces(void)
@@ -105,19 +110,6 @@ static int write_through(const char *path, const char *text)
     }
     fputs(text, f);
     return atomic_commit(&af);
-}
-
-static int file_is(const char *path, const char *want)
-{
-    char buf[64] = "";
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
-        return 0;
-    }
-    const size_t n = fread(buf, 1, sizeof buf - 1, f);
-    buf[n] = '\0';
-    fclose(f);
-    return strcmp(buf, want) == 0;
 }
 
 static void test_existing_mode_kept(void)
