@@ -404,11 +404,16 @@ static int write_one(const decode_options *o, const decode_capture *c, const dec
 static int write_parts(const decode_options *o, const decode_capture *c, const decode_segment *seg,
                        size_t parts)
 {
+    /* The set's directory: OUT's ("." without a slash, "/" for /OUT). */
     char dir[ATOMIC_PATH_MAX];
     const char *slash = strrchr(o->out_path, '/');
     const char *base = slash != NULL ? slash + 1 : o->out_path;
-    snprintf(dir, sizeof dir, "%.*s", slash == NULL ? 1 : slash == o->out_path ? 1 : (int)(slash - o->out_path),
-             slash == NULL ? "." : o->out_path);
+    if (slash == NULL) {
+        strcpy(dir, ".");
+    } else {
+        const int len = slash == o->out_path ? 1 : (int)(slash - o->out_path);
+        snprintf(dir, sizeof dir, "%.*s", len, o->out_path);
+    }
     char first[ATOMIC_PATH_MAX], last[ATOMIC_PATH_MAX];
     if (part_path(first, o->out_path, 1u) != 0 || part_path(last, o->out_path, parts) != 0) {
         fprintf(stderr, "rollsim decode: %s: path too long for the numbered logs\n", o->out_path);
