@@ -57,7 +57,9 @@ int atomic_check_inputs_distinct(const char *cmd, const char *const *inputs, siz
  * none). When dir does not exist yet, the temporary directory is beside it
  * (DIR.tmp-XXXXXX) and becomes dir in one rename; when dir exists, the
  * temporary directory is inside it (.rollsim-set-XXXXXX) and each file is
- * renamed over its old version, leaving other files in dir alone.
+ * renamed over its old version, leaving other files in dir alone. A
+ * process killed before the commit leaves the temporary directory (the
+ * files it completed), and dir as it was.
  */
 typedef struct {
     char dir[ATOMIC_PATH_MAX];
