@@ -37,8 +37,26 @@ int cli_number_list(const char *cmd, const char *opt, const char *text, double *
     }
 }
 
-const char *cli_value(const char *cmd, int argc, char **argv, int *i)
+/* opt is one of the comma-separated names of known. */
+static int is_known(const char *known, const char *opt)
 {
+    const size_t len = strlen(opt);
+    for (const char *p = strstr(known, opt); p != NULL; p = strstr(p + 1, opt)) {
+        const int starts = p == known || p[-1] == ' ';
+        const int ends = p[len] == '\0' || p[len] == ',';
+        if (len > 0u && starts && ends) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+const char *cli_value(const char *cmd, const char *known, int argc, char **argv, int *i)
+{
+    if (!is_known(known, argv[*i])) {
+        fprintf(stderr, "%s: unknown option '%s' (%s, --help)\n", cmd, argv[*i], known);
+        return NULL;
+    }
     if (*i + 1 >= argc) {
         fprintf(stderr, "%s: %s needs a value\n", cmd, argv[*i]);
         return NULL;

@@ -13,8 +13,10 @@ int cli_number(const char *cmd, const char *opt, const char *text, double *out);
 int cli_number_list(const char *cmd, const char *opt, const char *text, double *out, size_t max,
                     size_t *n);
 
-/* The value after argv[*i] (advancing *i), or NULL after printing that it is missing. */
-const char *cli_value(const char *cmd, int argc, char **argv, int *i);
+/* The value after option argv[*i] (advancing *i), or NULL after printing
+ * that the option is not one of known ("--a, --b, ...": the message lists
+ * them) or that its value is missing. */
+const char *cli_value(const char *cmd, const char *known, int argc, char **argv, int *i);
 
 /* "(a, b, c)": the names the candidate library knows, for an unknown-name message. */
 void cli_list_candidates(FILE *f);

@@ -48,7 +48,8 @@ int cmd_identify(int argc, char **argv)
             o.refine = false;
             continue;
         }
-        const char *v = cli_value(CMD, argc, argv, &i);
+        const char *v = cli_value(CMD, "--log, --out, --sweep-csv, --structure, --t-grid, --sg-half, "
+                                       "--cl-window", argc, argv, &i);
         double num;
         if (v == NULL) {
             return 2;
@@ -81,16 +82,12 @@ int cmd_identify(int argc, char **argv)
                 return 2;
             }
             o.sg_half = (size_t)num;
-        } else if (strcmp(a, "--cl-window") == 0) {
+        } else { /* --cl-window: cli_value let no other name through */
             if (cli_number(CMD, a, v, &num) != 0 || !(num >= 0.0 && num <= 1.0)) {
                 fprintf(stderr, CMD ": --cl-window wants 0 .. 1 s\n");
                 return 2;
             }
             o.cl_window_s = num;
-        } else {
-            fprintf(stderr, CMD ": unknown option '%s'\n", a);
-            usage(stderr);
-            return 2;
         }
     }
     if (n_logs == 0u || out == NULL) {

@@ -176,7 +176,8 @@ static int parse_args(int argc, char **argv, synth_options *o)
             usage(stdout);
             exit(0);
         }
-        const char *v = cli_value(CMD, argc, argv, &i);
+        const char *v = cli_value(CMD, "--preset, --params, --effect, --disturbance, --u-pulse, --phi0, "
+                                       "--out-prefix, --duration, --rate, --substeps, --cpr", argc, argv, &i);
         if (v == NULL) {
             return -1;
         }
@@ -216,11 +217,8 @@ static int parse_args(int argc, char **argv, synth_options *o)
             bad = cli_number(CMD, a, v, &o->rate_hz);
         } else if (strcmp(a, "--substeps") == 0) {
             bad = cli_number(CMD, a, v, &o->substeps);
-        } else if (strcmp(a, "--cpr") == 0) {
+        } else { /* --cpr: cli_value let no other name through */
             bad = cli_number(CMD, a, v, &o->cpr);
-        } else {
-            fprintf(stderr, CMD ": unknown option '%s'\n", a);
-            bad = 1;
         }
         if (bad) {
             return -1;

@@ -586,7 +586,8 @@ static int parse_args(int argc, char **argv, trace_args *a, ident_options *o, tr
             usage(stdout);
             exit(0);
         }
-        const char *v = cli_value(CMD, argc, argv, &i);
+        const char *v = cli_value(CMD, "--log, --holdout, --out, --structure, --t-grid, --candidates, "
+                                       "--stiction-band", argc, argv, &i);
         if (v == NULL) {
             return -1;
         }
@@ -609,7 +610,8 @@ static int parse_args(int argc, char **argv, trace_args *a, ident_options *o, tr
             a->out = v;
         } else if (strcmp(opt, "--structure") == 0) {
             if (ident_parse_structure(v, o) != 0) {
-                fprintf(stderr, CMD ": unknown structure '%s'\n", v);
+                fprintf(stderr, CMD ": unknown structure '%s' (linear, poly1..poly%u, static1..static%u)\n",
+                        v, MODEL_MAX_ORDER, MODEL_MAX_ORDER);
                 return -1;
             }
         } else if (strcmp(opt, "--t-grid") == 0) {
@@ -624,13 +626,8 @@ static int parse_args(int argc, char **argv, trace_args *a, ident_options *o, tr
                 fprintf(stderr, ", not '%s'\n", v);
                 return -1;
             }
-        } else if (strcmp(opt, "--stiction-band") == 0) {
-            if (cli_number(CMD, opt, v, &t->stiction_band_radps) != 0 ||
-                !(t->stiction_band_radps >= 0.0)) {
-                return -1;
-            }
-        } else {
-            fprintf(stderr, CMD ": unknown option '%s'\n", opt);
+        } else if (cli_number(CMD, opt, v, &t->stiction_band_radps) != 0 ||
+                   !(t->stiction_band_radps >= 0.0)) { /* --stiction-band */
             return -1;
         }
     }
