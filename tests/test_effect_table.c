@@ -85,7 +85,7 @@ static void test_keys_are_effect_dot_name(void)
 
 static void test_param_command(void)
 {
-    const command_limits limits = {1.0f, 1000.0f};
+    const command_limits limits = {1.0f, 1000.0f, -1.4f, 1.4f};
     for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
         char line[CMD_LINE_MAX + 1];
         snprintf(line, sizeof line, "param %s %.17g", row_of(i)->key, ROW_VALUE);
