@@ -70,7 +70,7 @@ expect 2 "(simulate, demo, decode, identify, trace, synth, help)" "unknown comma
 expect 2 "(simulate, demo, decode, identify, trace, synth, help)" "help unknown" -- "$R" help frobnicate
 
 # unknown names list the valid ones
-expect 2 "coulomb_friction, quadratic_damping" "synth --effect unknown" -- \
+expect 2 "(coulomb_friction, stick_slip_friction, quadratic_damping" "synth --effect unknown" -- \
     "$R" synth --preset poly5_ic1 --phi0 0 --out-prefix "$T/s" --effect magic=1
 expect 2 "coulomb_friction, quadratic_damping" "trace --candidates unknown" -- \
     "$R" trace --log "$T/run1.csv" --holdout "$T/run3.csv" --out "$T/tr" --candidates magic

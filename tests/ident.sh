@@ -160,7 +160,7 @@ refused() { # description, effect, expected message part
     fi
 }
 refused "synth: breakaway missing" stick_slip_friction=0.1 "needs breakaway="
-refused "synth: breakaway below T_C" stick_slip_friction=0.1,breakaway=0.05 "model error -10"
+refused "synth: breakaway below T_C" stick_slip_friction=0.1,breakaway=0.05 "MODEL_EEFFECT"
 refused "synth: breakaway on coulomb_friction" coulomb_friction=0.1,breakaway=0.4 \
     "takes no key 'breakaway'"
 
