@@ -438,13 +438,13 @@ static void test_rx_overflow_discards_line_at_every_ring_position(void)
         hal_fake_uart_inject_str("5\n");
         drain_rx();
         const bool ok = a.staging.e[0] == e0_before && replies_sent() == 1u &&
-                        reply_starts("err -13 lost") && reply_has("receive overflow");
+                        fw_reply_starts("err -13 lost") && fw_reply_has("receive overflow");
         if (!CHECK(ok)) {
             fprintf(stderr, "  ring position %zu\n", pos);
             failures++;
         }
         send("param e0 2\n");
-        if (!CHECK(reply_starts("ok") && a.staging.e[0] == 2.0f)) {
+        if (!CHECK(fw_reply_starts("ok") && a.staging.e[0] == 2.0f)) {
             failures++;
         }
     }
@@ -465,9 +465,9 @@ static void test_damaged_byte_discards_line(void)
         drain_rx();
         CHECK(a.staging.e[0] == e0_before);
         CHECK_EQ_INT(replies_sent(), 1);
-        CHECK(reply_has(names[k]));
+        CHECK(fw_reply_has(names[k]));
         send("status\n");
-        CHECK(reply_starts("ok status"));
+        CHECK(fw_reply_starts("ok status"));
     }
 }
 
