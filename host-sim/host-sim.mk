@@ -8,7 +8,7 @@ HOST_SIM_SRCS := host-sim/riglog.c host-sim/paramfile.c host-sim/svgplot.c \
     $(HOST_IO_SRCS)
 
 HOST_PROGRAMS += rollsim
-rollsim_SRCS += host-sim/main.c host-sim/simulate.c host-sim/demo.c $(HOST_SIM_SRCS) $(MODEL_SRCS)
+rollsim_SRCS += host-sim/main.c host-sim/simulate.c host-sim/demo.c host-sim/compare.c $(HOST_SIM_SRCS) $(MODEL_SRCS)
 
 # make demo: the paper's cases into out/ (README).
 demo: build/host/rollsim

@@ -11,6 +11,7 @@ TESTS += test_svgplot
 test_svgplot_SRCS := tests/test_svgplot.c host-sim/svgplot.c host-sim/atomic_file.c tests/harness.c
 
 TEST_SCRIPTS += tests/sim_cli.sh
+TEST_SCRIPTS += tests/compare.sh
 
 TESTS += test_release_stats
 test_release_stats_SRCS := tests/test_release_stats.c host-sim/release_stats.c \

@@ -91,6 +91,18 @@ static double step_error(const model_params *p, const ident_run *run, unsigned k
     return worst;
 }
 
+unsigned ident_substeps(const model_params *p, const ident_run *run, double quantum,
+                        double *step_error_counts)
+{
+    unsigned k = 1u;
+    *step_error_counts = step_error(p, run, k, quantum);
+    while (*step_error_counts > STEP_ERROR_MAX_COUNTS && k < MAX_SUBSTEPS) {
+        k *= 2u;
+        *step_error_counts = step_error(p, run, k, quantum);
+    }
+    return k;
+}
+
 void ident_oe_setup(const ident_fit_result *res, const model_params *start,
                     candidate_kind candidate, oe_setup *setup)
 {
@@ -227,12 +239,7 @@ int ident_fit(const ident_run *runs, size_t n_runs, const model_rig *rig, const 
             run_spread(sig, n_runs, o, res);
         }
         cl_bound(sig, n_runs, res);
-        res->substeps = 1u;
-        res->step_error_counts = step_error(&res->eq, &runs[0], 1u, quantum);
-        while (res->step_error_counts > STEP_ERROR_MAX_COUNTS && res->substeps < MAX_SUBSTEPS) {
-            res->substeps *= 2u;
-            res->step_error_counts = step_error(&res->eq, &runs[0], res->substeps, quantum);
-        }
+        res->substeps = ident_substeps(&res->eq, &runs[0], quantum, &res->step_error_counts);
         res->final = res->eq;
         if (o->refine) {
             oe_setup setup;

@@ -66,6 +66,15 @@ typedef struct {
 int ident_fit(const ident_run *runs, size_t n_runs, const model_rig *rig, const ident_options *o,
               ident_fit_result *res, char err[IDENT_ERR_LEN]);
 
+/*
+ * RK4 steps per sample of run for simulating p: doubled from 1 until
+ * doubling again changes the simulated angle by less than half an encoder
+ * count (quantum, rad), at most 16. *step_error_counts gets that change
+ * (INFINITY when p cannot be simulated on run).
+ */
+unsigned ident_substeps(const model_params *p, const ident_run *run, double quantum,
+                        double *step_error_counts);
+
 /* Output-error setup that starts at model `start` with the scales of the
  * equation-error fit of res, for candidate (or CANDIDATE_NONE). */
 void ident_oe_setup(const ident_fit_result *res, const model_params *start,

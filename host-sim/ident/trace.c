@@ -104,7 +104,7 @@ static int simulate_set(const model_params *p, const ident_run *runs, size_t fro
     return status;
 }
 
-static trace_errors set_errors(const ident_run *runs, size_t from, size_t to, double **res)
+trace_errors trace_set_errors(const ident_run *runs, size_t from, size_t to, double **res)
 {
     trace_errors e = {0.0, 0.0, 0.0};
     double sse = 0.0, fit_sum = 0.0;
@@ -448,8 +448,8 @@ static void evaluate_candidate(trace_result *t, trace_candidate *c, double **sim
     }
     candidate_values(c->kind, c->oe.theta + ne, cov, c->value, c->se);
     c->at_bound = candidate_at_bound(c->kind, c->oe.theta + ne);
-    c->fit = set_errors(t->runs, 0, t->n_fit, res);
-    c->hold = set_errors(t->runs, t->n_fit, n_runs, res);
+    c->fit = trace_set_errors(t->runs, 0, t->n_fit, res);
+    c->hold = trace_set_errors(t->runs, t->n_fit, n_runs, res);
 
     size_t n = 0;
     for (size_t r = 0; r < t->n_fit; ++r) {
@@ -687,8 +687,8 @@ static int run_trace(trace_result *t, const ident_options *o)
         fprintf(stderr, CMD ": the fitted baseline cannot simulate every run\n");
         return -1;
     }
-    t->fit_before = set_errors(runs, 0, t->n_fit, t->resid_before);
-    t->hold_before = set_errors(runs, t->n_fit, n_runs, t->resid_before);
+    t->fit_before = trace_set_errors(runs, 0, t->n_fit, t->resid_before);
+    t->hold_before = trace_set_errors(runs, t->n_fit, n_runs, t->resid_before);
     const double floor = TRACE_FLOOR_FACTOR * t->noise_floor_rad;
     t->at_floor = t->fit_before.rms_rad <= floor && t->hold_before.rms_rad <= floor;
     if (analyse_baseline(t) != 0) {
@@ -701,8 +701,8 @@ static int run_trace(trace_result *t, const ident_options *o)
     decide(t);
     /* The outputs show the chosen model's simulation (the baseline's otherwise). */
     simulate_set(&t->after, runs, 0, n_runs, t->base->substeps, t->sim_after, t->resid_after);
-    t->fit_after = set_errors(runs, 0, t->n_fit, t->resid_after);
-    t->hold_after = set_errors(runs, t->n_fit, n_runs, t->resid_after);
+    t->fit_after = trace_set_errors(runs, 0, t->n_fit, t->resid_after);
+    t->hold_after = trace_set_errors(runs, t->n_fit, n_runs, t->resid_after);
     return 0;
 }
 

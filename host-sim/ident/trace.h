@@ -21,6 +21,11 @@ typedef struct {
     double fit_pct;   /* 100 (1 - |y - yhat| / |y - mean(y)|), means per run */
 } trace_errors;
 
+/* The errors of the residuals res[from..to-1] (measured - simulated, per
+ * run) of runs[from..to-1]: RMS and max pooled over every sample, fit %
+ * the mean of the runs' fits. A non-finite residual makes max infinite. */
+trace_errors trace_set_errors(const ident_run *runs, size_t from, size_t to, double **res);
+
 typedef struct {
     candidate_kind kind;
     bool fitted;          /* the refit ran */
