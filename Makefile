@@ -3,6 +3,7 @@
 #   make            host tools (build/host/rollsim)
 #   make demo       the paper's cases into out/
 #   make test       every test, once plain and once under ASan+UBSan
+#   make help       every target
 #   make clean
 #
 # Objects go under build/<variant>/obj/ mirroring the source tree; each
@@ -93,5 +94,27 @@ test: $(foreach v,$(VARIANTS),$(call test_bins,$(v)) $(addprefix build/$(v)/,$(H
 
 clean:
 	rm -rf build out
+
+# make help: every target a user runs, one line each.
+.PHONY: help
+help:
+	@printf '  %-22s %s\n' \
+	    all "the host tools (build/host/rollsim, fw_replay, replaylog, tlm_compare)" \
+	    demo "the paper's cases into out/: CSVs, SVG plots, report.md" \
+	    test "every test, plain and under ASan+UBSan; ends \"N passed, M failed\"" \
+	    firmware "build/fw/roll.elf, roll.bin, roll.map and the replay image" \
+	    size "flash and RAM of the board images" \
+	    hex "build/fw/roll.hex, the image as Intel HEX" \
+	    flash "program the board with st-flash (FLASH_TOOL=openocd: OpenOCD)" \
+	    debug "roll.elf under QEMU, halted, gdb server on DEBUG_PORT (1234)" \
+	    qemu-test "the replay image under QEMU, bit for bit against the host build" \
+	    firmware-m3 "the FPU-less image for the STM32F205 (Cortex-M3)" \
+	    size-m3 "flash and RAM of the M3 image" \
+	    bench "benchmarks: board instructions, host steps/s, memory (about 40 s)" \
+	    bench-fixed "fixed-point model and tick, instructions on the emulated M3" \
+	    check-fixed-softfloat "soft-float functions reachable from the fixed-point tick" \
+	    fuzz "libFuzzer on every target (clang; FUZZ_SECONDS=600)" \
+	    fuzz-merge "add the fuzzers' findings to tests/fuzz/corpus" \
+	    clean "remove build/ and out/"
 
 -include $(shell find build -name '*.d' 2>/dev/null)

@@ -2,7 +2,9 @@
 #
 #   make firmware    build/fw/roll.elf, .bin, .map (+ the replay image), no heap
 #   make size        flash and RAM of both images
-#   make flash       print the programming command; FLASH_RUN=1 runs it
+#   make hex         build/fw/roll.hex, the image as Intel HEX
+#   make flash       program the board: st-flash, or FLASH_TOOL=openocd
+#   make debug       the image under QEMU, halted at reset, with a gdb server
 #   make qemu-test   the replay image on a rig log under QEMU, compared bit
 #                    for bit with the host build of the same code
 #
@@ -89,7 +91,11 @@ build/fw/fault-probe.elf: $(patsubst %.c,build/fw/replay-obj/%.o,$(FW_PROBE_SRCS
 build/fw/%.bin: build/fw/%.elf
 	$(FW_OBJCOPY) -O binary --gap-fill 0xFF $< $@
 
-.PHONY: firmware size flash qemu-test
+build/fw/%.hex: build/fw/%.elf
+	$(FW_OBJCOPY) -O ihex $< $@
+
+.PHONY: firmware size hex flash debug qemu-test
+hex: build/fw/roll.hex
 firmware: build/fw/roll.elf build/fw/roll.bin build/fw/roll-replay.elf
 
 # $(call fw_size_line,ELF): flash (the vectors, code, constants and the
@@ -106,13 +112,50 @@ size: build/fw/roll.elf build/fw/roll-replay.elf
 	$(FW_SIZE) $^
 	@for elf in $^; do $(call fw_size_line,$$elf); done
 
-FLASH_CMD := st-flash --reset write build/fw/roll.bin 0x08000000
-FLASH_CMD_OPENOCD := openocd -f interface/stlink.cfg -f target/stm32f4x.cfg \
+# make flash: the tool is looked for before anything is built, so that a
+# machine without it is told which Debian package has it and nothing is
+# touched. ST_FLASH and OPENOCD name the programs (a path, for a tool
+# outside PATH); FLASH_TOOL picks one.
+FLASH_TOOL ?= st-flash
+ST_FLASH ?= st-flash
+OPENOCD ?= openocd
+ifeq ($(FLASH_TOOL),st-flash)
+flash_program := $(ST_FLASH)
+flash_package := stlink-tools
+flash_image := build/fw/roll.bin
+flash_args := --reset write build/fw/roll.bin 0x08000000
+else ifeq ($(FLASH_TOOL),openocd)
+flash_program := $(OPENOCD)
+flash_package := openocd
+flash_image := build/fw/roll.elf
+flash_args := -f interface/stlink.cfg -f target/stm32f4x.cfg \
     -c "program build/fw/roll.elf verify reset exit"
-flash: build/fw/roll.bin
-	@echo "$(FLASH_CMD)"
-	@echo 'or: $(FLASH_CMD_OPENOCD)'
-	@if [ "$(FLASH_RUN)" = 1 ]; then $(FLASH_CMD); else echo "(make flash FLASH_RUN=1 runs the first)"; fi
+endif
+flash:
+	@$(if $(flash_program),,echo "make flash: FLASH_TOOL=$(FLASH_TOOL) is not one of" \
+	    "st-flash, openocd" >&2; exit 2)
+	@command -v '$(flash_program)' >/dev/null 2>&1 || { \
+	    echo "make flash: $(flash_program) not found; it is in the Debian package" \
+	        "$(flash_package) (apt-get install $(flash_package)). Nothing was done." >&2; \
+	    exit 1; }
+	@$(MAKE) --no-print-directory $(flash_image)
+	'$(flash_program)' $(flash_args)
+
+# make debug: roll.elf on QEMU's STM32F405 board, halted at the reset
+# vector, its gdb server on DEBUG_PORT; USART1 to DEBUG_SERIAL (a pty that
+# `rollsim console` or a terminal can open; `null` drops it). QEMU does not
+# model the encoder inputs, so the image latches its encoder fault and keeps
+# the servo off: a debugging session, not a flight (docs/firmware.md).
+DEBUG_PORT ?= 1234
+DEBUG_SERIAL ?= pty
+debug: build/fw/roll.elf
+	@echo "gdb server on localhost:$(DEBUG_PORT), the core halted at reset. In another terminal:"
+	@echo "  gdb-multiarch build/fw/roll.elf -ex 'target remote localhost:$(DEBUG_PORT)'"
+	@command -v gdb-multiarch >/dev/null 2>&1 || \
+	    echo "  (gdb-multiarch is not installed: apt-get install gdb-multiarch)"
+	@echo "Quit QEMU with gdb's 'kill', or Ctrl-C here."
+	qemu-system-arm -M netduinoplus2 -nographic -monitor none -serial $(DEBUG_SERIAL) \
+	    -S -gdb tcp:localhost:$(DEBUG_PORT) -kernel build/fw/roll.elf
 
 # qemu-test (tests/qemu-test.sh) and its part in `make test`: with both the
 # cross compiler and QEMU installed it builds the images and runs; without
@@ -126,3 +169,4 @@ ifneq ($(and $(shell command -v $(FW_CC) 2>/dev/null),$(shell command -v qemu-sy
 TEST_EXTRA_DEPS += $(QEMU_TEST_DEPS)
 endif
 TEST_EXTRA_RUNS += tests/qemu-test.sh
+TEST_EXTRA_RUNS += tests/fw_tools.sh
