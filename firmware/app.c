@@ -292,6 +292,7 @@ void app_control_tick(app *a)
 void app_init(app *a)
 {
     memset(a, 0, sizeof *a);
+    a->reset = hal_reset_cause();
     app_config *c = &a->cfg;
     c->control_hz = APP_CONTROL_HZ;
     c->dt_s = 1.0 / (double)APP_CONTROL_HZ;
@@ -528,6 +529,8 @@ static void reply_status(app *a)
         .horizon_steps = s.horizon_steps,
         .stride = s.stride,
         .decimation = s.decimation,
+        .has_reset = true,
+        .reset_flags = a->reset.flags,
     };
     memcpy(&v.phi_bits, &s.phi_rad, sizeof v.phi_bits);
     memcpy(&v.rate_bits, &s.rate_radps, sizeof v.rate_bits);
@@ -552,6 +555,7 @@ static void reply_counters(app *a)
         .shadow_faults = a->main_shadow_faults, .overruns = c->overruns,
         .cycles_max = c->cycles_max, .cmd_ok = a->main_cmd_ok,
         .cmd_errors = a->main_cmd_errors, .reply_drops = a->main_reply_drops,
+        .has_reset = true, .restarts = a->reset.restarts,
     };
     text_out t;
     reply_text_counters(&t, &v);

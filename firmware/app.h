@@ -14,8 +14,9 @@
 
 /* Reset *a to the safe state (servo off, shadow idle, default
  * configuration) with the newest parameter set saved in flash
- * (param_store.h), or the default preset when none is valid. Context:
- * main, before the tick starts. */
+ * (param_store.h), or the default preset when none is valid, and take why
+ * the chip restarted (hal_reset_cause: call it before the watchdog
+ * starts). Context: main, before the tick starts. */
 void app_init(app *a);
 
 /*

@@ -29,6 +29,7 @@
 #include "encoder.h"
 #include "estimator.h"
 #include "fw_commands.h"
+#include "hal_reset.h"
 #include "model.h"
 #include "param_store.h"
 #include "predictor.h"
@@ -170,6 +171,7 @@ typedef struct app {
     param_store store;          /* the flash sectors' states */
     uint32_t boot_sector;       /* where app_init took the set, PARAM_STORE_NONE: the preset */
     uint32_t boot_seq;          /* that record's sequence number */
+    hal_reset_info reset;       /* why the board restarted (app_init) */
 } app;
 
 /* Copy the tick-owned values main reports. Context: main loop. */

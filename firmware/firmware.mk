@@ -104,7 +104,7 @@ firmware: build/fw/roll.elf build/fw/roll.bin build/fw/roll-replay.elf
 fw_size_line = $(FW_SIZE) -A $(1) | awk -v elf=$(1) ' \
     $$1 ~ /^\.(isr_vector|text|ARM\.exidx)$$/ { flash += $$2 } \
     $$1 == ".data" { flash += $$2; ram += $$2 } \
-    $$1 == ".bss" { ram += $$2 } $$1 == ".stack" { stack = $$2; ram += $$2 } \
+    $$1 == ".bss" || $$1 == ".noinit" { ram += $$2 } $$1 == ".stack" { stack = $$2; ram += $$2 } \
     END { printf "%s: flash %d of 1048576 bytes, RAM %d of 131072 bytes (stack %d)\n", \
         elf, flash, ram, stack }'
 

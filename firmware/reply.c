@@ -34,6 +34,27 @@ static const char *mode_name(servo_mode m)
     return (unsigned)m < sizeof names / sizeof names[0] ? names[m] : "?";
 }
 
+static const char *reset_cause_name(uint32_t flags)
+{
+    /* Most telling first: a power-on sets brown-out and pin too, a
+     * watchdog or software reset sets pin. */
+    static const struct {
+        uint32_t flag;
+        const char *name;
+    } causes[] = {
+        {HAL_RESET_POWER_ON, "power-on"}, {HAL_RESET_BROWN_OUT, "brown-out"},
+        {HAL_RESET_WATCHDOG, "watchdog"}, {HAL_RESET_WINDOW_WATCHDOG, "window-watchdog"},
+        {HAL_RESET_SOFTWARE, "software"}, {HAL_RESET_LOW_POWER, "low-power"},
+        {HAL_RESET_PIN, "pin"},
+    };
+    for (unsigned i = 0; i < sizeof causes / sizeof causes[0]; ++i) {
+        if ((flags & causes[i].flag) != 0u) {
+            return causes[i].name;
+        }
+    }
+    return "unknown";
+}
+
 void reply_text_status(text_out *t, const reply_status_values *v)
 {
     text_init(t);
@@ -61,6 +82,10 @@ void reply_text_status(text_out *t, const reply_status_values *v)
     text_hex(t, v->phi_bits);
     text_str(t, " rate=");
     text_hex(t, v->rate_bits);
+    if (v->has_reset) {
+        text_str(t, " reset=");
+        text_str(t, reset_cause_name(v->reset_flags));
+    }
 }
 
 void reply_text_counters(text_out *t, const reply_counter_values *v)
@@ -82,6 +107,9 @@ void reply_text_counters(text_out *t, const reply_counter_values *v)
     text_field_uint(t, "cmd_err", v->cmd_errors);
     text_field_uint(t, "rx_overflows", hal_uart_rx_overflows());
     text_field_uint(t, "reply_drops", v->reply_drops);
+    if (v->has_reset) {
+        text_field_uint(t, "restarts", v->restarts);
+    }
 }
 
 bool reply_send(uint16_t *seq, const text_out *t, bool tick_writes_uart)

@@ -38,10 +38,15 @@ typedef struct {
     uint32_t decimation;
     uint32_t phi_bits;  /* binary32 bits, rad */
     uint32_t rate_bits; /* binary32 bits, rad/s */
+    bool has_reset;
+    uint32_t reset_flags; /* HAL_RESET_* of the last restart */
 } reply_status_values;
 
 /* "ok status[tag] mode=M armed=A faults=0x... [block=E] shadow=N slot=N hz=N
- * [horizon=N stride=N] decimate=N phi=0x... rate=0x..." */
+ * [horizon=N stride=N] decimate=N phi=0x... rate=0x... [reset=CAUSE]".
+ * CAUSE names the flag that says most: power-on, brown-out, watchdog,
+ * window-watchdog, software, low-power, pin (every reset pulls the pin, so
+ * it is named only alone), or unknown (no flag kept). */
 void reply_text_status(text_out *t, const reply_status_values *v);
 
 /* What the counters reply reports; lookahead_matured only with
@@ -60,11 +65,14 @@ typedef struct {
     uint32_t cmd_ok;
     uint32_t cmd_errors;
     uint32_t reply_drops;
+    bool has_reset;
+    uint32_t restarts;  /* since the last power-on or brown-out */
 } reply_counter_values;
 
 /* "ok counters ticks=N sent=N dropped=N jumps=N releases=N [matured=N]
  * shadow_faults=N overruns=N cycles_max=N cmd_ok=N cmd_err=N
- * rx_overflows=N reply_drops=N" (rx_overflows: the UART driver's). */
+ * rx_overflows=N reply_drops=N [restarts=N]" (rx_overflows: the UART
+ * driver's). */
 void reply_text_counters(text_out *t, const reply_counter_values *v);
 
 /*

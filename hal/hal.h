@@ -14,6 +14,7 @@
 #include "hal_clock.h"
 #include "hal_critical.h"
 #include "hal_encoder.h"
+#include "hal_reset.h"
 #include "hal_servo.h"
 #include "hal_tick.h"
 #include "hal_uart.h"

@@ -1,7 +1,6 @@
 #ifndef HAL_WATCHDOG_H
 #define HAL_WATCHDOG_H
 
-#include <stdbool.h>
 #include <stdint.h>
 
 /* Start the independent watchdog with the given timeout; once started it
@@ -11,8 +10,5 @@ int hal_watchdog_start(uint32_t timeout_ms);
 /* Refresh it. Call only from a loop that has just proven itself healthy.
  * Context: main loop. */
 void hal_watchdog_refresh(void);
-
-/* The last reset came from the watchdog. */
-bool hal_watchdog_caused_reset(void);
 
 #endif

@@ -81,6 +81,16 @@ SECTIONS
         _ebss = .;
     } > SRAM AT > SRAM
 
+    /* Neither copied nor zeroed by startup: what a system reset keeps
+     * (the restart count, hal/stm32f4/reset.c). */
+    .noinit (NOLOAD) :
+    {
+        . = ALIGN(4);
+        *(.noinit .noinit.*)
+        . = ALIGN(4);
+        _enoinit = .;
+    } > SRAM
+
     /* Only code that opts in with __attribute__((section(".ccm"))) and
      * initialises its own data lands here; nothing does today. */
     .ccm (NOLOAD) :
@@ -97,4 +107,4 @@ SECTIONS
 ASSERT(ORIGIN(PARAMS) == 0x08004000 && LENGTH(PARAMS) == 2 * 16K,
        "hal/stm32f4/flash.c erases sectors 1 and 2 as the parameter store")
 ASSERT(_estack <= ORIGIN(SRAM) + LENGTH(SRAM), "stack does not fit SRAM")
-ASSERT(_ebss <= ORIGIN(SRAM) + LENGTH(SRAM), ".data + .bss + stack exceed SRAM")
+ASSERT(_enoinit <= ORIGIN(SRAM) + LENGTH(SRAM), ".data + .bss + .noinit + stack exceed SRAM")

@@ -31,3 +31,6 @@ test_fw_estimator_SRCS := tests/test_fw_estimator.c $(FW_HOST_TEST_SRCS)
 
 TESTS += test_fw_tick_ring
 test_fw_tick_ring_SRCS := tests/test_fw_tick_ring.c firmware/tick_ring.c tests/harness.c
+
+TESTS += test_fw_reset
+test_fw_reset_SRCS := tests/test_fw_reset.c hal/stm32f4/reset_count.c $(FW_HOST_TEST_SRCS)

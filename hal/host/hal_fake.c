@@ -29,6 +29,7 @@ static struct {
     hal_tick_handler tick_handler;
     uint32_t tick_rate;
     uint32_t watchdog_refreshes;
+    hal_reset_info reset;
     int critical_depth, critical_max;
 } fake;
 
@@ -289,9 +290,14 @@ void hal_watchdog_refresh(void)
     fake.watchdog_refreshes++;
 }
 
-bool hal_watchdog_caused_reset(void)
+hal_reset_info hal_reset_cause(void)
 {
-    return false;
+    return fake.reset;
+}
+
+void hal_fake_set_reset_cause(uint32_t flags, uint32_t restarts)
+{
+    fake.reset = (hal_reset_info){flags, restarts};
 }
 
 uint32_t hal_fake_watchdog_refreshes(void)

@@ -56,6 +56,9 @@ void hal_fake_cycles_advance(uint32_t cycles);
 void hal_fake_tick_fire(void);
 uint32_t hal_fake_tick_rate(void);
 uint32_t hal_fake_watchdog_refreshes(void);
+/* What hal_reset_cause() reports (HAL_RESET_* flags; 0 and 0, as in QEMU,
+ * after hal_fake_reset). */
+void hal_fake_set_reset_cause(uint32_t flags, uint32_t restarts);
 /* Depth of hal_critical_enter_I nesting now (0 when balanced) and the
  * most ever reached. */
 int hal_fake_critical_depth(void);

@@ -78,6 +78,12 @@ _Static_assert(offsetof(rcc_regs, PLLI2SCFGR) == 0x84, "RCC PLLI2SCFGR");
 #define RCC_APB2ENR_USART1 (1u << 4)
 
 #define RCC_CSR_RMVF (1u << 24)
+#define RCC_CSR_BORRSTF (1u << 25)
+#define RCC_CSR_PINRSTF (1u << 26)
+#define RCC_CSR_PORRSTF (1u << 27)
+#define RCC_CSR_SFTRSTF (1u << 28)
 #define RCC_CSR_IWDGRSTF (1u << 29)
+#define RCC_CSR_WWDGRSTF (1u << 30)
+#define RCC_CSR_LPWRRSTF (1u << 31)
 
 #endif

@@ -7,34 +7,14 @@
 
 #include "hal_errors.h"
 #include "regs_iwdg.h"
-#include "regs_rcc.h"
 
 #define LSI_HZ 32000u
 #define RELOAD_MAX 4096u
 #define PRESCALER_MAX_LOG2 6u /* divider 4 << 6 = 256 */
 #define UPDATE_SPINS 100000u  /* PR/RLR updates take 5 LSI periods (~160 us) */
 
-typedef struct {
-    bool latched;
-    bool watchdog;
-} reset_cause;
-
-/* The reset flags are read once and then cleared, so that the next reset
- * reports its own cause. Main context only. */
-static reset_cause cause;
-
-static void latch_reset_cause(void)
-{
-    if (!cause.latched) {
-        cause.watchdog = (RCC->CSR & RCC_CSR_IWDGRSTF) != 0u;
-        cause.latched = true;
-        RCC->CSR |= RCC_CSR_RMVF;
-    }
-}
-
 int hal_watchdog_start(uint32_t timeout_ms)
 {
-    latch_reset_cause();
     uint32_t log2_div = 0;
     uint64_t ticks = 0;
     for (; log2_div <= PRESCALER_MAX_LOG2; ++log2_div) {
@@ -61,10 +41,4 @@ int hal_watchdog_start(uint32_t timeout_ms)
 void hal_watchdog_refresh(void)
 {
     IWDG->KR = IWDG_KEY_REFRESH;
-}
-
-bool hal_watchdog_caused_reset(void)
-{
-    latch_reset_cause();
-    return cause.watchdog;
 }

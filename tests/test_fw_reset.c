@@ -1,0 +1,124 @@
+/*
+ * Why the board restarted: the restart count kept across resets
+ * (hal/stm32f4/reset_count.c, run here as on the board) and what the
+ * status and counters replies make of the reset flags (through the app and
+ * the fake HAL). The expected names follow RM0090's rule that every reset
+ * pulls NRST, so the pin flag accompanies the others.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "app.h"
+#include "fw_plant.h"
+#include "harness.h"
+#include "host/hal_fake.h"
+#include "stm32f4/reset_count.h"
+#include "telemetry.h"
+
+static void test_count_survives_resets_not_power(void)
+{
+    reset_record rec;
+    memset(&rec, 0xA5, sizeof rec); /* RAM after a power-on */
+    CHECK_EQ_INT(reset_count_restart(&rec, HAL_RESET_POWER_ON | HAL_RESET_BROWN_OUT | HAL_RESET_PIN), 0);
+    CHECK_EQ_INT(reset_count_restart(&rec, HAL_RESET_WATCHDOG | HAL_RESET_PIN), 1);
+    CHECK_EQ_INT(reset_count_restart(&rec, HAL_RESET_SOFTWARE | HAL_RESET_PIN), 2);
+    CHECK_EQ_INT(reset_count_restart(&rec, HAL_RESET_PIN), 3);
+    CHECK_EQ_INT(reset_count_restart(&rec, 0u), 4); /* no flag kept: still a restart */
+    CHECK_EQ_INT(reset_count_restart(&rec, HAL_RESET_BROWN_OUT | HAL_RESET_PIN), 0);
+    CHECK_EQ_INT(reset_count_restart(&rec, HAL_RESET_WATCHDOG | HAL_RESET_PIN), 1);
+}
+
+static void test_count_refuses_garbage(void)
+{
+    reset_record rec;
+    memset(&rec, 0, sizeof rec); /* zeroed RAM (QEMU): not a record */
+    CHECK_EQ_INT(reset_count_restart(&rec, HAL_RESET_WATCHDOG | HAL_RESET_PIN), 0);
+    CHECK_EQ_INT(reset_count_restart(&rec, HAL_RESET_WATCHDOG | HAL_RESET_PIN), 1);
+    rec.restarts ^= 1u << 7; /* one bit of the count lost */
+    CHECK_EQ_INT(reset_count_restart(&rec, HAL_RESET_PIN), 0);
+    rec.magic ^= 1u;
+    CHECK_EQ_INT(reset_count_restart(&rec, HAL_RESET_PIN), 0);
+    rec.restarts = UINT32_MAX;
+    rec.check = 0u;
+    CHECK(reset_count_restart(&rec, HAL_RESET_PIN) == UINT32_MAX); /* saturates */
+}
+
+static app a;
+
+/* The last reply after sending line to an app booted with these flags. */
+static const char *boot_and_say(uint32_t flags, uint32_t restarts, const char *line)
+{
+    static char reply[TLM_REPLY_TEXT_MAX + 1];
+    hal_fake_reset();
+    hal_fake_set_reset_cause(flags, restarts);
+    app_init(&a);
+    hal_fake_encoder_set_position(0);
+    app_control_tick(&a);
+    hal_fake_uart_tx_clear();
+    hal_fake_uart_inject_str(line);
+    for (int turn = 0; turn < 8; ++turn) {
+        app_background(&a);
+        app_control_tick(&a);
+    }
+    fw_last_reply(reply, sizeof reply);
+    return reply;
+}
+
+static bool ends_with(const char *text, const char *suffix)
+{
+    const size_t n = strlen(text), k = strlen(suffix);
+    return n >= k && strcmp(text + n - k, suffix) == 0;
+}
+
+static void test_status_names_the_cause(void)
+{
+    static const struct {
+        uint32_t flags;
+        const char *field;
+    } cases[] = {
+        {HAL_RESET_POWER_ON | HAL_RESET_BROWN_OUT | HAL_RESET_PIN, " reset=power-on"},
+        {HAL_RESET_BROWN_OUT | HAL_RESET_PIN, " reset=brown-out"},
+        {HAL_RESET_WATCHDOG | HAL_RESET_PIN, " reset=watchdog"},
+        {HAL_RESET_WINDOW_WATCHDOG | HAL_RESET_PIN, " reset=window-watchdog"},
+        {HAL_RESET_SOFTWARE | HAL_RESET_PIN, " reset=software"},
+        {HAL_RESET_LOW_POWER | HAL_RESET_PIN, " reset=low-power"},
+        {HAL_RESET_PIN, " reset=pin"},
+        {0u, " reset=unknown"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        const char *r = boot_and_say(cases[i].flags, 0u, "status\n");
+        if (!ends_with(r, cases[i].field)) {
+            printf("  flags 0x%02x: '%s'\n", (unsigned)cases[i].flags, r);
+        }
+        CHECK(strncmp(r, "ok status ", 10) == 0);
+        CHECK(ends_with(r, cases[i].field));
+    }
+}
+
+static void test_counters_count_restarts(void)
+{
+    CHECK(ends_with(boot_and_say(HAL_RESET_WATCHDOG | HAL_RESET_PIN, 3u, "counters\n"),
+                    " restarts=3"));
+    CHECK(ends_with(boot_and_say(HAL_RESET_POWER_ON, 0u, "counters\n"), " restarts=0"));
+    /* The cause is taken at boot: a later change of the flags is not seen. */
+    boot_and_say(HAL_RESET_WATCHDOG | HAL_RESET_PIN, 1u, "status\n");
+    hal_fake_set_reset_cause(HAL_RESET_PIN, 9u);
+    hal_fake_uart_tx_clear();
+    hal_fake_uart_inject_str("counters\nstatus\n");
+    for (int turn = 0; turn < 8; ++turn) {
+        app_background(&a);
+        app_control_tick(&a);
+    }
+    char reply[TLM_REPLY_TEXT_MAX + 1];
+    fw_last_reply(reply, sizeof reply);
+    CHECK(ends_with(reply, " reset=watchdog"));
+}
+
+int main(void)
+{
+    RUN_TEST(test_count_survives_resets_not_power);
+    RUN_TEST(test_count_refuses_garbage);
+    RUN_TEST(test_status_names_the_cause);
+    RUN_TEST(test_counters_count_restarts);
+    return harness_finish("test_fw_reset");
+}
