@@ -14,20 +14,7 @@ BUILD=${BUILD:-build/host}
 ROLLSIM=$BUILD/rollsim
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-pass=0
-total=0
-
-ok() { pass=$((pass + 1)); total=$((total + 1)); }
-bad() { total=$((total + 1)); echo "FAIL: $*"; }
-check() { # description, then a command
-    desc=$1; shift
-    if "$@"; then ok; else bad "$desc"; fi
-}
-# The n-th value of a key in summary.json (one run per line, "all" last).
-json_num() { sed -n "s/.*\"$2\": *\([-+0-9.eEnul]*\).*/\1/p" "$1" | sed -n "${3:-1}p"; }
-# |a - b| <= tol * |b|
-within() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b; exit !(a != "" && d <= t * m) }'; }
-less() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a != "" && b != "" && a + 0 < b + 0) }'; }
+. "$(dirname "$0")/support/checks.sh"
 
 CPR=1073741824
 synth() { # prefix, then synth options

@@ -45,7 +45,7 @@ static void test_count_refuses_garbage(void)
 
 static app a;
 
-/* The last reply after sending line to an app booted with these flags. */
+/* The reply to line from an app booted with these reset flags. */
 static const char *boot_and_say(uint32_t flags, uint32_t restarts, const char *line)
 {
     static char reply[TLM_REPLY_TEXT_MAX + 1];
@@ -55,11 +55,7 @@ static const char *boot_and_say(uint32_t flags, uint32_t restarts, const char *l
     hal_fake_encoder_set_position(0);
     app_control_tick(&a);
     hal_fake_uart_tx_clear();
-    hal_fake_uart_inject_str(line);
-    for (int turn = 0; turn < 8; ++turn) {
-        app_background(&a);
-        app_control_tick(&a);
-    }
+    fw_send(&a, line);
     fw_last_reply(reply, sizeof reply);
     return reply;
 }
@@ -104,11 +100,7 @@ static void test_counters_count_restarts(void)
     boot_and_say(HAL_RESET_WATCHDOG | HAL_RESET_PIN, 1u, "status\n");
     hal_fake_set_reset_cause(HAL_RESET_PIN, 9u);
     hal_fake_uart_tx_clear();
-    hal_fake_uart_inject_str("counters\nstatus\n");
-    for (int turn = 0; turn < 8; ++turn) {
-        app_background(&a);
-        app_control_tick(&a);
-    }
+    fw_send(&a, "status\n");
     char reply[TLM_REPLY_TEXT_MAX + 1];
     fw_last_reply(reply, sizeof reply);
     CHECK(ends_with(reply, " reset=watchdog"));
