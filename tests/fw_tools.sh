@@ -8,7 +8,8 @@
 #  - make debug: QEMU halted at reset with a gdb server, the gdb-multiarch
 #    line printed; gdb-multiarch attaches in batch mode and reads, through
 #    the server, the reset vector and the first word of Reset_Handler, both
-#    checked against the image (nm and roll.bin), and the halted pc;
+#    checked against the image (nm and roll.bin), and the halted pc; and
+#    the restart count of a QEMU system reset (the .noinit record kept);
 #  - make help lists the targets.
 # Skips with a notice without arm-none-eabi-gcc; the debug part without
 # qemu-system-arm or gdb-multiarch.
@@ -117,6 +118,10 @@ for _ in $(seq 50); do
         -ex 'printf "vector %x\n", *(unsigned int *)0x08000004' \
         -ex 'printf "symbol %x\n", (unsigned int)&Reset_Handler' \
         -ex 'printf "word %08x\n", *(unsigned int *)&Reset_Handler' \
+        -ex 'break app_background' -ex continue \
+        -ex "printf \"boot 1 restarts %u\\n\", 'reset.c'::info.restarts" \
+        -ex 'monitor system_reset' -ex continue \
+        -ex "printf \"boot 2 restarts %u\\n\", 'reset.c'::info.restarts" \
         -ex kill build/fw/roll.elf >"$work/gdb.out" 2>&1 &&
         grep -q '^word ' "$work/gdb.out"; then
         attached=0
@@ -138,6 +143,10 @@ check "halted at reset: pc = Reset_Handler" grep -qx "pc $(printf '%x' $((r & ~1
 want=$(od -An -v -tx1 -j $(((r & ~1) - 0x08000000)) -N 4 build/fw/roll.bin |
     awk '{ print $4 $3 $2 $1 }')
 check "memory read through the server = roll.bin ($want)" grep -qx "word $want" "$work/gdb.out"
+# QEMU keeps RAM across a system reset, as the chip does: the image's
+# .noinit record must survive it and count the restart.
+check "first boot from zeroed RAM: 0 restarts" grep -qx "boot 1 restarts 0" "$work/gdb.out"
+check "after a system reset: 1 restart (.noinit kept)" grep -qx "boot 2 restarts 1" "$work/gdb.out"
 for _ in $(seq 50); do
     kill -0 "$debug_pid" 2>/dev/null || break
     sleep 0.1
