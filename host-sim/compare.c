@@ -8,6 +8,7 @@
  */
 #include <errno.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -134,7 +135,13 @@ static int simulate_run(const char *params_path, const model_params *p, const id
     const double quantum = run->quantum > 0.0 ? run->quantum : 2.0 * 3.14159265358979323846 / 16384.0;
     double step_error;
     c->substeps = ident_substeps(p, run, quantum, &step_error);
-    const int err = oe_simulate(p, run, c->substeps, c->sim);
+    int err = oe_simulate(p, run, c->substeps, c->sim);
+    /* A long measurement delay may not fit the measurement ring at the
+     * finest step: the finest that does is used. */
+    while (err == MODEL_EDELAY_CAPACITY && c->substeps > 1u) {
+        c->substeps /= 2u;
+        err = oe_simulate(p, run, c->substeps, c->sim);
+    }
     if (err != 0 && err != IDENT_SIM_EDIVERGED) {
         fprintf(stderr, "rollsim " CMD ": %s on %s: %s (%s)\n", params_path, run->name,
                 err == IDENT_SIM_ENOMEM ? "out of memory" : model_error_text(err),

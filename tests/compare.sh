@@ -103,6 +103,13 @@ for part in base offset_only delay_only; do
     compare "$part" "$part.params" me1.csv
     check "offset + delay: $part leaves > 1e-3 rad" less 1e-3 "$(json_num "$work/$part/summary.json" rms_rad)"
 done
+# 20 ms of delay do not fit the measurement ring at 16 steps per sample
+# (the finest the step rule may pick on this encoder): a coarser one is used.
+synth dl --effect measurement_delay=0.02 --phi0 -0.9
+with delay20 "effect.measurement_delay_s = 0.02"
+if compare long_delay delay20.params dl1.csv; then ok; else bad "20 ms delay: exit $?"; fi
+check "20 ms delay: true set rms < 2e-5 rad ($(json_num "$work/long_delay/summary.json" rms_rad))" \
+    less "$(json_num "$work/long_delay/summary.json" rms_rad)" 2e-5
 check "pulse log carries torque" awk -F, '/^[0-9]/ && $3 != 0 { f = 1 } END { exit !f }' "$work/pu1.csv"
 compare pulse base.params pu1.csv
 check "logged torque: rms < 2e-5 rad ($(json_num "$work/pulse/summary.json" rms_rad))" \
