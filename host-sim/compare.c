@@ -113,6 +113,24 @@ typedef struct {
     trace_errors err;
 } compare_run;
 
+/* Seconds from the log's start during which the wing stayed within two
+ * counts of its first angle while the simulation left that band: a log
+ * that starts before its release (the wing still held). 0 otherwise. */
+static double held_before_release_s(const ident_run *run, const compare_run *c, double quantum)
+{
+    const double band = 2.0 * quantum;
+    size_t still = 0;
+    while (still < run->n && fabs(run->phi[still] - run->phi[0]) <= band) {
+        ++still;
+    }
+    for (size_t i = 0; i < still; ++i) {
+        if (fabs(c->sim[i] - c->sim[0]) > band) {
+            return (double)still * run->dt;
+        }
+    }
+    return 0.0;
+}
+
 /* Simulate run with p into c; 0, or -1 (printed) when the set cannot run
  * at the log's step or memory runs out. A divergence is a result, not a
  * failure: the run's errors are then infinite. */
@@ -153,6 +171,15 @@ static int simulate_run(const char *params_path, const model_params *p, const id
         c->resid[i] = run->phi[i] - c->sim[i];
     }
     c->err = trace_set_errors(run, 0, 1, &c->resid);
+    /* The firmware's rule for "at rest": 100 ms within two counts. */
+    const double held_s = held_before_release_s(run, c, quantum);
+    if (held_s >= 0.1) {
+        fprintf(stderr,
+                "rollsim " CMD ": %s: warning: the wing stays still for the first %.3f s while "
+                "the model, released at t = 0, moves: the log starts before its release "
+                "(rollsim decode --from-release cuts a flight at its release)\n",
+                run->name, held_s);
+    }
     return 0;
 }
 

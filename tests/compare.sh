@@ -118,6 +118,15 @@ awk -F, 'BEGIN { OFS = "," } /^[0-9]/ { $3 = 0 } { print }' "$work/pu1.csv" >"$w
 compare nopulse base.params nopulse.csv
 check "the same log without its torque is missed" less 1e-3 "$(json_num "$work/nopulse/summary.json" rms_rad)"
 
+# A log that starts 0.3 s before its release: warned about, still compared.
+awk -F, '/^#/ || /^t_s/ { print; next }
+    !held { for (i = 0; i < 300; i++) printf "%.6f,%s,%s\n", i * 0.001, $2, $3; held = 1 }
+    { $1 = sprintf("%.6f", $1 + 0.3); print }' OFS=, "$work/fr1.csv" >"$work/held.csv"
+if compare held coulomb.params held.csv; then ok; else bad "held log: exit $?"; fi
+check "held log: warned that it starts before its release" grep -q "starts before its release" \
+    "$work/held.stderr"
+check "logs from the release: no such warning" test ! -s "$work/right.stderr"
+
 # 3. A set that diverges is a result: exit 0, null figures, a warning.
 with diverge "e1 = 5"
 sed -i '/^e1 = -832/d' "$work/diverge.params"
