@@ -43,7 +43,8 @@ for t in firmware hex flash debug qemu-test test demo bench size; do
 done
 
 # --- make hex
-mk hex >/dev/null 2>&1
+# roll.bin too: the comparison below must not meet a bin older than the elf.
+mk hex build/fw/roll.bin >/dev/null 2>&1
 result $? "make hex"
 # objcopy ends records with CR LF, as the format's origin did.
 tr -d '\r' <build/fw/roll.hex >"$work/roll.hex"
