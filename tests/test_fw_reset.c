@@ -5,7 +5,6 @@
  * the fake HAL). The expected names follow RM0090's rule that every reset
  * pulls NRST, so the pin flag accompanies the others.
  */
-#include <stdio.h>
 #include <string.h>
 
 #include "app.h"
@@ -13,7 +12,6 @@
 #include "harness.h"
 #include "host/hal_fake.h"
 #include "stm32f4/reset_count.h"
-#include "telemetry.h"
 
 static void test_count_survives_resets_not_power(void)
 {
@@ -45,10 +43,9 @@ static void test_count_refuses_garbage(void)
 
 static app a;
 
-/* The reply to line from an app booted with these reset flags. */
-static const char *boot_and_say(uint32_t flags, uint32_t restarts, const char *line)
+/* Send line to an app booted with these reset flags (the reply: fw_reply_*). */
+static void boot_and_send(uint32_t flags, uint32_t restarts, const char *line)
 {
-    static char reply[TLM_REPLY_TEXT_MAX + 1];
     hal_fake_reset();
     hal_fake_set_reset_cause(flags, restarts);
     app_init(&a);
@@ -56,14 +53,6 @@ static const char *boot_and_say(uint32_t flags, uint32_t restarts, const char *l
     app_control_tick(&a);
     hal_fake_uart_tx_clear();
     fw_send(&a, line);
-    fw_last_reply(reply, sizeof reply);
-    return reply;
-}
-
-static bool ends_with(const char *text, const char *suffix)
-{
-    const size_t n = strlen(text), k = strlen(suffix);
-    return n >= k && strcmp(text + n - k, suffix) == 0;
 }
 
 static void test_status_names_the_cause(void)
@@ -72,38 +61,34 @@ static void test_status_names_the_cause(void)
         uint32_t flags;
         const char *field;
     } cases[] = {
-        {HAL_RESET_POWER_ON | HAL_RESET_BROWN_OUT | HAL_RESET_PIN, " reset=power-on"},
-        {HAL_RESET_BROWN_OUT | HAL_RESET_PIN, " reset=brown-out"},
-        {HAL_RESET_WATCHDOG | HAL_RESET_PIN, " reset=watchdog"},
-        {HAL_RESET_WINDOW_WATCHDOG | HAL_RESET_PIN, " reset=window-watchdog"},
-        {HAL_RESET_SOFTWARE | HAL_RESET_PIN, " reset=software"},
-        {HAL_RESET_LOW_POWER | HAL_RESET_PIN, " reset=low-power"},
-        {HAL_RESET_PIN, " reset=pin"},
-        {0u, " reset=unknown"},
+        {HAL_RESET_POWER_ON | HAL_RESET_BROWN_OUT | HAL_RESET_PIN, " reset=power-on "},
+        {HAL_RESET_BROWN_OUT | HAL_RESET_PIN, " reset=brown-out "},
+        {HAL_RESET_WATCHDOG | HAL_RESET_PIN, " reset=watchdog "},
+        {HAL_RESET_WINDOW_WATCHDOG | HAL_RESET_PIN, " reset=window-watchdog "},
+        {HAL_RESET_SOFTWARE | HAL_RESET_PIN, " reset=software "},
+        {HAL_RESET_LOW_POWER | HAL_RESET_PIN, " reset=low-power "},
+        {HAL_RESET_PIN, " reset=pin "},
+        {0u, " reset=unknown "},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
-        const char *r = boot_and_say(cases[i].flags, 0u, "status\n");
-        if (!ends_with(r, cases[i].field)) {
-            printf("  flags 0x%02x: '%s'\n", (unsigned)cases[i].flags, r);
-        }
-        CHECK(strncmp(r, "ok status ", 10) == 0);
-        CHECK(ends_with(r, cases[i].field));
+        boot_and_send(cases[i].flags, 0u, "status\n");
+        CHECK(fw_reply_starts("ok status "));
+        CHECK(fw_reply_has(cases[i].field));
     }
 }
 
 static void test_counters_count_restarts(void)
 {
-    CHECK(ends_with(boot_and_say(HAL_RESET_WATCHDOG | HAL_RESET_PIN, 3u, "counters\n"),
-                    " restarts=3"));
-    CHECK(ends_with(boot_and_say(HAL_RESET_POWER_ON, 0u, "counters\n"), " restarts=0"));
+    boot_and_send(HAL_RESET_WATCHDOG | HAL_RESET_PIN, 3u, "counters\n");
+    CHECK(fw_reply_has(" restarts=3"));
+    boot_and_send(HAL_RESET_POWER_ON, 0u, "counters\n");
+    CHECK(fw_reply_has(" restarts=0"));
     /* The cause is taken at boot: a later change of the flags is not seen. */
-    boot_and_say(HAL_RESET_WATCHDOG | HAL_RESET_PIN, 1u, "status\n");
+    boot_and_send(HAL_RESET_WATCHDOG | HAL_RESET_PIN, 1u, "status\n");
     hal_fake_set_reset_cause(HAL_RESET_PIN, 9u);
     hal_fake_uart_tx_clear();
     fw_send(&a, "status\n");
-    char reply[TLM_REPLY_TEXT_MAX + 1];
-    fw_last_reply(reply, sizeof reply);
-    CHECK(ends_with(reply, " reset=watchdog"));
+    CHECK(fw_reply_has(" reset=watchdog "));
 }
 
 int main(void)
