@@ -1,7 +1,7 @@
 #!/bin/sh
 # The firmware's workflow targets (firmware/firmware.mk):
 #  - make hex: a well-formed Intel HEX (every record's checksum) whose data,
-#    placed at its addresses, is roll.bin byte for byte from 0x08000000;
+#    placed at its addresses, is roll.bin's bytes there (from 0x08000000);
 #  - make flash: runs st-flash (or FLASH_TOOL=openocd) with the image, here
 #    a stand-in that records its arguments; a missing tool names its Debian
 #    package, fails and leaves build/fw untouched; an unknown tool is refused;
@@ -56,23 +56,21 @@ check "every record well formed with a valid checksum" awk '
       if (sum % 256 != 0) exit 1
       n = 16 * h(substr($0, 2, 1)) + h(substr($0, 3, 1)); if (length($0) != 11 + 2 * n) exit 1 }
     END { if (NR == 0 || $0 !~ /^:00000001FF/) exit 1 }' "$hex"
-# The data at its addresses (gaps zero-filled, as objcopy -O binary does).
+# Each data byte at its address, against roll.bin at that offset (the bin
+# fills the gaps between sections, which the HEX leaves out).
 awk '
     function h(s) { return index("0123456789ABCDEF", toupper(s)) - 1 }
     function byte(k) { return 16 * h(substr($0, k, 1)) + h(substr($0, k + 1, 1)) }
     { n = byte(2); addr = 256 * byte(4) + byte(6); type = byte(8) }
     type == 4 { base = 65536 * (256 * byte(10) + byte(12)); next }
-    type == 0 {
-        a = base + addr
-        if (!started) { printf "%x\n", a; started = 1; next_a = a }
-        for (; next_a < a; next_a++) print "00"
-        for (i = 0; i < n; i++) printf "%02x\n", byte(10 + 2 * i)
-        next_a = a + n
-    }' "$hex" >"$work/hex.bytes"
-check "HEX data starts at 0x08000000" test "$(head -n 1 "$work/hex.bytes")" = 8000000
+    type == 0 { for (i = 0; i < n; i++) printf "%d %02x\n", base + addr + i, byte(10 + 2 * i) }' \
+    "$hex" >"$work/hex.bytes"
+check "HEX data starts at 0x08000000" test "$(head -n 1 "$work/hex.bytes" | cut -d' ' -f1)" = 134217728
 od -An -v -tx1 build/fw/roll.bin | tr -s ' ' '\n' | sed '/^$/d' >"$work/bin.bytes"
-tail -n +2 "$work/hex.bytes" >"$work/hex.data"
-check "HEX data equals roll.bin ($(wc -l <"$work/bin.bytes") bytes)" cmp -s "$work/hex.data" "$work/bin.bytes"
+check "HEX data equals roll.bin at its addresses ($(wc -l <"$work/hex.bytes") bytes)" awk '
+    NR == FNR { bin[NR - 1] = $1; n = NR; next }
+    { off = $1 - 134217728; if (off < 0 || off >= n || bin[off] != $2) bad = 1; count++ }
+    END { exit bad || count == 0 }' "$work/bin.bytes" "$work/hex.bytes"
 
 # --- make flash
 ls -l --time-style=full-iso build/fw >"$work/before"
