@@ -91,7 +91,7 @@ static int parse_args(int argc, char **argv, compare_args *a)
                     opt, IDENT_MAX_RUNS);
             return -1;
         }
-        *slot = cli_value("rollsim " CMD, argc, argv, &i);
+        *slot = cli_value("rollsim " CMD, "--params, --log, --out", argc, argv, &i);
         if (*slot == NULL) {
             return -1;
         }
@@ -350,7 +350,7 @@ int cmd_compare(int argc, char **argv)
     }
     riglog logs[IDENT_MAX_RUNS];
     ident_run runs[IDENT_MAX_RUNS];
-    if (ident_load_runs(a.logs, a.n_logs, logs, runs) != 0) {
+    if (ident_load_runs(CMD, a.logs, a.n_logs, logs, runs) != 0) {
         return 1;
     }
     compare_run c[IDENT_MAX_RUNS];
