@@ -41,7 +41,7 @@ same() { cmp -s "$1" "$2"; }
 printf 'not a capture\n' >"$T/garbage.bin"
 
 # --- one convention: bad option 2, missing file 1, the message's form ------
-for cmd in simulate demo decode identify trace synth; do
+for cmd in simulate demo decode identify trace synth compare; do
     expect 2 "rollsim $cmd: " "$cmd --no-such-option" -- "$R" "$cmd" --no-such-option
 done
 expect 1 "rollsim simulate: $T/missing.txt: cannot open" "simulate, missing params" -- \
@@ -56,6 +56,10 @@ expect 1 "rollsim trace: $T/missing.csv: cannot open" "trace, missing log" -- \
     "$R" trace --log "$T/missing.csv" --holdout "$T/run3.csv" --out "$T/tr"
 expect 1 "rollsim synth: $T/missing.txt: cannot open" "synth, missing params" -- \
     "$R" synth --params "$T/missing.txt" --phi0 0 --out-prefix "$T/s"
+expect 1 "rollsim compare: $T/missing.txt: cannot open" "compare, missing params" -- \
+    "$R" compare --params "$T/missing.txt" --log "$T/run1.csv" --out "$T/cmp"
+expect 1 "rollsim compare: $T/missing.csv: cannot open" "compare, missing log" -- \
+    "$R" compare --params tests/data/poly5_ic2.params --log "$T/missing.csv" --out "$T/cmp"
 expect 1 "rollsim demo: $T/garbage.bin/out" "demo, a file where its directory should be" -- \
     "$R" demo --out "$T/garbage.bin/out"
 expect 2 "--dt '0' must be a positive number" "simulate --dt 0" -- \
@@ -66,8 +70,8 @@ expect 2 "--t-end '-1' must be a positive number" "simulate --t-end -1" -- \
 "$R" --version >"$T/stdout" 2>&1 && grep -q '^rollsim [0-9]' "$T/stdout" && ok || bad "--version"
 "$R" help >"$T/stdout" 2>&1 && grep -q 'identify' "$T/stdout" && ok || bad "help"
 "$R" help synth >"$T/stdout" 2>&1 && grep -q 'out-prefix' "$T/stdout" && ok || bad "help synth"
-expect 2 "(simulate, demo, decode, identify, trace, synth, help)" "unknown command" -- "$R" frobnicate
-expect 2 "(simulate, demo, decode, identify, trace, synth, help)" "help unknown" -- "$R" help frobnicate
+expect 2 "(simulate, demo, decode, identify, trace, synth, compare, help)" "unknown command" -- "$R" frobnicate
+expect 2 "(simulate, demo, decode, identify, trace, synth, compare, help)" "help unknown" -- "$R" help frobnicate
 
 # unknown names list the valid ones
 expect 2 "(coulomb_friction, stick_slip_friction, quadratic_damping" "synth --effect unknown" -- \
