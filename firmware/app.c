@@ -451,7 +451,7 @@ static void drain_records(app *a)
 static void reply_error_detail(app *a, int code, const char *what, int32_t detail)
 {
     text_out t;
-    reply_text_error(&t, code, what, detail);
+    reply_text_error(&t, code, what, detail, &a->rx);
     send_reply(a, &t);
     a->main_cmd_errors++;
 }
@@ -469,7 +469,7 @@ static void reply_ok(app *a, const char *what)
     a->main_cmd_ok++;
 }
 
-static void reply_status(app *a)
+static void reply_status(app *a, bool float_bits)
 {
     app_snapshot s;
     app_snapshot_take(a, &s);
@@ -488,6 +488,7 @@ static void reply_status(app *a)
         .horizon_steps = s.horizon_steps,
         .stride = s.stride,
         .decimation = s.decimation,
+        .float_bits = float_bits,
     };
     memcpy(&v.phi_bits, &s.phi_rad, sizeof v.phi_bits);
     memcpy(&v.rate_bits, &s.rate_radps, sizeof v.rate_bits);
@@ -607,7 +608,12 @@ static void execute(app *a, const command *c)
     case CMD_PARAM: {
         const char *what;
         const int err = command_staging_apply(&a->staging, c, &what);
-        if (err == CMD_OK) {
+        if (err == CMD_OK && c->kind == CMD_PARAM) {
+            text_out t;
+            reply_text_param(&t, c->name, (float)c->value);
+            send_reply(a, &t);
+            a->main_cmd_ok++;
+        } else if (err == CMD_OK) {
             reply_ok(a, what);
         } else {
             reply_error(a, err, what);
@@ -627,7 +633,7 @@ static void execute(app *a, const command *c)
         return;
     }
     case CMD_STATUS:
-        reply_status(a);
+        reply_status(a, c->count != 0u);
         return;
     case CMD_COUNTERS:
     default:

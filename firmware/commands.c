@@ -302,6 +302,11 @@ int command_parse(const char *line, size_t len, const command_limits *lim, comma
         return CMD_EEMPTY;
     }
     const token *word = &tok[0];
+    if (token_is(word, "status") && n == 2u) {
+        out->kind = CMD_STATUS;
+        out->count = 1u;
+        return token_is(&tok[1], "bits") ? CMD_OK : CMD_EARGS;
+    }
     for (size_t b = 0u; b < sizeof bare / sizeof bare[0]; ++b) {
         if (token_is(word, bare[b].word)) {
             out->kind = bare[b].kind;
@@ -378,11 +383,13 @@ const char *command_error_name(int code)
 
 void line_buffer_init(line_buffer *lb)
 {
+    lb->len = 0u;
     line_buffer_clear(lb);
 }
 
 void line_buffer_clear(line_buffer *lb)
 {
+    lb->ended_len = lb->len;
     lb->len = 0u;
     lb->overflow = false;
     lb->bad_char = false;

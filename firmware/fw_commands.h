@@ -20,9 +20,11 @@
  *                   control step) and make it active; servo must be off
  *   lookahead H_s [STRIDE]   look-ahead horizon and integration stride
  *   decimate N      one telemetry frame every N ticks
- *   status | counters        query
+ *   status [bits] | counters query (status: floats in decimal, or
+ *                   their 0x bits with `bits`)
  *
- * Replies: "ok NAME ..." or "err CODE NAME: detail" (CODE as below).
+ * Replies: "ok NAME ..." or "err CODE NAME: detail | LINE" (CODE as below,
+ * LINE the refused line as received).
  * The parser is a pure function of the line; it never writes outside the
  * structs it is given. Context: main loop.
  */
@@ -82,7 +84,7 @@ typedef struct {
     char name[CMD_NAME_MAX + 1];/* preset NAME, param KEY (terminated) */
     size_t name_len;
     double value;               /* param VALUE, lookahead H_s */
-    uint32_t count;             /* lookahead STRIDE, decimate N */
+    uint32_t count;             /* lookahead STRIDE, decimate N, status bits: 1 */
 } command;
 
 /* Parse one line (len bytes, no '\n'). Returns 0 or a negative
@@ -98,6 +100,8 @@ typedef struct {
     size_t len;
     bool overflow; /* the line outgrew buf: discarded up to its '\n' */
     bool bad_char;
+    size_t ended_len; /* buf[0..ended_len): the line that ended last, kept
+                         until the next byte, for the reply to echo */
 } line_buffer;
 
 void line_buffer_init(line_buffer *lb);

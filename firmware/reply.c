@@ -1,6 +1,7 @@
 #include "reply.h"
 
 #include <stddef.h>
+#include <string.h>
 
 #include "fw_commands.h"
 #include "hal.h"
@@ -13,7 +14,8 @@ void reply_text_ok(text_out *t, const char *what)
     text_str(t, what);
 }
 
-void reply_text_error(text_out *t, int code, const char *what, int32_t detail)
+void reply_text_error(text_out *t, int code, const char *what, int32_t detail,
+                      const line_buffer *refused)
 {
     text_init(t);
     text_str(t, "err ");
@@ -25,6 +27,92 @@ void reply_text_error(text_out *t, int code, const char *what, int32_t detail)
     if (detail != 0) {
         text_str(t, " ");
         text_int(t, detail);
+    }
+    if (refused != NULL) {
+        char line[CMD_LINE_MAX + 1u];
+        const size_t n = refused->ended_len < CMD_LINE_MAX ? refused->ended_len : CMD_LINE_MAX;
+        memcpy(line, refused->buf, n);
+        line[n] = '\0';
+        text_str(t, " | ");
+        text_str(t, line);
+    }
+}
+
+void reply_text_param(text_out *t, const char *key, float value)
+{
+    uint32_t bits;
+    memcpy(&bits, &value, sizeof bits);
+    text_init(t);
+    text_str(t, "ok param ");
+    text_str(t, key);
+    text_str(t, " ");
+    text_hex(t, bits);
+}
+
+/* Nine significant digits, d.dddddddde+XX: enough for any binary32 to
+ * read back exactly (commands.c parses it), without printf. Scaled in
+ * double, whose 53 bits carry the nine digits exactly. */
+static void text_float(text_out *t, uint32_t bits)
+{
+    float f;
+    memcpy(&f, &bits, sizeof f);
+    if (f != f) {
+        text_str(t, "nan");
+        return;
+    }
+    if (f < 0.0f || (f == 0.0f && (bits >> 31) != 0u)) {
+        text_str(t, "-");
+        f = -f;
+    }
+    if (f > 3.4028235e38f) {
+        text_str(t, "inf");
+        return;
+    }
+    double v = (double)f;
+    int exponent = 0;
+    if (v != 0.0) {
+        while (v >= 1e9) {
+            v /= 10.0;
+            exponent++;
+        }
+        while (v < 1e8) {
+            v *= 10.0;
+            exponent--;
+        }
+    }
+    uint32_t digits = (uint32_t)(v + 0.5);
+    if (digits >= 1000000000u) {
+        digits /= 10u;
+        exponent++;
+    }
+    exponent += v != 0.0 ? 8 : 0;
+    char out[10];
+    for (int i = 8; i >= 0; --i) {
+        out[i] = (char)('0' + digits % 10u);
+        digits /= 10u;
+    }
+    const char lead[2] = {out[0], '\0'};
+    text_str(t, lead);
+    text_str(t, ".");
+    out[9] = '\0';
+    text_str(t, out + 1);
+    text_str(t, exponent < 0 ? "e-" : "e+");
+    const int mag = exponent < 0 ? -exponent : exponent;
+    if (mag < 10) {
+        text_str(t, "0");
+    }
+    text_uint(t, (uint32_t)mag);
+}
+
+static void text_float_field(text_out *t, const char *key, uint32_t bits, bool as_bits)
+{
+    text_str(t, " ");
+    text_str(t, key);
+    text_str(t, "=");
+    if (as_bits) {
+        text_hex(t, bits);
+    } else {
+        text_float(t, bits);
     }
 }
 
@@ -57,10 +145,8 @@ void reply_text_status(text_out *t, const reply_status_values *v)
         text_field_uint(t, "stride", v->stride);
     }
     text_field_uint(t, "decimate", v->decimation);
-    text_str(t, " phi=");
-    text_hex(t, v->phi_bits);
-    text_str(t, " rate=");
-    text_hex(t, v->rate_bits);
+    text_float_field(t, "phi", v->phi_bits, v->float_bits);
+    text_float_field(t, "rate", v->rate_bits, v->float_bits);
 }
 
 void reply_text_counters(text_out *t, const reply_counter_values *v)

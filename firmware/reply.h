@@ -11,14 +11,22 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "fw_commands.h"
 #include "servo.h"
 #include "text_out.h"
 
 /* "ok what" */
 void reply_text_ok(text_out *t, const char *what);
 
-/* "err CODE NAME: what", and " detail" when detail is not 0. */
-void reply_text_error(text_out *t, int code, const char *what, int32_t detail);
+/* "err CODE NAME: what", " detail" when detail is not 0, and " | LINE"
+ * with the refused line (refused->buf[0..ended_len)) when refused is not
+ * NULL, so that a script can tell which of its lines failed. */
+void reply_text_error(text_out *t, int code, const char *what, int32_t detail,
+                      const line_buffer *refused);
+
+/* "ok param KEY 0xBITS": the value as the board holds it (binary32), for
+ * the host to check what it sent against. */
+void reply_text_param(text_out *t, const char *key, float value);
 
 /* What the status reply reports. Fields an image does not have are left
  * out of the text: block_error (NULL: none), horizon and stride (has_lookahead
@@ -38,10 +46,13 @@ typedef struct {
     uint32_t decimation;
     uint32_t phi_bits;  /* binary32 bits, rad */
     uint32_t rate_bits; /* binary32 bits, rad/s */
+    bool float_bits;    /* phi and rate as 0x bits, not decimal */
 } reply_status_values;
 
 /* "ok status[tag] mode=M armed=A faults=0x... [block=E] shadow=N slot=N hz=N
- * [horizon=N stride=N] decimate=N phi=0x... rate=0x..." */
+ * [horizon=N stride=N] decimate=N phi=F rate=F", F a decimal of nine
+ * significant digits (-1.12000000e+00: reads back to the same float), or
+ * its 0x bits with float_bits. */
 void reply_text_status(text_out *t, const reply_status_values *v);
 
 /* What the counters reply reports; lookahead_matured only with

@@ -1,5 +1,6 @@
 /* The command parser, the line assembler, and every reply of the app. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "app.h"
@@ -7,6 +8,7 @@
 #include "harness.h"
 #include "host/hal_fake.h"
 #include "param_keys.h"
+#include "reply.h"
 #include "telemetry.h"
 #include "fw_plant.h"
 
@@ -367,6 +369,61 @@ static void test_one_request_in_flight(void)
     CHECK_EQ_INT(replies, 4);
 }
 
+/* The status floats in decimal read back to the same binary32 under the C
+ * library's strtof (the truth here), over a spread of bit patterns; `bits`
+ * gives the 0x form. */
+static void test_status_floats_decimal(void)
+{
+    uint32_t bits = 0x00000001u;
+    for (int k = 0; k < 20000; ++k) {
+        bits = bits * 1664525u + 1013904223u;
+        float f;
+        memcpy(&f, &bits, sizeof f);
+        if (f != f || f - f != 0.0f) {
+            continue;
+        }
+        reply_status_values v = {.image_tag = "", .phi_bits = bits, .rate_bits = bits ^ 0x80000000u};
+        text_out t;
+        reply_text_status(&t, &v);
+        CHECK(!t.truncated);
+        char text[TEXT_OUT_MAX + 1];
+        memcpy(text, t.buf, t.len);
+        text[t.len] = '\0';
+        const char *phi = strstr(text, " phi=");
+        const char *rate = strstr(text, " rate=");
+        CHECK(phi != NULL && rate != NULL);
+        if (phi == NULL || rate == NULL) {
+            return;
+        }
+        const float back = strtof(phi + 5, NULL);
+        const float back_rate = strtof(rate + 6, NULL);
+        uint32_t got, got_rate;
+        memcpy(&got, &back, sizeof got);
+        memcpy(&got_rate, &back_rate, sizeof got_rate);
+        if (got != bits || got_rate != (bits ^ 0x80000000u)) {
+            fprintf(stderr, "  0x%08x -> '%s'\n", (unsigned)bits, text);
+            CHECK(false);
+            return;
+        }
+    }
+    start();
+    CHECK(starts(say("status\n"), "ok status mode=off armed=off"));
+    CHECK(strstr(say("status\n"), " phi=0.00000000e+00 rate=") != NULL);
+    CHECK(strstr(say("status bits\n"), " phi=0x00000000 rate=0x") != NULL);
+    CHECK(starts(say("status hex\n"), "err -2 args: command rejected | status hex"));
+}
+
+/* param echoes the value as the board holds it; an error echoes the line. */
+static void test_replies_echo(void)
+{
+    start();
+    CHECK(starts(say("param e1 -1.12\n"), "ok param e1 0xbf8f5c29"));
+    CHECK(starts(say("param e1 0x3f800000\n"), "ok param e1 0x3f800000"));
+    CHECK(starts(say("param flux 1\n"), "err -9 key: param: no such key | param flux 1"));
+    CHECK(starts(say("mode step one 1\n"), "err -3 number: command rejected | mode step one 1"));
+    CHECK(starts(say("param order 12\n"), "err -4 range: param: value out of range | param order 12"));
+}
+
 int main(void)
 {
     RUN_TEST(test_every_command_parses);
@@ -376,6 +433,8 @@ int main(void)
     RUN_TEST(test_every_parameter_key_through_the_parser);
     RUN_TEST(test_line_buffer);
     RUN_TEST(test_app_replies_ok);
+    RUN_TEST(test_status_floats_decimal);
+    RUN_TEST(test_replies_echo);
     RUN_TEST(test_app_replies_err);
     RUN_TEST(test_one_request_in_flight);
     return harness_finish("test_fw_commands");

@@ -109,7 +109,7 @@ static void reply(app_q *a, int code, const char *what, int32_t detail)
         reply_text_ok(&t, what);
         a->main_cmd_ok++;
     } else {
-        reply_text_error(&t, code, what, detail);
+        reply_text_error(&t, code, what, detail, &a->rx);
         a->main_cmd_errors++;
     }
     send(a, &t);
@@ -141,7 +141,7 @@ static void snapshot_take(const app_q *a, snapshot *s)
     hal_critical_exit_I(saved);
 }
 
-static void reply_status(app_q *a)
+static void reply_status(app_q *a, bool float_bits)
 {
     snapshot s;
     snapshot_take(a, &s);
@@ -158,6 +158,7 @@ static void reply_status(app_q *a)
         .decimation = s.decimation,
         .phi_bits = q_to_f32_bits_I(s.phi_q28, MODEL_Q_ANGLE_FRAC),
         .rate_bits = q_to_f32_bits_I(s.rate_q24, MODEL_Q_RATE_FRAC),
+        .float_bits = float_bits,
     };
     text_out t;
     reply_text_status(&t, &v);
@@ -262,7 +263,14 @@ static void execute(app_q *a, const command *c)
     case CMD_PARAM: {
         const char *what;
         const int err = command_staging_apply(&a->staging, c, &what);
-        reply(a, err, what, 0);
+        if (err == CMD_OK && c->kind == CMD_PARAM) {
+            text_out t;
+            reply_text_param(&t, c->name, (float)c->value);
+            send(a, &t);
+            a->main_cmd_ok++;
+        } else {
+            reply(a, err, what, 0);
+        }
         return;
     }
     case CMD_COMMIT:
@@ -275,7 +283,7 @@ static void execute(app_q *a, const command *c)
         return;
     }
     case CMD_STATUS:
-        reply_status(a);
+        reply_status(a, c->count != 0u);
         return;
     case CMD_COUNTERS:
         reply_counters(a);
