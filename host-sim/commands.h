@@ -9,5 +9,6 @@ int cmd_decode(int argc, char **argv);
 int cmd_identify(int argc, char **argv);
 int cmd_trace(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
+int cmd_console(int argc, char **argv);
 
 #endif

@@ -9,6 +9,9 @@ HOST_SIM_SRCS := host-sim/riglog.c host-sim/paramfile.c host-sim/svgplot.c \
 
 HOST_PROGRAMS += rollsim
 rollsim_SRCS += host-sim/main.c host-sim/simulate.c host-sim/demo.c $(HOST_SIM_SRCS) $(MODEL_SRCS)
+# rollsim console: the board's serial line (the telemetry codec comes with
+# decode, firmware/fwapp.mk).
+rollsim_SRCS += host-sim/console.c host-sim/console_reply.c
 
 # make demo: the paper's cases into out/ (README).
 demo: build/host/rollsim

@@ -17,6 +17,7 @@ static const command commands[] = {
     {"identify", cmd_identify, "fit T and the e_i of a C_l structure to rig logs"},
     {"trace", cmd_trace, "trace the residual of a fit to a missing effect, refit, report"},
     {"synth", cmd_synth, "truth-data rig logs from the model with an undeclared effect"},
+    {"console", cmd_console, "a terminal for the board: commands, replies, capture, load"},
 };
 
 static void usage(FILE *f)
