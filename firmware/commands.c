@@ -51,9 +51,10 @@ static bool parse_float_bits(const token *t, double *out)
 /*
  * [+-]digits[.digits][(e|E)[+-]digits], at least one mantissa digit. Up to
  * 19 significant digits are kept, the exponent is bounded, so nothing
- * overflows; the value is mantissa * 10^exponent in double, which rounds to
- * the nearest float for any decimal a person or a tool writes (for exact
- * bits use the 0x form).
+ * overflows; the value is mantissa * 10^exponent in double, correctly
+ * rounded when the mantissa has at most 15 digits and |exponent| <= 22,
+ * and rounding to the nearest float for any decimal a person or a tool
+ * writes (for exact bits use the 0x form).
  */
 static bool parse_decimal(const token *t, double *out)
 {
@@ -117,11 +118,17 @@ static bool parse_decimal(const token *t, double *out)
         } else if (exponent < -80) {
             exponent = -80;
         }
-        for (; exponent > 0; --exponent) {
-            v *= 10.0;
+        /* 10^k is exact in double up to k = 22: a mantissa of up to 15
+         * digits (exact) then rounds once, to the nearest double, as strtod
+         * would (the host sends T_s so). */
+        double scale = 1.0;
+        const int magnitude = exponent < 0 ? -exponent : exponent;
+        for (int k = 0; k < magnitude && k < 22; ++k) {
+            scale *= 10.0;
         }
-        for (; exponent < 0; ++exponent) {
-            v /= 10.0;
+        v = exponent < 0 ? v / scale : v * scale;
+        for (int k = 22; k < magnitude; ++k) {
+            v = exponent < 0 ? v / 10.0 : v * 10.0;
         }
     }
     *out = negative ? -v : v;

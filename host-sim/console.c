@@ -386,10 +386,16 @@ static size_t load_items(const model_params *p, load_item *items)
     snprintf(it->key, sizeof it->key, "order");
     snprintf(it->value, sizeof it->value, "%u", (unsigned)p->order);
     it->expect = float_bits((float)p->order);
-    /* T is a double on the board too; the echo is its binary32. */
+    /* T is a double on the board too, sent in its shortest exact decimal
+     * (which the board's parser rounds correctly); the echo is its binary32. */
     it = &items[n++];
     snprintf(it->key, sizeof it->key, "T_s");
-    snprintf(it->value, sizeof it->value, "%.17g", p->T_s);
+    for (int digits = 1; digits <= 17; ++digits) {
+        snprintf(it->value, sizeof it->value, "%.*g", digits, p->T_s);
+        if (strtod(it->value, NULL) == p->T_s) {
+            break;
+        }
+    }
     it->expect = float_bits((float)p->T_s);
     for (size_t i = 0u; i < MODEL_MAX_COEFFS; ++i) {
         char key[8];
