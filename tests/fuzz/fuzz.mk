@@ -34,6 +34,10 @@ ALL_FUZZ_TARGETS += commands
 fuzz_commands_SRCS := tests/fuzz/fuzz_commands.c $(FW_APP_SRCS) $(HAL_HOST_SRCS) $(MODEL_SRCS) \
     tests/fw_plant.c
 endif
+ifneq ($(wildcard host-sim/console_reply.c),)
+ALL_FUZZ_TARGETS += console_reply
+fuzz_console_reply_SRCS := tests/fuzz/fuzz_console_reply.c host-sim/console_reply.c
+endif
 FUZZ_TARGETS := $(ALL_FUZZ_TARGETS)
 # The app-level command target counts hits per edge into thousands of
 # features; its corpus keeps one input per new edge instead.
