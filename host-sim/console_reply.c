@@ -2,13 +2,17 @@
 
 #include <string.h>
 
-/* The next space-free word at text[*at..len) into out (terminated);
- * false when there is none or it is too long. */
+/* The next word (printable, no space, up to stop) at text[*at..len) into
+ * out (terminated); false when there is none, it is too long, or it holds
+ * another byte. */
 static bool take_word(const char *text, size_t len, size_t *at, char *out, char stop)
 {
     size_t i = *at;
     const size_t begin = i;
     while (i < len && text[i] != ' ' && text[i] != stop) {
+        if ((unsigned char)text[i] < 0x21u || (unsigned char)text[i] > 0x7Eu) {
+            return false; /* the board writes printable ASCII only */
+        }
         ++i;
     }
     const size_t n = i - begin;

@@ -40,7 +40,7 @@ static void test_malformed(void)
     const char *bad[] = {
         "", "ok", "ok ", "okcommit", "err", "err -x key: a", "err 9 key: a", "err -0 ok: a",
         "err -9 key a", "ok param e1", "ok param e1 0x3c4ccccd ", "ok param e1 0x3C4CCCCD",
-        "ok param e1 3c4ccccd", "ok param  0x3c4ccccd", "hello",
+        "ok param e1 3c4ccccd", "ok param  0x3c4ccccd", "hello", "ok param e\tx 0x3c4ccccd",
     };
     for (size_t i = 0u; i < sizeof bad / sizeof bad[0]; ++i) {
         if (!CHECK(parse(bad[i], &r) != 0)) {
