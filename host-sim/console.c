@@ -46,6 +46,9 @@ typedef struct {
     atomic_file af;
     FILE *capture;
     bool capture_failed;
+    bool capture_started;  /* a frame delimiter has been seen */
+    long long captured;       /* bytes in the capture */
+    long long captured_whole; /* of which up to the last delimiter */
     unsigned long long frames;
     unsigned long long dropped;
     unsigned long long crc_failures;
@@ -85,8 +88,9 @@ static void usage(FILE *f)
             "  --script FILE   commands from FILE, one per line ('#' comments), instead\n"
             "                  of the terminal\n"
             "  --capture FILE  every byte the board sends (telemetry and replies) into\n"
-            "                  FILE, for rollsim decode; written atomically when the\n"
-            "                  console ends, Ctrl-C included, with a progress line\n"
+            "                  FILE, for rollsim decode: whole frames only, written\n"
+            "                  atomically when the console ends (Ctrl-C included),\n"
+            "                  with a progress line\n"
             "  --timeout S     wait at most S s for each reply (default 2)\n"
             "\n"
             "Lines go to the board (docs/protocol.md) and its replies are printed;\n"
@@ -226,6 +230,36 @@ static void take_frame(console *c, tlm_frame_kind kind, const tlm_record *rec,
     }
 }
 
+/* The capture holds whole frames: it starts at the first delimiter seen
+ * (the console may open the line in the middle of a frame) and, at the
+ * end, is cut after the last one (finish_capture). */
+static void capture_bytes(console *c, const uint8_t *buf, size_t n)
+{
+    if (c->capture == NULL || c->capture_failed) {
+        return;
+    }
+    size_t from = 0u;
+    if (!c->capture_started) {
+        const uint8_t *zero = memchr(buf, 0, n);
+        if (zero == NULL) {
+            return;
+        }
+        from = (size_t)(zero - buf);
+        c->capture_started = true;
+    }
+    if (fwrite(buf + from, 1u, n - from, c->capture) != n - from) {
+        c->capture_failed = true;
+        return;
+    }
+    c->captured += n - from;
+    for (size_t i = n; i > from; --i) {
+        if (buf[i - 1u] == 0u) {
+            c->captured_whole = c->captured - (n - i);
+            break;
+        }
+    }
+}
+
 /* Everything the device has now. Returns -1 when it went away. */
 static int receive(console *c)
 {
@@ -240,10 +274,7 @@ static int receive(console *c)
                     n == 0 ? "closed" : strerror(errno));
             return -1;
         }
-        if (c->capture != NULL && !c->capture_failed &&
-            fwrite(buf, 1u, (size_t)n, c->capture) != (size_t)n) {
-            c->capture_failed = true;
-        }
+        capture_bytes(c, buf, (size_t)n);
         for (ssize_t i = 0; i < n; ++i) {
             tlm_frame_kind kind;
             tlm_record rec;
@@ -537,6 +568,10 @@ static int finish_capture(console *c)
         return 0;
     }
     progress(c, true);
+    if (!c->capture_failed &&
+        (fflush(c->capture) != 0 || ftruncate(fileno(c->capture), (off_t)c->captured_whole) != 0)) {
+        c->capture_failed = true;
+    }
     if (c->capture_failed) {
         fprintf(stderr, "rollsim console: %s: write failed; nothing written\n", c->af.path);
         atomic_abort(&c->af);

@@ -156,6 +156,52 @@ flags=${last##*,}
     [ $((flags & 64)) -ne 0 ] && [ "$(echo "$last" | cut -d, -f6)" = 0 ]
 result $? "the flash image boots and streams $frames valid frames; the free-running TIM3 latches an encoder fault, servo off"
 
+# rollsim console on the flash image's USART through a pty: a parameter
+# set loaded with each value read back bit for bit, the active slot
+# switched, and a capture that decodes as a clean stream.
+cat >"$work/console.params" <<'END'
+format = rollsim-params 1
+structure = vortex
+order = 5
+T_s = 0.118
+e0 = -67.1664e-5
+e1 = -823.8778e-5
+e2 = 9.5932e-5
+e3 = -113.1062e-5
+e4 = 28.7747e-5
+e5 = -1.2848e-5
+e6 = -0.2416e-5
+effect.coulomb_Nm = 0.0125
+envelope_xvbr = 0.1 0.9
+envelope_xvbl = 0.05 0.95
+END
+# wait 0.5: the USART drops what comes before the board has set it up
+printf 'wait 0.5\nstatus\nload %s\nstatus\nwait 1\ncounters\n' "$work/console.params" >"$work/console.txt"
+timeout 60 "$QEMU" -M netduinoplus2 -nographic -monitor none -icount shift=0,align=off,sleep=off \
+    -serial pty -kernel build/fw/roll.elf >"$work/pty.console" 2>&1 &
+qemu_pid=$!
+pty=
+for _ in 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20; do
+    pty=$(sed -n 's/^char device redirected to \(\/dev\/[^ ]*\) .*/\1/p' "$work/pty.console")
+    [ -n "$pty" ] && break
+    sleep 0.1
+done
+"$HOST/rollsim" console "$pty" --script "$work/console.txt" --capture "$work/console.bin" \
+    --timeout 10 >"$work/console.out" 2>"$work/console.err"
+status=$?
+kill "$qemu_pid" 2>/dev/null
+wait "$qemu_pid" 2>/dev/null
+[ $status -eq 0 ] &&
+    grep -q "^load: $work/console.params: 34 values read back equal, committed$" "$work/console.out" &&
+    [ "$(grep -c '^< ok status .* slot=0 ' "$work/console.out")" -eq 1 ] &&
+    [ "$(grep -c '^< ok status .* slot=1 ' "$work/console.out")" -eq 1 ]
+result $? "rollsim console on the emulated board's pty ($pty): the set loads, read back bit for bit, slot 0 -> 1"
+[ $status -eq 0 ] || sed 's/^/    /' "$work/console.err"
+"$HOST/rollsim" decode "$work/console.bin" --out "$work/console.csv" >"$work/console.dec" 2>&1 &&
+    [ "$(grep -v '^#' "$work/console.csv" | sed 1d | wc -l)" -ge 500 ] &&
+    grep -q ' 38 replies, 0 dropped, 0 duplicated, 0 CRC failures, 0 resyncs' "$work/console.dec"
+result $? "the console's capture of the board decodes as a clean stream with all 38 replies"
+
 # The fault paths of the vector table (tests/fw_fault_probe.c).
 for probe in "fault 3 HardFault" "irq 4 an unhandled interrupt" "return 5 main returning"; do
     set -- $probe
