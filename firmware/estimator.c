@@ -102,6 +102,10 @@ static void advance_vortex_states(estimator *e, float rate0, float rate1)
 void estimator_release_I(estimator *e, float phi0_rad, float phi_now_rad, float u_Nm)
 {
     model_state *s = &e->main;
+    /* The estimate is of the true angle: the encoder reads it plus the
+     * set's offset (model/measurement.h). */
+    phi0_rad -= s->params->effects.encoder_offset_rad;
+    phi_now_rad -= s->params->effects.encoder_offset_rad;
     /* C_l at rest: the evaluation at the held estimate, if the wing was
      * held a moment ago (within the rest band of phi0, at rate zero). */
     real_t cl_rest = e->held_cl;
@@ -137,6 +141,7 @@ void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad,
                         bool free)
 {
     model_state *s = &e->main;
+    phi_meas_rad -= s->params->effects.encoder_offset_rad;
     if (!e->primed) {
         if (!have_measurement) {
             return;

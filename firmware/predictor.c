@@ -45,11 +45,16 @@ void predictor_update_I(predictor *pr, const model_state *est, uint32_t tick, bo
 
     model_x ahead;
     model_lookahead(est, &est->x, u_next_Nm, pr->horizon_steps, pr->stride, &ahead);
-    out->lookahead = ahead.phi;
+    /* In the encoder's terms, as it is compared: the estimate is of the
+     * true angle (estimator.c takes the set's offset off each reading) and
+     * lags it by the measurement delay, as the readings do, so H ahead of
+     * it is what the encoder reads at t + H, plus the offset
+     * (model/measurement.h). */
+    out->lookahead = ahead.phi + est->params->effects.encoder_offset_rad;
     if (pr->ring_count < PREDICTOR_RING) {
         pending_prediction *slot = &pr->ring[pr->ring_head];
         slot->due_tick = tick + pr->horizon_steps;
-        slot->phi_rad = ahead.phi;
+        slot->phi_rad = out->lookahead;
         pr->ring_head = (pr->ring_head + 1u) & (PREDICTOR_RING - 1u);
         pr->ring_count++;
     }

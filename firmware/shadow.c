@@ -35,12 +35,19 @@ int shadow_start(shadow *s, const model_params *p, double dt_s, float phi0, floa
 {
     s->params = *p;
     model_state *m = &s->model;
-    const int err = model_init(m, &s->params, dt_s, MODEL_INTEGRATOR_RK4, phi0);
+    phi0 -= p->effects.encoder_offset_rad;
+    phi_now -= p->effects.encoder_offset_rad;
+    int err = model_init(m, &s->params, dt_s, MODEL_INTEGRATOR_RK4, phi0);
+    if (err == MODEL_OK) {
+        err = model_measurement_init(&s->meas, &s->params.effects, dt_s, phi0);
+    }
     if (err != MODEL_OK) {
         s->active = false;
         return err;
     }
-    float age = release_age_steps(m, phi_now - phi0, u_Nm, fallback_ticks);
+    /* phi_now is what the encoder saw tau ago. */
+    float age = release_age_steps(m, phi_now - phi0, u_Nm, fallback_ticks) +
+                (float)((double)p->effects.measurement_delay_s / dt_s);
     if (!(age <= (float)SHADOW_MAX_CATCH_UP)) {
         age = (float)SHADOW_MAX_CATCH_UP;
     }
@@ -55,6 +62,7 @@ int shadow_start(shadow *s, const model_params *p, double dt_s, float phi0, floa
     }
     for (uint32_t i = 0u; i < steps; ++i) {
         model_step(m, u_Nm);
+        model_measurement_push(&s->meas, m->x.phi);
     }
     s->active = true;
     s->fresh = true;
@@ -70,6 +78,7 @@ int shadow_skip(shadow *s, uint32_t ticks)
     /* Never fresh here: a start is followed by its own tick's update. */
     for (uint32_t i = 0u; s->active && i < ticks; ++i) {
         model_step(&s->model, REAL_C(0.0));
+        model_measurement_push(&s->meas, s->model.x.phi);
     }
     return 0;
 }
@@ -89,6 +98,7 @@ void shadow_update(shadow *s, bool have_measurement, float phi_meas, float u_pre
         s->fresh = false;
     } else {
         model_step(&s->model, u_prev_Nm);
+        model_measurement_push(&s->meas, s->model.x.phi);
     }
     const model_eval *ev = &s->model.out;
     if ((ev->flags & MODEL_FLAG_NONFINITE) != 0u || !rm_isfinite(s->model.x.phi)) {
@@ -96,11 +106,11 @@ void shadow_update(shadow *s, bool have_measurement, float phi_meas, float u_pre
         s->fault = true;
         return;
     }
-    out->phi_pred = s->model.x.phi;
+    out->phi_pred = model_measurement_now(&s->meas);
     out->xvb_r = ev->xvb_r;
     out->xvb_l = ev->xvb_l;
     out->cl = ev->cl;
     if (have_measurement) {
-        out->innovation = phi_meas - s->model.x.phi;
+        out->innovation = phi_meas - out->phi_pred;
     }
 }

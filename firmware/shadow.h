@@ -20,6 +20,12 @@
  * went (the model disagrees), the detector's count of ticks out of the
  * band is used instead.
  *
+ * With the set's measurement effects (model/measurement.h: the encoder
+ * reads phi(t - tau) + delta) the shadow compares like with like: it starts
+ * at the true angles (measured minus delta), dates the release tau earlier
+ * than the encoder shows it, and its phi_pred is the model's angle as the
+ * encoder would read it, so the innovation is measured minus that.
+ *
  * Context: main loop.
  */
 #ifndef FIRMWARE_SHADOW_H
@@ -28,6 +34,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "measurement.h"
 #include "model.h"
 #include "telemetry.h"
 
@@ -36,6 +43,7 @@
 typedef struct {
     model_params params;  /* its own copy: main may rewrite the app's slots */
     model_state model;
+    model_measurement meas; /* the model's angle as the encoder would read it */
     bool active;
     bool fresh;           /* started this tick: already at this tick's time */
     bool fault;           /* went non-finite and stopped */

@@ -307,6 +307,87 @@ static void test_lookahead_accuracy_on_model_log(void)
     CHECK(rms <= 2e-3);
 }
 
+/*
+ * The measurement effects (model/measurement.h) on the board: the encoder
+ * reads the plant's angle delay_ticks late plus offset_rad (made here by a
+ * ring of the plant's true angles, not by the model's code), and the board
+ * is told the same by param (or not). Returns the RMS innovation and
+ * look-ahead error over the run after the first 100 ms of the release.
+ */
+static void run_measured(float offset_rad, uint32_t delay_ticks, bool board_knows,
+                         double *rms_innovation, double *rms_lookahead)
+{
+    hal_fake_reset();
+    app_init(&a);
+    CHECK_EQ_INT(fw_plant_init(&plant, "poly5_ic1", HZ, 8u, -1.12f, HOLD_TICKS), 0);
+    /* The wing already there while the commands are taken. */
+    hal_fake_encoder_set_position(
+        (int32_t)lround(((double)plant.s.x.phi + (double)offset_rad) / COUNT_RAD));
+    if (board_knows) {
+        char line[96];
+        snprintf(line, sizeof line, "param effect.encoder_offset_rad %.9g\n", (double)offset_rad);
+        fw_send(&a, line);
+        snprintf(line, sizeof line, "param effect.measurement_delay_s %.9g\n",
+                 (double)delay_ticks / HZ);
+        fw_send(&a, line);
+        fw_send(&a, "commit\n");
+        char reply[128];
+        fw_last_reply(reply, sizeof reply);
+        CHECK(strncmp(reply, "ok commit", 9) == 0);
+    }
+    hal_fake_uart_tx_clear();
+    float past[64];
+    for (size_t i = 0u; i < 64u; ++i) {
+        past[i] = plant.s.x.phi;
+    }
+    for (uint32_t k = 0u; k < RUN_TICKS; ++k) {
+        past[k % 64u] = plant.s.x.phi;
+        const double seen = (double)past[(k + 64u - delay_ticks) % 64u] + (double)offset_rad;
+        hal_fake_encoder_set_position((int32_t)lround(seen / COUNT_RAD));
+        app_control_tick(&a);
+        app_background(&a);
+        fw_plant_step(&plant); /* servo off: no torque */
+    }
+    const size_t n = fw_decode_tx(frames, sizeof frames / sizeof frames[0], NULL, NULL);
+    double sum_i = 0.0, sum_l = 0.0;
+    size_t n_i = 0u, n_l = 0u;
+    for (size_t i = 0u; i < n; ++i) {
+        if (frames[i].tick < HOLD_TICKS + 100u) {
+            continue;
+        }
+        if ((frames[i].flags & TLM_FLAG_SHADOW_ACTIVE) != 0u) {
+            sum_i += (double)frames[i].innovation * (double)frames[i].innovation;
+            n_i++;
+        }
+        if ((frames[i].flags & TLM_FLAG_LOOKAHEAD_ERR) != 0u) {
+            sum_l += (double)frames[i].lookahead_err * (double)frames[i].lookahead_err;
+            n_l++;
+        }
+    }
+    CHECK(n_i > 2500u && n_l > 2500u);
+    *rms_innovation = n_i > 0u ? sqrt(sum_i / (double)n_i) : (double)INFINITY;
+    *rms_lookahead = n_l > 0u ? sqrt(sum_l / (double)n_l) : (double)INFINITY;
+}
+
+/* An encoder 0.05 rad off and 4 ms late: told so, the shadow's innovation
+ * and the look-ahead error are as small as on an ideal encoder (within a
+ * count or two of quantisation, the look-ahead within a quarter more);
+ * not told, they carry the offset. */
+static void test_measurement_effects_like_with_like(void)
+{
+    double inn_ideal, la_ideal, inn_told, la_told, inn_blind, la_blind;
+    run_measured(0.0f, 0u, false, &inn_ideal, &la_ideal);
+    run_measured(0.05f, 4u, true, &inn_told, &la_told);
+    run_measured(0.05f, 4u, false, &inn_blind, &la_blind);
+    printf("  rms innovation / look-ahead error: ideal %.3g / %.3g, offset+delay told %.3g / %.3g, "
+           "not told %.3g / %.3g rad\n",
+           inn_ideal, la_ideal, inn_told, la_told, inn_blind, la_blind);
+    CHECK(inn_told <= inn_ideal + 2.0 * COUNT_RAD);
+    CHECK(la_told <= 1.25 * la_ideal + COUNT_RAD);
+    CHECK(inn_blind >= 0.03);
+    CHECK(la_blind >= 0.03);
+}
+
 /* With stride 1 the look-ahead is model_step's RK4 on the same history:
  * bit-identical; with stride 5 (the default) within 1e-3 rad over 50 ms. */
 static void test_lookahead_matches_model_steps(void)
@@ -354,5 +435,6 @@ int main(void)
     RUN_TEST(test_lookahead_error_is_measured_minus_predicted);
     RUN_TEST(test_lookahead_accuracy_on_model_log);
     RUN_TEST(test_lookahead_matches_model_steps);
+    RUN_TEST(test_measurement_effects_like_with_like);
     return harness_finish("test_fw_predictor");
 }
