@@ -610,7 +610,7 @@ static void do_save(app *a)
         return;
     }
     static const char *const steps[] = {"", "erase", "program", "check"};
-    reply_text_error(&t, CMD_EFLASH, "save: ", 0);
+    reply_text_error(&t, CMD_EFLASH, "save: ", 0, NULL);
     text_str(&t, steps[a->store.failed_step]);
     text_str(&t, " ");
     text_str(&t, sector_names[a->store.written]);
@@ -618,6 +618,7 @@ static void do_save(app *a)
     text_str(&t, param_store_error_name(err));
     text_str(&t, " ");
     text_int(&t, err);
+    reply_text_refused(&t, &a->rx);
     send_reply(a, &t);
     a->main_cmd_errors++;
 }

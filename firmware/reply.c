@@ -29,13 +29,18 @@ void reply_text_error(text_out *t, int code, const char *what, int32_t detail,
         text_int(t, detail);
     }
     if (refused != NULL) {
-        char line[CMD_LINE_MAX + 1u];
-        const size_t n = refused->ended_len < CMD_LINE_MAX ? refused->ended_len : CMD_LINE_MAX;
-        memcpy(line, refused->buf, n);
-        line[n] = '\0';
-        text_str(t, " | ");
-        text_str(t, line);
+        reply_text_refused(t, refused);
     }
+}
+
+void reply_text_refused(text_out *t, const line_buffer *refused)
+{
+    char line[CMD_LINE_MAX + 1u];
+    const size_t n = refused->ended_len < CMD_LINE_MAX ? refused->ended_len : CMD_LINE_MAX;
+    memcpy(line, refused->buf, n);
+    line[n] = '\0';
+    text_str(t, " | ");
+    text_str(t, line);
 }
 
 void reply_text_param(text_out *t, const char *key, float value)

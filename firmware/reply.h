@@ -24,6 +24,10 @@ void reply_text_ok(text_out *t, const char *what);
 void reply_text_error(text_out *t, int code, const char *what, int32_t detail,
                       const line_buffer *refused);
 
+/* Append " | LINE", the refused line, to an error text built further by
+ * the caller (reply_text_error with refused NULL, then details). */
+void reply_text_refused(text_out *t, const line_buffer *refused);
+
 /* "ok param KEY 0xBITS": the value as the board holds it (binary32), for
  * the host to check what it sent against. */
 void reply_text_param(text_out *t, const char *key, float value);

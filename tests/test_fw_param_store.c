@@ -357,7 +357,7 @@ static void test_save_refused_with_the_servo_on(void)
     CHECK(fw_reply_is("ok start"));
     const uint64_t ops = flash_fake_ops();
     fw_send(&a, "save\n");
-    CHECK(fw_reply_is("err -7 busy: save: servo running, stop first"));
+    CHECK(fw_reply_is("err -7 busy: save: servo running, stop first | save"));
     CHECK_EQ_INT(flash_fake_ops(), ops); /* the flash untouched */
     CHECK(hal_fake_servo_enabled());
     fw_send(&a, "stop\n");
@@ -378,7 +378,7 @@ static void test_save_failure_reply(void)
     CHECK(fw_reply_is("ok save A:1"));
     flash_fake_cut_after(40u);
     fw_send(&a, "save\n");
-    CHECK(fw_reply_is("err -12 flash: save: program B: power -20"));
+    CHECK(fw_reply_is("err -12 flash: save: program B: power -20 | save"));
     flash_fake_power_on();
     boot(0);
     fw_send(&a, "status\n");
