@@ -161,9 +161,11 @@ int main(int argc, char **argv)
         if (len > PENDING_MAX - pending_len) {
             pending_len = 0u; /* nobody listens: a UART's bytes are gone */
         }
-        memcpy(pending + pending_len, tx, len);
-        pending_len += len;
-        hal_fake_uart_tx_clear();
+        if (len > 0u) {
+            memcpy(pending + pending_len, tx, len);
+            pending_len += len;
+            hal_fake_uart_tx_clear();
+        }
         if (pending_len > 0u) {
             const ssize_t w = write(fd, pending, pending_len);
             if (w > 0) {
