@@ -51,12 +51,17 @@ typedef struct {
     uint32_t phi_bits;  /* binary32 bits, rad */
     uint32_t rate_bits; /* binary32 bits, rad/s */
     bool float_bits;    /* phi and rate as 0x bits, not decimal */
+    bool has_reset;
+    uint32_t reset_flags; /* HAL_RESET_* of the last restart */
 } reply_status_values;
 
 /* "ok status[tag] mode=M armed=A faults=0x... [block=E] shadow=N slot=N hz=N
- * [horizon=N stride=N] decimate=N phi=F rate=F", F a decimal of nine
- * significant digits (-1.12000000e+00: reads back to the same float), or
- * its 0x bits with float_bits. */
+ * [horizon=N stride=N] decimate=N phi=F rate=F [reset=CAUSE]", F a decimal
+ * of nine significant digits (-1.12000000e+00: reads back to the same
+ * float), or its 0x bits with float_bits. CAUSE names the flag that says
+ * most: power-on, brown-out, watchdog, window-watchdog, software,
+ * low-power, pin (every reset pulls the pin, so it is named only alone),
+ * or unknown (no flag kept). */
 void reply_text_status(text_out *t, const reply_status_values *v);
 
 /* What the counters reply reports; lookahead_matured only with
@@ -75,11 +80,14 @@ typedef struct {
     uint32_t cmd_ok;
     uint32_t cmd_errors;
     uint32_t reply_drops;
+    bool has_reset;
+    uint32_t restarts;  /* since the last power-on or brown-out */
 } reply_counter_values;
 
 /* "ok counters ticks=N sent=N dropped=N jumps=N releases=N [matured=N]
  * shadow_faults=N overruns=N cycles_max=N cmd_ok=N cmd_err=N
- * rx_overflows=N reply_drops=N" (rx_overflows: the UART driver's). */
+ * rx_overflows=N reply_drops=N [restarts=N]" (rx_overflows: the UART
+ * driver's). */
 void reply_text_counters(text_out *t, const reply_counter_values *v);
 
 /*

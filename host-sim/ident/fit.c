@@ -9,8 +9,11 @@
 #include "ident/sim.h"
 #include "ident/smooth.h"
 
-/* Halve the simulation step until it changes the angle by less than this. */
-#define STEP_ERROR_MAX_COUNTS 0.5
+/* Halve the simulation step until it changes the angle by less than this:
+ * an integration error of a few tenths of a count, systematic and smooth,
+ * moves the output-error T by several ms (tests/test_oe_T.c: 0.3 counts at
+ * 1 ms gave T 0.084 s for a true 0.080 s; at 0.5 ms, 0.02 counts, 0.078 s). */
+#define STEP_ERROR_MAX_COUNTS 0.1
 #define MAX_SUBSTEPS 16u
 
 void ident_options_default(ident_options *o)
@@ -91,8 +94,19 @@ static double step_error(const model_params *p, const ident_run *run, unsigned k
     return worst;
 }
 
-void ident_oe_setup(const ident_fit_result *res, const model_params *start,
-                    candidate_kind candidate, oe_setup *setup)
+unsigned ident_substeps(const model_params *p, const ident_run *run, double quantum,
+                        double *step_error_counts)
+{
+    unsigned k = 1u;
+    *step_error_counts = step_error(p, run, k, quantum);
+    while (*step_error_counts > STEP_ERROR_MAX_COUNTS && k < MAX_SUBSTEPS) {
+        k *= 2u;
+        *step_error_counts = step_error(p, run, k, quantum);
+    }
+    return k;
+}
+
+void ident_oe_setup(const ident_fit_result *res, const model_params *start, oe_setup *setup)
 {
     memset(setup, 0, sizeof *setup);
     setup->start = *start;
@@ -103,8 +117,11 @@ void ident_oe_setup(const ident_fit_result *res, const model_params *start,
         const double rms = res->eqfit.colnorm[j] / sqrt((double)res->eqfit_rows);
         setup->e_scale[j] = fmax(fabs((double)start->e[j]), 1e-5 / rms);
     }
-    setup->candidate = candidate;
     setup->stiction_band_radps = IDENT_STICTION_BAND_RADPS;
+    /* T free over the equation-error sweep's range. */
+    setup->fit_T = res->n_sweep > 0u;
+    setup->T_min_s = res->n_sweep > 0u ? res->sweep[0].T_s : start->T_s;
+    setup->T_max_s = res->n_sweep > 0u ? res->sweep[res->n_sweep - 1u].T_s : start->T_s;
     setup->substeps = res->substeps;
     setup->max_iterations = 20;
 }
@@ -227,16 +244,11 @@ int ident_fit(const ident_run *runs, size_t n_runs, const model_rig *rig, const 
             run_spread(sig, n_runs, o, res);
         }
         cl_bound(sig, n_runs, res);
-        res->substeps = 1u;
-        res->step_error_counts = step_error(&res->eq, &runs[0], 1u, quantum);
-        while (res->step_error_counts > STEP_ERROR_MAX_COUNTS && res->substeps < MAX_SUBSTEPS) {
-            res->substeps *= 2u;
-            res->step_error_counts = step_error(&res->eq, &runs[0], res->substeps, quantum);
-        }
+        res->substeps = ident_substeps(&res->eq, &runs[0], quantum, &res->step_error_counts);
         res->final = res->eq;
         if (o->refine) {
             oe_setup setup;
-            ident_oe_setup(res, &res->eq, CANDIDATE_NONE, &setup);
+            ident_oe_setup(res, &res->eq, &setup);
             setup.max_iterations = o->max_iterations;
             if (oe_fit(&setup, runs, n_runs, &res->oe) == 0) {
                 res->refined = true;

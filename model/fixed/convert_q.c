@@ -14,12 +14,6 @@
 #include "qmath.h"
 
 #define PI 3.14159265358979323846
-/* Accumulator of C_l (model_q.h) and the least shift of its terms: 16
- * terms below 2^58 each cannot overflow the 64-bit sum. */
-#define CL_ACC_FRAC 40
-#define CL_TERM_MIN_SHIFT 4u
-/* Lambda_e of eq. (14). */
-#define LAMBDA_E_Q28 Q_LIT(20.0 / 57.3, 28)
 
 static double round_half_away(double x)
 {
@@ -57,6 +51,31 @@ static bool make_scale(double value, int in_frac, int out_frac, unsigned min_shi
     }
     c->shift = shift;
     return to_q(target, (int)shift, &c->mant);
+}
+
+/*
+ * The row sum_i value[i] v_i, v_i with in_frac[i] fractional bits, into
+ * out_frac: the largest shift (at most 62) at which every mantissa fits.
+ */
+static bool make_row(const double value[3], const int in_frac[3], int out_frac, model_q_row *row)
+{
+    unsigned shift = 62u;
+    bool fits = false;
+    while (!fits && shift >= 1u) {
+        fits = true;
+        for (int i = 0; i < 3; ++i) {
+            const double m = round_half_away(ldexp(value[i], out_frac - in_frac[i] + (int)shift));
+            fits = fits && fabs(m) <= (double)INT32_MAX;
+        }
+        shift -= fits ? 0u : 1u;
+    }
+    row->shift = shift;
+    row->round = fits ? (q63_t)1 << (shift - 1u) : 0;
+    bool ok = fits;
+    for (int i = 0; i < 3; ++i) {
+        ok = ok && to_q(value[i], out_frac - in_frac[i] + (int)shift, &row->m[i]);
+    }
+    return ok;
 }
 
 bool model_q_from_double(double value, int frac, q31_t *out)
@@ -135,29 +154,96 @@ static int convert_effects(const model_effects *f, model_q_effects *q)
     return ok ? MODEL_OK : MODEL_Q_ERANGE;
 }
 
-/* The rolling-moment coefficients: e0 at 2^-40, and one scale per power,
- * whose argument format is Q(k i).(31 - k i) with k = 4 for X_vb (Q4.27)
- * and k = 3 for phi (Q3.28). */
-static bool convert_rolling_moment(const model_params *p, model_q_consts *k)
+/* sin and cos of |x| <= 1.6 in double from + - * / only, so the same bits
+ * on every target: the Taylor series to x^29, below 1e-16 there. */
+static void sincos_series(double x, double *s, double *c)
 {
-    const bool vortex = p->form == MODEL_CL_VORTEX;
-    const int int_bits = vortex ? 31 - MODEL_Q_X_FRAC : 31 - MODEL_Q_ANGLE_FRAC;
-    const uint32_t first_power = vortex ? 2u : 1u; /* index in e[] of the coefficient of x^1 */
-    const double e0 = round_half_away(ldexp((double)p->e[0], CL_ACC_FRAC));
-    bool ok = fabs(e0) < ldexp(1.0, 58);
-    k->cl_e0_q40 = ok ? (q63_t)e0 : 0;
-    k->form = p->form;
-    k->order = p->order;
-    ok = ok && make_scale(vortex ? (double)p->e[1] : 0.0, MODEL_Q_ANGLE_FRAC, CL_ACC_FRAC,
-                          CL_TERM_MIN_SHIFT, &k->cl_phi);
-    for (uint32_t i = 0u; i < MODEL_MAX_ORDER; ++i) {
-        const double e = i < p->order ? (double)p->e[first_power + i] : 0.0;
-        ok = ok && make_scale(e, 31 - int_bits * (int)(i + 1u), CL_ACC_FRAC, CL_TERM_MIN_SHIFT,
-                              &k->cl_power[i]);
+    const double z = x * x;
+    double sin_term = x, cos_term = 1.0;
+    *s = x;
+    *c = 1.0;
+    for (int n = 1; n <= 14; ++n) {
+        sin_term *= -z / ((2.0 * n) * (2.0 * n + 1.0));
+        cos_term *= -z / ((2.0 * n - 1.0) * (2.0 * n));
+        *s += sin_term;
+        *c += cos_term;
     }
+}
+
+/* The rig-only constants of the evaluation (model_q_aero). */
+static bool convert_aero(const model_rig *r, model_q_aero *a)
+{
+    double s, c;
+    sincos_series((double)r->sigma0_rad - (double)r->dalpha_rad, &s, &c);
+    const double tan_sigma = s / c;
+    bool ok = fabs(tan_sigma) < 2.0 && to_q(tan_sigma, 30, &a->tan_sigma_q30);
+    const double lambda0 = (double)r->lambda0_rad;
+    ok = ok && to_q(lambda0 + 2.65 / 57.3, 30, &a->lambda_g_q30);
+    sincos_series(lambda0, &s, &c);
+    ok = ok && to_q(1.1 / 5.11 * s, 31, &a->a_sin_q31) && to_q(1.1 / 5.11 * c, 33, &a->a_cos_q33);
+    /* 4 (lambda0 - Lambda_e) by two double angles */
+    sincos_series(lambda0 - 20.0 / 57.3, &s, &c);
+    const double s2 = 2.0 * s * c, c2 = c * c - s * s;
+    ok = ok && to_q(0.8 / 5.11 * (c2 * c2 - s2 * s2), 31, &a->gc_cos_q31) &&
+         to_q(0.8 / 5.11 * (2.0 * s2 * c2), 31, &a->gc_sin_q31);
     return ok;
 }
 
+/* round(v 2^frac) in 64 bits; false when |v 2^frac| >= 2^62. */
+static bool to_q63(double v, int frac, q63_t *out)
+{
+    const double scaled = round_half_away(ldexp(v, frac));
+    const bool ok = fabs(scaled) < ldexp(1.0, 62);
+    *out = ok ? (q63_t)scaled : 0;
+    return ok;
+}
+
+/*
+ * The rolling moment's Horner constants (model_q_cl): the coefficients
+ * c_k of x^k (e_{k+1} for X_vb, e_k for phi), and the largest F with which
+ * every level k >= 2, bounded by sum_{j >= k} |c_j| x_max^(j - k), fits 31
+ * bits in Q(F + drop (k - 1)), and the sum (e0, e1 phi, both sides) 62.
+ */
+static bool convert_rolling_moment(const model_params *p, model_q_cl *cl)
+{
+    const bool vortex = p->form == MODEL_CL_VORTEX;
+    const int x_frac = vortex ? MODEL_Q_X_FRAC : MODEL_Q_ANGLE_FRAC;
+    const int drop = 32 - x_frac;
+    const double x_max = ldexp(1.0, 31 - x_frac);
+    const uint32_t n = p->order;
+    double c[MODEL_MAX_ORDER + 1u] = {0.0}, bound[MODEL_MAX_ORDER + 2u];
+    for (uint32_t k = 1u; k <= n; ++k) {
+        c[k] = (double)p->e[vortex ? k + 1u : k];
+    }
+    bound[n + 1u] = 0.0;
+    for (uint32_t k = n; k >= 1u; --k) {
+        bound[k] = fabs(c[k]) + x_max * bound[k + 1u];
+    }
+    const double e1 = vortex ? fabs((double)p->e[1]) : 0.0;
+    const double total = fabs((double)p->e[0]) + e1 * 8.0 + (vortex ? 2.0 : 1.0) * x_max * bound[1];
+    int f = 40;
+    bool fits = false;
+    while (!fits && f + x_frac >= 30) {
+        fits = ldexp(total, f + x_frac) < ldexp(1.0, 61);
+        for (uint32_t k = 2u; k <= n; ++k) {
+            fits = fits && ldexp(bound[k], f + drop * (int)(k - 1u)) < ldexp(1.0, 31) - 64.0;
+        }
+        f -= fits ? 0 : 1;
+    }
+    cl->form = p->form;
+    cl->order = n;
+    cl->shift = (uint32_t)(f + x_frac - MODEL_Q_CL_FRAC);
+    bool ok = fits && to_q63((double)p->e[0], f + x_frac, &cl->e0) &&
+              to_q(vortex ? (double)p->e[1] : 0.0, f + x_frac - MODEL_Q_ANGLE_FRAC, &cl->e1) &&
+              to_q63(c[1], f + 32, &cl->first);
+    if (ok) {
+        cl->e0 += (q63_t)1 << (cl->shift - 1u);
+    }
+    for (uint32_t k = 2u; k <= MODEL_MAX_ORDER; ++k) {
+        ok = ok && to_q(k <= n ? c[k] : 0.0, f + drop * (int)(k - 1u), &cl->horner[k - 2u]);
+    }
+    return ok;
+}
 static bool convert_envelope(const model_params *p, model_q_consts *k)
 {
     k->has_envelope = p->has_envelope;
@@ -173,6 +259,18 @@ static bool convert_envelope(const model_params *p, model_q_consts *k)
     return true;
 }
 
+/* Whether a TORQUE row of effects.def is non-zero: model_q_effect_torque
+ * is zero otherwise, and the step skips it. */
+static bool any_effect_torque(const model_effects *f)
+{
+    bool any = false;
+    for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
+        any = any || (model_effect_rows[i].kind == MODEL_EFFECT_TORQUE &&
+                      model_effect_value(f, i) != REAL_C(0.0));
+    }
+    return any;
+}
+
 int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
 {
     const int err = model_params_validate(p, dt_s);
@@ -186,34 +284,34 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
     k->delay_steps = (uint32_t)steps;
 
     const model_rig *r = &p->rig;
-    q31_t sigma_q28;
-    bool ok = to_q((double)r->sigma0_rad - (double)r->dalpha_rad, MODEL_Q_ANGLE_FRAC, &sigma_q28);
-    /* tan(sigma) from the fixed-point functions: integer, so bit-identical. */
-    k->tan_sigma_q28 = q_div(q_sin_q28(sigma_q28), 30u, q_cos_q28(sigma_q28), 30u, 28u);
-    ok = ok && k->tan_sigma_q28 < INT32_MAX;
-    ok = ok && to_q((double)r->lambda0_rad, MODEL_Q_ANGLE_FRAC, &k->lambda0_q28);
-    q_sincos_q28(k->lambda0_q28, &k->sin_lambda0_q30, &k->cos_lambda0_q30);
-    /* 0 < lambda0 < pi/2: |4 (lambda0 - Lambda_e)| < 7.7 fits Q3.28 */
-    q_sincos_q28((k->lambda0_q28 - LAMBDA_E_Q28) * 4, &k->sin_4lambda0_e_q30,
-                 &k->cos_4lambda0_e_q30);
+    bool ok = convert_aero(r, &k->aero);
 
     const double l_ref = (double)r->l_ref_s;
     const double I_w = (double)r->I_w_kgm2;
     const double u_inf = (double)r->u_inf_mps;
     const double Q = 0.5 * (double)r->rho_kgpm3 * u_inf * u_inf * (double)r->s_w_m2 *
                      (double)r->b_w_m / I_w;
-    ok = ok && make_scale(l_ref, MODEL_Q_RATE_FRAC, MODEL_Q_P_FRAC, 1u, &k->lref);
-    ok = ok && make_scale(dt_s * PI / p->T_s, MODEL_Q_VORTEX_FRAC, MODEL_Q_VORTEX_FRAC, 1u, &k->dt_c);
-    ok = ok && make_scale(dt_s * l_ref, MODEL_Q_RATE_FRAC, MODEL_Q_VORTEX_FRAC, 1u, &k->dt_lref);
-    ok = ok && make_scale(dt_s, MODEL_Q_P_FRAC, MODEL_Q_VORTEX_FRAC, 1u, &k->dt_p);
-    ok = ok && make_scale(dt_s, MODEL_Q_RATE_FRAC, MODEL_Q_ANGLE_FRAC, 1u, &k->dt_rate);
+    const double c = dt_s * PI / p->T_s;
+    const double x1_row[3] = {c, 0.0, 0.0}, x2_row[3] = {-c, dt_s * l_ref, dt_s};
+    const double phi_row[3] = {dt_s, 0.0, 0.0};
+    const double phidot_row[3] = {dt_s * Q, -dt_s * (double)r->f_c_kgm2ps / I_w, dt_s / I_w};
+    const int x_fracs[3] = {MODEL_Q_VORTEX_FRAC, MODEL_Q_RATE_FRAC, MODEL_Q_P_FRAC};
+    const int rate_fracs[3] = {MODEL_Q_RATE_FRAC, 0, 0};
+    const int phidot_fracs[3] = {MODEL_Q_CL_FRAC, MODEL_Q_RATE_FRAC, MODEL_Q_TORQUE_FRAC};
+    const double lref_row[3] = {l_ref, 0.0, 0.0};
+    const double quasi_row[3] = {0.91 * l_ref, 0.0, 0.0};
+    ok = ok && make_row(lref_row, rate_fracs, MODEL_Q_P_FRAC, &k->lref);
+    ok = ok && make_row(quasi_row, rate_fracs, MODEL_Q_P_FRAC, &k->quasi_per_rate);
+    ok = ok && make_row(x1_row, x_fracs, MODEL_Q_VORTEX_FRAC, &k->dt_x1) &&
+         make_row(x2_row, x_fracs, MODEL_Q_VORTEX_FRAC, &k->dt_x2) &&
+         make_row(phi_row, rate_fracs, MODEL_Q_ANGLE_FRAC, &k->dt_phi) &&
+         make_row(phidot_row, phidot_fracs, MODEL_Q_RATE_FRAC, &k->dt_phidot);
     ok = ok && make_scale(dt_s * Q, MODEL_Q_CL_FRAC, MODEL_Q_RATE_FRAC, 1u, &k->dt_Q);
-    ok = ok && make_scale(dt_s * (double)r->f_c_kgm2ps / I_w, MODEL_Q_RATE_FRAC, MODEL_Q_RATE_FRAC,
-                          1u, &k->dt_b);
     ok = ok && make_scale(dt_s / I_w, MODEL_Q_TORQUE_FRAC, MODEL_Q_RATE_FRAC, 1u, &k->dt_inv_I);
-    ok = ok && convert_rolling_moment(p, k) && convert_envelope(p, k);
+    ok = ok && convert_rolling_moment(p, &k->cl) && convert_envelope(p, k);
     if (!ok) {
         return MODEL_Q_ERANGE;
     }
+    k->effect_torque = any_effect_torque(&p->effects);
     return convert_effects(&p->effects, &k->effects);
 }

@@ -12,8 +12,9 @@
 
 #include "model_q.h"
 
-/* 1/6 in Q31, for the RK4 sum (k1 + 2 k2 + 2 k3 + k4) / 6. */
-#define ONE_SIXTH_Q31 Q_LIT(1.0 / 6.0, 31)
+/* 1/6 and 1/3 in Q32, the RK4 weights. */
+#define SIXTH_Q32 Q_LIT(1.0 / 6.0, 32)
+#define THIRD_Q32 Q_LIT(1.0 / 3.0, 32)
 
 static void delay_line_reset_q(model_q_delay_line *d)
 {
@@ -82,26 +83,33 @@ static void increment(const model_q_consts *k, const model_q_x *x, q31_t p_delay
                       q31_t u_q24, const model_q_eval *ev, model_q_x *dx)
 {
     const q31_t torque_q24 =
-        q_sat((q63_t)u_q24 + model_q_effect_torque(&k->effects, x->phi_q28, x->phidot_q24));
-    dx->x1_q34 = q_scale_apply(x->x2_q34, k->dt_c);
-    dx->x2_q34 = q_sat(-q_scale_apply64(x->x1_q34, k->dt_c) +
-                       q_scale_apply64(x->phidot_q24, k->dt_lref) +
-                       q_scale_apply64(p_delayed_q31, k->dt_p));
-    dx->phi_q28 = q_scale_apply(x->phidot_q24, k->dt_rate);
-    dx->phidot_q24 = q_sat(q_scale_apply64(ev->cl_q29, k->dt_Q) -
-                           q_scale_apply64(x->phidot_q24, k->dt_b) +
-                           q_scale_apply64(torque_q24, k->dt_inv_I));
+        k->effect_torque
+            ? q_sat((q63_t)u_q24 + model_q_effect_torque(&k->effects, x->phi_q28, x->phidot_q24))
+            : u_q24;
+    const model_q_row *r = &k->dt_x1;
+    dx->x1_q34 = model_q_row_apply1(r, x->x2_q34);
+    r = &k->dt_x2;
+    dx->x2_q34 = model_q_row_value(r, q_mla64(q_mla64(q_mla64(r->round, x->x1_q34, r->m[0]), x->phidot_q24,
+                                              r->m[1]),
+                                      p_delayed_q31, r->m[2]));
+    r = &k->dt_phi;
+    dx->phi_q28 = model_q_row_apply1(r, x->phidot_q24);
+    r = &k->dt_phidot;
+    dx->phidot_q24 = model_q_row_value(r, q_mla64(q_mla64(q_mla64(r->round, ev->cl_q29, r->m[0]),
+                                                  x->phidot_q24, r->m[1]),
+                                          torque_q24, r->m[2]));
 }
 
 /* x + dx / 2^halvings, rounded and saturated (halvings 0 or 1). */
 static q31_t advance1(q31_t x, q31_t dx, unsigned halvings, uint32_t *flags)
 {
-    const q63_t y = (q63_t)x + (halvings == 0u ? (q63_t)dx : q_round_shift(dx, halvings));
-    const q31_t sat = q_sat(y);
-    if (sat != y) {
+    const q31_t step = halvings == 0u ? dx : (dx >> 1) + (dx & 1);
+    q31_t y;
+    if (__builtin_add_overflow(x, step, &y)) {
         *flags |= MODEL_Q_FLAG_SATURATED;
+        y = step < 0 ? INT32_MIN : INT32_MAX;
     }
-    return sat;
+    return y;
 }
 
 static model_q_x advance(const model_q_x *x, const model_q_x *dx, unsigned halvings,
@@ -129,11 +137,16 @@ static uint32_t step_euler(model_q_state *s, q31_t u_q24)
     return flags;
 }
 
-/* x + (k1 + 2 k2 + 2 k3 + k4) / 6: |sum| < 6 2^31, times 1/6 < 2^62. */
+/* x + (k1 + 2 k2 + 2 k3 + k4) / 6: the weights 1/6 and 1/3 at 2^-32, one
+ * multiply-accumulate per stage, the rounding in the high word. */
 static q31_t rk4_combine(q31_t x, q31_t k1, q31_t k2, q31_t k3, q31_t k4, uint32_t *flags)
 {
-    const q63_t sum = (q63_t)k1 + 2 * ((q63_t)k2 + k3) + k4;
-    return advance1(x, q_sat(q_round_shift(sum * ONE_SIXTH_Q31, 31u)), 0u, flags);
+    q63_t sum = (q63_t)1 << 31;
+    sum = q_mla64(sum, k1, SIXTH_Q32);
+    sum = q_mla64(sum, k2, THIRD_Q32);
+    sum = q_mla64(sum, k3, THIRD_Q32);
+    sum = q_mla64(sum, k4, SIXTH_Q32);
+    return advance1(x, (q31_t)(sum >> 32), 0u, flags);
 }
 
 /*
@@ -194,7 +207,7 @@ void model_q_step(model_q_state *s, q31_t u_q24)
     const uint32_t flags =
         s->integrator == MODEL_INTEGRATOR_RK4 ? step_rk4(s, u_q24) : step_euler(s, u_q24);
     model_q_stick_slip(s, &before, u_q24);
-    delay_line_push_q(&s->history, q_scale_apply(s->x.phidot_q24, s->k.lref));
+    delay_line_push_q(&s->history, model_q_row_apply1(&s->k.lref, s->x.phidot_q24));
     s->step++;
     evaluate_at(&s->k, &s->x, &s->out);
     s->out.flags |= flags;
