@@ -80,9 +80,13 @@ result $? "decode --from-release finds the release and at least 2.5 s of the run
     grep -q '^T_s = ' "$work/id.params"
 result $? "identify fits the captured run and writes a parameter set"
 
-# What identify wrote goes back onto the board: the daily loop closed.
-printf 'load %s\n' "$work/id.params" >"$work/reload.txt"
-start_board --seconds 30 --expect "$work/id.params" &&
+# What identify wrote goes back onto the board: the daily loop closed. The
+# board runs the delay on its 1 ms tick (model_params_validate refuses a T
+# that is not whole ticks), so T is put on that grid first.
+awk -F' = ' '$1 == "T_s" { printf "T_s = %.3f\n", $2; next } { print }' "$work/id.params" \
+    >"$work/id_ticks.params"
+printf 'load %s\n' "$work/id_ticks.params" >"$work/reload.txt"
+start_board --seconds 30 --expect "$work/id_ticks.params" &&
     "$ROLLSIM" console "$pty" --script "$work/reload.txt" >/dev/null 2>&1
 status=$?
 stop_board
