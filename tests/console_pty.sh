@@ -32,24 +32,8 @@ start_board() {
 }
 stop_board() { wait "$board_pid" 2>/dev/null; board_status=$?; board_pid=; }
 
-# A set unlike the board's preset in every group: structure, order, T,
-# coefficients, an effect, the envelope.
-cat >"$work/set.params" <<'END'
-format = rollsim-params 1
-structure = vortex
-order = 5
-T_s = 0.118
-e0 = -67.1664e-5
-e1 = -823.8778e-5
-e2 = 9.5932e-5
-e3 = -113.1062e-5
-e4 = 28.7747e-5
-e5 = -1.2848e-5
-e6 = -0.2416e-5
-effect.coulomb_Nm = 0.0125
-envelope_xvbr = 0.1 0.9
-envelope_xvbl = 0.05 0.95
-END
+# A set unlike the board's preset in every group (tests/data/console.params).
+cp tests/data/console.params "$work/set.params"
 printf '# load, then 3 s of the wing let go\nstatus\nload %s\nwait 3\ncounters\n' \
     "$work/set.params" >"$work/load.txt"
 

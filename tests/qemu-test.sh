@@ -159,22 +159,7 @@ result $? "the flash image boots and streams $frames valid frames; the free-runn
 # rollsim console on the flash image's USART through a pty: a parameter
 # set loaded with each value read back bit for bit, the active slot
 # switched, and a capture that decodes as a clean stream.
-cat >"$work/console.params" <<'END'
-format = rollsim-params 1
-structure = vortex
-order = 5
-T_s = 0.118
-e0 = -67.1664e-5
-e1 = -823.8778e-5
-e2 = 9.5932e-5
-e3 = -113.1062e-5
-e4 = 28.7747e-5
-e5 = -1.2848e-5
-e6 = -0.2416e-5
-effect.coulomb_Nm = 0.0125
-envelope_xvbr = 0.1 0.9
-envelope_xvbl = 0.05 0.95
-END
+cp tests/data/console.params "$work/console.params"
 # wait 0.5: the USART drops what comes before the board has set it up
 printf 'wait 0.5\nstatus\nload %s\nstatus\nwait 1\ncounters\n' "$work/console.params" >"$work/console.txt"
 timeout 60 "$QEMU" -M netduinoplus2 -nographic -monitor none -icount shift=0,align=off,sleep=off \
