@@ -66,8 +66,8 @@ expect 2 "--t-end '-1' must be a positive number" "simulate --t-end -1" -- \
 "$R" --version >"$T/stdout" 2>&1 && grep -q '^rollsim [0-9]' "$T/stdout" && ok || bad "--version"
 "$R" help >"$T/stdout" 2>&1 && grep -q 'identify' "$T/stdout" && ok || bad "help"
 "$R" help synth >"$T/stdout" 2>&1 && grep -q 'out-prefix' "$T/stdout" && ok || bad "help synth"
-expect 2 "(simulate, demo, decode, identify, trace, synth, help)" "unknown command" -- "$R" frobnicate
-expect 2 "(simulate, demo, decode, identify, trace, synth, help)" "help unknown" -- "$R" help frobnicate
+expect 2 "(simulate, demo, decode, identify, trace, synth, compare, console, help)" "unknown command" -- "$R" frobnicate
+expect 2 "(simulate, demo, decode, identify, trace, synth, compare, console, help)" "help unknown" -- "$R" help frobnicate
 
 # unknown names list the valid ones
 expect 2 "(coulomb_friction, stick_slip_friction, quadratic_damping" "synth --effect unknown" -- \
