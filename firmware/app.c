@@ -480,7 +480,7 @@ static void drain_records(app *a)
 static void reply_error_detail(app *a, int code, const char *what, int32_t detail)
 {
     text_out t;
-    reply_text_error(&t, code, what, detail);
+    reply_text_error(&t, code, what, detail, &a->rx);
     send_reply(a, &t);
     a->main_cmd_errors++;
 }
@@ -524,7 +524,7 @@ static void append_store_status(text_out *t, const app *a)
     }
 }
 
-static void reply_status(app *a)
+static void reply_status(app *a, bool float_bits)
 {
     app_snapshot s;
     app_snapshot_take(a, &s);
@@ -543,6 +543,7 @@ static void reply_status(app *a)
         .horizon_steps = s.horizon_steps,
         .stride = s.stride,
         .decimation = s.decimation,
+        .float_bits = float_bits,
         .has_reset = true,
         .reset_flags = a->reset.flags,
     };
@@ -630,7 +631,7 @@ static void do_save(app *a)
         return;
     }
     static const char *const steps[] = {"", "erase", "program", "check"};
-    reply_text_error(&t, CMD_EFLASH, "save: ", 0);
+    reply_text_error(&t, CMD_EFLASH, "save: ", 0, NULL);
     text_str(&t, steps[a->store.failed_step]);
     text_str(&t, " ");
     text_str(&t, sector_names[a->store.written]);
@@ -638,6 +639,7 @@ static void do_save(app *a)
     text_str(&t, param_store_error_name(err));
     text_str(&t, " ");
     text_int(&t, err);
+    reply_text_refused(&t, &a->rx);
     send_reply(a, &t);
     a->main_cmd_errors++;
 }
@@ -706,7 +708,12 @@ static void execute(app *a, const command *c)
     case CMD_PARAM: {
         const char *what;
         const int err = command_staging_apply(&a->staging, c, &what);
-        if (err == CMD_OK) {
+        if (err == CMD_OK && c->kind == CMD_PARAM) {
+            text_out t;
+            reply_text_param(&t, c->name, (float)c->value);
+            send_reply(a, &t);
+            a->main_cmd_ok++;
+        } else if (err == CMD_OK) {
             reply_ok(a, what);
         } else {
             reply_error(a, err, what);
@@ -729,7 +736,7 @@ static void execute(app *a, const command *c)
         return;
     }
     case CMD_STATUS:
-        reply_status(a);
+        reply_status(a, c->count != 0u);
         return;
     case CMD_COUNTERS:
     default:

@@ -51,9 +51,10 @@ static bool parse_float_bits(const token *t, double *out)
 /*
  * [+-]digits[.digits][(e|E)[+-]digits], at least one mantissa digit. Up to
  * 19 significant digits are kept, the exponent is bounded, so nothing
- * overflows; the value is mantissa * 10^exponent in double, which rounds to
- * the nearest float for any decimal a person or a tool writes (for exact
- * bits use the 0x form).
+ * overflows; the value is mantissa * 10^exponent in double, correctly
+ * rounded when the mantissa has at most 15 digits and |exponent| <= 22,
+ * and rounding to the nearest float for any decimal a person or a tool
+ * writes (for exact bits use the 0x form).
  */
 static bool parse_decimal(const token *t, double *out)
 {
@@ -117,11 +118,17 @@ static bool parse_decimal(const token *t, double *out)
         } else if (exponent < -80) {
             exponent = -80;
         }
-        for (; exponent > 0; --exponent) {
-            v *= 10.0;
+        /* 10^k is exact in double up to k = 22: a mantissa of up to 15
+         * digits (exact) then rounds once, to the nearest double, as strtod
+         * would (the host sends T_s so). */
+        double scale = 1.0;
+        const int magnitude = exponent < 0 ? -exponent : exponent;
+        for (int k = 0; k < magnitude && k < 22; ++k) {
+            scale *= 10.0;
         }
-        for (; exponent < 0; ++exponent) {
-            v /= 10.0;
+        v = exponent < 0 ? v / scale : v * scale;
+        for (int k = 22; k < magnitude; ++k) {
+            v = exponent < 0 ? v / 10.0 : v * 10.0;
         }
     }
     *out = negative ? -v : v;
@@ -302,6 +309,11 @@ int command_parse(const char *line, size_t len, const command_limits *lim, comma
         return CMD_EEMPTY;
     }
     const token *word = &tok[0];
+    if (token_is(word, "status") && n == 2u) {
+        out->kind = CMD_STATUS;
+        out->count = 1u;
+        return token_is(&tok[1], "bits") ? CMD_OK : CMD_EARGS;
+    }
     for (size_t b = 0u; b < sizeof bare / sizeof bare[0]; ++b) {
         if (token_is(word, bare[b].word)) {
             out->kind = bare[b].kind;
@@ -379,11 +391,13 @@ const char *command_error_name(int code)
 
 void line_buffer_init(line_buffer *lb)
 {
+    lb->len = 0u;
     line_buffer_clear(lb);
 }
 
 void line_buffer_clear(line_buffer *lb)
 {
+    lb->ended_len = lb->len;
     lb->len = 0u;
     lb->overflow = false;
     lb->bad_char = false;

@@ -22,9 +22,11 @@
  *   decimate N      one telemetry frame every N ticks
  *   save            write the active set to flash (param_store.h); servo
  *                   must be off; the board freezes for up to half a second
- *   status | counters        query
+ *   status [bits] | counters query (status: floats in decimal, or
+ *                   their 0x bits with `bits`)
  *
- * Replies: "ok NAME ..." or "err CODE NAME: detail" (CODE as below).
+ * Replies: "ok NAME ..." or "err CODE NAME: detail | LINE" (CODE as below,
+ * LINE the refused line as received).
  * The parser is a pure function of the line; it never writes outside the
  * structs it is given. Context: main loop.
  */
@@ -88,7 +90,7 @@ typedef struct {
     char name[CMD_NAME_MAX + 1];/* preset NAME, param KEY (terminated) */
     size_t name_len;
     double value;               /* param VALUE, lookahead H_s */
-    uint32_t count;             /* lookahead STRIDE, decimate N */
+    uint32_t count;             /* lookahead STRIDE, decimate N, status bits: 1 */
 } command;
 
 /* Parse one line (len bytes, no '\n'). Returns 0 or a negative
@@ -104,6 +106,8 @@ typedef struct {
     size_t len;
     bool overflow; /* the line outgrew buf: discarded up to its '\n' */
     bool bad_char;
+    size_t ended_len; /* buf[0..ended_len): the line that ended last, kept
+                         until the next byte, for the reply to echo */
     uint32_t lost; /* HAL_UART_RX_* causes of bytes lost inside the line: discarded */
 } line_buffer;
 

@@ -26,6 +26,7 @@ static const command commands[] = {
     {"trace", cmd_trace, "trace the residual of a fit to a missing effect, refit, report"},
     {"synth", cmd_synth, "truth-data rig logs from the model with an undeclared effect"},
     {"compare", cmd_compare, "how well a parameter set predicts rig logs: RMS, max, fit %, plots"},
+    {"console", cmd_console, "a terminal for the board: commands, replies, capture, load"},
 };
 #define N_COMMANDS (sizeof commands / sizeof commands[0])
 
