@@ -11,7 +11,7 @@
 #include "hal.h"
 #include "lookahead.h"
 #include "param_block.h"
-#include "param_store.h"
+#include "param_store_text.h"
 #include "reply.h"
 #include "rmath.h"
 #include "telemetry.h"
@@ -305,11 +305,7 @@ void app_init(app *a)
 
     /* The newest set saved in flash, else the preset. */
     (void)model_preset(APP_DEFAULT_PRESET, &a->params[0]);
-    a->boot_sector = PARAM_STORE_NONE;
-    if (param_store_load(&a->store, c->dt_s, &a->params[0]) == PARAM_STORE_OK) {
-        a->boot_sector = a->store.newest;
-        a->boot_seq = a->store.seq[a->store.newest];
-    }
+    param_store_boot(&a->store, &a->boot, c->dt_s, &a->params[0]);
     a->params[1] = a->params[0];
     a->staging = a->params[0];
     a->active_slot = 0u;
@@ -483,32 +479,6 @@ static void reply_ok(app *a, const char *what)
     a->main_cmd_ok++;
 }
 
-static const char *const sector_names[HAL_FLASH_SECTORS] = {"A", "B"};
-
-/* " params=A:17 store=17,erased": where the set came from at boot (a
- * sector and its record's sequence number, or "preset"), and what each
- * sector holds now (a valid record's sequence number, or why not). */
-static void append_store_status(text_out *t, const app *a)
-{
-    text_str(t, " params=");
-    if (a->boot_sector == PARAM_STORE_NONE) {
-        text_str(t, "preset");
-    } else {
-        text_str(t, sector_names[a->boot_sector]);
-        text_str(t, ":");
-        text_uint(t, a->boot_seq);
-    }
-    text_str(t, " store=");
-    for (uint32_t k = 0u; k < HAL_FLASH_SECTORS; ++k) {
-        text_str(t, k == 0u ? "" : ",");
-        if (a->store.state[k] == PARAM_STORE_OK) {
-            text_uint(t, a->store.seq[k]);
-        } else {
-            text_str(t, param_store_error_name(a->store.state[k]));
-        }
-    }
-}
-
 static void reply_status(app *a)
 {
     app_snapshot s;
@@ -533,7 +503,7 @@ static void reply_status(app *a)
     memcpy(&v.rate_bits, &s.rate_radps, sizeof v.rate_bits);
     text_out t;
     reply_text_status(&t, &v);
-    append_store_status(&t, a);
+    param_store_text_status(&t, &a->store, &a->boot);
     send_reply(a, &t);
     a->main_cmd_ok++;
 }
@@ -599,26 +569,13 @@ static void do_save(app *a)
     const app_request r = {.kind = APP_REQ_RESYNC};
     post(a, &r);
     text_out t;
-    if (err == PARAM_STORE_OK) {
-        reply_text_ok(&t, "save ");
-        text_str(&t, sector_names[a->store.written]);
-        text_str(&t, ":");
-        text_uint(&t, a->store.seq[a->store.written]);
-        send_reply(a, &t);
-        a->main_cmd_ok++;
-        return;
-    }
-    static const char *const steps[] = {"", "erase", "program", "check"};
-    reply_text_error(&t, CMD_EFLASH, "save: ", 0);
-    text_str(&t, steps[a->store.failed_step]);
-    text_str(&t, " ");
-    text_str(&t, sector_names[a->store.written]);
-    text_str(&t, ": ");
-    text_str(&t, param_store_error_name(err));
-    text_str(&t, " ");
-    text_int(&t, err);
+    param_store_text_save(&t, &a->store, err);
     send_reply(a, &t);
-    a->main_cmd_errors++;
+    if (err == PARAM_STORE_OK) {
+        a->main_cmd_ok++;
+    } else {
+        a->main_cmd_errors++;
+    }
 }
 
 static void do_lookahead(app *a, const command *c)

@@ -30,7 +30,7 @@
 #include "estimator.h"
 #include "fw_commands.h"
 #include "model.h"
-#include "param_store.h"
+#include "param_store_text.h"
 #include "predictor.h"
 #include "release.h"
 #include "safety.h"
@@ -168,8 +168,7 @@ typedef struct app {
     tick_watch main_tick_watch;
     int param_block_status;     /* app_load_param_block's result, 0 if none */
     param_store store;          /* the flash sectors' states */
-    uint32_t boot_sector;       /* where app_init took the set, PARAM_STORE_NONE: the preset */
-    uint32_t boot_seq;          /* that record's sequence number */
+    param_store_origin boot;    /* where app_init took the set */
 } app;
 
 /* Copy the tick-owned values main reports. Context: main loop. */

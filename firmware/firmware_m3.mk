@@ -27,9 +27,10 @@ FW_M3_APP_SRCS := $(wildcard firmware/fixed/app_q*.c) firmware/fixed/tracker_q.c
     firmware/fixed/servo_q.c firmware/fixed/q_to_f32.c firmware/encoder.c firmware/release.c \
     firmware/commands.c model/param_keys.c firmware/text_out.c firmware/reply.c \
     firmware/command_input.c firmware/command_staging.c firmware/tick_watch.c \
-    firmware/telemetry.c firmware/cobs.c firmware/crc32.c
+    firmware/telemetry.c firmware/cobs.c firmware/crc32.c firmware/param_block.c \
+    firmware/param_store.c firmware/param_store_text.c
 FW_M3_BOARD_SRCS := hal/stm32f2/startup.c hal/stm32f2/clock.c firmware/fixed/main_m3.c \
-    $(addprefix hal/stm32f4/,board_pins.c c_runtime.c clock.c critical.c encoder.c halt.c servo.c \
+    $(addprefix hal/stm32f4/,board_pins.c c_runtime.c clock.c critical.c encoder.c flash.c halt.c servo.c \
     tick.c uart.c watchdog.c)
 FW_M3_SRCS := $(FW_M3_BOARD_SRCS) $(FW_M3_APP_SRCS) $(FW_M3_MODEL_SRCS)
 FW_M3_OBJS := $(patsubst %.c,$(FW_M3_DIR)/obj/%.o,$(FW_M3_SRCS))
@@ -55,7 +56,7 @@ $(FW_M3_ELF): $(FW_M3_OBJS) $(FW_M3_LDSCRIPT) $(STACK_DEPTH) bench/fixed/softflo
 	echo "$@: no soft-float routine reachable from TIM5_IRQHandler (the tick) or USART1_IRQHandler"
 
 $(FW_M3_DIR)/roll-m3.bin: $(FW_M3_ELF)
-	$(FW_OBJCOPY) -O binary $< $@
+	$(FW_OBJCOPY) -O binary --gap-fill 0xFF $< $@
 
 .PHONY: firmware-m3 size-m3
 firmware-m3: $(FW_M3_ELF) $(FW_M3_DIR)/roll-m3.bin

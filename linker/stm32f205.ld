@@ -5,12 +5,20 @@
  * follows: the stack at the bottom of SRAM (an overflow faults at once
  * instead of overwriting variables), its size one symbol, _stack_size,
  * for the stack-depth check; no heap (firmware/firmware_m3.mk checks the
- * map file).
+ * map file). Flash as on the F405: the vectors, the two parameter
+ * sectors, the code.
  */
 MEMORY
 {
-    FLASH (rx)  : ORIGIN = 0x08000000, LENGTH = 1024K
-    SRAM  (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
+    /* Sector 0 (16 KB) holds the vector table alone: the core fetches it
+     * from 0x08000000. Sectors 1 and 2 (16 KB each) are the parameter
+     * store (hal/stm32f4/flash.c erases them by number; the F2's flash
+     * interface has the F4's registers and sector map, RM0033 2.3.3 and
+     * 3.5; nothing is linked there). The code starts at sector 3. */
+    VECTORS (rx) : ORIGIN = 0x08000000, LENGTH = 16K
+    PARAMS (r)   : ORIGIN = 0x08004000, LENGTH = 32K
+    FLASH (rx)   : ORIGIN = 0x0800C000, LENGTH = 1024K - 48K
+    SRAM  (rwx)  : ORIGIN = 0x20000000, LENGTH = 128K
 }
 
 _stack_size = DEFINED(_stack_size) ? _stack_size : 8K;
@@ -19,10 +27,14 @@ ENTRY(Reset_Handler)
 
 SECTIONS
 {
-    .isr_vector ORIGIN(FLASH) :
+    .isr_vector ORIGIN(VECTORS) :
     {
         KEEP(*(.isr_vector))
-    } > FLASH
+    } > VECTORS
+
+    /* PARAMS gets no output section: a loader (QEMU's, a debugger's)
+     * would zero-fill one, and programming the image must leave the saved
+     * set alone. */
 
     .text :
     {
@@ -72,4 +84,6 @@ SECTIONS
     }
 }
 
+ASSERT(ORIGIN(PARAMS) == 0x08004000 && LENGTH(PARAMS) == 2 * 16K,
+       "hal/stm32f4/flash.c erases sectors 1 and 2 as the parameter store")
 ASSERT(_ebss <= ORIGIN(SRAM) + LENGTH(SRAM), ".data + .bss + stack exceed SRAM")

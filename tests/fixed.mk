@@ -23,7 +23,7 @@ test_q_to_f32_SRCS := tests/test_q_to_f32.c firmware/fixed/q_to_f32.c tests/harn
 
 TESTS += test_fixed_tick_q
 test_fixed_tick_q_SRCS := tests/test_fixed_tick_q.c $(FW_M3_APP_SRCS) $(FIXED_MODEL_SRCS) \
-    hal/host/hal_fake.c tests/harness.c
+    hal/host/hal_fake.c hal/host/flash_fake.c tests/harness.c
 test_fixed_tick_q_F64_SRCS := $(MODEL_SRCS) tests/test_fixed_reference.c
 
 # The release hash on the host, to compare with the Cortex-M3 image.
@@ -62,7 +62,7 @@ $(M3_ELF): $(M3_OBJS) bench/fixed/link.ld
 M3_TICK_ELF := $(M3_DIR)/bench_tick_m3.elf
 M3_TICK_SRCS := bench/fixed/startup.c hal/replay/semihost.c bench/fixed/bench_tick_m3.c \
     bench/board/counter.c bench/board/fw_hal_bench.c hal/stm32f4/uart.c hal/stm32f4/critical.c \
-    $(FW_M3_APP_SRCS) $(FIXED_MODEL_SRCS)
+    hal/host/flash_fake.c $(FW_M3_APP_SRCS) $(FIXED_MODEL_SRCS)
 M3_TICK_OBJS := $(patsubst %.c,$(M3_DIR)/obj/%.o,$(M3_TICK_SRCS))
 
 $(M3_TICK_ELF): $(M3_TICK_OBJS) bench/fixed/link.ld

@@ -11,13 +11,19 @@
  *   tick had (positions fed, prediction, flags, sequence).
  * - The hold law saturates; a fault latches the torque to zero; the
  *   commands (status, preset/commit, mode hold/start, reset) work.
+ * - Stored parameters (param_store.h on the NOR fake): boot takes the
+ *   newest saved set, a save cut at any flash operation boots the old set
+ *   or the new one whole, save is refused with the servo on, a failing
+ *   flash says where, and the tick comes back in step after the erase.
  */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "fixed/app_q.h"
+#include "host/flash_fake.h"
 #include "host/hal_fake.h"
+#include "param_block.h"
 #include "harness.h"
 #include "telemetry.h"
 #include "test_fixed_reference.h"
@@ -423,6 +429,200 @@ static void test_preset_commit_and_release_command(void)
     CHECK(strncmp(text, "err -1 ", 7) == 0);
 }
 
+/* ---- stored parameters ------------------------------------------------ */
+
+static bool same_set(const model_params *x, const model_params *y)
+{
+    uint8_t bx[PARAM_BLOCK_SIZE], by[PARAM_BLOCK_SIZE];
+    param_block_encode(x, bx);
+    param_block_encode(y, by);
+    return memcmp(bx, by, sizeof bx) == 0;
+}
+
+static model_params preset(const char *name)
+{
+    model_params p;
+    CHECK_EQ_INT(model_preset(name, &p), MODEL_OK);
+    return p;
+}
+
+/* A power-on: the app initialised on the flash as it is, a few ticks. */
+static void boot_q(int32_t position)
+{
+    hal_fake_reset();
+    (void)app_q_init(&a);
+    for (uint32_t i = 0u; i < 3u; ++i) {
+        tick_at(position);
+    }
+}
+
+static bool reply_is(const char *want)
+{
+    char text[TLM_REPLY_TEXT_MAX + 1u];
+    last_reply(text, sizeof text);
+    if (strcmp(text, want) != 0) {
+        printf("  reply \"%s\", want \"%s\"\n", text, want);
+        return false;
+    }
+    return true;
+}
+
+static bool reply_has(const char *want)
+{
+    char text[TLM_REPLY_TEXT_MAX + 1u];
+    last_reply(text, sizeof text);
+    if (strstr(text, want) == NULL) {
+        printf("  reply \"%s\" lacks \"%s\"\n", text, want);
+        return false;
+    }
+    return true;
+}
+
+static void test_boots_on_the_saved_set(void)
+{
+    flash_fake_reset();
+    boot_q(-2920);
+    send_line("status\n");
+    CHECK(reply_has(" fixed=q31"));
+    CHECK(reply_has(" params=preset store=erased,erased"));
+
+    /* A committed set, saved, is what the next boot runs, in both slots
+     * of the converted constants. */
+    send_line("preset linear_ic2\n");
+    send_line("commit\n");
+    send_line("save\n");
+    CHECK(reply_is("ok save A:1"));
+    send_line("save\n");
+    CHECK(reply_is("ok save B:2"));
+    boot_q(-2920);
+    const model_params want = preset("linear_ic2");
+    CHECK(same_set(&a.params[a.active_slot], &want));
+    model_q_consts k;
+    CHECK_EQ_INT(model_q_consts_make(&want, DT_S, &k), MODEL_OK);
+    CHECK(same_consts(&a.consts[a.active_slot], &k));
+    CHECK_EQ_INT(a.faults, 0u);
+    send_line("status\n");
+    CHECK(reply_has(" params=B:2 store=1,2"));
+
+    /* Sector B damaged: boot falls back to A's record, and says so. */
+    flash_fake_poke(1u, 60u, (uint8_t)(flash_fake_peek(1u, 60u) ^ 0x80u));
+    boot_q(-2920);
+    CHECK(same_set(&a.params[a.active_slot], &want));
+    send_line("status\n");
+    CHECK(reply_has(" params=A:1 store=1,crc"));
+    flash_fake_reset();
+}
+
+/* linear_ic2 saved, then poly5_ic2 saved with the power cut after every
+ * single flash operation of that save: each boot runs one of the two sets
+ * whole, the new one only once its record is complete. */
+static void test_torn_save_boots_old_or_new(void)
+{
+    const model_params old_set = preset("linear_ic2");
+    const model_params new_set = preset("poly5_ic2");
+    flash_fake_reset();
+    boot_q(0);
+    send_line("preset linear_ic2\n");
+    send_line("commit\n");
+    send_line("save\n");
+    CHECK(reply_is("ok save A:1"));
+    send_line("preset poly5_ic2\n");
+    send_line("commit\n");
+    const uint64_t before = flash_fake_ops();
+    send_line("save\n");
+    CHECK(reply_is("ok save B:2"));
+    const uint64_t cost = flash_fake_ops() - before;
+    CHECK(cost > 100u);
+    uint32_t booted_old = 0u, booted_new = 0u;
+    for (uint64_t cut = 0u; cut < cost; ++cut) {
+        flash_fake_reset();
+        boot_q(0);
+        send_line("preset linear_ic2\n");
+        send_line("commit\n");
+        send_line("save\n");
+        send_line("preset poly5_ic2\n");
+        send_line("commit\n");
+        flash_fake_cut_after(cut);
+        send_line("save\n");
+        CHECK(reply_has("err -12 flash: save: "));
+        flash_fake_power_on();
+        boot_q(0);
+        CHECK_EQ_INT(a.faults, 0u);
+        const model_params *got = &a.params[a.active_slot];
+        if (same_set(got, &old_set)) {
+            booted_old++;
+        } else if (same_set(got, &new_set)) {
+            booted_new++;
+        } else {
+            CHECK(false && "a set neither old nor new");
+            break;
+        }
+    }
+    /* Every cut before the CRC's last byte keeps the old set. */
+    CHECK(booted_old > 0u);
+    CHECK_EQ_INT(booted_old + booted_new, cost);
+    flash_fake_reset();
+}
+
+static void test_save_refused_with_the_servo_on(void)
+{
+    flash_fake_reset();
+    boot_q(0);
+    send_line("mode hold 0\n");
+    send_line("start\n");
+    CHECK(reply_is("ok start"));
+    const uint64_t ops = flash_fake_ops();
+    send_line("save\n");
+    CHECK(reply_is("err -7 busy: save: servo running, stop first"));
+    CHECK_EQ_INT(flash_fake_ops(), ops);
+    CHECK(hal_fake_servo_enabled());
+    send_line("stop\n");
+    send_line("save\n");
+    CHECK(reply_is("ok save A:1"));
+    flash_fake_reset();
+}
+
+static void test_save_failure_reply(void)
+{
+    flash_fake_reset();
+    boot_q(0);
+    send_line("save\n");
+    CHECK(reply_is("ok save A:1"));
+    flash_fake_cut_after(40u);
+    send_line("save\n");
+    CHECK(reply_is("err -12 flash: save: program B: power -20"));
+    flash_fake_power_on();
+    boot_q(0);
+    send_line("status\n");
+    CHECK(reply_has(" params=A:1 store=1,crc"));
+    flash_fake_reset();
+}
+
+/* The erase freezes the board while the wing rolls on (0.77 rad): the
+ * tick comes back in step, no jump run, no encoder fault. */
+static void wing_rolls_on(void)
+{
+    hal_fake_encoder_set_position(2000);
+}
+
+static void test_tick_resyncs_after_the_erase(void)
+{
+    flash_fake_reset();
+    boot_q(0);
+    flash_fake_on_erase(wing_rolls_on);
+    hal_fake_uart_inject_str("save\n");
+    app_q_background(&a);
+    CHECK(reply_is("ok save A:1"));
+    for (uint32_t i = 0u; i < 20u; ++i) {
+        app_q_control_tick(&a);
+    }
+    CHECK_EQ_INT(a.faults, 0u);
+    CHECK_EQ_INT(a.enc.position, 2000);
+    CHECK_EQ_INT(a.counters.enc_jumps, 0u);
+    CHECK_NEAR((double)a.track.phi_q28 / (double)(1 << 28), 2000.0 / COUNTS_PER_RAD, PHI_TOL);
+    flash_fake_reset();
+}
+
 int main(void)
 {
     RUN_TEST(test_prediction_within_two_counts);
@@ -433,5 +633,10 @@ int main(void)
     RUN_TEST(test_hold_runs_and_fault_latches_torque_zero);
     RUN_TEST(test_encoder_fault_latches);
     RUN_TEST(test_preset_commit_and_release_command);
+    RUN_TEST(test_boots_on_the_saved_set);
+    RUN_TEST(test_torn_save_boots_old_or_new);
+    RUN_TEST(test_save_refused_with_the_servo_on);
+    RUN_TEST(test_save_failure_reply);
+    RUN_TEST(test_tick_resyncs_after_the_erase);
     return harness_finish("test_fixed_tick_q");
 }

@@ -68,6 +68,12 @@ static bool take_request(app_q *a)
     case APP_Q_REQ_DECIMATE:
         a->decimation = r->decimation;
         break;
+    case APP_Q_REQ_RESYNC:
+        /* Ticks went missing while the wing may have moved: the last
+         * reading is no reference for the next, nor the rate. */
+        encoder_restart_I(&a->enc);
+        restart(a);
+        break;
     default:
         break;
     }

@@ -52,6 +52,7 @@
 #include "encoder.h"
 #include "fixed/model_q.h"
 #include "fw_commands.h"
+#include "param_store_text.h"
 #include "release.h"
 #include "tick_watch.h"
 #include "servo_q.h"
@@ -92,6 +93,8 @@ typedef enum {
     APP_Q_REQ_RESET = 3,   /* clear faults, restart, servo off */
     APP_Q_REQ_PARAMS = 4,  /* switch to consts[slot], restart */
     APP_Q_REQ_DECIMATE = 5,
+    APP_Q_REQ_RESYNC = 6,  /* main froze the tick (a flash erase): encoder and
+                              tracker restart from the next reading, servo off */
 } app_q_request_kind;
 
 typedef struct {
@@ -143,7 +146,10 @@ typedef struct {
     app_q_request request;
     _Atomic uint32_t request_seq;
     line_buffer rx;
+    model_params params[2];   /* the sets consts[] were made from (what save writes) */
     model_params staging;
+    param_store store;        /* the flash sectors' states */
+    param_store_origin boot;  /* where app_q_init took the set */
     servo_command armed;
     uint16_t reply_seq;
     uint32_t main_cmd_ok;
@@ -152,8 +158,9 @@ typedef struct {
     tick_watch main_tick_watch;
 } app_q;
 
-/* Defaults (1 kHz, 16384 counts/rev, +-1.4 rad limits, 5 N m), the default
- * preset converted into both slots, servo off. Uses floating point (the
+/* Defaults (1 kHz, 16384 counts/rev, +-1.4 rad limits, 5 N m), the newest
+ * set saved in flash (param_store.h), else the default preset, converted
+ * into both slots, servo off. Uses floating point (the
  * conversions, once): main, before the tick starts. Returns 0 or the
  * conversion's negative code (then APP_Q_FAULT_PARAMS is latched). */
 int app_q_init(app_q *a);

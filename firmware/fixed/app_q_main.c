@@ -5,7 +5,7 @@
  * once at load (model_q_consts_make), making the hold law's gains.
  *
  * Commands (fw_commands.h's syntax and replies): status, counters, reset,
- * release, preset NAME, param KEY VALUE, commit, mode off | mode hold
+ * release, preset NAME, param KEY VALUE, commit, save, mode off | mode hold
  * PHI_rad [W_radps], start, stop, decimate N. The M4F's open-loop profiles
  * and the look-ahead are refused with "err -1 unknown".
  */
@@ -57,11 +57,14 @@ int app_q_init(app_q *a)
     memset(a, 0, sizeof *a);
     int err = make_config(&a->cfg);
     if (err == 0) {
-        err = model_preset(APP_Q_DEFAULT_PRESET, &a->staging);
+        err = model_preset(APP_Q_DEFAULT_PRESET, &a->params[0]);
     }
     if (err == 0) {
-        err = model_q_consts_make(&a->staging, a->cfg.dt_s, &a->consts[0]);
+        param_store_boot(&a->store, &a->boot, a->cfg.dt_s, &a->params[0]);
+        err = model_q_consts_make(&a->params[0], a->cfg.dt_s, &a->consts[0]);
     }
+    a->params[1] = a->params[0];
+    a->staging = a->params[0];
     a->consts[1] = a->consts[0];
     a->cfg.inertia_kgm2 = (double)a->staging.rig.I_w_kgm2;
     if (err != 0) {
@@ -146,7 +149,7 @@ static void reply_status(app_q *a)
     snapshot s;
     snapshot_take(a, &s);
     /* Modes are off or hold here (execute refuses the others); no
-     * look-ahead, no stored block. */
+     * look-ahead. */
     const reply_status_values v = {
         .image_tag = " fixed=q31",
         .mode = s.mode,
@@ -161,6 +164,7 @@ static void reply_status(app_q *a)
     };
     text_out t;
     reply_text_status(&t, &v);
+    param_store_text_status(&t, &a->store, &a->boot);
     send(a, &t);
     a->main_cmd_ok++;
 }
@@ -198,10 +202,35 @@ static void do_commit(app_q *a)
         reply(a, CMD_EPARAMS, "commit: model_q_consts_make", err);
         return;
     }
+    a->params[slot] = a->staging;
     a->cfg.inertia_kgm2 = (double)a->staging.rig.I_w_kgm2;
     const app_q_request r = {.kind = APP_Q_REQ_PARAMS, .slot = slot};
     post(a, &r);
     reply(a, CMD_OK, "commit", 0);
+}
+
+/* The active set into flash, with the servo off: the erase freezes the
+ * board (docs/firmware.md, "Parameters in flash"); the tick resynchronises
+ * after it. */
+static void do_save(app_q *a)
+{
+    snapshot s;
+    snapshot_take(a, &s);
+    if (s.mode != SERVO_OFF) {
+        reply(a, CMD_EBUSY, "save: servo running, stop first", 0);
+        return;
+    }
+    const int err = param_store_save(&a->store, &a->params[s.slot], a->cfg.dt_s);
+    const app_q_request r = {.kind = APP_Q_REQ_RESYNC};
+    post(a, &r);
+    text_out t;
+    param_store_text_save(&t, &a->store, err);
+    send(a, &t);
+    if (err == PARAM_STORE_OK) {
+        a->main_cmd_ok++;
+    } else {
+        a->main_cmd_errors++;
+    }
 }
 
 static void do_start(app_q *a)
@@ -281,7 +310,7 @@ static void execute(app_q *a, const command *c)
         reply_counters(a);
         return;
     case CMD_SAVE:
-        reply(a, CMD_EUNKNOWN, "save: no parameter store on this image", 0);
+        do_save(a);
         return;
     case CMD_LOOKAHEAD:
     default:
