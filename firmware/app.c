@@ -24,12 +24,6 @@
 /* RK4 steps one look-ahead may take in a tick: about 1.1k instructions each
  * (make bench), so 20 keep it near 13 % of a 1 kHz period at 168 MHz. */
 #define LOOKAHEAD_MAX_RK4_STEPS 20u
-/* Above anything the rig reaches (about 30 rad/s after a release from
- * -1.12 rad): 100 rad/s is 261 counts per 1 ms tick. */
-#define DEFAULT_MAX_RATE_RADPS 100.0f
-#define DEFAULT_RATE_BANDWIDTH_RADPS 150.0f
-#define DEFAULT_TORQUE_LIMIT_NM 5.0f
-#define DEFAULT_FULL_SCALE_NM 5.0f
 #define DEFAULT_SYSCLK_HZ 168000000u
 
 /* ---- tick side: everything here runs in the control tick (I) ---------- */
@@ -57,9 +51,8 @@ static void restart_estimate(app *a, uint32_t horizon_steps, uint32_t stride)
  * after this tick's measurement), else 0. Context: tick. */
 static uint32_t take_request(app *a)
 {
-    /* Acquire: pairs with post()'s release, so the request is complete. */
-    const uint32_t seq = atomic_load_explicit(&a->request_seq, memory_order_acquire);
-    if (seq == atomic_load_explicit(&a->ack_seq, memory_order_relaxed)) {
+    uint32_t seq;
+    if (!mailbox_take(&a->mail, &seq)) {
         return 0u;
     }
     const app_request *r = &a->request;
@@ -106,8 +99,7 @@ static uint32_t take_request(app *a)
     default:
         break;
     }
-    /* Release: done with the request before main may write the next. */
-    atomic_store_explicit(&a->ack_seq, seq, memory_order_release);
+    mailbox_ack(&a->mail, seq);
     return events;
 }
 
@@ -295,11 +287,11 @@ void app_init(app *a)
     app_config *c = &a->cfg;
     c->control_hz = APP_CONTROL_HZ;
     c->dt_s = 1.0 / (double)APP_CONTROL_HZ;
-    c->counts_per_rev = 16384u;
-    c->max_rate_radps = DEFAULT_MAX_RATE_RADPS;
-    c->rate_bandwidth_radps = DEFAULT_RATE_BANDWIDTH_RADPS;
-    c->torque_limit_Nm = DEFAULT_TORQUE_LIMIT_NM;
-    c->full_scale_Nm = DEFAULT_FULL_SCALE_NM;
+    c->counts_per_rev = APP_DEFAULT_COUNTS_PER_REV;
+    c->max_rate_radps = APP_DEFAULT_MAX_RATE_RADPS;
+    c->rate_bandwidth_radps = APP_DEFAULT_RATE_BANDWIDTH_RADPS;
+    c->torque_limit_Nm = APP_DEFAULT_TORQUE_LIMIT_NM;
+    c->full_scale_Nm = APP_DEFAULT_FULL_SCALE_NM;
     c->sysclk_hz = DEFAULT_SYSCLK_HZ;
     release_config_default(&c->release, c->control_hz);
 
@@ -360,19 +352,9 @@ void app_snapshot_take(const app *a, app_snapshot *s)
     hal_critical_exit_I(saved);
 }
 
-static bool request_pending(const app *a)
-{
-    const uint32_t ack = atomic_load_explicit(&a->ack_seq, memory_order_acquire);
-    return ack != atomic_load_explicit(&a->request_seq, memory_order_relaxed);
-}
-
 static void post(app *a, const app_request *r)
 {
-    const uint32_t saved = hal_critical_enter_I();
-    a->request = *r;
-    const uint32_t seq = atomic_load_explicit(&a->request_seq, memory_order_relaxed);
-    atomic_store_explicit(&a->request_seq, seq + 1u, memory_order_release);
-    hal_critical_exit_I(saved);
+    mailbox_post(&a->mail, &a->request, r, sizeof *r);
 }
 
 /* Main is the UART's only writer (telemetry frames and replies), so
@@ -685,7 +667,7 @@ void app_background(app *a)
                                 .control_hz = (float)a->cfg.control_hz};
     for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
         /* One request in flight: the next line waits for the tick. */
-        if (request_pending(a)) {
+        if (mailbox_pending(&a->mail)) {
             return;
         }
         command c;

@@ -4,17 +4,16 @@
  *
  * Who writes what (the developers' guide: one writer per variable):
  *   cfg, params[slot != active]      main, only while no request is pending
- *   request, request_seq, main_*     main loop (app_background)
+ *   request, mail.posted, main_*     main loop (app_background)
  *   everything under "tick"          control tick (app_control_tick)
- *   ack_seq                          control tick
+ *   mail.acked                       control tick
  *   ring                             its head and the slots from head on:
  *                                    the tick; its tail and the slots from
  *                                    tail to head: main (tick_ring.h)
  *   shadow, main_shadow_rate_radps   main loop (from the ring's records)
- * Main posts a request by filling `request` and then bumping request_seq
- * inside a critical section (C11 atomics, release/acquire, order the two
- * words against the request); the tick takes it at its start when
- * request_seq != ack_seq and answers by setting ack_seq. Main reads
+ * Main posts a request through the mailbox (mailbox.h: release/acquire,
+ * shared with the Q image); the tick takes it at its start and
+ * acknowledges it. Main reads
  * tick-owned values only through app_snapshot (critical section), or a
  * single aligned word read once into a local; the tick reads
  * main_shadow_rate_radps, a single aligned word, once per tick.
@@ -28,7 +27,9 @@
 
 #include "encoder.h"
 #include "estimator.h"
+#include "app_defaults.h"
 #include "fw_commands.h"
+#include "mailbox.h"
 #include "model.h"
 #include "param_store_text.h"
 #include "predictor.h"
@@ -43,19 +44,6 @@
 #ifndef APP_CONTROL_HZ
 #define APP_CONTROL_HZ 1000u
 #endif
-#define APP_DEFAULT_PRESET "poly5_ic1"
-
-/* Latched faults: each holds the servo off until `reset`. */
-#define APP_FAULT_ENCODER    (1u << 0) /* ENCODER_FAULT_RUN rejected readings in a row */
-#define APP_FAULT_ESTIMATE   (1u << 1) /* the estimate went non-finite */
-#define APP_FAULT_PARAMS     (1u << 2) /* the active parameter set failed model_init,
-                                          or the stored block was refused */
-/* The safety guard's latches (safety.h), SAFETY_FAULT_* shifted up by 3. */
-#define APP_FAULT_SAFETY_SHIFT 3u
-#define APP_FAULT_LIMIT      (1u << 3) /* roll angle beyond the mechanical limits */
-#define APP_FAULT_ENVELOPE   (1u << 4) /* X_vb outside the identified envelope */
-#define APP_FAULT_STUCK      (1u << 5) /* encoder still while the model moved */
-#define APP_FAULT_TORQUE     (1u << 6) /* the servo law gave a non-finite torque */
 
 typedef struct {
     uint32_t control_hz;        /* the board starts hal_tick at this rate */
@@ -132,7 +120,6 @@ typedef struct app {
     bool gap_driven;        /* one of them had torque, a release or a restart */
     uint32_t faults;
     app_counters counters;
-    _Atomic uint32_t ack_seq;
     encoder enc;
     release_detector release;
     servo servo;
@@ -140,7 +127,7 @@ typedef struct app {
 
     /* main, read by the tick */
     float main_shadow_rate_radps; /* the shadow's rate at the last record, 0 idle */
-    _Atomic uint32_t request_seq;
+    mailbox mail;
     app_request request;
 
     /* tick */

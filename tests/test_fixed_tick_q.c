@@ -346,7 +346,7 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
     CHECK_EQ_INT(a.faults, 0u);
     CHECK(hal_fake_servo_enabled());
     tick_at(3651);
-    CHECK_EQ_INT(a.faults, APP_Q_FAULT_LIMIT);
+    CHECK_EQ_INT(a.faults, APP_FAULT_LIMIT);
     CHECK(!hal_fake_servo_enabled());
     CHECK_EQ_INT(hal_fake_servo_duty(), 0);
     CHECK_EQ_INT(a.mode, SERVO_OFF);
@@ -354,7 +354,7 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
     for (int32_t pos = 3700; pos > 0; pos -= 100) {
         tick_at(pos);
     }
-    CHECK_EQ_INT(a.faults, APP_Q_FAULT_LIMIT);
+    CHECK_EQ_INT(a.faults, APP_FAULT_LIMIT);
     send_line("start\n");
     last_reply(text, sizeof text);
     CHECK(strncmp(text, "err -10 ", 8) == 0);
@@ -380,7 +380,7 @@ static void test_encoder_fault_latches(void)
     for (uint32_t i = 0u; i < ENCODER_FAULT_RUN; ++i) {
         tick_at((i % 2u == 0u) ? 5000 : -5000);
     }
-    CHECK((a.faults & APP_Q_FAULT_ENCODER) != 0u);
+    CHECK((a.faults & APP_FAULT_ENCODER) != 0u);
     CHECK(!hal_fake_servo_enabled());
     CHECK_EQ_INT(a.mode, SERVO_OFF);
 }

@@ -34,9 +34,8 @@ static void restart(app_q *a)
 
 static bool take_request(app_q *a)
 {
-    /* Acquire: pairs with post()'s release, so the request is complete. */
-    const uint32_t seq = atomic_load_explicit(&a->request_seq, memory_order_acquire);
-    if (seq == atomic_load_explicit(&a->ack_seq, memory_order_relaxed)) {
+    uint32_t seq;
+    if (!mailbox_take(&a->mail, &seq)) {
         return false;
     }
     const app_q_request *r = &a->request;
@@ -56,13 +55,13 @@ static bool take_request(app_q *a)
     case APP_Q_REQ_RESET: {
         encoder_restart_I(&a->enc);
         /* A set that would not convert stays refused until one does. */
-        a->faults &= APP_Q_FAULT_PARAMS;
+        a->faults &= APP_FAULT_PARAMS;
         restart(a);
         break;
     }
     case APP_Q_REQ_PARAMS:
         a->active_slot = r->slot;
-        a->faults &= ~APP_Q_FAULT_PARAMS;
+        a->faults &= ~APP_FAULT_PARAMS;
         restart(a);
         break;
     case APP_Q_REQ_DECIMATE:
@@ -77,8 +76,7 @@ static bool take_request(app_q *a)
     default:
         break;
     }
-    /* Release: done with the request before main may write the next. */
-    atomic_store_explicit(&a->ack_seq, seq, memory_order_release);
+    mailbox_ack(&a->mail, seq);
     return release;
 }
 
@@ -193,7 +191,7 @@ void app_q_control_tick(app_q *a)
 
     const bool accepted = encoder_update_I(&a->enc, hal_encoder_count_I());
     if (a->enc.fault) {
-        a->faults |= APP_Q_FAULT_ENCODER;
+        a->faults |= APP_FAULT_ENCODER;
     }
     const int32_t position = a->enc.position;
     const q31_t phi_meas_q28 = counts_to_q28(a, position);
@@ -208,7 +206,7 @@ void app_q_control_tick(app_q *a)
 
     uint32_t flags = 0u;
     bool started_now = false;
-    if ((detected || release_commanded) && (a->faults & APP_Q_FAULT_PARAMS) == 0u) {
+    if ((detected || release_commanded) && (a->faults & APP_FAULT_PARAMS) == 0u) {
         const q31_t phi0_q28 = detected ? counts_to_q28(a, rest_position) : phi_meas_q28;
         started_now = start_shadow(a, phi0_q28);
         if (started_now && detected) {
@@ -221,7 +219,7 @@ void app_q_control_tick(app_q *a)
 
     const bool running = a->mode != SERVO_OFF;
     if (running && (position < a->cfg.limit_min_counts || position > a->cfg.limit_max_counts)) {
-        a->faults |= APP_Q_FAULT_LIMIT;
+        a->faults |= APP_FAULT_LIMIT;
     }
     q31_t torque_q24 = 0;
     if (a->faults != 0u) {

@@ -37,10 +37,12 @@
  * Faults latch until reset (torque zero, servo off, TLM_FLAG_FAULT): the
  * encoder fault (ENCODER_FAULT_RUN rejected readings), the parameter set
  * that would not convert, and, while the servo runs, the angle beyond
- * the mechanical limits (in counts). The bits are those of app_state.h.
+ * the mechanical limits (in counts): APP_FAULT_ENCODER, _PARAMS and _LIMIT
+ * of app_defaults.h, as on the M4F.
  *
  * Sharing between main and the tick: as app_state.h (one writer per
- * variable; main posts one request at a time, the tick acknowledges).
+ * variable; main posts one request at a time through the mailbox,
+ * mailbox.h, the tick acknowledges).
  */
 #ifndef FIRMWARE_FIXED_APP_Q_H
 #define FIRMWARE_FIXED_APP_Q_H
@@ -49,9 +51,11 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "app_defaults.h"
 #include "encoder.h"
 #include "fixed/model_q.h"
 #include "fw_commands.h"
+#include "mailbox.h"
 #include "param_store_text.h"
 #include "release.h"
 #include "tick_watch.h"
@@ -61,14 +65,10 @@
 #ifndef APP_Q_CONTROL_HZ
 #define APP_Q_CONTROL_HZ 1000u
 #endif
-#define APP_Q_DEFAULT_PRESET "poly5_ic1"
 #define APP_Q_INTEGRATOR MODEL_INTEGRATOR_RK4
 /* Steps a detected release may owe the shadow (the M4F's bound). */
 #define APP_Q_MAX_CATCH_UP 50u
 
-#define APP_Q_FAULT_ENCODER (1u << 0)
-#define APP_Q_FAULT_PARAMS  (1u << 2)
-#define APP_Q_FAULT_LIMIT   (1u << 3)
 
 typedef struct {
     uint32_t control_hz;
@@ -140,11 +140,10 @@ typedef struct {
     bool tlm_drop_pending;
     uint32_t faults;
     app_q_counters counters;
-    _Atomic uint32_t ack_seq;
 
     /* main */
     app_q_request request;
-    _Atomic uint32_t request_seq;
+    mailbox mail;             /* posted: main; acked: the tick */
     line_buffer rx;
     model_params params[2];   /* the sets consts[] were made from (what save writes) */
     model_params staging;

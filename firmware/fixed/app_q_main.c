@@ -22,11 +22,6 @@
 #include "tick_watch.h"
 
 #define TWO_PI 6.28318530717958647692
-#define DEFAULT_COUNTS_PER_REV 16384u
-#define DEFAULT_MAX_RATE_RADPS 100.0f
-#define DEFAULT_TRACKER_BANDWIDTH_RADPS 150.0
-#define DEFAULT_TORQUE_LIMIT_NM 5.0
-#define DEFAULT_FULL_SCALE_NM 5.0
 #define DEFAULT_LIMIT_RAD 1.4
 #define DEFAULT_HOLD_BANDWIDTH_RADPS 30.0
 #define DEFAULT_SYSCLK_HZ 120000000u
@@ -36,19 +31,19 @@ static int make_config(app_q_config *c)
 {
     c->control_hz = APP_Q_CONTROL_HZ;
     c->dt_s = 1.0 / (double)APP_Q_CONTROL_HZ;
-    c->counts_per_rev = DEFAULT_COUNTS_PER_REV;
-    c->torque_limit_Nm = DEFAULT_TORQUE_LIMIT_NM;
+    c->counts_per_rev = APP_DEFAULT_COUNTS_PER_REV;
+    c->torque_limit_Nm = (double)APP_DEFAULT_TORQUE_LIMIT_NM;
     c->inertia_kgm2 = 0.0;
     c->sysclk_hz = DEFAULT_SYSCLK_HZ;
     c->period_us = (uint16_t)(1000000u / APP_Q_CONTROL_HZ);
     const double counts_per_rad = (double)c->counts_per_rev / TWO_PI;
     c->limit_min_counts = -(int32_t)(DEFAULT_LIMIT_RAD * counts_per_rad);
     c->limit_max_counts = (int32_t)(DEFAULT_LIMIT_RAD * counts_per_rad);
-    c->max_step_counts = encoder_max_step(DEFAULT_MAX_RATE_RADPS, c->counts_per_rev, c->control_hz);
+    c->max_step_counts = encoder_max_step(APP_DEFAULT_MAX_RATE_RADPS, c->counts_per_rev, c->control_hz);
     release_config_default(&c->release, c->control_hz);
     const bool ok = model_q_scale_make(1.0 / counts_per_rad, 0, MODEL_Q_ANGLE_FRAC, &c->rad_per_count) &&
-                    servo_q_duty_scale_make(DEFAULT_FULL_SCALE_NM, &c->duty_per_Nm) == 0 &&
-                    tracker_q_gains_make(c->dt_s, DEFAULT_TRACKER_BANDWIDTH_RADPS, &c->tracker) == 0;
+                    servo_q_duty_scale_make((double)APP_DEFAULT_FULL_SCALE_NM, &c->duty_per_Nm) == 0 &&
+                    tracker_q_gains_make(c->dt_s, (double)APP_DEFAULT_RATE_BANDWIDTH_RADPS, &c->tracker) == 0;
     return ok ? 0 : MODEL_Q_ERANGE;
 }
 
@@ -57,7 +52,7 @@ int app_q_init(app_q *a)
     memset(a, 0, sizeof *a);
     int err = make_config(&a->cfg);
     if (err == 0) {
-        err = model_preset(APP_Q_DEFAULT_PRESET, &a->params[0]);
+        err = model_preset(APP_DEFAULT_PRESET, &a->params[0]);
     }
     if (err == 0) {
         param_store_boot(&a->store, &a->boot, a->cfg.dt_s, &a->params[0]);
@@ -68,7 +63,7 @@ int app_q_init(app_q *a)
     a->consts[1] = a->consts[0];
     a->cfg.inertia_kgm2 = (double)a->staging.rig.I_w_kgm2;
     if (err != 0) {
-        a->faults |= APP_Q_FAULT_PARAMS;
+        a->faults |= APP_FAULT_PARAMS;
     }
     encoder_init_I(&a->enc, a->cfg.max_step_counts);
     release_init_I(&a->release, &a->cfg.release);
@@ -81,19 +76,9 @@ int app_q_init(app_q *a)
     return err;
 }
 
-static bool request_pending(const app_q *a)
-{
-    const uint32_t ack = atomic_load_explicit(&a->ack_seq, memory_order_acquire);
-    return ack != atomic_load_explicit(&a->request_seq, memory_order_relaxed);
-}
-
 static void post(app_q *a, const app_q_request *r)
 {
-    const uint32_t saved = hal_critical_enter_I();
-    a->request = *r;
-    const uint32_t seq = atomic_load_explicit(&a->request_seq, memory_order_relaxed);
-    atomic_store_explicit(&a->request_seq, seq + 1u, memory_order_release);
-    hal_critical_exit_I(saved);
+    mailbox_post(&a->mail, &a->request, r, sizeof *r);
 }
 
 /* The tick frames telemetry itself: reply_send's critical section keeps
@@ -325,7 +310,7 @@ void app_q_background(app_q *a)
     const command_limits lim = {.torque_limit_Nm = (float)a->cfg.torque_limit_Nm,
                                 .control_hz = (float)a->cfg.control_hz};
     for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
-        if (request_pending(a)) {
+        if (mailbox_pending(&a->mail)) {
             return;
         }
         command c;

@@ -24,7 +24,7 @@ int main(void)
     board_require(hal_servo_init(FW_PWM_HZ));
     board_require(hal_encoder_init());
     board_require(hal_uart_init(FW_UART_BAUD));
-    /* A parameter set that would not convert latches APP_Q_FAULT_PARAMS:
+    /* A parameter set that would not convert latches APP_FAULT_PARAMS:
      * the board still runs, servo off, and status says so. */
     (void)app_q_init(&the_app);
     the_app.cfg.sysclk_hz = clock.sysclk_hz;
