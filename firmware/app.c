@@ -6,7 +6,7 @@
 
 #include <string.h>
 
-#include "command_input.h"
+#include "command_loop.h"
 #include "command_staging.h"
 #include "hal.h"
 #include "lookahead.h"
@@ -656,31 +656,25 @@ static void execute(app *a, const command *c)
     }
 }
 
-/* Bytes handled per call: keeps app_background short. */
-#define BACKGROUND_BYTES 64u
-
 void app_background(app *a)
 {
     tick_watch_update(&a->main_tick_watch, a->tick);
     drain_records(a);
     const command_limits lim = {.torque_limit_Nm = a->cfg.torque_limit_Nm,
                                 .control_hz = (float)a->cfg.control_hz};
-    for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
-        /* One request in flight: the next line waits for the tick. */
-        if (mailbox_pending(&a->mail)) {
-            return;
-        }
+    uint32_t bytes_left = COMMAND_LOOP_BYTES;
+    for (;;) {
         command c;
         int err;
         const char *why;
-        const command_input_result got = command_input_poll(&a->rx, &lim, &c, &err, &why);
-        if (got == COMMAND_INPUT_EMPTY) {
-            return;
-        }
+        const command_input_result got =
+            command_loop_next(&a->rx, &a->mail, &lim, &bytes_left, &c, &err, &why);
         if (got == COMMAND_INPUT_READY) {
             execute(a, &c);
         } else if (got == COMMAND_INPUT_REJECTED) {
             reply_error(a, err, why);
+        } else {
+            return;
         }
     }
 }

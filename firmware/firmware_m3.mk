@@ -26,7 +26,8 @@ FW_M3_MODEL_SRCS := $(wildcard model/fixed/*.c) model/params.c model/effect_tabl
 FW_M3_APP_SRCS := $(wildcard firmware/fixed/app_q*.c) firmware/fixed/tracker_q.c \
     firmware/fixed/servo_q.c firmware/fixed/q_to_f32.c firmware/encoder.c firmware/release.c \
     firmware/commands.c model/param_keys.c firmware/text_out.c firmware/reply.c \
-    firmware/command_input.c firmware/command_staging.c firmware/tick_watch.c \
+    firmware/command_input.c firmware/command_loop.c firmware/command_staging.c \
+    firmware/tick_watch.c \
     firmware/telemetry.c firmware/cobs.c firmware/crc32.c firmware/param_block.c \
     firmware/param_store.c firmware/param_store_text.c
 FW_M3_BOARD_SRCS := hal/stm32f2/startup.c hal/stm32f2/clock.c firmware/fixed/main_m3.c \

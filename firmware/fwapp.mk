@@ -6,7 +6,8 @@ FW_CODEC_SRCS := firmware/telemetry.c firmware/cobs.c firmware/crc32.c
 FW_APP_SRCS := firmware/app.c firmware/encoder.c firmware/estimator.c firmware/release.c \
     firmware/shadow.c firmware/tick_ring.c \
     firmware/predictor.c firmware/servo.c firmware/commands.c \
-    firmware/text_out.c firmware/reply.c firmware/command_input.c firmware/command_staging.c \
+    firmware/text_out.c firmware/reply.c firmware/command_input.c firmware/command_loop.c \
+    firmware/command_staging.c \
     firmware/tick_watch.c firmware/safety.c firmware/param_block.c firmware/param_store.c \
     firmware/param_store_text.c $(FW_CODEC_SRCS)
 HAL_HOST_SRCS := hal/host/hal_fake.c hal/host/flash_fake.c

@@ -12,7 +12,7 @@
 #include <string.h>
 
 #include "app_q.h"
-#include "command_input.h"
+#include "command_loop.h"
 #include "command_staging.h"
 #include "hal.h"
 #include "q_to_f32.h"
@@ -25,7 +25,6 @@
 #define DEFAULT_LIMIT_RAD 1.4
 #define DEFAULT_HOLD_BANDWIDTH_RADPS 30.0
 #define DEFAULT_SYSCLK_HZ 120000000u
-#define BACKGROUND_BYTES 64u
 
 static int make_config(app_q_config *c)
 {
@@ -309,21 +308,19 @@ void app_q_background(app_q *a)
     tick_watch_update(&a->main_tick_watch, a->tick);
     const command_limits lim = {.torque_limit_Nm = (float)a->cfg.torque_limit_Nm,
                                 .control_hz = (float)a->cfg.control_hz};
-    for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
-        if (mailbox_pending(&a->mail)) {
-            return;
-        }
+    uint32_t bytes_left = COMMAND_LOOP_BYTES;
+    for (;;) {
         command c;
         int err;
         const char *why;
-        const command_input_result got = command_input_poll(&a->rx, &lim, &c, &err, &why);
-        if (got == COMMAND_INPUT_EMPTY) {
-            return;
-        }
+        const command_input_result got =
+            command_loop_next(&a->rx, &a->mail, &lim, &bytes_left, &c, &err, &why);
         if (got == COMMAND_INPUT_READY) {
             execute(a, &c);
         } else if (got == COMMAND_INPUT_REJECTED) {
             reply(a, err, why, 0);
+        } else {
+            return;
         }
     }
 }
