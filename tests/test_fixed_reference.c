@@ -71,3 +71,18 @@ void fixed_ref_evaluate(const fixed_ref_case *c, double phi, double phidot, doub
     out[4] = ev.xvb_l;
     out[5] = ev.cl;
 }
+
+int fixed_ref_plant_start(const fixed_ref_case *c, double dt_s, double phi0)
+{
+    const int err = make_params(c, &reference_params);
+    if (err != MODEL_OK) {
+        return err;
+    }
+    return model_init(&reference, &reference_params, dt_s, MODEL_INTEGRATOR_RK4, phi0);
+}
+
+double fixed_ref_plant_step(double torque_Nm)
+{
+    model_step(&reference, torque_Nm);
+    return reference.x.phi;
+}

@@ -35,4 +35,10 @@ int fixed_ref_trajectory_f64(const fixed_ref_case *c, double dt_s, int integrato
 void fixed_ref_evaluate_f64(const fixed_ref_case *c, double phi, double phidot, double x1,
                             double out[6]);
 
+/* The float64 model as a plant under torque: start from rest at phi0
+ * (model_init's result), then one step of dt with torque_Nm held,
+ * returning the new phi. Uses the same state as fixed_ref_trajectory. */
+int fixed_ref_plant_start_f64(const fixed_ref_case *c, double dt_s, double phi0);
+double fixed_ref_plant_step_f64(double torque_Nm);
+
 #endif

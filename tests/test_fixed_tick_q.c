@@ -265,27 +265,52 @@ static void test_telemetry_decodes(void)
     CHECK_EQ_INT(pred_wrong, 0u);
 }
 
-static void test_hold_law_saturates(void)
+/* The law's terms one at a time against the rig's constants (I_w, the
+ * moment per unit C_l, bearing friction), the integral and its anti
+ * wind-up, the limit. */
+static void test_hold_law_terms_and_limit(void)
 {
+    model_params p;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
+    const double I = (double)p.rig.I_w_kgm2, fc = (double)p.rig.f_c_kgm2ps;
+    const double u_inf = (double)p.rig.u_inf_mps;
+    const double qsb = 0.5 * (double)p.rig.rho_kgpm3 * u_inf * u_inf * (double)p.rig.s_w_m2 *
+                       (double)p.rig.b_w_m;
+    const double w = 30.0;
     servo_q_hold h;
-    CHECK_EQ_INT(servo_q_hold_make(0.2, 30.0, 0.0305, 5.0, &h), 0);
+    CHECK_EQ_INT(servo_q_hold_make(0.2, w, &p, DT_S, 5.0, &h), 0);
     bool sat = false;
-    /* 0.01 rad off, at rest: -I w^2 e = -0.2745 N m, inside the limit */
-    q31_t u = servo_q_hold_torque_I(&h, Q_LIT(0.21, 28), 0, &sat);
-    CHECK_NEAR(from_q(u, 24), -0.0305 * 900.0 * 0.01, 1e-6);
+    q31_t integral = 0;
+    /* 0.01 rad off, at rest: -3 I w^2 e, inside the limit; the integral
+     * takes e dt */
+    q31_t u = servo_q_hold_torque_I(&h, Q_LIT(0.21, 28), 0, 0, 0, &integral, &sat);
+    CHECK_NEAR(from_q(u, 24), -3.0 * I * w * w * 0.01, 1e-6);
     CHECK(!sat);
-    /* moving at 1 rad/s: -2 I w = -1.83 N m more */
-    u = servo_q_hold_torque_I(&h, Q_LIT(0.2, 28), Q_LIT(1.0, 24), &sat);
-    CHECK_NEAR(from_q(u, 24), -2.0 * 0.0305 * 30.0, 1e-6);
-    /* 1 rad off: 27.45 N m requested, 5 allowed, both signs */
-    u = servo_q_hold_torque_I(&h, Q_LIT(1.2, 28), 0, &sat);
+    CHECK_NEAR(from_q(integral, 28), 0.01 * DT_S, 1e-8);
+    /* the integral's own term: -I w^3 int e */
+    u = servo_q_hold_torque_I(&h, Q_LIT(0.2, 28), 0, 0, 0, &integral, &sat);
+    /* (to one step of the integral's Q3.28: I w^3 2^-28 = 3.1e-6 N m) */
+    CHECK_NEAR(from_q(u, 24), -I * w * w * w * 0.01 * DT_S, 4e-6);
+    integral = 0;
+    /* moving at 1 rad/s: -(3 I w - f_c) */
+    u = servo_q_hold_torque_I(&h, Q_LIT(0.2, 28), Q_LIT(1.0, 24), 0, 0, &integral, &sat);
+    CHECK_NEAR(from_q(u, 24), -(3.0 * I * w - fc), 1e-6);
+    /* the aerodynamic moment q s b C_l and the effects' torque cancelled */
+    u = servo_q_hold_torque_I(&h, Q_LIT(0.2, 28), 0, Q_LIT(0.001, 29), 0, &integral, &sat);
+    CHECK_NEAR(from_q(u, 24), -qsb * 0.001, 1e-6);
+    u = servo_q_hold_torque_I(&h, Q_LIT(0.2, 28), 0, 0, Q_LIT(-0.1, 24), &integral, &sat);
+    CHECK_NEAR(from_q(u, 24), 0.1, 1e-6);
+    /* 1 rad off: far beyond 5 N m, both signs; no wind-up while cut */
+    integral = 0;
+    u = servo_q_hold_torque_I(&h, Q_LIT(1.2, 28), 0, 0, 0, &integral, &sat);
     CHECK_EQ_INT(u, -Q_LIT(5.0, 24));
     CHECK(sat);
-    u = servo_q_hold_torque_I(&h, Q_LIT(-0.8, 28), Q_LIT(-100.0, 24), &sat);
+    CHECK_EQ_INT(integral, 0);
+    u = servo_q_hold_torque_I(&h, Q_LIT(-0.8, 28), Q_LIT(-100.0, 24), 0, 0, &integral, &sat);
     CHECK_EQ_INT(u, Q_LIT(5.0, 24));
     CHECK(sat);
-    /* the extremes of both formats do not wrap */
-    u = servo_q_hold_torque_I(&h, INT32_MIN, INT32_MIN, &sat);
+    /* the extremes of every format do not wrap */
+    u = servo_q_hold_torque_I(&h, INT32_MIN, INT32_MIN, INT32_MIN, INT32_MIN, &integral, &sat);
     CHECK_EQ_INT(u, Q_LIT(5.0, 24));
     q_scale duty;
     CHECK_EQ_INT(servo_q_duty_scale_make(5.0, &duty), 0);
@@ -323,6 +348,86 @@ static void last_reply(char *text, size_t cap)
     }
 }
 
+typedef struct {
+    double worst_after; /* max |phi - set| after the settling time */
+    double final_error; /* mean phi - set over the last 200 ms */
+    double max_torque;
+} hold_run;
+
+/* 2 s closed loop: the float64 model as the plant, its angle through the
+ * 16384-count encoder, the board's duty back as torque. */
+static hold_run run_hold_q(const fixed_ref_case *plant, double phi0, const char *hold_line,
+                           double set, double settle_s)
+{
+    fresh_app(&poly5_ic1);
+    CHECK_EQ_INT(fixed_ref_plant_start_f64(plant, DT_S, phi0), 0);
+    double phi = phi0;
+    for (uint32_t i = 0u; i < 10u; ++i) {
+        tick_at(counts_of(phi));
+    }
+    hal_fake_uart_inject_str(hold_line);
+    app_q_background(&a);
+    hal_fake_uart_inject_str("start\n");
+    app_q_background(&a);
+    hold_run r = {0};
+    for (uint32_t k = 0u; k < 2000u; ++k) {
+        tick_at(counts_of(phi));
+        const double u = (double)hal_fake_servo_duty() / HAL_SERVO_DUTY_MAX * 5.0;
+        r.max_torque = fmax(r.max_torque, fabs(u));
+        phi = fixed_ref_plant_step_f64(u);
+        if (k >= settle_s * 1000.0) {
+            r.worst_after = fmax(r.worst_after, fabs(phi - set));
+        }
+        if (k >= 1800u) {
+            r.final_error += (phi - set) / 200.0;
+        }
+    }
+    CHECK_EQ_INT(a.mode, SERVO_HOLD);
+    return r;
+}
+
+/* The M4F's hold test (tests/test_fw_servo.c) on the Q image: with the
+ * model right, inside two encoder counts after the settling time. */
+static void test_hold_closed_loop(void)
+{
+    hold_run r = run_hold_q(&poly5_ic1, -1.0, "mode hold 0.15\n", 0.15, 0.6);
+    printf("  Q hold 0.15 rad from -1.0: worst |error| after 0.6 s %.3g rad (%.2f counts), peak "
+           "torque %.3g N m\n", r.worst_after, r.worst_after * COUNTS_PER_RAD, r.max_torque);
+    CHECK(r.worst_after <= 2.0 / COUNTS_PER_RAD);
+    CHECK(r.max_torque <= 5.0);
+    r = run_hold_q(&poly5_ic1, 0.5, "mode hold -0.2 30\n", -0.2, 0.5);
+    printf("  Q hold -0.2 rad (w 30) from 0.5: worst |error| after 0.5 s %.3g rad (%.2f counts)\n",
+           r.worst_after, r.worst_after * COUNTS_PER_RAD);
+    CHECK(r.worst_after <= 2.0 / COUNTS_PER_RAD);
+}
+
+/* The M4F's model-error test: the plant is poly5_ic2, the board believes
+ * poly5_ic1, so the cancelled moment is off by q s b dC_l. PD alone would
+ * settle off by that over 3 I w^2; the integral removes it, leaving the
+ * estimate's own bias, q s b dC_l / (I w_f^2) with the correction's
+ * bandwidth w_f = 150 rad/s: checked to 1.5 times that. */
+static void test_hold_with_model_error(void)
+{
+    const double set = 0.15;
+    const fixed_ref_case plant = {.preset = "poly5_ic2"};
+    const hold_run r = run_hold_q(&plant, -0.5, "mode hold 0.15\n", set, 1.0);
+    model_params p;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
+    const double I = (double)p.rig.I_w_kgm2, u_inf = (double)p.rig.u_inf_mps;
+    const double qsb = 0.5 * (double)p.rig.rho_kgpm3 * u_inf * u_inf * (double)p.rig.s_w_m2 *
+                       (double)p.rig.b_w_m;
+    double right[6], believed[6];
+    fixed_ref_evaluate_f64(&plant, set, 0.0, 0.0, right);
+    fixed_ref_evaluate_f64(&poly5_ic1, set, 0.0, 0.0, believed);
+    const double moment_error = qsb * (right[5] - believed[5]);
+    const double pd_offset = moment_error / (3.0 * I * 400.0);
+    const double estimate_bias = moment_error / (I * 150.0 * 150.0);
+    printf("  Q hold 0.15 rad, plant poly5_ic2: final error %.3g rad (PD would leave %.3g, "
+           "estimate bias %.3g)\n", r.final_error, pd_offset, estimate_bias);
+    CHECK(fabs(pd_offset) > 10.0 / COUNTS_PER_RAD);
+    CHECK(fabs(r.final_error) <= 1.5 * fabs(estimate_bias));
+}
+
 static void test_hold_runs_and_fault_latches_torque_zero(void)
 {
     fresh_app(&poly5_ic1);
@@ -330,15 +435,26 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
     for (uint32_t i = 0u; i < 10u; ++i) {
         tick_at(0);
     }
-    send_line("mode hold 0.1 30\n");
+    send_line("mode hold 0.02 30\n");
     last_reply(text, sizeof text);
     CHECK(strcmp(text, "ok mode") == 0);
     send_line("start\n");
     CHECK_EQ_INT(a.mode, SERVO_HOLD);
-    tick_at(0);
-    /* 0.1 rad below the setpoint: I w^2 0.1 = 2.745 N m, positive duty */
+    /* The first tick of the hold, 0.02 rad below the setpoint at rest,
+     * x1 = 0: 3 I w^2 e less the model's moment q s b C_l(0) (float64) */
     CHECK(hal_fake_servo_enabled());
-    CHECK_NEAR(hal_fake_servo_duty(), 2.745 / 5.0 * HAL_SERVO_DUTY_MAX, 0.01 * HAL_SERVO_DUTY_MAX);
+    {
+        model_params p;
+        CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
+        const double I = (double)p.rig.I_w_kgm2, u_inf = (double)p.rig.u_inf_mps;
+        const double qsb = 0.5 * (double)p.rig.rho_kgpm3 * u_inf * u_inf * (double)p.rig.s_w_m2 *
+                           (double)p.rig.b_w_m;
+        double ev[6];
+        fixed_ref_evaluate_f64(&poly5_ic1, 0.0, 0.0, 0.0, ev);
+        const double want = 3.0 * I * 900.0 * 0.02 - qsb * ev[5];
+        CHECK_NEAR(hal_fake_servo_duty(), want / 5.0 * HAL_SERVO_DUTY_MAX, 0.002 * HAL_SERVO_DUTY_MAX);
+    }
+    tick_at(0);
     /* beyond the mechanical limit (1.4 rad = 3650 counts) while running */
     for (int32_t pos = 0; pos <= 3650; pos += 50) {
         tick_at(pos);
@@ -629,7 +745,9 @@ int main(void)
     RUN_TEST(test_stick_slip_shadow_within_two_counts);
     RUN_TEST(test_integrator_choice);
     RUN_TEST(test_telemetry_decodes);
-    RUN_TEST(test_hold_law_saturates);
+    RUN_TEST(test_hold_law_terms_and_limit);
+    RUN_TEST(test_hold_closed_loop);
+    RUN_TEST(test_hold_with_model_error);
     RUN_TEST(test_hold_runs_and_fault_latches_torque_zero);
     RUN_TEST(test_encoder_fault_latches);
     RUN_TEST(test_preset_commit_and_release_command);

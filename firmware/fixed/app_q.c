@@ -42,9 +42,13 @@ static bool take_request(app_q *a)
     bool release = false;
     switch (r->kind) {
     case APP_Q_REQ_SERVO:
-        if (r->mode == SERVO_HOLD && a->faults == 0u) {
+        if (r->mode == SERVO_HOLD && a->faults == 0u &&
+            model_q_start(&a->hold_model, &a->consts[a->active_slot], APP_Q_INTEGRATOR,
+                          a->track.phi_q28) == 0) {
             a->mode = SERVO_HOLD;
             a->hold = r->hold;
+            a->hold_model.x.phidot_q24 = a->track.rate_q24;
+            a->hold_integral_q28 = 0;
         } else {
             a->mode = SERVO_OFF;
         }
@@ -184,6 +188,27 @@ static void send_telemetry(app_q *a, int32_t position, q31_t phi_meas_q28, q31_t
     }
 }
 
+/* The hold law on a model-aided estimate: the model's prediction from the
+ * last tick (stepped under the torque applied) corrected toward the
+ * measured angle with the tracker's gains, so that the rate does not lag
+ * an accelerating wing as the model-free tracker's does; the law cancels
+ * the model's C_l and effects there, and the model steps on under the
+ * new torque. */
+static q31_t hold_torque(app_q *a, bool accepted, q31_t phi_meas_q28)
+{
+    model_q_state *m = &a->hold_model;
+    if (accepted) {
+        tracker_q_correct_I(&a->cfg.tracker, phi_meas_q28, &m->x.phi_q28, &m->x.phidot_q24);
+    }
+    model_q_evaluate(&m->k, m->x.phi_q28, m->x.phidot_q24, m->x.x1_q34, &m->out);
+    const q31_t effects_q24 = model_q_effect_torque(&m->k.effects, m->x.phi_q28, m->x.phidot_q24);
+    const q31_t torque_q24 =
+        servo_q_hold_torque_I(&a->hold, m->x.phi_q28, m->x.phidot_q24, m->out.cl_q29, effects_q24,
+                              &a->hold_integral_q28, &a->saturated);
+    model_q_step(m, torque_q24);
+    return torque_q24;
+}
+
 void app_q_control_tick(app_q *a)
 {
     const uint32_t start_cycles = hal_cycles_I();
@@ -226,8 +251,7 @@ void app_q_control_tick(app_q *a)
         a->mode = SERVO_OFF;
         a->saturated = false;
     } else if (a->mode == SERVO_HOLD) {
-        torque_q24 = servo_q_hold_torque_I(&a->hold, a->track.phi_q28, a->track.rate_q24,
-                                           &a->saturated);
+        torque_q24 = hold_torque(a, accepted, phi_meas_q28);
     }
     if (a->mode == SERVO_OFF) {
         torque_q24 = 0;

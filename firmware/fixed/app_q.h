@@ -10,7 +10,9 @@
  * proves no soft-float routine is reachable from the tick interrupt):
  *   main's request -> encoder -> release detection -> angle, rate tracker
  *   (tracker_q.h) -> shadow model after a release (model_q_step, RK4) ->
- *   safety latches -> servo law (servo_q.h) -> PWM duty -> telemetry.
+ *   safety latches -> servo law (servo_q.h: while holding, on the hold
+ *   model's corrected state, one more model step) -> PWM duty ->
+ *   telemetry.
  *
  * The shadow model (the prediction). From a release, detected or
  * commanded, the fixed-point model runs beside the wing from the rest
@@ -75,7 +77,6 @@ typedef struct {
     double dt_s;              /* main side only */
     uint32_t counts_per_rev;
     double torque_limit_Nm;   /* main side: the hold law's limit */
-    double inertia_kgm2;      /* main side: the hold law's gains */
     q_scale rad_per_count;    /* counts (Q0) -> angle Q3.28 */
     q_scale duty_per_Nm;      /* torque Q7.24 -> duty */
     int32_t limit_min_counts; /* mechanical limits while the servo runs */
@@ -132,6 +133,8 @@ typedef struct {
     uint32_t release_lag;     /* steps the last release was dated back */
     servo_mode mode;
     servo_q_hold hold;
+    model_q_state hold_model; /* the model beside the held wing: its x1 for C_l */
+    q31_t hold_integral_q28;  /* the hold law's int e dt */
     bool saturated;
     q31_t torque_prev_q24;    /* applied over the period now ending */
     uint32_t tick;

@@ -23,7 +23,6 @@
 
 #define TWO_PI 6.28318530717958647692
 #define DEFAULT_LIMIT_RAD 1.4
-#define DEFAULT_HOLD_BANDWIDTH_RADPS 30.0
 #define DEFAULT_SYSCLK_HZ 120000000u
 
 static int make_config(app_q_config *c)
@@ -32,7 +31,6 @@ static int make_config(app_q_config *c)
     c->dt_s = 1.0 / (double)APP_Q_CONTROL_HZ;
     c->counts_per_rev = APP_DEFAULT_COUNTS_PER_REV;
     c->torque_limit_Nm = (double)APP_DEFAULT_TORQUE_LIMIT_NM;
-    c->inertia_kgm2 = 0.0;
     c->sysclk_hz = DEFAULT_SYSCLK_HZ;
     c->period_us = (uint16_t)(1000000u / APP_Q_CONTROL_HZ);
     const double counts_per_rad = (double)c->counts_per_rev / TWO_PI;
@@ -60,7 +58,6 @@ int app_q_init(app_q *a)
     a->params[1] = a->params[0];
     a->staging = a->params[0];
     a->consts[1] = a->consts[0];
-    a->cfg.inertia_kgm2 = (double)a->staging.rig.I_w_kgm2;
     if (err != 0) {
         a->faults |= APP_FAULT_PARAMS;
     }
@@ -187,7 +184,6 @@ static void do_commit(app_q *a)
         return;
     }
     a->params[slot] = a->staging;
-    a->cfg.inertia_kgm2 = (double)a->staging.rig.I_w_kgm2;
     const app_q_request r = {.kind = APP_Q_REQ_PARAMS, .slot = slot};
     post(a, &r);
     reply(a, CMD_OK, "commit", 0);
@@ -227,10 +223,9 @@ static void do_start(app_q *a)
     }
     app_q_request r = {.kind = APP_Q_REQ_SERVO, .mode = a->armed.mode};
     if (r.mode == SERVO_HOLD) {
-        const double w = a->armed.bandwidth_radps > 0.0f ? (double)a->armed.bandwidth_radps
-                                                         : DEFAULT_HOLD_BANDWIDTH_RADPS;
-        if (servo_q_hold_make((double)a->armed.setpoint_rad, w, a->cfg.inertia_kgm2,
-                              a->cfg.torque_limit_Nm, &r.hold) != 0) {
+        if (servo_q_hold_make((double)a->armed.setpoint_rad, (double)a->armed.bandwidth_radps,
+                              &a->params[s.slot], a->cfg.dt_s, a->cfg.torque_limit_Nm,
+                              &r.hold) != 0) {
             reply(a, CMD_ERANGE, "start: hold gains outside their Q formats", 0);
             return;
         }

@@ -1,14 +1,16 @@
 /*
- * The servo law of the FPU-less image, in fixed point: off, or hold - a
- * PD law on the tracked angle and rate with the double pole of the
- * double integrator I_w phi'' = u at -w:
- *   u = -I_w (w^2 (phi - setpoint) + 2 w phidot),  saturated to +-limit.
- * It neither cancels the aerodynamic moment nor integrates the error, as
- * the M4F's feedback-linearising hold does (firmware/servo.h): a moment M
- * at the setpoint leaves an error M / (I_w w^2), and the aerodynamic
- * stiffness moves the poles (both say so in the README).
+ * The servo law of the FPU-less image, in fixed point: off, or hold - the
+ * M4F's feedback-linearising hold (firmware/servo.c) with the Q model:
+ * cancel the model's aerodynamic moment, bearing friction and added
+ * effects, then place a triple pole at -w with PD plus integral:
+ *   v = -3 w^2 e - 3 w phidot - w^3 int e dt,   e = phi - setpoint
+ *   u = I_w (v - Q C_l + b phidot) - effects(phi, phidot),  saturated
+ * with C_l the model's at (phi, phidot, x1) (app_q.h runs the model beside
+ * the held wing for x1). The integral grows only while u is not
+ * saturated (no wind-up), as on the M4F.
  *
- *   angle Q3.28 rad, rate Q7.24 rad/s, torque Q7.24 N m, duty Q0
+ *   angle Q3.28 rad, rate Q7.24 rad/s, torque Q7.24 N m, C_l Q2.29,
+ *   integral Q3.28 rad s, duty Q0
  *
  * Context: control tick (I), except servo_q_hold_make and
  * servo_q_duty_scale_make (main, floating point: load time).
@@ -20,23 +22,30 @@
 #include <stdint.h>
 
 #include "fixed/qformat.h"
+#include "model.h"
 
 typedef struct {
     q31_t setpoint_q28;
-    q_scale stiffness; /* angle error Q3.28 -> torque Q7.24: I_w w^2 */
-    q_scale damping;   /* rate Q7.24 -> torque Q7.24: 2 I_w w */
+    q_scale stiffness; /* angle error Q3.28 -> torque Q7.24: 3 I_w w^2 */
+    q_scale damping;   /* rate Q7.24 -> torque Q7.24: I_w (3 w - b) */
+    q_scale integral;  /* int e Q3.28 -> torque Q7.24: I_w w^3 */
+    q_scale aero;      /* C_l Q2.29 -> torque Q7.24: I_w Q */
+    q_scale dt;        /* e Q3.28 -> int e Q3.28: dt */
     q31_t limit_q24;   /* |u| never exceeds it */
 } servo_q_hold;
 
-/* The hold law for a setpoint, bandwidth w, inertia I_w and torque limit.
- * Returns 0, or MODEL_Q_ERANGE when a value does not fit its format (a
- * setpoint beyond +-8 rad, a limit beyond 128 N m, ...). */
-int servo_q_hold_make(double setpoint_rad, double bandwidth_radps, double inertia_kgm2,
-                      double torque_limit_Nm, servo_q_hold *h);
+/* The hold law for a setpoint, bandwidth w, the parameter set p (its rig:
+ * I_w, Q, b), control step dt and torque limit. Returns 0, or
+ * MODEL_Q_ERANGE when a value does not fit its format (a setpoint beyond
+ * +-8 rad, a limit beyond 128 N m, ...). */
+int servo_q_hold_make(double setpoint_rad, double bandwidth_radps, const model_params *p,
+                      double dt_s, double torque_limit_Nm, servo_q_hold *h);
 
-/* This tick's torque, Q7.24 N m; *saturated when the limit cut it. */
-q31_t servo_q_hold_torque_I(const servo_q_hold *h, q31_t phi_q28, q31_t rate_q24,
-                            bool *saturated);
+/* This tick's torque, Q7.24 N m, at the tracked angle and rate with the
+ * model's C_l there and the effects' torque; *integral_q28 (0 at the
+ * start of a hold) advances by e dt unless the limit cut u (*saturated). */
+q31_t servo_q_hold_torque_I(const servo_q_hold *h, q31_t phi_q28, q31_t rate_q24, q31_t cl_q29,
+                            q31_t effects_q24, q31_t *integral_q28, bool *saturated);
 
 /* The scale from torque Q7.24 to the signed duty of hal_servo_set_I:
  * HAL_SERVO_DUTY_MAX at full_scale_Nm. Returns 0 or MODEL_Q_ERANGE. */

@@ -41,7 +41,14 @@ void tracker_q_update_I(tracker_q *t, bool accepted, q31_t phi_meas_q28)
         t->phi_q28 = predicted;
         return;
     }
-    const q31_t residual = q_sat((q63_t)phi_meas_q28 - predicted);
-    t->phi_q28 = q_sat((q63_t)predicted + q_mul(t->g.alpha_q31, residual, 31u));
-    t->rate_q24 = q_sat((q63_t)t->rate_q24 + q_scale_apply64(residual, t->g.beta_per_dt));
+    t->phi_q28 = predicted;
+    tracker_q_correct_I(&t->g, phi_meas_q28, &t->phi_q28, &t->rate_q24);
+}
+
+void tracker_q_correct_I(const tracker_q_gains *g, q31_t phi_meas_q28, q31_t *phi_q28,
+                         q31_t *rate_q24)
+{
+    const q31_t residual = q_sat((q63_t)phi_meas_q28 - *phi_q28);
+    *phi_q28 = q_sat((q63_t)*phi_q28 + q_mul(g->alpha_q31, residual, 31u));
+    *rate_q24 = q_sat((q63_t)*rate_q24 + q_scale_apply64(residual, g->beta_per_dt));
 }

@@ -45,4 +45,10 @@ void tracker_q_init_I(tracker_q *t, const tracker_q_gains *g);
  * accepted (a rejected reading leaves the prediction). */
 void tracker_q_update_I(tracker_q *t, bool accepted, q31_t phi_meas_q28);
 
+/* The correction alone, on a prediction made elsewhere (the model's, for
+ * the hold law: app_q.h): *phi_q28 and *rate_q24 move toward phi_meas by
+ * the gains' alpha and beta. */
+void tracker_q_correct_I(const tracker_q_gains *g, q31_t phi_meas_q28, q31_t *phi_q28,
+                         q31_t *rate_q24);
+
 #endif
