@@ -164,7 +164,7 @@ typedef struct {
  * set saved in flash (param_store.h), else the default preset, converted
  * into both slots, servo off. Uses floating point (the
  * conversions, once): main, before the tick starts. Returns 0 or the
- * conversion's negative code (then APP_Q_FAULT_PARAMS is latched). */
+ * conversion's negative code (then APP_FAULT_PARAMS is latched). */
 int app_q_init(app_q *a);
 
 /* One control period. Integer only, never blocks. Context: control-timer
