@@ -240,26 +240,11 @@ static void residual_pass(const double *A, size_t m, size_t p, const double *b, 
     *rr = sum;
 }
 
-/* Passes of ls_sse_refined: one after a fair guess, two from zero. */
-#define GRAM_MAX_PASSES 4
-/*
- * Accept the pass when |A dx|^2 cond^2 <= GRAM_ACCEPT |r|^2: the normal
- * equations get |A dx|^2 to about cond^2 eps of itself (2e-13 |r|^2 then),
- * and the rounding of A^T r adds about 2 sqrt(GRAM_ACCEPT m) eps |r|^2
- * (1.5e-12 at m = 12000): of the order of QR's own.
- */
-#define GRAM_ACCEPT 1e3
-
-int ls_sse_refined(const double *A, size_t m, size_t p, const double *b, double *x, double *sse)
+/* Cholesky D G D = R^T R of the unit-diagonal form of G (upper triangle
+ * read), D = diag(1 / sqrt(G_jj)). 0 or LS_ERANK (not positive definite). */
+static int cholesky_scaled(const double *G, size_t p, double *scale, double *R)
 {
-    if (p == 0u || p > LS_MAX_P || m < p) {
-        return LS_ESHAPE;
-    }
-    double G[LS_MAX_P * LS_MAX_P], c[LS_MAX_P], rr, xr[LS_MAX_P];
-    memcpy(xr, x, p * sizeof *xr);
-    gram_and_residual(A, m, p, b, xr, G, c, &rr);
-    /* Cholesky D G D = R^T R of the unit-column Gram matrix, D = diag(1 / |a_j|). */
-    double scale[LS_MAX_P], R[LS_MAX_P * LS_MAX_P] = {0};
+    memset(R, 0, p * p * sizeof *R);
     for (size_t j = 0; j < p; ++j) {
         if (!(G[j * p + j] > 0.0) || !isfinite(G[j * p + j])) {
             return LS_ERANK;
@@ -282,6 +267,78 @@ int ls_sse_refined(const double *A, size_t m, size_t p, const double *b, double 
             }
         }
     }
+    return LS_OK;
+}
+
+/* With D G D = R^T R (cholesky_scaled): z = R^-1 R^-T D c, so that
+ * G^-1 c = D z; returns |R^-T D c|^2 = c^T G^-1 c. */
+static double cholesky_solve(const double *R, const double *scale, size_t p, const double *c,
+                             double *z)
+{
+    double zz = 0.0;
+    for (size_t j = 0; j < p; ++j) {
+        double s = c[j] * scale[j];
+        for (size_t i = 0; i < j; ++i) {
+            s -= R[i * p + j] * z[i];
+        }
+        z[j] = s / R[j * p + j];
+        zz += z[j] * z[j];
+    }
+    for (size_t j = p; j-- > 0u;) {
+        double s = z[j];
+        for (size_t k = j + 1u; k < p; ++k) {
+            s -= R[j * p + k] * z[k];
+        }
+        z[j] = s / R[j * p + j];
+    }
+    return zz;
+}
+
+void ls_gram(const double *A, size_t m, size_t p, const double *b, double *G, double *c)
+{
+    const double zero[LS_MAX_P] = {0};
+    double rr;
+    gram_and_residual(A, m, p, b, zero, G, c, &rr);
+}
+
+int ls_spd_solve(const double *G, size_t p, const double *c, double *x)
+{
+    if (p == 0u || p > LS_MAX_P) {
+        return LS_ESHAPE;
+    }
+    double scale[LS_MAX_P], R[LS_MAX_P * LS_MAX_P], z[LS_MAX_P];
+    if (cholesky_scaled(G, p, scale, R) != LS_OK) {
+        return LS_ERANK;
+    }
+    cholesky_solve(R, scale, p, c, z);
+    for (size_t j = 0; j < p; ++j) {
+        x[j] = z[j] * scale[j];
+    }
+    return LS_OK;
+}
+
+/* Passes of ls_sse_refined: one after a fair guess, two from zero. */
+#define GRAM_MAX_PASSES 4
+/*
+ * Accept the pass when |A dx|^2 cond^2 <= GRAM_ACCEPT |r|^2: the normal
+ * equations get |A dx|^2 to about cond^2 eps of itself (2e-13 |r|^2 then),
+ * and the rounding of A^T r adds about 2 sqrt(GRAM_ACCEPT m) eps |r|^2
+ * (1.5e-12 at m = 12000): of the order of QR's own.
+ */
+#define GRAM_ACCEPT 1e3
+
+int ls_sse_refined(const double *A, size_t m, size_t p, const double *b, double *x, double *sse)
+{
+    if (p == 0u || p > LS_MAX_P || m < p) {
+        return LS_ESHAPE;
+    }
+    double G[LS_MAX_P * LS_MAX_P], c[LS_MAX_P], rr, xr[LS_MAX_P];
+    memcpy(xr, x, p * sizeof *xr);
+    gram_and_residual(A, m, p, b, xr, G, c, &rr);
+    double scale[LS_MAX_P], R[LS_MAX_P * LS_MAX_P];
+    if (cholesky_scaled(G, p, scale, R) != LS_OK) {
+        return LS_ERANK;
+    }
     double sv[LS_MAX_P];
     ls_singular_values(R, p, sv);
     const double cond = sv[0] / sv[p - 1u];
@@ -292,23 +349,9 @@ int ls_sse_refined(const double *A, size_t m, size_t p, const double *b, double 
         if (pass > 0) {
             residual_pass(A, m, p, b, xr, c, &rr);
         }
-        /* z = R^-T D c; then |A dx|^2 = z^T z and dx = D R^-1 z. */
-        double z[LS_MAX_P], zz = 0.0;
-        for (size_t j = 0; j < p; ++j) {
-            double s = c[j] * scale[j];
-            for (size_t i = 0; i < j; ++i) {
-                s -= R[i * p + j] * z[i];
-            }
-            z[j] = s / R[j * p + j];
-            zz += z[j] * z[j];
-        }
-        for (size_t j = p; j-- > 0u;) {
-            double s = z[j];
-            for (size_t k = j + 1u; k < p; ++k) {
-                s -= R[j * p + k] * z[k];
-            }
-            z[j] = s / R[j * p + j];
-        }
+        /* dx = D z and |A dx|^2 = c^T G^-1 c (cholesky_solve). */
+        double z[LS_MAX_P];
+        const double zz = cholesky_solve(R, scale, p, c, z);
         for (size_t j = 0; j < p; ++j) {
             xr[j] += z[j] * scale[j];
         }

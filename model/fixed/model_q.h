@@ -18,52 +18,46 @@
  * fractional bits; "in:out" for a load-time q_scale constant):
  *
  *   quantity                        format      range           LSB
- *   phi, alpha, d, Lambda, angles   Q3.28       +-8 rad         3.7e-9 rad
+ *   phi, alpha, d (outputs)         Q3.28       +-8 rad         3.7e-9 rad
+ *   alpha, d, tangents (inside)     Q1.30       +-2             9.3e-10
  *   phidot                          Q7.24       +-128 rad/s     6.0e-8 rad/s
  *   x1, x2                          Q-3.34      +-0.125         5.8e-11
  *   p = l_ref phidot, delay line    Q0.31       +-1             4.7e-10
  *   u, effect torques               Q7.24       +-128 N m       6.0e-8 N m
- *   sin, cos                        Q1.30       +-2             9.3e-10
- *   tan(sigma), tan(alpha)          Q3.28       +-8
- *   1/tan(alpha), k_q, a            Q7.24       +-128
+ *   sin, cos, cos alpha, cos d      Q1.30       +-2             9.3e-10
+ *   1/tan(alpha)                    Q7.24       +-128
  *   k_q p                           Q4.27       +-16
- *   A = 1.1 sin(alpha) sin(Lambda)  Q1.30       +-2
- *   G, V = G + A - Gc               q63_t Q55   +-256
- *   |V| / |A|                       uint64 Q54  < 256
+ *   A, G, Gc, V over 5.11           q63_t Q61   +-4
  *   X_s, X_vb                       Q4.27       +-16            7.5e-9
- *   X_vb^i (i = 1..7)               Q(4i).(31-4i): X^5 in Q20.11, never overflows
- *   phi^i  (static form)            Q(3i).(31-3i)
- *   C_l accumulator                 q63_t Q40
+ *   C_l Horner levels, sum          chosen at load (model_q_cl)
  *   C_l                             Q2.29       +-4             1.9e-9
  *   increments dt f(x) (RK4 k_i)    the format of their state
  *
  * Dynamic range of the rolling moment. The fifth-order C_l sums terms
- * e_{i+1} X^i of up to 0.3 (X_vbr reaches 7 at phi = -1.12: X^5 ~ 1.7e4
- * times e_6 = 2.5e-6) that cancel to C_l ~ 0.01. Each power gets its own
- * format, four integer bits more per order, so no power can overflow
- * while |X| < 16; each coefficient gets its own exponent at load (a
- * q_scale: 31 significant bits whatever its size, 2.5e-6 or 8e-3), and
- * the products are summed exactly in 64 bits at 2^-40. The coarse LSB of a
- * high power (X^5: 4.9e-4) is multiplied by the small coefficient that goes
- * with it (2.5e-6): 1.2e-9 in C_l.
+ * e_{i+1} X^i of up to 0.3 (X_vbr reaches 7 at phi = -1.12) that cancel
+ * to C_l ~ 0.01. Horner's level of X^k is kept five bits finer than the
+ * level below it, and the finest format chosen at load in which no level
+ * can overflow for any |X| < 16; the first level, whose rounding would
+ * dominate, is 64 bits wide (model_q_cl).
  *
  * Dynamic range of X_s. With B = 4A the quadratic (17)/(18) reduces
  * exactly to X_s = 2 - sign(V) sqrt(|V| / |A|), V = G + A - Gc (D = 4 A V):
  * no cancellation between B and sqrt(|D|), no division of a difference
- * by a small A (Lambda_r -> 0 at phi = -1.1, where X_sr ~ 6.7). V and the
- * ratio are kept in 64 bits, the root rounded once into Q4.27. Near V = 0
- * (X_s = 2, the branch point of eqs. 17/18) the root of the rounding of V
- * shows: about 1e-4 in X_s, over a few steps per crossing.
+ * by a small A (Lambda_r -> 0 at phi = -1.1, where X_sr ~ 6.7). V and A
+ * are kept in 64 bits, normalised, and X_s = |V| / sqrt(|V| |A|) rounded
+ * once into Q4.27. Near V = 0 (X_s = 2, the branch point of eqs. 17/18)
+ * the root of the rounding of V shows: about 5e-5 in X_s, over a few
+ * steps per crossing.
  *
- * Supported domain: the validated parameters with tan(sigma) < 8 and each
+ * Supported domain: the validated parameters with tan(sigma) < 2 and each
  * converted constant inside its format (else MODEL_Q_ERANGE at init), and
  * states inside the table's ranges. A value that leaves its format is
  * saturated, never wrapped, and flagged MODEL_Q_FLAG_SATURATED (the bit of
  * MODEL_FLAG_NONFINITE: what a float result would be, a saturated one is).
  *
- * Trigonometry per evaluation: one sincos each of phi, d and 4d (both
- * sides' sin(Lambda) and cos 4 (Lambda - Lambda_e) by angle addition with
- * the lambda0 terms converted at load), sin(alpha), two atans.
+ * Per evaluation (model/fixed/aero_q.c, docs/fixed-point.md): one sincos
+ * (of phi), two atans, three reciprocal square roots and one reciprocal,
+ * all from tables and one Newton step (qmath.h); no division.
  *
  * Context: as model.h; reentrant on distinct states, no FPU needed, so the
  * control interrupt may call model_q_step without saving FPU state.
@@ -139,31 +133,86 @@ typedef struct {
     q_scale breakaway;     /* stick-slip: 1 in Q1.30 -> torque Q7.24 */
 } model_q_effects;
 
-/* Everything derived from model_params and dt, converted once. */
+/*
+ * The rig-only constants of the evaluation, as model_aero_prepare: eqs.
+ * (12)-(16) all divided by 5.11 (X_s depends only on V / A), so that G
+ * needs no multiplication.
+ */
 typedef struct {
-    /* aerodynamics */
-    q31_t tan_sigma_q28;
-    q31_t lambda0_q28;
-    q31_t sin_lambda0_q30, cos_lambda0_q30;
-    /* 4 (lambda0 - Lambda_e): cos 4 (Lambda - Lambda_e) by angle addition */
-    q31_t sin_4lambda0_e_q30, cos_4lambda0_e_q30;
-    q_scale lref;                 /* phidot Q7.24 -> p Q0.31 */
+    q31_t tan_sigma_q30;          /* |tan(sigma)| < 2 */
+    q31_t lambda_g_q30;           /* lambda0 + 2.65/57.3 */
+    q31_t a_sin_q31, a_cos_q33;   /* (1.1/5.11) sin(lambda0), cos(lambda0) */
+    q31_t gc_cos_q31, gc_sin_q31; /* (0.8/5.11) cos, sin of 4 (lambda0 - Lambda_e) */
+} model_q_aero;
+
+/*
+ * C_l = e0 (+ e1 phi) + x h(x) (left minus right), h by Horner: x is X_vb
+ * (Q4.27) or, in the static form, phi (Q3.28). The level of the
+ * coefficient of x^k is in Q(F + (32 - x_frac)(k - 1)), F the largest
+ * with which no level can overflow for any x of the format; the sum is at
+ * 2^-(F + x_frac), `shift` bits above C_l's Q2.29.
+ */
+typedef struct {
     model_cl_form form;
     uint32_t order;
-    q63_t cl_e0_q40;
-    q_scale cl_phi;               /* vortex form: e1, phi Q3.28 -> Q40 */
-    q_scale cl_power[MODEL_MAX_ORDER]; /* coefficient of the power i + 1 -> Q40 */
+    q63_t e0;                          /* e0 and half an LSB of C_l */
+    q31_t e1;                          /* vortex form: times phi Q3.28 */
+    q63_t first;                       /* coefficient of x^1 at 2^-(F + 32) */
+    q31_t horner[MODEL_MAX_ORDER - 1]; /* coefficient of x^(i + 2) */
+    uint32_t shift;
+} model_q_cl;
+
+/*
+ * One row of dt f(x): sum_i m[i] v_i at 2^-shift, the terms as listed
+ * (unused ones zero), with `round` = 2^(shift - 1) added once.
+ */
+typedef struct {
+    q31_t m[3];
+    uint32_t shift;
+    q63_t round;
+} model_q_row;
+
+/* A row's sum (its rounding included), shifted down; from a shift of 32
+ * on it cannot leave 32 bits, at 31 it is the high word and one bit. */
+static inline q31_t model_q_row_value(const model_q_row *row, q63_t sum)
+{
+    if (row->shift >= 32u) {
+        return (q31_t)(sum >> 32) >> (row->shift - 32u);
+    }
+    if (row->shift == 31u) {
+        const q31_t high = (q31_t)(sum >> 32);
+        if (high >= (1 << 30) || high < -(1 << 30)) {
+            return high < 0 ? INT32_MIN : INT32_MAX;
+        }
+        return (q31_t)(((uint32_t)high << 1) | ((uint32_t)sum >> 31));
+    }
+    return q_sat(sum >> row->shift);
+}
+
+/* A one-term row applied to x. */
+static inline q31_t model_q_row_apply1(const model_q_row *row, q31_t x)
+{
+    return model_q_row_value(row, q_mla64(row->round, x, row->m[0]));
+}
+
+/* Everything derived from model_params and dt, converted once. */
+typedef struct {
+    model_q_aero aero;
+    model_q_row lref;           /* phidot Q7.24 -> p Q0.31 */
+    model_q_row quasi_per_rate; /* phidot Q7.24 -> 0.91 p Q0.31 (k_q p tan alpha) */
+    model_q_cl cl;
     bool has_envelope;
     q31_t envelope_r_min_q27, envelope_r_max_q27;
     q31_t envelope_l_min_q27, envelope_l_max_q27;
-    /* dynamics: every constant times dt, giving increments dt f(x) */
-    q_scale dt_c;     /* x Q34 -> Q34: dt pi / T */
-    q_scale dt_lref;  /* phidot Q7.24 -> x2 Q34: dt l_ref */
-    q_scale dt_p;     /* p Q0.31 -> x2 Q34: dt */
-    q_scale dt_rate;  /* phidot Q7.24 -> phi Q3.28: dt */
-    q_scale dt_Q;     /* C_l Q2.29 -> phidot Q7.24: dt q s_w b_w / I_w */
-    q_scale dt_b;     /* phidot Q7.24 -> Q7.24: dt f_c / I_w */
-    q_scale dt_inv_I; /* torque Q7.24 -> phidot Q7.24: dt / I_w */
+    /* dynamics: each row of eq. (43) times dt, giving increments dt f(x) */
+    model_q_row dt_x1;     /* x2 Q-3.34 -> dx1 */
+    model_q_row dt_x2;     /* -x1, phidot Q7.24, p(t - T) Q0.31 -> dx2 */
+    model_q_row dt_phi;    /* phidot -> dphi Q3.28 */
+    model_q_row dt_phidot; /* C_l Q2.29, phidot, torque Q7.24 -> dphidot Q7.24 */
+    /* the stick-slip test and the firmware's release dating: */
+    q_scale dt_Q;          /* C_l Q2.29 -> phidot Q7.24: dt q s_w b_w / I_w */
+    q_scale dt_inv_I;      /* torque Q7.24 -> phidot Q7.24: dt / I_w */
+    bool effect_torque;    /* a TORQUE effect is non-zero: else model_q_effect_torque is 0 */
     uint32_t delay_steps; /* n = round(T / dt) */
     model_q_effects effects;
 } model_q_consts;
