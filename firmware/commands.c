@@ -151,7 +151,6 @@ static int numbers(const token *tok, size_t first, size_t n, double *v)
 
 /* Longest open-loop profile: 10 minutes. */
 #define MAX_DURATION_S 600.0
-#define MAX_HOLD_RAD 3.2
 #define MIN_HOLD_BANDWIDTH 1.0
 #define MAX_HOLD_BANDWIDTH 200.0
 #define DEFAULT_HOLD_BANDWIDTH 20.0f
@@ -236,7 +235,8 @@ static int parse_mode(const token *tok, size_t n, const command_limits *lim, ser
         if (err != CMD_OK) {
             return err;
         }
-        if (!finite_in(v[0], -MAX_HOLD_RAD, MAX_HOLD_RAD) ||
+        /* Beyond the angle limit the hold would drive into it and latch a fault. */
+        if (!finite_in(v[0], (double)lim->phi_min_rad, (double)lim->phi_max_rad) ||
             (n == 4u && !finite_in(v[1], MIN_HOLD_BANDWIDTH, MAX_HOLD_BANDWIDTH))) {
             return CMD_ERANGE;
         }
@@ -368,7 +368,7 @@ const char *command_error_name(int code)
     static const char *const names[] = {
         "ok",       "unknown", "args",  "number", "range", "too-long",
         "bad-char", "busy",    "params", "key",   "fault", "empty",
-        "flash",
+        "flash",   "lost",
     };
     const int index = -code;
     if (index < 0 || (size_t)index >= sizeof names / sizeof names[0]) {
@@ -387,12 +387,16 @@ void line_buffer_clear(line_buffer *lb)
     lb->len = 0u;
     lb->overflow = false;
     lb->bad_char = false;
+    lb->lost = 0u;
 }
 
 bool line_buffer_push(line_buffer *lb, uint8_t byte, int *status)
 {
     if (byte == '\n') {
-        *status = lb->overflow ? CMD_ETOOLONG : lb->bad_char ? CMD_EBADCHAR : CMD_OK;
+        *status = lb->lost != 0u  ? CMD_ELOST
+                  : lb->overflow ? CMD_ETOOLONG
+                  : lb->bad_char ? CMD_EBADCHAR
+                                 : CMD_OK;
         return true;
     }
     if (byte == '\r') {

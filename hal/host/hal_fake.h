@@ -38,6 +38,9 @@ uint32_t hal_fake_servo_pwm_hz(void);
 #define HAL_FAKE_RX_CAP 4096u
 size_t hal_fake_uart_inject(const uint8_t *data, size_t len);
 size_t hal_fake_uart_inject_str(const char *s);
+/* A byte received with a framing or noise error (HAL_UART_RX_FRAMING or
+ * _NOISE): the driver drops it; the next byte injected follows the loss. */
+void hal_fake_uart_inject_damaged(uint32_t cause);
 /* Transmit room: at most `room` bytes accepted until the next drain;
  * SIZE_MAX (the default) for unlimited. */
 void hal_fake_uart_tx_room(size_t room);
@@ -56,6 +59,9 @@ void hal_fake_cycles_advance(uint32_t cycles);
 void hal_fake_tick_fire(void);
 uint32_t hal_fake_tick_rate(void);
 uint32_t hal_fake_watchdog_refreshes(void);
+/* What hal_reset_cause() reports (HAL_RESET_* flags; 0 and 0, as in QEMU,
+ * after hal_fake_reset). */
+void hal_fake_set_reset_cause(uint32_t flags, uint32_t restarts);
 /* Depth of hal_critical_enter_I nesting now (0 when balanced) and the
  * most ever reached. */
 int hal_fake_critical_depth(void);

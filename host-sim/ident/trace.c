@@ -23,15 +23,15 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
+#include "atomic_file.h"
 #include "commands.h"
 #include "ident/cli.h"
 #include "ident/logs.h"
 #include "ident/trace.h"
 #include "ident/trace_select.h"
 
-#define CMD "trace"
+#define CMD "rollsim trace"
 #define CANDIDATE_ITERATIONS 12
 /* Iterations of the fit of each trial of a held parameter (T held). */
 #define TRIAL_ITERATIONS 3
@@ -665,15 +665,6 @@ static int parse_candidates(const char *text, trace_result *t)
     return t->n_allowed > 0u ? 0 : -1;
 }
 
-static int make_dir(const char *dir)
-{
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-        fprintf(stderr, CMD ": cannot create %s: %s\n", dir, strerror(errno));
-        return -1;
-    }
-    return 0;
-}
-
 typedef struct {
     const char *logs[IDENT_MAX_RUNS];
     size_t n_fit, n_hold;
@@ -688,7 +679,8 @@ static int parse_args(int argc, char **argv, trace_args *a, ident_options *o, tr
             usage(stdout);
             exit(0);
         }
-        const char *v = cli_value(CMD, argc, argv, &i);
+        const char *v = cli_value(CMD, "--log, --holdout, --out, --structure, --t-grid, --candidates, "
+                                       "--stiction-band", argc, argv, &i);
         if (v == NULL) {
             return -1;
         }
@@ -711,7 +703,8 @@ static int parse_args(int argc, char **argv, trace_args *a, ident_options *o, tr
             a->out = v;
         } else if (strcmp(opt, "--structure") == 0) {
             if (ident_parse_structure(v, o) != 0) {
-                fprintf(stderr, CMD ": unknown structure '%s'\n", v);
+                fprintf(stderr, CMD ": unknown structure '%s' (linear, poly1..poly%u, static1..static%u)\n",
+                        v, MODEL_MAX_ORDER, MODEL_MAX_ORDER);
                 return -1;
             }
         } else if (strcmp(opt, "--t-grid") == 0) {
@@ -721,22 +714,22 @@ static int parse_args(int argc, char **argv, trace_args *a, ident_options *o, tr
             }
         } else if (strcmp(opt, "--candidates") == 0) {
             if (parse_candidates(v, t) != 0) {
-                fprintf(stderr, CMD ": --candidates wants distinct names of the library, not '%s'\n",
-                        v);
+                fprintf(stderr, CMD ": --candidates wants distinct names of the library ");
+                cli_list_candidates(stderr);
+                fprintf(stderr, ", not '%s'\n", v);
                 return -1;
             }
-        } else if (strcmp(opt, "--stiction-band") == 0) {
-            if (cli_number(CMD, opt, v, &t->stiction_band_radps) != 0 ||
-                !(t->stiction_band_radps >= 0.0)) {
-                return -1;
-            }
-        } else {
-            fprintf(stderr, CMD ": unknown option '%s'\n", opt);
+        } else if (cli_number(CMD, opt, v, &t->stiction_band_radps) != 0 ||
+                   !(t->stiction_band_radps >= 0.0)) { /* --stiction-band */
             return -1;
         }
     }
     if (a->n_fit == 0u || a->n_hold == 0u || a->out == NULL) {
         fprintf(stderr, CMD ": --log, --holdout and --out are required\n");
+        return -1;
+    }
+    if (strcmp(a->out, "-") == 0) {
+        fprintf(stderr, CMD ": --out names a directory; '-' (standard output) cannot hold one\n");
         return -1;
     }
     return 0;
@@ -862,7 +855,11 @@ int cmd_trace(int argc, char **argv)
     const size_t n_runs = a.n_fit + a.n_hold;
     riglog logs[IDENT_MAX_RUNS];
     ident_run runs[IDENT_MAX_RUNS];
-    if (ident_load_runs(a.logs, n_runs, logs, runs) != 0) {
+    if (atomic_check_inputs_distinct("trace", a.logs, n_runs) != 0) {
+        free(t);
+        return 2;
+    }
+    if (ident_load_runs("trace", a.logs, n_runs, logs, runs) != 0) {
         free(t);
         return 1;
     }
@@ -885,9 +882,22 @@ int cmd_trace(int argc, char **argv)
         fprintf(stderr, CMD ": out of memory\n");
         status = 1;
     }
-    if (status == 0 && (run_trace(t, &o) != 0 || make_dir(a.out) != 0 ||
-                        trace_write_outputs(a.out, t) != 0)) {
+    if (status == 0 && run_trace(t, &o) != 0) {
         status = 1;
+    }
+    if (status == 0) {
+        /* The whole set or none: a failure leaves the old outputs as they were. */
+        atomic_set set;
+        const char *set_dir = atomic_set_begin(&set, a.out);
+        errno = 0;
+        if (set_dir == NULL || trace_write_outputs(set_dir, t) != 0 || atomic_set_commit(&set) != 0) {
+            fprintf(stderr, CMD ": %s: %s: nothing there changed\n", a.out,
+                    errno != 0 ? strerror(errno) : "the outputs could not be written");
+            if (set_dir != NULL) {
+                atomic_set_abort(&set);
+            }
+            status = 1;
+        }
     }
     if (status == 0) {
         printf("%s: effect %s%s; held-out RMS %.3g -> %.3g rad, fit runs %.3g -> %.3g rad\n",
