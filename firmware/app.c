@@ -6,12 +6,12 @@
 
 #include <string.h>
 
-#include "command_input.h"
+#include "command_loop.h"
 #include "command_staging.h"
 #include "hal.h"
 #include "lookahead.h"
 #include "param_block.h"
-#include "param_store.h"
+#include "param_store_text.h"
 #include "reply.h"
 #include "rmath.h"
 #include "telemetry.h"
@@ -24,12 +24,6 @@
 /* RK4 steps one look-ahead may take in a tick: about 1.1k instructions each
  * (make bench), so 20 keep it near 13 % of a 1 kHz period at 168 MHz. */
 #define LOOKAHEAD_MAX_RK4_STEPS 20u
-/* Above anything the rig reaches (about 30 rad/s after a release from
- * -1.12 rad): 100 rad/s is 261 counts per 1 ms tick. */
-#define DEFAULT_MAX_RATE_RADPS 100.0f
-#define DEFAULT_RATE_BANDWIDTH_RADPS 150.0f
-#define DEFAULT_TORQUE_LIMIT_NM 5.0f
-#define DEFAULT_FULL_SCALE_NM 5.0f
 #define DEFAULT_SYSCLK_HZ 168000000u
 
 /* ---- tick side: everything here runs in the control tick (I) ---------- */
@@ -62,9 +56,8 @@ static void restart_estimate(app *a, uint32_t horizon_steps, uint32_t stride)
  * after this tick's measurement), else 0. Context: tick. */
 static uint32_t take_request(app *a)
 {
-    /* Acquire: pairs with post()'s release, so the request is complete. */
-    const uint32_t seq = atomic_load_explicit(&a->request_seq, memory_order_acquire);
-    if (seq == atomic_load_explicit(&a->ack_seq, memory_order_relaxed)) {
+    uint32_t seq;
+    if (!mailbox_take(&a->mail, &seq)) {
         return 0u;
     }
     const app_request *r = &a->request;
@@ -111,8 +104,7 @@ static uint32_t take_request(app *a)
     default:
         break;
     }
-    /* Release: done with the request before main may write the next. */
-    atomic_store_explicit(&a->ack_seq, seq, memory_order_release);
+    mailbox_ack(&a->mail, seq);
     return events;
 }
 
@@ -314,21 +306,17 @@ void app_init(app *a)
     app_config *c = &a->cfg;
     c->control_hz = APP_CONTROL_HZ;
     c->dt_s = 1.0 / (double)APP_CONTROL_HZ;
-    c->counts_per_rev = 16384u;
-    c->max_rate_radps = DEFAULT_MAX_RATE_RADPS;
-    c->rate_bandwidth_radps = DEFAULT_RATE_BANDWIDTH_RADPS;
-    c->torque_limit_Nm = DEFAULT_TORQUE_LIMIT_NM;
-    c->full_scale_Nm = DEFAULT_FULL_SCALE_NM;
+    c->counts_per_rev = APP_DEFAULT_COUNTS_PER_REV;
+    c->max_rate_radps = APP_DEFAULT_MAX_RATE_RADPS;
+    c->rate_bandwidth_radps = APP_DEFAULT_RATE_BANDWIDTH_RADPS;
+    c->torque_limit_Nm = APP_DEFAULT_TORQUE_LIMIT_NM;
+    c->full_scale_Nm = APP_DEFAULT_FULL_SCALE_NM;
     c->sysclk_hz = DEFAULT_SYSCLK_HZ;
     release_config_default(&c->release, c->control_hz);
 
     /* The newest set saved in flash, else the preset. */
     (void)model_preset(APP_DEFAULT_PRESET, &a->params[0]);
-    a->boot_sector = PARAM_STORE_NONE;
-    if (param_store_load(&a->store, c->dt_s, &a->params[0]) == PARAM_STORE_OK) {
-        a->boot_sector = a->store.newest;
-        a->boot_seq = a->store.seq[a->store.newest];
-    }
+    param_store_boot(&a->store, &a->boot, c->dt_s, &a->params[0]);
     use_in_both_slots(a);
     a->rad_per_count = TWO_PI_F / (float)c->counts_per_rev;
     encoder_init_I(&a->enc, encoder_max_step(c->max_rate_radps, c->counts_per_rev, c->control_hz));
@@ -379,19 +367,9 @@ void app_snapshot_take(const app *a, app_snapshot *s)
     hal_critical_exit_I(saved);
 }
 
-static bool request_pending(const app *a)
-{
-    const uint32_t ack = atomic_load_explicit(&a->ack_seq, memory_order_acquire);
-    return ack != atomic_load_explicit(&a->request_seq, memory_order_relaxed);
-}
-
 static void post(app *a, const app_request *r)
 {
-    const uint32_t saved = hal_critical_enter_I();
-    a->request = *r;
-    const uint32_t seq = atomic_load_explicit(&a->request_seq, memory_order_relaxed);
-    atomic_store_explicit(&a->request_seq, seq + 1u, memory_order_release);
-    hal_critical_exit_I(saved);
+    mailbox_post(&a->mail, &a->request, r, sizeof *r);
 }
 
 /* Main is the UART's only writer (telemetry frames and replies), so
@@ -498,32 +476,6 @@ static void reply_ok(app *a, const char *what)
     a->main_cmd_ok++;
 }
 
-static const char *const sector_names[HAL_FLASH_SECTORS] = {"A", "B"};
-
-/* " params=A:17 store=17,erased": where the set came from at boot (a
- * sector and its record's sequence number, or "preset"), and what each
- * sector holds now (a valid record's sequence number, or why not). */
-static void append_store_status(text_out *t, const app *a)
-{
-    text_str(t, " params=");
-    if (a->boot_sector == PARAM_STORE_NONE) {
-        text_str(t, "preset");
-    } else {
-        text_str(t, sector_names[a->boot_sector]);
-        text_str(t, ":");
-        text_uint(t, a->boot_seq);
-    }
-    text_str(t, " store=");
-    for (uint32_t k = 0u; k < HAL_FLASH_SECTORS; ++k) {
-        text_str(t, k == 0u ? "" : ",");
-        if (a->store.state[k] == PARAM_STORE_OK) {
-            text_uint(t, a->store.seq[k]);
-        } else {
-            text_str(t, param_store_error_name(a->store.state[k]));
-        }
-    }
-}
-
 static void reply_status(app *a, bool float_bits)
 {
     app_snapshot s;
@@ -551,7 +503,7 @@ static void reply_status(app *a, bool float_bits)
     memcpy(&v.rate_bits, &s.rate_radps, sizeof v.rate_bits);
     text_out t;
     reply_text_status(&t, &v);
-    append_store_status(&t, a);
+    param_store_text_status(&t, &a->store, &a->boot);
     send_reply(a, &t);
     a->main_cmd_ok++;
 }
@@ -621,27 +573,16 @@ static void do_save(app *a)
     const app_request r = {.kind = APP_REQ_RESYNC};
     post(a, &r);
     text_out t;
-    if (err == PARAM_STORE_OK) {
-        reply_text_ok(&t, "save ");
-        text_str(&t, sector_names[a->store.written]);
-        text_str(&t, ":");
-        text_uint(&t, a->store.seq[a->store.written]);
-        send_reply(a, &t);
-        a->main_cmd_ok++;
-        return;
+    param_store_text_save(&t, &a->store, err);
+    if (err != PARAM_STORE_OK) {
+        reply_text_refused(&t, &a->rx);
     }
-    static const char *const steps[] = {"", "erase", "program", "check"};
-    reply_text_error(&t, CMD_EFLASH, "save: ", 0, NULL);
-    text_str(&t, steps[a->store.failed_step]);
-    text_str(&t, " ");
-    text_str(&t, sector_names[a->store.written]);
-    text_str(&t, ": ");
-    text_str(&t, param_store_error_name(err));
-    text_str(&t, " ");
-    text_int(&t, err);
-    reply_text_refused(&t, &a->rx);
     send_reply(a, &t);
-    a->main_cmd_errors++;
+    if (err == PARAM_STORE_OK) {
+        a->main_cmd_ok++;
+    } else {
+        a->main_cmd_errors++;
+    }
 }
 
 static void do_lookahead(app *a, const command *c)
@@ -745,9 +686,6 @@ static void execute(app *a, const command *c)
     }
 }
 
-/* Bytes handled per call: keeps app_background short. */
-#define BACKGROUND_BYTES 64u
-
 void app_background(app *a)
 {
     tick_watch_update(&a->main_tick_watch, a->tick);
@@ -756,22 +694,19 @@ void app_background(app *a)
                                 .control_hz = (float)a->cfg.control_hz,
                                 .phi_min_rad = a->safety.cfg.phi_min_rad,
                                 .phi_max_rad = a->safety.cfg.phi_max_rad};
-    for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
-        /* One request in flight: the next line waits for the tick. */
-        if (request_pending(a)) {
-            return;
-        }
+    uint32_t bytes_left = COMMAND_LOOP_BYTES;
+    for (;;) {
         command c;
         int err;
         const char *why;
-        const command_input_result got = command_input_poll(&a->rx, &lim, &c, &err, &why);
-        if (got == COMMAND_INPUT_EMPTY) {
-            return;
-        }
+        const command_input_result got =
+            command_loop_next(&a->rx, &a->mail, &lim, &bytes_left, &c, &err, &why);
         if (got == COMMAND_INPUT_READY) {
             execute(a, &c);
         } else if (got == COMMAND_INPUT_REJECTED) {
             reply_error(a, err, why);
+        } else {
+            return;
         }
     }
 }

@@ -11,13 +11,19 @@
  *   tick had (positions fed, prediction, flags, sequence).
  * - The hold law saturates; a fault latches the torque to zero; the
  *   commands (status, preset/commit, mode hold/start, reset) work.
+ * - Stored parameters (param_store.h on the NOR fake): boot takes the
+ *   newest saved set, a save cut at any flash operation boots the old set
+ *   or the new one whole, save is refused with the servo on, a failing
+ *   flash says where, and the tick comes back in step after the erase.
  */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "fixed/app_q.h"
+#include "host/flash_fake.h"
 #include "host/hal_fake.h"
+#include "param_block.h"
 #include "harness.h"
 #include "telemetry.h"
 #include "test_fixed_reference.h"
@@ -259,27 +265,52 @@ static void test_telemetry_decodes(void)
     CHECK_EQ_INT(pred_wrong, 0u);
 }
 
-static void test_hold_law_saturates(void)
+/* The law's terms one at a time against the rig's constants (I_w, the
+ * moment per unit C_l, bearing friction), the integral and its anti
+ * wind-up, the limit. */
+static void test_hold_law_terms_and_limit(void)
 {
+    model_params p;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
+    const double I = (double)p.rig.I_w_kgm2, fc = (double)p.rig.f_c_kgm2ps;
+    const double u_inf = (double)p.rig.u_inf_mps;
+    const double qsb = 0.5 * (double)p.rig.rho_kgpm3 * u_inf * u_inf * (double)p.rig.s_w_m2 *
+                       (double)p.rig.b_w_m;
+    const double w = 30.0;
     servo_q_hold h;
-    CHECK_EQ_INT(servo_q_hold_make(0.2, 30.0, 0.0305, 5.0, &h), 0);
+    CHECK_EQ_INT(servo_q_hold_make(0.2, w, &p, DT_S, 5.0, &h), 0);
     bool sat = false;
-    /* 0.01 rad off, at rest: -I w^2 e = -0.2745 N m, inside the limit */
-    q31_t u = servo_q_hold_torque_I(&h, Q_LIT(0.21, 28), 0, &sat);
-    CHECK_NEAR(from_q(u, 24), -0.0305 * 900.0 * 0.01, 1e-6);
+    q31_t integral = 0;
+    /* 0.01 rad off, at rest: -3 I w^2 e, inside the limit; the integral
+     * takes e dt */
+    q31_t u = servo_q_hold_torque_I(&h, Q_LIT(0.21, 28), 0, 0, 0, &integral, &sat);
+    CHECK_NEAR(from_q(u, 24), -3.0 * I * w * w * 0.01, 1e-6);
     CHECK(!sat);
-    /* moving at 1 rad/s: -2 I w = -1.83 N m more */
-    u = servo_q_hold_torque_I(&h, Q_LIT(0.2, 28), Q_LIT(1.0, 24), &sat);
-    CHECK_NEAR(from_q(u, 24), -2.0 * 0.0305 * 30.0, 1e-6);
-    /* 1 rad off: 27.45 N m requested, 5 allowed, both signs */
-    u = servo_q_hold_torque_I(&h, Q_LIT(1.2, 28), 0, &sat);
+    CHECK_NEAR(from_q(integral, 28), 0.01 * DT_S, 1e-8);
+    /* the integral's own term: -I w^3 int e */
+    u = servo_q_hold_torque_I(&h, Q_LIT(0.2, 28), 0, 0, 0, &integral, &sat);
+    /* (to one step of the integral's Q3.28: I w^3 2^-28 = 3.1e-6 N m) */
+    CHECK_NEAR(from_q(u, 24), -I * w * w * w * 0.01 * DT_S, 4e-6);
+    integral = 0;
+    /* moving at 1 rad/s: -(3 I w - f_c) */
+    u = servo_q_hold_torque_I(&h, Q_LIT(0.2, 28), Q_LIT(1.0, 24), 0, 0, &integral, &sat);
+    CHECK_NEAR(from_q(u, 24), -(3.0 * I * w - fc), 1e-6);
+    /* the aerodynamic moment q s b C_l and the effects' torque cancelled */
+    u = servo_q_hold_torque_I(&h, Q_LIT(0.2, 28), 0, Q_LIT(0.001, 29), 0, &integral, &sat);
+    CHECK_NEAR(from_q(u, 24), -qsb * 0.001, 1e-6);
+    u = servo_q_hold_torque_I(&h, Q_LIT(0.2, 28), 0, 0, Q_LIT(-0.1, 24), &integral, &sat);
+    CHECK_NEAR(from_q(u, 24), 0.1, 1e-6);
+    /* 1 rad off: far beyond 5 N m, both signs; no wind-up while cut */
+    integral = 0;
+    u = servo_q_hold_torque_I(&h, Q_LIT(1.2, 28), 0, 0, 0, &integral, &sat);
     CHECK_EQ_INT(u, -Q_LIT(5.0, 24));
     CHECK(sat);
-    u = servo_q_hold_torque_I(&h, Q_LIT(-0.8, 28), Q_LIT(-100.0, 24), &sat);
+    CHECK_EQ_INT(integral, 0);
+    u = servo_q_hold_torque_I(&h, Q_LIT(-0.8, 28), Q_LIT(-100.0, 24), 0, 0, &integral, &sat);
     CHECK_EQ_INT(u, Q_LIT(5.0, 24));
     CHECK(sat);
-    /* the extremes of both formats do not wrap */
-    u = servo_q_hold_torque_I(&h, INT32_MIN, INT32_MIN, &sat);
+    /* the extremes of every format do not wrap */
+    u = servo_q_hold_torque_I(&h, INT32_MIN, INT32_MIN, INT32_MIN, INT32_MIN, &integral, &sat);
     CHECK_EQ_INT(u, Q_LIT(5.0, 24));
     q_scale duty;
     CHECK_EQ_INT(servo_q_duty_scale_make(5.0, &duty), 0);
@@ -317,6 +348,86 @@ static void last_reply(char *text, size_t cap)
     }
 }
 
+typedef struct {
+    double worst_after; /* max |phi - set| after the settling time */
+    double final_error; /* mean phi - set over the last 200 ms */
+    double max_torque;
+} hold_run;
+
+/* 2 s closed loop: the float64 model as the plant, its angle through the
+ * 16384-count encoder, the board's duty back as torque. */
+static hold_run run_hold_q(const fixed_ref_case *plant, double phi0, const char *hold_line,
+                           double set, double settle_s)
+{
+    fresh_app(&poly5_ic1);
+    CHECK_EQ_INT(fixed_ref_plant_start_f64(plant, DT_S, phi0), 0);
+    double phi = phi0;
+    for (uint32_t i = 0u; i < 10u; ++i) {
+        tick_at(counts_of(phi));
+    }
+    hal_fake_uart_inject_str(hold_line);
+    app_q_background(&a);
+    hal_fake_uart_inject_str("start\n");
+    app_q_background(&a);
+    hold_run r = {0};
+    for (uint32_t k = 0u; k < 2000u; ++k) {
+        tick_at(counts_of(phi));
+        const double u = (double)hal_fake_servo_duty() / HAL_SERVO_DUTY_MAX * 5.0;
+        r.max_torque = fmax(r.max_torque, fabs(u));
+        phi = fixed_ref_plant_step_f64(u);
+        if (k >= settle_s * 1000.0) {
+            r.worst_after = fmax(r.worst_after, fabs(phi - set));
+        }
+        if (k >= 1800u) {
+            r.final_error += (phi - set) / 200.0;
+        }
+    }
+    CHECK_EQ_INT(a.mode, SERVO_HOLD);
+    return r;
+}
+
+/* The M4F's hold test (tests/test_fw_servo.c) on the Q image: with the
+ * model right, inside two encoder counts after the settling time. */
+static void test_hold_closed_loop(void)
+{
+    hold_run r = run_hold_q(&poly5_ic1, -1.0, "mode hold 0.15\n", 0.15, 0.6);
+    printf("  Q hold 0.15 rad from -1.0: worst |error| after 0.6 s %.3g rad (%.2f counts), peak "
+           "torque %.3g N m\n", r.worst_after, r.worst_after * COUNTS_PER_RAD, r.max_torque);
+    CHECK(r.worst_after <= 2.0 / COUNTS_PER_RAD);
+    CHECK(r.max_torque <= 5.0);
+    r = run_hold_q(&poly5_ic1, 0.5, "mode hold -0.2 30\n", -0.2, 0.5);
+    printf("  Q hold -0.2 rad (w 30) from 0.5: worst |error| after 0.5 s %.3g rad (%.2f counts)\n",
+           r.worst_after, r.worst_after * COUNTS_PER_RAD);
+    CHECK(r.worst_after <= 2.0 / COUNTS_PER_RAD);
+}
+
+/* The M4F's model-error test: the plant is poly5_ic2, the board believes
+ * poly5_ic1, so the cancelled moment is off by q s b dC_l. PD alone would
+ * settle off by that over 3 I w^2; the integral removes it, leaving the
+ * estimate's own bias, q s b dC_l / (I w_f^2) with the correction's
+ * bandwidth w_f = 150 rad/s: checked to 1.5 times that. */
+static void test_hold_with_model_error(void)
+{
+    const double set = 0.15;
+    const fixed_ref_case plant = {.preset = "poly5_ic2"};
+    const hold_run r = run_hold_q(&plant, -0.5, "mode hold 0.15\n", set, 1.0);
+    model_params p;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
+    const double I = (double)p.rig.I_w_kgm2, u_inf = (double)p.rig.u_inf_mps;
+    const double qsb = 0.5 * (double)p.rig.rho_kgpm3 * u_inf * u_inf * (double)p.rig.s_w_m2 *
+                       (double)p.rig.b_w_m;
+    double right[6], believed[6];
+    fixed_ref_evaluate_f64(&plant, set, 0.0, 0.0, right);
+    fixed_ref_evaluate_f64(&poly5_ic1, set, 0.0, 0.0, believed);
+    const double moment_error = qsb * (right[5] - believed[5]);
+    const double pd_offset = moment_error / (3.0 * I * 400.0);
+    const double estimate_bias = moment_error / (I * 150.0 * 150.0);
+    printf("  Q hold 0.15 rad, plant poly5_ic2: final error %.3g rad (PD would leave %.3g, "
+           "estimate bias %.3g)\n", r.final_error, pd_offset, estimate_bias);
+    CHECK(fabs(pd_offset) > 10.0 / COUNTS_PER_RAD);
+    CHECK(fabs(r.final_error) <= 1.5 * fabs(estimate_bias));
+}
+
 static void test_hold_runs_and_fault_latches_torque_zero(void)
 {
     fresh_app(&poly5_ic1);
@@ -324,15 +435,26 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
     for (uint32_t i = 0u; i < 10u; ++i) {
         tick_at(0);
     }
-    send_line("mode hold 0.1 30\n");
+    send_line("mode hold 0.02 30\n");
     last_reply(text, sizeof text);
     CHECK(strcmp(text, "ok mode") == 0);
     send_line("start\n");
     CHECK_EQ_INT(a.mode, SERVO_HOLD);
-    tick_at(0);
-    /* 0.1 rad below the setpoint: I w^2 0.1 = 2.745 N m, positive duty */
+    /* The first tick of the hold, 0.02 rad below the setpoint at rest,
+     * x1 = 0: 3 I w^2 e less the model's moment q s b C_l(0) (float64) */
     CHECK(hal_fake_servo_enabled());
-    CHECK_NEAR(hal_fake_servo_duty(), 2.745 / 5.0 * HAL_SERVO_DUTY_MAX, 0.01 * HAL_SERVO_DUTY_MAX);
+    {
+        model_params p;
+        CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
+        const double I = (double)p.rig.I_w_kgm2, u_inf = (double)p.rig.u_inf_mps;
+        const double qsb = 0.5 * (double)p.rig.rho_kgpm3 * u_inf * u_inf * (double)p.rig.s_w_m2 *
+                           (double)p.rig.b_w_m;
+        double ev[6];
+        fixed_ref_evaluate_f64(&poly5_ic1, 0.0, 0.0, 0.0, ev);
+        const double want = 3.0 * I * 900.0 * 0.02 - qsb * ev[5];
+        CHECK_NEAR(hal_fake_servo_duty(), want / 5.0 * HAL_SERVO_DUTY_MAX, 0.002 * HAL_SERVO_DUTY_MAX);
+    }
+    tick_at(0);
     /* beyond the mechanical limit (1.4 rad = 3650 counts) while running */
     for (int32_t pos = 0; pos <= 3650; pos += 50) {
         tick_at(pos);
@@ -340,7 +462,7 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
     CHECK_EQ_INT(a.faults, 0u);
     CHECK(hal_fake_servo_enabled());
     tick_at(3651);
-    CHECK_EQ_INT(a.faults, APP_Q_FAULT_LIMIT);
+    CHECK_EQ_INT(a.faults, APP_FAULT_LIMIT);
     CHECK(!hal_fake_servo_enabled());
     CHECK_EQ_INT(hal_fake_servo_duty(), 0);
     CHECK_EQ_INT(a.mode, SERVO_OFF);
@@ -348,7 +470,7 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
     for (int32_t pos = 3700; pos > 0; pos -= 100) {
         tick_at(pos);
     }
-    CHECK_EQ_INT(a.faults, APP_Q_FAULT_LIMIT);
+    CHECK_EQ_INT(a.faults, APP_FAULT_LIMIT);
     send_line("start\n");
     last_reply(text, sizeof text);
     CHECK(strncmp(text, "err -10 ", 8) == 0);
@@ -374,7 +496,7 @@ static void test_encoder_fault_latches(void)
     for (uint32_t i = 0u; i < ENCODER_FAULT_RUN; ++i) {
         tick_at((i % 2u == 0u) ? 5000 : -5000);
     }
-    CHECK((a.faults & APP_Q_FAULT_ENCODER) != 0u);
+    CHECK((a.faults & APP_FAULT_ENCODER) != 0u);
     CHECK(!hal_fake_servo_enabled());
     CHECK_EQ_INT(a.mode, SERVO_OFF);
 }
@@ -423,15 +545,216 @@ static void test_preset_commit_and_release_command(void)
     CHECK(strncmp(text, "err -1 ", 7) == 0);
 }
 
+/* ---- stored parameters ------------------------------------------------ */
+
+static bool same_set(const model_params *x, const model_params *y)
+{
+    uint8_t bx[PARAM_BLOCK_SIZE], by[PARAM_BLOCK_SIZE];
+    param_block_encode(x, bx);
+    param_block_encode(y, by);
+    return memcmp(bx, by, sizeof bx) == 0;
+}
+
+static model_params preset(const char *name)
+{
+    model_params p;
+    CHECK_EQ_INT(model_preset(name, &p), MODEL_OK);
+    return p;
+}
+
+/* A power-on: the app initialised on the flash as it is, a few ticks. */
+static void boot_q(int32_t position)
+{
+    hal_fake_reset();
+    (void)app_q_init(&a);
+    for (uint32_t i = 0u; i < 3u; ++i) {
+        tick_at(position);
+    }
+}
+
+static bool reply_is(const char *want)
+{
+    char text[TLM_REPLY_TEXT_MAX + 1u];
+    last_reply(text, sizeof text);
+    if (strcmp(text, want) != 0) {
+        printf("  reply \"%s\", want \"%s\"\n", text, want);
+        return false;
+    }
+    return true;
+}
+
+static bool reply_has(const char *want)
+{
+    char text[TLM_REPLY_TEXT_MAX + 1u];
+    last_reply(text, sizeof text);
+    if (strstr(text, want) == NULL) {
+        printf("  reply \"%s\" lacks \"%s\"\n", text, want);
+        return false;
+    }
+    return true;
+}
+
+static void test_boots_on_the_saved_set(void)
+{
+    flash_fake_reset();
+    boot_q(-2920);
+    send_line("status\n");
+    CHECK(reply_has(" fixed=q31"));
+    CHECK(reply_has(" params=preset store=erased,erased"));
+
+    /* A committed set, saved, is what the next boot runs, in both slots
+     * of the converted constants. */
+    send_line("preset linear_ic2\n");
+    send_line("commit\n");
+    send_line("save\n");
+    CHECK(reply_is("ok save A:1"));
+    send_line("save\n");
+    CHECK(reply_is("ok save B:2"));
+    boot_q(-2920);
+    const model_params want = preset("linear_ic2");
+    CHECK(same_set(&a.params[a.active_slot], &want));
+    model_q_consts k;
+    CHECK_EQ_INT(model_q_consts_make(&want, DT_S, &k), MODEL_OK);
+    CHECK(same_consts(&a.consts[a.active_slot], &k));
+    CHECK_EQ_INT(a.faults, 0u);
+    send_line("status\n");
+    CHECK(reply_has(" params=B:2 store=1,2"));
+
+    /* Sector B damaged: boot falls back to A's record, and says so. */
+    flash_fake_poke(1u, 60u, (uint8_t)(flash_fake_peek(1u, 60u) ^ 0x80u));
+    boot_q(-2920);
+    CHECK(same_set(&a.params[a.active_slot], &want));
+    send_line("status\n");
+    CHECK(reply_has(" params=A:1 store=1,crc"));
+    flash_fake_reset();
+}
+
+/* linear_ic2 saved, then poly5_ic2 saved with the power cut after every
+ * single flash operation of that save: each boot runs one of the two sets
+ * whole, the new one only once its record is complete. */
+static void test_torn_save_boots_old_or_new(void)
+{
+    const model_params old_set = preset("linear_ic2");
+    const model_params new_set = preset("poly5_ic2");
+    flash_fake_reset();
+    boot_q(0);
+    send_line("preset linear_ic2\n");
+    send_line("commit\n");
+    send_line("save\n");
+    CHECK(reply_is("ok save A:1"));
+    send_line("preset poly5_ic2\n");
+    send_line("commit\n");
+    const uint64_t before = flash_fake_ops();
+    send_line("save\n");
+    CHECK(reply_is("ok save B:2"));
+    const uint64_t cost = flash_fake_ops() - before;
+    CHECK(cost > 100u);
+    uint32_t booted_old = 0u, booted_new = 0u;
+    for (uint64_t cut = 0u; cut < cost; ++cut) {
+        flash_fake_reset();
+        boot_q(0);
+        send_line("preset linear_ic2\n");
+        send_line("commit\n");
+        send_line("save\n");
+        send_line("preset poly5_ic2\n");
+        send_line("commit\n");
+        flash_fake_cut_after(cut);
+        send_line("save\n");
+        CHECK(reply_has("err -12 flash: save: "));
+        flash_fake_power_on();
+        boot_q(0);
+        CHECK_EQ_INT(a.faults, 0u);
+        const model_params *got = &a.params[a.active_slot];
+        if (same_set(got, &old_set)) {
+            booted_old++;
+        } else if (same_set(got, &new_set)) {
+            booted_new++;
+        } else {
+            CHECK(false && "a set neither old nor new");
+            break;
+        }
+    }
+    /* Every cut before the CRC's last byte keeps the old set. */
+    CHECK(booted_old > 0u);
+    CHECK_EQ_INT(booted_old + booted_new, cost);
+    flash_fake_reset();
+}
+
+static void test_save_refused_with_the_servo_on(void)
+{
+    flash_fake_reset();
+    boot_q(0);
+    send_line("mode hold 0\n");
+    send_line("start\n");
+    CHECK(reply_is("ok start"));
+    const uint64_t ops = flash_fake_ops();
+    send_line("save\n");
+    CHECK(reply_is("err -7 busy: save: servo running, stop first"));
+    CHECK_EQ_INT(flash_fake_ops(), ops);
+    CHECK(hal_fake_servo_enabled());
+    send_line("stop\n");
+    send_line("save\n");
+    CHECK(reply_is("ok save A:1"));
+    flash_fake_reset();
+}
+
+static void test_save_failure_reply(void)
+{
+    flash_fake_reset();
+    boot_q(0);
+    send_line("save\n");
+    CHECK(reply_is("ok save A:1"));
+    flash_fake_cut_after(40u);
+    send_line("save\n");
+    CHECK(reply_is("err -12 flash: save: program B: power -20"));
+    flash_fake_power_on();
+    boot_q(0);
+    send_line("status\n");
+    CHECK(reply_has(" params=A:1 store=1,crc"));
+    flash_fake_reset();
+}
+
+/* The erase freezes the board while the wing rolls on (0.77 rad): the
+ * tick comes back in step, no jump run, no encoder fault. */
+static void wing_rolls_on(void)
+{
+    hal_fake_encoder_set_position(2000);
+}
+
+static void test_tick_resyncs_after_the_erase(void)
+{
+    flash_fake_reset();
+    boot_q(0);
+    flash_fake_on_erase(wing_rolls_on);
+    hal_fake_uart_inject_str("save\n");
+    app_q_background(&a);
+    CHECK(reply_is("ok save A:1"));
+    for (uint32_t i = 0u; i < 20u; ++i) {
+        app_q_control_tick(&a);
+    }
+    CHECK_EQ_INT(a.faults, 0u);
+    CHECK_EQ_INT(a.enc.position, 2000);
+    CHECK_EQ_INT(a.counters.enc_jumps, 0u);
+    CHECK_NEAR((double)a.track.phi_q28 / (double)(1 << 28), 2000.0 / COUNTS_PER_RAD, PHI_TOL);
+    flash_fake_reset();
+}
+
 int main(void)
 {
     RUN_TEST(test_prediction_within_two_counts);
     RUN_TEST(test_stick_slip_shadow_within_two_counts);
     RUN_TEST(test_integrator_choice);
     RUN_TEST(test_telemetry_decodes);
-    RUN_TEST(test_hold_law_saturates);
+    RUN_TEST(test_hold_law_terms_and_limit);
+    RUN_TEST(test_hold_closed_loop);
+    RUN_TEST(test_hold_with_model_error);
     RUN_TEST(test_hold_runs_and_fault_latches_torque_zero);
     RUN_TEST(test_encoder_fault_latches);
     RUN_TEST(test_preset_commit_and_release_command);
+    RUN_TEST(test_boots_on_the_saved_set);
+    RUN_TEST(test_torn_save_boots_old_or_new);
+    RUN_TEST(test_save_refused_with_the_servo_on);
+    RUN_TEST(test_save_failure_reply);
+    RUN_TEST(test_tick_resyncs_after_the_erase);
     return harness_finish("test_fixed_tick_q");
 }

@@ -34,18 +34,21 @@ static void restart(app_q *a)
 
 static bool take_request(app_q *a)
 {
-    /* Acquire: pairs with post()'s release, so the request is complete. */
-    const uint32_t seq = atomic_load_explicit(&a->request_seq, memory_order_acquire);
-    if (seq == atomic_load_explicit(&a->ack_seq, memory_order_relaxed)) {
+    uint32_t seq;
+    if (!mailbox_take(&a->mail, &seq)) {
         return false;
     }
     const app_q_request *r = &a->request;
     bool release = false;
     switch (r->kind) {
     case APP_Q_REQ_SERVO:
-        if (r->mode == SERVO_HOLD && a->faults == 0u) {
+        if (r->mode == SERVO_HOLD && a->faults == 0u &&
+            model_q_start(&a->hold_model, &a->consts[a->active_slot], APP_Q_INTEGRATOR,
+                          a->track.phi_q28) == 0) {
             a->mode = SERVO_HOLD;
             a->hold = r->hold;
+            a->hold_model.x.phidot_q24 = a->track.rate_q24;
+            a->hold_integral_q28 = 0;
         } else {
             a->mode = SERVO_OFF;
         }
@@ -56,23 +59,28 @@ static bool take_request(app_q *a)
     case APP_Q_REQ_RESET: {
         encoder_restart_I(&a->enc);
         /* A set that would not convert stays refused until one does. */
-        a->faults &= APP_Q_FAULT_PARAMS;
+        a->faults &= APP_FAULT_PARAMS;
         restart(a);
         break;
     }
     case APP_Q_REQ_PARAMS:
         a->active_slot = r->slot;
-        a->faults &= ~APP_Q_FAULT_PARAMS;
+        a->faults &= ~APP_FAULT_PARAMS;
         restart(a);
         break;
     case APP_Q_REQ_DECIMATE:
         a->decimation = r->decimation;
         break;
+    case APP_Q_REQ_RESYNC:
+        /* Ticks went missing while the wing may have moved: the last
+         * reading is no reference for the next, nor the rate. */
+        encoder_restart_I(&a->enc);
+        restart(a);
+        break;
     default:
         break;
     }
-    /* Release: done with the request before main may write the next. */
-    atomic_store_explicit(&a->ack_seq, seq, memory_order_release);
+    mailbox_ack(&a->mail, seq);
     return release;
 }
 
@@ -180,6 +188,27 @@ static void send_telemetry(app_q *a, int32_t position, q31_t phi_meas_q28, q31_t
     }
 }
 
+/* The hold law on a model-aided estimate: the model's prediction from the
+ * last tick (stepped under the torque applied) corrected toward the
+ * measured angle with the tracker's gains, so that the rate does not lag
+ * an accelerating wing as the model-free tracker's does; the law cancels
+ * the model's C_l and effects there, and the model steps on under the
+ * new torque. */
+static q31_t hold_torque(app_q *a, bool accepted, q31_t phi_meas_q28)
+{
+    model_q_state *m = &a->hold_model;
+    if (accepted) {
+        tracker_q_correct_I(&a->cfg.tracker, phi_meas_q28, &m->x.phi_q28, &m->x.phidot_q24);
+    }
+    model_q_evaluate(&m->k, m->x.phi_q28, m->x.phidot_q24, m->x.x1_q34, &m->out);
+    const q31_t effects_q24 = model_q_effect_torque(&m->k.effects, m->x.phi_q28, m->x.phidot_q24);
+    const q31_t torque_q24 =
+        servo_q_hold_torque_I(&a->hold, m->x.phi_q28, m->x.phidot_q24, m->out.cl_q29, effects_q24,
+                              &a->hold_integral_q28, &a->saturated);
+    model_q_step(m, torque_q24);
+    return torque_q24;
+}
+
 void app_q_control_tick(app_q *a)
 {
     const uint32_t start_cycles = hal_cycles_I();
@@ -187,7 +216,7 @@ void app_q_control_tick(app_q *a)
 
     const bool accepted = encoder_update_I(&a->enc, hal_encoder_count_I());
     if (a->enc.fault) {
-        a->faults |= APP_Q_FAULT_ENCODER;
+        a->faults |= APP_FAULT_ENCODER;
     }
     const int32_t position = a->enc.position;
     const q31_t phi_meas_q28 = counts_to_q28(a, position);
@@ -202,7 +231,7 @@ void app_q_control_tick(app_q *a)
 
     uint32_t flags = 0u;
     bool started_now = false;
-    if ((detected || release_commanded) && (a->faults & APP_Q_FAULT_PARAMS) == 0u) {
+    if ((detected || release_commanded) && (a->faults & APP_FAULT_PARAMS) == 0u) {
         const q31_t phi0_q28 = detected ? counts_to_q28(a, rest_position) : phi_meas_q28;
         started_now = start_shadow(a, phi0_q28);
         if (started_now && detected) {
@@ -215,15 +244,14 @@ void app_q_control_tick(app_q *a)
 
     const bool running = a->mode != SERVO_OFF;
     if (running && (position < a->cfg.limit_min_counts || position > a->cfg.limit_max_counts)) {
-        a->faults |= APP_Q_FAULT_LIMIT;
+        a->faults |= APP_FAULT_LIMIT;
     }
     q31_t torque_q24 = 0;
     if (a->faults != 0u) {
         a->mode = SERVO_OFF;
         a->saturated = false;
     } else if (a->mode == SERVO_HOLD) {
-        torque_q24 = servo_q_hold_torque_I(&a->hold, a->track.phi_q28, a->track.rate_q24,
-                                           &a->saturated);
+        torque_q24 = hold_torque(a, accepted, phi_meas_q28);
     }
     if (a->mode == SERVO_OFF) {
         torque_q24 = 0;

@@ -10,7 +10,9 @@
  * proves no soft-float routine is reachable from the tick interrupt):
  *   main's request -> encoder -> release detection -> angle, rate tracker
  *   (tracker_q.h) -> shadow model after a release (model_q_step, RK4) ->
- *   safety latches -> servo law (servo_q.h) -> PWM duty -> telemetry.
+ *   safety latches -> servo law (servo_q.h: while holding, on the hold
+ *   model's corrected state, one more model step) -> PWM duty ->
+ *   telemetry.
  *
  * The shadow model (the prediction). From a release, detected or
  * commanded, the fixed-point model runs beside the wing from the rest
@@ -37,10 +39,12 @@
  * Faults latch until reset (torque zero, servo off, TLM_FLAG_FAULT): the
  * encoder fault (ENCODER_FAULT_RUN rejected readings), the parameter set
  * that would not convert, and, while the servo runs, the angle beyond
- * the mechanical limits (in counts). The bits are those of app_state.h.
+ * the mechanical limits (in counts): APP_FAULT_ENCODER, _PARAMS and _LIMIT
+ * of app_defaults.h, as on the M4F.
  *
  * Sharing between main and the tick: as app_state.h (one writer per
- * variable; main posts one request at a time, the tick acknowledges).
+ * variable; main posts one request at a time through the mailbox,
+ * mailbox.h, the tick acknowledges).
  */
 #ifndef FIRMWARE_FIXED_APP_Q_H
 #define FIRMWARE_FIXED_APP_Q_H
@@ -49,9 +53,12 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "app_defaults.h"
 #include "encoder.h"
 #include "fixed/model_q.h"
 #include "fw_commands.h"
+#include "mailbox.h"
+#include "param_store_text.h"
 #include "release.h"
 #include "tick_watch.h"
 #include "servo_q.h"
@@ -60,21 +67,16 @@
 #ifndef APP_Q_CONTROL_HZ
 #define APP_Q_CONTROL_HZ 1000u
 #endif
-#define APP_Q_DEFAULT_PRESET "poly5_ic1"
 #define APP_Q_INTEGRATOR MODEL_INTEGRATOR_RK4
 /* Steps a detected release may owe the shadow (the M4F's bound). */
 #define APP_Q_MAX_CATCH_UP 50u
 
-#define APP_Q_FAULT_ENCODER (1u << 0)
-#define APP_Q_FAULT_PARAMS  (1u << 2)
-#define APP_Q_FAULT_LIMIT   (1u << 3)
 
 typedef struct {
     uint32_t control_hz;
     double dt_s;              /* main side only */
     uint32_t counts_per_rev;
     double torque_limit_Nm;   /* main side: the hold law's limit */
-    double inertia_kgm2;      /* main side: the hold law's gains */
     q_scale rad_per_count;    /* counts (Q0) -> angle Q3.28 */
     q_scale duty_per_Nm;      /* torque Q7.24 -> duty */
     int32_t limit_min_counts; /* mechanical limits while the servo runs */
@@ -92,6 +94,8 @@ typedef enum {
     APP_Q_REQ_RESET = 3,   /* clear faults, restart, servo off */
     APP_Q_REQ_PARAMS = 4,  /* switch to consts[slot], restart */
     APP_Q_REQ_DECIMATE = 5,
+    APP_Q_REQ_RESYNC = 6,  /* main froze the tick (a flash erase): encoder and
+                              tracker restart from the next reading, servo off */
 } app_q_request_kind;
 
 typedef struct {
@@ -129,6 +133,8 @@ typedef struct {
     uint32_t release_lag;     /* steps the last release was dated back */
     servo_mode mode;
     servo_q_hold hold;
+    model_q_state hold_model; /* the model beside the held wing: its x1 for C_l */
+    q31_t hold_integral_q28;  /* the hold law's int e dt */
     bool saturated;
     q31_t torque_prev_q24;    /* applied over the period now ending */
     uint32_t tick;
@@ -137,13 +143,15 @@ typedef struct {
     bool tlm_drop_pending;
     uint32_t faults;
     app_q_counters counters;
-    _Atomic uint32_t ack_seq;
 
     /* main */
     app_q_request request;
-    _Atomic uint32_t request_seq;
+    mailbox mail;             /* posted: main; acked: the tick */
     line_buffer rx;
+    model_params params[2];   /* the sets consts[] were made from (what save writes) */
     model_params staging;
+    param_store store;        /* the flash sectors' states */
+    param_store_origin boot;  /* where app_q_init took the set */
     servo_command armed;
     uint16_t reply_seq;
     uint32_t main_cmd_ok;
@@ -152,10 +160,11 @@ typedef struct {
     tick_watch main_tick_watch;
 } app_q;
 
-/* Defaults (1 kHz, 16384 counts/rev, +-1.4 rad limits, 5 N m), the default
- * preset converted into both slots, servo off. Uses floating point (the
+/* Defaults (1 kHz, 16384 counts/rev, +-1.4 rad limits, 5 N m), the newest
+ * set saved in flash (param_store.h), else the default preset, converted
+ * into both slots, servo off. Uses floating point (the
  * conversions, once): main, before the tick starts. Returns 0 or the
- * conversion's negative code (then APP_Q_FAULT_PARAMS is latched). */
+ * conversion's negative code (then APP_FAULT_PARAMS is latched). */
 int app_q_init(app_q *a);
 
 /* One control period. Integer only, never blocks. Context: control-timer

@@ -5,14 +5,14 @@
  * once at load (model_q_consts_make), making the hold law's gains.
  *
  * Commands (fw_commands.h's syntax and replies): status, counters, reset,
- * release, preset NAME, param KEY VALUE, commit, mode off | mode hold
+ * release, preset NAME, param KEY VALUE, commit, save, mode off | mode hold
  * PHI_rad [W_radps], start, stop, decimate N. The M4F's open-loop profiles
  * and the look-ahead are refused with "err -1 unknown".
  */
 #include <string.h>
 
 #include "app_q.h"
-#include "command_input.h"
+#include "command_loop.h"
 #include "command_staging.h"
 #include "hal.h"
 #include "q_to_f32.h"
@@ -22,33 +22,25 @@
 #include "tick_watch.h"
 
 #define TWO_PI 6.28318530717958647692
-#define DEFAULT_COUNTS_PER_REV 16384u
-#define DEFAULT_MAX_RATE_RADPS 100.0f
-#define DEFAULT_TRACKER_BANDWIDTH_RADPS 150.0
-#define DEFAULT_TORQUE_LIMIT_NM 5.0
-#define DEFAULT_FULL_SCALE_NM 5.0
 #define DEFAULT_LIMIT_RAD 1.4
-#define DEFAULT_HOLD_BANDWIDTH_RADPS 30.0
 #define DEFAULT_SYSCLK_HZ 120000000u
-#define BACKGROUND_BYTES 64u
 
 static int make_config(app_q_config *c)
 {
     c->control_hz = APP_Q_CONTROL_HZ;
     c->dt_s = 1.0 / (double)APP_Q_CONTROL_HZ;
-    c->counts_per_rev = DEFAULT_COUNTS_PER_REV;
-    c->torque_limit_Nm = DEFAULT_TORQUE_LIMIT_NM;
-    c->inertia_kgm2 = 0.0;
+    c->counts_per_rev = APP_DEFAULT_COUNTS_PER_REV;
+    c->torque_limit_Nm = (double)APP_DEFAULT_TORQUE_LIMIT_NM;
     c->sysclk_hz = DEFAULT_SYSCLK_HZ;
     c->period_us = (uint16_t)(1000000u / APP_Q_CONTROL_HZ);
     const double counts_per_rad = (double)c->counts_per_rev / TWO_PI;
     c->limit_min_counts = -(int32_t)(DEFAULT_LIMIT_RAD * counts_per_rad);
     c->limit_max_counts = (int32_t)(DEFAULT_LIMIT_RAD * counts_per_rad);
-    c->max_step_counts = encoder_max_step(DEFAULT_MAX_RATE_RADPS, c->counts_per_rev, c->control_hz);
+    c->max_step_counts = encoder_max_step(APP_DEFAULT_MAX_RATE_RADPS, c->counts_per_rev, c->control_hz);
     release_config_default(&c->release, c->control_hz);
     const bool ok = model_q_scale_make(1.0 / counts_per_rad, 0, MODEL_Q_ANGLE_FRAC, &c->rad_per_count) &&
-                    servo_q_duty_scale_make(DEFAULT_FULL_SCALE_NM, &c->duty_per_Nm) == 0 &&
-                    tracker_q_gains_make(c->dt_s, DEFAULT_TRACKER_BANDWIDTH_RADPS, &c->tracker) == 0;
+                    servo_q_duty_scale_make((double)APP_DEFAULT_FULL_SCALE_NM, &c->duty_per_Nm) == 0 &&
+                    tracker_q_gains_make(c->dt_s, (double)APP_DEFAULT_RATE_BANDWIDTH_RADPS, &c->tracker) == 0;
     return ok ? 0 : MODEL_Q_ERANGE;
 }
 
@@ -57,15 +49,17 @@ int app_q_init(app_q *a)
     memset(a, 0, sizeof *a);
     int err = make_config(&a->cfg);
     if (err == 0) {
-        err = model_preset(APP_Q_DEFAULT_PRESET, &a->staging);
+        err = model_preset(APP_DEFAULT_PRESET, &a->params[0]);
     }
     if (err == 0) {
-        err = model_q_consts_make(&a->staging, a->cfg.dt_s, &a->consts[0]);
+        param_store_boot(&a->store, &a->boot, a->cfg.dt_s, &a->params[0]);
+        err = model_q_consts_make(&a->params[0], a->cfg.dt_s, &a->consts[0]);
     }
+    a->params[1] = a->params[0];
+    a->staging = a->params[0];
     a->consts[1] = a->consts[0];
-    a->cfg.inertia_kgm2 = (double)a->staging.rig.I_w_kgm2;
     if (err != 0) {
-        a->faults |= APP_Q_FAULT_PARAMS;
+        a->faults |= APP_FAULT_PARAMS;
     }
     encoder_init_I(&a->enc, a->cfg.max_step_counts);
     release_init_I(&a->release, &a->cfg.release);
@@ -78,19 +72,9 @@ int app_q_init(app_q *a)
     return err;
 }
 
-static bool request_pending(const app_q *a)
-{
-    const uint32_t ack = atomic_load_explicit(&a->ack_seq, memory_order_acquire);
-    return ack != atomic_load_explicit(&a->request_seq, memory_order_relaxed);
-}
-
 static void post(app_q *a, const app_q_request *r)
 {
-    const uint32_t saved = hal_critical_enter_I();
-    a->request = *r;
-    const uint32_t seq = atomic_load_explicit(&a->request_seq, memory_order_relaxed);
-    atomic_store_explicit(&a->request_seq, seq + 1u, memory_order_release);
-    hal_critical_exit_I(saved);
+    mailbox_post(&a->mail, &a->request, r, sizeof *r);
 }
 
 /* The tick frames telemetry itself: reply_send's critical section keeps
@@ -146,7 +130,7 @@ static void reply_status(app_q *a, bool float_bits)
     snapshot s;
     snapshot_take(a, &s);
     /* Modes are off or hold here (execute refuses the others); no
-     * look-ahead, no stored block. */
+     * look-ahead. */
     const reply_status_values v = {
         .image_tag = " fixed=q31",
         .mode = s.mode,
@@ -162,6 +146,7 @@ static void reply_status(app_q *a, bool float_bits)
     };
     text_out t;
     reply_text_status(&t, &v);
+    param_store_text_status(&t, &a->store, &a->boot);
     send(a, &t);
     a->main_cmd_ok++;
 }
@@ -199,10 +184,34 @@ static void do_commit(app_q *a)
         reply(a, CMD_EPARAMS, "commit: model_q_consts_make", err);
         return;
     }
-    a->cfg.inertia_kgm2 = (double)a->staging.rig.I_w_kgm2;
+    a->params[slot] = a->staging;
     const app_q_request r = {.kind = APP_Q_REQ_PARAMS, .slot = slot};
     post(a, &r);
     reply(a, CMD_OK, "commit", 0);
+}
+
+/* The active set into flash, with the servo off: the erase freezes the
+ * board (docs/firmware.md, "Parameters in flash"); the tick resynchronises
+ * after it. */
+static void do_save(app_q *a)
+{
+    snapshot s;
+    snapshot_take(a, &s);
+    if (s.mode != SERVO_OFF) {
+        reply(a, CMD_EBUSY, "save: servo running, stop first", 0);
+        return;
+    }
+    const int err = param_store_save(&a->store, &a->params[s.slot], a->cfg.dt_s);
+    const app_q_request r = {.kind = APP_Q_REQ_RESYNC};
+    post(a, &r);
+    text_out t;
+    param_store_text_save(&t, &a->store, err);
+    send(a, &t);
+    if (err == PARAM_STORE_OK) {
+        a->main_cmd_ok++;
+    } else {
+        a->main_cmd_errors++;
+    }
 }
 
 static void do_start(app_q *a)
@@ -215,10 +224,9 @@ static void do_start(app_q *a)
     }
     app_q_request r = {.kind = APP_Q_REQ_SERVO, .mode = a->armed.mode};
     if (r.mode == SERVO_HOLD) {
-        const double w = a->armed.bandwidth_radps > 0.0f ? (double)a->armed.bandwidth_radps
-                                                         : DEFAULT_HOLD_BANDWIDTH_RADPS;
-        if (servo_q_hold_make((double)a->armed.setpoint_rad, w, a->cfg.inertia_kgm2,
-                              a->cfg.torque_limit_Nm, &r.hold) != 0) {
+        if (servo_q_hold_make((double)a->armed.setpoint_rad, (double)a->armed.bandwidth_radps,
+                              &a->params[s.slot], a->cfg.dt_s, a->cfg.torque_limit_Nm,
+                              &r.hold) != 0) {
             reply(a, CMD_ERANGE, "start: hold gains outside their Q formats", 0);
             return;
         }
@@ -289,7 +297,7 @@ static void execute(app_q *a, const command *c)
         reply_counters(a);
         return;
     case CMD_SAVE:
-        reply(a, CMD_EUNKNOWN, "save: no parameter store on this image", 0);
+        do_save(a);
         return;
     case CMD_LOOKAHEAD:
     default:
@@ -306,21 +314,19 @@ void app_q_background(app_q *a)
                                 .control_hz = (float)a->cfg.control_hz,
                                 .phi_min_rad = (float)a->cfg.limit_min_counts * rad_per_count,
                                 .phi_max_rad = (float)a->cfg.limit_max_counts * rad_per_count};
-    for (uint32_t i = 0u; i < BACKGROUND_BYTES; ++i) {
-        if (request_pending(a)) {
-            return;
-        }
+    uint32_t bytes_left = COMMAND_LOOP_BYTES;
+    for (;;) {
         command c;
         int err;
         const char *why;
-        const command_input_result got = command_input_poll(&a->rx, &lim, &c, &err, &why);
-        if (got == COMMAND_INPUT_EMPTY) {
-            return;
-        }
+        const command_input_result got =
+            command_loop_next(&a->rx, &a->mail, &lim, &bytes_left, &c, &err, &why);
         if (got == COMMAND_INPUT_READY) {
             execute(a, &c);
         } else if (got == COMMAND_INPUT_REJECTED) {
             reply(a, err, why, 0);
+        } else {
+            return;
         }
     }
 }
