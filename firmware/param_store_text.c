@@ -46,7 +46,7 @@ void param_store_text_save(text_out *t, const param_store *s, int err)
         return;
     }
     static const char *const steps[] = {"", "erase", "program", "check"};
-    reply_text_error(t, CMD_EFLASH, "save: ", 0);
+    reply_text_error(t, CMD_EFLASH, "save: ", 0, NULL);
     text_str(t, steps[s->failed_step]);
     text_str(t, " ");
     text_str(t, sector_names[s->written]);

@@ -689,7 +689,7 @@ static void test_save_refused_with_the_servo_on(void)
     CHECK(reply_is("ok start"));
     const uint64_t ops = flash_fake_ops();
     send_line("save\n");
-    CHECK(reply_is("err -7 busy: save: servo running, stop first"));
+    CHECK(reply_is("err -7 busy: save: servo running, stop first | save"));
     CHECK_EQ_INT(flash_fake_ops(), ops);
     CHECK(hal_fake_servo_enabled());
     send_line("stop\n");
@@ -706,7 +706,7 @@ static void test_save_failure_reply(void)
     CHECK(reply_is("ok save A:1"));
     flash_fake_cut_after(40u);
     send_line("save\n");
-    CHECK(reply_is("err -12 flash: save: program B: power -20"));
+    CHECK(reply_is("err -12 flash: save: program B: power -20 | save"));
     flash_fake_power_on();
     boot_q(0);
     send_line("status\n");

@@ -206,6 +206,9 @@ static void do_save(app_q *a)
     post(a, &r);
     text_out t;
     param_store_text_save(&t, &a->store, err);
+    if (err != PARAM_STORE_OK) {
+        reply_text_refused(&t, &a->rx);
+    }
     send(a, &t);
     if (err == PARAM_STORE_OK) {
         a->main_cmd_ok++;
