@@ -192,7 +192,7 @@ __attribute__((noinline)) static void step_rk4(model_state *s, real_t u_Nm)
  * torques other than its friction, u + I_w Q C_l + the effects at rest,
  * stay within the breakaway torque (compared as the step's accelerations).
  */
-static bool held(const model_state *s, real_t phi, real_t cl, real_t u_Nm)
+bool model_stick_holds(const model_state *s, real_t phi, real_t cl, real_t u_Nm)
 {
     const model_x at_rest = {REAL_C(0.0), REAL_C(0.0), phi, REAL_C(0.0)};
     const real_t accel = s->k.Q * cl + total_torque(s, &at_rest, u_Nm) * s->k.inv_I_w;
@@ -208,32 +208,40 @@ static bool held(const model_state *s, real_t phi, real_t cl, real_t u_Nm)
  * rate that passes through zero within the step and the wing held at its
  * new angle: it sticks there.
  */
+bool model_stick_settle(model_state *s, const model_x *before, bool stays, real_t u_Nm)
+{
+    if (stays) {
+        s->x.phi = before->phi;
+        s->x.phidot = REAL_C(0.0);
+        return true;
+    }
+    s->stuck = false;
+    const real_t rate = s->x.phidot;
+    const bool through_zero = (before->phidot > REAL_C(0.0) && rate <= REAL_C(0.0)) ||
+                              (before->phidot < REAL_C(0.0) && rate >= REAL_C(0.0));
+    if (!through_zero) {
+        return false;
+    }
+    model_eval at_rest;
+    model_evaluate_prepared(s->params, &s->k.aero, s->x.phi, REAL_C(0.0), s->x.x1, &at_rest);
+    if (!model_stick_holds(s, s->x.phi, at_rest.cl, u_Nm)) {
+        return false;
+    }
+    s->stuck = true;
+    s->x.phidot = REAL_C(0.0);
+    return true;
+}
+
 __attribute__((noinline)) static void step_stick_slip(model_state *s, real_t u_Nm)
 {
     const model_x before = s->x;
-    const bool stays = s->stuck && held(s, before.phi, s->out.cl, u_Nm);
+    const bool stays = s->stuck && model_stick_holds(s, before.phi, s->out.cl, u_Nm);
     if (s->integrator == MODEL_INTEGRATOR_RK4) {
         step_rk4(s, u_Nm);
     } else {
         step_euler_with_effects(s, u_Nm);
     }
-    if (stays) {
-        s->x.phi = before.phi;
-        s->x.phidot = REAL_C(0.0);
-        return;
-    }
-    s->stuck = false;
-    const real_t rate = s->x.phidot;
-    const bool through_zero = (before.phidot > REAL_C(0.0) && rate <= REAL_C(0.0)) ||
-                              (before.phidot < REAL_C(0.0) && rate >= REAL_C(0.0));
-    if (through_zero) {
-        model_eval at_rest;
-        model_evaluate_prepared(s->params, &s->k.aero, s->x.phi, REAL_C(0.0), s->x.x1, &at_rest);
-        if (held(s, s->x.phi, at_rest.cl, u_Nm)) {
-            s->stuck = true;
-            s->x.phidot = REAL_C(0.0);
-        }
-    }
+    (void)model_stick_settle(s, &before, stays, u_Nm);
 }
 
 void model_step(model_state *s, real_t u_Nm)

@@ -251,6 +251,23 @@ real_t model_effect_torque(const model_effects *fx, real_t phi, real_t phidot);
 void model_derivative(const model_state *s, const model_x *x, real_t p_delayed, real_t u_Nm,
                       const model_eval *ev, model_x *dx);
 
+/*
+ * Stick-slip (effects.breakaway_Nm > 0): true when the wing at rest at phi,
+ * with C_l = cl there and servo torque u_Nm, is held: the other torques
+ * within the breakaway (compared as accelerations).
+ */
+bool model_stick_holds(const model_state *s, real_t phi, real_t cl, real_t u_Nm);
+
+/*
+ * After a step from *before of a model with stick-slip: a stuck wing that
+ * stays held (stays, from model_stick_holds before the step) is put back
+ * at rest; a moving one whose rate passed through zero and that is held at
+ * its new angle sticks there. Returns true when the rate was set to zero.
+ * model_step uses it; so does a caller that integrates the step itself
+ * (host-sim/ident/sim.c, with the sensitivities).
+ */
+bool model_stick_settle(model_state *s, const model_x *before, bool stays, real_t u_Nm);
+
 /* p(t - T) at the start, middle and end of one integration step. */
 typedef struct {
     real_t start;

@@ -322,18 +322,6 @@ static void rk4_sens(const sens_ctx *c, model_state *s, real_t u, const sens_rin
     }
 }
 
-/* The wing at rest at phi (C_l = cl there) is held by stick-slip
- * friction: the other torques within the breakaway (model/dynamics.c). */
-static bool held(const model_state *s, real_t phi, real_t cl, real_t u)
-{
-    const real_t others = s->k.has_effect_torque
-                              ? u + model_effect_torque(&s->params->effects, phi, REAL_C(0.0))
-                              : u;
-    const real_t accel = s->k.Q * cl + others * s->k.inv_I_w;
-    const real_t limit = s->params->effects.breakaway_Nm * s->k.inv_I_w;
-    return accel <= limit && accel >= -limit;
-}
-
 /*
  * model_step with the sensitivities: the RK4 step, stick-slip as
  * model/dynamics.c has it (held: phi and its sensitivities stay, the rate
@@ -347,28 +335,14 @@ static void step_sens(const sens_ctx *c, model_state *s, real_t u, const sens_ri
     const model_x before = s->x;
     double phi_before[IDENT_SENS_MAX];
     memcpy(phi_before, ts[2], sizeof phi_before);
-    const bool stays = s->k.sticks && s->stuck && held(s, before.phi, s->out.cl, u);
+    const bool stays =
+        s->k.sticks && s->stuck && model_stick_holds(s, before.phi, s->out.cl, u);
     rk4_sens(c, s, u, hist, ts);
-    if (stays) {
-        s->x.phi = before.phi;
-        s->x.phidot = REAL_C(0.0);
-        memcpy(ts[2], phi_before, sizeof phi_before);
-        memset(ts[3], 0, sizeof ts[3]);
-    } else if (s->k.sticks) {
-        s->stuck = false;
-        const real_t rate = s->x.phidot;
-        const bool through_zero = (before.phidot > REAL_C(0.0) && rate <= REAL_C(0.0)) ||
-                                  (before.phidot < REAL_C(0.0) && rate >= REAL_C(0.0));
-        if (through_zero) {
-            model_eval at_rest;
-            model_evaluate_prepared(s->params, &s->k.aero, s->x.phi, REAL_C(0.0), s->x.x1,
-                                    &at_rest);
-            if (held(s, s->x.phi, at_rest.cl, u)) {
-                s->stuck = true;
-                s->x.phidot = REAL_C(0.0);
-                memset(ts[3], 0, sizeof ts[3]);
-            }
+    if (s->k.sticks && model_stick_settle(s, &before, stays, u)) {
+        if (stays) {
+            memcpy(ts[2], phi_before, sizeof phi_before);
         }
+        memset(ts[3], 0, sizeof ts[3]);
     }
     delay_line_push(&s->history, s->k.l_ref * s->x.phidot);
     s->step++;
