@@ -19,6 +19,18 @@
 #define XVB_TOL 1e-3
 
 static model_q_state fixed;
+/* The second pass runs every test with the geometry tabulated
+ * (model_q_geometry_make) instead of computed. */
+static bool tabulated;
+static model_q_geometry geometry;
+
+static void attach_geometry(model_q_consts *k)
+{
+    if (tabulated) {
+        CHECK_EQ_INT(model_q_geometry_make(k, &geometry), MODEL_OK);
+        CHECK(k->geometry == &geometry);
+    }
+}
 static double ref_phi[STEPS], ref_xvb_r[STEPS], ref_xvb_l[STEPS];
 
 static double from_q(q31_t x, int frac)
@@ -56,6 +68,7 @@ static deviation compare_runs(const fixed_ref_case *c, model_integrator integrat
                                           ref_xvb_r, ref_xvb_l),
                  MODEL_OK);
     CHECK_EQ_INT(model_q_init(&fixed, &p, DT_S, integrator, (float)phi0), MODEL_OK);
+    attach_geometry(&fixed.k);
     for (uint32_t i = 0u; i < STEPS; ++i) {
         model_q_step(&fixed, 0);
         const double dphi = fabs(from_q(fixed.x.phi_q28, MODEL_Q_ANGLE_FRAC) - ref_phi[i]);
@@ -66,8 +79,8 @@ static deviation compare_runs(const fixed_ref_case *c, model_integrator integrat
         dev.xvb = dl > dev.xvb ? dl : dev.xvb;
         dev.flags |= fixed.out.flags;
     }
-    printf("%-10s %s phi0 %+.2f: max |dphi| %.3g rad (%.3f counts), max |dX_vb| %.3g\n",
-           c->preset, integrator == MODEL_INTEGRATOR_RK4 ? "RK4  " : "Euler", phi0, dev.phi,
+    printf("%s%-10s %s phi0 %+.2f: max |dphi| %.3g rad (%.3f counts), max |dX_vb| %.3g\n",
+           tabulated ? "table " : "", c->preset, integrator == MODEL_INTEGRATOR_RK4 ? "RK4  " : "Euler", phi0, dev.phi,
            dev.phi * 16384.0 / (2.0 * 3.14159265358979323846), dev.xvb);
     return dev;
 }
@@ -150,6 +163,7 @@ static void preset_consts(const char *preset, model_q_consts *k)
     model_params p;
     CHECK_EQ_INT(model_preset(preset, &p), MODEL_OK);
     CHECK_EQ_INT(model_q_consts_make(&p, DT_S, k), MODEL_OK);
+    attach_geometry(k);
 }
 
 /* MODEL.md, "Reference values". */
@@ -190,6 +204,7 @@ static fixed_ref_case float_params_case(const char *preset, model_q_consts *k)
         c.e[i] = (double)p.e[i];
     }
     CHECK_EQ_INT(model_q_consts_make(&p, DT_S, k), MODEL_OK);
+    attach_geometry(k);
     return c;
 }
 
@@ -231,7 +246,7 @@ static void test_evaluate_against_float64(void)
             CHECK_EQ_INT(ev.flags, 0u);
         }
     }
-    printf("evaluate: worst |dalpha| %.3g, |dX_vb| %.3g, |dC_l| %.3g\n", worst_alpha, worst_x,
+    printf("%sevaluate: worst |dalpha| %.3g, |dX_vb| %.3g, |dC_l| %.3g\n", tabulated ? "table " : "", worst_alpha, worst_x,
            worst_cl);
     CHECK(worst_alpha <= 2e-8);
     CHECK(worst_x <= 5e-7);
@@ -261,7 +276,8 @@ static void test_evaluate_at_branch_point(void)
         model_q_evaluate(&k, phi_q, 0, 0, &ev);
         worst = fmax(worst, fabs(from_q(ev.xs_r_q27, 27) - ref[1]));
     }
-    printf("evaluate: worst |dX_s| %.3g within 200 LSB of the branch point phi = %.6f\n", worst, lo);
+    printf("%sevaluate: worst |dX_s| %.3g within 200 LSB of the branch point phi = %.6f\n",
+           tabulated ? "table " : "", worst, lo);
     CHECK(worst <= 3e-4);
 }
 
@@ -315,6 +331,7 @@ static void test_saturation_flagged(void)
     }
     /* a full step from the edge of the state formats */
     CHECK_EQ_INT(model_q_init(&fixed, &p, DT_S, MODEL_INTEGRATOR_RK4, 1.5f), MODEL_OK);
+    attach_geometry(&fixed.k);
     fixed.x.phidot_q24 = INT32_MAX;
     fixed.x.x1_q34 = INT32_MIN;
     model_q_step(&fixed, INT32_MAX);
@@ -331,6 +348,7 @@ static void test_envelope_flags(void)
     p.envelope_r = (model_range){-1.0f, 5.0f};
     p.envelope_l = (model_range){-1.0f, 5.0f};
     CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &k), MODEL_OK);
+    attach_geometry(&k);
     model_q_evaluate(&k, 0, 0, 0, &ev);
     CHECK_EQ_INT(ev.flags, 0u);
     model_q_evaluate(&k, Q_LIT(-1.1, 28), 0, 0, &ev); /* X_sr = 6.43 */
@@ -339,7 +357,7 @@ static void test_envelope_flags(void)
     CHECK_EQ_INT(ev.flags, MODEL_FLAG_ENVELOPE_L);
 }
 
-int main(void)
+static void run_tests(void)
 {
     RUN_TEST(test_presets_rk4_within_two_counts);
     RUN_TEST(test_presets_euler_within_two_counts);
@@ -353,5 +371,12 @@ int main(void)
     RUN_TEST(test_validation_shared);
     RUN_TEST(test_saturation_flagged);
     RUN_TEST(test_envelope_flags);
+}
+
+int main(void)
+{
+    run_tests();
+    tabulated = true;
+    run_tests();
     return harness_finish("test_fixed_model");
 }

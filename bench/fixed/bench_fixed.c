@@ -30,6 +30,7 @@
 #define STEP_LABEL ": instructions/step mean "
 
 static model_q_state fixed_state;
+static model_q_geometry geometry;
 static model_state float_state;
 static model_params float_params;
 
@@ -155,21 +156,33 @@ int bench_main(void)
             const model_integrator integrator = rk4 ? MODEL_INTEGRATOR_RK4 : MODEL_INTEGRATOR_EULER;
             model_params p;
             if (model_preset(preset, &p) != MODEL_OK ||
-                model_q_init(&fixed_state, &p, DT_S, integrator, release_angle(preset)) != MODEL_OK) {
+                model_q_init(&fixed_state, &p, DT_S, integrator, release_angle(preset)) != MODEL_OK ||
+                model_q_geometry_make(&fixed_state.k, &geometry) != MODEL_OK) {
                 semihost_write0("m3: model_q_init failed\n");
                 return 1;
             }
             report("fixed-q31", preset, integrator, STEP_LABEL, time_fixed_steps(), calibration);
         }
     }
+    /* the evaluation with the geometry table, then both without it */
     model_params p;
     if (model_preset("poly5_ic1", &p) != MODEL_OK ||
-        model_q_init(&fixed_state, &p, DT_S, MODEL_INTEGRATOR_RK4, REAL_C(-1.12)) != MODEL_OK) {
+        model_q_init(&fixed_state, &p, DT_S, MODEL_INTEGRATOR_RK4, REAL_C(-1.12)) != MODEL_OK ||
+        model_q_geometry_make(&fixed_state.k, &geometry) != MODEL_OK) {
         semihost_write0("m3: model_q_init failed\n");
         return 1;
     }
     report("fixed-q31", "poly5_ic1", MODEL_INTEGRATOR_RK4, ": evaluation alone, instructions mean ",
            time_fixed_evaluations(), calibration);
+    for (int evaluation = 0; evaluation <= 1; ++evaluation) {
+        if (model_q_init(&fixed_state, &p, DT_S, MODEL_INTEGRATOR_RK4, REAL_C(-1.12)) != MODEL_OK) {
+            semihost_write0("m3: model_q_init failed\n");
+            return 1;
+        }
+        report("fixed-q31-untabulated", "poly5_ic1", MODEL_INTEGRATOR_RK4,
+               evaluation ? ": evaluation alone, instructions mean " : STEP_LABEL,
+               evaluation ? time_fixed_evaluations() : time_fixed_steps(), calibration);
+    }
     for (int rk4 = 0; rk4 <= 1; ++rk4) {
         const model_integrator integrator = rk4 ? MODEL_INTEGRATOR_RK4 : MODEL_INTEGRATOR_EULER;
         if (model_preset("poly5_ic1", &float_params) != MODEL_OK ||
@@ -179,7 +192,7 @@ int bench_main(void)
         }
         report("float32-softfp", "poly5_ic1", integrator, STEP_LABEL, time_float_steps(), calibration);
     }
-    if (release_hashes_report(&fixed_state, DT_S, STEPS, semihost_write0) != MODEL_OK) {
+    if (release_hashes_report(&fixed_state, &geometry, DT_S, STEPS, semihost_write0) != MODEL_OK) {
         return 1;
     }
     semihost_write0("m3: sizeof(model_q_state) ");
@@ -187,5 +200,8 @@ int bench_main(void)
     semihost_write0(" bytes (MODEL_Q_DELAY_CAPACITY ");
     semihost_write_uint(MODEL_Q_DELAY_CAPACITY);
     semihost_write0(")\n");
+    semihost_write0("m3: sizeof(model_q_geometry) ");
+    semihost_write_uint((uint32_t)sizeof(model_q_geometry));
+    semihost_write0(" bytes (caller-owned, one per parameter set)\n");
     return 0;
 }

@@ -22,6 +22,7 @@
 #define COUNTED_STEPS 20u
 
 static model_q_state state;
+static model_q_geometry geometry;
 
 /* The markers the counting script looks for: one call before and one
  * after each counted piece of work, never inlined. */
@@ -37,14 +38,15 @@ __attribute__((noinline)) void count_end(void)
 
 static int hashes(void)
 {
-    return release_hashes_report(&state, DT_S, HASH_STEPS, semihost_write0) == MODEL_OK ? 0 : 1;
+    return release_hashes_report(&state, &geometry, DT_S, HASH_STEPS, semihost_write0) == MODEL_OK ? 0 : 1;
 }
 
 static int count_steps(model_integrator integrator)
 {
     model_params p;
     if (model_preset("poly5_ic1", &p) != MODEL_OK ||
-        model_q_init(&state, &p, DT_S, integrator, release_angle("poly5_ic1")) != MODEL_OK) {
+        model_q_init(&state, &p, DT_S, integrator, release_angle("poly5_ic1")) != MODEL_OK ||
+        model_q_geometry_make(&state.k, &geometry) != MODEL_OK) {
         return 1;
     }
     semihost_write0(integrator == MODEL_INTEGRATOR_RK4 ? "count rk4\n" : "count euler\n");

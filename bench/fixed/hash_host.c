@@ -7,6 +7,7 @@
 #include "release_hash.h"
 
 static model_q_state state;
+static model_q_geometry geometry;
 
 static void put(const char *line)
 {
@@ -15,7 +16,7 @@ static void put(const char *line)
 
 int main(void)
 {
-    const int err = release_hashes_report(&state, 1e-3, 3000u, put);
+    const int err = release_hashes_report(&state, &geometry, 1e-3, 3000u, put);
     if (err != MODEL_OK) {
         fprintf(stderr, "hash_host: a preset's release failed (%d)\n", err);
         return 1;

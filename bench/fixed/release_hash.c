@@ -19,13 +19,16 @@ real_t release_angle(const char *preset)
     return preset[strlen(preset) - 1u] == '1' ? REAL_C(-1.12) : REAL_C(-0.89);
 }
 
-int release_hash(model_q_state *s, const char *preset, model_integrator integrator, double dt_s,
-                 uint32_t steps, uint32_t *hash)
+int release_hash(model_q_state *s, model_q_geometry *geometry, const char *preset,
+                 model_integrator integrator, double dt_s, uint32_t steps, uint32_t *hash)
 {
     model_params p;
     int err = model_preset(preset, &p);
     if (err == MODEL_OK) {
         err = model_q_init(s, &p, dt_s, integrator, release_angle(preset));
+    }
+    if (err == MODEL_OK && geometry != NULL) {
+        err = model_q_geometry_make(&s->k, geometry);
     }
     if (err != MODEL_OK) {
         return err;
@@ -44,13 +47,13 @@ int release_hash(model_q_state *s, const char *preset, model_integrator integrat
     return MODEL_OK;
 }
 
-/* "hash PRESET INTEGRATOR xxxxxxxx\n" into line (cap >= 64). */
-static void format_line(char *line, const char *preset, bool rk4, uint32_t hash)
+/* "hash PRESET INTEGRATOR[-table] xxxxxxxx\n" into line (cap >= 64). */
+static void format_line(char *line, const char *preset, bool rk4, bool table, uint32_t hash)
 {
     static const char digits[] = "0123456789abcdef";
     char *at = line;
-    const char *parts[] = {"hash ", preset, rk4 ? " rk4 " : " euler "};
-    for (unsigned i = 0u; i < 3u; ++i) {
+    const char *parts[] = {"hash ", preset, rk4 ? " rk4" : " euler", table ? "-table " : " "};
+    for (unsigned i = 0u; i < 4u; ++i) {
         const size_t n = strlen(parts[i]);
         memcpy(at, parts[i], n);
         at += n;
@@ -62,22 +65,25 @@ static void format_line(char *line, const char *preset, bool rk4, uint32_t hash)
     *at = '\0';
 }
 
-int release_hashes_report(model_q_state *s, double dt_s, uint32_t steps, void (*put)(const char *))
+int release_hashes_report(model_q_state *s, model_q_geometry *geometry, double dt_s,
+                          uint32_t steps, void (*put)(const char *))
 {
     for (uint32_t i = 0u; model_preset_name(i) != NULL; ++i) {
         const char *preset = model_preset_name(i);
         if (strlen(preset) > 32u) {
             return MODEL_EPRESET;
         }
-        for (int rk4 = 0; rk4 <= 1; ++rk4) {
+        for (int run = 0; run < 4; ++run) {
+            const bool rk4 = (run & 1) != 0, table = run >= 2;
             uint32_t hash = 0u;
-            const int err = release_hash(s, preset, rk4 ? MODEL_INTEGRATOR_RK4 : MODEL_INTEGRATOR_EULER,
-                                         dt_s, steps, &hash);
+            const int err = release_hash(s, table ? geometry : NULL, preset,
+                                         rk4 ? MODEL_INTEGRATOR_RK4 : MODEL_INTEGRATOR_EULER, dt_s,
+                                         steps, &hash);
             if (err != MODEL_OK) {
                 return err;
             }
             char line[64];
-            format_line(line, preset, rk4 != 0, hash);
+            format_line(line, preset, rk4, table, hash);
             put(line);
         }
     }

@@ -15,18 +15,20 @@ real_t release_angle(const char *preset);
 
 /*
  * Release `preset` from its release angle for `steps` steps of dt_s with
- * the integrator, u = 0, in the caller's *s. Returns 0 and the hash in
- * *hash, or the negative error of model_preset/model_q_init.
+ * the integrator, u = 0, in the caller's *s, with the geometry tabulated
+ * into *geometry (NULL: computed). Returns 0 and the hash in *hash, or
+ * the negative error of model_preset/model_q_init/model_q_geometry_make.
  */
-int release_hash(model_q_state *s, const char *preset, model_integrator integrator, double dt_s,
-                 uint32_t steps, uint32_t *hash);
+int release_hash(model_q_state *s, model_q_geometry *geometry, const char *preset,
+                 model_integrator integrator, double dt_s, uint32_t steps, uint32_t *hash);
 
 /*
  * Every preset's release with both integrators, each hash given to put as
- * one line "hash PRESET euler|rk4 xxxxxxxx\n" (the form the M3, the M0 and
+ * one line "hash PRESET euler|rk4[-table] xxxxxxxx\n" (the form the M3, the M0 and
  * the host print, tests/test_fixed_m3.sh compares). Returns 0 or the first
  * error of release_hash.
  */
-int release_hashes_report(model_q_state *s, double dt_s, uint32_t steps, void (*put)(const char *));
+int release_hashes_report(model_q_state *s, model_q_geometry *geometry, double dt_s,
+                          uint32_t steps, void (*put)(const char *));
 
 #endif

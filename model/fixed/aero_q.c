@@ -9,6 +9,8 @@
  * with the rig-only constants prepared at load (model_q_aero) and C_l by
  * Horner in formats chosen at load (model_q_cl). Formats: model_q.h.
  */
+#include <stddef.h>
+
 #include "model_q.h"
 #include "qmath.h"
 
@@ -59,34 +61,36 @@ static uint64_t magnitude64(q63_t x)
 }
 
 /*
- * X_s = 2 - sign(V) sqrt(|V / A|) (model_q.h) of V, A at 2^-61, as
- * |V| / sqrt(|V| |A|): both normalised to 32-bit mantissas, one reciprocal
- * square root of their product, one multiply.
+ * X_s = 2 - sign(V) sqrt(|V / A|) (model_q.h) of V at 2^-v_frac and A at
+ * 2^-a_frac (constants), as |V| / sqrt(|V| |A|): both normalised to
+ * 32-bit mantissas, one reciprocal square root of their product, one
+ * multiply.
  */
-static inline __attribute__((always_inline)) q31_t static_breakdown_q27(q63_t V_q61, q63_t A_q61,
+static inline __attribute__((always_inline)) q31_t static_breakdown_q27(q63_t V, q63_t A,
+                                                                      int v_frac, int a_frac,
                                                                       uint32_t *flags)
 {
-    const uint64_t v = magnitude64(V_q61);
-    const uint64_t a = magnitude64(A_q61);
+    const uint64_t v = magnitude64(V);
+    const uint64_t a = magnitude64(A);
     if (v == 0u) {
         return (q31_t)TWO_Q27;
     }
     uint64_t root = UINT32_MAX; /* beyond Q4.27: A = 0, or X_s >= 16 */
     if (a != 0u) {
         unsigned zv, za;
-        const uint32_t mv = top32(v, &zv); /* |V| = mv 2^-(29 + zv) */
+        const uint32_t mv = top32(v, &zv); /* |V| = mv 2^(32 - zv - v_frac) */
         const uint32_t ma = top32(a, &za);
         /* |V| |A| = M 2^n, M = m 2^-32 in [1/4, 1), n made even */
         uint32_t m = (uint32_t)(q_umul64(mv, ma) >> 32);
-        int n = 6 - (int)(zv + za);
+        int n = 128 - v_frac - a_frac - (int)(zv + za);
         if ((n & 1) != 0) {
             const bool high = (m >> 31) != 0u;
             m = high ? m >> 1 : m << 1;
             n += high ? 1 : -1;
         }
-        /* X = |V| / sqrt(|V| |A|) = mv y 2^-(59 + zv + n/2), y = M^-1/2 in
-         * Q30: X in Q27 is the high word of mv y shifted right by s */
-        const int s = (int)zv + n / 2;
+        /* X = |V| / sqrt(|V| |A|) = mv y 2^(2 - zv - v_frac - n/2), y = M^-1/2
+         * in Q30: X in Q27 is the high word of mv y shifted right by s */
+        const int s = (int)zv + n / 2 + v_frac - 61;
         const uint32_t high_word = (uint32_t)(q_umul64(mv, q_rsqrt_norm(m)) >> 32);
         if (s >= 32) {
             root = 0u;
@@ -98,7 +102,7 @@ static inline __attribute__((always_inline)) q31_t static_breakdown_q27(q63_t V_
             root = (uint64_t)high_word << 1;
         }
     }
-    return sat_noting(V_q61 < 0 ? TWO_Q27 + (q63_t)root : TWO_Q27 - (q63_t)root, flags);
+    return sat_noting(V < 0 ? TWO_Q27 + (q63_t)root : TWO_Q27 - (q63_t)root, flags);
 }
 
 /*
@@ -180,20 +184,33 @@ static bool outside(q31_t x, q31_t min, q31_t max)
     return x < min || x > max;
 }
 
-void model_q_evaluate(const model_q_consts *restrict k, q31_t phi_q28, q31_t phidot_q24,
-                      q31_t x1_q34, model_q_eval *restrict out)
+/* The rig's geometry at one phi (model_q_geometry): alpha and d in Q3.28,
+ * tan(alpha), and V, A of both sides at 2^-v_frac, 2^-a_frac. */
+typedef struct {
+    q31_t alpha_q28, d_q28, tan_alpha_q30;
+    q63_t v_r, a_r, v_l, a_l;
+} geometry_at;
+
+#define DIRECT_V_FRAC 61
+#define DIRECT_A_FRAC 61
+
+/*
+ * The geometry from sin(phi), cos(phi), alpha and d returned in Q1.30 as
+ * well, V and A at 2^-61: tan alpha = cos phi tan sigma, tan d = sin phi
+ * tan sigma, two atans, cos alpha, cos d by a reciprocal square root.
+ */
+static void geometry_direct(const model_q_aero *g, q31_t sin_phi_q30, q31_t cos_phi_q30,
+                            geometry_at *at, q31_t *d_q30_out)
 {
-    const model_q_aero *g = &k->aero;
-    uint32_t flags = 0u;
-    q31_t sin_phi_q30, cos_phi_q30;
-    q_sincos_q28(phi_q28, &sin_phi_q30, &cos_phi_q30);
     /* |tan sigma| < 2 (model_q_consts_make): both tangents fit Q1.30 */
     const q31_t tan_alpha_q30 = mul_q30_rounded(cos_phi_q30, g->tan_sigma_q30);
     const q31_t tan_d_q30 = mul_q30_rounded(sin_phi_q30, g->tan_sigma_q30);
     const q31_t alpha_q30 = q_atan_q30(tan_alpha_q30);
     const q31_t d_q30 = q_atan_q30(tan_d_q30);
-    out->alpha_q28 = (alpha_q30 + 2) >> 2;
-    out->d_q28 = (d_q30 + 2) >> 2;
+    at->alpha_q28 = (alpha_q30 + 2) >> 2;
+    at->d_q28 = (d_q30 + 2) >> 2;
+    at->tan_alpha_q30 = tan_alpha_q30;
+    *d_q30_out = d_q30;
 
     /* cos alpha, cos d = (1 + tan^2)^-1/2; sin(alpha) cos(d) */
     const q63_t tan2_d_q60 = q_mul64(tan_d_q30, tan_d_q30);
@@ -220,10 +237,140 @@ void model_q_evaluate(const model_q_consts *restrict k, q31_t phi_q28, q31_t phi
     const q63_t g_odd = q_mul64(d_q30, g_alpha_q30);
     const q63_t v_even = q_mla64(a_even + 2 * g_even, g->gc_cos_q31, -cos_4d_q30);
     const q63_t v_odd = q_mla64(a_odd + 2 * g_odd, g->gc_sin_q31, sin_4d_q30);
-    out->xs_r_q27 = static_breakdown_q27(v_even + v_odd, a_even + a_odd, &flags);
-    out->xs_l_q27 = static_breakdown_q27(v_even - v_odd, a_even - a_odd, &flags);
+    at->v_r = v_even + v_odd;
+    at->a_r = a_even + a_odd;
+    at->v_l = v_even - v_odd;
+    at->a_l = a_even - a_odd;
+}
 
-    vortex_breakdown(k, tan_alpha_q30, phidot_q24, x1_q34, out, &flags);
+#define NODES MODEL_Q_GEOMETRY_NODES
+_Static_assert(MODEL_Q_GEOMETRY_NODES == Q_SIN_TABLE_SIZE, "the geometry's grid is the sine table's");
+
+/* round(x 2^-shift) into 32 bits; false when it is not inside (-limit, limit). */
+static bool narrow(q63_t x, unsigned shift, int32_t limit, q31_t *out)
+{
+    const q63_t y = q_round_shift(x, shift);
+    *out = (q31_t)y;
+    return y < limit && y > -limit;
+}
+
+int model_q_geometry_make(model_q_consts *k, model_q_geometry *t)
+{
+    k->geometry = NULL;
+    model_q_geometry_node *n = t->entry;
+    bool ok = true;
+    for (uint32_t e = 0u; e < MODEL_Q_GEOMETRY_ENTRIES; ++e) {
+        const uint32_t node = (e + NODES - 2u) & (NODES - 1u);
+        /* sin and cos at the node itself, from the table in Q31 */
+        const q31_t sin_q31 = q_sin_table[node];
+        const q31_t cos_q31 = q_sin_table[(node + NODES / 4u) & (NODES - 1u)];
+        geometry_at at;
+        geometry_direct(&k->aero, (sin_q31 >> 1) + (sin_q31 & 1), (cos_q31 >> 1) + (cos_q31 & 1),
+                        &at, &n[e].d_q30);
+        n[e].tan_alpha_q30 = at.tan_alpha_q30;
+        ok = narrow(at.v_r, DIRECT_V_FRAC - 31, INT32_MAX, &n[e].v_q31) &&
+             narrow(at.a_r, DIRECT_A_FRAC - 33, INT32_MAX, &n[e].a_q33) && ok;
+    }
+    /* the slope by the fourth-order central difference; the end entries
+     * are the same nodes as entries 512 .. 515 and 0 .. 3 */
+    for (uint32_t e = 2u; e < NODES + 2u; ++e) {
+        const q63_t twelve_slopes = (q63_t)n[e - 2u].v_q31 - n[e + 2u].v_q31 +
+                                    8 * ((q63_t)n[e + 1u].v_q31 - n[e - 1u].v_q31);
+        n[e].v_slope_q31 = (q31_t)(twelve_slopes / 12);
+    }
+    for (uint32_t e = 0u; e < 2u; ++e) {
+        n[e].v_slope_q31 = n[e + NODES].v_slope_q31;
+        n[e + NODES + 2u].v_slope_q31 = n[e + 2u].v_slope_q31;
+    }
+    if (!ok) {
+        return MODEL_Q_ERANGE;
+    }
+    k->geometry = t;
+    return MODEL_OK;
+}
+
+/* (a b) / 2^30 of unsigned a, b, truncated. */
+static inline uint32_t umul_q30(uint32_t a, uint32_t b)
+{
+    return (uint32_t)(q_umul64(a, b) >> 30);
+}
+
+/* Loads stay beside their multiplies (GCC hoists them otherwise, and
+ * spills them). */
+#define KEEP_ORDER() __asm__ volatile("" ::: "memory")
+
+#define TABLE_V_FRAC 61
+#define TABLE_A_FRAC 63
+
+/*
+ * The geometry at phi = (k + x) 2 pi/512, x in [0, 1), from the table:
+ * d, tan alpha and A by the cubic through the nodes k - 1 .. k + 2 (its
+ * Lagrange weights in Q1.30, the weight of node k made so that they sum
+ * to 1 exactly), V by the cubic Hermite on nodes k, k + 1 (weights in
+ * Q1.30). V and A at 2^-61 and 2^-63 (the table's Q0.31 and Q-2.33 times
+ * Q1.30); the left side at -phi: node -(k + j) for k + j.
+ */
+static inline __attribute__((always_inline)) void geometry_interpolated(
+    const model_q_geometry *t, q31_t phi_q28, geometry_at *at)
+{
+    const q63_t position = q_mul64(phi_q28, Q_TABLE_STEPS_PER_RAD_Q24); /* nodes at 2^-52 */
+    const uint32_t high = (uint32_t)(position >> 32);
+    const uint32_t k = (uint32_t)((int32_t)high >> 20) & (NODES - 1u);
+    const uint32_t x = ((high << 10) | ((uint32_t)position >> 22)) & (ONE_Q30 - 1u);
+    const uint32_t x_less_x2 = umul_q30(x, ONE_Q30 - x);
+    const uint32_t sixth = (uint32_t)(q_umul64(x_less_x2, 0xAAAAAAABu) >> 34);
+    const uint32_t two_less_x = 2u * ONE_Q30 - x;
+    const uint32_t w_before = umul_q30(sixth, two_less_x); /* -x (1 - x) (2 - x) / 6 */
+    const uint32_t w_last = umul_q30(sixth, ONE_Q30 + x);  /* -x (1 - x) (1 + x) / 6 */
+    const uint32_t w_next = umul_q30((uint32_t)(q_umul64(x, ONE_Q30 + x) >> 31), two_less_x);
+    const q31_t w0 = -(q31_t)w_before, w1 = (q31_t)(ONE_Q30 + w_before + w_last - w_next);
+    const q31_t w2 = (q31_t)w_next, w3 = -(q31_t)w_last;
+    /* Hermite: 3x^2 - 2x^3 on node k + 1, x (1 - x)^2 and -x^2 (1 - x) on the slopes */
+    const uint32_t h_next = umul_q30(umul_q30(x, x), 3u * ONE_Q30 - 2u * x);
+    const q31_t h_at = (q31_t)(ONE_Q30 - h_next);
+    const q31_t h_slope_at = (q31_t)umul_q30(x_less_x2, ONE_Q30 - x);
+    const q31_t h_slope_next = -(q31_t)umul_q30(x_less_x2, x);
+
+    const model_q_geometry_node *n = &t->entry[k + 1u];
+    const model_q_geometry_node *m = &t->entry[NODES + 1u - k]; /* -phi lies between nodes -k - 1, -k */
+    const model_q_geometry_node *a = &t->entry[((k - NODES / 4u) & (NODES - 1u)) + 1u];
+    at->d_q28 = (q31_t)(q_mla64(q_mla64(q_mla64(q_mla64((q63_t)1 << 31, n[0].d_q30, w0), n[1].d_q30,
+                                                w1), n[2].d_q30, w2), n[3].d_q30, w3) >> 32);
+    KEEP_ORDER();
+    /* alpha(phi) = -d(phi - pi/2) */
+    at->alpha_q28 = (q31_t)(q_mla64(q_mla64(q_mla64(q_mla64((q63_t)1 << 31, a[0].d_q30, -w0),
+                                                     a[1].d_q30, -w1), a[2].d_q30, -w2),
+                                    a[3].d_q30, -w3) >> 32);
+    KEEP_ORDER();
+    at->tan_alpha_q30 = (q31_t)(q_mla64(q_mla64(q_mla64(q_mla64((q63_t)1 << 29, n[0].tan_alpha_q30, w0),
+                                                         n[1].tan_alpha_q30, w1),
+                                                 n[2].tan_alpha_q30, w2),
+                                         n[3].tan_alpha_q30, w3) >> 30);
+    KEEP_ORDER();
+    at->a_r = q_mla64(q_mla64(q_mla64(q_mul64(n[0].a_q33, w0), n[1].a_q33, w1), n[2].a_q33, w2),
+                      n[3].a_q33, w3);
+    KEEP_ORDER();
+    at->a_l = q_mla64(q_mla64(q_mla64(q_mul64(m[2].a_q33, w0), m[1].a_q33, w1), m[0].a_q33, w2),
+                      m[-1].a_q33, w3);
+    KEEP_ORDER();
+    at->v_r = q_mla64(q_mla64(q_mla64(q_mul64(n[1].v_q31, h_at), n[2].v_q31, (q31_t)h_next),
+                              n[1].v_slope_q31, h_slope_at), n[2].v_slope_q31, h_slope_next);
+    KEEP_ORDER();
+    at->v_l = q_mla64(q_mla64(q_mla64(q_mul64(m[1].v_q31, h_at), m[0].v_q31, (q31_t)h_next),
+                              m[1].v_slope_q31, -h_slope_at), m[0].v_slope_q31, -h_slope_next);
+}
+
+/* The rest of the evaluation from the geometry at phi. */
+static inline __attribute__((always_inline)) void evaluate_from(
+    const model_q_consts *k, const geometry_at *at, int v_frac, int a_frac, q31_t phi_q28,
+    q31_t phidot_q24, q31_t x1_q34, model_q_eval *out)
+{
+    uint32_t flags = 0u;
+    out->alpha_q28 = at->alpha_q28;
+    out->d_q28 = at->d_q28;
+    out->xs_r_q27 = static_breakdown_q27(at->v_r, at->a_r, v_frac, a_frac, &flags);
+    out->xs_l_q27 = static_breakdown_q27(at->v_l, at->a_l, v_frac, a_frac, &flags);
+    vortex_breakdown(k, at->tan_alpha_q30, phidot_q24, x1_q34, out, &flags);
     out->cl_q29 = rolling_moment_q29(&k->cl, phi_q28, out->xvb_r_q27, out->xvb_l_q27, &flags);
     if (k->has_envelope) {
         if (outside(out->xvb_r_q27, k->envelope_r_min_q27, k->envelope_r_max_q27)) {
@@ -234,4 +381,19 @@ void model_q_evaluate(const model_q_consts *restrict k, q31_t phi_q28, q31_t phi
         }
     }
     out->flags = flags;
+}
+
+void model_q_evaluate(const model_q_consts *restrict k, q31_t phi_q28, q31_t phidot_q24,
+                      q31_t x1_q34, model_q_eval *restrict out)
+{
+    geometry_at at;
+    if (k->geometry != NULL) {
+        geometry_interpolated(k->geometry, phi_q28, &at);
+        evaluate_from(k, &at, TABLE_V_FRAC, TABLE_A_FRAC, phi_q28, phidot_q24, x1_q34, out);
+        return;
+    }
+    q31_t sin_phi_q30, cos_phi_q30, d_q30;
+    q_sincos_q28(phi_q28, &sin_phi_q30, &cos_phi_q30);
+    geometry_direct(&k->aero, sin_phi_q30, cos_phi_q30, &at, &d_q30);
+    evaluate_from(k, &at, DIRECT_V_FRAC, DIRECT_A_FRAC, phi_q28, phidot_q24, x1_q34, out);
 }

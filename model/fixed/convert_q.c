@@ -282,6 +282,7 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
         return MODEL_EDELAY_CAPACITY;
     }
     k->delay_steps = (uint32_t)steps;
+    k->geometry = NULL;
 
     const model_rig *r = &p->rig;
     bool ok = convert_aero(r, &k->aero);

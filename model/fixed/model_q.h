@@ -195,9 +195,38 @@ static inline q31_t model_q_row_apply1(const model_q_row *row, q31_t x)
     return model_q_row_value(row, q_mla64(row->round, x, row->m[0]));
 }
 
+/*
+ * The rig's geometry as a function of phi alone, on the 512-point grid of
+ * the sine table (node j at phi = 2 pi j / 512 in entry j + 2, two nodes
+ * of wrap-around at each end): d, tan(alpha), and the right side's V (with
+ * its slope per node) and A of model_q.h; the left side's are the right's
+ * at -phi, alpha(phi) is -d(phi - pi/2). model_q_evaluate interpolates
+ * them (V by the cubic Hermite of its values and slopes at the two nodes
+ * around phi, the others by the cubic through the four nodes around phi)
+ * instead of computing them (one sine/cosine pair, two atans, two
+ * reciprocal square roots and some 25 products). Made by
+ * model_q_geometry_make: 10,320 bytes, caller-owned.
+ */
+#define MODEL_Q_GEOMETRY_NODES 512u
+#define MODEL_Q_GEOMETRY_ENTRIES (MODEL_Q_GEOMETRY_NODES + 4u)
+typedef struct {
+    q31_t d_q30;
+    q31_t tan_alpha_q30;
+    q31_t v_q31;       /* V_r, |V| < 1 */
+    q31_t v_slope_q31; /* dV_r/dphi times the node spacing 2 pi/512 */
+    q31_t a_q33;       /* A_r, |A| < 1/4 */
+} model_q_geometry_node;
+
+typedef struct {
+    model_q_geometry_node entry[MODEL_Q_GEOMETRY_ENTRIES];
+} model_q_geometry;
+
 /* Everything derived from model_params and dt, converted once. */
 typedef struct {
     model_q_aero aero;
+    /* the table of the rig's geometry (model_q_geometry_make), or NULL:
+     * model_q_evaluate computes it */
+    const model_q_geometry *geometry;
     model_q_row lref;           /* phidot Q7.24 -> p Q0.31 */
     model_q_row quasi_per_rate; /* phidot Q7.24 -> 0.91 p Q0.31 (k_q p tan alpha) */
     model_q_cl cl;
@@ -269,6 +298,16 @@ void model_q_step(model_q_state *s, q31_t u_q24);
  */
 bool model_q_from_double(double value, int frac, q31_t *out);
 bool model_q_scale_make(double value, int in_frac, int out_frac, q_scale *c);
+
+/*
+ * Tabulate the geometry of k's rig into *g (integer only, as many
+ * operations as 516 evaluations) and attach it: k->geometry = g, copied
+ * with *k by model_q_start, so *g must outlive every state started from
+ * *k and must not change under them. Returns 0, or MODEL_Q_ERANGE (a
+ * value outside its format in the table: k->geometry stays NULL, the
+ * evaluation computes the geometry).
+ */
+int model_q_geometry_make(model_q_consts *k, model_q_geometry *g);
 
 /* The aerodynamic evaluation at (phi, phidot, x1), as model_evaluate. */
 void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, q31_t x1_q34,
