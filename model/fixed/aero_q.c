@@ -129,7 +129,7 @@ static q63_t horner(const model_q_cl *cl, q31_t x)
     return q_mla64(q_mul64(x, low_half) >> 31, x, high);
 }
 
-static q31_t rolling_moment_q29(const model_q_cl *cl, q31_t phi_q28, q31_t xvb_r_q27,
+static inline __attribute__((always_inline)) q31_t rolling_moment_q29(const model_q_cl *cl, q31_t phi_q28, q31_t xvb_r_q27,
                                 q31_t xvb_l_q27, uint32_t *flags)
 {
     q63_t acc = cl->e0;
@@ -149,7 +149,7 @@ static q31_t rsqrt_q28(uint32_t x_q28)
 }
 
 /* 1/t in Q7.24 of t in Q1.30, saturated (|t| < 2^-7) and flagged. */
-static q31_t reciprocal_q24(q31_t t_q30, uint32_t *flags)
+static inline __attribute__((always_inline)) q31_t reciprocal_q24(q31_t t_q30, uint32_t *flags)
 {
     const uint32_t magnitude = t_q30 < 0 ? 0u - (uint32_t)t_q30 : (uint32_t)t_q30;
     const unsigned zeros = magnitude != 0u ? q_clz32(magnitude) : 32u;
@@ -165,7 +165,7 @@ static q31_t reciprocal_q24(q31_t t_q30, uint32_t *flags)
 
 /* Eqs. (41)-(42): X_vb of both sides from X_s, k_q p = 0.91 p / tan(alpha)
  * and a x1 = 1.65 x1 / tan(alpha). */
-static void vortex_breakdown(const model_q_consts *k, q31_t tan_alpha_q30, q31_t phidot_q24,
+static inline __attribute__((always_inline)) void vortex_breakdown(const model_q_consts *k, q31_t tan_alpha_q30, q31_t phidot_q24,
                              q31_t x1_q34, model_q_eval *ev, uint32_t *flags)
 {
     const q31_t inv_tan_q24 = reciprocal_q24(tan_alpha_q30, flags);
@@ -199,7 +199,7 @@ typedef struct {
  * well, V and A at 2^-61: tan alpha = cos phi tan sigma, tan d = sin phi
  * tan sigma, two atans, cos alpha, cos d by a reciprocal square root.
  */
-static void geometry_direct(const model_q_aero *g, q31_t sin_phi_q30, q31_t cos_phi_q30,
+static inline __attribute__((always_inline)) void geometry_direct(const model_q_aero *g, q31_t sin_phi_q30, q31_t cos_phi_q30,
                             geometry_at *at, q31_t *d_q30_out)
 {
     /* |tan sigma| < 2 (model_q_consts_make): both tangents fit Q1.30 */
