@@ -43,12 +43,28 @@ typedef int64_t q63_t;
 #define Q_ARM_LONG_MULTIPLY 1
 #endif
 
+/*
+ * ARMv6-M (Cortex-M0) multiplies only 32 x 32 -> 32, and libgcc's
+ * __aeabi_lmul multiplies 64 x 64: the 64-bit product is formed here from
+ * four 16 x 16 -> 32 products instead (a = ah 2^16 + al with al unsigned),
+ * exact, so the same bits.
+ */
+#if defined(__ARM_ARCH_6M__)
+#define Q_ARM_HALFWORD_MULTIPLY 1
+#endif
+
 static inline q63_t q_mul64(q31_t a, q31_t b)
 {
 #ifdef Q_ARM_LONG_MULTIPLY
     q63_t p;
     __asm__("smull %Q0, %R0, %1, %2" : "=r"(p) : "r"(a), "r"(b));
     return p;
+#elif defined(Q_ARM_HALFWORD_MULTIPLY)
+    const int32_t ah = a >> 16, bh = b >> 16;
+    const int32_t al = (int32_t)((uint32_t)a & 0xFFFFu), bl = (int32_t)((uint32_t)b & 0xFFFFu);
+    const q63_t middle = (q63_t)(ah * bl) + al * bh; /* each |.| < 2^31 */
+    return (q63_t)((uint64_t)(q63_t)(ah * bh) << 32) + (q63_t)((uint64_t)middle << 16) +
+           (q63_t)((uint32_t)al * (uint32_t)bl);
 #else
     return (q63_t)a * b;
 #endif
@@ -60,7 +76,7 @@ static inline q63_t q_mla64(q63_t acc, q31_t a, q31_t b)
     __asm__("smlal %Q0, %R0, %1, %2" : "+r"(acc) : "r"(a), "r"(b));
     return acc;
 #else
-    return acc + (q63_t)a * b;
+    return acc + q_mul64(a, b);
 #endif
 }
 
@@ -70,6 +86,10 @@ static inline uint64_t q_umul64(uint32_t a, uint32_t b)
     uint64_t p;
     __asm__("umull %Q0, %R0, %1, %2" : "=r"(p) : "r"(a), "r"(b));
     return p;
+#elif defined(Q_ARM_HALFWORD_MULTIPLY)
+    const uint32_t ah = a >> 16, bh = b >> 16, al = a & 0xFFFFu, bl = b & 0xFFFFu;
+    const uint64_t middle = (uint64_t)(ah * bl) + al * bh;
+    return ((uint64_t)(ah * bh) << 32) + (middle << 16) + al * bl;
 #else
     return (uint64_t)a * b;
 #endif
