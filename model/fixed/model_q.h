@@ -55,9 +55,11 @@
  * saturated, never wrapped, and flagged MODEL_Q_FLAG_SATURATED (the bit of
  * MODEL_FLAG_NONFINITE: what a float result would be, a saturated one is).
  *
- * Per evaluation (model/fixed/aero_q.c, docs/fixed-point.md): one sincos
- * (of phi), two atans, three reciprocal square roots and one reciprocal,
- * all from tables and one Newton step (qmath.h); no division.
+ * Per evaluation (model/fixed/aero_q.c, docs/fixed-point.md): with the
+ * rig's geometry table (model_q_geometry_make) seven interpolations, two
+ * reciprocal square roots and one reciprocal; without it one sincos (of
+ * phi), two atans, four reciprocal square roots and one reciprocal; all
+ * from tables and one Newton step (qmath.h); no division.
  *
  * Context: as model.h; reentrant on distinct states, no FPU needed, so the
  * control interrupt may call model_q_step without saving FPU state.
