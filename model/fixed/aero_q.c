@@ -111,7 +111,7 @@ static inline __attribute__((always_inline)) q31_t static_breakdown_q27(q63_t V,
  * each, formats from model_q_cl), the first in 64 bits (its rounding would
  * be the largest), in the accumulator's format.
  */
-static q63_t horner(const model_q_cl *cl, q31_t x)
+static inline __attribute__((always_inline)) q63_t horner(const model_q_cl *cl, q31_t x)
 {
     const q31_t *c = cl->horner;
     q31_t h = cl->order >= 2u ? c[cl->order - 2u] : 0;
@@ -311,7 +311,7 @@ static inline uint32_t umul_q30(uint32_t a, uint32_t b)
  * Q1.30); the left side at -phi: node -(k + j) for k + j.
  */
 static inline __attribute__((always_inline)) void geometry_interpolated(
-    const model_q_geometry *t, q31_t phi_q28, geometry_at *at)
+    const model_q_geometry *t, q31_t phi_q28, bool outputs, geometry_at *at)
 {
     const q63_t position = q_mul64(phi_q28, Q_TABLE_STEPS_PER_RAD_Q24); /* nodes at 2^-52 */
     const uint32_t high = (uint32_t)(position >> 32);
@@ -334,14 +334,16 @@ static inline __attribute__((always_inline)) void geometry_interpolated(
     const model_q_geometry_node *n = &t->entry[k + 1u];
     const model_q_geometry_node *m = &t->entry[NODES + 1u - k]; /* -phi lies between nodes -k - 1, -k */
     const model_q_geometry_node *a = &t->entry[((k - NODES / 4u) & (NODES - 1u)) + 1u];
-    at->d_q28 = (q31_t)(q_mla64(q_mla64(q_mla64(q_mla64((q63_t)1 << 31, n[0].d_q30, w0), n[1].d_q30,
-                                                w1), n[2].d_q30, w2), n[3].d_q30, w3) >> 32);
-    KEEP_ORDER();
-    /* alpha(phi) = -d(phi - pi/2) */
-    at->alpha_q28 = (q31_t)(q_mla64(q_mla64(q_mla64(q_mla64((q63_t)1 << 31, a[0].d_q30, -w0),
-                                                     a[1].d_q30, -w1), a[2].d_q30, -w2),
-                                    a[3].d_q30, -w3) >> 32);
-    KEEP_ORDER();
+    if (outputs) {
+        at->d_q28 = (q31_t)(q_mla64(q_mla64(q_mla64(q_mla64((q63_t)1 << 31, n[0].d_q30, w0), n[1].d_q30,
+                                                    w1), n[2].d_q30, w2), n[3].d_q30, w3) >> 32);
+        KEEP_ORDER();
+        /* alpha(phi) = -d(phi - pi/2) */
+        at->alpha_q28 = (q31_t)(q_mla64(q_mla64(q_mla64(q_mla64((q63_t)1 << 31, a[0].d_q30, -w0),
+                                                         a[1].d_q30, -w1), a[2].d_q30, -w2),
+                                        a[3].d_q30, -w3) >> 32);
+        KEEP_ORDER();
+    }
     at->tan_alpha_q30 = (q31_t)(q_mla64(q_mla64(q_mla64(q_mla64((q63_t)1 << 29, n[0].tan_alpha_q30, w0),
                                                          n[1].tan_alpha_q30, w1),
                                                  n[2].tan_alpha_q30, w2),
@@ -363,16 +365,18 @@ static inline __attribute__((always_inline)) void geometry_interpolated(
 /* The rest of the evaluation from the geometry at phi. */
 static inline __attribute__((always_inline)) void evaluate_from(
     const model_q_consts *k, const geometry_at *at, int v_frac, int a_frac, q31_t phi_q28,
-    q31_t phidot_q24, q31_t x1_q34, model_q_eval *out)
+    q31_t phidot_q24, q31_t x1_q34, bool outputs, model_q_eval *out)
 {
     uint32_t flags = 0u;
-    out->alpha_q28 = at->alpha_q28;
-    out->d_q28 = at->d_q28;
+    if (outputs) {
+        out->alpha_q28 = at->alpha_q28;
+        out->d_q28 = at->d_q28;
+    }
     out->xs_r_q27 = static_breakdown_q27(at->v_r, at->a_r, v_frac, a_frac, &flags);
     out->xs_l_q27 = static_breakdown_q27(at->v_l, at->a_l, v_frac, a_frac, &flags);
     vortex_breakdown(k, at->tan_alpha_q30, phidot_q24, x1_q34, out, &flags);
     out->cl_q29 = rolling_moment_q29(&k->cl, phi_q28, out->xvb_r_q27, out->xvb_l_q27, &flags);
-    if (k->has_envelope) {
+    if (outputs && k->has_envelope) {
         if (outside(out->xvb_r_q27, k->envelope_r_min_q27, k->envelope_r_max_q27)) {
             flags |= MODEL_FLAG_ENVELOPE_R;
         }
@@ -383,17 +387,35 @@ static inline __attribute__((always_inline)) void evaluate_from(
     out->flags = flags;
 }
 
-void model_q_evaluate(const model_q_consts *restrict k, q31_t phi_q28, q31_t phidot_q24,
-                      q31_t x1_q34, model_q_eval *restrict out)
+/* The evaluation, or (outputs false) only what C_l needs: alpha, d and
+ * the flags are then left out, C_l has the same bits. */
+static inline __attribute__((always_inline)) void evaluate(const model_q_consts *k, q31_t phi_q28,
+                                                           q31_t phidot_q24, q31_t x1_q34,
+                                                           bool outputs, model_q_eval *out)
 {
     geometry_at at;
     if (k->geometry != NULL) {
-        geometry_interpolated(k->geometry, phi_q28, &at);
-        evaluate_from(k, &at, TABLE_V_FRAC, TABLE_A_FRAC, phi_q28, phidot_q24, x1_q34, out);
+        geometry_interpolated(k->geometry, phi_q28, outputs, &at);
+        evaluate_from(k, &at, TABLE_V_FRAC, TABLE_A_FRAC, phi_q28, phidot_q24, x1_q34, outputs,
+                      out);
         return;
     }
     q31_t sin_phi_q30, cos_phi_q30, d_q30;
     q_sincos_q28(phi_q28, &sin_phi_q30, &cos_phi_q30);
     geometry_direct(&k->aero, sin_phi_q30, cos_phi_q30, &at, &d_q30);
-    evaluate_from(k, &at, DIRECT_V_FRAC, DIRECT_A_FRAC, phi_q28, phidot_q24, x1_q34, out);
+    evaluate_from(k, &at, DIRECT_V_FRAC, DIRECT_A_FRAC, phi_q28, phidot_q24, x1_q34, outputs, out);
+}
+
+void model_q_evaluate(const model_q_consts *restrict k, q31_t phi_q28, q31_t phidot_q24,
+                      q31_t x1_q34, model_q_eval *restrict out)
+{
+    evaluate(k, phi_q28, phidot_q24, x1_q34, true, out);
+}
+
+q31_t model_q_rolling_moment(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24,
+                             q31_t x1_q34)
+{
+    model_q_eval ev;
+    evaluate(k, phi_q28, phidot_q24, x1_q34, false, &ev);
+    return ev.cl_q29;
 }

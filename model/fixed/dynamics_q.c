@@ -127,6 +127,12 @@ static void evaluate_at(const model_q_consts *k, const model_q_x *x, model_q_eva
     model_q_evaluate(k, x->phi_q28, x->phidot_q24, x->x1_q34, ev);
 }
 
+/* An RK4 stage's evaluation: its C_l is all the increment reads. */
+static void stage_moment_at(const model_q_consts *k, const model_q_x *x, model_q_eval *ev)
+{
+    ev->cl_q29 = model_q_rolling_moment(k, x->phi_q28, x->phidot_q24, x->x1_q34);
+}
+
 static uint32_t step_euler(model_q_state *s, q31_t u_q24)
 {
     uint32_t flags = 0u;
@@ -183,13 +189,13 @@ static uint32_t step_rk4(model_q_state *s, q31_t u_q24)
 
     increment(&s->k, &s->x, p_now, u_q24, &s->out, &k1);
     model_q_x y = advance(&s->x, &k1, 1u, &flags);
-    evaluate_at(&s->k, &y, &ev);
+    stage_moment_at(&s->k, &y, &ev);
     increment(&s->k, &y, p_half, u_q24, &ev, &k2);
     y = advance(&s->x, &k2, 1u, &flags);
-    evaluate_at(&s->k, &y, &ev);
+    stage_moment_at(&s->k, &y, &ev);
     increment(&s->k, &y, p_half, u_q24, &ev, &k3);
     y = advance(&s->x, &k3, 0u, &flags);
-    evaluate_at(&s->k, &y, &ev);
+    stage_moment_at(&s->k, &y, &ev);
     increment(&s->k, &y, p_end, u_q24, &ev, &k4);
 
     model_q_x *x = &s->x;

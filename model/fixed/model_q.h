@@ -315,6 +315,11 @@ int model_q_geometry_make(model_q_consts *k, model_q_geometry *g);
 void model_q_evaluate(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, q31_t x1_q34,
                       model_q_eval *out);
 
+/* C_l alone at (phi, phidot, x1): model_q_evaluate's cl_q29, the same
+ * bits, without the other outputs and the flags (what an RK4 stage needs). */
+q31_t model_q_rolling_moment(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24,
+                             q31_t x1_q34);
+
 /* The torque of the added effects at (phi, phidot), N m in Q7.24. */
 q31_t model_q_effect_torque(const model_q_effects *fx, q31_t phi_q28, q31_t phidot_q24);
 
