@@ -254,6 +254,18 @@ static bool narrow(q63_t x, unsigned shift, int32_t limit, q31_t *out)
     return y < limit && y > -limit;
 }
 
+/* The geometry at one node into its record, V and A still at 2^-61; out
+ * of line, so that its temporaries share the evaluation's stack slots
+ * (inlined into the loop below GCC gave it 2 KB of them on the M0). */
+static __attribute__((noinline)) void node_geometry(const model_q_aero *g, q31_t sin_q31,
+                                                    q31_t cos_q31, model_q_geometry_node *n,
+                                                    geometry_at *at)
+{
+    geometry_direct(g, (sin_q31 >> 1) + (sin_q31 & 1), (cos_q31 >> 1) + (cos_q31 & 1), at,
+                    &n->d_q30);
+    n->tan_alpha_q30 = at->tan_alpha_q30;
+}
+
 int model_q_geometry_make(model_q_consts *k, model_q_geometry *t)
 {
     k->geometry = NULL;
@@ -265,9 +277,7 @@ int model_q_geometry_make(model_q_consts *k, model_q_geometry *t)
         const q31_t sin_q31 = q_sin_table[node];
         const q31_t cos_q31 = q_sin_table[(node + NODES / 4u) & (NODES - 1u)];
         geometry_at at;
-        geometry_direct(&k->aero, (sin_q31 >> 1) + (sin_q31 & 1), (cos_q31 >> 1) + (cos_q31 & 1),
-                        &at, &n[e].d_q30);
-        n[e].tan_alpha_q30 = at.tan_alpha_q30;
+        node_geometry(&k->aero, sin_q31, cos_q31, &n[e], &at);
         ok = narrow(at.v_r, DIRECT_V_FRAC - 31, INT32_MAX, &n[e].v_q31) &&
              narrow(at.a_r, DIRECT_A_FRAC - 33, INT32_MAX, &n[e].a_q33) && ok;
     }
