@@ -60,11 +60,11 @@ static inline q63_t q_mul64(q31_t a, q31_t b)
     __asm__("smull %Q0, %R0, %1, %2" : "=r"(p) : "r"(a), "r"(b));
     return p;
 #elif defined(Q_ARM_HALFWORD_MULTIPLY)
+    /* arithmetic right shifts (qformat's rules: GCC defines them) */
+    /* cppcheck-suppress shiftNegativeLHS */
     const int32_t ah = a >> 16, bh = b >> 16;
     const int32_t al = (int32_t)((uint32_t)a & 0xFFFFu), bl = (int32_t)((uint32_t)b & 0xFFFFu);
     const q63_t middle = (q63_t)(ah * bl) + al * bh; /* each |.| < 2^31 */
-    /* the shifts are of uint64_t values (cppcheck takes the inner cast) */
-    /* cppcheck-suppress shiftNegativeLHS */
     return (q63_t)((uint64_t)(q63_t)(ah * bh) << 32) + (q63_t)((uint64_t)middle << 16) +
            (q63_t)((uint32_t)al * (uint32_t)bl);
 #else
