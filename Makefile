@@ -53,10 +53,56 @@ INCLUDES := -Imodel -Ihal -Ifirmware -Ihost-sim -Itests
 #   HOST_PROGRAMS += name   with name_SRCS (linked into build/VARIANT/name)
 #   TESTS += name           with name_SRCS and optionally name_F64_SRCS
 #   TEST_SCRIPTS += path    shell tests run after the programs are built
+#   BOARDS += name          with boards/name/board.mk's name_* (firmware/firmware.mk)
 HOST_PROGRAMS :=
 TESTS :=
 TEST_SCRIPTS :=
-include $(sort $(wildcard */*.mk))
+BOARDS :=
+
+# Cross compilation for every Cortex-M image (boards, benches): one set of
+# flags, one compile rule per object folder, one link command.
+# -ffp-contract=off and -fno-math-errno as on the host: the same bits.
+CROSS_CC := arm-none-eabi-gcc
+CROSS_OBJCOPY := arm-none-eabi-objcopy
+CROSS_SIZE := arm-none-eabi-size
+CROSS_CFLAGS := -std=c11 $(WARN) -O2 -g -ffp-contract=off -fno-math-errno \
+    -ffunction-sections -fdata-sections -fstack-usage -MMD -MP
+
+# $(call cross_compile,OBJDIR,FLAGS): OBJDIR/X.o from X.c, FLAGS being the
+# core's (-mcpu...), the image's defines and its include paths.
+define cross_compile
+$(1)/%.o: %.c
+	@mkdir -p $$(@D)
+	$$(CROSS_CC) $$(CROSS_CFLAGS) $(2) -c $$< -o $$@
+endef
+
+# $(call cross_link,CPU,LDSCRIPT,LIBS): the command linking $@ from the
+# objects among its prerequisites, with its map beside it.
+cross_link = $(CROSS_CC) $(1) -nostartfiles -T $(2) -Wl,--gc-sections -Wl,-Map=$(@:.elf=.map) \
+    -o $@ $(filter %.o,$^) $(3)
+
+# The fragments, in this order: a fragment uses only what an earlier one
+# (or this file) defined.
+include host-sim/host-sim.mk        # HOST_IO_SRCS, HOST_SIM_SRCS, rollsim
+include host-sim/ident.mk           # rollsim identify, trace, synth
+include hal/hal.mk                  # CORTEX_M_SRCS, STM32F4_DRIVER_SRCS, HAL_HOST_SRCS
+include boards/netduinoplus2-f405/board.mk  # BOARDS += each board, its facts
+include boards/netduino2-f205/board.mk
+include firmware/fwapp.mk           # the float application: FW_APP_SRCS, FW_CODEC_SRCS
+include firmware/firmware_m3.mk     # the fixed-point application: FW_M3_APP_SRCS
+include tools/tools.mk              # fw_replay, replaylog, tlm_compare
+include firmware/firmware.mk        # the one image rule (fw_image) per board; flash, debug, size
+include bench/bench.mk
+include tests/model.mk
+include tests/hostsim.mk
+include tests/ident.mk
+include tests/truth.mk
+include tests/fwapp.mk
+include tests/console.mk
+include tests/faults.mk
+include tests/fixed.mk
+include tests/perf.mk
+include tests/gates.mk
 
 # $(call host_link,VARIANT,OUTPUT,NAME): link build/VARIANT/OUTPUT from
 # NAME_SRCS and, when NAME_F64_SRCS is set, one relocatable object made of

@@ -1,45 +1,35 @@
 # make bench: host throughput, board instruction counts, accuracy per cost,
 # memory (docs/performance.md). Not part of make test.
 
-ARM_CC := arm-none-eabi-gcc
-# The board's flags (docs/firmware.md): hard-float M4F, no contraction, the
-# firmware's delay-line capacity.
-ARM_CFLAGS := -std=c11 $(WARN) -O2 -g -mcpu=cortex-m4 -mthumb -mfloat-abi=hard \
-    -mfpu=fpv4-sp-d16 -ffp-contract=off -fno-math-errno -ffunction-sections -fdata-sections \
-    -fstack-usage -DMODEL_DELAY_CAPACITY=512u
+# The board's core and the firmware's delay-line capacity (docs/firmware.md).
+BENCH_CPU := $($(FW_DEFAULT_BOARD)_CPU)
+BENCH_CFLAGS := $(BENCH_CPU) -DMODEL_DELAY_CAPACITY=512u
+BENCH_LIBS := -lm -lc -lgcc
 BENCH_ARM := build/bench-arm
 # The console is the replay backend's semihosting (hal/replay/semihost.c).
 BENCH_SEMIHOST_SRCS := hal/replay/semihost.c
 BENCH_BOARD_SRCS := bench/board/startup.c $(BENCH_SEMIHOST_SRCS) bench/board/counter.c \
     bench/board/bench_board.c \
     $(MODEL_SRCS)
-BENCH_BOARD_OBJS := $(patsubst %.c,$(BENCH_ARM)/obj/%.o,$(BENCH_BOARD_SRCS))
 
-$(BENCH_ARM)/obj/%.o: %.c
-	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) -Imodel -Ibench/board -Ihal/replay -MMD -MP -c $< -o $@
+$(eval $(call cross_compile,$(BENCH_ARM)/obj,$(BENCH_CFLAGS) -Imodel -Ibench/board -Ihal/replay))
 
-$(BENCH_ARM)/bench_board.elf: $(BENCH_BOARD_OBJS) bench/board/link.ld
-	$(ARM_CC) $(ARM_CFLAGS) -nostartfiles -T bench/board/link.ld -Wl,--gc-sections \
-	    -Wl,-Map=$(BENCH_ARM)/bench_board.map -o $@ $(BENCH_BOARD_OBJS) -lm -lc -lgcc
+$(BENCH_ARM)/bench_board.elf: $(patsubst %.c,$(BENCH_ARM)/obj/%.o,$(BENCH_BOARD_SRCS)) bench/board/link.ld
+	$(call cross_link,$(BENCH_CPU),bench/board/link.ld,$(BENCH_LIBS))
 
-# The firmware's control tick, when firmware/ has the application
-# (FW_APP_SRCS of firmware/fwapp.mk, a later fragment: expanded twice).
-BENCH_FW_SRCS = bench/board/startup.c $(BENCH_SEMIHOST_SRCS) bench/board/counter.c \
-    bench/board/bench_fw.c bench/board/fw_hal_bench.c hal/stm32f4/uart.c hal/stm32f4/critical.c \
-    $(FW_APP_SRCS) $(MODEL_SRCS)
-BENCH_FW_ELF := $(if $(wildcard firmware/fwapp.mk),$(BENCH_ARM)/bench_fw.elf)
+# The firmware's control tick: its application (FW_APP_SRCS of
+# firmware/fwapp.mk) on the bench's HAL (bench/board/fw_hal_bench.c) and the
+# board's own UART driver and critical sections.
+BENCH_FW_SRCS := bench/board/startup.c $(BENCH_SEMIHOST_SRCS) bench/board/counter.c \
+    bench/board/bench_fw.c bench/board/fw_hal_bench.c hal/stm32f4/uart.c hal/cortex-m/critical.c \
+    hal/host/flash_fake.c $(FW_APP_SRCS) $(MODEL_SRCS)
+BENCH_FW_ELF := $(BENCH_ARM)/bench_fw.elf
 
-$(BENCH_ARM)/fw-obj/%.o: %.c
-	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) -Imodel -Ihal -Ifirmware -Ihal/stm32f4 -Ibench/board -Ihal/replay -MMD -MP \
-	    -c $< -o $@
+$(eval $(call cross_compile,$(BENCH_ARM)/fw-obj,$(BENCH_CFLAGS) -Imodel -Ihal -Ifirmware \
+    $($(FW_DEFAULT_BOARD)_INCLUDES) -Ibench/board -Ihal/replay))
 
-.SECONDEXPANSION:
-$(BENCH_ARM)/bench_fw.elf: $$(patsubst %.c,$(BENCH_ARM)/fw-obj/%.o,$$(BENCH_FW_SRCS)) \
-    bench/board/link.ld
-	$(ARM_CC) $(ARM_CFLAGS) -nostartfiles -T bench/board/link.ld -Wl,--gc-sections \
-	    -Wl,-Map=$(BENCH_ARM)/bench_fw.map -o $@ $(filter %.o,$^) -lm -lc -lgcc
+$(BENCH_FW_ELF): $(patsubst %.c,$(BENCH_ARM)/fw-obj/%.o,$(BENCH_FW_SRCS)) bench/board/link.ld
+	$(call cross_link,$(BENCH_CPU),bench/board/link.ld,$(BENCH_LIBS))
 
 BENCH_HOST := build/host/bench/bench_host
 bench_host_SRCS := bench/bench_host.c bench/convolution.c bench/release_run.c $(MODEL_SRCS)
@@ -50,8 +40,7 @@ $(BENCH_HOST): $(call objs,host,$(bench_host_SRCS)) build/host/tests/test_accura
 	$(CC) -o $@ $^ $(LDLIBS)
 
 .PHONY: bench
-bench: $(BENCH_HOST) $(BENCH_ARM)/bench_board.elf $(BENCH_FW_ELF) host \
-    $(if $(wildcard firmware/firmware.mk),build/fw/roll.elf)
+bench: $(BENCH_HOST) $(BENCH_ARM)/bench_board.elf $(BENCH_FW_ELF) host $(FW_ELF)
 	@bench/run-bench.sh $(BENCH_HOST) $(BENCH_ARM)
 	@echo "fixed point on the Cortex-M3 without FPU (tests/fixed.mk, make bench-fixed):"
 	@$(MAKE) --no-print-directory bench-fixed

@@ -26,7 +26,7 @@
 #define LOOKAHEAD_MAX_RK4_STEPS 20u
 #define DEFAULT_SYSCLK_HZ 168000000u
 
-/* ---- tick side: everything here runs in the control tick (I) ---------- */
+/* ---- tick side: everything here runs in the control tick (T) ---------- */
 
 /* (Re)start everything that depends on the active parameter set: the
  * estimate from rest, the release detector, an empty look-ahead ring, servo
@@ -35,14 +35,14 @@
 static void restart_estimate(app *a, uint32_t horizon_steps, uint32_t stride)
 {
     const uint32_t slot = a->active_slot;
-    servo_stop_I(&a->servo);
-    release_init_I(&a->release, &a->cfg.release);
+    servo_stop_T(&a->servo);
+    release_init_T(&a->release, &a->cfg.release);
     predictor_init(&a->pred, horizon_steps, stride);
     /* Validated by main when the set came (prepare_slot): the tick only
      * starts from the constants, no double-precision check here. */
     a->model_ready = a->prepared_status[slot] == MODEL_OK;
     if (a->model_ready) {
-        estimator_start_I(&a->est, &a->params[slot], &a->prepared[slot],
+        estimator_start_T(&a->est, &a->params[slot], &a->prepared[slot],
                           a->cfg.rate_bandwidth_radps);
     }
     if (!a->model_ready ||
@@ -65,18 +65,18 @@ static uint32_t take_request(app *a)
     switch (r->kind) {
     case APP_REQ_SERVO:
         if (r->servo.mode == SERVO_OFF || a->faults != 0u) {
-            servo_stop_I(&a->servo);
+            servo_stop_T(&a->servo);
         } else {
-            servo_start_I(&a->servo, &r->servo);
+            servo_start_T(&a->servo, &r->servo);
         }
         break;
     case APP_REQ_RELEASE:
         events = TICK_EVENT_RELEASE;
         break;
     case APP_REQ_RESET: {
-        encoder_restart_I(&a->enc);
+        encoder_restart_T(&a->enc);
         a->faults = 0u;
-        safety_clear_I(&a->safety);
+        safety_clear_T(&a->safety);
         restart_estimate(a, a->pred.horizon_steps, a->pred.stride);
         events = TICK_EVENT_RESTART;
         break;
@@ -89,7 +89,7 @@ static uint32_t take_request(app *a)
         break;
     case APP_REQ_LOOKAHEAD:
         a->pred.stride = r->stride;
-        predictor_flush_I(&a->pred, r->horizon_steps);
+        predictor_flush_T(&a->pred, r->horizon_steps);
         break;
     case APP_REQ_DECIMATE:
         a->decimation = r->decimation;
@@ -97,7 +97,7 @@ static uint32_t take_request(app *a)
     case APP_REQ_RESYNC:
         /* Ticks went missing while the wing may have moved: the last
          * reading is no reference for the next, nor the estimate. */
-        encoder_restart_I(&a->enc);
+        encoder_restart_T(&a->enc);
         restart_estimate(a, a->pred.horizon_steps, a->pred.stride);
         events = TICK_EVENT_RESTART;
         break;
@@ -135,7 +135,7 @@ static void queue_record(app *a, int32_t position, float phi_meas, const predict
     if (send) {
         a->tlm_seq = seq + 1u;
     }
-    tick_record *r = tick_ring_claim_I(&a->ring);
+    tick_record *r = tick_ring_claim_T(&a->ring);
     if (r == NULL) {
         a->gap_ticks++;
         if (a->torque_prev_Nm != 0.0f ||
@@ -182,7 +182,7 @@ static void queue_record(app *a, int32_t position, float phi_meas, const predict
     r->params_slot = a->active_slot;
     r->lost_ticks = lost;
     r->events = events;
-    tick_ring_publish_I(&a->ring);
+    tick_ring_publish_T(&a->ring);
 }
 
 void app_control_tick(app *a)
@@ -192,7 +192,7 @@ void app_control_tick(app *a)
     const bool release_commanded = (requested & TICK_EVENT_RELEASE) != 0u;
     tick_outcome o = {.events = requested & TICK_EVENT_RESTART};
 
-    const bool accepted = encoder_update_I(&a->enc, hal_encoder_count_I());
+    const bool accepted = encoder_update_T(&a->enc, hal_encoder_count_I());
     if (a->enc.fault) {
         a->faults |= APP_FAULT_ENCODER;
     }
@@ -206,15 +206,15 @@ void app_control_tick(app *a)
      * profile ends with the wing somewhere else. */
     const bool servo_off = a->servo.cmd.mode == SERVO_OFF;
     const bool moved_from_rest =
-        accepted && release_update_I(&a->release, position, &rest_position, &o.ticks_out);
+        accepted && release_update_T(&a->release, position, &rest_position, &o.ticks_out);
     const bool detected = moved_from_rest && servo_off;
     const bool held = servo_off && release_at_rest_I(&a->release);
-    estimator_update_I(&a->est, accepted, phi_meas, a->torque_prev_Nm, !held);
+    estimator_update_T(&a->est, accepted, phi_meas, a->torque_prev_Nm, !held);
 
     if ((detected || release_commanded) && a->model_ready) {
         o.phi0_rad = detected ? (float)rest_position * a->rad_per_count : phi_meas;
         if (detected) {
-            estimator_release_I(&a->est, o.phi0_rad, phi_meas, a->torque_prev_Nm);
+            estimator_release_T(&a->est, o.phi0_rad, phi_meas, a->torque_prev_Nm);
         }
         a->counters.releases++;
         o.flags |= TLM_FLAG_RELEASE;
@@ -239,24 +239,24 @@ void app_control_tick(app *a)
         .has_envelope = a->params[a->active_slot].has_envelope,
         .running = running,
     };
-    a->faults |= safety_check_I(&a->safety, &checks) << APP_FAULT_SAFETY_SHIFT;
+    a->faults |= safety_check_T(&a->safety, &checks) << APP_FAULT_SAFETY_SHIFT;
 
     float torque = 0.0f;
     if (a->faults == 0u && running) {
-        torque = servo_torque_I(&a->servo, est);
+        torque = servo_torque_T(&a->servo, est);
     }
     /* The guard has the last word: a latch, a saturation, the slew. A
      * profile that ended this tick is off now, not ramped down. */
-    torque = safety_torque_I(&a->safety, torque,
+    torque = safety_torque_T(&a->safety, torque,
                              a->servo.cmd.mode != SERVO_OFF && a->faults == 0u);
     a->faults |= a->safety.faults << APP_FAULT_SAFETY_SHIFT;
     if (a->faults != 0u) {
-        servo_stop_I(&a->servo);
+        servo_stop_T(&a->servo);
         torque = 0.0f;
     }
 
     prediction pr;
-    predictor_update_I(&a->pred, est, a->tick, accepted, phi_meas, torque, &pr);
+    predictor_update_T(&a->pred, est, a->tick, accepted, phi_meas, torque, &pr);
     if (pr.lookahead_matured) {
         a->counters.lookahead_matured++;
     }
@@ -280,7 +280,7 @@ void app_control_tick(app *a)
     a->counters.enc_jumps = a->enc.jumps;
     a->tick++;
     a->counters.ticks = a->tick;
-    tick_watch_cost_I(start_cycles, a->cfg.sysclk_hz / a->cfg.control_hz,
+    tick_watch_cost_T(start_cycles, a->cfg.sysclk_hz / a->cfg.control_hz,
                       &a->counters.cycles_max, &a->counters.overruns);
 }
 
@@ -319,7 +319,7 @@ void app_init(app *a)
     param_store_boot(&a->store, &a->boot, c->dt_s, &a->params[0]);
     use_in_both_slots(a);
     a->rad_per_count = TWO_PI_F / (float)c->counts_per_rev;
-    encoder_init_I(&a->enc, encoder_max_step(c->max_rate_radps, c->counts_per_rev, c->control_hz));
+    encoder_init(&a->enc, encoder_max_step(c->max_rate_radps, c->counts_per_rev, c->control_hz));
     servo_init(&a->servo, (float)c->dt_s, c->torque_limit_Nm, c->full_scale_Nm);
     safety_config guard;
     safety_config_default(&guard);

@@ -1,6 +1,6 @@
 #include "encoder.h"
 
-void encoder_init_I(encoder *e, uint16_t max_step_counts)
+void encoder_init(encoder *e, uint16_t max_step_counts)
 {
     e->last_raw = 0u;
     e->primed = false;
@@ -11,14 +11,14 @@ void encoder_init_I(encoder *e, uint16_t max_step_counts)
     e->fault = false;
 }
 
-void encoder_restart_I(encoder *e)
+void encoder_restart_T(encoder *e)
 {
     const uint32_t jumps = e->jumps;
-    encoder_init_I(e, e->max_step_counts);
+    encoder_init(e, e->max_step_counts);
     e->jumps = jumps;
 }
 
-bool encoder_update_I(encoder *e, uint16_t raw)
+bool encoder_update_T(encoder *e, uint16_t raw)
 {
     if (!e->primed) {
         e->primed = true;

@@ -10,8 +10,8 @@
  * corrupted reading costs one sample. A run of rejections means the encoder
  * (or its cable) is no longer believable: the fault latches.
  *
- * Context: every function runs in the control tick (I); the struct belongs
- * to the tick alone.
+ * Context: the control tick (T), except encoder_init (main, before the
+ * tick starts); the struct belongs to the tick alone.
  */
 #ifndef FIRMWARE_ENCODER_H
 #define FIRMWARE_ENCODER_H
@@ -33,11 +33,11 @@ typedef struct {
 } encoder;
 
 /* max_step_counts: from the fastest roll rate the rig can make. */
-void encoder_init_I(encoder *e, uint16_t max_step_counts);
+void encoder_init(encoder *e, uint16_t max_step_counts);
 
 /* Start over at the next reading (a reset), keeping the limit and the
  * count of rejected readings since boot. */
-void encoder_restart_I(encoder *e);
+void encoder_restart_T(encoder *e);
 
 /*
  * Take one hardware reading. The first reading sets the position to the
@@ -45,7 +45,7 @@ void encoder_restart_I(encoder *e);
  * the wing never leaves +-2 revolutions of it). Returns true when the reading
  * was accepted, false when it was rejected as a jump.
  */
-bool encoder_update_I(encoder *e, uint16_t raw);
+bool encoder_update_T(encoder *e, uint16_t raw);
 
 /* Largest believable step for a roll rate and control rate, in counts,
  * clamped to the 16-bit difference range. */

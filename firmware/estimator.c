@@ -41,10 +41,10 @@ int estimator_prepare(model_consts *k, const model_params *p, double dt_s)
     return model_prepare(k, p, dt_s, MODEL_INTEGRATOR_RK4);
 }
 
-void estimator_start_I(estimator *e, const model_params *p, const model_consts *k,
+void estimator_start_T(estimator *e, const model_params *p, const model_consts *k,
                        float bandwidth_radps)
 {
-    model_start_I(&e->main, p, k, MODEL_INTEGRATOR_RK4, REAL_C(0.0));
+    model_start(&e->main, p, k, MODEL_INTEGRATOR_RK4, REAL_C(0.0));
     /* Double pole at z = exp(-w dt): (z - r)^2 = z^2 - (2 - alpha - beta) z
      * + (1 - alpha) gives alpha = 1 - r^2, beta = (1 - r)^2. exp() from its
      * series: w dt is small and libm is not linked into the firmware. */
@@ -70,7 +70,7 @@ int estimator_init(estimator *e, const model_params *p, double dt_s, float bandw
     model_consts k;
     const int err = estimator_prepare(&k, p, dt_s);
     if (err == MODEL_OK) {
-        estimator_start_I(e, p, &k, bandwidth_radps);
+        estimator_start_T(e, p, &k, bandwidth_radps);
     }
     return err;
 }
@@ -112,7 +112,7 @@ static void advance_vortex_states(estimator *e, float rate0, float rate1)
     s->x.x2 = out[1];
 }
 
-void estimator_release_I(estimator *e, float phi0_rad, float phi_now_rad, float u_Nm)
+void estimator_release_T(estimator *e, float phi0_rad, float phi_now_rad, float u_Nm)
 {
     model_state *s = &e->main;
     /* The estimate is of the true angle: the encoder reads it plus the
@@ -150,7 +150,7 @@ void estimator_release_I(estimator *e, float phi0_rad, float phi_now_rad, float 
     model_evaluate_prepared(s->params, &s->k.aero, s->x.phi, s->x.phidot, s->x.x1, &s->out);
 }
 
-void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad, float u_Nm,
+void estimator_update_T(estimator *e, bool have_measurement, float phi_meas_rad, float u_Nm,
                         bool free)
 {
     model_state *s = &e->main;

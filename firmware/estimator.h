@@ -19,7 +19,7 @@
  * (before a release) the model's moment is taken by the holder, not the
  * wing: the caller says so (`free` false) and the prediction is the plain
  * constant-rate one. At a detected release the caller says so
- * (estimator_release_I), so the estimate starts on the motion instead of
+ * (estimator_release_T), so the estimate starts on the motion instead of
  * chasing it.
  *
  * x1, x2: the model's own vortex-state equations (x1' = c x2,
@@ -33,7 +33,7 @@
  * state, its history the estimated reduced rate, its out the aerodynamic
  * evaluation at the estimate. model/lookahead.h reads it directly.
  *
- * Context: control tick (I), except where noted.
+ * Context: control tick (T), except where noted.
  */
 #ifndef FIRMWARE_ESTIMATOR_H
 #define FIRMWARE_ESTIMATOR_H
@@ -42,7 +42,7 @@
 
 #include "model.h"
 
-/* Oldest release estimator_release_I takes up, ticks. */
+/* Oldest release estimator_release_T takes up, ticks. */
 #define ESTIMATOR_MAX_RELEASE_AGE 50u
 /* x1, x2 and the forcing l_ref phidot + p(t - T) at a tick's start,
  * middle and end. */
@@ -68,12 +68,12 @@ typedef struct {
  * enum model_error. Context: any, not concurrently with the tick. */
 int estimator_init(estimator *e, const model_params *p, double dt_s, float bandwidth_radps);
 
-/* estimator_init in the halves model_prepare and model_start_I split
+/* estimator_init in the halves model_prepare and model_start split
  * model_init into: prepare (validates p at dt_s; 0 or a negative enum
  * model_error) where time does not matter, start in the control tick from
  * constants prepare made for p. */
 int estimator_prepare(model_consts *k, const model_params *p, double dt_s);
-void estimator_start_I(estimator *e, const model_params *p, const model_consts *k,
+void estimator_start_T(estimator *e, const model_params *p, const model_consts *k,
                        float bandwidth_radps);
 
 /*
@@ -90,7 +90,7 @@ void estimator_start_I(estimator *e, const model_params *p, const model_consts *
  * ESTIMATOR_MAX_RELEASE_AGE ticks (not a release from rest the model
  * recognises).
  */
-void estimator_release_I(estimator *e, float phi0_rad, float phi_now_rad, float u_Nm);
+void estimator_release_T(estimator *e, float phi0_rad, float phi_now_rad, float u_Nm);
 
 /*
  * One tick: predict over the period just ended, in which the servo applied
@@ -99,7 +99,7 @@ void estimator_release_I(estimator *e, float phi0_rad, float phi_now_rad, float 
  * encoder reading was rejected), coast on the prediction. Then advance
  * x1, x2 and push the rate into the history.
  */
-void estimator_update_I(estimator *e, bool have_measurement, float phi_meas_rad, float u_Nm,
+void estimator_update_T(estimator *e, bool have_measurement, float phi_meas_rad, float u_Nm,
                         bool free);
 
 #endif

@@ -1,9 +1,6 @@
-# The FPU-less board image, beside the M4F's (firmware/firmware.mk): an
-# STM32F205 (Cortex-M3, no FPU), the fixed-point application
-# (firmware/fixed/app_q.h) on the F4 drivers whose registers the F2 shares
-# (TIM, USART, GPIO, IWDG, NVIC, RCC: hal/stm32f4/clock.c) with the F2's
-# own clock plan and vector table (hal/stm32f2/) and memory map
-# (linker/stm32f205.ld).
+# The fixed-point application (firmware/fixed/app_q.h) for cores without an
+# FPU, and what its board image (boards/netduino2-f205, built by the one
+# image rule of firmware/firmware.mk: build/fw-m3/roll-m3.elf) adds:
 #
 #   make firmware-m3   build/fw-m3/roll-m3.elf, .bin, .map: no heap, the
 #                      stack bound, and no soft-float routine reachable
@@ -13,15 +10,8 @@
 # Soft float (-mfloat-abi=soft) is linked for the main loop only: command
 # parsing and the parameter conversion at load.
 
-FW_M3_ARCH := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
-FW_M3_CFLAGS := $(FW_BASE_CFLAGS) $(FW_M3_ARCH) -DMODEL_Q_DELAY_CAPACITY=512u
-FW_M3_LDSCRIPT := linker/stm32f205.ld
-FW_M3_LDFLAGS := $(FW_M3_ARCH) -T $(FW_M3_LDSCRIPT) -nostartfiles --specs=nano.specs -Wl,--gc-sections
-FW_M3_DIR := build/fw-m3
-FW_M3_ELF := $(FW_M3_DIR)/roll-m3.elf
-
 # The fixed-point model and the float code it shares (validation, presets);
-# the application; the chip.
+# the application.
 FW_M3_MODEL_SRCS := $(wildcard model/fixed/*.c) model/params.c model/effect_table.c model/rmath.c
 FW_M3_APP_SRCS := $(wildcard firmware/fixed/app_q*.c) firmware/fixed/tracker_q.c \
     firmware/fixed/servo_q.c firmware/fixed/q_to_f32.c firmware/encoder.c firmware/release.c \
@@ -30,39 +20,29 @@ FW_M3_APP_SRCS := $(wildcard firmware/fixed/app_q*.c) firmware/fixed/tracker_q.c
     firmware/tick_watch.c \
     firmware/telemetry.c firmware/cobs.c firmware/crc32.c firmware/param_block.c \
     firmware/param_store.c firmware/param_store_text.c
-FW_M3_BOARD_SRCS := hal/stm32f2/startup.c hal/stm32f2/clock.c firmware/fixed/main_m3.c \
-    $(addprefix hal/stm32f4/,board_pins.c c_runtime.c clock.c critical.c encoder.c flash.c halt.c servo.c \
-    tick.c uart.c watchdog.c)
-FW_M3_SRCS := $(FW_M3_BOARD_SRCS) $(FW_M3_APP_SRCS) $(FW_M3_MODEL_SRCS)
-FW_M3_OBJS := $(patsubst %.c,$(FW_M3_DIR)/obj/%.o,$(FW_M3_SRCS))
 
-# The tick reaches the application through hal_tick's handler pointer:
-# FW_INDIRECT (firmware.mk) declares it, for the stack bound and the
-# soft-float walk alike (the other indirect branch of TIM5_IRQHandler, to
-# the weak board_tick_begin_I, is not taken on the board: undefined, 0).
+# What a board image of it links besides its board's sources, its flags,
+# and the check its link adds (firmware/firmware.mk): no soft-float routine
+# reachable from the tick's interrupt or the UART's, the tick reaching the
+# application through hal_tick's handler pointer (FW_INDIRECT; the other
+# indirect branch of the tick interrupt, to the weak board_tick_begin_T,
+# is not taken on the board: undefined, 0).
+fw_app_q_SRCS := firmware/fixed/main_m3.c $(FW_M3_APP_SRCS) $(FW_M3_MODEL_SRCS)
+fw_app_q_CFLAGS := -DMODEL_Q_DELAY_CAPACITY=512u
+fw_app_q_CHECK_DEPS := bench/fixed/softfloat-calls.sh
+# $(call fw_app_q_CHECK,BOARD): the shell command, run on $@ after the link.
+fw_app_q_CHECK = bench/fixed/softfloat-calls.sh -i $(call fw_indirect,$(1)) $@ $($(1)_TICK_IRQ) \
+    $($(1)_UART_IRQ) >$(@:.elf=.softfloat) 2>&1 || { echo "$@: the interrupts reach soft float:"; \
+    cat $(@:.elf=.softfloat); rm -f $@; exit 1; }; \
+    echo "$@: no soft-float routine reachable from $($(1)_TICK_IRQ) (the tick) or $($(1)_UART_IRQ)"
 
-$(FW_M3_DIR)/obj/%.o: %.c firmware/firmware_m3.mk
-	@mkdir -p $(@D)
-	$(FW_CC) $(FW_M3_CFLAGS) $(FW_INCLUDES) -c $< -o $@
-
-$(FW_M3_ELF): $(FW_M3_OBJS) $(FW_M3_LDSCRIPT) $(STACK_DEPTH) bench/fixed/softfloat-calls.sh
-	$(FW_CC) $(FW_M3_LDFLAGS) -Wl,-Map=$(@:.elf=.map) -o $@ $(FW_M3_OBJS) -lm
-	@$(call fw_refuse_heap,$@)
-	@tools/stack-depth.sh -f 36 -i '$(FW_INDIRECT)' -s hal_servo_off_I $@ $(FW_M3_OBJS:.o=.su) \
-	    >$(@:.elf=.stack) || { cat $(@:.elf=.stack); rm -f $@; exit 1; }; \
-	echo "$@: stack $$(tail -n 1 $(@:.elf=.stack))"
-	@bench/fixed/softfloat-calls.sh -i $(FW_INDIRECT) $@ TIM5_IRQHandler USART1_IRQHandler \
-	    >$(@:.elf=.softfloat) 2>&1 || { echo "$@: the interrupts reach soft float:"; \
-	    cat $(@:.elf=.softfloat); rm -f $@; exit 1; }; \
-	echo "$@: no soft-float routine reachable from TIM5_IRQHandler (the tick) or USART1_IRQHandler"
-
-$(FW_M3_DIR)/roll-m3.bin: $(FW_M3_ELF)
-	$(FW_OBJCOPY) -O binary --gap-fill 0xFF $< $@
+FW_M3_BOARD := netduino2-f205
+FW_M3_ELF := $($(FW_M3_BOARD)_ELF)
+FW_M3_DIR := $(patsubst %/,%,$(dir $(FW_M3_ELF)))
 
 .PHONY: firmware-m3 size-m3
-firmware-m3: $(FW_M3_ELF) $(FW_M3_DIR)/roll-m3.bin
+firmware-m3: $(FW_M3_ELF) $(FW_M3_ELF:.elf=.bin)
 
-# Flash and RAM as make size counts them (firmware.mk's fw_size_line).
 size-m3: $(FW_M3_ELF)
-	$(FW_SIZE) $<
-	@$(call fw_size_line,$<)
+	$(CROSS_SIZE) $<
+	@$(call fw_size_line,$<,$(FW_M3_BOARD))

@@ -1,7 +1,6 @@
 # The chip-independent control application (firmware/app.c and its parts).
 #   FW_CODEC_SRCS  the telemetry wire format: one source for board and host
 #   FW_APP_SRCS    what a board image links besides model/ and its HAL
-#   HAL_HOST_SRCS  the fake HAL for host tests and fw_replay
 FW_CODEC_SRCS := firmware/telemetry.c firmware/cobs.c firmware/crc32.c
 FW_APP_SRCS := firmware/app.c firmware/encoder.c firmware/estimator.c firmware/release.c \
     firmware/shadow.c firmware/tick_ring.c \
@@ -10,12 +9,11 @@ FW_APP_SRCS := firmware/app.c firmware/encoder.c firmware/estimator.c firmware/r
     firmware/command_staging.c \
     firmware/tick_watch.c firmware/safety.c firmware/param_block.c firmware/param_store.c \
     firmware/param_store_text.c $(FW_CODEC_SRCS)
-HAL_HOST_SRCS := hal/host/hal_fake.c hal/host/flash_fake.c
+# What a board image of it links besides its board's sources, and its
+# flags (firmware/firmware.mk): main.c's bring-up, the model with the
+# firmware's delay-line capacity.
+fw_app_float_SRCS := firmware/main.c $(FW_APP_SRCS) $(MODEL_SRCS)
+fw_app_float_CFLAGS := -DMODEL_DELAY_CAPACITY=512u
 
 # rollsim decode: the telemetry codec compiled into the host tool.
 rollsim_SRCS += host-sim/decode.c $(FW_CODEC_SRCS)
-
-# fw_replay: the application on a rig log through the fake HAL (README).
-HOST_PROGRAMS += fw_replay
-fw_replay_SRCS += hal/host/fw_replay.c $(FW_APP_SRCS) $(HAL_HOST_SRCS) $(MODEL_SRCS) \
-    host-sim/riglog.c $(HOST_IO_SRCS)

@@ -5,10 +5,10 @@
 void predictor_init(predictor *pr, uint32_t horizon_steps, uint32_t stride)
 {
     pr->stride = stride;
-    predictor_flush_I(pr, horizon_steps);
+    predictor_flush_T(pr, horizon_steps);
 }
 
-void predictor_flush_I(predictor *pr, uint32_t horizon_steps)
+void predictor_flush_T(predictor *pr, uint32_t horizon_steps)
 {
     pr->horizon_steps = horizon_steps;
     pr->ring_head = 0u;
@@ -34,7 +34,7 @@ static void mature_lookahead(predictor *pr, uint32_t tick, bool have_measurement
     }
 }
 
-void predictor_update_I(predictor *pr, const model_state *est, uint32_t tick, bool have_measurement,
+void predictor_update_T(predictor *pr, const model_state *est, uint32_t tick, bool have_measurement,
                         float phi_meas, float u_next_Nm, prediction *out)
 {
     out->lookahead = 0.0f;

@@ -5,7 +5,7 @@
  * predicted) is reported in that tick. (The shadow, the open-loop
  * prediction from a release, runs in the main loop: shadow.h.)
  *
- * Context: control tick (I), except predictor_init (any, not concurrently
+ * Context: control tick (T), except predictor_init (any, not concurrently
  * with the tick).
  */
 #ifndef FIRMWARE_PREDICTOR_H
@@ -49,7 +49,7 @@ typedef struct {
 void predictor_init(predictor *pr, uint32_t horizon_steps, uint32_t stride);
 
 /* Forget pending look-aheads (a new horizon, a new parameter set). */
-void predictor_flush_I(predictor *pr, uint32_t horizon_steps);
+void predictor_flush_T(predictor *pr, uint32_t horizon_steps);
 
 /*
  * One tick at index `tick`: mature the look-ahead due now against
@@ -57,7 +57,7 @@ void predictor_flush_I(predictor *pr, uint32_t horizon_steps);
  * estimated rate) with the torque u_next_Nm about to be applied.
  * have_measurement false (encoder reading rejected): nothing is compared.
  */
-void predictor_update_I(predictor *pr, const model_state *est, uint32_t tick, bool have_measurement,
+void predictor_update_T(predictor *pr, const model_state *est, uint32_t tick, bool have_measurement,
                         float phi_meas, float u_next_Nm, prediction *out);
 
 #endif

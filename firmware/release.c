@@ -8,7 +8,7 @@ void release_config_default(release_config *c, uint32_t control_hz)
     c->window_ticks = control_hz * 3u / 100u;
 }
 
-void release_init_I(release_detector *d, const release_config *c)
+void release_init_T(release_detector *d, const release_config *c)
 {
     d->cfg = *c;
     d->reference = 0;
@@ -19,7 +19,7 @@ void release_init_I(release_detector *d, const release_config *c)
     d->primed = false;
 }
 
-bool release_update_I(release_detector *d, int32_t position, int32_t *rest_position,
+bool release_update_T(release_detector *d, int32_t position, int32_t *rest_position,
                       uint32_t *ticks_out)
 {
     if (!d->primed) {

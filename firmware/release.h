@@ -13,7 +13,7 @@
  * -1.12 rad, 5 ms from -0.5 and from 0.8 rad. The app feeds the detector
  * only while the servo is off: a driven wing is not released.
  *
- * Context: control tick (I).
+ * Context: control tick (T).
  */
 #ifndef FIRMWARE_RELEASE_H
 #define FIRMWARE_RELEASE_H
@@ -47,14 +47,14 @@ bool release_at_rest_I(const release_detector *d);
 
 void release_config_default(release_config *c, uint32_t control_hz);
 
-void release_init_I(release_detector *d, const release_config *c);
+void release_init_T(release_detector *d, const release_config *c);
 
 /*
  * Feed this tick's position. Returns true on the tick the release is
  * detected (then re-arms only after a new rest); *rest_position is the
  * reference and *ticks_out how many ticks the wing has been out of the band.
  */
-bool release_update_I(release_detector *d, int32_t position, int32_t *rest_position,
+bool release_update_T(release_detector *d, int32_t position, int32_t *rest_position,
                       uint32_t *ticks_out);
 
 #endif

@@ -27,10 +27,10 @@ void safety_init(safety *s, const safety_config *c, float dt, float counts_per_r
     s->saturated_ticks = 0u;
     s->slew_ticks = 0u;
     s->trips = 0u;
-    safety_clear_I(s);
+    safety_clear_T(s);
 }
 
-void safety_clear_I(safety *s)
+void safety_clear_T(safety *s)
 {
     s->faults = 0u;
     s->primed = false;
@@ -68,7 +68,7 @@ static bool encoder_stuck(safety *s, const safety_inputs *in)
            s->predicted_counts >= s->cfg.stuck_travel_counts;
 }
 
-uint32_t safety_check_I(safety *s, const safety_inputs *in)
+uint32_t safety_check_T(safety *s, const safety_inputs *in)
 {
     if (in->running && !(in->phi_rad >= s->cfg.phi_min_rad && in->phi_rad <= s->cfg.phi_max_rad)) {
         latch(s, SAFETY_FAULT_LIMIT);
@@ -82,7 +82,7 @@ uint32_t safety_check_I(safety *s, const safety_inputs *in)
     return s->faults;
 }
 
-float safety_torque_I(safety *s, float requested_Nm, bool running)
+float safety_torque_T(safety *s, float requested_Nm, bool running)
 {
     if (running && !rm_isfinite(requested_Nm)) {
         latch(s, SAFETY_FAULT_TORQUE);

@@ -20,7 +20,7 @@
  * its change per tick to slew_Nm_per_s * dt. A cut (a latched fault, or
  * the servo switched off) is never slew-limited: zero at once.
  *
- * Context: control tick (I); the struct belongs to the tick, except
+ * Context: control tick (T); the struct belongs to the tick, except
  * safety_init (before the tick runs).
  */
 #ifndef FIRMWARE_SAFETY_H
@@ -74,15 +74,15 @@ void safety_config_default(safety_config *c);
 void safety_init(safety *s, const safety_config *c, float dt, float counts_per_rad);
 
 /* This tick's latching checks; returns the latched faults (0: healthy). */
-uint32_t safety_check_I(safety *s, const safety_inputs *in);
+uint32_t safety_check_T(safety *s, const safety_inputs *in);
 
 /* The torque to apply for the servo law's request: 0 once a fault is
  * latched or when running is false (servo off), else saturated and
  * slew-limited. A non-finite request latches SAFETY_FAULT_TORQUE. */
-float safety_torque_I(safety *s, float requested_Nm, bool running);
+float safety_torque_T(safety *s, float requested_Nm, bool running);
 
 /* Clear the latched faults and the stuck-encoder history (the reset
  * command). The counters stay. */
-void safety_clear_I(safety *s);
+void safety_clear_T(safety *s);
 
 #endif

@@ -11,10 +11,10 @@ void servo_init(servo *s, float dt, float torque_limit_Nm, float full_scale_Nm)
     s->dt = dt;
     s->torque_limit_Nm = torque_limit_Nm;
     s->full_scale_Nm = full_scale_Nm;
-    servo_stop_I(s);
+    servo_stop_T(s);
 }
 
-void servo_start_I(servo *s, const servo_command *cmd)
+void servo_start_T(servo *s, const servo_command *cmd)
 {
     s->cmd = *cmd;
     /* The parser never gives 0; a zero here must not divide. */
@@ -28,10 +28,10 @@ void servo_start_I(servo *s, const servo_command *cmd)
     s->saturated = false;
 }
 
-void servo_stop_I(servo *s)
+void servo_stop_T(servo *s)
 {
     const servo_command off = {.mode = SERVO_OFF};
-    servo_start_I(s, &off);
+    servo_start_T(s, &off);
 }
 
 /* x^9 + x^5 + 1: maximal length, 511 states. */
@@ -71,7 +71,7 @@ static float hold(const servo *s, const model_state *est)
            effects;
 }
 
-float servo_torque_I(servo *s, const model_state *est)
+float servo_torque_T(servo *s, const model_state *est)
 {
     const float t = (float)s->ticks * s->dt;
     float u = 0.0f;
@@ -94,7 +94,7 @@ float servo_torque_I(servo *s, const model_state *est)
     }
     const bool open_loop = s->cmd.mode != SERVO_HOLD;
     if (open_loop && t >= s->cmd.duration_s) {
-        servo_stop_I(s);
+        servo_stop_T(s);
         return 0.0f;
     }
     s->ticks++;
@@ -103,7 +103,7 @@ float servo_torque_I(servo *s, const model_state *est)
         s->integral += (est->x.phi - s->cmd.setpoint_rad) * s->dt;
     }
     if (!rm_isfinite(u)) {
-        servo_stop_I(s);
+        servo_stop_T(s);
         return 0.0f;
     }
     if (u > s->torque_limit_Nm) {

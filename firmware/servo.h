@@ -22,7 +22,7 @@
  *        It is frozen while the torque is saturated (no wind-up).
  *
  * An open-loop profile ends in off: an identification run cannot leave the
- * motor driven. Context: control tick (I), except servo_init (any, not
+ * motor driven. Context: control tick (T), except servo_init (any, not
  * concurrently with the tick).
  */
 #ifndef FIRMWARE_SERVO_H
@@ -66,13 +66,13 @@ typedef struct {
 void servo_init(servo *s, float dt, float torque_limit_Nm, float full_scale_Nm);
 
 /* Switch to cmd (checked by the caller) from the next tick on. */
-void servo_start_I(servo *s, const servo_command *cmd);
+void servo_start_T(servo *s, const servo_command *cmd);
 
 /* Off now. */
-void servo_stop_I(servo *s);
+void servo_stop_T(servo *s);
 
 /* This tick's torque, N m, given the estimate est (for hold). */
-float servo_torque_I(servo *s, const model_state *est);
+float servo_torque_T(servo *s, const model_state *est);
 
 /* Torque to signed duty, clamped to +-HAL_SERVO_DUTY_MAX. */
 int32_t servo_duty(const servo *s, float torque_Nm);

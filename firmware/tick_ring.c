@@ -6,7 +6,7 @@ void tick_ring_init(tick_ring *r)
     atomic_store_explicit(&r->tail, 0u, memory_order_relaxed);
 }
 
-tick_record *tick_ring_claim_I(tick_ring *r)
+tick_record *tick_ring_claim_T(tick_ring *r)
 {
     /* Own index: only this side writes it. The acquire on tail: main's
      * reads of the slot it released happened before the tick reuses it. */
@@ -18,7 +18,7 @@ tick_record *tick_ring_claim_I(tick_ring *r)
     return &r->slot[head & (TICK_RING_SIZE - 1u)];
 }
 
-void tick_ring_publish_I(tick_ring *r)
+void tick_ring_publish_T(tick_ring *r)
 {
     const uint32_t head = atomic_load_explicit(&r->head, memory_order_relaxed);
     /* Release: the slot's contents are written before main can see it. */

@@ -59,10 +59,10 @@ typedef struct {
 void tick_ring_init(tick_ring *r);
 
 /* The slot to fill, or NULL when the ring is full. Context: tick. */
-tick_record *tick_ring_claim_I(tick_ring *r);
+tick_record *tick_ring_claim_T(tick_ring *r);
 
-/* Publish the slot tick_ring_claim_I gave. Context: tick. */
-void tick_ring_publish_I(tick_ring *r);
+/* Publish the slot tick_ring_claim_T gave. Context: tick. */
+void tick_ring_publish_T(tick_ring *r);
 
 /* The oldest published record, or NULL if none; main may complete it in
  * place until tick_ring_release. Context: main loop. */

@@ -3,7 +3,7 @@
  * ticks arriving on time, the condition on which the main loop refreshes
  * the watchdog (app_healthy, app_q_healthy); main watches the tick counter
  * the tick advances and dates each change in core cycles. The tick's side:
- * its own cost, the longest and the overruns (tick_watch_cost_I).
+ * its own cost, the longest and the overruns (tick_watch_cost_T).
  */
 #ifndef FIRMWARE_TICK_WATCH_H
 #define FIRMWARE_TICK_WATCH_H
@@ -31,8 +31,8 @@ bool tick_watch_on_time(const tick_watch *w, uint32_t sysclk_hz, uint32_t contro
 /* One tick's cost, from start_cycles (hal_cycles_I() at its start) to now:
  * raises *cycles_max to it, counts it in *overruns when longer than
  * period_cycles. Integer only; inline, so that the tick costs no call
- * more than when each tick wrote it out. Context: control tick (I). */
-static inline void tick_watch_cost_I(uint32_t start_cycles, uint32_t period_cycles,
+ * more than when each tick wrote it out. Context: control tick (T). */
+static inline void tick_watch_cost_T(uint32_t start_cycles, uint32_t period_cycles,
                                      uint32_t *cycles_max, uint32_t *overruns)
 {
     const uint32_t cycles = hal_cycles_I() - start_cycles;

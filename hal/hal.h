@@ -5,8 +5,16 @@
  * Nothing above this boundary touches a register.
  *
  * Errors are negative HAL_E* codes; functions that cannot fail return void.
- * An "I" suffix marks functions that may be called from any interrupt,
- * the HardFault handler included.
+ *
+ * A suffix says where a function may run, for the whole tree:
+ *   _I  safe in any interrupt, the HardFault handler included: bounded,
+ *       never waits, and touches only its arguments, or shared state
+ *       atomically or under hal_critical_enter_I (hal_servo_off_I,
+ *       crc32_I, tlm_encode_record_I).
+ *   _T  a step of the control tick on state the tick owns: bounded, no
+ *       validation, no double arithmetic; called from the tick, or from
+ *       main while the tick is stopped (servo_start_T, predictor_flush_T).
+ *   none: main (or the context its comment names), e.g. encoder_init.
  */
 #ifndef HAL_HAL_H
 #define HAL_HAL_H

@@ -1,6 +1,6 @@
 /*
  * The board's parameter storage: HAL_FLASH_SECTORS sectors of NOR flash
- * that the image never uses for code (linker/stm32f405.ld), addressed by
+ * that the image never uses for code (boards/netduinoplus2-f405/link.ld), addressed by
  * their index here (0, 1) and a byte offset inside. NOR rules: an erase
  * sets every byte of a sector to 0xFF; programming only clears bits, so a
  * word written twice without an erase keeps the AND of both (a 1 over a 0

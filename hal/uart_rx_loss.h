@@ -21,7 +21,7 @@ typedef struct {
 } uart_rx_loss;
 
 /* Context: the receive interrupt (or with it masked). */
-static inline void uart_rx_loss_note_I(volatile uart_rx_loss *l, uint32_t head, uint32_t cause)
+static inline void uart_rx_loss_note(volatile uart_rx_loss *l, uint32_t head, uint32_t cause)
 {
     if (!l->pending) {
         l->from = head;

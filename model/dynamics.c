@@ -47,7 +47,7 @@ int model_prepare(model_consts *k, const model_params *p, double dt_s, model_int
     return MODEL_OK;
 }
 
-void model_start_I(model_state *s, const model_params *p, const model_consts *k,
+void model_start(model_state *s, const model_params *p, const model_consts *k,
                    model_integrator integrator, real_t phi0)
 {
     s->params = p;
@@ -74,7 +74,7 @@ int model_init(model_state *s, const model_params *p, double dt_s, model_integra
     if (!rm_isfinite(phi0)) {
         return MODEL_ENONFINITE;
     }
-    model_start_I(s, p, &k, integrator, phi0);
+    model_start(s, p, &k, integrator, phi0);
     return MODEL_OK;
 }
 

@@ -211,12 +211,12 @@ int model_init(model_state *s, const model_params *p, double dt_s, model_integra
  * model_init in two halves, for a caller that validates once and starts
  * often (the firmware: the main loop prepares, the control tick starts).
  * model_prepare validates p at dt_s and derives the constants into *k;
- * returns 0 or a negative enum model_error. model_start_I starts the
+ * returns 0 or a negative enum model_error. model_start starts the
  * release from constants model_prepare made for p and the same
  * integrator, phi0 finite: no validation, no double-precision arithmetic.
  */
 int model_prepare(model_consts *k, const model_params *p, double dt_s, model_integrator integrator);
-void model_start_I(model_state *s, const model_params *p, const model_consts *k,
+void model_start(model_state *s, const model_params *p, const model_consts *k,
                    model_integrator integrator, real_t phi0);
 
 /* Advance one step dt with servo torque u_Nm held over the step; s->out is

@@ -1,7 +1,6 @@
 # The fixed-point model (model/fixed/) and the FPU-less image's application
 # (firmware/fixed/, built by firmware/firmware_m3.mk) for cores without an
 # FPU: host tests, the Cortex-M3 bench images, make bench-fixed.
-# (tests/harness.c spelled out: this fragment is read before model.mk.)
 FIXED_QMATH_SRCS := model/fixed/qmath.c model/fixed/qtables.c
 
 TESTS += test_fixed_qmath
@@ -38,58 +37,49 @@ $(FIXED_HASH_HOST): $(call objs,host,$(FIXED_HASH_SRCS))
 # netduino2 (bench/fixed/). The control path must call no soft-float
 # function: make check-fixed-softfloat, and tests/test_fixed_m3.sh. Its
 # console is the replay backend's semihosting (hal/replay/semihost.c).
-M3_CC := arm-none-eabi-gcc
-M3_CFLAGS := -std=c11 $(WARN) -O2 -g -mcpu=cortex-m3 -mthumb -mfloat-abi=soft \
-    -ffunction-sections -fdata-sections -ffp-contract=off -fno-math-errno \
-    -DMODEL_Q_DELAY_CAPACITY=512u -DMODEL_DELAY_CAPACITY=512u
+M3_CPU := $($(FW_M3_BOARD)_CPU)
+M3_CFLAGS := $(M3_CPU) -DMODEL_Q_DELAY_CAPACITY=512u -DMODEL_DELAY_CAPACITY=512u
 M3_DIR := build/m3
 M3_ELF := $(M3_DIR)/bench_fixed.elf
 M3_SRCS := bench/fixed/startup.c hal/replay/semihost.c bench/fixed/bench_fixed.c \
     bench/fixed/release_hash.c $(sort $(FIXED_MODEL_SRCS) $(MODEL_SRCS))
 M3_OBJS := $(patsubst %.c,$(M3_DIR)/obj/%.o,$(M3_SRCS))
 
-$(M3_DIR)/obj/%.o: %.c
-	@mkdir -p $(@D)
-	$(M3_CC) $(M3_CFLAGS) $(INCLUDES) -Ihal/replay -Ihal/stm32f4 -Ibench/board -MMD -MP -c $< -o $@
+$(eval $(call cross_compile,$(M3_DIR)/obj,$(M3_CFLAGS) $(INCLUDES) -Ihal/replay \
+    $($(FW_M3_BOARD)_INCLUDES) -Ibench/board))
 
 $(M3_ELF): $(M3_OBJS) bench/fixed/link.ld
-	$(M3_CC) $(M3_CFLAGS) -nostartfiles -T bench/fixed/link.ld -Wl,--gc-sections \
-	    -Wl,-Map=$(M3_DIR)/bench_fixed.map -o $@ $(M3_OBJS) -lm -lc -lgcc
+	$(call cross_link,$(M3_CPU),bench/fixed/link.ld,$(BENCH_LIBS))
 
 # The FPU-less image's control tick (firmware/fixed/app_q.c) on the same
 # emulated M3, counted over a release as bench/board/bench_fw.c counts the
 # M4F's float tick (its HAL and counter reused, the board's UART driver).
 M3_TICK_ELF := $(M3_DIR)/bench_tick_m3.elf
 M3_TICK_SRCS := bench/fixed/startup.c hal/replay/semihost.c bench/fixed/bench_tick_m3.c \
-    bench/board/counter.c bench/board/fw_hal_bench.c hal/stm32f4/uart.c hal/stm32f4/critical.c \
+    bench/board/counter.c bench/board/fw_hal_bench.c hal/stm32f4/uart.c hal/cortex-m/critical.c \
     hal/host/flash_fake.c $(FW_M3_APP_SRCS) $(FIXED_MODEL_SRCS)
 M3_TICK_OBJS := $(patsubst %.c,$(M3_DIR)/obj/%.o,$(M3_TICK_SRCS))
 
 $(M3_TICK_ELF): $(M3_TICK_OBJS) bench/fixed/link.ld
-	$(M3_CC) $(M3_CFLAGS) -nostartfiles -T bench/fixed/link.ld -Wl,--gc-sections \
-	    -Wl,-Map=$(M3_DIR)/bench_tick_m3.map -o $@ $(M3_TICK_OBJS) -lm -lc -lgcc
+	$(call cross_link,$(M3_CPU),bench/fixed/link.ld,$(BENCH_LIBS))
 
 
 # The fixed-point model alone on a Cortex-M0 (no divide, no long multiply),
 # for QEMU microbit (nRF51822): its release hashes against the host's
 # (tests/test_fixed_m3.sh), its instructions counted exactly from QEMU's
 # instruction log (bench/fixed/count-m0.sh, make bench-fixed).
-M0_CFLAGS := -std=c11 $(WARN) -O2 -g -mcpu=cortex-m0 -mthumb -mfloat-abi=soft \
-    -ffunction-sections -fdata-sections -ffp-contract=off -fno-math-errno \
-    -DMODEL_Q_DELAY_CAPACITY=512u
+M0_CPU := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
+M0_CFLAGS := $(M0_CPU) -DMODEL_Q_DELAY_CAPACITY=512u
 M0_DIR := build/m0
 M0_ELF := $(M0_DIR)/bench_m0.elf
 M0_SRCS := bench/fixed/startup.c hal/replay/semihost.c bench/fixed/bench_m0.c \
     bench/fixed/release_hash.c $(FIXED_MODEL_SRCS)
 M0_OBJS := $(patsubst %.c,$(M0_DIR)/obj/%.o,$(M0_SRCS))
 
-$(M0_DIR)/obj/%.o: %.c
-	@mkdir -p $(@D)
-	$(M3_CC) $(M0_CFLAGS) $(INCLUDES) -Ihal/replay -Ibench/fixed -MMD -MP -c $< -o $@
+$(eval $(call cross_compile,$(M0_DIR)/obj,$(M0_CFLAGS) $(INCLUDES) -Ihal/replay -Ibench/fixed))
 
 $(M0_ELF): $(M0_OBJS) bench/fixed/link_m0.ld
-	$(M3_CC) $(M0_CFLAGS) -nostartfiles -T bench/fixed/link_m0.ld -Wl,--gc-sections \
-	    -Wl,-Map=$(M0_DIR)/bench_m0.map -o $@ $(M0_OBJS) -lm -lc -lgcc
+	$(call cross_link,$(M0_CPU),bench/fixed/link_m0.ld,$(BENCH_LIBS))
 
 .PHONY: m3-fixed m0-fixed check-fixed-softfloat bench-fixed
 m0-fixed: $(M0_ELF)
@@ -97,7 +87,8 @@ m3-fixed: $(M3_ELF) $(M3_TICK_ELF)
 
 check-fixed-softfloat: $(M3_ELF) $(FW_M3_ELF)
 	bench/fixed/softfloat-calls.sh $(M3_ELF) model_q_step
-	bench/fixed/softfloat-calls.sh -i $(FW_INDIRECT) $(FW_M3_ELF) TIM5_IRQHandler USART1_IRQHandler
+	bench/fixed/softfloat-calls.sh -i $(call fw_indirect,$(FW_M3_BOARD)) $(FW_M3_ELF) \
+	    $($(FW_M3_BOARD)_TICK_IRQ) $($(FW_M3_BOARD)_UART_IRQ)
 
 # Instructions per fixed-point step on the M3 (and float32 soft-float),
 # then the M3's fixed-point control tick beside the M4F's float32 one.
@@ -112,4 +103,6 @@ bench-fixed: $(M3_ELF) $(M3_TICK_ELF) $(BENCH_FW_ELF) $(FW_M3_ELF) $(M0_ELF)
 
 TEST_EXTRA_DEPS += $(M3_ELF) $(FIXED_HASH_HOST) $(FW_M3_ELF) $(M3_TICK_ELF) $(M0_ELF)
 TEST_EXTRA_RUNS += "env M3_ELF=$(M3_ELF) HASH_HOST=$(FIXED_HASH_HOST) FW_M3_ELF=$(FW_M3_ELF) \
-    M3_TICK_ELF=$(M3_TICK_ELF) M0_ELF=$(M0_ELF) tests/test_fixed_m3.sh"
+    M3_TICK_ELF=$(M3_TICK_ELF) M0_ELF=$(M0_ELF) TICK_IRQ=$($(FW_M3_BOARD)_TICK_IRQ) \
+    UART_IRQ=$($(FW_M3_BOARD)_UART_IRQ) QEMU_MACHINE=$($(FW_M3_BOARD)_QEMU_MACHINE) \
+    tests/test_fixed_m3.sh"

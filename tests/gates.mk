@@ -13,13 +13,14 @@ FW_LOGIC_TEST_BINS = $(addprefix build/host/tests/,$(filter test_fw_% test_fault
 TEST_EXTRA_DEPS += $(FW_LOGIC_TEST_BINS)
 TEST_EXTRA_RUNS += tests/gate_cppcheck.sh "tests/gate_valgrind.sh $(FW_LOGIC_TEST_BINS)"
 
-ifdef FW_CFLAGS
+ifdef FW_ELF
 # The firmware images are built (warnings are errors there) and their stack
 # checked with the firmware's one list of indirect calls.
 FW_STACK_IMAGES := build/fw/roll.elf build/fw/roll-replay.elf build/fw/fault-probe.elf
 TEST_EXTRA_DEPS += $(FW_STACK_IMAGES)
 TEST_EXTRA_RUNS += "env FW_INDIRECT='$(FW_INDIRECT)' tests/gate_stack.sh $(FW_STACK_IMAGES)"
-TEST_EXTRA_RUNS += "env FW_INDIRECT='$(FW_INDIRECT)' tests/gate_tick_calls.sh build/fw/roll.elf"
+TEST_EXTRA_RUNS += "env FW_INDIRECT='$(FW_INDIRECT)' TICK_IRQ=$($(FW_DEFAULT_BOARD)_TICK_IRQ) \
+    tests/gate_tick_calls.sh $(FW_ELF)"
 else
 TEST_EXTRA_RUNS += tests/gate_stack.sh
 endif

@@ -42,7 +42,7 @@ static safety_inputs at(int32_t position, float predicted_rate, bool running)
 static uint32_t check_at(int32_t position, float predicted_rate, bool running)
 {
     const safety_inputs in = at(position, predicted_rate, running);
-    return safety_check_I(&s, &in);
+    return safety_check_T(&s, &in);
 }
 
 /* Saturation at the configured limit, counted; nothing latches. */
@@ -52,13 +52,13 @@ static void test_torque_saturated(void)
     float u = 0.0f;
     for (int i = 0; i < 200; ++i) { /* 0.2 s: past the 0.1 s slew to full torque */
         CHECK_EQ_INT(check_at(0, 0.0f, true), 0);
-        u = safety_torque_I(&s, 40.0f, true);
+        u = safety_torque_T(&s, 40.0f, true);
         CHECK(u <= 5.0f);
     }
     CHECK(u == 5.0f);
     CHECK_EQ_INT(s.saturated_ticks, 200);
     for (int i = 0; i < 200; ++i) { /* 10 N m down at 0.05 N m per tick */
-        u = safety_torque_I(&s, -1e30f, true);
+        u = safety_torque_T(&s, -1e30f, true);
         CHECK(u >= -5.0f);
     }
     CHECK(u == -5.0f);
@@ -72,14 +72,14 @@ static void test_torque_slew_limited(void)
     start_with_slew(50.0f);
     float prev = 0.0f;
     for (int i = 1; i <= 40; ++i) {
-        const float u = safety_torque_I(&s, 2.0f, true);
+        const float u = safety_torque_T(&s, 2.0f, true);
         CHECK_NEAR(u - prev, 0.05, 1e-6);
         prev = u;
     }
     CHECK_NEAR(prev, 2.0, 1e-5);
-    CHECK(safety_torque_I(&s, 2.0f, true) == 2.0f); /* arrived: no more limiting */
+    CHECK(safety_torque_T(&s, 2.0f, true) == 2.0f); /* arrived: no more limiting */
     CHECK_EQ_INT(s.slew_ticks, 40);
-    const float down = safety_torque_I(&s, -2.0f, true);
+    const float down = safety_torque_T(&s, -2.0f, true);
     CHECK_NEAR(down, 1.95, 1e-6);
 }
 
@@ -92,15 +92,15 @@ static void test_default_slew(void)
     safety_init(&s, &c, DT, COUNTS_PER_RAD);
     const float up[] = {2.0f, 4.0f, 5.0f};
     for (int i = 0; i < 3; ++i) {
-        CHECK_NEAR(safety_torque_I(&s, 5.0f, true), up[i], 1e-6);
+        CHECK_NEAR(safety_torque_T(&s, 5.0f, true), up[i], 1e-6);
     }
     const float down[] = {3.0f, 1.0f, -1.0f, -3.0f, -5.0f, -5.0f};
     for (int i = 0; i < 6; ++i) {
-        CHECK_NEAR(safety_torque_I(&s, -5.0f, true), down[i], 1e-6);
+        CHECK_NEAR(safety_torque_T(&s, -5.0f, true), down[i], 1e-6);
     }
     safety_init(&s, &c, DT, COUNTS_PER_RAD);
-    CHECK(safety_torque_I(&s, 0.8f, true) == 0.8f);
-    CHECK(safety_torque_I(&s, -0.8f, true) == -0.8f);
+    CHECK(safety_torque_T(&s, 0.8f, true) == 0.8f);
+    CHECK(safety_torque_T(&s, -0.8f, true) == -0.8f);
     CHECK_EQ_INT(s.slew_ticks, 0);
 }
 
@@ -109,11 +109,11 @@ static void test_off_cuts_without_slew(void)
 {
     start_with_slew(50.0f);
     for (int i = 0; i < 200; ++i) {
-        (void)safety_torque_I(&s, 5.0f, true);
+        (void)safety_torque_T(&s, 5.0f, true);
     }
-    CHECK(safety_torque_I(&s, 5.0f, false) == 0.0f);
+    CHECK(safety_torque_T(&s, 5.0f, false) == 0.0f);
     /* and starts again from zero */
-    CHECK_NEAR(safety_torque_I(&s, 5.0f, true), 0.05, 1e-6);
+    CHECK_NEAR(safety_torque_T(&s, 5.0f, true), 0.05, 1e-6);
 }
 
 /* Beyond the mechanical limit while running: latched, torque zero in the
@@ -123,23 +123,23 @@ static void test_mechanical_limit_cuts(void)
     start();
     for (int i = 0; i < 100; ++i) {
         (void)check_at(3000, 0.0f, true);
-        (void)safety_torque_I(&s, 3.0f, true);
+        (void)safety_torque_T(&s, 3.0f, true);
     }
     const int32_t beyond = (int32_t)(1.41f * COUNTS_PER_RAD);
     CHECK_EQ_INT(check_at(beyond, 0.0f, true), SAFETY_FAULT_LIMIT);
-    CHECK(safety_torque_I(&s, 3.0f, true) == 0.0f);
+    CHECK(safety_torque_T(&s, 3.0f, true) == 0.0f);
     CHECK_EQ_INT(s.trips, 1);
     CHECK_EQ_INT(check_at(0, 0.0f, true), SAFETY_FAULT_LIMIT);
-    CHECK(safety_torque_I(&s, 3.0f, true) == 0.0f);
-    safety_clear_I(&s);
+    CHECK(safety_torque_T(&s, 3.0f, true) == 0.0f);
+    safety_clear_T(&s);
     CHECK_EQ_INT(check_at(0, 0.0f, true), 0);
-    CHECK(safety_torque_I(&s, 3.0f, true) > 0.0f);
+    CHECK(safety_torque_T(&s, 3.0f, true) > 0.0f);
     /* The other side, and a NaN angle (a broken conversion) trips too. */
     CHECK_EQ_INT(check_at(-beyond, 0.0f, true), SAFETY_FAULT_LIMIT);
-    safety_clear_I(&s);
+    safety_clear_T(&s);
     safety_inputs nan_angle = at(0, 0.0f, true);
     nan_angle.phi_rad = NAN;
-    CHECK_EQ_INT(safety_check_I(&s, &nan_angle), SAFETY_FAULT_LIMIT);
+    CHECK_EQ_INT(safety_check_T(&s, &nan_angle), SAFETY_FAULT_LIMIT);
 }
 
 /* With the servo off, a wing beyond the limits latches nothing. */
@@ -159,13 +159,13 @@ static void test_envelope(void)
     safety_inputs in = at(0, 0.0f, true);
     in.outside_envelope = true;
     in.has_envelope = false;
-    CHECK_EQ_INT(safety_check_I(&s, &in), 0);
+    CHECK_EQ_INT(safety_check_T(&s, &in), 0);
     in.has_envelope = true;
     in.running = false;
-    CHECK_EQ_INT(safety_check_I(&s, &in), 0);
+    CHECK_EQ_INT(safety_check_T(&s, &in), 0);
     in.running = true;
-    CHECK_EQ_INT(safety_check_I(&s, &in), SAFETY_FAULT_ENVELOPE);
-    CHECK(safety_torque_I(&s, 1.0f, true) == 0.0f);
+    CHECK_EQ_INT(safety_check_T(&s, &in), SAFETY_FAULT_ENVELOPE);
+    CHECK(safety_torque_T(&s, 1.0f, true) == 0.0f);
 }
 
 /* The model predicts 5 rad/s (13 counts per tick); the encoder reads the
@@ -178,7 +178,7 @@ static void test_stuck_encoder(void)
         CHECK_EQ_INT(check_at(100, 5.0f, false), 0);
     }
     CHECK_EQ_INT(check_at(100, 5.0f, false), SAFETY_FAULT_STUCK);
-    CHECK(safety_torque_I(&s, 1.0f, true) == 0.0f);
+    CHECK(safety_torque_T(&s, 1.0f, true) == 0.0f);
     CHECK_EQ_INT(s.trips, 1);
 }
 
@@ -207,11 +207,11 @@ static void test_slow_motion_and_rest_are_not_stuck(void)
 static void test_nonfinite_request(void)
 {
     start();
-    CHECK(safety_torque_I(&s, NAN, true) == 0.0f);
+    CHECK(safety_torque_T(&s, NAN, true) == 0.0f);
     CHECK_EQ_INT(s.faults, SAFETY_FAULT_TORQUE);
-    CHECK(safety_torque_I(&s, 1.0f, true) == 0.0f);
-    safety_clear_I(&s);
-    CHECK(safety_torque_I(&s, INFINITY, true) == 0.0f);
+    CHECK(safety_torque_T(&s, 1.0f, true) == 0.0f);
+    safety_clear_T(&s);
+    CHECK(safety_torque_T(&s, INFINITY, true) == 0.0f);
     CHECK_EQ_INT(s.faults, SAFETY_FAULT_TORQUE);
     CHECK_EQ_INT(s.trips, 2);
 }

@@ -9,8 +9,8 @@
 #   fixed-point model gives the same bits on the board and on the host.
 # The FPU-less board image (firmware/firmware_m3.mk, build/fw-m3/roll-m3.elf):
 # - no soft-float routine reachable from the control tick's interrupt
-#   (TIM5_IRQHandler, its handler pointer resolved to control_tick) or the
-#   UART's, by the same analysis on the linked image;
+#   (TICK_IRQ, its handler pointer resolved to control_tick) or the
+#   UART's (UART_IRQ), by the same analysis on the linked image;
 # - the analysis can fail: it refuses the unresolved indirect call, and it
 #   finds soft float, with the path, where it is (the main loop's command
 #   handling; a tick handler pointed at the parameter conversion);
@@ -18,7 +18,8 @@
 # - the tick runs a release on the emulated M3 (bench/fixed/bench_tick_m3.c).
 # The Cortex-M0 image of the model alone (bench/fixed/bench_m0.c): its
 # release hashes equal the host's, and it has no long multiply or divide.
-# Needs M3_ELF, HASH_HOST, FW_M3_ELF, M3_TICK_ELF and M0_ELF (tests/fixed.mk).
+# Needs M3_ELF, HASH_HOST, FW_M3_ELF, M3_TICK_ELF and M0_ELF, and the M3
+# board's TICK_IRQ, UART_IRQ and QEMU_MACHINE (its board.mk), from tests/fixed.mk.
 passed=0
 failed=0
 check() { # name, status (0: pass)
@@ -72,25 +73,25 @@ check "the M0 image is built for ARMv6-M" $?
 ! arm-none-eabi-objdump -d "$M0_ELF" | grep -Eq '[[:space:]](smull|umull|smlal|umlal|sdiv|udiv)[[:space:]]'
 check "no long multiply or divide instruction in the M0 image" $?
 
-found=$(walk -i TIM5_IRQHandler:control_tick "$FW_M3_ELF" TIM5_IRQHandler USART1_IRQHandler)
+found=$(walk -i "$TICK_IRQ:control_tick" "$FW_M3_ELF" "$TICK_IRQ" "$UART_IRQ")
 status=$?
 [ -n "$found" ] && printf '%s\n' "$found"
 check "no soft-float routine reachable from the tick and UART interrupts" "$status"
 
-walk -i TIM5_IRQHandler:control_tick "$FW_M3_ELF" app_q_control_tick >/dev/null
+walk -i "$TICK_IRQ:control_tick" "$FW_M3_ELF" app_q_control_tick >/dev/null
 check "none from app_q_control_tick itself" $?
 
-out=$(walk "$FW_M3_ELF" TIM5_IRQHandler)
-[ $? -eq 2 ] && printf '%s\n' "$out" | grep -q '^indirect branch in TIM5_IRQHandler'
+out=$(walk "$FW_M3_ELF" "$TICK_IRQ")
+[ $? -eq 2 ] && printf '%s\n' "$out" | grep -q "^indirect branch in $TICK_IRQ"
 check "an unresolved indirect call makes the walk refuse (status 2)" $?
 
 out=$(walk "$FW_M3_ELF" app_q_background)
 [ $? -eq 1 ] && printf '%s\n' "$out" | grep -Eq '^__aeabi_[a-z0-9]+: app_q_background -> .*__aeabi_'
 check "soft float found from the main loop's commands, with its path" $?
 
-out=$(walk -i TIM5_IRQHandler:app_q_init "$FW_M3_ELF" TIM5_IRQHandler)
+out=$(walk -i "$TICK_IRQ:app_q_init" "$FW_M3_ELF" "$TICK_IRQ")
 [ $? -eq 1 ] &&
-    printf '%s\n' "$out" | grep -Eq '^__aeabi_[a-z0-9]+: TIM5_IRQHandler -> app_q_init -> '
+    printf '%s\n' "$out" | grep -Eq "^__aeabi_[a-z0-9]+: $TICK_IRQ -> app_q_init -> "
 check "a tick handler that converted parameters would fail, listing the path" $?
 
 out=$(walk "$M3_ELF" model_step)
@@ -123,7 +124,7 @@ check "the tick's instructions reported" $?
 # jump: the encoder fault latches (flag 64), servo off (mode 0).
 work=$(mktemp -d "${TMPDIR:-/tmp}/test_fixed_m3.XXXXXX") || exit 1
 trap 'rm -rf "$work"' EXIT INT TERM
-timeout 5 qemu-system-arm -M netduino2 -nographic -monitor none -icount shift=0,align=off,sleep=off \
+timeout 5 qemu-system-arm -M "$QEMU_MACHINE" -nographic -monitor none -icount shift=0,align=off,sleep=off \
     -serial "file:$work/m3.bin" -kernel "$FW_M3_ELF" >"$work/console" 2>&1
 status=$?
 "${ROLLSIM:-build/host/rollsim}" decode "$work/m3.bin" --out "$work/m3.csv" >"$work/decode.txt" 2>&1

@@ -13,14 +13,14 @@ static void sweep_through_wrap(int32_t start, int32_t step_counts, uint32_t tick
 {
     encoder e;
     const uint16_t max_step = encoder_max_step(RATE_MAX_RADPS, CPR, HZ);
-    encoder_init_I(&e, max_step);
+    encoder_init(&e, max_step);
     int32_t truth = start;
-    CHECK(encoder_update_I(&e, (uint16_t)(uint32_t)truth));
+    CHECK(encoder_update_T(&e, (uint16_t)(uint32_t)truth));
     CHECK_EQ_INT(e.position, truth);
     bool all_ok = true;
     for (uint32_t i = 0u; i < ticks; ++i) {
         truth += step_counts;
-        all_ok &= encoder_update_I(&e, (uint16_t)(uint32_t)truth);
+        all_ok &= encoder_update_T(&e, (uint16_t)(uint32_t)truth);
         all_ok &= e.position == truth;
     }
     CHECK(all_ok);
@@ -63,27 +63,27 @@ static void test_slow_crossing_each_count(void)
 static void test_first_reading_is_signed(void)
 {
     encoder e;
-    encoder_init_I(&e, 261u);
-    encoder_update_I(&e, (uint16_t)(uint32_t)-2920);
+    encoder_init(&e, 261u);
+    encoder_update_T(&e, (uint16_t)(uint32_t)-2920);
     CHECK_EQ_INT(e.position, -2920);
 }
 
 static void test_jump_rejected_and_counted(void)
 {
     encoder e;
-    encoder_init_I(&e, 261u);
-    encoder_update_I(&e, 100u);
-    CHECK(!encoder_update_I(&e, 100u + 262u));
+    encoder_init(&e, 261u);
+    encoder_update_T(&e, 100u);
+    CHECK(!encoder_update_T(&e, 100u + 262u));
     CHECK_EQ_INT(e.position, 100);
     CHECK_EQ_INT(e.jumps, 1);
     CHECK(!e.fault);
     /* The glitch passes: the next true reading is accepted. */
-    CHECK(encoder_update_I(&e, 105u));
+    CHECK(encoder_update_T(&e, 105u));
     CHECK_EQ_INT(e.position, 105);
     /* A jump that persists latches the fault after ENCODER_FAULT_RUN. */
     for (uint32_t i = 0u; i < ENCODER_FAULT_RUN; ++i) {
         CHECK(!e.fault);
-        CHECK(!encoder_update_I(&e, 5000u));
+        CHECK(!encoder_update_T(&e, 5000u));
     }
     CHECK(e.fault);
     CHECK_EQ_INT(e.jumps, 1 + ENCODER_FAULT_RUN);
@@ -95,20 +95,20 @@ static void test_jump_rejected_and_counted(void)
 static void test_restart_keeps_count_and_limit(void)
 {
     encoder e;
-    encoder_init_I(&e, 261u);
-    encoder_update_I(&e, 100u);
+    encoder_init(&e, 261u);
+    encoder_update_T(&e, 100u);
     for (uint32_t i = 0u; i <= ENCODER_FAULT_RUN; ++i) {
-        encoder_update_I(&e, 5000u);
+        encoder_update_T(&e, 5000u);
     }
     CHECK(e.fault);
     const uint32_t jumps = e.jumps;
-    encoder_restart_I(&e);
+    encoder_restart_T(&e);
     CHECK(!e.fault);
     CHECK_EQ_INT(e.jumps, jumps);
     CHECK_EQ_INT(e.max_step_counts, 261);
-    CHECK(encoder_update_I(&e, 5000u));
+    CHECK(encoder_update_T(&e, 5000u));
     CHECK_EQ_INT(e.position, 5000);
-    CHECK(!encoder_update_I(&e, 5000u + 262u));
+    CHECK(!encoder_update_T(&e, 5000u + 262u));
 }
 
 int main(void)

@@ -40,7 +40,7 @@ static void test_quantization_not_amplified(void)
     int n = 0;
     for (int k = 0; k < 2000; ++k) {
         const double meas = quantised(rate * k * DT);
-        estimator_update_I(&est, true, (float)meas, 0.0f, false);
+        estimator_update_T(&est, true, (float)meas, 0.0f, false);
         if (k > 200) {
             const double e = (double)est.main.x.phidot - rate;
             const double d = (meas - prev) / DT - rate;
@@ -68,7 +68,7 @@ static void test_plain_filter_lag(void)
     double t = 0.0;
     for (int k = 0; k < 300; ++k) {
         t = k * DT;
-        estimator_update_I(&est, true, (float)(0.5 * accel * t * t), 0.0f, false);
+        estimator_update_T(&est, true, (float)(0.5 * accel * t * t), 0.0f, false);
     }
     const double lag_s = (accel * t - (double)est.main.x.phidot) / accel;
     const double expected = DT * ((double)est.alpha / (double)est.beta - 0.5);
@@ -91,7 +91,7 @@ static void test_model_aided_on_model_motion(void)
     int n = 0;
     for (int k = 0; k < 3000; ++k) {
         const double meas = quantised((double)plant.s.x.phi);
-        estimator_update_I(&est, true, (float)meas, 0.0f, k > 0);
+        estimator_update_T(&est, true, (float)meas, 0.0f, k > 0);
         if (k > 50) {
             const double e = (double)est.main.x.phidot - (double)plant.s.x.phidot;
             sq += e * e;
@@ -159,7 +159,7 @@ static void test_vortex_step_matches_model_rk4(void)
     for (int k = 0; k < 3000; ++k) {
         before = est.main;
         const bool primed = est.primed;
-        estimator_update_I(&est, true, (float)quantised((double)plant.s.x.phi), 0.0f, k > 0);
+        estimator_update_T(&est, true, (float)quantised((double)plant.s.x.phi), 0.0f, k > 0);
         if (primed) {
             float x1 = before.x.x1, x2 = before.x.x2;
             reference_vortex_step(&before, before.x.phidot, est.main.x.phidot, &x1, &x2);
@@ -204,14 +204,14 @@ static void test_release_take_up(void)
     for (int held = 1; held >= 0; --held) {
         CHECK_EQ_INT(estimator_init(&est, &params, DT, BANDWIDTH), 0);
         for (int k = 0; k < 100; ++k) {
-            estimator_update_I(&est, true, phi0, 0.0f, held == 0);
+            estimator_update_T(&est, true, phi0, 0.0f, held == 0);
         }
         if (held == 0) {
             /* never held: the model pulled the estimate; put it back */
             est.main.x.phi = phi0;
             est.main.x.phidot = 0.0f;
         }
-        estimator_release_I(&est, phi0, phi0 + moved, 0.0f);
+        estimator_release_T(&est, phi0, phi0 + moved, 0.0f);
         printf("  take-up (%s): rate %.6g rad/s, expected %.6g; x2 %.3g, x1 %.3g\n",
                held ? "held C_l" : "new evaluation", (double)est.main.x.phidot, expected,
                (double)est.main.x.x2, (double)est.main.x.x1);
@@ -223,10 +223,10 @@ static void test_release_take_up(void)
     /* Against the model's acceleration: not a release it recognises. */
     CHECK_EQ_INT(estimator_init(&est, &params, DT, BANDWIDTH), 0);
     for (int k = 0; k < 100; ++k) {
-        estimator_update_I(&est, true, phi0, 0.0f, false);
+        estimator_update_T(&est, true, phi0, 0.0f, false);
     }
     const model_x before = est.main.x;
-    estimator_release_I(&est, phi0, phi0 - moved, 0.0f);
+    estimator_release_T(&est, phi0, phi0 - moved, 0.0f);
     CHECK(est.main.x.phidot == before.phidot && est.main.x.phi == before.phi &&
           est.main.x.x1 == before.x1);
 }
@@ -236,11 +236,11 @@ static void test_coasts_without_measurement(void)
 {
     init();
     for (int k = 0; k < 500; ++k) {
-        estimator_update_I(&est, true, (float)(1.0 * k * DT), 0.0f, false);
+        estimator_update_T(&est, true, (float)(1.0 * k * DT), 0.0f, false);
     }
     const float rate = est.main.x.phidot;
     const float phi = est.main.x.phi;
-    estimator_update_I(&est, false, 123.0f, 0.0f, false);
+    estimator_update_T(&est, false, 123.0f, 0.0f, false);
     CHECK(est.main.x.phidot == rate);
     CHECK_NEAR(est.main.x.phi, (double)phi + DT * (double)rate, 1e-6);
 }

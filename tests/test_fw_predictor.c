@@ -65,7 +65,7 @@ static void test_release_detected_once(void)
 
 /*
  * At the detection tick the estimate takes up the release itself
- * (estimator_release_I): the rate a0 tau from the release's age, where the
+ * (estimator_release_T): the rate a0 tau from the release's age, where the
  * filter alone, held until then, would show a fraction of it. On the
  * model's own releases the estimated rate at that tick is within 3 % of
  * the plant's, and within 2.5 % over the ticks after it.

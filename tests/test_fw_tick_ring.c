@@ -7,12 +7,12 @@ static tick_ring ring;
 
 static bool push(uint32_t tick)
 {
-    tick_record *r = tick_ring_claim_I(&ring);
+    tick_record *r = tick_ring_claim_T(&ring);
     if (r == NULL) {
         return false;
     }
     r->tlm.tick = tick;
-    tick_ring_publish_I(&ring);
+    tick_ring_publish_T(&ring);
     return true;
 }
 

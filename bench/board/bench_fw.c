@@ -57,7 +57,7 @@ static bool release_pass(bool with_lookahead, pass_figures *f)
     }
     app_init(&the_app);
     if (!with_lookahead) {
-        predictor_flush_I(&the_app.pred, 0u);
+        predictor_flush_T(&the_app.pred, 0u);
     }
     *f = (pass_figures){0};
     for (uint32_t tick = 0u; tick < REST_TICKS + RELEASE_TICKS; ++tick) {

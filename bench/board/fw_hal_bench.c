@@ -12,6 +12,7 @@
 #include "hal_clock.h"
 #include "hal_encoder.h"
 #include "hal_halt.h"
+#include "hal_reset.h"
 #include "hal_servo.h"
 #include "semihost.h"
 
@@ -64,4 +65,10 @@ void hal_halt_I(enum hal_halt_reason reason)
 {
     semihost_write0("bench_fw: halted\n");
     semihost_exit((uint32_t)reason + 1u);
+}
+
+/* No reset flags to read off the chip here (as under QEMU on the board). */
+hal_reset_info hal_reset_cause(void)
+{
+    return (hal_reset_info){0u, 0u};
 }

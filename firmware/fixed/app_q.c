@@ -25,8 +25,8 @@ static void restart(app_q *a)
 {
     a->mode = SERVO_OFF;
     a->saturated = false;
-    release_init_I(&a->release, &a->cfg.release);
-    tracker_q_init_I(&a->track, &a->cfg.tracker);
+    release_init_T(&a->release, &a->cfg.release);
+    tracker_q_init_T(&a->track, &a->cfg.tracker);
     a->shadow_active = false;
     a->shadow_fault = false;
     a->shadow_owed = 0u;
@@ -57,7 +57,7 @@ static bool take_request(app_q *a)
         release = true;
         break;
     case APP_Q_REQ_RESET: {
-        encoder_restart_I(&a->enc);
+        encoder_restart_T(&a->enc);
         /* A set that would not convert stays refused until one does. */
         a->faults &= APP_FAULT_PARAMS;
         restart(a);
@@ -74,7 +74,7 @@ static bool take_request(app_q *a)
     case APP_Q_REQ_RESYNC:
         /* Ticks went missing while the wing may have moved: the last
          * reading is no reference for the next, nor the rate. */
-        encoder_restart_I(&a->enc);
+        encoder_restart_T(&a->enc);
         restart(a);
         break;
     default:
@@ -214,19 +214,19 @@ void app_q_control_tick(app_q *a)
     const uint32_t start_cycles = hal_cycles_I();
     const bool release_commanded = take_request(a);
 
-    const bool accepted = encoder_update_I(&a->enc, hal_encoder_count_I());
+    const bool accepted = encoder_update_T(&a->enc, hal_encoder_count_I());
     if (a->enc.fault) {
         a->faults |= APP_FAULT_ENCODER;
     }
     const int32_t position = a->enc.position;
     const q31_t phi_meas_q28 = counts_to_q28(a, position);
-    tracker_q_update_I(&a->track, accepted, phi_meas_q28);
+    tracker_q_update_T(&a->track, accepted, phi_meas_q28);
 
     /* As app.c: a driven wing is not released, but the detector follows it. */
     int32_t rest_position = position;
     uint32_t ticks_out = 0u;
     const bool moved_from_rest =
-        accepted && release_update_I(&a->release, position, &rest_position, &ticks_out);
+        accepted && release_update_T(&a->release, position, &rest_position, &ticks_out);
     const bool detected = moved_from_rest && a->mode == SERVO_OFF;
 
     uint32_t flags = 0u;
@@ -276,6 +276,6 @@ void app_q_control_tick(app_q *a)
     a->counters.enc_jumps = a->enc.jumps;
     a->tick++;
     a->counters.ticks = a->tick;
-    tick_watch_cost_I(start_cycles, a->cfg.sysclk_hz / a->cfg.control_hz,
+    tick_watch_cost_T(start_cycles, a->cfg.sysclk_hz / a->cfg.control_hz,
                       &a->counters.cycles_max, &a->counters.overruns);
 }

@@ -61,9 +61,9 @@ int app_q_init(app_q *a)
     if (err != 0) {
         a->faults |= APP_FAULT_PARAMS;
     }
-    encoder_init_I(&a->enc, a->cfg.max_step_counts);
-    release_init_I(&a->release, &a->cfg.release);
-    tracker_q_init_I(&a->track, &a->cfg.tracker);
+    encoder_init(&a->enc, a->cfg.max_step_counts);
+    release_init_T(&a->release, &a->cfg.release);
+    tracker_q_init_T(&a->track, &a->cfg.tracker);
     a->mode = SERVO_OFF;
     a->decimation = 1u;
     a->armed.mode = SERVO_OFF;

@@ -18,7 +18,7 @@ int tracker_q_gains_make(double dt_s, double bandwidth_radps, tracker_q_gains *g
     return ok ? 0 : MODEL_Q_ERANGE;
 }
 
-void tracker_q_init_I(tracker_q *t, const tracker_q_gains *g)
+void tracker_q_init_T(tracker_q *t, const tracker_q_gains *g)
 {
     t->g = *g;
     t->phi_q28 = 0;
@@ -26,7 +26,7 @@ void tracker_q_init_I(tracker_q *t, const tracker_q_gains *g)
     t->primed = false;
 }
 
-void tracker_q_update_I(tracker_q *t, bool accepted, q31_t phi_meas_q28)
+void tracker_q_update_T(tracker_q *t, bool accepted, q31_t phi_meas_q28)
 {
     if (!t->primed) {
         if (accepted) {

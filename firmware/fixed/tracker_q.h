@@ -11,7 +11,7 @@
  *
  *   angle  Q3.28 rad, rate Q7.24 rad/s (the model's formats, model_q.h)
  *
- * Context: control tick (I), except tracker_q_gains_make (main, uses
+ * Context: control tick (T), except tracker_q_gains_make (main, uses
  * floating point: load time).
  */
 #ifndef FIRMWARE_FIXED_TRACKER_Q_H
@@ -39,11 +39,11 @@ typedef struct {
 int tracker_q_gains_make(double dt_s, double bandwidth_radps, tracker_q_gains *g);
 
 /* Unprimed: the next measurement sets the angle, the rate starts at 0. */
-void tracker_q_init_I(tracker_q *t, const tracker_q_gains *g);
+void tracker_q_init_T(tracker_q *t, const tracker_q_gains *g);
 
 /* One tick: predict, then correct with phi_meas when the reading was
  * accepted (a rejected reading leaves the prediction). */
-void tracker_q_update_I(tracker_q *t, bool accepted, q31_t phi_meas_q28);
+void tracker_q_update_T(tracker_q *t, bool accepted, q31_t phi_meas_q28);
 
 /* The correction alone, on a prediction made elsewhere (the model's, for
  * the hold law: app_q.h): *phi_q28 and *rate_q24 move toward phi_meas by

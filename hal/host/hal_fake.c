@@ -194,14 +194,14 @@ size_t hal_fake_uart_inject(const uint8_t *data, size_t len)
     }
     if (n < len) {
         fake.rx_overflows += (uint32_t)(len - n);
-        uart_rx_loss_note_I(&fake.rx_loss, fake.rx_head, HAL_UART_RX_OVERFLOW);
+        uart_rx_loss_note(&fake.rx_loss, fake.rx_head, HAL_UART_RX_OVERFLOW);
     }
     return n;
 }
 
 void hal_fake_uart_inject_damaged(uint32_t cause)
 {
-    uart_rx_loss_note_I(&fake.rx_loss, fake.rx_head, cause);
+    uart_rx_loss_note(&fake.rx_loss, fake.rx_head, cause);
 }
 
 size_t hal_fake_uart_inject_str(const char *s)

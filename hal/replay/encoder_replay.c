@@ -125,7 +125,7 @@ int hal_encoder_init(void)
 
 /* Called by the tick interrupt before the control handler (hal/stm32f4
  * tick.c); false skips the handler. */
-bool board_tick_begin_I(void)
+bool board_tick_begin_T(void)
 {
     if (replay.started && ++replay.used == replay.filled) {
         if (replay.remaining == 0u) {
@@ -141,7 +141,7 @@ bool board_tick_begin_I(void)
         }
     }
     replay.position = replay.chunk[replay.used];
-    replay_commands_before_tick_I(replay.started ? ++replay.tick : 0u);
+    replay_commands_before_tick_T(replay.started ? ++replay.tick : 0u);
     replay.started = true;
     return true;
 }

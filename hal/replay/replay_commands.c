@@ -52,7 +52,7 @@ static bool line_tick(size_t at, uint32_t *tick, size_t *after)
     return true;
 }
 
-void replay_commands_before_tick_I(uint32_t tick)
+void replay_commands_before_tick_T(uint32_t tick)
 {
     while (commands.next < commands.len) {
         uint32_t when;
@@ -67,10 +67,10 @@ void replay_commands_before_tick_I(uint32_t tick)
         }
         size_t i = start;
         while (i < commands.len && commands.text[i] != '\n') {
-            board_uart_receive_I((uint8_t)commands.text[i]);
+            board_uart_receive((uint8_t)commands.text[i]);
             ++i;
         }
-        board_uart_receive_I((uint8_t)'\n');
+        board_uart_receive((uint8_t)'\n');
         commands.next = i + 1u;
         commands.last_tick = when;
     }

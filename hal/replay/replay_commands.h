@@ -19,6 +19,6 @@ int replay_commands_load(const char *path);
 /* Tick `tick` is about to run: receive the commands of tick + 1, for the
  * main loop to take in before that tick. Halts the board on a line out of
  * order or without a tick. */
-void replay_commands_before_tick_I(uint32_t tick);
+void replay_commands_before_tick_T(uint32_t tick);
 
 #endif

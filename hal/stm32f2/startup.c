@@ -2,9 +2,9 @@
  * Reset and the vector table of the STM32F205 (RM0033 table 20: 16 system
  * exceptions, then 81 device interrupts - the F405's list without its
  * FPU interrupt). A Cortex-M3 has no FPU: nothing to enable (the M4F's
- * firmware/startup.c grants CP10/CP11 first), and no stack paint (this
+ * hal/stm32f4/startup.c grants CP10/CP11 first), and no stack paint (this
  * image has no high-water mark): reset goes straight to the C run time
- * (hal/stm32f4/c_runtime.h).
+ * (hal/cortex-m/c_runtime.h).
  *
  * The drivers of this image use two device interrupts, USART1 (37) and
  * TIM5 (50); they and the system exceptions are weak aliases of

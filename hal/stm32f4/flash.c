@@ -1,7 +1,7 @@
 /*
  * The flash controller (RM0090 3.5-3.6, registers 3.9; the F205's is the
  * same, RM0033 2.3) on the parameter store, chip sectors 1 and 2
- * (linker/stm32f405.ld). x32 parallelism: the board runs at 3.3 V.
+ * (boards/netduinoplus2-f405/link.ld). x32 parallelism: the board runs at 3.3 V.
  *
  * The F405 has one flash bank, and the code runs from it: while an erase
  * or a program is busy, every fetch from flash stalls the bus (RM0090

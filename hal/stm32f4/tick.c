@@ -72,7 +72,7 @@ void TIM5_IRQHandler(void)
      * returns, or the interrupt fires again at once. */
     config.tim->SR = ~TIM_SR_UIF;
     (void)config.tim->SR;
-    if (board_tick_begin_I != NULL && !board_tick_begin_I()) {
+    if (board_tick_begin_T != NULL && !board_tick_begin_T()) {
         return;
     }
     tick_handler();

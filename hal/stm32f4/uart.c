@@ -138,7 +138,7 @@ uint32_t hal_uart_rx_overflows(void)
     return state.rx_overflows;
 }
 
-void board_uart_receive_I(uint8_t byte)
+void board_uart_receive(uint8_t byte)
 {
     const uint32_t head = state.rx_head;
     if (head - state.rx_tail < BOARD_UART_RX_RING) {
@@ -147,7 +147,7 @@ void board_uart_receive_I(uint8_t byte)
         state.rx_head = head + 1u;
     } else {
         state.rx_overflows = state.rx_overflows + 1u;
-        uart_rx_loss_note_I(&state.rx_loss, head, HAL_UART_RX_OVERFLOW);
+        uart_rx_loss_note(&state.rx_loss, head, HAL_UART_RX_OVERFLOW);
     }
 }
 
@@ -164,13 +164,13 @@ void USART1_IRQHandler(void)
         const uint8_t byte = (uint8_t)u->DR; /* SR then DR also clears ORE, FE, NF */
         if ((sr & (USART_SR_FE | USART_SR_NF)) != 0u) {
             /* A damaged byte is not stored: its line is discarded instead. */
-            uart_rx_loss_note_I(&state.rx_loss, state.rx_head,
+            uart_rx_loss_note(&state.rx_loss, state.rx_head,
                                 (sr & USART_SR_FE) != 0u ? HAL_UART_RX_FRAMING : HAL_UART_RX_NOISE);
         } else {
-            board_uart_receive_I(byte);
+            board_uart_receive(byte);
         }
         if ((sr & USART_SR_ORE) != 0u) {
-            uart_rx_loss_note_I(&state.rx_loss, state.rx_head, HAL_UART_RX_OVERFLOW);
+            uart_rx_loss_note(&state.rx_loss, state.rx_head, HAL_UART_RX_OVERFLOW);
         }
     }
     if ((u->CR1 & USART_CR1_TXEIE) == 0u) {

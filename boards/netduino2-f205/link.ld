@@ -1,7 +1,7 @@
 /*
  * STM32F205xG memory map (RM0033 section 2.3): 1 MB flash at 0x08000000,
  * 128 KB SRAM at 0x20000000 (SRAM1 112 KB and SRAM2 16 KB, contiguous),
- * no CCM RAM - the difference from linker/stm32f405.ld, whose layout this
+ * no CCM RAM - the difference from boards/netduinoplus2-f405/link.ld, whose layout this
  * follows: the stack at the bottom of SRAM (an overflow faults at once
  * instead of overwriting variables), its size one symbol, _stack_size,
  * for the stack-depth check; no heap (firmware/firmware_m3.mk checks the

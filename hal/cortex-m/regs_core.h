@@ -3,8 +3,8 @@
  * C1.8; Cortex-M4 TRM): SCB, NVIC, DWT, CoreDebug, FPU access control.
  * Overlays are checked against the architecture's offsets at build time.
  */
-#ifndef HAL_STM32F4_REGS_CORE_H
-#define HAL_STM32F4_REGS_CORE_H
+#ifndef HAL_CORTEX_M_REGS_CORE_H
+#define HAL_CORTEX_M_REGS_CORE_H
 
 #include <stddef.h>
 #include <stdint.h>

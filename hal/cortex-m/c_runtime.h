@@ -1,13 +1,13 @@
 /*
  * What the vector tables of this family's chips share: the C run time's
- * start and the hard fault. The STM32F405's table (firmware/startup.c) and
+ * start and the hard fault. The STM32F405's table (hal/stm32f4/startup.c) and
  * the STM32F205's (hal/stm32f2/startup.c) each have their own
  * Reset_Handler, which readies the core as that chip needs (the F405: the
  * FPU, the stack paint) and then runs c_runtime_start, and their own
  * Default_Handler, the target of their weak aliases.
  */
-#ifndef HAL_STM32F4_C_RUNTIME_H
-#define HAL_STM32F4_C_RUNTIME_H
+#ifndef HAL_CORTEX_M_C_RUNTIME_H
+#define HAL_CORTEX_M_C_RUNTIME_H
 
 #include <stdint.h>
 

@@ -93,7 +93,7 @@ _Static_assert((BOARD_UART_RX_RING & (BOARD_UART_RX_RING - 1u)) == 0u, "RX ring:
  * producer: the USART interrupt, or an emulator backend feeding recorded
  * commands where the line has no input (hal/replay). Context: that
  * producer's interrupt (I). */
-void board_uart_receive_I(uint8_t byte);
+void board_uart_receive(uint8_t byte);
 
 /* The transmit ring is empty and the last byte has left the shift register.
  * Context: any (I). */
@@ -102,14 +102,14 @@ bool board_uart_tx_idle_I(void);
 /* An emulator backend may define this to pace its recorded inputs by the
  * control tick (hal/replay); the tick interrupt calls it before the handler
  * and skips the handler when it returns false. Undefined on the board (a
- * weak reference: the tick checks for NULL). Context: tick interrupt (I). */
-bool board_tick_begin_I(void) __attribute__((weak));
+ * weak reference: the tick checks for NULL). Context: tick interrupt (T). */
+bool board_tick_begin_T(void) __attribute__((weak));
 
 /* Reset paints the free stack with this word; the deepest word no longer
  * holding it marks how much stack the run has used. */
 #define BOARD_STACK_PAINT 0x5AC4D3E1u
 
-/* Bytes of the stack region (linker/stm32f405.ld, _stack_size) written
+/* Bytes of the stack region (the board's link.ld, _stack_size) written
  * since reset, and the region's size. Context: any (I). */
 uint32_t board_stack_used_I(void);
 uint32_t board_stack_size_I(void);
