@@ -31,23 +31,49 @@ MODEL_SRCS := $(wildcard model/*.c)
 # $(call objs,VARIANT,SOURCES)
 objs = $(patsubst %.c,build/$(1)/obj/%.o,$(2))
 
+# The layers and the include paths each may use: a source sees the headers
+# of its own layer and of those below it, no others, so that an include
+# across the layers does not compile (tests/layers.sh proves it). A
+# folder's own headers need no path (#include "x.h" looks beside the
+# source first); the deepest folder listed decides.
+INCLUDES_model := -Imodel
+INCLUDES_firmware/codec := -Ifirmware/codec
+INCLUDES_hal := -Ihal
+INCLUDES_firmware := -Imodel -Ihal -Ifirmware -Ifirmware/codec
+INCLUDES_host-sim := -Imodel -Ifirmware/codec -Ihost-sim
+INCLUDES_tools := -Imodel -Ihal -Ifirmware -Ifirmware/codec -Ihost-sim
+INCLUDES_bench := -Imodel
+INCLUDES_tests := -Imodel -Ihal -Ifirmware -Ifirmware/codec -Ihost-sim -Itests
+# The independent truth (docs/trace-suite.md): nothing of the code it checks.
+INCLUDES_tests/truth := -Itests
+LAYERS := model firmware/codec hal firmware host-sim tools bench tests tests/truth
+
+# $(call includes_of,SOURCE): the include paths of SOURCE's layer.
+empty :=
+space := $(empty) $(empty)
+path2 = $(subst $(space),/,$(wordlist 1,2,$(subst /, ,$(1))))
+layer_of = $(firstword $(filter $(LAYERS),$(call path2,$(1)) $(firstword $(subst /, ,$(1)))))
+includes_of = $(if $(call layer_of,$(1)),$(INCLUDES_$(call layer_of,$(1))),\
+    $(error $(1): in no layer of the Makefile's LAYERS))
+
 # Compile rules, one set per variant: the object tree, and the same sources
 # built as the float64 model.
 define compile_rules
 build/$(1)/obj/%.o: %.c
 	@mkdir -p $$(@D)
-	$$(CC) $$(HOST_CFLAGS) $$(VARIANT_FLAGS) $$(INCLUDES) -c $$< -o $$@
+	$$(CC) $$(HOST_CFLAGS) $$(VARIANT_FLAGS) $$(call includes_of,$$<) -c $$< -o $$@
 
 build/$(1)/f64/%.o: %.c
 	@mkdir -p $$(@D)
-	$$(CC) $$(HOST_CFLAGS) $$(VARIANT_FLAGS) $$(INCLUDES) -DMODEL_REAL_DOUBLE -c $$< -o $$@
+	$$(CC) $$(HOST_CFLAGS) $$(VARIANT_FLAGS) $$(call includes_of,$$<) -DMODEL_REAL_DOUBLE -c $$< -o $$@
 endef
 $(foreach v,$(VARIANTS),$(eval $(call compile_rules,$(v))))
 
 # $(call f64objs,VARIANT,SOURCES)
 f64objs = $(patsubst %.c,build/$(1)/f64/%.o,$(2))
 
-INCLUDES := -Imodel -Ihal -Ifirmware -Ihost-sim -Itests
+# Every path: the fuzzers' build and the tests' cross builds.
+INCLUDES := $(INCLUDES_tests)
 
 # Fragments add programs and tests:
 #   HOST_PROGRAMS += name   with name_SRCS (linked into build/VARIANT/name)
@@ -68,12 +94,17 @@ CROSS_SIZE := arm-none-eabi-size
 CROSS_CFLAGS := -std=c11 $(WARN) -O2 -g -ffp-contract=off -fno-math-errno \
     -ffunction-sections -fdata-sections -fstack-usage -MMD -MP
 
-# $(call cross_compile,OBJDIR,FLAGS): OBJDIR/X.o from X.c, FLAGS being the
-# core's (-mcpu...), the image's defines and its include paths.
+# $(call cross_compile,OBJDIR,FLAGS,CHIP_INCLUDES): OBJDIR/X.o from X.c
+# with the shared flags, FLAGS (the core's -mcpu..., the image's defines)
+# and the include paths of X's layer; CHIP_INCLUDES (the core's, the
+# chip's and the board's headers, an emulator's) only in the layers that
+# may see a chip.
+CHIP_LAYERS := hal bench tests
+cross_includes_of = $(call includes_of,$(1)) $(if $(filter $(CHIP_LAYERS),$(call layer_of,$(1))),$(2))
 define cross_compile
 $(1)/%.o: %.c
 	@mkdir -p $$(@D)
-	$$(CROSS_CC) $$(CROSS_CFLAGS) $(2) -c $$< -o $$@
+	$$(CROSS_CC) $$(CROSS_CFLAGS) $(2) $$(call cross_includes_of,$$<,$(3)) -c $$< -o $$@
 endef
 
 # $(call cross_link,CPU,LDSCRIPT,LIBS): the command linking $@ from the
@@ -140,6 +171,13 @@ test: $(foreach v,$(VARIANTS),$(call test_bins,$(v)) $(addprefix build/$(v)/,$(H
 
 clean:
 	rm -rf build out
+
+# make print-includes SRC="PATH..." [BOARD=NAME]: "PATH: FLAGS", the
+# include paths each PATH compiles with on the host, or in BOARD's image
+# (tests/layers.sh).
+.PHONY: print-includes
+print-includes:
+	@$(foreach f,$(SRC),echo "$(f): $(if $(BOARD),$(call cross_includes_of,$(f),$($(BOARD)_CHIP_FLAGS)),$(call includes_of,$(f)))";)
 
 # make help: every target a user runs, one line each.
 .PHONY: help

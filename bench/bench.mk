@@ -12,7 +12,7 @@ BENCH_BOARD_SRCS := bench/board/startup.c $(BENCH_SEMIHOST_SRCS) bench/board/cou
     bench/board/bench_board.c \
     $(MODEL_SRCS)
 
-$(eval $(call cross_compile,$(BENCH_ARM)/obj,$(BENCH_CFLAGS) -Imodel -Ibench/board -Ihal/replay))
+$(eval $(call cross_compile,$(BENCH_ARM)/obj,$(BENCH_CFLAGS),-Ihal -Ibench/board -Ihal/replay))
 
 $(BENCH_ARM)/bench_board.elf: $(patsubst %.c,$(BENCH_ARM)/obj/%.o,$(BENCH_BOARD_SRCS)) bench/board/link.ld
 	$(call cross_link,$(BENCH_CPU),bench/board/link.ld,$(BENCH_LIBS))
@@ -25,8 +25,8 @@ BENCH_FW_SRCS := bench/board/startup.c $(BENCH_SEMIHOST_SRCS) bench/board/counte
     hal/host/flash_fake.c $(FW_APP_SRCS) $(MODEL_SRCS)
 BENCH_FW_ELF := $(BENCH_ARM)/bench_fw.elf
 
-$(eval $(call cross_compile,$(BENCH_ARM)/fw-obj,$(BENCH_CFLAGS) -Imodel -Ihal -Ifirmware \
-    $($(FW_DEFAULT_BOARD)_INCLUDES) -Ibench/board -Ihal/replay))
+$(eval $(call cross_compile,$(BENCH_ARM)/fw-obj,$(BENCH_CFLAGS),-Ihal -Ifirmware -Ifirmware/codec \
+    $($(FW_DEFAULT_BOARD)_CHIP_FLAGS) -Ibench/board -Ihal/replay))
 
 $(BENCH_FW_ELF): $(patsubst %.c,$(BENCH_ARM)/fw-obj/%.o,$(BENCH_FW_SRCS)) bench/board/link.ld
 	$(call cross_link,$(BENCH_CPU),bench/board/link.ld,$(BENCH_LIBS))

@@ -299,20 +299,27 @@ static void use_in_both_slots(app *a)
     a->active_slot = 0u;
 }
 
-void app_init(app *a)
+app_config app_config_default(void)
+{
+    app_config c = {
+        .control_hz = APP_CONTROL_HZ,
+        .dt_s = 1.0 / (double)APP_CONTROL_HZ,
+        .counts_per_rev = APP_DEFAULT_COUNTS_PER_REV,
+        .max_rate_radps = APP_DEFAULT_MAX_RATE_RADPS,
+        .rate_bandwidth_radps = APP_DEFAULT_RATE_BANDWIDTH_RADPS,
+        .torque_limit_Nm = APP_DEFAULT_TORQUE_LIMIT_NM,
+        .full_scale_Nm = APP_DEFAULT_FULL_SCALE_NM,
+        .sysclk_hz = DEFAULT_SYSCLK_HZ,
+    };
+    release_config_default(&c.release, c.control_hz);
+    return c;
+}
+
+void app_init(app *a, const app_config *c)
 {
     memset(a, 0, sizeof *a);
     a->reset = hal_reset_cause();
-    app_config *c = &a->cfg;
-    c->control_hz = APP_CONTROL_HZ;
-    c->dt_s = 1.0 / (double)APP_CONTROL_HZ;
-    c->counts_per_rev = APP_DEFAULT_COUNTS_PER_REV;
-    c->max_rate_radps = APP_DEFAULT_MAX_RATE_RADPS;
-    c->rate_bandwidth_radps = APP_DEFAULT_RATE_BANDWIDTH_RADPS;
-    c->torque_limit_Nm = APP_DEFAULT_TORQUE_LIMIT_NM;
-    c->full_scale_Nm = APP_DEFAULT_FULL_SCALE_NM;
-    c->sysclk_hz = DEFAULT_SYSCLK_HZ;
-    release_config_default(&c->release, c->control_hz);
+    a->cfg = *c;
 
     /* The newest set saved in flash, else the preset. */
     (void)model_preset(APP_DEFAULT_PRESET, &a->params[0]);

@@ -12,12 +12,18 @@
 
 #include "app_state.h"
 
-/* Reset *a to the safe state (servo off, shadow idle, default
- * configuration) with the newest parameter set saved in flash
- * (param_store.h), or the default preset when none is valid, and take why
- * the chip restarted (hal_reset_cause: call it before the watchdog
- * starts). Context: main, before the tick starts. */
-void app_init(app *a);
+/* The rig's configuration: APP_CONTROL_HZ, app_defaults.h's encoder,
+ * rate and torque, the release detector's defaults at that rate, and
+ * the PLL's clock (a board passes the clock that runs). Context: any. */
+app_config app_config_default(void);
+
+/* Reset *a to the safe state (servo off, shadow idle) under the
+ * configuration *c, copied (nothing writes the app's copy afterwards),
+ * with the newest parameter set saved in flash (param_store.h), or the
+ * default preset when none is valid, and take why the chip restarted
+ * (hal_reset_cause: call it before the watchdog starts). Context: main,
+ * before the tick starts. */
+void app_init(app *a, const app_config *c);
 
 /*
  * Make the parameter set stored on the board (param_block.h) the active

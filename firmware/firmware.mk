@@ -35,46 +35,51 @@ fw_refuse_heap = if grep -Eq '$(FW_HEAP_SYMBOLS)' $(1:.elf=.map); then \
     grep -En '$(FW_HEAP_SYMBOLS)' $(1:.elf=.map) | head; \
     rm -f $(1); exit 1; fi
 
-# $(call fw_image,BOARD,ELF,OBJDIR,SOURCES,CFLAGS[,CHECK,CHECK_DEPS]):
-# compile SOURCES for BOARD's core into OBJDIR with CFLAGS, link ELF by
+# $(call fw_memory,BOARD): the board's flash and SRAM sizes for its link.ld.
+fw_memory = -Xlinker --defsym=__board_flash_bytes=$($(1)_FLASH_BYTES) \
+    -Xlinker --defsym=__board_ram_bytes=$($(1)_RAM_BYTES)
+
+# $(call fw_image,BOARD,ELF,OBJDIR,SOURCES,CFLAGS[,INCLUDES,CHECK,CHECK_DEPS]):
+# compile SOURCES for BOARD's core into OBJDIR with CFLAGS (INCLUDES: more
+# paths for the chip's layers, cross_compile), link ELF by
 # BOARD's linker script, refuse a heap, and bound the worst-case stack by
 # the stack region (_stack_size; the report is ELF with .stack for .elf);
 # then $(call CHECK,BOARD), a shell command on $@. Images sharing an
-# OBJDIR share CFLAGS.
+# OBJDIR share CFLAGS and INCLUDES.
 define fw_image
-$(call cross_compile,$(3),$($(1)_CPU) $(5) -Imodel -Ihal -Ifirmware $($(1)_INCLUDES))
+$(call cross_compile,$(3),$($(1)_CPU) $(5),$($(1)_CHIP_FLAGS) $(6))
 
-$(2): $(patsubst %.c,$(3)/%.o,$(4)) $($(1)_LDSCRIPT) $(STACK_DEPTH) $(7)
+$(2): $(patsubst %.c,$(3)/%.o,$(4)) $($(1)_LDSCRIPT) $(STACK_DEPTH) $(8)
 	@mkdir -p $$(@D)
-	$$(call cross_link,$($(1)_CPU),$($(1)_LDSCRIPT),--specs=nano.specs -lm)
+	$$(call cross_link,$($(1)_CPU) $(call fw_memory,$(1)),$($(1)_LDSCRIPT),--specs=nano.specs -lm)
 	@$$(call fw_refuse_heap,$$@)
 	@tools/stack-depth.sh -f $($(1)_EXCEPTION_FRAME) -i '$(call fw_indirect,$(1))' -s hal_servo_off_I \
 	    $$@ $$(patsubst %.o,%.su,$$(filter %.o,$$^)) >$$(@:.elf=.stack) || \
 	    { cat $$(@:.elf=.stack); rm -f $$@; exit 1; }; \
 	echo "$$@: stack $$$$(tail -n 1 $$(@:.elf=.stack))"
-	$(if $(6),@$$(call $(6),$(1)))
+	$(if $(7),@$$(call $(7),$(1)))
 endef
 $(foreach b,$(BOARDS),$(eval $(call fw_image,$(b),$($(b)_ELF),$(dir $($(b)_ELF))obj,\
-    $($(b)_SRCS) $(fw_app_$($(b)_APP)_SRCS),$(fw_app_$($(b)_APP)_CFLAGS),\
+    $($(b)_SRCS) $(fw_app_$($(b)_APP)_SRCS),$(fw_app_$($(b)_APP)_CFLAGS),,\
     $(if $(value fw_app_$($(b)_APP)_CHECK),fw_app_$($(b)_APP)_CHECK),$(fw_app_$($(b)_APP)_CHECK_DEPS))))
 
 # The emulator's images: the F405 board's with every driver QEMU models
 # (clock fallback, UART, tick timer, NVIC) and the encoder and the halt
 # replaced (hal/replay/). QEMU's netduinoplus2 clocks TIM2..5 at 1 GHz
 # whatever the RCC says.
-FW_REPLAY_CFLAGS := $(fw_app_float_CFLAGS) -Ihal/replay -DSTM32_EMULATED_TIMER_HZ=1000000000u
+FW_REPLAY_CFLAGS := $(fw_app_float_CFLAGS) -DSTM32_EMULATED_TIMER_HZ=1000000000u
 FW_REPLAY_SRCS := $(filter-out hal/stm32f4/encoder.c hal/cortex-m/halt.c,$($(FW_DEFAULT_BOARD)_SRCS)) \
     $(HAL_REPLAY_SRCS) $(fw_app_float_SRCS)
 $(eval $(call fw_image,$(FW_DEFAULT_BOARD),build/fw/roll-replay.elf,build/fw/replay-obj,\
-    $(FW_REPLAY_SRCS),$(FW_REPLAY_CFLAGS)))
+    $(FW_REPLAY_SRCS),$(FW_REPLAY_CFLAGS),-Ihal/replay))
 
 # An image that fails on purpose (tests/fw_fault_probe.c): qemu-test checks
 # the fault handlers' exit status.
 FW_PROBE_SRCS := hal/stm32f4/startup.c hal/cortex-m/c_runtime.c tests/fw_fault_probe.c hal/stm32f4/servo.c \
-    hal/stm32f4/board_pins.c hal/stm32f4/clock.c hal/stm32f4/clock_f405.c hal/replay/halt.c \
+    hal/stm32f4/board_pins.c hal/stm32f4/clock.c hal/stm32f4/clock_f405.c hal/stm32f4/rcc.c hal/replay/halt.c \
     hal/replay/semihost.c
 $(eval $(call fw_image,$(FW_DEFAULT_BOARD),build/fw/fault-probe.elf,build/fw/replay-obj,\
-    $(FW_PROBE_SRCS),$(FW_REPLAY_CFLAGS)))
+    $(FW_PROBE_SRCS),$(FW_REPLAY_CFLAGS),-Ihal/replay))
 
 build/%.bin: build/%.elf
 	$(CROSS_OBJCOPY) -O binary --gap-fill 0xFF $< $@

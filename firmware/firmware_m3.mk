@@ -17,9 +17,8 @@ FW_M3_APP_SRCS := $(wildcard firmware/fixed/app_q*.c) firmware/fixed/tracker_q.c
     firmware/fixed/servo_q.c firmware/fixed/q_to_f32.c firmware/encoder.c firmware/release.c \
     firmware/commands.c model/param_keys.c firmware/text_out.c firmware/reply.c \
     firmware/command_input.c firmware/command_loop.c firmware/command_staging.c \
-    firmware/tick_watch.c \
-    firmware/telemetry.c firmware/cobs.c firmware/crc32.c firmware/param_block.c \
-    firmware/param_store.c firmware/param_store_text.c
+    firmware/tick_watch.c firmware/param_block.c firmware/param_store.c \
+    firmware/param_store_text.c $(FW_CODEC_SRCS)
 
 # What a board image of it links besides its board's sources, its flags,
 # and the check its link adds (firmware/firmware.mk): no soft-float routine

@@ -1,7 +1,8 @@
 # The chip-independent control application (firmware/app.c and its parts).
-#   FW_CODEC_SRCS  the telemetry wire format: one source for board and host
+#   FW_CODEC_SRCS  the telemetry wire format (firmware/codec/): one source for
+#                  board and host, the one part of firmware/ the host tools include
 #   FW_APP_SRCS    what a board image links besides model/ and its HAL
-FW_CODEC_SRCS := firmware/telemetry.c firmware/cobs.c firmware/crc32.c
+FW_CODEC_SRCS := firmware/codec/telemetry.c firmware/codec/cobs.c firmware/codec/crc32.c
 FW_APP_SRCS := firmware/app.c firmware/encoder.c firmware/estimator.c firmware/release.c \
     firmware/shadow.c firmware/tick_ring.c \
     firmware/predictor.c firmware/servo.c firmware/commands.c \

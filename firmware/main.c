@@ -27,12 +27,13 @@ int main(void)
     board_require(hal_servo_init(FW_PWM_HZ)); /* leaves the servo off */
     board_require(hal_encoder_init());
     board_require(hal_uart_init(FW_UART_BAUD));
-    app_init(&the_app);
+    app_config cfg = app_config_default();
     /* The tick's overrun and health checks count cycles of the clock that
      * actually runs (16 MHz after a fallback). */
-    the_app.cfg.sysclk_hz = clock.sysclk_hz;
+    cfg.sysclk_hz = clock.sysclk_hz;
+    app_init(&the_app, &cfg);
     board_require(hal_watchdog_start(FW_WATCHDOG_MS));
-    board_require(hal_tick_start(the_app.cfg.control_hz, control_tick));
+    board_require(hal_tick_start(cfg.control_hz, control_tick));
     for (;;) {
         app_background(&the_app);
         if (app_healthy(&the_app)) {

@@ -1,8 +1,9 @@
 /*
  * The whole contract between the control firmware and a chip: plain
- * functions, implemented by hal/stm32f4/ (the board), hal/host/ (fakes for
- * host tests) and hal/replay/ (the emulated board fed from a rig log).
- * Nothing above this boundary touches a register.
+ * functions, implemented by hal/cortex-m/ (the core) with a chip's drivers
+ * (hal/stm32f4/, hal/stm32f2/) on a board's pin map (boards/NAME/),
+ * hal/host/ (fakes for host tests) and hal/replay/ (the emulated board fed
+ * from a rig log). Nothing above this boundary touches a register.
  *
  * Errors are negative HAL_E* codes; functions that cannot fail return void.
  *

@@ -5,7 +5,7 @@
 #   HAL_HOST_SRCS        the fakes for host tests and fw_replay
 #   HAL_REPLAY_SRCS      the emulated board fed from a rig log (QEMU)
 CORTEX_M_SRCS := $(addprefix hal/cortex-m/,c_runtime.c critical.c halt.c stack.c)
-STM32F4_DRIVER_SRCS := $(addprefix hal/stm32f4/,board_pins.c clock.c encoder.c flash.c reset.c \
+STM32F4_DRIVER_SRCS := $(addprefix hal/stm32f4/,board_pins.c clock.c encoder.c flash.c rcc.c reset.c \
     reset_count.c servo.c tick.c uart.c watchdog.c)
 HAL_HOST_SRCS := hal/host/hal_fake.c hal/host/flash_fake.c
 HAL_REPLAY_SRCS := $(wildcard hal/replay/*.c)

@@ -1,5 +1,5 @@
 /*
- * rollsim decode: telemetry bytes from the board (firmware/telemetry.h) to
+ * rollsim decode: telemetry bytes from the board (firmware/codec/telemetry.h) to
  * rig-log CSVs with the on-board estimate and predictions as extra
  * columns, so that a flight log goes straight into identify and trace.
  *

@@ -19,7 +19,7 @@ test_faults_fw_safety_SRCS := tests/test_faults_fw_safety.c firmware/safety.c mo
 
 # Stored parameter blocks: version, CRC, every damage refused.
 TESTS += test_faults_fw_params
-test_faults_fw_params_SRCS := tests/test_faults_fw_params.c firmware/param_block.c firmware/crc32.c \
+test_faults_fw_params_SRCS := tests/test_faults_fw_params.c firmware/param_block.c firmware/codec/crc32.c \
     $(MODEL_SRCS) tests/harness.c
 
 # Hostile rig logs through simulate --input, identify and trace.

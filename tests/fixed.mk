@@ -45,8 +45,8 @@ M3_SRCS := bench/fixed/startup.c hal/replay/semihost.c bench/fixed/bench_fixed.c
     bench/fixed/release_hash.c $(sort $(FIXED_MODEL_SRCS) $(MODEL_SRCS))
 M3_OBJS := $(patsubst %.c,$(M3_DIR)/obj/%.o,$(M3_SRCS))
 
-$(eval $(call cross_compile,$(M3_DIR)/obj,$(M3_CFLAGS) $(INCLUDES) -Ihal/replay \
-    $($(FW_M3_BOARD)_INCLUDES) -Ibench/board))
+$(eval $(call cross_compile,$(M3_DIR)/obj,$(M3_CFLAGS),$(INCLUDES) -Ihal/replay \
+    $($(FW_M3_BOARD)_CHIP_FLAGS) -Ibench/board))
 
 $(M3_ELF): $(M3_OBJS) bench/fixed/link.ld
 	$(call cross_link,$(M3_CPU),bench/fixed/link.ld,$(BENCH_LIBS))
@@ -76,7 +76,7 @@ M0_SRCS := bench/fixed/startup.c hal/replay/semihost.c bench/fixed/bench_m0.c \
     bench/fixed/release_hash.c $(FIXED_MODEL_SRCS)
 M0_OBJS := $(patsubst %.c,$(M0_DIR)/obj/%.o,$(M0_SRCS))
 
-$(eval $(call cross_compile,$(M0_DIR)/obj,$(M0_CFLAGS) $(INCLUDES) -Ihal/replay -Ibench/fixed))
+$(eval $(call cross_compile,$(M0_DIR)/obj,$(M0_CFLAGS),$(INCLUDES) -Ihal/replay -Ibench/fixed))
 
 $(M0_ELF): $(M0_OBJS) bench/fixed/link_m0.ld
 	$(call cross_link,$(M0_CPU),bench/fixed/link_m0.ld,$(BENCH_LIBS))

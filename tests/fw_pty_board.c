@@ -125,8 +125,9 @@ int main(int argc, char **argv)
         return 2;
     }
     hal_fake_reset();
-    app_init(&the_app);
-    const uint32_t hz = the_app.cfg.control_hz;
+    const app_config cfg = app_config_default();
+    app_init(&the_app, &cfg);
+    const uint32_t hz = cfg.control_hz;
     /* Held until the host has spoken: the release time is the test's. */
     if (fw_plant_init(&plant, "poly5_ic1", hz, 4u, -1.12f, UINT32_MAX) != MODEL_OK) {
         fprintf(stderr, "fw_pty_board: plant preset\n");

@@ -5,7 +5,7 @@
 # why the code is right. One test per top-level source folder, so that the
 # tally says where the findings are.
 
-dirs="model firmware hal host-sim tests"
+dirs="model firmware hal boards host-sim tools tests"
 if ! command -v cppcheck >/dev/null 2>&1; then
     echo "cppcheck not installed (Debian package cppcheck)"
     echo "gate_cppcheck: 0/1 tests ok"
@@ -17,7 +17,7 @@ for d in $dirs; do [ -d "$d" ] && present="$present $d"; done
 findings=$(cppcheck --std=c11 --enable=warning,style,performance,portability \
     --inline-suppr --error-exitcode=0 -q \
     --template='{file}:{line}:{column}: {severity}: {message} [{id}]' \
-    -Imodel -Ihal -Ifirmware -Ihost-sim -Itests $present 2>&1)
+    -Imodel -Ihal -Ifirmware -Ifirmware/codec -Ihost-sim -Itests $present 2>&1)
 passed=0
 total=0
 for d in $present; do

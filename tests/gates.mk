@@ -6,12 +6,13 @@
 #                  firmware images against _stack_size, figures printed
 #   gate_tick_calls  the control tick reaches no validation and no double
 #                  arithmetic (tests/gate_tick_calls.sh)
+#   layers         no include crosses a layer (tests/layers.sh)
 # The firmware gates print a notice and check nothing of the firmware while
 # the tree has no firmware tests or image.
 
 FW_LOGIC_TEST_BINS = $(addprefix build/host/tests/,$(filter test_fw_% test_faults_fw_%,$(TESTS)))
 TEST_EXTRA_DEPS += $(FW_LOGIC_TEST_BINS)
-TEST_EXTRA_RUNS += tests/gate_cppcheck.sh "tests/gate_valgrind.sh $(FW_LOGIC_TEST_BINS)"
+TEST_EXTRA_RUNS += tests/gate_cppcheck.sh "tests/gate_valgrind.sh $(FW_LOGIC_TEST_BINS)" tests/layers.sh
 
 ifdef FW_ELF
 # The firmware images are built (warnings are errors there) and their stack

@@ -34,7 +34,7 @@ test_simulate_reference_SRCS := tests/test_simulate_reference.c tests/support/re
 # Every row of model/effects.def through every place that must know it.
 TESTS += test_effect_table
 test_effect_table_SRCS := tests/test_effect_table.c $(sort $(MODEL_SRCS) $(FW_M3_MODEL_SRCS)) \
-    host-sim/paramfile.c $(HOST_IO_SRCS) firmware/param_block.c firmware/crc32.c \
+    host-sim/paramfile.c $(HOST_IO_SRCS) firmware/param_block.c firmware/codec/crc32.c \
     firmware/commands.c firmware/command_staging.c $(HARNESS)
 
 TESTS += test_stick_slip

@@ -1,6 +1,6 @@
 /*
  * rollsim decode on damaged telemetry: streams forged with the board's own
- * encoder (firmware/telemetry.c), then damaged the ways a serial capture
+ * encoder (firmware/codec/telemetry.c), then damaged the ways a serial capture
  * is: garbage before, between and inside frames, a flipped bit (CRC), a
  * frame cut short, frames lost (a gap in seq), frames repeated, seq
  * wrapping past 2^32. The decoder must resynchronise, write every good

@@ -25,7 +25,8 @@ static tlm_record frames[64];
 static void start(int32_t position)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     hal_fake_encoder_set_position(position);
 }
 
@@ -99,7 +100,8 @@ static void test_stuck_encoder_after_release(void)
 static void test_stuck_encoder_after_a_starved_main_loop(void)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     fw_plant plant;
     CHECK_EQ_INT(fw_plant_init(&plant, "poly5_ic1", 1000u, 10u, -1.12f, 200u), 0);
     for (int k = 0; k < 220; ++k) {
@@ -135,7 +137,8 @@ static void test_stuck_encoder_after_a_starved_main_loop(void)
 static void test_moving_wing_is_not_stuck(void)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     fw_plant plant;
     CHECK_EQ_INT(fw_plant_init(&plant, "poly5_ic1", 1000u, 10u, -1.12f, 200u), 0);
     for (int k = 0; k < 3200; ++k) {

@@ -67,7 +67,9 @@ static const fixed_ref_case poly5_ic1 = {.preset = "poly5_ic1"};
 static void fresh_app(const fixed_ref_case *c)
 {
     hal_fake_reset();
-    CHECK_EQ_INT(app_q_init(&a), 0);
+    app_q_config cfg;
+    CHECK_EQ_INT(app_q_config_default(&cfg), 0);
+    CHECK_EQ_INT(app_q_init(&a, &cfg), 0);
     model_params p;
     CHECK_EQ_INT(model_preset(c->preset, &p), MODEL_OK);
     for (size_t i = 0u; i < MODEL_EFFECT_COUNT; ++i) {
@@ -566,7 +568,9 @@ static model_params preset(const char *name)
 static void boot_q(int32_t position)
 {
     hal_fake_reset();
-    (void)app_q_init(&a);
+    app_q_config cfg;
+    (void)app_q_config_default(&cfg);
+    (void)app_q_init(&a, &cfg);
     for (uint32_t i = 0u; i < 3u; ++i) {
         tick_at(position);
     }

@@ -15,7 +15,8 @@ static tlm_record frames[4096];
 static void start(void)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     hal_fake_encoder_set_position(-2920);
 }
 

@@ -248,7 +248,8 @@ static app a;
 static void start(void)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     hal_fake_encoder_set_position(0);
     app_control_tick(&a);
 }

@@ -314,7 +314,8 @@ static app a;
 static void boot(int32_t position)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     hal_fake_encoder_set_position(position);
     fw_ticks(&a, 3);
 }

@@ -26,7 +26,8 @@ static tlm_record frames[RUN_TICKS + 16u];
 static size_t run_release(const char *preset, float phi0, uint32_t ticks)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     CHECK_EQ_INT(fw_plant_init(&plant, preset, HZ, 8u, phi0, HOLD_TICKS), 0);
     for (uint32_t k = 0u; k < ticks; ++k) {
         fw_plant_loop_tick(&plant, &a);
@@ -76,7 +77,8 @@ static void test_estimate_takes_up_the_release(void)
     static float true_rate[400];
     for (size_t c = 0u; c < sizeof angles / sizeof angles[0]; ++c) {
         hal_fake_reset();
-        app_init(&a);
+        const app_config cfg = app_config_default();
+        app_init(&a, &cfg);
         CHECK_EQ_INT(fw_plant_init(&plant, "poly5_ic1", HZ, 8u, angles[c], HOLD_TICKS), 0);
         for (uint32_t k = 0u; k < 400u; ++k) {
             true_rate[k] = plant.s.x.phidot;
@@ -106,7 +108,8 @@ static void test_estimate_takes_up_the_release(void)
 static void run_scripted(const int32_t *positions, size_t n)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     for (size_t k = 0u; k < n; ++k) {
         hal_fake_encoder_set_position(positions[k]);
         app_control_tick(&a);
@@ -142,7 +145,8 @@ static void test_no_release_from_jitter_or_creep(void)
 static void test_commanded_release_starts_at_measured_angle(void)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     hal_fake_encoder_set_position(-1000);
     for (int k = 0; k < 20; ++k) {
         app_control_tick(&a);
@@ -214,7 +218,8 @@ static void test_shadow_innovation_bounded(void)
 static size_t run_stick_slip(bool shadow_knows)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     CHECK_EQ_INT(fw_plant_init(&plant, "poly5_ic1", HZ, 8u, -0.3f, HOLD_TICKS), 0);
     plant.p.effects.coulomb_Nm = 0.1f;
     plant.p.effects.breakaway_Nm = 0.4f;
@@ -318,7 +323,8 @@ static void run_measured(float offset_rad, uint32_t delay_ticks, bool board_know
                          double *rms_innovation, double *rms_lookahead)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     CHECK_EQ_INT(fw_plant_init(&plant, "poly5_ic1", HZ, 8u, -1.12f, HOLD_TICKS), 0);
     /* The wing already there while the commands are taken. */
     hal_fake_encoder_set_position(

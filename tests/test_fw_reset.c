@@ -48,7 +48,8 @@ static void boot_and_send(uint32_t flags, uint32_t restarts, const char *line)
 {
     hal_fake_reset();
     hal_fake_set_reset_cause(flags, restarts);
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     hal_fake_encoder_set_position(0);
     app_control_tick(&a);
     hal_fake_uart_tx_clear();

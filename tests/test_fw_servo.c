@@ -38,7 +38,8 @@ static int32_t duty_for(double u)
 static void start_app(void)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     hal_fake_encoder_set_position(0);
 }
 
@@ -170,7 +171,8 @@ static hold_result run_hold(const char *plant_preset, float phi0, const char *ho
                             double set, double settle_s)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     CHECK_EQ_INT(fw_plant_init(&plant, plant_preset, 1000u, 8u, phi0, 0u), 0);
     fw_plant_loop_tick(&plant, &a);
     CHECK(command_ok(hold_line));

@@ -174,8 +174,9 @@ int main(int argc, char **argv)
      * image does not load with zeros): the twin's too, so that both boot
      * alike and their status replies compare equal. */
     flash_fake_fill(0x00u);
-    app_init(&the_app);
-    const double hz = (double)the_app.cfg.control_hz;
+    const app_config cfg = app_config_default();
+    app_init(&the_app, &cfg);
+    const double hz = (double)cfg.control_hz;
     if (fabs(log.sample_hz - hz) > 1e-6 * hz) {
         fprintf(stderr, "fw_replay: %s: sampled at %g Hz, the firmware ticks at %g Hz\n",
                 log_path, log.sample_hz, hz);

@@ -55,7 +55,8 @@ static bool release_pass(bool with_lookahead, pass_figures *f)
     if (model_init(&plant, &plant_params, 0.001, MODEL_INTEGRATOR_RK4, PHI0_RAD) != MODEL_OK) {
         return false;
     }
-    app_init(&the_app);
+    const app_config cfg = app_config_default();
+    app_init(&the_app, &cfg);
     if (!with_lookahead) {
         predictor_flush_T(&the_app.pred, 0u);
     }

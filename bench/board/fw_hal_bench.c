@@ -22,8 +22,8 @@ volatile uint16_t bench_encoder_raw;
 volatile uint32_t bench_servo_compare;
 volatile uint32_t bench_servo_enabled;
 
-/* The USART1 handler of hal/stm32f4/uart.c. */
-void USART1_IRQHandler(void);
+/* The UART handler of hal/stm32f4/uart.c (its name: the board's board.mk). */
+void BOARD_UART_HANDLER(void);
 
 #define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
 
@@ -58,7 +58,7 @@ void hal_servo_off_I(void)
  * set). */
 void bench_uart_drain(void)
 {
-    USART1_IRQHandler();
+    BOARD_UART_HANDLER();
 }
 
 void hal_halt_I(enum hal_halt_reason reason)

@@ -37,9 +37,10 @@ int bench_main(void)
 {
     counter_start();
     const uint32_t calib = counter_calibrate();
+    app_q_config cfg;
     if (model_preset(APP_DEFAULT_PRESET, &plant_params) != MODEL_OK ||
         model_q_init(&plant, &plant_params, 0.001, MODEL_INTEGRATOR_RK4, PHI0_RAD) != MODEL_OK ||
-        app_q_init(&the_app) != 0) {
+        app_q_config_default(&cfg) != 0 || app_q_init(&the_app, &cfg) != 0) {
         semihost_write0("m3 tick: init failed\n");
         return 1;
     }

@@ -1,12 +1,13 @@
 /*
  * STM32F205xG memory map (RM0033 section 2.3): 1 MB flash at 0x08000000,
  * 128 KB SRAM at 0x20000000 (SRAM1 112 KB and SRAM2 16 KB, contiguous),
- * no CCM RAM - the difference from boards/netduinoplus2-f405/link.ld, whose layout this
+ * no CCM RAM - the difference from the F405 board's link.ld, whose layout this
  * follows: the stack at the bottom of SRAM (an overflow faults at once
  * instead of overwriting variables), its size one symbol, _stack_size,
  * for the stack-depth check; no heap (firmware/firmware_m3.mk checks the
  * map file). Flash as on the F405: the vectors, the two parameter
- * sectors, the code.
+ * sectors, the code. The sizes are the board's (board.mk, given to the
+ * linker as __board_flash_bytes and __board_ram_bytes).
  */
 MEMORY
 {
@@ -17,8 +18,8 @@ MEMORY
      * 3.5; nothing is linked there). The code starts at sector 3. */
     VECTORS (rx) : ORIGIN = 0x08000000, LENGTH = 16K
     PARAMS (r)   : ORIGIN = 0x08004000, LENGTH = 32K
-    FLASH (rx)   : ORIGIN = 0x0800C000, LENGTH = 1024K - 48K
-    SRAM  (rwx)  : ORIGIN = 0x20000000, LENGTH = 128K
+    FLASH (rx)   : ORIGIN = 0x0800C000, LENGTH = __board_flash_bytes - 48K
+    SRAM  (rwx)  : ORIGIN = 0x20000000, LENGTH = __board_ram_bytes
 }
 
 _stack_size = DEFINED(_stack_size) ? _stack_size : 8K;

@@ -10,6 +10,8 @@
  * CCM is invisible to DMA. No heap: there is no .heap section and the image
  * must link neither malloc nor _sbrk (firmware.mk checks the map file).
  * Flash: the vectors, the two parameter sectors, the code (MEMORY below).
+ * The sizes are the board's (board.mk, given to the linker as
+ * __board_flash_bytes and __board_ram_bytes).
  */
 MEMORY
 {
@@ -19,8 +21,8 @@ MEMORY
      * there). The code starts at sector 3. RM0090 table 5. */
     VECTORS (rx) : ORIGIN = 0x08000000, LENGTH = 16K
     PARAMS (r)   : ORIGIN = 0x08004000, LENGTH = 32K
-    FLASH (rx)   : ORIGIN = 0x0800C000, LENGTH = 1024K - 48K
-    SRAM  (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
+    FLASH (rx)   : ORIGIN = 0x0800C000, LENGTH = __board_flash_bytes - 48K
+    SRAM  (rwx) : ORIGIN = 0x20000000, LENGTH = __board_ram_bytes
     CCM   (rw)  : ORIGIN = 0x10000000, LENGTH = 64K
 }
 

@@ -160,12 +160,18 @@ typedef struct {
     tick_watch main_tick_watch;
 } app_q;
 
-/* Defaults (1 kHz, 16384 counts/rev, +-1.4 rad limits, 5 N m), the newest
- * set saved in flash (param_store.h), else the default preset, converted
- * into both slots, servo off. Uses floating point (the
- * conversions, once): main, before the tick starts. Returns 0 or the
- * conversion's negative code (then APP_FAULT_PARAMS is latched). */
-int app_q_init(app_q *a);
+/* The defaults (1 kHz, 16384 counts/rev, +-1.4 rad limits, 5 N m) and
+ * their Q scales and gains, and the PLL's clock (a board passes the clock
+ * that runs). Uses floating point: main. Returns 0, or MODEL_Q_ERANGE when
+ * a scale would not fit its format. */
+int app_q_config_default(app_q_config *c);
+
+/* Under the configuration *c (copied: nothing writes the app's copy
+ * afterwards), the newest set saved in flash (param_store.h), else the
+ * default preset, converted into both slots, servo off. Uses floating
+ * point (the conversions, once): main, before the tick starts. Returns 0
+ * or the conversion's negative code (then APP_FAULT_PARAMS is latched). */
+int app_q_init(app_q *a, const app_q_config *c);
 
 /* One control period. Integer only, never blocks. Context: control-timer
  * interrupt. */

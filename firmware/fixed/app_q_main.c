@@ -25,7 +25,7 @@
 #define DEFAULT_LIMIT_RAD 1.4
 #define DEFAULT_SYSCLK_HZ 120000000u
 
-static int make_config(app_q_config *c)
+int app_q_config_default(app_q_config *c)
 {
     c->control_hz = APP_Q_CONTROL_HZ;
     c->dt_s = 1.0 / (double)APP_Q_CONTROL_HZ;
@@ -44,13 +44,11 @@ static int make_config(app_q_config *c)
     return ok ? 0 : MODEL_Q_ERANGE;
 }
 
-int app_q_init(app_q *a)
+int app_q_init(app_q *a, const app_q_config *c)
 {
     memset(a, 0, sizeof *a);
-    int err = make_config(&a->cfg);
-    if (err == 0) {
-        err = model_preset(APP_DEFAULT_PRESET, &a->params[0]);
-    }
+    a->cfg = *c;
+    int err = model_preset(APP_DEFAULT_PRESET, &a->params[0]);
     if (err == 0) {
         param_store_boot(&a->store, &a->boot, a->cfg.dt_s, &a->params[0]);
         err = model_q_consts_make(&a->params[0], a->cfg.dt_s, &a->consts[0]);

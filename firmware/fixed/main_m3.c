@@ -24,12 +24,14 @@ int main(void)
     board_require(hal_servo_init(FW_PWM_HZ));
     board_require(hal_encoder_init());
     board_require(hal_uart_init(FW_UART_BAUD));
+    app_q_config cfg;
+    board_require(app_q_config_default(&cfg));
+    cfg.sysclk_hz = clock.sysclk_hz;
     /* A parameter set that would not convert latches APP_FAULT_PARAMS:
      * the board still runs, servo off, and status says so. */
-    (void)app_q_init(&the_app);
-    the_app.cfg.sysclk_hz = clock.sysclk_hz;
+    (void)app_q_init(&the_app, &cfg);
     board_require(hal_watchdog_start(FW_WATCHDOG_MS));
-    board_require(hal_tick_start(the_app.cfg.control_hz, control_tick));
+    board_require(hal_tick_start(cfg.control_hz, control_tick));
     for (;;) {
         app_q_background(&the_app);
         if (app_q_healthy(&the_app)) {

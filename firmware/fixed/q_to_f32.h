@@ -1,7 +1,7 @@
 /*
  * Fixed-point values to IEEE-754 binary32, in integer arithmetic only, for
  * the telemetry of the FPU-less image (the wire format carries floats as
- * their bits, firmware/telemetry.h): no soft-float routine in the tick.
+ * their bits, firmware/codec/telemetry.h): no soft-float routine in the tick.
  *
  * Rounding: v / 2^frac rounded to the nearest binary32, ties to the even
  * significand - the rule of the C conversion (float)v in the default

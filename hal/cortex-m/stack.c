@@ -1,7 +1,7 @@
 /* Stack high-water mark: the stack grows down from _estack towards
  * _sstack; reset painted it (hal/stm32f4/startup.c), so the lowest word that
  * lost the paint is the deepest the stack has been. */
-#include "board.h"
+#include "stack_paint.h"
 
 extern uint32_t _sstack, _estack;
 

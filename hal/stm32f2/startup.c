@@ -15,6 +15,7 @@
 #include <stdint.h>
 
 #include "c_runtime.h"
+#include "chip.h"
 #include "hal_halt.h"
 #include "hal_servo.h"
 
@@ -40,8 +41,6 @@ typedef void (*vector)(void);
 
 #define DEVICE_IRQS 81
 #define VECTOR_COUNT (16 + DEVICE_IRQS)
-#define IRQ_USART1 37
-#define IRQ_TIM5 50
 
 /* A device slot nobody claims (GNU C's range designators fill them). */
 #define UNUSED_IRQ Default_Handler

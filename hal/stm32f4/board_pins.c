@@ -1,16 +1,6 @@
 /* GPIO configuration for the pins of board.h. Context: init (main), except
  * board_pin_write_I. */
-#include "board.h"
-
-#include "regs_rcc.h"
-
-static void enable_port_clock(const gpio_regs *port)
-{
-    /* Ports are 0x400 apart from GPIOA; AHB1ENR bit n enables port n. */
-    const uint32_t index = ((uint32_t)(uintptr_t)port - (uint32_t)(uintptr_t)GPIOA) / 0x400u;
-    RCC->AHB1ENR |= 1u << index;
-    (void)RCC->AHB1ENR; /* RM0090 2.2.2 erratum: wait one read before access */
-}
+#include "chip.h"
 
 static void set_field2(volatile uint32_t *reg, uint32_t pin, uint32_t value)
 {
@@ -19,7 +9,7 @@ static void set_field2(volatile uint32_t *reg, uint32_t pin, uint32_t value)
 
 void board_pin_alternate(board_pin pin, uint32_t pull)
 {
-    enable_port_clock(pin.port);
+    rcc_enable_gpio(pin.port);
     volatile uint32_t *afr = &pin.port->AFR[pin.pin >> 3];
     const uint32_t shift = 4u * (pin.pin & 7u);
     *afr = (*afr & ~(0xFu << shift)) | ((uint32_t)pin.af << shift);
@@ -31,7 +21,7 @@ void board_pin_alternate(board_pin pin, uint32_t pull)
 
 void board_pin_output(board_pin pin, int level)
 {
-    enable_port_clock(pin.port);
+    rcc_enable_gpio(pin.port);
     board_pin_write_I(pin, level);
     pin.port->OTYPER &= ~(1u << pin.pin);
     set_field2(&pin.port->MODER, pin.pin, GPIO_MODE_OUTPUT);

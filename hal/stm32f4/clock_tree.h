@@ -5,7 +5,7 @@
 
 #include <stdint.h>
 
-#include "board.h"
+#include "chip.h"
 
 /* Peripheral clock of bus (PCLK1 or PCLK2), Hz. */
 uint32_t board_bus_hz(board_bus bus);

@@ -7,11 +7,10 @@
 
 #include "board.h"
 #include "hal_errors.h"
-#include "regs_rcc.h"
 
 typedef struct {
     tim_regs *tim;
-    uint32_t rcc_apb1_bit;
+    rcc_gate gate;
     board_pin pin_a;
     board_pin pin_b;
     uint32_t filter;
@@ -19,17 +18,15 @@ typedef struct {
 
 static const encoder_config config = {
     .tim = BOARD_ENCODER_TIM,
-    .rcc_apb1_bit = BOARD_ENCODER_RCC_BIT,
+    .gate = BOARD_ENCODER_GATE,
     .pin_a = BOARD_ENCODER_PIN_A,
     .pin_b = BOARD_ENCODER_PIN_B,
     .filter = BOARD_ENCODER_FILTER,
 };
-_Static_assert(BOARD_ENCODER_BUS == BOARD_BUS_APB1, "encoder timer enabled through APB1ENR");
 
 int hal_encoder_init(void)
 {
-    RCC->APB1ENR |= config.rcc_apb1_bit;
-    (void)RCC->APB1ENR;
+    rcc_enable(config.gate);
     board_pin_alternate(config.pin_a, GPIO_PULL_UP);
     board_pin_alternate(config.pin_b, GPIO_PULL_UP);
     tim_regs *tim = config.tim;

@@ -8,7 +8,6 @@
 #include "board.h"
 #include "hal_errors.h"
 #include "clock_tree.h"
-#include "regs_rcc.h"
 
 /* Fewest timer counts per PWM period: below 7 bits of duty resolution the
  * torque command is too coarse to be worth running. */
@@ -16,8 +15,7 @@
 
 typedef struct {
     tim_regs *tim;
-    uint32_t rcc_apb2_bit;
-    board_bus bus;
+    rcc_gate gate;
     board_pin pwm;
     board_pin direction;
     board_pin enable;
@@ -25,13 +23,11 @@ typedef struct {
 
 static const servo_config config = {
     .tim = BOARD_SERVO_TIM,
-    .rcc_apb2_bit = BOARD_SERVO_RCC_BIT,
-    .bus = BOARD_SERVO_BUS,
+    .gate = BOARD_SERVO_GATE,
     .pwm = BOARD_SERVO_PIN_PWM,
     .direction = BOARD_SERVO_PIN_DIR,
     .enable = BOARD_SERVO_PIN_ENABLE,
 };
-_Static_assert(BOARD_SERVO_BUS == BOARD_BUS_APB2, "servo timer enabled through APB2ENR");
 
 /* Timer counts per PWM period; written once by hal_servo_init before the
  * tick starts, read by the tick. */
@@ -43,13 +39,12 @@ int hal_servo_init(uint32_t pwm_hz)
     board_pin_output(config.enable, 0);
     board_pin_output(config.direction, 0);
     driving_negative = false;
-    const uint32_t timer_hz = board_timer_hz(config.bus);
+    const uint32_t timer_hz = board_timer_hz(config.gate.bus);
     if (pwm_hz == 0u || timer_hz / pwm_hz < MIN_PERIOD_COUNTS || timer_hz / pwm_hz > 65536u) {
         return HAL_EINVAL;
     }
     period_counts = timer_hz / pwm_hz;
-    RCC->APB2ENR |= config.rcc_apb2_bit;
-    (void)RCC->APB2ENR;
+    rcc_enable(config.gate);
     tim_regs *tim = config.tim;
     tim->CR1 = 0;
     tim->PSC = 0;

@@ -11,11 +11,11 @@
  */
 #include <stdint.h>
 
-#include "board.h"
 #include "c_runtime.h"
 #include "regs_core.h"
 #include "hal_halt.h"
 #include "hal_servo.h"
+#include "stack_paint.h"
 
 extern uint32_t _sstack, _estack;
 

@@ -1,5 +1,6 @@
 /*
- * The control tick: TIM5 (32-bit) update interrupt at rate_hz, with no
+ * The control tick: a 32-bit timer's update interrupt (board.h: TIM5 on the
+ * boards here) at rate_hz, with no
  * prescaler so that any rate dividing the timer clock is exact.
  */
 #include "hal_tick.h"
@@ -10,42 +11,37 @@
 #include "clock_tree.h"
 #include "hal_errors.h"
 #include "regs_core.h"
-#include "regs_rcc.h"
 
 /* Above this the control law has less than 8400 cycles per tick. */
 #define MAX_RATE_HZ 20000u
 
 typedef struct {
     tim_regs *tim;
-    uint32_t rcc_apb1_bit;
-    board_bus bus;
+    rcc_gate gate;
     uint32_t irq;
     uint32_t priority;
 } tick_config;
 
 static const tick_config config = {
     .tim = BOARD_TICK_TIM,
-    .rcc_apb1_bit = BOARD_TICK_RCC_BIT,
-    .bus = BOARD_TICK_BUS,
+    .gate = BOARD_TICK_GATE,
     .irq = BOARD_TICK_IRQ,
     .priority = BOARD_PRIO_TICK,
 };
-_Static_assert(BOARD_TICK_BUS == BOARD_BUS_APB1, "tick timer enabled through APB1ENR");
 
 /* Written by hal_tick_start before the interrupt is enabled. */
 static hal_tick_handler tick_handler;
 
-void TIM5_IRQHandler(void);
+void BOARD_TICK_HANDLER(void);
 
 int hal_tick_start(uint32_t rate_hz, hal_tick_handler handler)
 {
-    const uint32_t timer_hz = board_timer_hz(config.bus);
+    const uint32_t timer_hz = board_timer_hz(config.gate.bus);
     if (handler == NULL || rate_hz == 0u || rate_hz > MAX_RATE_HZ || timer_hz % rate_hz != 0u) {
         return HAL_EINVAL;
     }
     tick_handler = handler;
-    RCC->APB1ENR |= config.rcc_apb1_bit;
-    (void)RCC->APB1ENR;
+    rcc_enable(config.gate);
     tim_regs *tim = config.tim;
     tim->CR1 = 0;
     tim->PSC = 0;
@@ -66,7 +62,7 @@ void hal_tick_stop(void)
     nvic_disable_irq(config.irq);
 }
 
-void TIM5_IRQHandler(void)
+void BOARD_TICK_HANDLER(void)
 {
     /* Clear first: the write must reach the timer before the exception
      * returns, or the interrupt fires again at once. */

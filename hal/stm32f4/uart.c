@@ -13,7 +13,6 @@
 #include "hal_critical.h"
 #include "hal_errors.h"
 #include "regs_core.h"
-#include "regs_rcc.h"
 
 /* Worst baud-rate error accepted, in parts per thousand. The receiver
  * tolerates 3.75 % at 16x oversampling (RM0090 table 143); 2.5 % here leaves
@@ -23,8 +22,7 @@
 
 typedef struct {
     usart_regs *usart;
-    uint32_t rcc_apb2_bit;
-    board_bus bus;
+    rcc_gate gate;
     uint32_t irq;
     uint32_t priority;
     board_pin tx;
@@ -33,14 +31,12 @@ typedef struct {
 
 static const uart_config config = {
     .usart = BOARD_UART,
-    .rcc_apb2_bit = BOARD_UART_RCC_BIT,
-    .bus = BOARD_UART_BUS,
+    .gate = BOARD_UART_GATE,
     .irq = BOARD_UART_IRQ,
     .priority = BOARD_PRIO_UART,
     .tx = BOARD_UART_PIN_TX,
     .rx = BOARD_UART_PIN_RX,
 };
-_Static_assert(BOARD_UART_BUS == BOARD_BUS_APB2, "USART1 enabled through APB2ENR");
 
 typedef struct {
     uint8_t tx[BOARD_UART_TX_RING];
@@ -55,7 +51,7 @@ typedef struct {
 
 static uart_state state;
 
-void USART1_IRQHandler(void);
+void BOARD_UART_HANDLER(void);
 
 static void memory_barrier(void)
 {
@@ -64,7 +60,7 @@ static void memory_barrier(void)
 
 int hal_uart_init(uint32_t baud)
 {
-    const uint32_t pclk = board_bus_hz(config.bus);
+    const uint32_t pclk = board_bus_hz(config.gate.bus);
     if (baud == 0u || baud > pclk / 16u) {
         return HAL_EINVAL;
     }
@@ -79,8 +75,7 @@ int hal_uart_init(uint32_t baud)
     state.rx_head = state.rx_tail = 0;
     state.rx_overflows = 0;
     state.rx_loss.pending = false;
-    RCC->APB2ENR |= config.rcc_apb2_bit;
-    (void)RCC->APB2ENR;
+    rcc_enable(config.gate);
     board_pin_alternate(config.tx, 0u);
     board_pin_alternate(config.rx, GPIO_PULL_UP);
     usart_regs *u = config.usart;
@@ -156,7 +151,7 @@ bool board_uart_tx_idle_I(void)
     return state.tx_head == state.tx_tail && (config.usart->SR & USART_SR_TC) != 0u;
 }
 
-void USART1_IRQHandler(void)
+void BOARD_UART_HANDLER(void)
 {
     usart_regs *u = config.usart;
     const uint32_t sr = u->SR;

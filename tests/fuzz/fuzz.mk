@@ -25,14 +25,14 @@ ifneq ($(wildcard host-sim/paramfile.c),)
 ALL_FUZZ_TARGETS += paramfile
 fuzz_paramfile_SRCS := tests/fuzz/fuzz_paramfile.c host-sim/paramfile.c $(FUZZ_HOST_IO) $(MODEL_SRCS)
 endif
-ifneq ($(wildcard firmware/telemetry.c),)
+ifneq ($(wildcard firmware/codec/telemetry.c),)
 ALL_FUZZ_TARGETS += telemetry
-fuzz_telemetry_SRCS := tests/fuzz/fuzz_telemetry.c firmware/telemetry.c firmware/cobs.c firmware/crc32.c
+fuzz_telemetry_SRCS := tests/fuzz/fuzz_telemetry.c firmware/codec/telemetry.c firmware/codec/cobs.c firmware/codec/crc32.c
 endif
 ifneq ($(wildcard host-sim/decode.h),)
 ALL_FUZZ_TARGETS += decode
 fuzz_decode_SRCS := tests/fuzz/fuzz_decode.c host-sim/decode.c host-sim/riglog.c $(FUZZ_HOST_IO) \
-    firmware/telemetry.c firmware/cobs.c firmware/crc32.c
+    firmware/codec/telemetry.c firmware/codec/cobs.c firmware/codec/crc32.c
 endif
 ifneq ($(wildcard firmware/commands.c firmware/app.c hal/host/hal_fake.c),)
 ALL_FUZZ_TARGETS += commands

@@ -81,7 +81,8 @@ static size_t replies_sent(void)
 static void drive_app(const uint8_t *data, size_t size)
 {
     hal_fake_reset();
-    app_init(&a);
+    const app_config cfg = app_config_default();
+    app_init(&a, &cfg);
     hal_fake_encoder_set_position(0);
     const float limit = a.cfg.torque_limit_Nm;
     size_t lines = 0u;

@@ -1,5 +1,5 @@
 /*
- * The telemetry decoder on arbitrary bytes (firmware/telemetry.h, the code
+ * The telemetry decoder on arbitrary bytes (firmware/codec/telemetry.h, the code
  * rollsim decode runs). Fed byte by byte, the stream decoder reports a frame
  * at every delimiter that ends one, with a start offset inside the stream,
  * and never a valid record or reply that is not what the encoder would
