@@ -20,7 +20,10 @@ static void control_tick(void)
     app_control_tick(&the_app);
 }
 
-int main(void)
+/* Clocks, peripherals, the application under its configuration, the
+ * watchdog and the tick. Not inlined: the configuration's frame is gone
+ * before the background loop runs, which bounds the stack. */
+__attribute__((noinline)) static void bring_up(void)
 {
     hal_clock_status clock;
     hal_clock_init(&clock);
@@ -34,6 +37,11 @@ int main(void)
     app_init(&the_app, &cfg);
     board_require(hal_watchdog_start(FW_WATCHDOG_MS));
     board_require(hal_tick_start(cfg.control_hz, control_tick));
+}
+
+int main(void)
+{
+    bring_up();
     for (;;) {
         app_background(&the_app);
         if (app_healthy(&the_app)) {

@@ -17,7 +17,8 @@ static void control_tick(void)
     app_q_control_tick(&the_app);
 }
 
-int main(void)
+/* firmware/main.c's bring_up, on app_q. */
+__attribute__((noinline)) static void bring_up(void)
 {
     hal_clock_status clock;
     hal_clock_init(&clock);
@@ -32,6 +33,11 @@ int main(void)
     (void)app_q_init(&the_app, &cfg);
     board_require(hal_watchdog_start(FW_WATCHDOG_MS));
     board_require(hal_tick_start(cfg.control_hz, control_tick));
+}
+
+int main(void)
+{
+    bring_up();
     for (;;) {
         app_q_background(&the_app);
         if (app_q_healthy(&the_app)) {
