@@ -117,8 +117,9 @@ cross_link = $(CROSS_CC) $(1) -nostartfiles -T $(2) -Wl,--gc-sections -Wl,-Map=$
 include host-sim/host-sim.mk        # HOST_IO_SRCS, HOST_SIM_SRCS, rollsim
 include host-sim/ident.mk           # rollsim identify, trace, synth
 include hal/hal.mk                  # CORTEX_M_SRCS, STM32F4_DRIVER_SRCS, HAL_HOST_SRCS
-include boards/netduinoplus2-f405/board.mk  # BOARDS += each board, its facts
-include boards/netduino2-f205/board.mk
+# Every board folder is a board (BOARDS += NAME, its facts); the boards
+# read nothing of each other, so their order does not matter.
+include $(wildcard boards/*/board.mk)
 include firmware/fwapp.mk           # the float application: FW_APP_SRCS, FW_CODEC_SRCS
 include firmware/firmware_m3.mk     # the fixed-point application: FW_M3_APP_SRCS
 include tools/tools.mk              # fw_replay, replaylog, tlm_compare
