@@ -3,7 +3,9 @@
 # warnings as errors. A finding is fixed, or suppressed inline with
 # "cppcheck-suppress <id>" and a comment on the same or previous line saying
 # why the code is right. One test per top-level source folder, so that the
-# tally says where the findings are.
+# tally says where the findings are. CHIP_FLAGS: the default board's
+# include paths and defines (its board.mk, via tests/gates.mk), so that
+# the drivers are read with their registers' types.
 
 dirs="model firmware hal boards host-sim tools tests"
 if ! command -v cppcheck >/dev/null 2>&1; then
@@ -17,7 +19,7 @@ for d in $dirs; do [ -d "$d" ] && present="$present $d"; done
 findings=$(cppcheck --std=c11 --enable=warning,style,performance,portability \
     --inline-suppr --error-exitcode=0 -q \
     --template='{file}:{line}:{column}: {severity}: {message} [{id}]' \
-    -Imodel -Ihal -Ifirmware -Ifirmware/codec -Ihost-sim -Itests $present 2>&1)
+    -Imodel -Ihal -Ifirmware -Ifirmware/codec -Ihost-sim -Itests $CHIP_FLAGS $present 2>&1)
 passed=0
 total=0
 for d in $present; do
