@@ -156,11 +156,13 @@ debug: $(FW_ELF)
 # them the script prints a notice and a 0/0 tally.
 QEMU_TEST_DEPS := build/fw/roll.elf build/fw/roll-replay.elf build/fw/fault-probe.elf build/host/replaylog \
     build/host/fw_replay build/host/tlm_compare build/host/rollsim
+QEMU_TEST := env QEMU_MACHINE=$($(FW_DEFAULT_BOARD)_QEMU_MACHINE) tests/qemu-test.sh
 qemu-test: $(QEMU_TEST_DEPS)
-	@tests/qemu-test.sh
+	@$(QEMU_TEST)
 
 ifneq ($(and $(shell command -v $(CROSS_CC) 2>/dev/null),$(shell command -v qemu-system-arm 2>/dev/null)),)
 TEST_EXTRA_DEPS += $(QEMU_TEST_DEPS)
 endif
-TEST_EXTRA_RUNS += tests/qemu-test.sh
-TEST_EXTRA_RUNS += tests/fw_tools.sh
+TEST_EXTRA_RUNS += "$(QEMU_TEST)"
+TEST_EXTRA_RUNS += "env FLASH_ADDRESS=$($(FW_DEFAULT_BOARD)_FLASH_ADDRESS) \
+    OPENOCD_TARGET=$($(FW_DEFAULT_BOARD)_OPENOCD_TARGET) tests/fw_tools.sh"

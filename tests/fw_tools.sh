@@ -1,7 +1,8 @@
 #!/bin/sh
 # The firmware's workflow targets (firmware/firmware.mk):
 #  - make hex: a well-formed Intel HEX (every record's checksum) whose data,
-#    placed at its addresses, is roll.bin's bytes there (from 0x08000000);
+#    placed at its addresses, is roll.bin's bytes there (from the board's
+#    flash address, FLASH_ADDRESS);
 #  - make flash: runs st-flash (or FLASH_TOOL=openocd) with the image, here
 #    a stand-in that records its arguments; a missing tool names its Debian
 #    package, fails and leaves build/fw untouched; an unknown tool is refused;
@@ -11,9 +12,12 @@
 #    checked against the image (nm and roll.bin), and the halted pc; and
 #    the restart count of a QEMU system reset (the .noinit record kept);
 #  - make help lists the targets.
+# FLASH_ADDRESS and OPENOCD_TARGET: the board's (its board.mk, via
+# firmware/firmware.mk).
 # Skips with a notice without arm-none-eabi-gcc; the debug part without
 # qemu-system-arm or gdb-multiarch.
 MAKE=${MAKE:-make}
+: "${FLASH_ADDRESS:?the board's flash address (board.mk)}" "${OPENOCD_TARGET:?the board's OpenOCD target}"
 passed=0
 total=0
 result() { # STATUS DESCRIPTION: STATUS 0 passes
@@ -65,7 +69,7 @@ awk '
     type == 4 { base = 65536 * (256 * byte(10) + byte(12)); next }
     type == 0 { for (i = 0; i < n; i++) printf "%d %02x\n", base + addr + i, byte(10 + 2 * i) }' \
     "$hex" >"$work/hex.bytes"
-check "HEX data starts at 0x08000000" test "$(head -n 1 "$work/hex.bytes" | cut -d' ' -f1)" = 134217728
+check "HEX data starts at $FLASH_ADDRESS" test "$(head -n 1 "$work/hex.bytes" | cut -d' ' -f1)" = $((FLASH_ADDRESS))
 od -An -v -tx1 build/fw/roll.bin | tr -s ' ' '\n' | sed '/^$/d' >"$work/bin.bytes"
 check "HEX data equals roll.bin at its addresses ($(wc -l <"$work/hex.bytes") bytes)" awk '
     NR == FNR { bin[NR - 1] = $1; n = NR; next }
@@ -92,12 +96,13 @@ for tool in st-flash openocd; do
 done
 mk flash ST_FLASH="$work/bin/st-flash" >"$work/out" 2>&1
 result $? "flash with st-flash"
-check "st-flash --reset write build/fw/roll.bin 0x08000000" test \
-    "$(tr '\n' ' ' <"$work/st-flash.args")" = "--reset write build/fw/roll.bin 0x08000000 "
+check "st-flash --reset write build/fw/roll.bin $FLASH_ADDRESS" test \
+    "$(tr '\n' ' ' <"$work/st-flash.args")" = "--reset write build/fw/roll.bin $FLASH_ADDRESS "
 mk flash FLASH_TOOL=openocd OPENOCD="$work/bin/openocd" >"$work/out" 2>&1
 result $? "flash with openocd"
 check "openocd programs, verifies and resets roll.elf" grep -qx \
     "program build/fw/roll.elf verify reset exit" "$work/openocd.args"
+check "openocd is given the board's target, $OPENOCD_TARGET" grep -qx "$OPENOCD_TARGET" "$work/openocd.args"
 
 # --- make debug
 if ! command -v qemu-system-arm >/dev/null 2>&1 || ! command -v gdb-multiarch >/dev/null 2>&1; then
@@ -139,7 +144,7 @@ check "reset vector in target memory = Reset_Handler | 1" grep -qx "vector $(pri
     "$work/gdb.out"
 check "halted at reset: pc = Reset_Handler" grep -qx "pc $(printf '%x' $((r & ~1)))" "$work/gdb.out"
 # The word at Reset_Handler in the image, little-endian, from roll.bin.
-want=$(od -An -v -tx1 -j $(((r & ~1) - 0x08000000)) -N 4 build/fw/roll.bin |
+want=$(od -An -v -tx1 -j $(((r & ~1) - FLASH_ADDRESS)) -N 4 build/fw/roll.bin |
     awk '{ print $4 $3 $2 $1 }')
 check "memory read through the server = roll.bin ($want)" grep -qx "word $want" "$work/gdb.out"
 # QEMU keeps RAM across a system reset, as the chip does: the image's

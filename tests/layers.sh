@@ -21,7 +21,7 @@ tmp=$(mktemp -d "${TMPDIR:-/tmp}/layers.XXXXXX") || exit 1
 trap 'rm -rf "$tmp"' EXIT
 # The paths of every place asked below, from one make run (it reads the
 # whole Makefile): lines "BOARD PATH: FLAGS", BOARD - for the host.
-boards="netduinoplus2-f405 netduino2-f205"
+boards=$(cd boards && ls)
 # The host-built folders (each source compiled below), and the layers.
 dirs="model model/fixed firmware/codec firmware firmware/fixed hal/host host-sim host-sim/ident
     tools bench tests/truth"

@@ -1,6 +1,6 @@
 #!/bin/sh
 # qemu-test: the board's replay image (build/fw/roll-replay.elf) runs a
-# 3.5 s rig log under QEMU's netduinoplus2 (an STM32F405); its telemetry
+# 3.5 s rig log under QEMU's model of its board (netduinoplus2); its telemetry
 # must be bit-identical, tick by tick, to the host build of the same
 # firmware code on the same log (build/host/fw_replay, on the log as a rig-log
 # CSV). Also checks that the comparison notices a difference, the stack
@@ -9,10 +9,13 @@
 #
 # Skips, with a notice, when qemu-system-arm or arm-none-eabi-gcc is absent.
 # Prints "qemu-test: P/T tests ok"; exit status 0 when all pass.
+# QEMU_MACHINE: QEMU's model of the board (its board.mk, via
+# firmware/firmware.mk).
 HOST=${BUILD:-build/host}
 case $HOST in build/asan) HOST=build/host ;; esac
 IMAGE=build/fw/roll-replay.elf
 QEMU=qemu-system-arm
+MACHINE=${QEMU_MACHINE:?QEMU_MACHINE: the board's QEMU machine (board.mk)}
 
 if ! command -v "$QEMU" >/dev/null 2>&1 || ! command -v arm-none-eabi-gcc >/dev/null 2>&1; then
     echo "qemu-test: skipped: $QEMU or arm-none-eabi-gcc not installed"
@@ -42,7 +45,7 @@ result() { # result STATUS DESCRIPTION: STATUS 0 passes
 # every tick has the same budget however loaded the host is, and idle time
 # costs nothing.
 run_board() {
-    timeout 120 "$QEMU" -M netduinoplus2 -nographic -monitor none \
+    timeout 120 "$QEMU" -M "$MACHINE" -nographic -monitor none \
         -icount shift=0,align=off,sleep=off \
         -serial "file:$2" \
         -semihosting-config "enable=on,target=native,arg=roll-replay,arg=$1${3:+,arg=$3}" \
@@ -144,7 +147,7 @@ result $(( status == 6 ? $? : 1 )) "commands out of tick order: status 6 and a m
 # boot, fall back to HSI, tick and stream valid telemetry. QEMU's TIM3
 # free-runs instead of decoding quadrature, so the encoder readings jump:
 # the firmware must latch the encoder fault and keep the servo off.
-timeout 5 "$QEMU" -M netduinoplus2 -nographic -monitor none -icount shift=0,align=off,sleep=off \
+timeout 5 "$QEMU" -M "$MACHINE" -nographic -monitor none -icount shift=0,align=off,sleep=off \
     -serial "file:$work/real.bin" -kernel build/fw/roll.elf >"$work/real.console" 2>&1
 status=$?
 "$HOST/rollsim" decode "$work/real.bin" --out "$work/real.csv" >"$work/real.txt" 2>&1
@@ -162,7 +165,7 @@ result $? "the flash image boots and streams $frames valid frames; the free-runn
 cp tests/data/console.params "$work/console.params"
 # wait 0.5: the USART drops what comes before the board has set it up
 printf 'wait 0.5\nstatus\nload %s\nstatus\nwait 1\ncounters\n' "$work/console.params" >"$work/console.txt"
-timeout 60 "$QEMU" -M netduinoplus2 -nographic -monitor none -icount shift=0,align=off,sleep=off \
+timeout 60 "$QEMU" -M "$MACHINE" -nographic -monitor none -icount shift=0,align=off,sleep=off \
     -serial pty -kernel build/fw/roll.elf >"$work/pty.console" 2>&1 &
 qemu_pid=$!
 pty=
@@ -193,7 +196,7 @@ result $? "the console's capture of the board decodes as a clean stream with all
 # error reply instead of hanging, the board answering on. Commands go in
 # on stdin, a pair every half second so that some arrive after the boot.
 (for k in 1 2 3 4 5 6 7 8; do sleep 0.5; printf 'save\nstatus\n'; done) |
-    timeout 5 "$QEMU" -M netduinoplus2 -nographic -monitor none -icount shift=0,align=off,sleep=off \
+    timeout 5 "$QEMU" -M "$MACHINE" -nographic -monitor none -icount shift=0,align=off,sleep=off \
         -serial stdio -kernel build/fw/roll.elf >"$work/save.bin" 2>"$work/save.console"
 "$HOST/rollsim" decode "$work/save.bin" --out "$work/save.csv" --replies >"$work/save.txt" 2>&1
 awk '/: err -12 flash: save: erase A: verify -19 \| save$/ { saves++; next }
@@ -209,7 +212,7 @@ for probe in "fault 3 HardFault" "irq 4 an unhandled interrupt" "return 5 main r
     set -- $probe
     want=$2
     what=$(echo "$probe" | cut -d' ' -f3-)
-    timeout 60 "$QEMU" -M netduinoplus2 -nographic -monitor none -serial null \
+    timeout 60 "$QEMU" -M "$MACHINE" -nographic -monitor none -serial null \
         -semihosting-config "enable=on,target=native,arg=probe,arg=$1" \
         -kernel build/fw/fault-probe.elf >"$work/probe.console" 2>&1
     status=$?

@@ -57,7 +57,7 @@ $(foreach t,$(ALL_FUZZ_TARGETS),$(eval $(call fuzz_replay,$(t))))
 
 build/fuzz/obj/%.o: %.c
 	@mkdir -p $(@D)
-	$(FUZZ_CC) $(FUZZ_CFLAGS) $(INCLUDES) -c $< -o $@
+	$(FUZZ_CC) $(FUZZ_CFLAGS) $(call includes_of,$<) -c $< -o $@
 
 define fuzz_target
 build/fuzz/fuzz_$(1): $$(patsubst %.c,build/fuzz/obj/%.o,$$(fuzz_$(1)_SRCS) tests/fuzz/fuzz_abort.c)
