@@ -15,7 +15,7 @@ HOST=${BUILD:-build/host}
 case $HOST in build/asan) HOST=build/host ;; esac
 IMAGE=build/fw/roll-replay.elf
 QEMU=qemu-system-arm
-MACHINE=${QEMU_MACHINE:?QEMU_MACHINE: the board's QEMU machine (board.mk)}
+MACHINE=${QEMU_MACHINE:?QEMU_MACHINE: QEMU model of the board (board.mk)}
 
 if ! command -v "$QEMU" >/dev/null 2>&1 || ! command -v arm-none-eabi-gcc >/dev/null 2>&1; then
     echo "qemu-test: skipped: $QEMU or arm-none-eabi-gcc not installed"
