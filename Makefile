@@ -178,7 +178,7 @@ clean:
 # (tests/layers.sh).
 .PHONY: print-includes
 print-includes:
-	@$(foreach f,$(SRC),echo "$(f): $(if $(BOARD),$(call cross_includes_of,$(f),$($(BOARD)_CHIP_FLAGS)),$(call includes_of,$(f)))";)
+	@$(foreach f,$(SRC),echo "$(f): $(if $(BOARD),$(call cross_includes_of,$(f),$(call chip_flags,$(BOARD))),$(call includes_of,$(f)))";)
 
 # make help: every target a user runs, one line each.
 .PHONY: help

@@ -26,7 +26,7 @@ BENCH_FW_SRCS := bench/board/startup.c $(BENCH_SEMIHOST_SRCS) bench/board/counte
 BENCH_FW_ELF := $(BENCH_ARM)/bench_fw.elf
 
 $(eval $(call cross_compile,$(BENCH_ARM)/fw-obj,$(BENCH_CFLAGS),-Ihal -Ifirmware -Ifirmware/codec \
-    $($(FW_DEFAULT_BOARD)_CHIP_FLAGS) -Ibench/board -Ihal/replay))
+    $(call chip_flags,$(FW_DEFAULT_BOARD)) -Ibench/board -Ihal/replay))
 
 $(BENCH_FW_ELF): $(patsubst %.c,$(BENCH_ARM)/fw-obj/%.o,$(BENCH_FW_SRCS)) bench/board/link.ld
 	$(call cross_link,$(BENCH_CPU),bench/board/link.ld,$(BENCH_LIBS))

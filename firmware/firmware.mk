@@ -47,7 +47,7 @@ fw_memory = -Xlinker --defsym=__board_flash_bytes=$($(1)_FLASH_BYTES) \
 # then $(call CHECK,BOARD), a shell command on $@. Images sharing an
 # OBJDIR share CFLAGS and INCLUDES.
 define fw_image
-$(call cross_compile,$(3),$($(1)_CPU) $(5),$($(1)_CHIP_FLAGS) $(6))
+$(call cross_compile,$(3),$($(1)_CPU) $(5),$(call chip_flags,$(1)) $(6))
 
 $(2): $(patsubst %.c,$(3)/%.o,$(4)) $($(1)_LDSCRIPT) $(STACK_DEPTH) $(8)
 	@mkdir -p $$(@D)

@@ -9,3 +9,10 @@ STM32F4_DRIVER_SRCS := $(addprefix hal/stm32f4/,board_pins.c clock.c encoder.c f
     reset_count.c servo.c tick.c uart.c watchdog.c)
 HAL_HOST_SRCS := hal/host/hal_fake.c hal/host/flash_fake.c
 HAL_REPLAY_SRCS := $(wildcard hal/replay/*.c)
+
+# $(call chip_flags,BOARD): what the core's, the chip's and the board's
+# sources compile with (cross_compile's CHIP_INCLUDES): their headers, and
+# the interrupt handlers' names for the drivers (board.h), from BOARD's
+# board.mk (NAME_CHIP, _TICK_IRQ, _UART_IRQ).
+chip_flags = -Ihal/cortex-m -Ihal/$($(1)_CHIP) -Iboards/$(1) -DBOARD_TICK_HANDLER=$($(1)_TICK_IRQ) \
+    -DBOARD_UART_HANDLER=$($(1)_UART_IRQ)

@@ -46,7 +46,7 @@ M3_SRCS := bench/fixed/startup.c hal/replay/semihost.c bench/fixed/bench_fixed.c
 M3_OBJS := $(patsubst %.c,$(M3_DIR)/obj/%.o,$(M3_SRCS))
 
 $(eval $(call cross_compile,$(M3_DIR)/obj,$(M3_CFLAGS),$(INCLUDES) -Ihal/replay \
-    $($(FW_M3_BOARD)_CHIP_FLAGS) -Ibench/board))
+    $(call chip_flags,$(FW_M3_BOARD)) -Ibench/board))
 
 $(M3_ELF): $(M3_OBJS) bench/fixed/link.ld
 	$(call cross_link,$(M3_CPU),bench/fixed/link.ld,$(BENCH_LIBS))

@@ -12,7 +12,7 @@
 
 FW_LOGIC_TEST_BINS = $(addprefix build/host/tests/,$(filter test_fw_% test_faults_fw_%,$(TESTS)))
 TEST_EXTRA_DEPS += $(FW_LOGIC_TEST_BINS)
-TEST_EXTRA_RUNS += "env CHIP_FLAGS='$($(FW_DEFAULT_BOARD)_CHIP_FLAGS)' tests/gate_cppcheck.sh" \
+TEST_EXTRA_RUNS += "env CHIP_FLAGS='$(call chip_flags,$(FW_DEFAULT_BOARD))' tests/gate_cppcheck.sh" \
     "tests/gate_valgrind.sh $(FW_LOGIC_TEST_BINS)" tests/layers.sh
 
 ifdef FW_ELF

@@ -7,6 +7,8 @@ b := netduino2-f205
 BOARDS += $(b)
 $(b)_APP := q
 $(b)_ELF := build/fw-m3/roll-m3.elf
+# The drivers (hal/NAME_CHIP/): the F2 has the F4's peripherals.
+$(b)_CHIP := stm32f4
 $(b)_CPU := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
 # 8 words and the alignment word: no FPU context.
 $(b)_EXCEPTION_FRAME := 36
@@ -15,10 +17,6 @@ $(b)_SRCS := hal/stm32f2/startup.c hal/stm32f2/clock.c \
 $(b)_LDSCRIPT := boards/$(b)/link.ld
 $(b)_TICK_IRQ := TIM5_IRQHandler
 $(b)_UART_IRQ := USART1_IRQHandler
-# What the chip's and the board's sources compile with (cross_compile):
-# their headers, and the handlers' names for the drivers (board.h).
-$(b)_CHIP_FLAGS := -Ihal/cortex-m -Ihal/stm32f4 -Iboards/$(b) -DBOARD_TICK_HANDLER=$($(b)_TICK_IRQ) \
-    -DBOARD_UART_HANDLER=$($(b)_UART_IRQ)
 # Flash and SRAM: link.ld lays them out (__board_flash_bytes, __board_ram_bytes).
 $(b)_FLASH_BYTES := 1048576
 $(b)_RAM_BYTES := 131072

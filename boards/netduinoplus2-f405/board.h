@@ -22,7 +22,7 @@
 #include "stack_paint.h"
 
 #if !defined(BOARD_TICK_HANDLER) || !defined(BOARD_UART_HANDLER)
-#error "BOARD_TICK_HANDLER and BOARD_UART_HANDLER come from board.mk (NAME_CHIP_FLAGS)"
+#error "BOARD_TICK_HANDLER and BOARD_UART_HANDLER come from board.mk (chip_flags, hal/hal.mk)"
 #endif
 
 #ifndef BOARD_HSE_HZ
