@@ -12,32 +12,14 @@
  * other device slot is Default_Handler itself: an interrupt nobody
  * enabled, and a fault, leave the servo off and halt (hal_halt_I).
  */
-#include <stdint.h>
-
-#include "c_runtime.h"
 #include "chip.h"
 #include "hal_halt.h"
 #include "hal_servo.h"
+#include "vectors.h"
 
-extern uint32_t _estack;
-
-void Reset_Handler(void);
-void Default_Handler(void);
-
-#define WEAK_HANDLER(name) void name(void) __attribute__((weak, alias("Default_Handler")))
-
-WEAK_HANDLER(NMI_Handler);
-WEAK_HANDLER(MemManage_Handler);
-WEAK_HANDLER(BusFault_Handler);
-WEAK_HANDLER(UsageFault_Handler);
-WEAK_HANDLER(SVC_Handler);
-WEAK_HANDLER(DebugMon_Handler);
-WEAK_HANDLER(PendSV_Handler);
-WEAK_HANDLER(SysTick_Handler);
+CORTEX_M_SYSTEM_HANDLERS;
 WEAK_HANDLER(USART1_IRQHandler);
 WEAK_HANDLER(TIM5_IRQHandler);
-
-typedef void (*vector)(void);
 
 #define DEVICE_IRQS 81
 #define VECTOR_COUNT (16 + DEVICE_IRQS)
@@ -46,17 +28,7 @@ typedef void (*vector)(void);
 #define UNUSED_IRQ Default_Handler
 
 __attribute__((section(".isr_vector"), used)) static const vector vectors[VECTOR_COUNT] = {
-    [0] = (vector)(uintptr_t)&_estack,
-    [1] = Reset_Handler,
-    [2] = NMI_Handler,
-    [3] = HardFault_Handler,
-    [4] = MemManage_Handler,
-    [5] = BusFault_Handler,
-    [6] = UsageFault_Handler,
-    [11] = SVC_Handler,
-    [12] = DebugMon_Handler,
-    [14] = PendSV_Handler,
-    [15] = SysTick_Handler,
+    CORTEX_M_SYSTEM_VECTORS,
     [16 ... 16 + IRQ_USART1 - 1] = UNUSED_IRQ,
     [16 + IRQ_USART1] = USART1_IRQHandler,
     [16 + IRQ_USART1 + 1 ... 16 + IRQ_TIM5 - 1] = UNUSED_IRQ,

@@ -3,35 +3,24 @@
  * exceptions, then the 82 device interrupts at their positions; CRYP, 79,
  * is reserved on the F405 and keeps its slot).
  *
- * Every handler is a weak alias of Default_Handler, so a driver provides
- * one by defining the name. An interrupt nobody handles, and a fault, leave
+ * Every handler is a weak alias of Default_Handler (the system ones:
+ * hal/cortex-m/vectors.h), so a driver provides one by defining the name.
+ * An interrupt nobody handles, and a fault, leave
  * the servo off and halt (hal_halt_I: on the board a loop the independent
  * watchdog ends by a reset, if it was started, while a debugger can still
  * inspect the fault; in the emulator an exit with a status).
  */
 #include <stdint.h>
 
-#include "c_runtime.h"
-#include "regs_core.h"
 #include "hal_halt.h"
 #include "hal_servo.h"
+#include "regs_core.h"
 #include "stack_paint.h"
+#include "vectors.h"
 
-extern uint32_t _sstack, _estack;
+extern uint32_t _sstack;
 
-void Reset_Handler(void);
-void Default_Handler(void);
-
-#define WEAK_HANDLER(name) void name(void) __attribute__((weak, alias("Default_Handler")))
-
-WEAK_HANDLER(NMI_Handler);
-WEAK_HANDLER(MemManage_Handler);
-WEAK_HANDLER(BusFault_Handler);
-WEAK_HANDLER(UsageFault_Handler);
-WEAK_HANDLER(SVC_Handler);
-WEAK_HANDLER(DebugMon_Handler);
-WEAK_HANDLER(PendSV_Handler);
-WEAK_HANDLER(SysTick_Handler);
+CORTEX_M_SYSTEM_HANDLERS;
 WEAK_HANDLER(WWDG_IRQHandler);
 WEAK_HANDLER(PVD_IRQHandler);
 WEAK_HANDLER(TAMP_STAMP_IRQHandler);
@@ -115,22 +104,10 @@ WEAK_HANDLER(CRYP_IRQHandler);
 WEAK_HANDLER(HASH_RNG_IRQHandler);
 WEAK_HANDLER(FPU_IRQHandler);
 
-typedef void (*vector)(void);
-
 #define VECTOR_COUNT (16 + 82)
 
 __attribute__((section(".isr_vector"), used)) static const vector vectors[VECTOR_COUNT] = {
-    [0] = (vector)(uintptr_t)&_estack,
-    [1] = Reset_Handler,
-    [2] = NMI_Handler,
-    [3] = HardFault_Handler,
-    [4] = MemManage_Handler,
-    [5] = BusFault_Handler,
-    [6] = UsageFault_Handler,
-    [11] = SVC_Handler,
-    [12] = DebugMon_Handler,
-    [14] = PendSV_Handler,
-    [15] = SysTick_Handler,
+    CORTEX_M_SYSTEM_VECTORS,
     [16 + 0] = WWDG_IRQHandler,
     [16 + 1] = PVD_IRQHandler,
     [16 + 2] = TAMP_STAMP_IRQHandler,
