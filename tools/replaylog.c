@@ -5,7 +5,7 @@
  *   replaylog OUT.rrpl --from-log LOG.csv [--cpr N]
  *       a recorded rig log: enc_counts as they are; a phi_rad log is
  *       quantised to the nearest count of an N-count encoder (default the
- *       log's encoder_cpr, else 16384), as hal/host/fw_replay does
+ *       log's encoder_cpr, else 16384), as tools/fw_replay does
  *   replaylog OUT.rrpl --csv OUT.csv [--preset NAME] [--phi0 RAD] [--rest S]
  *                      [--duration S] [--hz N] [--cpr N]
  *       the wing held at phi0 for the rest time, released, and simulated by

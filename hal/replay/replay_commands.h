@@ -2,7 +2,7 @@
  * Recorded commands for the emulated board: a text file of lines
  * "TICK COMMAND ...", TICK >= 1 and increasing, each command received on
  * the UART so that the control tick TICK is the first to act on it, as
- * hal/host/fw_replay does with a command script at TICK / rate seconds.
+ * tools/fw_replay does with a command script at TICK / rate seconds.
  * Context: init, then the tick interrupt.
  */
 #ifndef HAL_REPLAY_REPLAY_COMMANDS_H
