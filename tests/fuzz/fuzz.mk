@@ -16,33 +16,15 @@ FUZZ_CFLAGS := -std=c11 -Wall -Wextra -Wno-unused-parameter -O1 -g -fno-math-err
 
 FUZZ_HOST_IO := host-sim/numtext.c host-sim/textlines.c host-sim/atomic_file.c
 
-ALL_FUZZ_TARGETS :=
-ifneq ($(wildcard host-sim/riglog.c),)
-ALL_FUZZ_TARGETS += riglog
+ALL_FUZZ_TARGETS := riglog paramfile telemetry decode commands console_reply
 fuzz_riglog_SRCS := tests/fuzz/fuzz_riglog.c host-sim/riglog.c $(FUZZ_HOST_IO)
-endif
-ifneq ($(wildcard host-sim/paramfile.c),)
-ALL_FUZZ_TARGETS += paramfile
 fuzz_paramfile_SRCS := tests/fuzz/fuzz_paramfile.c host-sim/paramfile.c $(FUZZ_HOST_IO) $(MODEL_SRCS)
-endif
-ifneq ($(wildcard firmware/codec/telemetry.c),)
-ALL_FUZZ_TARGETS += telemetry
-fuzz_telemetry_SRCS := tests/fuzz/fuzz_telemetry.c firmware/codec/telemetry.c firmware/codec/cobs.c firmware/codec/crc32.c
-endif
-ifneq ($(wildcard host-sim/decode.h),)
-ALL_FUZZ_TARGETS += decode
+fuzz_telemetry_SRCS := tests/fuzz/fuzz_telemetry.c $(FW_CODEC_SRCS)
 fuzz_decode_SRCS := tests/fuzz/fuzz_decode.c host-sim/decode.c host-sim/riglog.c $(FUZZ_HOST_IO) \
-    firmware/codec/telemetry.c firmware/codec/cobs.c firmware/codec/crc32.c
-endif
-ifneq ($(wildcard firmware/commands.c firmware/app.c hal/host/hal_fake.c),)
-ALL_FUZZ_TARGETS += commands
+    $(FW_CODEC_SRCS)
 fuzz_commands_SRCS := tests/fuzz/fuzz_commands.c $(FW_APP_SRCS) $(HAL_HOST_SRCS) $(MODEL_SRCS) \
     tests/fw_plant.c
-endif
-ifneq ($(wildcard host-sim/console_reply.c),)
-ALL_FUZZ_TARGETS += console_reply
 fuzz_console_reply_SRCS := tests/fuzz/fuzz_console_reply.c host-sim/console_reply.c
-endif
 FUZZ_TARGETS := $(ALL_FUZZ_TARGETS)
 # The app-level command target counts hits per edge into thousands of
 # features; its corpus keeps one input per new edge instead.
