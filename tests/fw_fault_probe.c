@@ -10,8 +10,8 @@
  */
 #include <string.h>
 
+#include "chip.h"
 #include "hal_servo.h"
-#include "regs_core.h"
 #include "semihost.h"
 
 #define WWDG_IRQ 0u

@@ -1,5 +1,5 @@
 /*
- * Cortex-M4 core registers used by the board HAL (ARMv7-M ARM, B3.2 and
+ * Cortex-M core registers used by the board HAL (ARMv7-M ARM, B3.2 and
  * C1.8; Cortex-M4 TRM): SCB, NVIC, DWT, CoreDebug, FPU access control.
  * Overlays are checked against the architecture's offsets at build time.
  */
@@ -75,21 +75,4 @@ _Static_assert(offsetof(coredebug_regs, DEMCR) == 0x0C, "CoreDebug DEMCR");
 #define SCB_SHPR_INDEX_PENDSV 10u /* handler 14 */
 #define DWT_CTRL_CYCCNTENA (1u << 0)
 #define COREDEBUG_DEMCR_TRCENA (1u << 24)
-
-/* Priority bits implemented by the STM32F4: 4 (16 levels, upper nibble). */
-#define NVIC_PRIO_BITS 4u
-
-static inline void nvic_enable_irq(uint32_t irq, uint32_t priority)
-{
-    NVIC->IP[irq] = (uint8_t)(priority << (8u - NVIC_PRIO_BITS));
-    NVIC->ICPR[irq >> 5] = 1u << (irq & 31u);
-    NVIC->ISER[irq >> 5] = 1u << (irq & 31u);
-}
-
-static inline void nvic_disable_irq(uint32_t irq)
-{
-    NVIC->ICER[irq >> 5] = 1u << (irq & 31u);
-    __asm volatile("dsb\n\tisb" ::: "memory");
-}
-
 #endif

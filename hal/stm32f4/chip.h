@@ -11,6 +11,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "regs_core.h"
 #include "regs_gpio.h"
 #include "regs_tim.h"
 #include "regs_usart.h"
@@ -62,6 +63,22 @@ _Static_assert(BOARD_PRIO_PENDSV < 16u && BOARD_PRIO_TICK < BOARD_PRIO_PENDSV,
 #define BOARD_UART_RX_RING 256u
 _Static_assert((BOARD_UART_TX_RING & (BOARD_UART_TX_RING - 1u)) == 0u, "TX ring: power of two");
 _Static_assert((BOARD_UART_RX_RING & (BOARD_UART_RX_RING - 1u)) == 0u, "RX ring: power of two");
+
+/* Priority bits the STM32F2 and F4 implement: 4 (16 levels, upper nibble). */
+#define NVIC_PRIO_BITS 4u
+
+static inline void nvic_enable_irq(uint32_t irq, uint32_t priority)
+{
+    NVIC->IP[irq] = (uint8_t)(priority << (8u - NVIC_PRIO_BITS));
+    NVIC->ICPR[irq >> 5] = 1u << (irq & 31u);
+    NVIC->ISER[irq >> 5] = 1u << (irq & 31u);
+}
+
+static inline void nvic_disable_irq(uint32_t irq)
+{
+    NVIC->ICER[irq >> 5] = 1u << (irq & 31u);
+    __asm volatile("dsb\n\tisb" ::: "memory");
+}
 
 /* Clock the peripheral behind gate, or the GPIO port; its registers may be
  * written on return. Context: init (main). */
