@@ -75,4 +75,5 @@ _Static_assert(offsetof(coredebug_regs, DEMCR) == 0x0C, "CoreDebug DEMCR");
 #define SCB_SHPR_INDEX_PENDSV 10u /* handler 14 */
 #define DWT_CTRL_CYCCNTENA (1u << 0)
 #define COREDEBUG_DEMCR_TRCENA (1u << 24)
+
 #endif
