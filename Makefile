@@ -72,7 +72,8 @@ $(foreach v,$(VARIANTS),$(eval $(call compile_rules,$(v))))
 # $(call f64objs,VARIANT,SOURCES)
 f64objs = $(patsubst %.c,build/$(1)/f64/%.o,$(2))
 
-# Every path: the fuzzers' build and the tests' cross builds.
+# Every host layer's paths: what the tests' bench images give their own
+# sources (tests/fixed.mk).
 INCLUDES := $(INCLUDES_tests)
 
 # Fragments add programs and tests:
