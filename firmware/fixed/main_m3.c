@@ -17,19 +17,27 @@ static void control_tick(void)
     app_q_control_tick(&the_app);
 }
 
-int main(void)
+/* firmware/main.c's bring_up, on app_q. */
+__attribute__((noinline)) static void bring_up(void)
 {
     hal_clock_status clock;
     hal_clock_init(&clock);
     board_require(hal_servo_init(FW_PWM_HZ));
     board_require(hal_encoder_init());
     board_require(hal_uart_init(FW_UART_BAUD));
+    app_q_config cfg;
+    board_require(app_q_config_default(&cfg));
+    cfg.sysclk_hz = clock.sysclk_hz;
     /* A parameter set that would not convert latches APP_FAULT_PARAMS:
      * the board still runs, servo off, and status says so. */
-    (void)app_q_init(&the_app);
-    the_app.cfg.sysclk_hz = clock.sysclk_hz;
+    (void)app_q_init(&the_app, &cfg);
     board_require(hal_watchdog_start(FW_WATCHDOG_MS));
-    board_require(hal_tick_start(the_app.cfg.control_hz, control_tick));
+    board_require(hal_tick_start(cfg.control_hz, control_tick));
+}
+
+int main(void)
+{
+    bring_up();
     for (;;) {
         app_q_background(&the_app);
         if (app_q_healthy(&the_app)) {
