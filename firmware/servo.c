@@ -4,7 +4,6 @@
 #include "rmath.h"
 
 #define PI_F 3.14159265358979323846f
-#define PRBS_SEED 0x1FFu
 
 void servo_init(servo *s, float dt, float torque_limit_Nm, float full_scale_Nm)
 {
@@ -24,7 +23,7 @@ void servo_start_I(servo *s, const servo_command *cmd)
     s->ticks = 0u;
     s->phase = 0.0f;
     s->integral = 0.0f;
-    s->lfsr = PRBS_SEED;
+    s->lfsr = SERVO_PRBS_SEED;
     s->saturated = false;
 }
 
@@ -32,13 +31,6 @@ void servo_stop_I(servo *s)
 {
     const servo_command off = {.mode = SERVO_OFF};
     servo_start_I(s, &off);
-}
-
-/* x^9 + x^5 + 1: maximal length, 511 states. */
-static uint16_t lfsr_next(uint16_t v)
-{
-    const uint16_t bit = (uint16_t)(((v >> 8) ^ (v >> 4)) & 1u);
-    return (uint16_t)(((v << 1) | bit) & 0x1FFu);
 }
 
 static float chirp(servo *s, float t)
@@ -55,7 +47,7 @@ static float chirp(servo *s, float t)
 static float prbs(servo *s)
 {
     if (s->ticks > 0u && s->ticks % s->cmd.bit_ticks == 0u) {
-        s->lfsr = lfsr_next(s->lfsr);
+        s->lfsr = servo_lfsr_next_I(s->lfsr);
     }
     return (s->lfsr & 1u) != 0u ? s->cmd.amplitude_Nm : -s->cmd.amplitude_Nm;
 }

@@ -74,6 +74,15 @@ void servo_stop_I(servo *s);
 /* This tick's torque, N m, given the estimate est (for hold). */
 float servo_torque_I(servo *s, const model_state *est);
 
+/* The prbs register's start and its next state: x^9 + x^5 + 1, maximal
+ * length, 511 states (shared with the Q image's servo_q.h). */
+#define SERVO_PRBS_SEED 0x1FFu
+static inline uint16_t servo_lfsr_next_I(uint16_t v)
+{
+    const uint16_t bit = (uint16_t)(((v >> 8) ^ (v >> 4)) & 1u);
+    return (uint16_t)(((v << 1) | bit) & 0x1FFu);
+}
+
 /* Torque to signed duty, clamped to +-HAL_SERVO_DUTY_MAX. */
 int32_t servo_duty(const servo *s, float torque_Nm);
 

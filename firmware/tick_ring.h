@@ -47,6 +47,10 @@ typedef struct {
     uint32_t params_slot; /* the active parameter set: app.params[params_slot] */
     uint32_t lost_ticks;  /* GAP: records lost just before this one */
     uint32_t events;    /* TICK_EVENT_* */
+    /* The FPU-less image's (firmware/fixed/app_q.h) u_prev and phi0, in
+     * its formats (Q7.24 N m, Q3.28 rad); the float image does not use them. */
+    int32_t u_prev_q24;
+    int32_t phi0_q28;
 } tick_record;
 
 typedef struct {

@@ -55,10 +55,12 @@ static double from_q(q31_t x, int frac)
     return ldexp((double)x, -frac);
 }
 
+/* One tick, and the main loop after it (the shadow, the frames). */
 static void tick_at(int32_t counts)
 {
     hal_fake_encoder_set_position(counts);
     app_q_control_tick(&a);
+    app_q_background(&a);
 }
 
 /* The app with the set of c (a preset and its effects) active. */
@@ -99,18 +101,18 @@ static release_run run_release(const fixed_ref_case *c, double phi0_nominal)
         fed[i] = pos;
         tick_at(pos);
         r.ticks = i + 1u;
-        shadow_live[i] = a.shadow_active && a.shadow_owed == 0u;
-        shadow_phi_q28[i] = a.shadow.x.phi_q28;
-        if (!a.shadow_active || a.shadow_owed != 0u) {
+        shadow_live[i] = a.shadow.active;
+        shadow_phi_q28[i] = a.shadow.model.x.phi_q28;
+        if (!a.shadow.active) {
             continue;
         }
-        const uint32_t s = a.shadow.step;
+        const uint32_t s = a.shadow.model.step;
         if (s == 0u || s > RELEASE_STEPS) {
             break;
         }
-        const double dphi = fabs(from_q(a.shadow.x.phi_q28, MODEL_Q_ANGLE_FRAC) - ref_phi[s - 1u]);
-        const double dr = fabs(from_q(a.shadow.out.xvb_r_q27, MODEL_Q_X_FRAC) - ref_xvb_r[s - 1u]);
-        const double dl = fabs(from_q(a.shadow.out.xvb_l_q27, MODEL_Q_X_FRAC) - ref_xvb_l[s - 1u]);
+        const double dphi = fabs(from_q(a.shadow.model.x.phi_q28, MODEL_Q_ANGLE_FRAC) - ref_phi[s - 1u]);
+        const double dr = fabs(from_q(a.shadow.model.out.xvb_r_q27, MODEL_Q_X_FRAC) - ref_xvb_r[s - 1u]);
+        const double dl = fabs(from_q(a.shadow.model.out.xvb_l_q27, MODEL_Q_X_FRAC) - ref_xvb_l[s - 1u]);
         r.phi = dphi > r.phi ? dphi : r.phi;
         r.xvb = dr > r.xvb ? dr : r.xvb;
         r.xvb = dl > r.xvb ? dl : r.xvb;
@@ -119,7 +121,7 @@ static release_run run_release(const fixed_ref_case *c, double phi0_nominal)
     }
     printf("%-10s phi0 %+.2f: shadow vs float64 max |dphi| %.3f counts, |dX_vb| %.3g, "
            "%u steps compared, release dated back %u steps, dating error %d\n",
-           c->preset, phi0_nominal, r.phi * COUNTS_PER_RAD, r.xvb, r.compared, a.release_lag,
+           c->preset, phi0_nominal, r.phi * COUNTS_PER_RAD, r.xvb, r.compared, a.shadow.release_lag,
            r.date_error);
     return r;
 }
@@ -138,7 +140,7 @@ static void check_prediction(release_run r)
     CHECK(r.xvb <= XVB_TOL);
     CHECK(r.date_error >= -1 && r.date_error <= 1);
     CHECK_EQ_INT(a.faults, 0u);
-    CHECK(!a.shadow_fault);
+    CHECK(!a.shadow.fault);
 }
 
 static void test_prediction_within_two_counts(void)
@@ -158,7 +160,7 @@ static void test_stick_slip_shadow_within_two_counts(void)
                               .effects = {[MODEL_EFFECT_ROW_coulomb_Nm] = 0.1,
                                           [MODEL_EFFECT_ROW_breakaway_Nm] = 0.4}};
     check_prediction(run_release(&c, -0.3));
-    CHECK(a.shadow.stuck && a.shadow.x.phidot_q24 == 0);
+    CHECK(a.shadow.model.stuck && a.shadow.model.x.phidot_q24 == 0);
 }
 
 /* Why RK4: both fixed-point integrators at the tick's 1 ms against the
@@ -255,7 +257,7 @@ static void test_telemetry_decodes(void)
         }
         records++;
     }
-    CHECK_EQ_INT(records, a.counters.tlm_sent);
+    CHECK_EQ_INT(records, a.main_tlm_sent);
     CHECK_EQ_INT(records, run.ticks);
     CHECK_EQ_INT(bad, 0u);
     CHECK_EQ_INT(pos_wrong, 0u);
@@ -382,7 +384,7 @@ static hold_run run_hold_q(const fixed_ref_case *plant, double phi0, const char 
             r.final_error += (phi - set) / 200.0;
         }
     }
-    CHECK_EQ_INT(a.mode, SERVO_HOLD);
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_HOLD);
     return r;
 }
 
@@ -439,7 +441,7 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
     last_reply(text, sizeof text);
     CHECK(strcmp(text, "ok mode") == 0);
     send_line("start\n");
-    CHECK_EQ_INT(a.mode, SERVO_HOLD);
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_HOLD);
     /* The first tick of the hold, 0.02 rad below the setpoint at rest,
      * x1 = 0: 3 I w^2 e less the model's moment q s b C_l(0) (float64) */
     CHECK(hal_fake_servo_enabled());
@@ -465,7 +467,7 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
     CHECK_EQ_INT(a.faults, APP_FAULT_LIMIT);
     CHECK(!hal_fake_servo_enabled());
     CHECK_EQ_INT(hal_fake_servo_duty(), 0);
-    CHECK_EQ_INT(a.mode, SERVO_OFF);
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_OFF);
     /* back inside: still latched; start refused */
     for (int32_t pos = 3700; pos > 0; pos -= 100) {
         tick_at(pos);
@@ -481,7 +483,7 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
     send_line("reset\n");
     CHECK_EQ_INT(a.faults, 0u);
     send_line("start\n");
-    CHECK_EQ_INT(a.mode, SERVO_HOLD);
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_HOLD);
     CHECK(hal_fake_servo_enabled());
 }
 
@@ -498,7 +500,7 @@ static void test_encoder_fault_latches(void)
     }
     CHECK((a.faults & APP_FAULT_ENCODER) != 0u);
     CHECK(!hal_fake_servo_enabled());
-    CHECK_EQ_INT(a.mode, SERVO_OFF);
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_OFF);
 }
 
 /* The constants that differ between presets. */
@@ -534,12 +536,12 @@ static void test_preset_commit_and_release_command(void)
     CHECK(strncmp(text, "err -8 ", 7) == 0);
     CHECK_EQ_INT(a.active_slot, 1u);
     send_line("release\n");
-    CHECK(a.shadow_active);
-    CHECK_EQ_INT(a.shadow.x.phi_q28, q_scale_apply(-2920, a.cfg.rad_per_count));
-    CHECK(same_consts(&a.shadow.k, &k));
+    CHECK(a.shadow.active);
+    CHECK_EQ_INT(a.shadow.model.x.phi_q28, q_scale_apply(-2920, a.cfg.rad_per_count));
+    CHECK(same_consts(&a.shadow.model.k, &k));
     send_line("mode chirp 1 1 2 1\n");
     last_reply(text, sizeof text);
-    CHECK(strncmp(text, "err -1 ", 7) == 0);
+    CHECK(strcmp(text, "ok mode") == 0);
     send_line("lookahead 0.05\n");
     last_reply(text, sizeof text);
     CHECK(strncmp(text, "err -1 ", 7) == 0);
@@ -735,7 +737,7 @@ static void test_tick_resyncs_after_the_erase(void)
     CHECK_EQ_INT(a.faults, 0u);
     CHECK_EQ_INT(a.enc.position, 2000);
     CHECK_EQ_INT(a.counters.enc_jumps, 0u);
-    CHECK_NEAR((double)a.track.phi_q28 / (double)(1 << 28), 2000.0 / COUNTS_PER_RAD, PHI_TOL);
+    CHECK_NEAR((double)a.est.main.x.phi_q28 / (double)(1 << 28), 2000.0 / COUNTS_PER_RAD, PHI_TOL);
     flash_fake_reset();
 }
 

@@ -10,209 +10,158 @@
 #include "telemetry.h"
 #include "tick_watch.h"
 
-/* The model's steps in one tick at most: this tick's and one owed. */
-#define SHADOW_STEPS_PER_TICK_MAX 2u
-/* n^2 of the dating in Q16, n in Q8 after the root. */
-#define DATING_FRAC 16u
-
 static q31_t counts_to_q28(const app_q *a, int32_t counts)
 {
     return q_scale_apply(counts, a->cfg.rad_per_count);
 }
 
-/* Servo off, tracker and detector restarted, shadow idle. */
-static void restart(app_q *a)
+/* A set that would not convert leaves its slot's constants unusable: no
+ * estimate runs on them. */
+static bool model_ready(const app_q *a)
 {
-    a->mode = SERVO_OFF;
-    a->saturated = false;
-    release_init_I(&a->release, &a->cfg.release);
-    tracker_q_init_I(&a->track, &a->cfg.tracker);
-    a->shadow_active = false;
-    a->shadow_fault = false;
-    a->shadow_owed = 0u;
+    return (a->faults & APP_FAULT_PARAMS) == 0u;
 }
 
-static bool take_request(app_q *a)
+/* Servo off, the detector restarted, the estimate from rest on the active
+ * set (main's shadow stops at the record that says so). */
+static void restart_estimate(app_q *a)
+{
+    servo_q_stop_I(&a->servo);
+    release_init_I(&a->release, &a->cfg.release);
+    if (model_ready(a)) {
+        estimator_q_start_I(&a->est, &a->consts[a->active_slot], &a->cfg.tracker,
+                            a->cfg.control_hz);
+    }
+}
+
+/* Take main's request, if one is new. Returns TICK_EVENT_RESTART when the
+ * estimate restarted, TICK_EVENT_RELEASE for a commanded release, else 0. */
+static uint32_t take_request(app_q *a)
 {
     uint32_t seq;
     if (!mailbox_take(&a->mail, &seq)) {
-        return false;
+        return 0u;
     }
     const app_q_request *r = &a->request;
-    bool release = false;
+    uint32_t events = 0u;
     switch (r->kind) {
     case APP_Q_REQ_SERVO:
-        if (r->mode == SERVO_HOLD && a->faults == 0u &&
-            model_q_start(&a->hold_model, &a->consts[a->active_slot], APP_Q_INTEGRATOR,
-                          a->track.phi_q28) == 0) {
-            a->mode = SERVO_HOLD;
-            a->hold = r->hold;
-            a->hold_model.x.phidot_q24 = a->track.rate_q24;
-            a->hold_integral_q28 = 0;
+        if (r->servo.mode == SERVO_OFF || a->faults != 0u) {
+            servo_q_stop_I(&a->servo);
         } else {
-            a->mode = SERVO_OFF;
+            servo_q_start_I(&a->servo, &r->servo);
         }
         break;
     case APP_Q_REQ_RELEASE:
-        release = true;
+        events = TICK_EVENT_RELEASE;
         break;
-    case APP_Q_REQ_RESET: {
+    case APP_Q_REQ_RESET:
         encoder_restart_I(&a->enc);
         /* A set that would not convert stays refused until one does. */
         a->faults &= APP_FAULT_PARAMS;
-        restart(a);
+        restart_estimate(a);
+        events = TICK_EVENT_RESTART;
         break;
-    }
     case APP_Q_REQ_PARAMS:
         a->active_slot = r->slot;
         a->faults &= ~APP_FAULT_PARAMS;
-        restart(a);
+        restart_estimate(a);
+        events = TICK_EVENT_RESTART;
         break;
     case APP_Q_REQ_DECIMATE:
         a->decimation = r->decimation;
         break;
     case APP_Q_REQ_RESYNC:
         /* Ticks went missing while the wing may have moved: the last
-         * reading is no reference for the next, nor the rate. */
+         * reading is no reference for the next, nor the estimate. */
         encoder_restart_I(&a->enc);
-        restart(a);
+        restart_estimate(a);
+        events = TICK_EVENT_RESTART;
         break;
     default:
         break;
     }
     mailbox_ack(&a->mail, seq);
-    return release;
+    return events;
 }
 
-/*
- * Steps since the wing left phi0 at rest: n^2 = 2 |phi - phi0| / (a0 dt^2)
- * with a0 dt = dt Q C_l(phi0) (the model's rate increment per step at
- * rest, consts.dt_Q), or ticks_out when a0 is zero or points the other way.
- */
-static uint32_t release_lag_steps(const app_q *a, int32_t position, int32_t rest_position,
-                                  uint32_t ticks_out)
+/* What the tick hands to main besides its record's measured fields. */
+typedef struct {
+    q31_t torque_q24; /* to apply over the coming period */
+    uint32_t flags;   /* TLM_FLAG_*, the shadow's still to come */
+    uint32_t events;  /* TICK_EVENT_* */
+    q31_t phi0_q28;   /* release: the rest angle */
+    uint32_t ticks_out;
+} tick_outcome;
+
+/* Queue this tick's record for main (tick_ring.h), as app.c does: a full
+ * ring loses it, a frame to send is counted dropped and flagged in the
+ * next one queued, and the next record says a gap came before it. */
+static void queue_record(app_q *a, int32_t position, q31_t phi_meas_q28, const tick_outcome *o)
 {
-    const q31_t a0_dt_q24 = q_scale_apply(a->shadow.out.cl_q29, a->shadow.k.dt_Q);
-    const int32_t moved = position - rest_position;
-    uint32_t lag = ticks_out;
-    if ((moved > 0 && a0_dt_q24 > 0) || (moved < 0 && a0_dt_q24 < 0)) {
-        const q31_t moved_q28 = counts_to_q28(a, moved < 0 ? -moved : moved);
-        const uint32_t a0_mag = a0_dt_q24 < 0 ? 0u - (uint32_t)a0_dt_q24 : (uint32_t)a0_dt_q24;
-        const uint64_t n2 = q_div_u64(2u * (uint64_t)(uint32_t)moved_q28 * a->cfg.control_hz,
-                                      MODEL_Q_ANGLE_FRAC, a0_mag, MODEL_Q_RATE_FRAC, DATING_FRAC);
-        lag = (q_sqrt_u64(n2) + (1u << (DATING_FRAC / 2u - 1u))) >> (DATING_FRAC / 2u);
+    const bool send = a->tick % a->decimation == 0u;
+    const uint32_t seq = a->tlm_seq;
+    if (send) {
+        a->tlm_seq = seq + 1u;
     }
-    return lag < APP_Q_MAX_CATCH_UP ? lag : APP_Q_MAX_CATCH_UP;
-}
-
-/* The shadow at rest at phi0 now, owing no step yet. */
-static bool start_shadow(app_q *a, q31_t phi0_q28)
-{
-    if (model_q_start(&a->shadow, &a->consts[a->active_slot], APP_Q_INTEGRATOR, phi0_q28) !=
-        MODEL_OK) {
-        return false;
-    }
-    a->shadow_active = true;
-    a->shadow_fault = false;
-    a->shadow_owed = 0u;
-    a->counters.releases++;
-    return true;
-}
-
-/* Bring the shadow to now: this tick's step and at most one owed. */
-static void advance_shadow(app_q *a, bool started_now)
-{
-    if (!a->shadow_active) {
+    tick_record *r = tick_ring_claim_I(&a->ring);
+    if (r == NULL) {
+        a->gap_ticks++;
+        if (a->torque_prev_q24 != 0 ||
+            (o->events & (TICK_EVENT_RELEASE | TICK_EVENT_RESTART)) != 0u) {
+            a->gap_driven = true;
+        }
+        if (send) {
+            a->counters.tlm_dropped++;
+            a->tlm_drop_pending = true;
+        }
         return;
     }
-    uint32_t due = a->shadow_owed + (started_now ? 0u : 1u);
-    for (uint32_t taken = 0u; due > 0u && taken < SHADOW_STEPS_PER_TICK_MAX; ++taken) {
-        model_q_step(&a->shadow, a->torque_prev_q24);
-        --due;
-    }
-    a->shadow_owed = due;
-    if ((a->shadow.out.flags & MODEL_Q_FLAG_SATURATED) != 0u) {
-        a->shadow_active = false;
-        a->shadow_fault = true;
-        a->counters.shadow_faults++;
-    }
-}
-
-/* The shadow runs and is at this tick's time. */
-static bool shadow_caught_up(const app_q *a)
-{
-    return a->shadow_active && a->shadow_owed == 0u;
-}
-
-static void send_telemetry(app_q *a, int32_t position, q31_t phi_meas_q28, q31_t torque_q24,
-                           uint32_t flags)
-{
-    const model_q_state *s = &a->shadow;
-    /* A shadow still owing catch-up steps is behind the wing: its fields
-     * would be stale by as many ticks (5-10 counts of innovation). */
-    const bool active = shadow_caught_up(a);
-    if (a->tlm_drop_pending) {
+    uint32_t flags = o->flags;
+    uint32_t events = o->events | (send ? TICK_EVENT_SEND : 0u);
+    if (send && a->tlm_drop_pending) {
         flags |= TLM_FLAG_TLM_DROPPED;
-    }
-    const q31_t phi_pred_q28 = active ? s->x.phi_q28 : 0;
-    const tlm_record r = {
-        .servo_mode = (uint8_t)a->mode,
-        .period_us = a->cfg.period_us,
-        .seq = a->tlm_seq,
-        .tick = a->tick,
-        .enc_position = position,
-        .phi_meas = q_to_f32_I(phi_meas_q28, MODEL_Q_ANGLE_FRAC),
-        .rate = q_to_f32_I(a->track.rate_q24, MODEL_Q_RATE_FRAC),
-        .x1 = q_to_f32_I(active ? s->x.x1_q34 : 0, MODEL_Q_VORTEX_FRAC),
-        .x2 = q_to_f32_I(active ? s->x.x2_q34 : 0, MODEL_Q_VORTEX_FRAC),
-        .phi_pred = q_to_f32_I(phi_pred_q28, MODEL_Q_ANGLE_FRAC),
-        .xvb_r = q_to_f32_I(active ? s->out.xvb_r_q27 : 0, MODEL_Q_X_FRAC),
-        .xvb_l = q_to_f32_I(active ? s->out.xvb_l_q27 : 0, MODEL_Q_X_FRAC),
-        .cl = q_to_f32_I(active ? s->out.cl_q29 : 0, MODEL_Q_CL_FRAC),
-        .innovation = q_to_f32_I(active ? q_sat((q63_t)phi_meas_q28 - phi_pred_q28) : 0,
-                               MODEL_Q_ANGLE_FRAC),
-        .lookahead = q_to_f32_I(0, 0u),
-        .lookahead_err = q_to_f32_I(0, 0u),
-        .torque_Nm = q_to_f32_I(torque_q24, MODEL_Q_TORQUE_FRAC),
-        .flags = flags,
-    };
-    uint8_t wire[TLM_WIRE_MAX];
-    const size_t n = tlm_encode_record_I(&r, wire);
-    a->tlm_seq++;
-    if (hal_uart_write_I(wire, n) == n) {
-        a->counters.tlm_sent++;
         a->tlm_drop_pending = false;
-    } else {
-        a->counters.tlm_dropped++;
-        a->tlm_drop_pending = true;
     }
-}
-
-/* The hold law on a model-aided estimate: the model's prediction from the
- * last tick (stepped under the torque applied) corrected toward the
- * measured angle with the tracker's gains, so that the rate does not lag
- * an accelerating wing as the model-free tracker's does; the law cancels
- * the model's C_l and effects there, and the model steps on under the
- * new torque. */
-static q31_t hold_torque(app_q *a, bool accepted, q31_t phi_meas_q28)
-{
-    model_q_state *m = &a->hold_model;
-    if (accepted) {
-        tracker_q_correct_I(&a->cfg.tracker, phi_meas_q28, &m->x.phi_q28, &m->x.phidot_q24);
+    uint32_t lost = 0u;
+    if (a->gap_ticks != 0u) {
+        events |= TICK_EVENT_GAP | (a->gap_driven ? 0u : TICK_EVENT_GAP_FREE);
+        lost = a->gap_ticks;
+        a->gap_ticks = 0u;
+        a->gap_driven = false;
     }
-    model_q_evaluate(&m->k, m->x.phi_q28, m->x.phidot_q24, m->x.x1_q34, &m->out);
-    const q31_t effects_q24 = model_q_effect_torque(&m->k.effects, m->x.phi_q28, m->x.phidot_q24);
-    const q31_t torque_q24 =
-        servo_q_hold_torque_I(&a->hold, m->x.phi_q28, m->x.phidot_q24, m->out.cl_q29, effects_q24,
-                              &a->hold_integral_q28, &a->saturated);
-    model_q_step(m, torque_q24);
-    return torque_q24;
+    const model_q_x *est = &a->est.main.x;
+    tlm_record *t = &r->tlm;
+    t->servo_mode = (uint8_t)a->servo.cmd.mode;
+    t->period_us = a->cfg.period_us;
+    t->seq = seq;
+    t->tick = a->tick;
+    t->enc_position = position;
+    t->phi_meas = q_to_f32_I(phi_meas_q28, MODEL_Q_ANGLE_FRAC);
+    t->rate = q_to_f32_I(est->phidot_q24, MODEL_Q_RATE_FRAC);
+    t->x1 = q_to_f32_I(est->x1_q34, MODEL_Q_VORTEX_FRAC);
+    t->x2 = q_to_f32_I(est->x2_q34, MODEL_Q_VORTEX_FRAC);
+    t->lookahead = 0.0f;
+    t->lookahead_err = 0.0f;
+    t->torque_Nm = q_to_f32_I(o->torque_q24, MODEL_Q_TORQUE_FRAC);
+    t->flags = flags;
+    r->u_prev_Nm = q_to_f32_I(a->torque_prev_q24, MODEL_Q_TORQUE_FRAC);
+    r->phi0_rad = q_to_f32_I(o->phi0_q28, MODEL_Q_ANGLE_FRAC);
+    r->u_prev_q24 = a->torque_prev_q24;
+    r->phi0_q28 = o->phi0_q28;
+    r->ticks_out = o->ticks_out;
+    r->params_slot = a->active_slot;
+    r->lost_ticks = lost;
+    r->events = events;
+    tick_ring_publish_I(&a->ring);
 }
 
 void app_q_control_tick(app_q *a)
 {
     const uint32_t start_cycles = hal_cycles_I();
-    const bool release_commanded = take_request(a);
+    const uint32_t requested = take_request(a);
+    const bool release_commanded = (requested & TICK_EVENT_RELEASE) != 0u;
+    tick_outcome o = {.events = requested & TICK_EVENT_RESTART};
 
     const bool accepted = encoder_update_I(&a->enc, hal_encoder_count_I());
     if (a->enc.fault) {
@@ -220,57 +169,61 @@ void app_q_control_tick(app_q *a)
     }
     const int32_t position = a->enc.position;
     const q31_t phi_meas_q28 = counts_to_q28(a, position);
-    tracker_q_update_I(&a->track, accepted, phi_meas_q28);
 
-    /* As app.c: a driven wing is not released, but the detector follows it. */
+    /* As app.c: a driven wing is not released, but the detector follows
+     * it; held at rest, the holder takes the model's moment. */
     int32_t rest_position = position;
-    uint32_t ticks_out = 0u;
+    const bool servo_off = a->servo.cmd.mode == SERVO_OFF;
     const bool moved_from_rest =
-        accepted && release_update_I(&a->release, position, &rest_position, &ticks_out);
-    const bool detected = moved_from_rest && a->mode == SERVO_OFF;
-
-    uint32_t flags = 0u;
-    bool started_now = false;
-    if ((detected || release_commanded) && (a->faults & APP_FAULT_PARAMS) == 0u) {
-        const q31_t phi0_q28 = detected ? counts_to_q28(a, rest_position) : phi_meas_q28;
-        started_now = start_shadow(a, phi0_q28);
-        if (started_now && detected) {
-            a->shadow_owed = release_lag_steps(a, position, rest_position, ticks_out);
-        }
-        a->release_lag = a->shadow_owed;
-        flags |= started_now ? TLM_FLAG_RELEASE : 0u;
+        accepted && release_update_I(&a->release, position, &rest_position, &o.ticks_out);
+    const bool detected = moved_from_rest && servo_off;
+    const bool held = servo_off && release_at_rest_I(&a->release);
+    if (model_ready(a)) {
+        estimator_q_update_I(&a->est, accepted, phi_meas_q28, a->torque_prev_q24, !held);
     }
-    advance_shadow(a, started_now);
 
-    const bool running = a->mode != SERVO_OFF;
+    if ((detected || release_commanded) && model_ready(a)) {
+        o.phi0_q28 = detected ? counts_to_q28(a, rest_position) : phi_meas_q28;
+        if (detected) {
+            estimator_q_release_I(&a->est, o.phi0_q28, phi_meas_q28, a->torque_prev_q24);
+        }
+        a->counters.releases++;
+        o.flags |= TLM_FLAG_RELEASE;
+        o.events |= TICK_EVENT_RELEASE;
+    }
+    const model_q_state *est = &a->est.main;
+    const bool running = a->servo.cmd.mode != SERVO_OFF;
+    /* While the servo runs: with it off there is no torque to cut, and a
+     * wing moved by hand past the model's formats (X_vb beyond 16 near
+     * the limits) must not latch anything. */
+    if (running && (est->out.flags & MODEL_Q_FLAG_SATURATED) != 0u) {
+        a->faults |= APP_FAULT_ESTIMATE;
+    }
     if (running && (position < a->cfg.limit_min_counts || position > a->cfg.limit_max_counts)) {
         a->faults |= APP_FAULT_LIMIT;
     }
     q31_t torque_q24 = 0;
     if (a->faults != 0u) {
-        a->mode = SERVO_OFF;
-        a->saturated = false;
-    } else if (a->mode == SERVO_HOLD) {
-        torque_q24 = hold_torque(a, accepted, phi_meas_q28);
+        servo_q_stop_I(&a->servo);
+    } else if (running) {
+        torque_q24 = servo_q_torque_I(&a->servo, est);
     }
-    if (a->mode == SERVO_OFF) {
+    if (a->servo.cmd.mode == SERVO_OFF) {
         torque_q24 = 0;
         hal_servo_off_I();
     } else {
         hal_servo_set_I(servo_q_duty_I(torque_q24, a->cfg.duty_per_Nm));
     }
 
-    flags |= shadow_caught_up(a) ? TLM_FLAG_SHADOW_ACTIVE : 0u;
-    flags |= accepted ? 0u : TLM_FLAG_ENCODER_JUMP;
-    flags |= a->saturated && a->mode != SERVO_OFF ? TLM_FLAG_SATURATED : 0u;
-    flags |= shadow_caught_up(a) && (a->shadow.out.flags & (MODEL_FLAG_ENVELOPE_R | MODEL_FLAG_ENVELOPE_L)) != 0u
-                 ? TLM_FLAG_ENVELOPE
-                 : 0u;
-    flags |= a->faults != 0u ? TLM_FLAG_FAULT : 0u;
-    flags |= a->shadow_fault ? TLM_FLAG_SHADOW_FAULT : 0u;
-    if (a->tick % a->decimation == 0u) {
-        send_telemetry(a, position, phi_meas_q28, torque_q24, flags);
-    }
+    o.torque_q24 = torque_q24;
+    o.flags |= accepted ? 0u : TLM_FLAG_ENCODER_JUMP;
+    o.flags |= a->servo.saturated && a->servo.cmd.mode != SERVO_OFF ? TLM_FLAG_SATURATED : 0u;
+    o.flags |= (est->out.flags & (MODEL_FLAG_ENVELOPE_R | MODEL_FLAG_ENVELOPE_L)) != 0u
+                   ? TLM_FLAG_ENVELOPE
+                   : 0u;
+    o.flags |= a->faults != 0u ? TLM_FLAG_FAULT : 0u;
+    o.events |= accepted ? TICK_EVENT_MEASURED : 0u;
+    queue_record(a, position, phi_meas_q28, &o);
 
     a->torque_prev_q24 = torque_q24;
     a->counters.enc_jumps = a->enc.jumps;

@@ -2,12 +2,14 @@
  * The main-loop side of the FPU-less image (app_q.h): initialisation and
  * the commands. Floating point (software on the M3) is allowed here and
  * only here: parsing numbers, validating and converting a parameter set
- * once at load (model_q_consts_make), making the hold law's gains.
+ * once at load (model_q_consts_make), making a servo command's constants.
+ * The shadow and the framing of the tick's records run here too, in
+ * integer arithmetic.
  *
- * Commands (fw_commands.h's syntax and replies): status, counters, reset,
- * release, preset NAME, param KEY VALUE, commit, save, mode off | mode hold
- * PHI_rad [W_radps], start, stop, decimate N. The M4F's open-loop profiles
- * and the look-ahead are refused with "err -1 unknown".
+ * Commands (fw_commands.h's syntax and replies), the M4F's: status,
+ * counters, reset, release, preset NAME, param KEY VALUE, commit, save,
+ * mode off | step | chirp | prbs | hold, start, stop, decimate N; the
+ * look-ahead is refused with "err -1 unknown" (none on this image).
  */
 #include <string.h>
 
@@ -60,11 +62,14 @@ int app_q_init(app_q *a)
     a->consts[1] = a->consts[0];
     if (err != 0) {
         a->faults |= APP_FAULT_PARAMS;
+    } else {
+        estimator_q_start_I(&a->est, &a->consts[0], &a->cfg.tracker, a->cfg.control_hz);
     }
     encoder_init_I(&a->enc, a->cfg.max_step_counts);
     release_init_I(&a->release, &a->cfg.release);
-    tracker_q_init_I(&a->track, &a->cfg.tracker);
-    a->mode = SERVO_OFF;
+    servo_q_stop_I(&a->servo);
+    shadow_q_init(&a->shadow);
+    tick_ring_init(&a->ring);
     a->decimation = 1u;
     a->armed.mode = SERVO_OFF;
     line_buffer_init(&a->rx);
@@ -77,12 +82,77 @@ static void post(app_q *a, const app_q_request *r)
     mailbox_post(&a->mail, &a->request, r, sizeof *r);
 }
 
-/* The tick frames telemetry itself: reply_send's critical section keeps
- * frames whole. */
+/* Main is the UART's only writer (telemetry frames and replies), so
+ * frames never interleave. */
 static void send(app_q *a, const text_out *t)
 {
-    if (!reply_send(&a->reply_seq, t, true)) {
+    if (!reply_send(&a->reply_seq, t, false)) {
         a->main_reply_drops++;
+    }
+}
+
+static void send_record(app_q *a, tlm_record *t)
+{
+    if (a->main_uart_drop_pending) {
+        t->flags |= TLM_FLAG_TLM_DROPPED;
+    }
+    uint8_t wire[TLM_WIRE_MAX];
+    const size_t n = tlm_encode_record_I(t, wire);
+    if (hal_uart_write_I(wire, n) == n) {
+        a->main_tlm_sent++;
+        a->main_uart_drop_pending = false;
+    } else {
+        a->main_tlm_uart_drops++;
+        a->main_uart_drop_pending = true;
+    }
+}
+
+/* One tick's record, in tick order, as app.c's complete_record: the
+ * shadow follows it (stops at a restart or a driven gap, starts at a
+ * release, else steps with the torque the tick applied), fills its fields
+ * in, and the record is framed when the tick chose to send it. */
+static void complete_record(app_q *a, tick_record *r)
+{
+    tlm_record *t = &r->tlm;
+    if ((r->events & TICK_EVENT_RESTART) != 0u) {
+        shadow_q_init(&a->shadow);
+    } else if ((r->events & TICK_EVENT_GAP) != 0u) {
+        if ((r->events & TICK_EVENT_GAP_FREE) == 0u ||
+            shadow_q_skip(&a->shadow, r->lost_ticks) != 0) {
+            shadow_q_stop(&a->shadow);
+        }
+    }
+    const q31_t phi_meas_q28 = q_scale_apply(t->enc_position, a->cfg.rad_per_count);
+    const bool shadow_was_ok = !a->shadow.fault;
+    if ((r->events & TICK_EVENT_RELEASE) != 0u &&
+        shadow_q_start(&a->shadow, &a->consts[r->params_slot], a->cfg.control_hz, r->phi0_q28,
+                       phi_meas_q28, r->ticks_out, r->u_prev_q24) != MODEL_OK) {
+        /* Cannot happen: the integrator is RK4. */
+        a->shadow.fault = true;
+    }
+    shadow_q_update(&a->shadow, (r->events & TICK_EVENT_MEASURED) != 0u, phi_meas_q28,
+                    r->u_prev_q24, t);
+    if (shadow_was_ok && a->shadow.fault) {
+        a->main_shadow_faults++;
+    }
+    t->flags |= a->shadow.active ? TLM_FLAG_SHADOW_ACTIVE : 0u;
+    t->flags |= a->shadow.fault ? TLM_FLAG_SHADOW_FAULT : 0u;
+    if ((r->events & TICK_EVENT_SEND) != 0u) {
+        send_record(a, t);
+    }
+}
+
+/* The records the tick has queued, oldest first; at most a ring's worth
+ * per call. */
+static void drain_records(app_q *a)
+{
+    for (uint32_t i = 0u; i < TICK_RING_SIZE; ++i) {
+        tick_record *r = tick_ring_oldest(&a->ring);
+        if (r == NULL) {
+            return;
+        }
+        complete_record(a, r);
+        tick_ring_release(&a->ring);
     }
 }
 
@@ -104,7 +174,6 @@ typedef struct {
     app_q_counters counters;
     uint32_t faults;
     servo_mode mode;
-    bool shadow_active;
     uint32_t slot;
     uint32_t decimation;
     q31_t phi_q28;
@@ -116,12 +185,11 @@ static void snapshot_take(const app_q *a, snapshot *s)
     const uint32_t saved = hal_critical_enter_I();
     s->counters = a->counters;
     s->faults = a->faults;
-    s->mode = a->mode;
-    s->shadow_active = a->shadow_active;
+    s->mode = a->servo.cmd.mode;
     s->slot = a->active_slot;
     s->decimation = a->decimation;
-    s->phi_q28 = a->track.phi_q28;
-    s->rate_q24 = a->track.rate_q24;
+    s->phi_q28 = a->est.main.x.phi_q28;
+    s->rate_q24 = a->est.main.x.phidot_q24;
     hal_critical_exit_I(saved);
 }
 
@@ -129,14 +197,13 @@ static void reply_status(app_q *a, bool float_bits)
 {
     snapshot s;
     snapshot_take(a, &s);
-    /* Modes are off or hold here (execute refuses the others); no
-     * look-ahead. */
+    /* No look-ahead. */
     const reply_status_values v = {
         .image_tag = " fixed=q31",
         .mode = s.mode,
         .armed = a->armed.mode,
         .faults = s.faults,
-        .shadow_active = s.shadow_active,
+        .shadow_active = a->shadow.active,
         .slot = s.slot,
         .control_hz = a->cfg.control_hz,
         .decimation = s.decimation,
@@ -157,9 +224,10 @@ static void reply_counters(app_q *a)
     snapshot_take(a, &s);
     const app_q_counters *c = &s.counters;
     const reply_counter_values v = {
-        .ticks = c->ticks, .sent = c->tlm_sent, .dropped = c->tlm_dropped,
+        .ticks = c->ticks, .sent = a->main_tlm_sent,
+        .dropped = c->tlm_dropped + a->main_tlm_uart_drops,
         .enc_jumps = c->enc_jumps, .releases = c->releases,
-        .shadow_faults = c->shadow_faults, .overruns = c->overruns,
+        .shadow_faults = a->main_shadow_faults, .overruns = c->overruns,
         .cycles_max = c->cycles_max, .cmd_ok = a->main_cmd_ok,
         .cmd_errors = a->main_cmd_errors, .reply_drops = a->main_reply_drops,
     };
@@ -225,14 +293,11 @@ static void do_start(app_q *a)
         reply(a, CMD_EFAULT, "start: fault latched, reset first", 0);
         return;
     }
-    app_q_request r = {.kind = APP_Q_REQ_SERVO, .mode = a->armed.mode};
-    if (r.mode == SERVO_HOLD) {
-        if (servo_q_hold_make((double)a->armed.setpoint_rad, (double)a->armed.bandwidth_radps,
-                              &a->params[s.slot], a->cfg.dt_s, a->cfg.torque_limit_Nm,
-                              &r.hold) != 0) {
-            reply(a, CMD_ERANGE, "start: hold gains outside their Q formats", 0);
-            return;
-        }
+    app_q_request r = {.kind = APP_Q_REQ_SERVO};
+    if (servo_q_command_make(&a->armed, &a->params[s.slot], a->cfg.dt_s, a->cfg.torque_limit_Nm,
+                             &r.servo) != 0) {
+        reply(a, CMD_ERANGE, "start: the command's values outside their Q formats", 0);
+        return;
     }
     post(a, &r);
     reply(a, CMD_OK, "start", 0);
@@ -242,10 +307,6 @@ static void execute(app_q *a, const command *c)
 {
     switch (c->kind) {
     case CMD_MODE:
-        if (c->servo.mode != SERVO_OFF && c->servo.mode != SERVO_HOLD) {
-            reply(a, CMD_EUNKNOWN, "mode: only off and hold on this image", 0);
-            return;
-        }
         a->armed = c->servo;
         reply(a, CMD_OK, "mode", 0);
         return;
@@ -253,7 +314,7 @@ static void execute(app_q *a, const command *c)
         do_start(a);
         return;
     case CMD_STOP: {
-        const app_q_request r = {.kind = APP_Q_REQ_SERVO, .mode = SERVO_OFF};
+        const app_q_request r = {.kind = APP_Q_REQ_SERVO, .servo = {.mode = SERVO_OFF}};
         post(a, &r);
         reply(a, CMD_OK, "stop", 0);
         return;
@@ -312,6 +373,7 @@ static void execute(app_q *a, const command *c)
 void app_q_background(app_q *a)
 {
     tick_watch_update(&a->main_tick_watch, a->tick);
+    drain_records(a);
     const float rad_per_count = 6.28318531f / (float)a->cfg.counts_per_rev;
     const command_limits lim = {.torque_limit_Nm = (float)a->cfg.torque_limit_Nm,
                                 .control_hz = (float)a->cfg.control_hz,

@@ -1,7 +1,13 @@
 #include "servo_q.h"
 
-#include "fixed/model_q.h"
+#include <math.h>
+
+#include "fixed/qmath.h"
 #include "hal_servo.h"
+
+#define PI 3.14159265358979323846
+#define PI_Q28 Q_LIT(PI, 28)
+#define TWO_PI_Q28 Q_LIT(2.0 * PI, 28)
 
 int servo_q_hold_make(double setpoint_rad, double bandwidth_radps, const model_params *p,
                       double dt_s, double torque_limit_Nm, servo_q_hold *h)
@@ -50,6 +56,113 @@ q31_t servo_q_hold_torque_I(const servo_q_hold *h, q31_t phi_q28, q31_t rate_q24
         return -h->limit_q24;
     }
     return (q31_t)u;
+}
+
+int servo_q_command_make(const servo_command *c, const model_params *p, double dt_s,
+                         double torque_limit_Nm, servo_q_command *q)
+{
+    *q = (servo_q_command){.mode = c->mode,
+                           .phase_sweep = {0, 1u},
+                           .bit_ticks = c->bit_ticks != 0u ? c->bit_ticks : 1u};
+    if (!(dt_s > 0.0) ||
+        !model_q_from_double(torque_limit_Nm, MODEL_Q_TORQUE_FRAC, &q->hold.limit_q24)) {
+        return MODEL_Q_ERANGE;
+    }
+    if (c->mode == SERVO_HOLD) {
+        return servo_q_hold_make((double)c->setpoint_rad, (double)c->bandwidth_radps, p, dt_s,
+                                 torque_limit_Nm, &q->hold);
+    }
+    if (c->mode == SERVO_OFF) {
+        return 0;
+    }
+    /* step, chirp, prbs */
+    const double duration_ticks = ceil((double)c->duration_s / dt_s);
+    bool ok = model_q_from_double((double)c->amplitude_Nm, MODEL_Q_TORQUE_FRAC,
+                                  &q->amplitude_q24) &&
+              duration_ticks >= 0.0 && duration_ticks < 4294967295.0;
+    q->duration_ticks = ok ? (uint32_t)duration_ticks : 0u;
+    if (c->mode == SERVO_CHIRP) {
+        /* f = f0 + (f1 - f0) k dt / D at tick k: the phase step 2 pi f dt */
+        const double sweep_per_tick = 2.0 * PI * ((double)c->f1_hz - (double)c->f0_hz) * dt_s *
+                                      dt_s / (double)c->duration_s;
+        ok = ok && c->duration_s > 0.0f &&
+             model_q_from_double(2.0 * PI * (double)c->f0_hz * dt_s, MODEL_Q_ANGLE_FRAC,
+                                 &q->phase_step_q28) &&
+             (sweep_per_tick == 0.0 ||
+              model_q_scale_make(sweep_per_tick, 0, MODEL_Q_ANGLE_FRAC, &q->phase_sweep));
+    }
+    return ok ? 0 : MODEL_Q_ERANGE;
+}
+
+void servo_q_start_I(servo_q *s, const servo_q_command *cmd)
+{
+    s->cmd = *cmd;
+    s->ticks = 0u;
+    s->phase_q28 = 0;
+    s->integral_q28 = 0;
+    s->lfsr = SERVO_PRBS_SEED;
+    s->saturated = false;
+}
+
+void servo_q_stop_I(servo_q *s)
+{
+    const servo_q_command off = {.mode = SERVO_OFF};
+    servo_q_start_I(s, &off);
+}
+
+static q31_t chirp(servo_q *s)
+{
+    const q31_t u = q_mul(s->cmd.amplitude_q24, q_sin_q28(s->phase_q28), 30u);
+    const q31_t step = q_sat((q63_t)s->cmd.phase_step_q28 +
+                             q_scale_apply64((q31_t)s->ticks, s->cmd.phase_sweep));
+    q63_t phase = (q63_t)s->phase_q28 + step;
+    while (phase >= PI_Q28) {
+        phase -= TWO_PI_Q28;
+    }
+    while (phase < -PI_Q28) {
+        phase += TWO_PI_Q28;
+    }
+    s->phase_q28 = (q31_t)phase;
+    return u;
+}
+
+static q31_t prbs(servo_q *s)
+{
+    if (s->ticks > 0u && s->ticks % s->cmd.bit_ticks == 0u) {
+        s->lfsr = servo_lfsr_next_I(s->lfsr);
+    }
+    return (s->lfsr & 1u) != 0u ? s->cmd.amplitude_q24 : -s->cmd.amplitude_q24;
+}
+
+q31_t servo_q_torque_I(servo_q *s, const model_q_state *est)
+{
+    const servo_mode mode = s->cmd.mode;
+    if (mode == SERVO_OFF) {
+        return 0;
+    }
+    if (mode == SERVO_HOLD) {
+        const model_q_x *x = &est->x;
+        const q31_t effects_q24 =
+            est->k.effect_torque ? model_q_effect_torque(&est->k.effects, x->phi_q28, x->phidot_q24)
+                                 : 0;
+        s->ticks++;
+        return servo_q_hold_torque_I(&s->cmd.hold, x->phi_q28, x->phidot_q24, est->out.cl_q29,
+                                     effects_q24, &s->integral_q28, &s->saturated);
+    }
+    if (s->ticks >= s->cmd.duration_ticks) {
+        servo_q_stop_I(s);
+        return 0;
+    }
+    q31_t u = s->cmd.amplitude_q24;
+    if (mode == SERVO_CHIRP) {
+        u = chirp(s);
+    } else if (mode == SERVO_PRBS) {
+        u = prbs(s);
+    }
+    s->ticks++;
+    const q31_t limit = s->cmd.hold.limit_q24;
+    s->saturated = u > limit || u < -limit;
+    return u > limit ? limit : (u < -limit ? -limit : u);
 }
 
 int servo_q_duty_scale_make(double full_scale_Nm, q_scale *duty_per_Nm)

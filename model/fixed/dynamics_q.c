@@ -171,12 +171,19 @@ static q31_t delayed_rate_half_step_q31(const model_q_state *s)
     return q_sat(q_round_shift(sixteenths, 4u));
 }
 
-static uint32_t step_rk4(model_q_state *s, q31_t u_q24)
+void model_q_delayed_rates(const model_q_state *s, q31_t *p_now_q31, q31_t *p_half_q31,
+                           q31_t *p_end_q31)
 {
     const uint32_t n = s->k.delay_steps;
-    const q31_t p_now = delay_line_at_q(&s->history, n);
-    const q31_t p_end = delay_line_at_q(&s->history, n - 1u);
-    const q31_t p_half = delayed_rate_half_step_q31(s);
+    *p_now_q31 = delay_line_at_q(&s->history, n);
+    *p_end_q31 = delay_line_at_q(&s->history, n - 1u);
+    *p_half_q31 = delayed_rate_half_step_q31(s);
+}
+
+static uint32_t step_rk4(model_q_state *s, q31_t u_q24)
+{
+    q31_t p_now, p_half, p_end;
+    model_q_delayed_rates(s, &p_now, &p_half, &p_end);
     uint32_t flags = 0u;
     model_q_x k1, k2, k3, k4;
     model_q_eval ev;
@@ -201,14 +208,20 @@ static uint32_t step_rk4(model_q_state *s, q31_t u_q24)
     return flags;
 }
 
+void model_q_step_to(model_q_state *s, const model_q_x *x)
+{
+    s->x = *x;
+    delay_line_push_q(&s->history, model_q_row_apply1(&s->k.lref, s->x.phidot_q24));
+    s->step++;
+    evaluate_at(&s->k, &s->x, &s->out);
+}
+
 void model_q_step(model_q_state *s, q31_t u_q24)
 {
     const model_q_x before = s->x;
     const uint32_t flags =
         s->integrator == MODEL_INTEGRATOR_RK4 ? step_rk4(s, u_q24) : step_euler(s, u_q24);
     model_q_stick_slip(s, &before, u_q24);
-    delay_line_push_q(&s->history, model_q_row_apply1(&s->k.lref, s->x.phidot_q24));
-    s->step++;
-    evaluate_at(&s->k, &s->x, &s->out);
+    model_q_step_to(s, &s->x);
     s->out.flags |= flags;
 }

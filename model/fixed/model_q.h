@@ -259,6 +259,19 @@ int model_q_start(model_q_state *s, const model_q_consts *k, model_integrator in
  * step; s->out is the evaluation at the new state. Integer only. */
 void model_q_step(model_q_state *s, q31_t u_q24);
 
+/* The delayed reduced rate p(t - T) that the next step of s reads, at
+ * its start, middle and end (RK4's three; Euler reads the first): for
+ * code that integrates beside the model on its history (the firmware's
+ * estimator). Integer only. */
+void model_q_delayed_rates(const model_q_state *s, q31_t *p_now_q31, q31_t *p_half_q31,
+                           q31_t *p_end_q31);
+
+/* The end of a step integrated elsewhere (on the delayed rates above):
+ * the state becomes *x, its reduced rate goes into the history, the step
+ * is counted and s->out is the evaluation at x; model_q_step ends so.
+ * Integer only. */
+void model_q_step_to(model_q_state *s, const model_q_x *x);
+
 /*
  * Load-time conversions for code that keeps its own fixed-point constants
  * beside the model's (the rounding and range rules of model_q_consts_make):
