@@ -2,11 +2,14 @@
  * Instructions per control tick of the FPU-less image's application on an
  * emulated Cortex-M3 (QEMU netduino2, STM32F205; counting as
  * bench/board/counter.h): app_q_control_tick() - request, encoder read,
- * release detection, tracker, the shadow model's RK4 step(s), servo law
- * and output, telemetry with its integer Q -> binary32 conversions, the
- * frame's CRC and COBS - over a release of the default preset, like
- * bench/board/bench_fw.c does for the M4F's float tick. The encoder is fed
- * from a second fixed-point model run outside the timing; the HAL is
+ * release detection, the Q estimate (one model evaluation; at the release
+ * its start on the motion), servo law and output, the record into the
+ * tick ring - over a release of the default preset, like
+ * bench/board/bench_fw.c does for the M4F's float tick. The main loop's
+ * pass after each tick (app_q_background: the shadow's RK4 step, its
+ * catch-up at the release, and the framing with the integer Q -> binary32
+ * conversions, CRC and COBS) is counted apart. The encoder is fed from a
+ * second fixed-point model run outside the timing; the HAL is
  * bench/board/fw_hal_bench.c with the board's UART driver.
  */
 #include <stdint.h>
@@ -43,7 +46,7 @@ int bench_main(void)
         semihost_write0("m3 tick: init failed\n");
         return 1;
     }
-    uint32_t rest_total = 0u, roll_total = 0u, roll_worst = 0u;
+    uint32_t rest_total = 0u, roll_total = 0u, roll_worst = 0u, main_total = 0u, main_worst = 0u;
     for (uint32_t tick = 0u; tick < REST_TICKS + RELEASE_TICKS; ++tick) {
         bench_encoder_raw = encoder_raw(plant.x.phi_q28);
         __asm volatile("cpsid i" ::: "memory");
@@ -51,6 +54,9 @@ int bench_main(void)
         app_q_control_tick(&the_app);
         const uint32_t t = ticks_since(t0);
         __asm volatile("cpsie i" ::: "memory");
+        const uint32_t m0 = ticks_now();
+        app_q_background(&the_app);
+        const uint32_t m = ticks_since(m0);
         bench_uart_drain();
         if (tick < REST_TICKS) {
             rest_total += t;
@@ -58,6 +64,8 @@ int bench_main(void)
         }
         roll_total += t;
         roll_worst = t > roll_worst ? t : roll_worst;
+        main_total += m;
+        main_worst = m > main_worst ? m : main_worst;
         model_q_step(&plant, 0);
     }
     counter_write_figure("m3: fixed-point control tick at rest, mean insns ", rest_total, REST_TICKS, calib);
@@ -65,12 +73,17 @@ int bench_main(void)
                  RELEASE_TICKS, calib);
     counter_write_figure("m3: fixed-point control tick during the release, max insns ", roll_worst, 1u,
                  calib);
+    counter_write_figure("m3: main loop after each tick during the release (shadow, framing), "
+                         "mean insns ",
+                         main_total, RELEASE_TICKS, calib);
+    counter_write_figure("m3: main loop after each tick during the release, max insns ",
+                         main_worst, 1u, calib);
     semihost_write0("m3: releases detected ");
     semihost_write_uint(the_app.counters.releases);
     semihost_write0(", dated back ");
-    semihost_write_uint(the_app.release_lag);
+    semihost_write_uint(the_app.shadow.release_lag);
     semihost_write0(" ticks, frames sent ");
-    semihost_write_uint(the_app.counters.tlm_sent);
+    semihost_write_uint(the_app.main_tlm_sent);
     semihost_write0(", faults 0x");
     semihost_write_hex32(the_app.faults);
     semihost_write0("\n");
