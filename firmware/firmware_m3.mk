@@ -68,3 +68,38 @@ firmware-m3: $(FW_M3_ELF) $(FW_M3_DIR)/roll-m3.bin
 size-m3: $(FW_M3_ELF)
 	$(FW_SIZE) $<
 	@$(call fw_size_line,$<)
+
+# The emulated twin of the M3 board (the M4F's roll-replay.elf, firmware.mk):
+# the same application and F2 drivers, the encoder and the halt replaced by
+# hal/replay/ (a rig log and recorded commands through semihosting), for
+# QEMU's netduino2, whose timers count at 1 GHz whatever the RCC says.
+# tests/qemu-test.sh compares its telemetry with build/host/fw_replay_q.
+FW_M3_REPLAY_ELF := $(FW_M3_DIR)/roll-m3-replay.elf
+FW_M3_REPLAY_SRCS := $(filter-out hal/stm32f4/encoder.c hal/stm32f4/halt.c,$(FW_M3_BOARD_SRCS)) \
+    hal/stm32f4/stack.c $(wildcard hal/replay/*.c) $(FW_M3_APP_SRCS) $(FW_M3_MODEL_SRCS)
+FW_M3_REPLAY_OBJS := $(patsubst %.c,$(FW_M3_DIR)/replay-obj/%.o,$(FW_M3_REPLAY_SRCS))
+
+$(FW_M3_DIR)/replay-obj/%.o: %.c firmware/firmware_m3.mk
+	@mkdir -p $(@D)
+	$(FW_CC) $(FW_M3_CFLAGS) $(FW_INCLUDES) -Ihal/replay -DSTM32_EMULATED_TIMER_HZ=1000000000u \
+	    -c $< -o $@
+
+$(FW_M3_REPLAY_ELF): $(FW_M3_REPLAY_OBJS) $(FW_M3_LDSCRIPT)
+	$(FW_CC) $(FW_M3_LDFLAGS) -Wl,-Map=$(@:.elf=.map) -o $@ $(FW_M3_REPLAY_OBJS) -lm
+	@$(call fw_refuse_heap,$@)
+
+# The host twin: hal/host/fw_replay.c on the fixed-point application
+# (HAL_HOST_SRCS and HOST_IO_SRCS come from fragments read later: the
+# objects are expanded a second time).
+FW_REPLAY_Q_SRCS = $(FW_M3_APP_SRCS) $(FW_M3_MODEL_SRCS) $(HAL_HOST_SRCS) host-sim/riglog.c \
+    $(HOST_IO_SRCS)
+define fw_replay_q_rules
+build/$(1)/obj-q/hal/host/fw_replay.o: hal/host/fw_replay.c
+	@mkdir -p $$(@D)
+	$$(CC) $$(HOST_CFLAGS) $$(VARIANT_FLAGS) $$(INCLUDES) -DFW_REPLAY_Q -c $$< -o $$@
+build/$(1)/fw_replay_q: build/$(1)/obj-q/hal/host/fw_replay.o \
+    $$$$(call objs,$(1),$$$$(FW_REPLAY_Q_SRCS))
+	@mkdir -p $$(@D)
+	$$(CC) $$(VARIANT_FLAGS) -o $$@ $$^ $$(LDLIBS)
+endef
+$(foreach v,$(VARIANTS),$(eval $(call fw_replay_q_rules,$(v))))

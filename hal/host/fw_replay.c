@@ -21,12 +21,27 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "app.h"
 #include "atomic_file.h"
 #include "host/flash_fake.h"
 #include "host/hal_fake.h"
 #include "numtext.h"
 #include "riglog.h"
+
+/* Built twice: on the M4F's application, and with FW_REPLAY_Q on the
+ * FPU-less image's (fw_replay_q, firmware/firmware_m3.mk). */
+#ifdef FW_REPLAY_Q
+#include "fixed/app_q.h"
+typedef app_q replay_app;
+#define replay_app_init(a) ((void)app_q_init(a))
+#define replay_app_tick app_q_control_tick
+#define replay_app_background app_q_background
+#else
+#include "app.h"
+typedef app replay_app;
+#define replay_app_init app_init
+#define replay_app_tick app_control_tick
+#define replay_app_background app_background
+#endif
 
 #define MAX_SCRIPT 1024u
 #define MAX_SCRIPT_LINE 128u
@@ -36,7 +51,7 @@ typedef struct {
     char line[MAX_SCRIPT_LINE + 1u]; /* with its '\n' */
 } scripted;
 
-static app the_app;
+static replay_app the_app;
 static scripted script[MAX_SCRIPT];
 
 static void usage(FILE *f)
@@ -174,7 +189,7 @@ int main(int argc, char **argv)
      * image does not load with zeros): the twin's too, so that both boot
      * alike and their status replies compare equal. */
     flash_fake_fill(0x00u);
-    app_init(&the_app);
+    replay_app_init(&the_app);
     const double hz = (double)the_app.cfg.control_hz;
     if (fabs(log.sample_hz - hz) > 1e-6 * hz) {
         fprintf(stderr, "fw_replay: %s: sampled at %g Hz, the firmware ticks at %g Hz\n",
@@ -213,12 +228,12 @@ int main(int argc, char **argv)
         const double t = k < hold_ticks ? -1.0 : log.t_s[sample] - log.t_s[0];
         while (next < n_script && k >= hold_ticks && script[next].t_s <= t + 0.5 / hz) {
             hal_fake_uart_inject_str(script[next].line);
-            app_background(&the_app);
+            replay_app_background(&the_app);
             next++;
         }
         hal_fake_encoder_set_position(counts[sample]);
-        app_control_tick(&the_app);
-        app_background(&the_app);
+        replay_app_tick(&the_app);
+        replay_app_background(&the_app);
     }
     free(counts);
     riglog_free(&log);
