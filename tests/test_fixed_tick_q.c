@@ -44,6 +44,7 @@ static int32_t fed[REST_TICKS + REF_STEPS];
  * time (running, no catch-up step owed). */
 static q31_t shadow_phi_q28[REST_TICKS + REF_STEPS];
 static bool shadow_live[REST_TICKS + REF_STEPS];
+static float lookahead[REST_TICKS + REF_STEPS];
 
 static int32_t counts_of(double phi)
 {
@@ -211,7 +212,8 @@ static void test_telemetry_decodes(void)
     tlm_stream st;
     tlm_stream_init(&st);
     uint32_t records = 0u, bad = 0u, releases_seen = 0u, pos_wrong = 0u, phi_wrong = 0u,
-             pred_wrong = 0u, pred_checked = 0u;
+             pred_wrong = 0u, pred_checked = 0u, matured = 0u, ahead_wrong = 0u, ahead_n = 0u;
+    double ahead_worst = 0.0, ahead_sum = 0.0;
     for (size_t i = 0u; i < len; ++i) {
         tlm_frame_kind kind;
         tlm_record rec;
@@ -252,8 +254,24 @@ static void test_telemetry_decodes(void)
             }
         }
         if (rec.torque_Nm != 0.0f || rec.servo_mode != 0u || rec.period_us != 1000u ||
-            rec.lookahead != 0.0f || (rec.flags & TLM_FLAG_FAULT) != 0u) {
+            (rec.flags & TLM_FLAG_FAULT) != 0u) {
             bad++;
+        }
+        /* The look-ahead: each error matures H = 50 ticks after its
+         * prediction, measured minus predicted; from 100 ms after the
+         * release on, the M4F's bounds (tests/test_fw_predictor.c). */
+        lookahead[records] = rec.lookahead;
+        if ((rec.flags & TLM_FLAG_LOOKAHEAD_ERR) != 0u) {
+            matured++;
+            if (records < 50u || fabs((double)rec.lookahead_err - ((double)rec.phi_meas -
+                                                                    (double)lookahead[records - 50u])) > 1e-6) {
+                ahead_wrong++;
+            }
+            if (records >= REST_TICKS + 100u) {
+                ahead_worst = fmax(ahead_worst, fabs((double)rec.lookahead_err));
+                ahead_sum += (double)rec.lookahead_err * (double)rec.lookahead_err;
+                ahead_n++;
+            }
         }
         records++;
     }
@@ -265,6 +283,14 @@ static void test_telemetry_decodes(void)
     CHECK_EQ_INT(releases_seen, 1u);
     CHECK(pred_checked > RELEASE_STEPS - 100u);
     CHECK_EQ_INT(pred_wrong, 0u);
+    const double ahead_rms = sqrt(ahead_sum / (double)ahead_n);
+    printf("  look-ahead 50 ms (stride 5): max |error| %.3g rad, rms %.3g rad, %u matured\n",
+           ahead_worst, ahead_rms, matured);
+    CHECK_EQ_INT(matured, records - 50u);
+    CHECK_EQ_INT(matured, a.main_lookahead_matured);
+    CHECK_EQ_INT(ahead_wrong, 0u);
+    CHECK(ahead_worst <= 1e-2);
+    CHECK(ahead_rms <= 2e-3);
 }
 
 /* The law's terms one at a time against the rig's constants (I_w, the
@@ -544,7 +570,11 @@ static void test_preset_commit_and_release_command(void)
     CHECK(strcmp(text, "ok mode") == 0);
     send_line("lookahead 0.05\n");
     last_reply(text, sizeof text);
-    CHECK(strncmp(text, "err -1 ", 7) == 0);
+    CHECK(strcmp(text, "ok lookahead") == 0);
+    /* beyond the M3's ten RK4 steps a run */
+    send_line("lookahead 0.05 1\n");
+    last_reply(text, sizeof text);
+    CHECK(strncmp(text, "err -4 ", 7) == 0);
 }
 
 /* ---- stored parameters ------------------------------------------------ */

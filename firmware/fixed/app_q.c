@@ -32,6 +32,10 @@ static void restart_estimate(app_q *a)
         estimator_q_start_I(&a->est, &a->consts[a->active_slot], &a->cfg.tracker,
                             a->cfg.control_hz);
     }
+    /* main checked the set against the horizon (commit): never taken */
+    if (!predictor_q_fits(a->horizon_steps, a->stride, a->consts[a->active_slot].delay_steps)) {
+        a->faults |= APP_FAULT_PARAMS;
+    }
 }
 
 /* Take main's request, if one is new. Returns TICK_EVENT_RESTART when the
@@ -67,6 +71,10 @@ static uint32_t take_request(app_q *a)
         a->faults &= ~APP_FAULT_PARAMS;
         restart_estimate(a);
         events = TICK_EVENT_RESTART;
+        break;
+    case APP_Q_REQ_LOOKAHEAD:
+        a->horizon_steps = r->horizon_steps;
+        a->stride = r->stride;
         break;
     case APP_Q_REQ_DECIMATE:
         a->decimation = r->decimation;
@@ -147,8 +155,11 @@ static void queue_record(app_q *a, int32_t position, q31_t phi_meas_q28, const t
     t->flags = flags;
     r->u_prev_Nm = q_to_f32_I(a->torque_prev_q24, MODEL_Q_TORQUE_FRAC);
     r->phi0_rad = q_to_f32_I(o->phi0_q28, MODEL_Q_ANGLE_FRAC);
-    r->u_prev_q24 = a->torque_prev_q24;
-    r->phi0_q28 = o->phi0_q28;
+    app_q_record *q = &a->records[r - a->ring.slot];
+    q->u_prev_q24 = a->torque_prev_q24;
+    q->phi0_q28 = o->phi0_q28;
+    lookahead_q_capture_I(&a->est.main, o->torque_q24, model_ready(a) ? a->horizon_steps : 0u,
+                          a->stride, &q->ahead);
     r->ticks_out = o->ticks_out;
     r->params_slot = a->active_slot;
     r->lost_ticks = lost;

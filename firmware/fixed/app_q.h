@@ -17,16 +17,17 @@
  *   profiles, or the hold law on the estimate) -> PWM duty -> the tick's
  *   record into the ring.
  * The main loop (app_q_background) takes the records in order: the shadow
- * (shadow_q.h, the q31 model from the release, RK4, its catch-up) fills
- * its fields, and the records the decimation keeps are framed and sent;
- * then commands. So the tick pays one model evaluation, not RK4 steps or
- * framing.
+ * (shadow_q.h, the q31 model from the release, RK4, its catch-up) and the
+ * look-ahead (predictor_q.h) fill their fields, and the records the
+ * decimation keeps are framed and sent; then commands. So the tick pays
+ * one model evaluation, not RK4 steps or framing.
  *
  * Telemetry: the 72-byte record of telemetry.h, its floats made from the
  * Q values by q_to_f32 (integer only), the M4F's fields: phi_meas, rate,
  * x1, x2 the estimate's; phi_pred, xvb_r, xvb_l, cl, innovation the
- * shadow's (0 while idle); lookahead, lookahead_err 0 (no look-ahead on
- * this image: TLM_FLAG_LOOKAHEAD_ERR never set). Angles are Q3.28, so
+ * shadow's (0 while idle); lookahead, lookahead_err the look-ahead's
+ * (predictor_q.h: the tick captures the estimate and its history window
+ * into the record, the main loop runs the RK4 steps). Angles are Q3.28, so
  * phi_meas saturates at +-8 rad where the encoder goes on to +-2 turns
  * (the limits are checked in counts, unsaturated).
  *
@@ -56,6 +57,7 @@
 #include "fw_commands.h"
 #include "mailbox.h"
 #include "param_store_text.h"
+#include "predictor_q.h"
 #include "release.h"
 #include "servo_q.h"
 #include "shadow_q.h"
@@ -90,14 +92,26 @@ typedef enum {
     APP_Q_REQ_DECIMATE = 5,
     APP_Q_REQ_RESYNC = 6,  /* main froze the tick (a flash erase): encoder and
                               estimate restart from the next reading, servo off */
+    APP_Q_REQ_LOOKAHEAD = 7, /* horizon_steps, stride */
 } app_q_request_kind;
 
 typedef struct {
     app_q_request_kind kind;
     servo_q_command servo;
     uint32_t slot;
+    uint32_t horizon_steps;
+    uint32_t stride;
     uint32_t decimation;
 } app_q_request;
+
+/* The Q values a tick record carries besides tick_record (the float
+ * image's): records[i] goes with ring.slot[i], filled and published with
+ * it. */
+typedef struct {
+    q31_t u_prev_q24;   /* torque applied over the period the tick closes */
+    q31_t phi0_q28;     /* RELEASE: the rest angle left */
+    lookahead_q_input ahead;
+} app_q_record;
 
 /* Counters the tick keeps; main copies them in a critical section. */
 typedef struct {
@@ -108,6 +122,10 @@ typedef struct {
     uint32_t overruns;
     uint32_t cycles_max;
 } app_q_counters;
+
+/* The default look-ahead: the M4F's 50 ms at a stride of 5 ticks. */
+#define APP_Q_HORIZON_S 0.05
+#define APP_Q_STRIDE 5u
 
 typedef struct {
     app_q_config cfg;
@@ -120,6 +138,8 @@ typedef struct {
     estimator_q est;
     servo_q servo;
     q31_t torque_prev_q24;    /* applied over the period now ending */
+    uint32_t horizon_steps;   /* the look-ahead's (0: off) */
+    uint32_t stride;
     uint32_t tick;
     uint32_t tlm_seq;
     uint32_t decimation;
@@ -131,11 +151,14 @@ typedef struct {
 
     /* the tick's records, on their way to main (tick_ring.h) */
     tick_ring ring;
+    app_q_record records[TICK_RING_SIZE];
 
     /* main */
     app_q_request request;
     mailbox mail;             /* posted: main; acked: the tick */
     shadow_q shadow;
+    predictor_q pred;
+    uint32_t main_lookahead_matured;
     uint32_t main_tlm_sent;
     uint32_t main_tlm_uart_drops; /* frames the UART had no room for */
     uint32_t main_shadow_faults;

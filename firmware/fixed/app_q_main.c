@@ -8,8 +8,8 @@
  *
  * Commands (fw_commands.h's syntax and replies), the M4F's: status,
  * counters, reset, release, preset NAME, param KEY VALUE, commit, save,
- * mode off | step | chirp | prbs | hold, start, stop, decimate N; the
- * look-ahead is refused with "err -1 unknown" (none on this image).
+ * mode off | step | chirp | prbs | hold, start, stop, decimate N,
+ * lookahead H [STRIDE] (at most 100 ticks and 10 strides here).
  */
 #include <string.h>
 
@@ -65,6 +65,12 @@ int app_q_init(app_q *a)
     } else {
         estimator_q_start_I(&a->est, &a->consts[0], &a->cfg.tracker, a->cfg.control_hz);
     }
+    a->horizon_steps = (uint32_t)(APP_Q_HORIZON_S * (double)a->cfg.control_hz + 0.5);
+    a->stride = APP_Q_STRIDE;
+    if (!predictor_q_fits(a->horizon_steps, a->stride, a->consts[0].delay_steps)) {
+        a->faults |= APP_FAULT_PARAMS;
+    }
+    predictor_q_init(&a->pred, a->horizon_steps, a->stride);
     encoder_init_I(&a->enc, a->cfg.max_step_counts);
     release_init_I(&a->release, &a->cfg.release);
     servo_q_stop_I(&a->servo);
@@ -114,8 +120,10 @@ static void send_record(app_q *a, tlm_record *t)
 static void complete_record(app_q *a, tick_record *r)
 {
     tlm_record *t = &r->tlm;
+    const app_q_record *q = &a->records[r - a->ring.slot];
     if ((r->events & TICK_EVENT_RESTART) != 0u) {
         shadow_q_init(&a->shadow);
+        predictor_q_init(&a->pred, q->ahead.horizon_steps, q->ahead.stride);
     } else if ((r->events & TICK_EVENT_GAP) != 0u) {
         if ((r->events & TICK_EVENT_GAP_FREE) == 0u ||
             shadow_q_skip(&a->shadow, r->lost_ticks) != 0) {
@@ -125,13 +133,20 @@ static void complete_record(app_q *a, tick_record *r)
     const q31_t phi_meas_q28 = q_scale_apply(t->enc_position, a->cfg.rad_per_count);
     const bool shadow_was_ok = !a->shadow.fault;
     if ((r->events & TICK_EVENT_RELEASE) != 0u &&
-        shadow_q_start(&a->shadow, &a->consts[r->params_slot], a->cfg.control_hz, r->phi0_q28,
-                       phi_meas_q28, r->ticks_out, r->u_prev_q24) != MODEL_OK) {
+        shadow_q_start(&a->shadow, &a->consts[r->params_slot], a->cfg.control_hz, q->phi0_q28,
+                       phi_meas_q28, r->ticks_out, q->u_prev_q24) != MODEL_OK) {
         /* Cannot happen: the integrator is RK4. */
         a->shadow.fault = true;
     }
-    shadow_q_update(&a->shadow, (r->events & TICK_EVENT_MEASURED) != 0u, phi_meas_q28,
-                    r->u_prev_q24, t);
+    const bool measured = (r->events & TICK_EVENT_MEASURED) != 0u;
+    shadow_q_update(&a->shadow, measured, phi_meas_q28, q->u_prev_q24, t);
+    prediction_q pr;
+    predictor_q_update(&a->pred, &a->consts[r->params_slot], &q->ahead, t->tick, measured,
+                       phi_meas_q28, &pr);
+    t->lookahead = q_to_f32_I(pr.lookahead_q28, MODEL_Q_ANGLE_FRAC);
+    t->lookahead_err = q_to_f32_I(pr.lookahead_err_q28, MODEL_Q_ANGLE_FRAC);
+    t->flags |= pr.matured ? TLM_FLAG_LOOKAHEAD_ERR : 0u;
+    a->main_lookahead_matured += pr.matured ? 1u : 0u;
     if (shadow_was_ok && a->shadow.fault) {
         a->main_shadow_faults++;
     }
@@ -175,6 +190,8 @@ typedef struct {
     uint32_t faults;
     servo_mode mode;
     uint32_t slot;
+    uint32_t horizon_steps;
+    uint32_t stride;
     uint32_t decimation;
     q31_t phi_q28;
     q31_t rate_q24;
@@ -187,6 +204,8 @@ static void snapshot_take(const app_q *a, snapshot *s)
     s->faults = a->faults;
     s->mode = a->servo.cmd.mode;
     s->slot = a->active_slot;
+    s->horizon_steps = a->horizon_steps;
+    s->stride = a->stride;
     s->decimation = a->decimation;
     s->phi_q28 = a->est.main.x.phi_q28;
     s->rate_q24 = a->est.main.x.phidot_q24;
@@ -197,7 +216,6 @@ static void reply_status(app_q *a, bool float_bits)
 {
     snapshot s;
     snapshot_take(a, &s);
-    /* No look-ahead. */
     const reply_status_values v = {
         .image_tag = " fixed=q31",
         .mode = s.mode,
@@ -206,6 +224,9 @@ static void reply_status(app_q *a, bool float_bits)
         .shadow_active = a->shadow.active,
         .slot = s.slot,
         .control_hz = a->cfg.control_hz,
+        .has_lookahead = true,
+        .horizon_steps = s.horizon_steps,
+        .stride = s.stride,
         .decimation = s.decimation,
         .phi_bits = q_to_f32_bits_I(s.phi_q28, MODEL_Q_ANGLE_FRAC),
         .rate_bits = q_to_f32_bits_I(s.rate_q24, MODEL_Q_RATE_FRAC),
@@ -227,6 +248,7 @@ static void reply_counters(app_q *a)
         .ticks = c->ticks, .sent = a->main_tlm_sent,
         .dropped = c->tlm_dropped + a->main_tlm_uart_drops,
         .enc_jumps = c->enc_jumps, .releases = c->releases,
+        .has_lookahead = true, .lookahead_matured = a->main_lookahead_matured,
         .shadow_faults = a->main_shadow_faults, .overruns = c->overruns,
         .cycles_max = c->cycles_max, .cmd_ok = a->main_cmd_ok,
         .cmd_errors = a->main_cmd_errors, .reply_drops = a->main_reply_drops,
@@ -250,6 +272,10 @@ static void do_commit(app_q *a)
     const int err = model_q_consts_make(&a->staging, a->cfg.dt_s, &a->consts[slot]);
     if (err != MODEL_OK) {
         reply(a, CMD_EPARAMS, "commit: model_q_consts_make", err);
+        return;
+    }
+    if (!predictor_q_fits(s.horizon_steps, s.stride, a->consts[slot].delay_steps)) {
+        reply(a, CMD_EPARAMS, "commit: T shorter than the look-ahead horizon", 0);
         return;
     }
     a->params[slot] = a->staging;
@@ -301,6 +327,27 @@ static void do_start(app_q *a)
     }
     post(a, &r);
     reply(a, CMD_OK, "start", 0);
+}
+
+static void do_lookahead(app_q *a, const command *c)
+{
+    snapshot s;
+    snapshot_take(a, &s);
+    const double exact = c->value * (double)a->cfg.control_hz;
+    const uint32_t steps = (uint32_t)(exact + 0.5);
+    const uint32_t stride = c->count != 0u ? c->count : s.stride;
+    const double off = exact - (double)steps;
+    if (off > 1e-6 || off < -1e-6 || steps == 0u ||
+        !predictor_q_fits(steps, stride, a->consts[s.slot].delay_steps)) {
+        reply(a, CMD_ERANGE,
+              "lookahead: H must be whole ticks, a multiple of the stride, below T, "
+              "at most 100 ticks and 10 strides",
+              0);
+        return;
+    }
+    const app_q_request r = {.kind = APP_Q_REQ_LOOKAHEAD, .horizon_steps = steps, .stride = stride};
+    post(a, &r);
+    reply(a, CMD_OK, "lookahead", 0);
 }
 
 static void execute(app_q *a, const command *c)
@@ -364,8 +411,10 @@ static void execute(app_q *a, const command *c)
         do_save(a);
         return;
     case CMD_LOOKAHEAD:
+        do_lookahead(a, c);
+        return;
     default:
-        reply(a, CMD_EUNKNOWN, "no look-ahead on this image", 0);
+        reply_counters(a);
         return;
     }
 }

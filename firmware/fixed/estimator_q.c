@@ -1,10 +1,10 @@
 #include "estimator_q.h"
 
 #include "fixed/qmath.h"
+#include "rk4_q.h"
 
-/* 1/6 and 1/3 in Q32, the RK4 weights; 1/6 in Q32 for the release's x1. */
+/* 1/6 in Q32, for the release's x1. */
 #define SIXTH_Q32 Q_LIT(1.0 / 6.0, 32)
-#define THIRD_Q32 Q_LIT(1.0 / 3.0, 32)
 /* n^2 of the dating in Q16 (n in Q8 after the root). */
 #define AGE2_FRAC (2u * ESTIMATOR_Q_AGE_FRAC)
 
@@ -18,19 +18,6 @@ void estimator_q_start_I(estimator_q *e, const model_q_consts *k, const tracker_
     e->held_seen = false;
     e->held_cl_q29 = 0;
     e->held_step = 0u;
-}
-
-q31_t estimator_q_rate_increment(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24,
-                                 q31_t cl_q29, q31_t u_q24)
-{
-    const q31_t torque_q24 =
-        k->effect_torque
-            ? q_sat((q63_t)u_q24 + model_q_effect_torque(&k->effects, phi_q28, phidot_q24))
-            : u_q24;
-    const model_q_row *r = &k->dt_phidot;
-    return model_q_row_value(
-        r, q_mla64(q_mla64(q_mla64(r->round, cl_q29, r->m[0]), phidot_q24, r->m[1]), torque_q24,
-                   r->m[2]));
 }
 
 bool estimator_q_release_age(q31_t dv0_q24, q31_t moved_q28, uint32_t control_hz,
@@ -48,33 +35,6 @@ bool estimator_q_release_age(q31_t dv0_q24, q31_t moved_q28, uint32_t control_hz
     return true;
 }
 
-/* x + dx / 2, rounded as model_q_step's stages. */
-static q31_t half_step(q31_t x, q31_t dx)
-{
-    return q_sat((q63_t)x + ((dx >> 1) + (dx & 1)));
-}
-
-/* x + (k1 + 2 k2 + 2 k3 + k4) / 6, the weights at 2^-32. */
-static q31_t rk4_sum(q31_t x, const q31_t k[4])
-{
-    q63_t sum = (q63_t)1 << 31;
-    sum = q_mla64(sum, k[0], SIXTH_Q32);
-    sum = q_mla64(sum, k[1], THIRD_Q32);
-    sum = q_mla64(sum, k[2], THIRD_Q32);
-    sum = q_mla64(sum, k[3], SIXTH_Q32);
-    return q_sat((q63_t)x + (q31_t)(sum >> 32));
-}
-
-/* dt (x1', x2') at (x1, x2) with the rate and the delayed rate given. */
-static void vortex_increment(const model_q_consts *k, q31_t x1, q31_t x2, q31_t rate_q24,
-                             q31_t p_delayed_q31, q31_t *dx1, q31_t *dx2)
-{
-    *dx1 = model_q_row_apply1(&k->dt_x1, x2);
-    const model_q_row *r = &k->dt_x2;
-    *dx2 = model_q_row_value(r, q_mla64(q_mla64(q_mla64(r->round, x1, r->m[0]), rate_q24, r->m[1]),
-                                        p_delayed_q31, r->m[2]));
-}
-
 /* x1, x2 over one tick by RK4, the rate going linearly from rate0 to
  * rate1, the delayed rates as the model's next step reads them. */
 static void advance_vortex_states(const model_q_state *s, q31_t rate0_q24, q31_t rate1_q24,
@@ -86,15 +46,15 @@ static void advance_vortex_states(const model_q_state *s, q31_t rate0_q24, q31_t
     const model_q_consts *k = &s->k;
     const q31_t x1 = s->x.x1_q34, x2 = s->x.x2_q34;
     q31_t k1[4], k2[4];
-    vortex_increment(k, x1, x2, rate0_q24, p_now, &k1[0], &k2[0]);
-    vortex_increment(k, half_step(x1, k1[0]), half_step(x2, k2[0]), rate_mid, p_half, &k1[1],
+    rk4_q_vortex_increment(k, x1, x2, rate0_q24, p_now, &k1[0], &k2[0]);
+    rk4_q_vortex_increment(k, rk4_q_half(x1, k1[0]), rk4_q_half(x2, k2[0]), rate_mid, p_half, &k1[1],
                      &k2[1]);
-    vortex_increment(k, half_step(x1, k1[1]), half_step(x2, k2[1]), rate_mid, p_half, &k1[2],
+    rk4_q_vortex_increment(k, rk4_q_half(x1, k1[1]), rk4_q_half(x2, k2[1]), rate_mid, p_half, &k1[2],
                      &k2[2]);
-    vortex_increment(k, q_sat((q63_t)x1 + k1[2]), q_sat((q63_t)x2 + k2[2]), rate1_q24, p_end,
+    rk4_q_vortex_increment(k, q_sat((q63_t)x1 + k1[2]), q_sat((q63_t)x2 + k2[2]), rate1_q24, p_end,
                      &k1[3], &k2[3]);
-    x->x1_q34 = rk4_sum(x1, k1);
-    x->x2_q34 = rk4_sum(x2, k2);
+    x->x1_q34 = rk4_q_sum(x1, k1);
+    x->x2_q34 = rk4_q_sum(x2, k2);
 }
 
 void estimator_q_release_I(estimator_q *e, q31_t phi0_q28, q31_t phi_now_q28, q31_t u_q24)
@@ -107,7 +67,7 @@ void estimator_q_release_I(estimator_q *e, q31_t phi0_q28, q31_t phi_now_q28, q3
         model_q_evaluate(k, phi0_q28, 0, 0, &at_rest);
         cl_rest = at_rest.cl_q29;
     }
-    const q31_t dv0 = estimator_q_rate_increment(k, phi0_q28, 0, cl_rest, u_q24);
+    const q31_t dv0 = rk4_q_rate_increment(k, phi0_q28, 0, cl_rest, u_q24);
     uint32_t n_q8;
     if (!estimator_q_release_age(dv0, q_sat((q63_t)phi_now_q28 - phi0_q28), e->control_hz,
                                  &n_q8) ||
@@ -152,7 +112,7 @@ void estimator_q_update_I(estimator_q *e, bool have_measurement, q31_t phi_meas_
      * the tick): phi + dt rate0 + dt (dt a) / 2, rate0 + dt a. */
     const q31_t rate0 = s->x.phidot_q24;
     const q31_t dv =
-        free ? estimator_q_rate_increment(k, s->x.phi_q28, rate0, s->out.cl_q29, u_q24) : 0;
+        free ? rk4_q_rate_increment(k, s->x.phi_q28, rate0, s->out.cl_q29, u_q24) : 0;
     const q31_t dphi_accel = model_q_row_apply1(&k->dt_phi, dv);
     q31_t phi = q_sat((q63_t)s->x.phi_q28 + model_q_row_apply1(&k->dt_phi, rate0) +
                       ((dphi_accel >> 1) + (dphi_accel & 1)));

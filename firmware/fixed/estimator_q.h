@@ -66,11 +66,6 @@ void estimator_q_start_I(estimator_q *e, const model_q_consts *k, const tracker_
 bool estimator_q_release_age(q31_t dv0_q24, q31_t moved_q28, uint32_t control_hz,
                              uint32_t *steps_q8);
 
-/* The model's rate increment over one step at (phi, phidot) with C_l
- * cl_q29 and torque u_q24 (plus the set's effects): dt phidot''. */
-q31_t estimator_q_rate_increment(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24,
-                                 q31_t cl_q29, q31_t u_q24);
-
 /*
  * A release from rest at phi0_q28 was detected with the wing now at
  * phi_now_q28, torque u_q24 since: the estimate starts on the motion, as

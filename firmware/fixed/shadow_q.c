@@ -2,6 +2,7 @@
 
 #include "estimator_q.h"
 #include "q_to_f32.h"
+#include "rk4_q.h"
 
 void shadow_q_init(shadow_q *s)
 {
@@ -24,7 +25,7 @@ static uint32_t release_age_steps(const model_q_state *m, uint32_t control_hz, q
     if (moved_q28 == 0) {
         return 0u;
     }
-    const q31_t dv0 = estimator_q_rate_increment(&m->k, m->x.phi_q28, 0, m->out.cl_q29, u_q24);
+    const q31_t dv0 = rk4_q_rate_increment(&m->k, m->x.phi_q28, 0, m->out.cl_q29, u_q24);
     uint32_t n_q8;
     uint32_t steps = fallback;
     if (estimator_q_release_age(dv0, moved_q28, control_hz, &n_q8)) {

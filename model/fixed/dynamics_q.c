@@ -171,6 +171,11 @@ static q31_t delayed_rate_half_step_q31(const model_q_state *s)
     return q_sat(q_round_shift(sixteenths, 4u));
 }
 
+q31_t model_q_history_at(const model_q_state *s, uint32_t age)
+{
+    return delay_line_at_q(&s->history, age);
+}
+
 void model_q_delayed_rates(const model_q_state *s, q31_t *p_now_q31, q31_t *p_half_q31,
                            q31_t *p_end_q31)
 {

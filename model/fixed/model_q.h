@@ -266,6 +266,11 @@ void model_q_step(model_q_state *s, q31_t u_q24);
 void model_q_delayed_rates(const model_q_state *s, q31_t *p_now_q31, q31_t *p_half_q31,
                            q31_t *p_end_q31);
 
+/* The reduced rate p in the history `age` steps ago (0: the newest, at
+ * the state's time), age < MODEL_Q_DELAY_CAPACITY: what a look-ahead from
+ * the state reads. Integer only. */
+q31_t model_q_history_at(const model_q_state *s, uint32_t age);
+
 /* The end of a step integrated elsewhere (on the delayed rates above):
  * the state becomes *x, its reduced rate goes into the history, the step
  * is counted and s->out is the evaluation at x; model_q_step ends so.

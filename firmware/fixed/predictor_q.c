@@ -1,0 +1,151 @@
+#include "predictor_q.h"
+
+#include "rk4_q.h"
+
+bool predictor_q_fits(uint32_t horizon_steps, uint32_t stride, uint32_t delay_steps)
+{
+    if (horizon_steps == 0u) {
+        return true;
+    }
+    return stride != 0u && horizon_steps % stride == 0u &&
+           horizon_steps <= PREDICTOR_Q_MAX_HORIZON &&
+           horizon_steps / stride <= PREDICTOR_Q_MAX_RK4_STEPS && horizon_steps + 1u <= delay_steps;
+}
+
+void lookahead_q_capture_I(const model_q_state *est, q31_t u_q24, uint32_t horizon_steps,
+                           uint32_t stride, lookahead_q_input *in)
+{
+    in->x = est->x;
+    in->cl_q29 = est->out.cl_q29;
+    in->u_q24 = u_q24;
+    in->step = est->step;
+    in->horizon_steps = horizon_steps;
+    in->stride = stride;
+    if (horizon_steps == 0u) {
+        return;
+    }
+    const uint32_t oldest = est->k.delay_steps + 1u;
+    for (uint32_t d = 0u; d < horizon_steps + 3u; ++d) {
+        in->p_q31[d] = model_q_history_at(est, oldest - d);
+    }
+}
+
+/* p at the middle of the step that starts at window index d (age a + s/2
+ * older than its end), as model_delayed_rate_midpoint at age a. */
+static q31_t midpoint_rate(const lookahead_q_input *in, uint32_t age, uint32_t d)
+{
+    const q31_t *w = in->p_q31;
+    if (in->step < age) {
+        return 0;
+    }
+    if (in->step == age) {
+        return q_sat(q_round_shift(3 * (q63_t)w[d] + 6 * (q63_t)w[d + 1u] - w[d + 2u], 3u));
+    }
+    return q_sat(q_round_shift(9 * ((q63_t)w[d] + w[d + 1u]) - w[d - 1u] - w[d + 2u], 4u));
+}
+
+/* stride dt f(y) */
+static void stage(const model_q_consts *k, const model_q_x *y, q31_t cl_q29, q31_t p_q31,
+                  q31_t u_q24, uint32_t stride, q31_t out[4])
+{
+    model_q_x dx;
+    rk4_q_increment(k, y, p_q31, u_q24, cl_q29, &dx);
+    out[0] = q_sat((q63_t)dx.x1_q34 * stride);
+    out[1] = q_sat((q63_t)dx.x2_q34 * stride);
+    out[2] = q_sat((q63_t)dx.phi_q28 * stride);
+    out[3] = q_sat((q63_t)dx.phidot_q24 * stride);
+}
+
+static model_q_x shifted(const model_q_x *x, const q31_t k[4], bool half)
+{
+    if (half) {
+        return (model_q_x){rk4_q_half(x->x1_q34, k[0]), rk4_q_half(x->x2_q34, k[1]),
+                           rk4_q_half(x->phi_q28, k[2]), rk4_q_half(x->phidot_q24, k[3])};
+    }
+    return (model_q_x){q_sat((q63_t)x->x1_q34 + k[0]), q_sat((q63_t)x->x2_q34 + k[1]),
+                       q_sat((q63_t)x->phi_q28 + k[2]), q_sat((q63_t)x->phidot_q24 + k[3])};
+}
+
+q31_t lookahead_q_run(const model_q_consts *k, const lookahead_q_input *in)
+{
+    const uint32_t s = in->stride;
+    const uint32_t n = k->delay_steps;
+    model_q_x x = in->x;
+    q31_t cl = in->cl_q29;
+    model_q_eval ev;
+    for (uint32_t done = 0u; done < in->horizon_steps; done += s) {
+        /* window index of age n - done is done + 1 */
+        const uint32_t d = done + 1u;
+        const q31_t p_start = in->p_q31[d];
+        const q31_t p_end = in->p_q31[d + s];
+        const q31_t p_half = s % 2u == 0u ? in->p_q31[d + s / 2u]
+                                          : midpoint_rate(in, n - done - s / 2u, d + s / 2u);
+        if (done != 0u) {
+            model_q_evaluate(k, x.phi_q28, x.phidot_q24, x.x1_q34, &ev);
+            cl = ev.cl_q29;
+        }
+        q31_t k1[4], k2[4], k3[4], k4[4];
+        stage(k, &x, cl, p_start, in->u_q24, s, k1);
+        model_q_x y = shifted(&x, k1, true);
+        model_q_evaluate(k, y.phi_q28, y.phidot_q24, y.x1_q34, &ev);
+        stage(k, &y, ev.cl_q29, p_half, in->u_q24, s, k2);
+        y = shifted(&x, k2, true);
+        model_q_evaluate(k, y.phi_q28, y.phidot_q24, y.x1_q34, &ev);
+        stage(k, &y, ev.cl_q29, p_half, in->u_q24, s, k3);
+        y = shifted(&x, k3, false);
+        model_q_evaluate(k, y.phi_q28, y.phidot_q24, y.x1_q34, &ev);
+        stage(k, &y, ev.cl_q29, p_end, in->u_q24, s, k4);
+        const q31_t c1[4] = {k1[0], k2[0], k3[0], k4[0]}, c2[4] = {k1[1], k2[1], k3[1], k4[1]};
+        const q31_t c3[4] = {k1[2], k2[2], k3[2], k4[2]}, c4[4] = {k1[3], k2[3], k3[3], k4[3]};
+        x = (model_q_x){rk4_q_sum(x.x1_q34, c1), rk4_q_sum(x.x2_q34, c2),
+                        rk4_q_sum(x.phi_q28, c3), rk4_q_sum(x.phidot_q24, c4)};
+    }
+    return x.phi_q28;
+}
+
+void predictor_q_init(predictor_q *p, uint32_t horizon_steps, uint32_t stride)
+{
+    p->horizon_steps = horizon_steps;
+    p->stride = stride;
+    p->head = 0u;
+    p->count = 0u;
+}
+
+static void mature(predictor_q *p, uint32_t tick, bool have_measurement, q31_t phi_meas_q28,
+                   prediction_q *out)
+{
+    while (p->count > 0u) {
+        const pending_q *pp = &p->ring[(p->head - p->count) & (PREDICTOR_Q_RING - 1u)];
+        /* Due now or overdue (read signed: the tick counter may wrap). */
+        if ((int32_t)(tick - pp->due_tick) < 0) {
+            return;
+        }
+        if (pp->due_tick == tick && have_measurement) {
+            out->lookahead_err_q28 = q_sat((q63_t)phi_meas_q28 - pp->phi_q28);
+            out->matured = true;
+        }
+        p->count--;
+    }
+}
+
+void predictor_q_update(predictor_q *p, const model_q_consts *k, const lookahead_q_input *in,
+                        uint32_t tick, bool have_measurement, q31_t phi_meas_q28,
+                        prediction_q *out)
+{
+    *out = (prediction_q){0, 0, false};
+    if (in->horizon_steps != p->horizon_steps || in->stride != p->stride) {
+        predictor_q_init(p, in->horizon_steps, in->stride);
+    }
+    mature(p, tick, have_measurement, phi_meas_q28, out);
+    if (in->horizon_steps == 0u) {
+        return;
+    }
+    out->lookahead_q28 = lookahead_q_run(k, in);
+    if (p->count < PREDICTOR_Q_RING) {
+        pending_q *slot = &p->ring[p->head];
+        slot->due_tick = tick + p->horizon_steps;
+        slot->phi_q28 = out->lookahead_q28;
+        p->head = (p->head + 1u) & (PREDICTOR_Q_RING - 1u);
+        p->count++;
+    }
+}
