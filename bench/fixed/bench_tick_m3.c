@@ -7,8 +7,9 @@
  * tick ring - over a release of the default preset, like
  * bench/board/bench_fw.c does for the M4F's float tick. The main loop's
  * pass after each tick (app_q_background: the shadow's RK4 step, its
- * catch-up at the release, and the framing with the integer Q -> binary32
- * conversions, CRC and COBS) is counted apart. The encoder is fed from a
+ * catch-up at the release, the look-ahead's RK4 steps and the framing with
+ * the integer Q -> binary32 conversions, CRC and COBS) is counted apart,
+ * and the look-ahead alone (lookahead_q_run, every tenth tick). The encoder is fed from a
  * second fixed-point model run outside the timing; the HAL is
  * bench/board/fw_hal_bench.c with the board's UART driver.
  */
@@ -22,11 +23,13 @@
 #define REST_TICKS 500u
 #define RELEASE_TICKS 3000u
 #define PHI0_RAD (-1.12f)
+#define LOOKAHEAD_EVERY 10u
 /* 16384 / (2 pi) in Q20: the plant's angle (Q3.28) to counts. A constant
  * expression, folded by the compiler. */
 #define COUNTS_PER_RAD_Q20 ((int64_t)(16384.0 / 6.28318530717958647692 * 1048576.0 + 0.5))
 
 static app_q the_app;
+static lookahead_q_input ahead;
 static model_q_state plant;
 static model_params plant_params;
 
@@ -47,6 +50,7 @@ int bench_main(void)
         return 1;
     }
     uint32_t rest_total = 0u, roll_total = 0u, roll_worst = 0u, main_total = 0u, main_worst = 0u;
+    uint32_t ahead_total = 0u, ahead_worst = 0u, ahead_count = 0u;
     for (uint32_t tick = 0u; tick < REST_TICKS + RELEASE_TICKS; ++tick) {
         bench_encoder_raw = encoder_raw(plant.x.phi_q28);
         __asm volatile("cpsid i" ::: "memory");
@@ -66,6 +70,16 @@ int bench_main(void)
         roll_worst = t > roll_worst ? t : roll_worst;
         main_total += m;
         main_worst = m > main_worst ? m : main_worst;
+        if (tick % LOOKAHEAD_EVERY == 0u) {
+            lookahead_q_capture_I(&the_app.est.main, 0, the_app.horizon_steps, the_app.stride,
+                                  &ahead);
+            const uint32_t a0 = ticks_now();
+            (void)lookahead_q_run(&the_app.consts[the_app.active_slot], &ahead);
+            const uint32_t at = ticks_since(a0);
+            ahead_total += at;
+            ahead_worst = at > ahead_worst ? at : ahead_worst;
+            ahead_count++;
+        }
         model_q_step(&plant, 0);
     }
     counter_write_figure("m3: fixed-point control tick at rest, mean insns ", rest_total, REST_TICKS, calib);
@@ -78,6 +92,12 @@ int bench_main(void)
                          main_total, RELEASE_TICKS, calib);
     counter_write_figure("m3: main loop after each tick during the release, max insns ",
                          main_worst, 1u, calib);
+    semihost_write0("m3: look-ahead ");
+    semihost_write_uint(the_app.horizon_steps);
+    semihost_write0(" steps, stride ");
+    semihost_write_uint(the_app.stride);
+    counter_write_figure(", lookahead_q_run alone, mean insns ", ahead_total, ahead_count, calib);
+    counter_write_figure("m3: lookahead_q_run alone, max insns ", ahead_worst, 1u, calib);
     semihost_write0("m3: releases detected ");
     semihost_write_uint(the_app.counters.releases);
     semihost_write0(", dated back ");
