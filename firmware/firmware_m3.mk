@@ -104,3 +104,9 @@ build/$(1)/fw_replay_q: build/$(1)/obj-q/hal/host/fw_replay.o \
 	$$(CC) $$(VARIANT_FLAGS) -o $$@ $$^ $$(LDLIBS)
 endef
 $(foreach v,$(VARIANTS),$(eval $(call fw_replay_q_rules,$(v))))
+
+# qemu-test runs the M3 twin too (tests/qemu-test.sh).
+qemu-test: $(FW_M3_REPLAY_ELF) build/host/fw_replay_q
+ifneq ($(and $(shell command -v $(FW_CC) 2>/dev/null),$(shell command -v qemu-system-arm 2>/dev/null)),)
+TEST_EXTRA_DEPS += $(FW_M3_REPLAY_ELF) build/host/fw_replay_q
+endif

@@ -3,7 +3,8 @@
 # 3.5 s rig log under QEMU's netduinoplus2 (an STM32F405); its telemetry
 # must be bit-identical, tick by tick, to the host build of the same
 # firmware code on the same log (build/host/fw_replay, on the log as a rig-log
-# CSV). Also checks that the comparison notices a difference, the stack
+# CSV). The FPU-less image's twin (build/fw-m3/roll-m3-replay.elf, QEMU
+# netduino2) runs the same scenario against build/host/fw_replay_q. Also checks that the comparison notices a difference, the stack
 # high-water mark, the fault paths, and that the emulated board ends with
 # the right status on a missing or truncated log.
 #
@@ -12,6 +13,7 @@
 HOST=${BUILD:-build/host}
 case $HOST in build/asan) HOST=build/host ;; esac
 IMAGE=build/fw/roll-replay.elf
+IMAGE_M3=build/fw-m3/roll-m3-replay.elf
 QEMU=qemu-system-arm
 
 if ! command -v "$QEMU" >/dev/null 2>&1 || ! command -v arm-none-eabi-gcc >/dev/null 2>&1; then
@@ -98,6 +100,27 @@ result $status "board and host telemetry and replies: complete and bit-identical
 "$HOST/rollsim" decode "$work/board.bin" --out "$work/board.csv" >"$work/decode.txt" 2>&1 &&
     [ "$(grep -v '^#' "$work/board.csv" | sed 1d | wc -l)" -eq $TICKS ]
 result $? "rollsim decode writes the board's telemetry as a CSV of $TICKS rows"
+
+# The FPU-less image (build/fw-m3/roll-m3-replay.elf, QEMU netduino2: the
+# STM32F205's Cortex-M3) on the same log and commands: its telemetry and
+# replies bit-identical to its own host build (build/host/fw_replay_q),
+# with release, shadow, look-ahead and both servo modes exercised.
+"$QEMU" -M netduino2 -nographic -monitor none -icount shift=0,align=off,sleep=off \
+    -serial "file:$work/m3-board.bin" \
+    -semihosting-config "enable=on,target=native,arg=roll-replay,arg=$work/log.rrpl,arg=$work/commands.txt" \
+    -kernel "$IMAGE_M3" >"$work/m3-board.bin.console" 2>&1
+status=$?
+result $status "the M3 image runs the same log and commands under QEMU netduino2, status 0 at its end"
+[ $status -eq 0 ] || sed 's/^/    /' "$work/m3-board.bin.console"
+"$HOST/fw_replay_q" "$work/log.csv" "$work/m3-host.bin" --commands "$work/script.txt" &&
+    "$HOST/tlm_compare" "$work/m3-board.bin" "$work/m3-host.bin" $TICKS >"$work/m3-compare.txt" 2>&1
+status=$?
+sed 's/^/  M3 /' "$work/m3-compare.txt"
+result $status "M3 board and its host build (fw_replay_q): complete and bit-identical for all $TICKS ticks"
+"$HOST/rollsim" decode "$work/m3-board.bin" --out "$work/m3-board.csv" --replies >"$work/m3-decode.txt" 2>&1 &&
+    grep -q 'ok status fixed=q31 mode=off armed=hold faults=0x00000000 shadow=1 slot=0 hz=1000 horizon=50 stride=5 ' \
+        "$work/m3-decode.txt"
+result $? "the M3 image's status reply: the fixed-point tag, no fault, shadow on, the M4F's look-ahead"
 
 # The 16-bit counter wrapping: 0.5 s at rest, a steady roll of 60 counts
 # per tick (23 rad/s) for 1.5 s, past 65536 counts, and back at 45 per tick.
