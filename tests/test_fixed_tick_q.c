@@ -263,8 +263,9 @@ static void test_telemetry_decodes(void)
         lookahead[records] = rec.lookahead;
         if ((rec.flags & TLM_FLAG_LOOKAHEAD_ERR) != 0u) {
             matured++;
-            if (records < 50u || fabs((double)rec.lookahead_err - ((double)rec.phi_meas -
-                                                                    (double)lookahead[records - 50u])) > 1e-6) {
+            const double want =
+                records < 50u ? 1e9 : (double)rec.phi_meas - (double)lookahead[records - 50u];
+            if (fabs((double)rec.lookahead_err - want) > 1e-6) {
                 ahead_wrong++;
             }
             if (records >= REST_TICKS + 100u) {

@@ -40,19 +40,18 @@ bool estimator_q_release_age(q31_t dv0_q24, q31_t moved_q28, uint32_t control_hz
 static void advance_vortex_states(const model_q_state *s, q31_t rate0_q24, q31_t rate1_q24,
                                   model_q_x *x)
 {
-    q31_t p_now, p_half, p_end;
-    model_q_delayed_rates(s, &p_now, &p_half, &p_end);
+    const model_q_delayed p = model_q_delayed_rates(s);
     const q31_t rate_mid = (q31_t)(((q63_t)rate0_q24 + rate1_q24) >> 1);
     const model_q_consts *k = &s->k;
     const q31_t x1 = s->x.x1_q34, x2 = s->x.x2_q34;
     q31_t k1[4], k2[4];
-    rk4_q_vortex_increment(k, x1, x2, rate0_q24, p_now, &k1[0], &k2[0]);
-    rk4_q_vortex_increment(k, rk4_q_half(x1, k1[0]), rk4_q_half(x2, k2[0]), rate_mid, p_half, &k1[1],
-                     &k2[1]);
-    rk4_q_vortex_increment(k, rk4_q_half(x1, k1[1]), rk4_q_half(x2, k2[1]), rate_mid, p_half, &k1[2],
-                     &k2[2]);
-    rk4_q_vortex_increment(k, q_sat((q63_t)x1 + k1[2]), q_sat((q63_t)x2 + k2[2]), rate1_q24, p_end,
-                     &k1[3], &k2[3]);
+    rk4_q_vortex_increment(k, x1, x2, rate0_q24, p.start_q31, &k1[0], &k2[0]);
+    rk4_q_vortex_increment(k, rk4_q_half(x1, k1[0]), rk4_q_half(x2, k2[0]), rate_mid, p.half_q31,
+                           &k1[1], &k2[1]);
+    rk4_q_vortex_increment(k, rk4_q_half(x1, k1[1]), rk4_q_half(x2, k2[1]), rate_mid, p.half_q31,
+                           &k1[2], &k2[2]);
+    rk4_q_vortex_increment(k, q_sat((q63_t)x1 + k1[2]), q_sat((q63_t)x2 + k2[2]), rate1_q24,
+                           p.end_q31, &k1[3], &k2[3]);
     x->x1_q34 = rk4_q_sum(x1, k1);
     x->x2_q34 = rk4_q_sum(x2, k2);
 }

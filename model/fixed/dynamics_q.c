@@ -171,24 +171,23 @@ static q31_t delayed_rate_half_step_q31(const model_q_state *s)
     return q_sat(q_round_shift(sixteenths, 4u));
 }
 
+model_q_delayed model_q_delayed_rates(const model_q_state *s)
+{
+    const uint32_t n = s->k.delay_steps;
+    const model_q_delayed p = {delay_line_at_q(&s->history, n), delayed_rate_half_step_q31(s),
+                               delay_line_at_q(&s->history, n - 1u)};
+    return p;
+}
+
 q31_t model_q_history_at(const model_q_state *s, uint32_t age)
 {
     return delay_line_at_q(&s->history, age);
 }
 
-void model_q_delayed_rates(const model_q_state *s, q31_t *p_now_q31, q31_t *p_half_q31,
-                           q31_t *p_end_q31)
-{
-    const uint32_t n = s->k.delay_steps;
-    *p_now_q31 = delay_line_at_q(&s->history, n);
-    *p_end_q31 = delay_line_at_q(&s->history, n - 1u);
-    *p_half_q31 = delayed_rate_half_step_q31(s);
-}
-
 static uint32_t step_rk4(model_q_state *s, q31_t u_q24)
 {
-    q31_t p_now, p_half, p_end;
-    model_q_delayed_rates(s, &p_now, &p_half, &p_end);
+    const model_q_delayed p = model_q_delayed_rates(s);
+    const q31_t p_now = p.start_q31, p_half = p.half_q31, p_end = p.end_q31;
     uint32_t flags = 0u;
     model_q_x k1, k2, k3, k4;
     model_q_eval ev;

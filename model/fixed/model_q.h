@@ -255,27 +255,30 @@ int model_q_init(model_q_state *s, const model_params *p, double dt_s,
 int model_q_start(model_q_state *s, const model_q_consts *k, model_integrator integrator,
                   q31_t phi0_q28);
 
+/* p(t - T) in Q0.31 at the start, middle and end of the step model_q_step
+ * takes next, as its RK4 reads them (T between samples: linear). */
+typedef struct {
+    q31_t start_q31;
+    q31_t half_q31;
+    q31_t end_q31;
+} model_q_delayed;
+model_q_delayed model_q_delayed_rates(const model_q_state *s);
+
 /* Advance one step dt with servo torque u_q24 (N m, Q7.24) held over the
  * step; s->out is the evaluation at the new state. Integer only. */
 void model_q_step(model_q_state *s, q31_t u_q24);
 
-/* The delayed reduced rate p(t - T) that the next step of s reads, at
- * its start, middle and end (RK4's three; Euler reads the first): for
- * code that integrates beside the model on its history (the firmware's
- * estimator). Integer only. */
-void model_q_delayed_rates(const model_q_state *s, q31_t *p_now_q31, q31_t *p_half_q31,
-                           q31_t *p_end_q31);
+/* The end of a step integrated elsewhere, on the delayed rates above (the
+ * firmware's estimator): the state becomes *x, its reduced rate goes into
+ * the history, the step is counted and s->out is the evaluation at x;
+ * model_q_step ends so. Integer only. */
+void model_q_step_to(model_q_state *s, const model_q_x *x);
 
 /* The reduced rate p in the history `age` steps ago (0: the newest, at
- * the state's time), age < MODEL_Q_DELAY_CAPACITY: what a look-ahead from
- * the state reads. Integer only. */
+ * the state's time), age < MODEL_Q_DELAY_CAPACITY: the samples a
+ * look-ahead from the state reads (the firmware's predictor_q.h). Integer
+ * only. */
 q31_t model_q_history_at(const model_q_state *s, uint32_t age);
-
-/* The end of a step integrated elsewhere (on the delayed rates above):
- * the state becomes *x, its reduced rate goes into the history, the step
- * is counted and s->out is the evaluation at x; model_q_step ends so.
- * Integer only. */
-void model_q_step_to(model_q_state *s, const model_q_x *x);
 
 /*
  * Load-time conversions for code that keeps its own fixed-point constants
