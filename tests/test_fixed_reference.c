@@ -86,3 +86,11 @@ double fixed_ref_plant_step(double torque_Nm)
     model_step(&reference, torque_Nm);
     return reference.x.phi;
 }
+
+void fixed_ref_plant_state(double x[4])
+{
+    x[0] = reference.x.x1;
+    x[1] = reference.x.x2;
+    x[2] = reference.x.phi;
+    x[3] = reference.x.phidot;
+}

@@ -40,5 +40,7 @@ void fixed_ref_evaluate_f64(const fixed_ref_case *c, double phi, double phidot, 
  * returning the new phi. Uses the same state as fixed_ref_trajectory. */
 int fixed_ref_plant_start_f64(const fixed_ref_case *c, double dt_s, double phi0);
 double fixed_ref_plant_step_f64(double torque_Nm);
+/* The plant's state now: x1, x2, phi, phidot. */
+void fixed_ref_plant_state_f64(double x[4]);
 
 #endif

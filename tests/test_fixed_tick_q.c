@@ -8,7 +8,11 @@
  * - The integrator choice: fixed RK4 and fixed Euler at 1 ms against the
  *   converged solution (float64 RK4 at 0.1 ms).
  * - Every telemetry frame decodes with the host decoder to the values the
- *   tick had (positions fed, prediction, flags, sequence).
+ *   tick and the main loop had (positions fed, prediction, flags,
+ *   sequence); the 50 ms look-ahead's errors mature H ticks later within
+ *   the M4F's bounds.
+ * - The Q estimate (estimator_q.h) follows the model's release with the
+ *   M4F's bounds, and takes up a detected release from the model's a0.
  * - The hold law saturates; a fault latches the torque to zero; the
  *   commands (status, preset/commit, mode hold/start, reset) work.
  * - Stored parameters (param_store.h on the NOR fake): boot takes the
@@ -292,6 +296,95 @@ static void test_telemetry_decodes(void)
     CHECK_EQ_INT(ahead_wrong, 0u);
     CHECK(ahead_worst <= 1e-2);
     CHECK(ahead_rms <= 2e-3);
+}
+
+/* ---- the estimate (estimator_q.h) ----------------------------------- */
+
+static estimator_q est;
+
+/* The estimator alone, free from its first tick, on the float64 model's
+ * release from -1.12 rad through the 16384-count encoder: the M4F's bounds
+ * (tests/test_fw_estimator.c): after 50 ms the rate's rms error under
+ * 0.05 rad/s (the model-free tracker lagged by up to 3.3 rad/s here), x1
+ * within 3e-5 of the model's (its peak is 4e-3). */
+static void test_estimate_follows_the_release(void)
+{
+    model_params p;
+    model_q_consts k;
+    tracker_q_gains g;
+    q_scale rad_per_count;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
+    CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &k), MODEL_OK);
+    CHECK_EQ_INT(tracker_q_gains_make(DT_S, 150.0, &g), 0);
+    CHECK(model_q_scale_make(1.0 / COUNTS_PER_RAD, 0, MODEL_Q_ANGLE_FRAC, &rad_per_count));
+    estimator_q_start_I(&est, &k, &g, 1000u);
+    CHECK_EQ_INT(fixed_ref_plant_start_f64(&poly5_ic1, DT_S, (double)-1.12f), 0);
+    double x[4];
+    double sq = 0.0, worst_x1 = 0.0, peak_x1 = 0.0;
+    int n = 0;
+    for (int i = 0; i < 3000; ++i) {
+        fixed_ref_plant_state_f64(x);
+        const q31_t meas = q_scale_apply(counts_of(x[2]), rad_per_count);
+        estimator_q_update_I(&est, true, meas, 0, i > 0);
+        if (i > 50) {
+            const double e = from_q(est.main.x.phidot_q24, MODEL_Q_RATE_FRAC) - x[3];
+            sq += e * e;
+            n++;
+            worst_x1 = fmax(worst_x1, fabs(from_q(est.main.x.x1_q34, MODEL_Q_VORTEX_FRAC) - x[0]));
+            peak_x1 = fmax(peak_x1, fabs(x[0]));
+        }
+        (void)fixed_ref_plant_step_f64(0.0);
+    }
+    const double rms = sqrt(sq / n);
+    printf("  Q estimate on the model's release: rms rate error %.3g rad/s, x1 error %.3g "
+           "(peak x1 %.3g)\n", rms, worst_x1, peak_x1);
+    CHECK(rms <= 0.05);
+    CHECK(worst_x1 <= 3e-5);
+    CHECK(peak_x1 > 1e-3);
+}
+
+/* The take-up at a detected release, held at -1.12 rad, found 9 counts
+ * further on: the rate sqrt(2 a0 moved) with a0 = Q C_l(phi0) of the
+ * float64 model, to the dating's Q8 steps (5e-4 relative); x2 = l_ref a0 tau^2 / 2. A
+ * move against a0 leaves the estimate as it was. */
+static void test_estimate_takes_up_a_release(void)
+{
+    model_params p;
+    model_q_consts k;
+    tracker_q_gains g;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
+    CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &k), MODEL_OK);
+    CHECK_EQ_INT(tracker_q_gains_make(DT_S, 150.0, &g), 0);
+    const double phi0 = (double)-1.12f, moved = 9.0 / COUNTS_PER_RAD;
+    q31_t phi0_q28, moved_q28;
+    CHECK(model_q_from_double(phi0, MODEL_Q_ANGLE_FRAC, &phi0_q28));
+    CHECK(model_q_from_double(moved, MODEL_Q_ANGLE_FRAC, &moved_q28));
+    double ev[6];
+    fixed_ref_evaluate_f64(&poly5_ic1, phi0, 0.0, 0.0, ev);
+    const double u_inf = (double)p.rig.u_inf_mps;
+    const double a0 = 0.5 * (double)p.rig.rho_kgpm3 * u_inf * u_inf * (double)p.rig.s_w_m2 *
+                      (double)p.rig.b_w_m / (double)p.rig.I_w_kgm2 * ev[5];
+    const double tau = sqrt(2.0 * moved / a0);
+    for (int sign = 1; sign >= -1; sign -= 2) {
+        estimator_q_start_I(&est, &k, &g, 1000u);
+        for (int i = 0; i < 100; ++i) {
+            estimator_q_update_I(&est, true, phi0_q28, 0, false);
+        }
+        const model_q_x before = est.main.x;
+        estimator_q_release_I(&est, phi0_q28, phi0_q28 + sign * moved_q28, 0);
+        if (sign < 0) {
+            CHECK(memcmp(&est.main.x, &before, sizeof before) == 0);
+            continue;
+        }
+        const double rate = from_q(est.main.x.phidot_q24, MODEL_Q_RATE_FRAC);
+        printf("  Q take-up: rate %.6g rad/s, expected %.6g; x2 %.3g\n", rate, a0 * tau,
+               from_q(est.main.x.x2_q34, MODEL_Q_VORTEX_FRAC));
+        CHECK(a0 > 100.0);
+        CHECK_NEAR(rate, a0 * tau, 5e-4 * a0 * tau);
+        CHECK_EQ_INT(est.main.x.phi_q28, phi0_q28 + moved_q28);
+        const double x2 = 0.5 * (double)p.rig.l_ref_s * a0 * tau * tau;
+        CHECK_NEAR(from_q(est.main.x.x2_q34, MODEL_Q_VORTEX_FRAC), x2, 1e-3 * x2);
+    }
 }
 
 /* The law's terms one at a time against the rig's constants (I_w, the
@@ -778,6 +871,8 @@ int main(void)
     RUN_TEST(test_stick_slip_shadow_within_two_counts);
     RUN_TEST(test_integrator_choice);
     RUN_TEST(test_telemetry_decodes);
+    RUN_TEST(test_estimate_follows_the_release);
+    RUN_TEST(test_estimate_takes_up_a_release);
     RUN_TEST(test_hold_law_terms_and_limit);
     RUN_TEST(test_hold_closed_loop);
     RUN_TEST(test_hold_with_model_error);
