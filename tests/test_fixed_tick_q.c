@@ -317,7 +317,7 @@ static void test_estimate_follows_the_release(void)
     CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &k), MODEL_OK);
     CHECK_EQ_INT(tracker_q_gains_make(DT_S, 150.0, &g), 0);
     CHECK(model_q_scale_make(1.0 / COUNTS_PER_RAD, 0, MODEL_Q_ANGLE_FRAC, &rad_per_count));
-    estimator_q_start_I(&est, &k, &g, 1000u);
+    estimator_q_start_T(&est, &k, &g, 1000u);
     CHECK_EQ_INT(fixed_ref_plant_start_f64(&poly5_ic1, DT_S, (double)-1.12f), 0);
     double x[4];
     double sq = 0.0, worst_x1 = 0.0, peak_x1 = 0.0;
@@ -325,7 +325,7 @@ static void test_estimate_follows_the_release(void)
     for (int i = 0; i < 3000; ++i) {
         fixed_ref_plant_state_f64(x);
         const q31_t meas = q_scale_apply(counts_of(x[2]), rad_per_count);
-        estimator_q_update_I(&est, true, meas, 0, i > 0);
+        estimator_q_update_T(&est, true, meas, 0, i > 0);
         if (i > 50) {
             const double e = from_q(est.main.x.phidot_q24, MODEL_Q_RATE_FRAC) - x[3];
             sq += e * e;
@@ -366,12 +366,12 @@ static void test_estimate_takes_up_a_release(void)
                       (double)p.rig.b_w_m / (double)p.rig.I_w_kgm2 * ev[5];
     const double tau = sqrt(2.0 * moved / a0);
     for (int sign = 1; sign >= -1; sign -= 2) {
-        estimator_q_start_I(&est, &k, &g, 1000u);
+        estimator_q_start_T(&est, &k, &g, 1000u);
         for (int i = 0; i < 100; ++i) {
-            estimator_q_update_I(&est, true, phi0_q28, 0, false);
+            estimator_q_update_T(&est, true, phi0_q28, 0, false);
         }
         const model_q_x before = est.main.x;
-        estimator_q_release_I(&est, phi0_q28, phi0_q28 + sign * moved_q28, 0);
+        estimator_q_release_T(&est, phi0_q28, phi0_q28 + sign * moved_q28, 0);
         if (sign < 0) {
             CHECK(memcmp(&est.main.x, &before, sizeof before) == 0);
             continue;

@@ -71,7 +71,7 @@ int bench_main(void)
         main_total += m;
         main_worst = m > main_worst ? m : main_worst;
         if (tick % LOOKAHEAD_EVERY == 0u) {
-            lookahead_q_capture_I(&the_app.est.main, 0, the_app.horizon_steps, the_app.stride,
+            lookahead_q_capture_T(&the_app.est.main, 0, the_app.horizon_steps, the_app.stride,
                                   &ahead);
             const uint32_t a0 = ticks_now();
             (void)lookahead_q_run(&the_app.consts[the_app.active_slot], &ahead);

@@ -26,10 +26,10 @@ static bool model_ready(const app_q *a)
  * set (main's shadow stops at the record that says so). */
 static void restart_estimate(app_q *a)
 {
-    servo_q_stop_I(&a->servo);
+    servo_q_stop_T(&a->servo);
     release_init_I(&a->release, &a->cfg.release);
     if (model_ready(a)) {
-        estimator_q_start_I(&a->est, &a->consts[a->active_slot], &a->cfg.tracker,
+        estimator_q_start_T(&a->est, &a->consts[a->active_slot], &a->cfg.tracker,
                             a->cfg.control_hz);
     }
     /* main checked the set against the horizon (commit): never taken */
@@ -51,9 +51,9 @@ static uint32_t take_request(app_q *a)
     switch (r->kind) {
     case APP_Q_REQ_SERVO:
         if (r->servo.mode == SERVO_OFF || a->faults != 0u) {
-            servo_q_stop_I(&a->servo);
+            servo_q_stop_T(&a->servo);
         } else {
-            servo_q_start_I(&a->servo, &r->servo);
+            servo_q_start_T(&a->servo, &r->servo);
         }
         break;
     case APP_Q_REQ_RELEASE:
@@ -158,7 +158,7 @@ static void queue_record(app_q *a, int32_t position, q31_t phi_meas_q28, const t
     app_q_record *q = &a->records[r - a->ring.slot];
     q->u_prev_q24 = a->torque_prev_q24;
     q->phi0_q28 = o->phi0_q28;
-    lookahead_q_capture_I(&a->est.main, o->torque_q24, model_ready(a) ? a->horizon_steps : 0u,
+    lookahead_q_capture_T(&a->est.main, o->torque_q24, model_ready(a) ? a->horizon_steps : 0u,
                           a->stride, &q->ahead);
     r->ticks_out = o->ticks_out;
     r->params_slot = a->active_slot;
@@ -190,13 +190,13 @@ void app_q_control_tick(app_q *a)
     const bool detected = moved_from_rest && servo_off;
     const bool held = servo_off && release_at_rest_I(&a->release);
     if (model_ready(a)) {
-        estimator_q_update_I(&a->est, accepted, phi_meas_q28, a->torque_prev_q24, !held);
+        estimator_q_update_T(&a->est, accepted, phi_meas_q28, a->torque_prev_q24, !held);
     }
 
     if ((detected || release_commanded) && model_ready(a)) {
         o.phi0_q28 = detected ? counts_to_q28(a, rest_position) : phi_meas_q28;
         if (detected) {
-            estimator_q_release_I(&a->est, o.phi0_q28, phi_meas_q28, a->torque_prev_q24);
+            estimator_q_release_T(&a->est, o.phi0_q28, phi_meas_q28, a->torque_prev_q24);
         }
         a->counters.releases++;
         o.flags |= TLM_FLAG_RELEASE;
@@ -215,9 +215,9 @@ void app_q_control_tick(app_q *a)
     }
     q31_t torque_q24 = 0;
     if (a->faults != 0u) {
-        servo_q_stop_I(&a->servo);
+        servo_q_stop_T(&a->servo);
     } else if (running) {
-        torque_q24 = servo_q_torque_I(&a->servo, est);
+        torque_q24 = servo_q_torque_T(&a->servo, est);
     }
     if (a->servo.cmd.mode == SERVO_OFF) {
         torque_q24 = 0;

@@ -63,7 +63,7 @@ int app_q_init(app_q *a)
     if (err != 0) {
         a->faults |= APP_FAULT_PARAMS;
     } else {
-        estimator_q_start_I(&a->est, &a->consts[0], &a->cfg.tracker, a->cfg.control_hz);
+        estimator_q_start_T(&a->est, &a->consts[0], &a->cfg.tracker, a->cfg.control_hz);
     }
     a->horizon_steps = (uint32_t)(APP_Q_HORIZON_S * (double)a->cfg.control_hz + 0.5);
     a->stride = APP_Q_STRIDE;
@@ -73,7 +73,7 @@ int app_q_init(app_q *a)
     predictor_q_init(&a->pred, a->horizon_steps, a->stride);
     encoder_init_I(&a->enc, a->cfg.max_step_counts);
     release_init_I(&a->release, &a->cfg.release);
-    servo_q_stop_I(&a->servo);
+    servo_q_stop_T(&a->servo);
     shadow_q_init(&a->shadow);
     tick_ring_init(&a->ring);
     a->decimation = 1u;

@@ -8,7 +8,7 @@
 /* n^2 of the dating in Q16 (n in Q8 after the root). */
 #define AGE2_FRAC (2u * ESTIMATOR_Q_AGE_FRAC)
 
-void estimator_q_start_I(estimator_q *e, const model_q_consts *k, const tracker_q_gains *g,
+void estimator_q_start_T(estimator_q *e, const model_q_consts *k, const tracker_q_gains *g,
                          uint32_t control_hz)
 {
     (void)model_q_start(&e->main, k, MODEL_INTEGRATOR_RK4, 0);
@@ -20,8 +20,8 @@ void estimator_q_start_I(estimator_q *e, const model_q_consts *k, const tracker_
     e->held_step = 0u;
 }
 
-bool estimator_q_release_age(q31_t dv0_q24, q31_t moved_q28, uint32_t control_hz,
-                             uint32_t *steps_q8)
+bool estimator_q_release_age_I(q31_t dv0_q24, q31_t moved_q28, uint32_t control_hz,
+                               uint32_t *steps_q8)
 {
     if (!((moved_q28 > 0 && dv0_q24 > 0) || (moved_q28 < 0 && dv0_q24 < 0))) {
         return false;
@@ -45,18 +45,18 @@ static void advance_vortex_states(const model_q_state *s, q31_t rate0_q24, q31_t
     const model_q_consts *k = &s->k;
     const q31_t x1 = s->x.x1_q34, x2 = s->x.x2_q34;
     q31_t k1[4], k2[4];
-    rk4_q_vortex_increment(k, x1, x2, rate0_q24, p.start_q31, &k1[0], &k2[0]);
-    rk4_q_vortex_increment(k, rk4_q_half(x1, k1[0]), rk4_q_half(x2, k2[0]), rate_mid, p.half_q31,
-                           &k1[1], &k2[1]);
-    rk4_q_vortex_increment(k, rk4_q_half(x1, k1[1]), rk4_q_half(x2, k2[1]), rate_mid, p.half_q31,
-                           &k1[2], &k2[2]);
-    rk4_q_vortex_increment(k, q_sat((q63_t)x1 + k1[2]), q_sat((q63_t)x2 + k2[2]), rate1_q24,
-                           p.end_q31, &k1[3], &k2[3]);
-    x->x1_q34 = rk4_q_sum(x1, k1);
-    x->x2_q34 = rk4_q_sum(x2, k2);
+    rk4_q_vortex_increment_I(k, x1, x2, rate0_q24, p.start_q31, &k1[0], &k2[0]);
+    rk4_q_vortex_increment_I(k, rk4_q_half_I(x1, k1[0]), rk4_q_half_I(x2, k2[0]), rate_mid,
+                             p.half_q31, &k1[1], &k2[1]);
+    rk4_q_vortex_increment_I(k, rk4_q_half_I(x1, k1[1]), rk4_q_half_I(x2, k2[1]), rate_mid,
+                             p.half_q31, &k1[2], &k2[2]);
+    rk4_q_vortex_increment_I(k, q_sat((q63_t)x1 + k1[2]), q_sat((q63_t)x2 + k2[2]), rate1_q24,
+                             p.end_q31, &k1[3], &k2[3]);
+    x->x1_q34 = rk4_q_sum_I(x1, k1);
+    x->x2_q34 = rk4_q_sum_I(x2, k2);
 }
 
-void estimator_q_release_I(estimator_q *e, q31_t phi0_q28, q31_t phi_now_q28, q31_t u_q24)
+void estimator_q_release_T(estimator_q *e, q31_t phi0_q28, q31_t phi_now_q28, q31_t u_q24)
 {
     model_q_state *s = &e->main;
     const model_q_consts *k = &s->k;
@@ -66,10 +66,10 @@ void estimator_q_release_I(estimator_q *e, q31_t phi0_q28, q31_t phi_now_q28, q3
         model_q_evaluate(k, phi0_q28, 0, 0, &at_rest);
         cl_rest = at_rest.cl_q29;
     }
-    const q31_t dv0 = rk4_q_rate_increment(k, phi0_q28, 0, cl_rest, u_q24);
+    const q31_t dv0 = rk4_q_rate_increment_I(k, phi0_q28, 0, cl_rest, u_q24);
     uint32_t n_q8;
-    if (!estimator_q_release_age(dv0, q_sat((q63_t)phi_now_q28 - phi0_q28), e->control_hz,
-                                 &n_q8) ||
+    if (!estimator_q_release_age_I(dv0, q_sat((q63_t)phi_now_q28 - phi0_q28), e->control_hz,
+                                   &n_q8) ||
         n_q8 > (ESTIMATOR_Q_MAX_RELEASE_AGE << ESTIMATOR_Q_AGE_FRAC)) {
         return; /* the model disagrees with the wing, or it is no release from rest */
     }
@@ -92,7 +92,7 @@ void estimator_q_release_I(estimator_q *e, q31_t phi0_q28, q31_t phi_now_q28, q3
     model_q_evaluate(k, x.phi_q28, x.phidot_q24, x.x1_q34, &s->out);
 }
 
-void estimator_q_update_I(estimator_q *e, bool have_measurement, q31_t phi_meas_q28, q31_t u_q24,
+void estimator_q_update_T(estimator_q *e, bool have_measurement, q31_t phi_meas_q28, q31_t u_q24,
                           bool free)
 {
     model_q_state *s = &e->main;
@@ -111,7 +111,7 @@ void estimator_q_update_I(estimator_q *e, bool have_measurement, q31_t phi_meas_
      * the tick): phi + dt rate0 + dt (dt a) / 2, rate0 + dt a. */
     const q31_t rate0 = s->x.phidot_q24;
     const q31_t dv =
-        free ? rk4_q_rate_increment(k, s->x.phi_q28, rate0, s->out.cl_q29, u_q24) : 0;
+        free ? rk4_q_rate_increment_I(k, s->x.phi_q28, rate0, s->out.cl_q29, u_q24) : 0;
     const q31_t dphi_accel = model_q_row_apply1(&k->dt_phi, dv);
     q31_t phi = q_sat((q63_t)s->x.phi_q28 + model_q_row_apply1(&k->dt_phi, rate0) +
                       ((dphi_accel >> 1) + (dphi_accel & 1)));

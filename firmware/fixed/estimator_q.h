@@ -12,7 +12,7 @@
  * 2 / w (3.3 rad/s at the release of poly5_ic1 from -1.12 rad). While the
  * wing is held at rest the holder takes the moment: the caller says so
  * (`free` false) and the prediction is at constant rate. At a detected
- * release the estimate starts on the motion (estimator_q_release_I).
+ * release the estimate starts on the motion (estimator_q_release_T).
  *
  * x1, x2: the model's vortex-state rows (x1' = c x2, x2' = -c x1 +
  * l_ref phidot + p(t - T)) integrated by RK4 over the tick with the rate
@@ -36,7 +36,7 @@
 #include "fixed/model_q.h"
 #include "tracker_q.h"
 
-/* Oldest release estimator_q_release_I takes up, ticks (the M4F's). */
+/* Oldest release estimator_q_release_T takes up, ticks (the M4F's). */
 #define ESTIMATOR_Q_MAX_RELEASE_AGE 50u
 /* Fractional bits of a release's age in steps. */
 #define ESTIMATOR_Q_AGE_FRAC 8u
@@ -53,7 +53,7 @@ typedef struct {
 
 /* Start from the constants k at rest (unprimed: the next measurement sets
  * the angle), the filter's gains g, ticking at control_hz. */
-void estimator_q_start_I(estimator_q *e, const model_q_consts *k, const tracker_q_gains *g,
+void estimator_q_start_T(estimator_q *e, const model_q_consts *k, const tracker_q_gains *g,
                          uint32_t control_hz);
 
 /*
@@ -63,19 +63,19 @@ void estimator_q_start_I(estimator_q *e, const model_q_consts *k, const tracker_
  * in Q(ESTIMATOR_Q_AGE_FRAC). False when a0 is zero or points the other way
  * (not a release the model recognises). Integer only.
  */
-bool estimator_q_release_age(q31_t dv0_q24, q31_t moved_q28, uint32_t control_hz,
-                             uint32_t *steps_q8);
+bool estimator_q_release_age_I(q31_t dv0_q24, q31_t moved_q28, uint32_t control_hz,
+                               uint32_t *steps_q8);
 
 /*
  * A release from rest at phi0_q28 was detected with the wing now at
  * phi_now_q28, torque u_q24 since: the estimate starts on the motion, as
  * estimator_release_I does (rate a0 tau, x2 = l_ref a0 tau^2 / 2,
- * x1 = c l_ref a0 tau^3 / 6, tau dated by estimator_q_release_age with C_l
+ * x1 = c l_ref a0 tau^3 / 6, tau dated by estimator_q_release_age_I with C_l
  * of the last tick held at rest, or a new evaluation at phi0). Left as it
  * is when the model does not recognise the release or it is older than
  * ESTIMATOR_Q_MAX_RELEASE_AGE ticks.
  */
-void estimator_q_release_I(estimator_q *e, q31_t phi0_q28, q31_t phi_now_q28, q31_t u_q24);
+void estimator_q_release_T(estimator_q *e, q31_t phi0_q28, q31_t phi_now_q28, q31_t u_q24);
 
 /*
  * One tick: predict over the period just ended, in which the servo applied
@@ -83,7 +83,7 @@ void estimator_q_release_I(estimator_q *e, q31_t phi0_q28, q31_t phi_now_q28, q3
  * with have_measurement, correct with phi_meas_q28, else coast. Then the
  * vortex states, the history and the evaluation at the new estimate.
  */
-void estimator_q_update_I(estimator_q *e, bool have_measurement, q31_t phi_meas_q28, q31_t u_q24,
+void estimator_q_update_T(estimator_q *e, bool have_measurement, q31_t phi_meas_q28, q31_t u_q24,
                           bool free);
 
 #endif

@@ -12,7 +12,7 @@ bool predictor_q_fits(uint32_t horizon_steps, uint32_t stride, uint32_t delay_st
            horizon_steps / stride <= PREDICTOR_Q_MAX_RK4_STEPS && horizon_steps + 1u <= delay_steps;
 }
 
-void lookahead_q_capture_I(const model_q_state *est, q31_t u_q24, uint32_t horizon_steps,
+void lookahead_q_capture_T(const model_q_state *est, q31_t u_q24, uint32_t horizon_steps,
                            uint32_t stride, lookahead_q_input *in)
 {
     in->x = est->x;
@@ -49,7 +49,7 @@ static void stage(const model_q_consts *k, const model_q_x *y, q31_t cl_q29, q31
                   q31_t u_q24, uint32_t stride, q31_t out[4])
 {
     model_q_x dx;
-    rk4_q_increment(k, y, p_q31, u_q24, cl_q29, &dx);
+    rk4_q_increment_I(k, y, p_q31, u_q24, cl_q29, &dx);
     out[0] = q_sat((q63_t)dx.x1_q34 * stride);
     out[1] = q_sat((q63_t)dx.x2_q34 * stride);
     out[2] = q_sat((q63_t)dx.phi_q28 * stride);
@@ -59,8 +59,8 @@ static void stage(const model_q_consts *k, const model_q_x *y, q31_t cl_q29, q31
 static model_q_x shifted(const model_q_x *x, const q31_t k[4], bool half)
 {
     if (half) {
-        return (model_q_x){rk4_q_half(x->x1_q34, k[0]), rk4_q_half(x->x2_q34, k[1]),
-                           rk4_q_half(x->phi_q28, k[2]), rk4_q_half(x->phidot_q24, k[3])};
+        return (model_q_x){rk4_q_half_I(x->x1_q34, k[0]), rk4_q_half_I(x->x2_q34, k[1]),
+                           rk4_q_half_I(x->phi_q28, k[2]), rk4_q_half_I(x->phidot_q24, k[3])};
     }
     return (model_q_x){q_sat((q63_t)x->x1_q34 + k[0]), q_sat((q63_t)x->x2_q34 + k[1]),
                        q_sat((q63_t)x->phi_q28 + k[2]), q_sat((q63_t)x->phidot_q24 + k[3])};
@@ -78,8 +78,8 @@ q31_t lookahead_q_run(const model_q_consts *k, const lookahead_q_input *in)
         const uint32_t d = done + 1u;
         const q31_t p_start = in->p_q31[d];
         const q31_t p_end = in->p_q31[d + s];
-        const q31_t p_half = s % 2u == 0u ? in->p_q31[d + s / 2u]
-                                          : midpoint_rate(in, n - done - s / 2u, d + s / 2u);
+        const q31_t p_half =
+            s % 2u == 0u ? in->p_q31[d + s / 2u] : midpoint_rate(in, n - done - s / 2u, d + s / 2u);
         if (done != 0u) {
             model_q_evaluate(k, x.phi_q28, x.phidot_q24, x.x1_q34, &ev);
             cl = ev.cl_q29;
@@ -97,8 +97,8 @@ q31_t lookahead_q_run(const model_q_consts *k, const lookahead_q_input *in)
         stage(k, &y, ev.cl_q29, p_end, in->u_q24, s, k4);
         const q31_t c1[4] = {k1[0], k2[0], k3[0], k4[0]}, c2[4] = {k1[1], k2[1], k3[1], k4[1]};
         const q31_t c3[4] = {k1[2], k2[2], k3[2], k4[2]}, c4[4] = {k1[3], k2[3], k3[3], k4[3]};
-        x = (model_q_x){rk4_q_sum(x.x1_q34, c1), rk4_q_sum(x.x2_q34, c2),
-                        rk4_q_sum(x.phi_q28, c3), rk4_q_sum(x.phidot_q24, c4)};
+        x = (model_q_x){rk4_q_sum_I(x.x1_q34, c1), rk4_q_sum_I(x.x2_q34, c2),
+                        rk4_q_sum_I(x.phi_q28, c3), rk4_q_sum_I(x.phidot_q24, c4)};
     }
     return x.phi_q28;
 }
@@ -129,8 +129,7 @@ static void mature(predictor_q *p, uint32_t tick, bool have_measurement, q31_t p
 }
 
 void predictor_q_update(predictor_q *p, const model_q_consts *k, const lookahead_q_input *in,
-                        uint32_t tick, bool have_measurement, q31_t phi_meas_q28,
-                        prediction_q *out)
+                        uint32_t tick, bool have_measurement, q31_t phi_meas_q28, prediction_q *out)
 {
     *out = (prediction_q){0, 0, false};
     if (in->horizon_steps != p->horizon_steps || in->stride != p->stride) {

@@ -8,14 +8,14 @@
  *
  * For H < T the delayed rate p(t + tau - T), 0 <= tau <= H, is already in
  * the estimate's history (model/lookahead.h): the tick copies the H + 3
- * samples the run reads into the record (lookahead_q_capture_I, a few
+ * samples the run reads into the record (lookahead_q_capture_T, a few
  * hundred instructions), and the run itself, H / stride RK4 steps, is the
  * main loop's (predictor_q_update), so that the control tick stays short
  * on the M3. The delayed rate at a step's middle is the model's
  * (model_delayed_rate_midpoint's rules: the four-point cubic, the
  * one-sided quadratic just after the history's start, zero before it).
  *
- * Context: lookahead_q_capture_I control tick (I); the rest main loop.
+ * Context: lookahead_q_capture_T control tick (I); the rest main loop.
  * Integer only.
  */
 #ifndef FIRMWARE_FIXED_PREDICTOR_Q_H
@@ -76,7 +76,7 @@ bool predictor_q_fits(uint32_t horizon_steps, uint32_t stride, uint32_t delay_st
 /* The tick's part: the estimate est, the torque u_q24 it applies, and the
  * history window, for a look-ahead of horizon_steps (checked by
  * predictor_q_fits on est's set). Context: control tick. */
-void lookahead_q_capture_I(const model_q_state *est, q31_t u_q24, uint32_t horizon_steps,
+void lookahead_q_capture_T(const model_q_state *est, q31_t u_q24, uint32_t horizon_steps,
                            uint32_t stride, lookahead_q_input *in);
 
 /* phi(t + H) from in, on the constants k of the estimate's set. */

@@ -4,8 +4,8 @@
 #define SIXTH_Q32 Q_LIT(1.0 / 6.0, 32)
 #define THIRD_Q32 Q_LIT(1.0 / 3.0, 32)
 
-q31_t rk4_q_rate_increment(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, q31_t cl_q29,
-                           q31_t u_q24)
+q31_t rk4_q_rate_increment_I(const model_q_consts *k, q31_t phi_q28, q31_t phidot_q24, q31_t cl_q29,
+                             q31_t u_q24)
 {
     const q31_t torque_q24 =
         k->effect_torque
@@ -17,31 +17,31 @@ q31_t rk4_q_rate_increment(const model_q_consts *k, q31_t phi_q28, q31_t phidot_
                    r->m[2]));
 }
 
-void rk4_q_vortex_increment(const model_q_consts *k, q31_t x1_q34, q31_t x2_q34, q31_t rate_q24,
-                            q31_t p_delayed_q31, q31_t *dx1_q34, q31_t *dx2_q34)
+void rk4_q_vortex_increment_I(const model_q_consts *k, q31_t x1_q34, q31_t x2_q34, q31_t rate_q24,
+                              q31_t p_delayed_q31, q31_t *dx1_q34, q31_t *dx2_q34)
 {
     *dx1_q34 = model_q_row_apply1(&k->dt_x1, x2_q34);
     const model_q_row *r = &k->dt_x2;
-    *dx2_q34 = model_q_row_value(
-        r, q_mla64(q_mla64(q_mla64(r->round, x1_q34, r->m[0]), rate_q24, r->m[1]), p_delayed_q31,
-                   r->m[2]));
+    *dx2_q34 =
+        model_q_row_value(r, q_mla64(q_mla64(q_mla64(r->round, x1_q34, r->m[0]), rate_q24, r->m[1]),
+                                     p_delayed_q31, r->m[2]));
 }
 
-void rk4_q_increment(const model_q_consts *k, const model_q_x *x, q31_t p_delayed_q31,
-                     q31_t u_q24, q31_t cl_q29, model_q_x *dx)
+void rk4_q_increment_I(const model_q_consts *k, const model_q_x *x, q31_t p_delayed_q31,
+                       q31_t u_q24, q31_t cl_q29, model_q_x *dx)
 {
-    rk4_q_vortex_increment(k, x->x1_q34, x->x2_q34, x->phidot_q24, p_delayed_q31, &dx->x1_q34,
-                           &dx->x2_q34);
+    rk4_q_vortex_increment_I(k, x->x1_q34, x->x2_q34, x->phidot_q24, p_delayed_q31, &dx->x1_q34,
+                             &dx->x2_q34);
     dx->phi_q28 = model_q_row_apply1(&k->dt_phi, x->phidot_q24);
-    dx->phidot_q24 = rk4_q_rate_increment(k, x->phi_q28, x->phidot_q24, cl_q29, u_q24);
+    dx->phidot_q24 = rk4_q_rate_increment_I(k, x->phi_q28, x->phidot_q24, cl_q29, u_q24);
 }
 
-q31_t rk4_q_half(q31_t x, q31_t dx)
+q31_t rk4_q_half_I(q31_t x, q31_t dx)
 {
     return q_sat((q63_t)x + ((dx >> 1) + (dx & 1)));
 }
 
-q31_t rk4_q_sum(q31_t x, const q31_t k[4])
+q31_t rk4_q_sum_I(q31_t x, const q31_t k[4])
 {
     q63_t sum = (q63_t)1 << 31;
     sum = q_mla64(sum, k[0], SIXTH_Q32);

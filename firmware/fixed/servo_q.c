@@ -94,7 +94,7 @@ int servo_q_command_make(const servo_command *c, const model_params *p, double d
     return ok ? 0 : MODEL_Q_ERANGE;
 }
 
-void servo_q_start_I(servo_q *s, const servo_q_command *cmd)
+void servo_q_start_T(servo_q *s, const servo_q_command *cmd)
 {
     s->cmd = *cmd;
     s->ticks = 0u;
@@ -104,10 +104,10 @@ void servo_q_start_I(servo_q *s, const servo_q_command *cmd)
     s->saturated = false;
 }
 
-void servo_q_stop_I(servo_q *s)
+void servo_q_stop_T(servo_q *s)
 {
     const servo_q_command off = {.mode = SERVO_OFF};
-    servo_q_start_I(s, &off);
+    servo_q_start_T(s, &off);
 }
 
 static q31_t chirp(servo_q *s)
@@ -134,7 +134,7 @@ static q31_t prbs(servo_q *s)
     return (s->lfsr & 1u) != 0u ? s->cmd.amplitude_q24 : -s->cmd.amplitude_q24;
 }
 
-q31_t servo_q_torque_I(servo_q *s, const model_q_state *est)
+q31_t servo_q_torque_T(servo_q *s, const model_q_state *est)
 {
     const servo_mode mode = s->cmd.mode;
     if (mode == SERVO_OFF) {
@@ -150,7 +150,7 @@ q31_t servo_q_torque_I(servo_q *s, const model_q_state *est)
                                      effects_q24, &s->integral_q28, &s->saturated);
     }
     if (s->ticks >= s->cmd.duration_ticks) {
-        servo_q_stop_I(s);
+        servo_q_stop_T(s);
         return 0;
     }
     q31_t u = s->cmd.amplitude_q24;

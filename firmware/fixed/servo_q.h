@@ -78,14 +78,14 @@ int servo_q_command_make(const servo_command *c, const model_params *p, double d
                          double torque_limit_Nm, servo_q_command *q);
 
 /* Run cmd from this tick on (a hold's integral from zero). */
-void servo_q_start_I(servo_q *s, const servo_q_command *cmd);
+void servo_q_start_T(servo_q *s, const servo_q_command *cmd);
 
 /* Off now. */
-void servo_q_stop_I(servo_q *s);
+void servo_q_stop_T(servo_q *s);
 
 /* This tick's torque, Q7.24 N m, saturated; est is the estimate (hold). A
  * profile past its duration stops the servo (off, torque 0). */
-q31_t servo_q_torque_I(servo_q *s, const model_q_state *est);
+q31_t servo_q_torque_T(servo_q *s, const model_q_state *est);
 
 /* The hold law alone: this tick's torque at the estimated angle and rate
  * with the model's C_l there and the effects' torque; *integral_q28 (0 at

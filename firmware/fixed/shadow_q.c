@@ -25,10 +25,10 @@ static uint32_t release_age_steps(const model_q_state *m, uint32_t control_hz, q
     if (moved_q28 == 0) {
         return 0u;
     }
-    const q31_t dv0 = rk4_q_rate_increment(&m->k, m->x.phi_q28, 0, m->out.cl_q29, u_q24);
+    const q31_t dv0 = rk4_q_rate_increment_I(&m->k, m->x.phi_q28, 0, m->out.cl_q29, u_q24);
     uint32_t n_q8;
     uint32_t steps = fallback;
-    if (estimator_q_release_age(dv0, moved_q28, control_hz, &n_q8)) {
+    if (estimator_q_release_age_I(dv0, moved_q28, control_hz, &n_q8)) {
         steps = (n_q8 + (1u << (ESTIMATOR_Q_AGE_FRAC - 1u))) >> ESTIMATOR_Q_AGE_FRAC;
     }
     return steps < SHADOW_Q_MAX_CATCH_UP ? steps : SHADOW_Q_MAX_CATCH_UP;
@@ -95,7 +95,6 @@ void shadow_q_update(shadow_q *s, bool have_measurement, q31_t phi_meas_q28, q31
     out->xvb_l = q_to_f32_I(ev->xvb_l_q27, MODEL_Q_X_FRAC);
     out->cl = q_to_f32_I(ev->cl_q29, MODEL_Q_CL_FRAC);
     if (have_measurement) {
-        out->innovation =
-            q_to_f32_I(q_sat((q63_t)phi_meas_q28 - phi_pred_q28), MODEL_Q_ANGLE_FRAC);
+        out->innovation = q_to_f32_I(q_sat((q63_t)phi_meas_q28 - phi_pred_q28), MODEL_Q_ANGLE_FRAC);
     }
 }

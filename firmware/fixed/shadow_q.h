@@ -8,7 +8,7 @@
  * tick order, before the record is framed: a release's catch-up costs up
  * to SHADOW_Q_MAX_CATCH_UP RK4 steps, which the control tick does not pay.
  *
- * Dating a detected release (estimator_q_release_age): released from rest
+ * Dating a detected release (estimator_q_release_age_I): released from rest
  * the wing leaves phi0 as a0 t^2 / 2 (a0 from the model at phi0 with the
  * torque applied), so the angle moved dates the start, to whole steps;
  * when a0 does not point the way the wing went, the detector's ticks out
