@@ -37,5 +37,5 @@ if [ -n "$m4f" ]; then
 else
     echo "  M4F float32: no bench image (bench/bench.mk's bench_fw.elf)"
 fi
-printf '  %-44s %10s %10s %10s\n' "M3 fixed q31 (firmware/fixed/app_q.c, no FPU)" "$m3_mean" "$m3_max" \
+printf '  %-44s %10s %10s %10s\n' "M3 fixed q31 (app_q.c; look-ahead in main)" "$m3_mean" "$m3_max" \
     "$m3_rest"
