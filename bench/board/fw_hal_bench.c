@@ -12,6 +12,7 @@
 #include "hal_clock.h"
 #include "hal_encoder.h"
 #include "hal_halt.h"
+#include "hal_reset.h"
 #include "hal_servo.h"
 #include "semihost.h"
 
@@ -21,8 +22,8 @@ volatile uint16_t bench_encoder_raw;
 volatile uint32_t bench_servo_compare;
 volatile uint32_t bench_servo_enabled;
 
-/* The USART1 handler of hal/stm32f4/uart.c. */
-void USART1_IRQHandler(void);
+/* The UART handler of hal/stm32f4/uart.c (its name: the board's board.mk). */
+void BOARD_UART_HANDLER(void);
 
 #define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
 
@@ -57,11 +58,17 @@ void hal_servo_off_I(void)
  * set). */
 void bench_uart_drain(void)
 {
-    USART1_IRQHandler();
+    BOARD_UART_HANDLER();
 }
 
 void hal_halt_I(enum hal_halt_reason reason)
 {
     semihost_write0("bench_fw: halted\n");
     semihost_exit((uint32_t)reason + 1u);
+}
+
+/* No reset flags to read off the chip here (as under QEMU on the board). */
+hal_reset_info hal_reset_cause(void)
+{
+    return (hal_reset_info){0u, 0u};
 }

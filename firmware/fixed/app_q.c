@@ -27,7 +27,7 @@ static bool model_ready(const app_q *a)
 static void restart_estimate(app_q *a)
 {
     servo_q_stop_T(&a->servo);
-    release_init_I(&a->release, &a->cfg.release);
+    release_init_T(&a->release, &a->cfg.release);
     if (model_ready(a)) {
         estimator_q_start_T(&a->est, &a->consts[a->active_slot], &a->cfg.tracker,
                             a->cfg.control_hz);
@@ -60,7 +60,7 @@ static uint32_t take_request(app_q *a)
         events = TICK_EVENT_RELEASE;
         break;
     case APP_Q_REQ_RESET:
-        encoder_restart_I(&a->enc);
+        encoder_restart_T(&a->enc);
         /* A set that would not convert stays refused until one does. */
         a->faults &= APP_FAULT_PARAMS;
         restart_estimate(a);
@@ -82,7 +82,7 @@ static uint32_t take_request(app_q *a)
     case APP_Q_REQ_RESYNC:
         /* Ticks went missing while the wing may have moved: the last
          * reading is no reference for the next, nor the estimate. */
-        encoder_restart_I(&a->enc);
+        encoder_restart_T(&a->enc);
         restart_estimate(a);
         events = TICK_EVENT_RESTART;
         break;
@@ -112,7 +112,7 @@ static void queue_record(app_q *a, int32_t position, q31_t phi_meas_q28, const t
     if (send) {
         a->tlm_seq = seq + 1u;
     }
-    tick_record *r = tick_ring_claim_I(&a->ring);
+    tick_record *r = tick_ring_claim_T(&a->ring);
     if (r == NULL) {
         a->gap_ticks++;
         if (a->torque_prev_q24 != 0 ||
@@ -164,7 +164,7 @@ static void queue_record(app_q *a, int32_t position, q31_t phi_meas_q28, const t
     r->params_slot = a->active_slot;
     r->lost_ticks = lost;
     r->events = events;
-    tick_ring_publish_I(&a->ring);
+    tick_ring_publish_T(&a->ring);
 }
 
 void app_q_control_tick(app_q *a)
@@ -174,7 +174,7 @@ void app_q_control_tick(app_q *a)
     const bool release_commanded = (requested & TICK_EVENT_RELEASE) != 0u;
     tick_outcome o = {.events = requested & TICK_EVENT_RESTART};
 
-    const bool accepted = encoder_update_I(&a->enc, hal_encoder_count_I());
+    const bool accepted = encoder_update_T(&a->enc, hal_encoder_count_I());
     if (a->enc.fault) {
         a->faults |= APP_FAULT_ENCODER;
     }
@@ -186,7 +186,7 @@ void app_q_control_tick(app_q *a)
     int32_t rest_position = position;
     const bool servo_off = a->servo.cmd.mode == SERVO_OFF;
     const bool moved_from_rest =
-        accepted && release_update_I(&a->release, position, &rest_position, &o.ticks_out);
+        accepted && release_update_T(&a->release, position, &rest_position, &o.ticks_out);
     const bool detected = moved_from_rest && servo_off;
     const bool held = servo_off && release_at_rest_I(&a->release);
     if (model_ready(a)) {
@@ -240,6 +240,6 @@ void app_q_control_tick(app_q *a)
     a->counters.enc_jumps = a->enc.jumps;
     a->tick++;
     a->counters.ticks = a->tick;
-    tick_watch_cost_I(start_cycles, a->cfg.sysclk_hz / a->cfg.control_hz,
+    tick_watch_cost_T(start_cycles, a->cfg.sysclk_hz / a->cfg.control_hz,
                       &a->counters.cycles_max, &a->counters.overruns);
 }
