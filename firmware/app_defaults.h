@@ -17,8 +17,8 @@
 #define APP_DEFAULT_FULL_SCALE_NM 5.0f
 
 /* Latched faults: each holds the servo off until `reset`. The Q image
- * latches ENCODER, PARAMS and LIMIT (the others need the float estimator's
- * checks). */
+ * latches ENCODER, ESTIMATE (its evaluation saturated), PARAMS, LIMIT and
+ * ENVELOPE (STUCK and TORQUE are the float guard's, safety.h). */
 #define APP_FAULT_ENCODER    (1u << 0) /* ENCODER_FAULT_RUN rejected readings in a row */
 #define APP_FAULT_ESTIMATE   (1u << 1) /* the estimate went non-finite */
 #define APP_FAULT_PARAMS     (1u << 2) /* the active parameter set failed model_init

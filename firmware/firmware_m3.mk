@@ -14,7 +14,7 @@
 # the application.
 FW_M3_MODEL_SRCS := $(wildcard model/fixed/*.c) model/params.c model/effect_table.c model/rmath.c
 FW_M3_APP_SRCS := $(wildcard firmware/fixed/app_q*.c) firmware/fixed/tracker_q.c \
-    firmware/fixed/estimator_q.c firmware/fixed/rk4_q.c firmware/fixed/shadow_q.c \
+    firmware/fixed/estimator_q.c firmware/fixed/shadow_q.c \
     firmware/fixed/predictor_q.c firmware/tick_ring.c \
     firmware/fixed/servo_q.c firmware/fixed/q_to_f32.c firmware/encoder.c firmware/release.c \
     firmware/commands.c model/param_keys.c firmware/text_out.c firmware/reply.c \

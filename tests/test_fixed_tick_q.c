@@ -609,6 +609,35 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
     CHECK(hal_fake_servo_enabled());
 }
 
+/* A set identified on X_vbr in [15, 16] (the wing at rest at 0 has
+ * X_vbr near 1): with the servo off the frames only flag it; once the
+ * hold runs on it, APP_FAULT_ENVELOPE latches and the servo is off. */
+static void test_envelope_latches_while_running(void)
+{
+    fresh_app(&poly5_ic1);
+    model_params p;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
+    p.has_envelope = true;
+    p.envelope_r = (model_range){15.0f, 16.0f};
+    p.envelope_l = (model_range){-16.0f, 16.0f};
+    CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &a.consts[0]), MODEL_OK);
+    tick_at(0);
+    send_line("reset\n"); /* the estimate restarts on the set */
+    uint32_t flagged = 0u;
+    for (uint32_t i = 0u; i < 10u; ++i) {
+        tick_at(0);
+        flagged += (a.est.main.out.flags & MODEL_FLAG_ENVELOPE_R) != 0u;
+    }
+    CHECK_EQ_INT(flagged, 10u);
+    CHECK_EQ_INT(a.faults, 0u);
+    send_line("mode hold 0 30\n");
+    send_line("start\n");
+    tick_at(0);
+    CHECK_EQ_INT(a.faults, APP_FAULT_ENVELOPE);
+    CHECK(!hal_fake_servo_enabled());
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_OFF);
+}
+
 static void test_encoder_fault_latches(void)
 {
     fresh_app(&poly5_ic1);
@@ -881,6 +910,7 @@ int main(void)
     RUN_TEST(test_hold_closed_loop);
     RUN_TEST(test_hold_with_model_error);
     RUN_TEST(test_hold_runs_and_fault_latches_torque_zero);
+    RUN_TEST(test_envelope_latches_while_running);
     RUN_TEST(test_encoder_fault_latches);
     RUN_TEST(test_preset_commit_and_release_command);
     RUN_TEST(test_boots_on_the_saved_set);

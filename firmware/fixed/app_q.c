@@ -210,6 +210,13 @@ void app_q_control_tick(app_q *a)
     if (running && (est->out.flags & MODEL_Q_FLAG_SATURATED) != 0u) {
         a->faults |= APP_FAULT_ESTIMATE;
     }
+    /* As the M4F's guard (safety.h): the torque law would act on an
+     * extrapolation of the set's identification data. */
+    const bool outside_envelope =
+        (est->out.flags & (MODEL_FLAG_ENVELOPE_R | MODEL_FLAG_ENVELOPE_L)) != 0u;
+    if (running && est->k.has_envelope && outside_envelope) {
+        a->faults |= APP_FAULT_ENVELOPE;
+    }
     if (running && (position < a->cfg.limit_min_counts || position > a->cfg.limit_max_counts)) {
         a->faults |= APP_FAULT_LIMIT;
     }
@@ -229,9 +236,7 @@ void app_q_control_tick(app_q *a)
     o.torque_q24 = torque_q24;
     o.flags |= accepted ? 0u : TLM_FLAG_ENCODER_JUMP;
     o.flags |= a->servo.saturated && a->servo.cmd.mode != SERVO_OFF ? TLM_FLAG_SATURATED : 0u;
-    o.flags |= (est->out.flags & (MODEL_FLAG_ENVELOPE_R | MODEL_FLAG_ENVELOPE_L)) != 0u
-                   ? TLM_FLAG_ENVELOPE
-                   : 0u;
+    o.flags |= outside_envelope ? TLM_FLAG_ENVELOPE : 0u;
     o.flags |= a->faults != 0u ? TLM_FLAG_FAULT : 0u;
     o.events |= accepted ? TICK_EVENT_MEASURED : 0u;
     queue_record(a, position, phi_meas_q28, &o);

@@ -35,9 +35,10 @@
  * encoder fault (ENCODER_FAULT_RUN rejected readings), the parameter set
  * that would not convert, and, while the servo runs, the estimate's
  * evaluation saturated (a value beyond its Q format: what would be
- * non-finite) or the angle beyond the mechanical limits (in counts):
- * APP_FAULT_ENCODER, _PARAMS, _ESTIMATE and _LIMIT of app_defaults.h, as
- * on the M4F.
+ * non-finite), outside the set's X_vb envelope (when it has one), or the
+ * angle beyond the mechanical limits (in counts): APP_FAULT_ENCODER,
+ * _PARAMS, _ESTIMATE, _ENVELOPE and _LIMIT of app_defaults.h, as on the
+ * M4F (not its STUCK and TORQUE latches, nor the slew limit).
  *
  * Sharing between main and the tick: as app_state.h (one writer per
  * variable; main posts one request at a time through the mailbox, the

@@ -3,8 +3,6 @@
 #include "fixed/qmath.h"
 #include "rk4_q.h"
 
-/* 1/6 in Q32, for the release's x1. */
-#define SIXTH_Q32 Q_LIT(1.0 / 6.0, 32)
 /* n^2 of the dating in Q16 (n in Q8 after the root). */
 #define AGE2_FRAC (2u * ESTIMATOR_Q_AGE_FRAC)
 
@@ -87,7 +85,7 @@ void estimator_q_release_T(estimator_q *e, q31_t phi0_q28, q31_t phi_now_q28, q3
     x.phi_q28 = phi_now_q28;
     x.phidot_q24 = rate;
     x.x2_q34 = q_mul(dt_p, (q31_t)n_q8, ESTIMATOR_Q_AGE_FRAC + 1u);
-    x.x1_q34 = q_mul(c_dt_dt_p_n2, SIXTH_Q32, 32u);
+    x.x1_q34 = q_mul(c_dt_dt_p_n2, RK4_Q_SIXTH_Q32, 32u);
     s->x = x;
     model_q_evaluate(k, x.phi_q28, x.phidot_q24, x.x1_q34, &s->out);
 }

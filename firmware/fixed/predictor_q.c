@@ -44,16 +44,26 @@ static q31_t midpoint_rate(const lookahead_q_input *in, uint32_t age, uint32_t d
     return q_sat(q_round_shift(9 * ((q63_t)w[d] + w[d + 1u]) - w[d - 1u] - w[d + 2u], 4u));
 }
 
+/* dx stride, saturated: stride dt f(y) from dt f(y). */
+static q31_t times(q31_t dx, uint32_t stride)
+{
+    q31_t y;
+    if (__builtin_mul_overflow(dx, (q31_t)stride, &y)) {
+        return dx < 0 ? INT32_MIN : INT32_MAX;
+    }
+    return y;
+}
+
 /* stride dt f(y) */
 static void stage(const model_q_consts *k, const model_q_x *y, q31_t cl_q29, q31_t p_q31,
                   q31_t u_q24, uint32_t stride, q31_t out[4])
 {
     model_q_x dx;
     rk4_q_increment_I(k, y, p_q31, u_q24, cl_q29, &dx);
-    out[0] = q_sat((q63_t)dx.x1_q34 * stride);
-    out[1] = q_sat((q63_t)dx.x2_q34 * stride);
-    out[2] = q_sat((q63_t)dx.phi_q28 * stride);
-    out[3] = q_sat((q63_t)dx.phidot_q24 * stride);
+    out[0] = times(dx.x1_q34, stride);
+    out[1] = times(dx.x2_q34, stride);
+    out[2] = times(dx.phi_q28, stride);
+    out[3] = times(dx.phidot_q24, stride);
 }
 
 static model_q_x shifted(const model_q_x *x, const q31_t k[4], bool half)
