@@ -593,10 +593,13 @@ static void do_lookahead(app *a, const command *c)
     const uint32_t steps = (uint32_t)(exact + 0.5);
     const uint32_t stride = c->count != 0u ? c->count : s.stride;
     const model_params *p = &a->params[s.active_slot];
-    const double delay_steps = p->T_s / a->cfg.dt_s;
+    /* the delayed rate must have happened: H + dt <= the whole ticks of T */
+    uint32_t delay_steps;
+    double delay_fraction;
+    model_delay_split(p->T_s, a->cfg.dt_s, &delay_steps, &delay_fraction);
     const double off = exact - (double)steps;
     if (off > 1e-6 || off < -1e-6 || steps == 0u || steps >= PREDICTOR_RING ||
-        steps % stride != 0u || (double)(steps + 1u) > delay_steps + 0.5 ||
+        steps % stride != 0u || steps + 1u > delay_steps ||
         steps / stride > LOOKAHEAD_MAX_RK4_STEPS) {
         reply_error(a, CMD_ERANGE,
                     "lookahead: H must be whole ticks, a multiple of the stride, below T, "

@@ -93,15 +93,14 @@ static real_t roll_acceleration(const model_state *s, real_t phi, real_t phidot,
 static void advance_vortex_states(estimator *e, float rate0, float rate1)
 {
     model_state *s = &e->main;
-    const uint32_t n = s->k.delay_steps;
-    const model_delay_line *h = &s->history;
+    const model_delayed_rates p = model_step_delayed_rates(s);
     const real_t l_ref = s->k.l_ref;
     const real_t in[VORTEX_INPUTS] = {
         s->x.x1,
         s->x.x2,
-        l_ref * rate0 + delay_line_at(h, n),
-        l_ref * (REAL_C(0.5) * (rate0 + rate1)) + model_delayed_rate_midpoint(s, n),
-        l_ref * rate1 + delay_line_at(h, n - 1u),
+        l_ref * rate0 + p.start,
+        l_ref * (REAL_C(0.5) * (rate0 + rate1)) + p.half,
+        l_ref * rate1 + p.end,
     };
     real_t out[2];
     for (unsigned i = 0u; i < 2u; ++i) {

@@ -16,8 +16,6 @@ static const model_error_info errors[] = {
     {MODEL_ENONFINITE, "MODEL_ENONFINITE", "a parameter or the initial angle is NaN or infinite"},
     {MODEL_ET_RANGE, "MODEL_ET_RANGE", "the delay T_s must be in (0, 0.25] s"},
     {MODEL_EDT, "MODEL_EDT", "the step dt must be positive and finite"},
-    {MODEL_EDT_DIVIDE, "MODEL_EDT_DIVIDE",
-     "T_s / dt must be a whole number (to 1e-9 relative): choose dt dividing the delay"},
     {MODEL_EDELAY_CAPACITY, "MODEL_EDELAY_CAPACITY",
      "T_s / dt is below 2 or does not fit the delay line: choose a larger or smaller dt"},
     {MODEL_EORDER, "MODEL_EORDER", "the order N must be 1 .. 7"},

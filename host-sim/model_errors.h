@@ -2,7 +2,7 @@
 #ifndef HOST_SIM_MODEL_ERRORS_H
 #define HOST_SIM_MODEL_ERRORS_H
 
-/* "MODEL_EDT_DIVIDE" for MODEL_EDT_DIVIDE, ...; "MODEL_E?" for a code the
+/* "MODEL_EDT" for MODEL_EDT, ...; "MODEL_E?" for a code the
  * model does not define. */
 const char *model_error_name(int err);
 

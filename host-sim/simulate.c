@@ -29,7 +29,7 @@ static void usage(FILE *f)
             "  --t-end S            end time, default %g s; with --input, the log's span.\n"
             "                       The last row is the first step at or after it\n"
             "  --dt S               step, default %g s for rk4, %g s (the paper's)\n"
-            "                       for euler; the delay T must be a whole number of steps\n"
+            "                       for euler; the delay T must be at least two steps\n"
             "  --integrator NAME    rk4 (default: reaches one encoder count at 1 ms) or euler\n"
             "  --input FILE.csv     rig log whose u_Nm column drives the servo torque, sample\n"
             "                       and hold from t = 0; its period must be a whole multiple\n"

@@ -1,6 +1,7 @@
 /*
  * Delay line of the reduced roll rate: a circular buffer of one sample per
- * step, held inside the caller's model_state (no heap).
+ * step, held inside the caller's model_state (no heap). A delay that is
+ * not a whole number of steps is read between two samples.
  *
  * The capacity is a compile-time power of two so that the index wraps with
  * a mask. The firmware sets it for its finest control step (T = 0.25 s at
@@ -44,6 +45,20 @@ static inline void delay_line_push(model_delay_line *d, real_t value)
 static inline real_t delay_line_at(const model_delay_line *d, uint32_t age)
 {
     return d->sample[(d->newest - age) & (MODEL_DELAY_CAPACITY - 1u)];
+}
+
+/*
+ * Between samples: the value `fraction` of the way from the sample of age
+ * `age` to the older one of age + 1 (0 <= fraction < 1; age + 1 <
+ * MODEL_DELAY_CAPACITY), by linear interpolation. Its error for a smooth
+ * signal y is at most dt^2 max|y''| / 8: for the reduced rate at the board's
+ * 1 ms step it moves the angle by 0.005 of a count over 5 s
+ * (tests/test_delay_line.c, docs/model-library.md).
+ */
+static inline real_t delay_line_between(const model_delay_line *d, uint32_t age, real_t fraction)
+{
+    const real_t newer = delay_line_at(d, age);
+    return newer + fraction * (delay_line_at(d, age + 1u) - newer);
 }
 
 #endif

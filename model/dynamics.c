@@ -37,12 +37,15 @@ int model_prepare(model_consts *k, const model_params *p, double dt_s, model_int
     k->b = r->f_c_kgm2ps / r->I_w_kgm2;
     k->inv_I_w = REAL_C(1.0) / r->I_w_kgm2;
     k->tan_sigma = rm_sin(sigma) / rm_cos(sigma);
-    k->delay_steps = (uint32_t)floor(p->T_s / dt_s + 0.5);
+    double fraction;
+    model_delay_split(p->T_s, dt_s, &k->delay_steps, &fraction);
+    k->delay_fraction = (real_t)fraction;
     model_aero_prepare(p, k->tan_sigma, &k->aero);
     const model_effects *fx = &p->effects;
     k->l_ref = r->l_ref_s;
     k->has_effect_torque = has_effect_torque(fx);
-    k->plain_euler = integrator == MODEL_INTEGRATOR_EULER && !k->has_effect_torque;
+    k->plain_euler = integrator == MODEL_INTEGRATOR_EULER && !k->has_effect_torque &&
+                     fraction == 0.0;
     k->sticks = fx->breakaway_Nm > REAL_C(0.0);
     return MODEL_OK;
 }
@@ -114,9 +117,8 @@ static void evaluate_at(const model_state *s, const model_x *x, model_eval *ev)
     model_evaluate_prepared(s->params, &s->k.aero, x->phi, x->phidot, x->x1, ev);
 }
 
-static inline void step_euler(model_state *s, real_t torque_Nm)
+static inline void step_euler(model_state *s, real_t torque_Nm, real_t p_delayed)
 {
-    const real_t p_delayed = delay_line_at(&s->history, s->k.delay_steps);
     model_x dx;
     derivative(&s->k, &s->x, p_delayed, torque_Nm, s->out.cl, &dx);
     s->x = advance(&s->x, s->k.dt, &dx);
@@ -126,7 +128,7 @@ static inline void step_euler(model_state *s, real_t torque_Nm)
  * a frame. */
 __attribute__((noinline)) static void step_euler_with_effects(model_state *s, real_t u_Nm)
 {
-    step_euler(s, total_torque(s, &s->x, u_Nm));
+    step_euler(s, total_torque(s, &s->x, u_Nm), model_delayed_rate(s, s->k.delay_steps));
 }
 
 /*
@@ -138,7 +140,7 @@ __attribute__((noinline)) static void step_euler_with_effects(model_state *s, re
  * centred four-point cubic. Each keeps the interpolation error at O(dt^3)
  * or better.
  */
-real_t model_delayed_rate_midpoint(const model_state *s, uint32_t age)
+static real_t midpoint_on_samples(const model_state *s, uint32_t age)
 {
     const model_delay_line *h = &s->history;
     if (s->step < age) {
@@ -150,6 +152,33 @@ real_t model_delayed_rate_midpoint(const model_state *s, uint32_t age)
     }
     return (REAL_C(9.0) * (delay_line_at(h, age) + delay_line_at(h, age - 1u)) -
             delay_line_at(h, age + 1u) - delay_line_at(h, age - 2u)) * REAL_C(0.0625);
+}
+
+real_t model_delayed_rate(const model_state *s, uint32_t age)
+{
+    const real_t f = s->k.delay_fraction;
+    return f == REAL_C(0.0) ? delay_line_at(&s->history, age)
+                            : delay_line_between(&s->history, age, f);
+}
+
+/* Between samples the interpolation is linear, which is exact across the
+ * release's kink (the kink lies on a sample), so it needs no special case. */
+real_t model_delayed_rate_midpoint(const model_state *s, uint32_t age)
+{
+    const real_t f = s->k.delay_fraction;
+    if (f == REAL_C(0.0)) {
+        return midpoint_on_samples(s, age);
+    }
+    return f < REAL_C(0.5) ? delay_line_between(&s->history, age - 1u, f + REAL_C(0.5))
+                           : delay_line_between(&s->history, age, f - REAL_C(0.5));
+}
+
+model_delayed_rates model_step_delayed_rates(const model_state *s)
+{
+    const uint32_t n = s->k.delay_steps;
+    const model_delayed_rates p = {model_delayed_rate(s, n), model_delayed_rate_midpoint(s, n),
+                                   model_delayed_rate(s, n - 1u)};
+    return p;
 }
 
 void model_rk4_advance(const model_state *s, const model_x *x, const model_eval *ev, real_t h,
@@ -180,10 +209,7 @@ void model_rk4_advance(const model_state *s, const model_x *x, const model_eval 
 /* Not inlined: its frame would otherwise be paid by every Euler step. */
 __attribute__((noinline)) static void step_rk4(model_state *s, real_t u_Nm)
 {
-    const uint32_t n = s->k.delay_steps;
-    const model_delayed_rates p = {delay_line_at(&s->history, n),
-                                   model_delayed_rate_midpoint(s, n),
-                                   delay_line_at(&s->history, n - 1u)};
+    const model_delayed_rates p = model_step_delayed_rates(s);
     model_rk4_advance(s, &s->x, &s->out, s->k.dt, &p, u_Nm, &s->x);
 }
 
@@ -247,7 +273,7 @@ __attribute__((noinline)) static void step_stick_slip(model_state *s, real_t u_N
 void model_step(model_state *s, real_t u_Nm)
 {
     if (s->k.plain_euler) {
-        step_euler(s, u_Nm);
+        step_euler(s, u_Nm, delay_line_at(&s->history, s->k.delay_steps));
     } else if (s->k.sticks) {
         step_stick_slip(s, u_Nm);
     } else if (s->integrator == MODEL_INTEGRATOR_RK4) {

@@ -14,7 +14,6 @@ int model_lookahead_check(const model_state *s, uint32_t horizon_steps, uint32_t
 void model_lookahead(const model_state *s, const model_x *x0, real_t u_Nm, uint32_t horizon_steps,
                      uint32_t stride, model_x *x_end)
 {
-    const model_delay_line *hist = &s->history;
     const real_t h = s->k.dt * (real_t)stride;
     model_x x = *x0;
     model_eval ev;
@@ -22,10 +21,10 @@ void model_lookahead(const model_state *s, const model_x *x0, real_t u_Nm, uint3
     uint32_t age = s->k.delay_steps;
     for (uint32_t done = 0u; done < horizon_steps; done += stride) {
         const model_delayed_rates p = {
-            delay_line_at(hist, age),
-            (stride % 2u == 0u) ? delay_line_at(hist, age - stride / 2u)
+            model_delayed_rate(s, age),
+            (stride % 2u == 0u) ? model_delayed_rate(s, age - stride / 2u)
                                 : model_delayed_rate_midpoint(s, age - stride / 2u),
-            delay_line_at(hist, age - stride)};
+            model_delayed_rate(s, age - stride)};
         model_evaluate_prepared(s->params, &s->k.aero, x.phi, x.phidot, x.x1, &ev);
         model_rk4_advance(s, &x, &ev, h, &p, u_Nm, &x);
         age -= stride;

@@ -3,7 +3,7 @@
  * copying the model's history.
  *
  * For H < T the delayed reduced rate p(t + tau - T), 0 <= tau <= H, has
- * already happened: it is in s's delay line at age delay_steps - tau / dt.
+ * already happened: it is in s's delay line at age (T - tau) / dt.
  * So a prediction needs only the current state and read access to the
  * history it shares with the estimate, nothing allocated, nothing copied.
  * The prediction integrates with classical RK4 at a step of `stride`

@@ -35,9 +35,10 @@ enum model_error {
     MODEL_ENONFINITE = -1,      /* a parameter is NaN or infinite */
     MODEL_ET_RANGE = -2,        /* T <= 0 or T > MODEL_T_MAX_S */
     MODEL_EDT = -3,             /* dt <= 0 or not finite */
-    MODEL_EDT_DIVIDE = -4,      /* T / dt is not an integer to 1e-9 relative */
-    MODEL_EDELAY_CAPACITY = -5, /* T / dt + 2 samples do not fit the delay line,
-                                   or T / dt < 2 (the RK4 half-step needs two) */
+    /* -4 is free: T / dt no longer has to be an integer (delay_line.h) */
+    MODEL_EDELAY_CAPACITY = -5, /* ceil(T / dt) + 2 samples do not fit the delay
+                                   line, or T / dt < 2 (the RK4 half-step
+                                   needs two) */
     MODEL_EORDER = -6,          /* N outside 1 .. MODEL_MAX_ORDER */
     MODEL_EFORM = -7,           /* unknown C_l structure */
     MODEL_ERIG = -8,            /* a rig constant outside its physical range */
@@ -155,12 +156,13 @@ typedef struct {
     real_t b;          /* f_c / I_w, 1/s */
     real_t inv_I_w;    /* 1 / I_w */
     real_t tan_sigma;  /* tan(sigma0 - dalpha) */
-    uint32_t delay_steps; /* n = round(T / dt) */
+    uint32_t delay_steps; /* n and f of T = (n + f) dt (model_delay_split) */
+    real_t delay_fraction;
     model_aero_consts aero; /* for model_evaluate_prepared() */
     bool has_effect_torque; /* a torque effect is non-zero */
     real_t l_ref;           /* params->rig.l_ref_s, one load nearer */
-    bool plain_euler;       /* Euler without effect torques: model_step's
-                               fast path */
+    bool plain_euler;       /* Euler without effect torques, T / dt whole:
+                               model_step's fast path */
     bool sticks;            /* effects.breakaway_Nm > 0: stick-slip */
 } model_consts;
 
@@ -197,6 +199,14 @@ const char *model_preset_name(uint32_t i);
 
 /* Check p for use at step dt_s: 0 or a negative enum model_error. */
 int model_params_validate(const model_params *p, double dt_s);
+
+/*
+ * T / dt = steps + fraction, 0 <= fraction < 1; a ratio within 1e-9
+ * (relative) of an integer counts as that integer, fraction exactly 0, so
+ * that a T on the step's grid keeps the plain delay line's bits. T and
+ * dt_s as model_params_validate accepts them.
+ */
+void model_delay_split(double T_s, double dt_s, uint32_t *steps, double *fraction);
 
 /*
  * Validate p (kept by pointer: it must outlive s), derive the constants, and
@@ -276,12 +286,25 @@ typedef struct {
 } model_delayed_rates;
 
 /*
- * The reduced rate midway between the delay-line samples of ages age and
- * age - 1 (2 <= age, age + 1 < MODEL_DELAY_CAPACITY), interpolated as
- * model_step's RK4 does for its half step: the history before the release
- * is at rest, and no stencil straddles the release.
+ * The delayed reduced rate f steps older than the delay-line sample of age
+ * `age` (f = s->k.delay_fraction, T = (n + f) dt): the sample itself when f
+ * is 0, else linear between it and the one of age + 1 (delay_line.h);
+ * 2 <= age <= delay_steps.
+ */
+real_t model_delayed_rate(const model_state *s, uint32_t age);
+
+/*
+ * As model_delayed_rate, half a step newer: midway between the samples of
+ * ages age and age - 1 when f is 0, interpolated as model_step's RK4 does
+ * for its half step (the history before the release is at rest, and no
+ * stencil straddles the release); with f > 0 linear between the two
+ * samples either side.
  */
 real_t model_delayed_rate_midpoint(const model_state *s, uint32_t age);
+
+/* p(t - T) at the start, middle and end of the step model_step takes next
+ * (its RK4 reads them so). */
+model_delayed_rates model_step_delayed_rates(const model_state *s);
 
 /*
  * One classical RK4 step of length h from x (ev = the evaluation at x) with

@@ -148,6 +148,20 @@ static bool effects_physical(const model_effects *f)
         ;
 }
 
+void model_delay_split(double T_s, double dt_s, uint32_t *steps, double *fraction)
+{
+    const double ratio = T_s / dt_s;
+    const double nearest = floor(ratio + 0.5);
+    if (fabs(ratio - nearest) <= 1e-9 * ratio) {
+        *steps = (uint32_t)nearest;
+        *fraction = 0.0;
+        return;
+    }
+    const double whole = floor(ratio);
+    *steps = (uint32_t)whole;
+    *fraction = ratio - whole;
+}
+
 int model_params_validate(const model_params *p, double dt_s)
 {
     if (!params_finite(p)) {
@@ -168,12 +182,16 @@ int model_params_validate(const model_params *p, double dt_s)
     if (!isfinite(dt_s) || !(dt_s > 0.0)) {
         return MODEL_EDT;
     }
-    const double ratio = p->T_s / dt_s;
-    const double steps = floor(ratio + 0.5);
-    if (fabs(ratio - steps) > 1e-9 * ratio) {
-        return MODEL_EDT_DIVIDE;
+    /* past the capacity; also keeps the split's step count in a uint32_t */
+    if (p->T_s / dt_s > (double)MODEL_DELAY_CAPACITY) {
+        return MODEL_EDELAY_CAPACITY;
     }
-    if (steps < 2.0 || steps + 2.0 > (double)MODEL_DELAY_CAPACITY) {
+    uint32_t steps;
+    double fraction;
+    model_delay_split(p->T_s, dt_s, &steps, &fraction);
+    /* the oldest sample read has age steps + 1, one more between samples */
+    const uint32_t reach = steps + (fraction > 0.0 ? 1u : 0u);
+    if (steps < 2u || reach + 2u > MODEL_DELAY_CAPACITY) {
         return MODEL_EDELAY_CAPACITY;
     }
     if (p->has_envelope &&

@@ -12,7 +12,9 @@ TESTS += test_validation
 test_validation_SRCS := tests/test_validation.c $(MODEL_SRCS) $(HARNESS)
 
 TESTS += test_delay_line
-test_delay_line_SRCS := tests/test_delay_line.c $(MODEL_SRCS) $(HARNESS)
+test_delay_line_SRCS := tests/test_delay_line.c tests/support/delay_run.c \
+    $(sort $(MODEL_SRCS) $(FW_M3_MODEL_SRCS)) $(HARNESS)
+test_delay_line_F64_SRCS := tests/support/delay_run.c $(MODEL_SRCS)
 
 TRAJECTORY := tests/support/trajectory.c tests/support/trajectory_alloc.c
 

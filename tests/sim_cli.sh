@@ -129,8 +129,8 @@ expect_fail "bad phi0" "--phi0 'abc' is not a decimal number" simulate --preset 
 expect_fail "nan dt" "--dt 'nan' is not a decimal number" simulate --preset poly5_ic1 --phi0 0 --dt nan
 expect_fail "bad integrator" "'rk2' is neither rk4 nor euler" simulate --preset poly5_ic1 \
     --phi0 0 --integrator rk2
-expect_fail "dt not dividing T" "MODEL_EDT_DIVIDE" simulate --preset poly5_ic1 --phi0 0 \
-    --dt 0.0007 --out "$T/out.csv"
+expect_fail "T under two steps" "MODEL_EDELAY_CAPACITY" simulate --preset poly5_ic1 --phi0 0 \
+    --dt 0.07 --out "$T/out.csv"
 expect_fail "negative t-end" "t-end '-1' must be a positive" simulate --preset poly5_ic1 --phi0 0 \
     --t-end -1 --out "$T/out.csv"
 expect_fail "params line" "$DATA/bad_key.params:4: unknown key 'speed'" simulate \

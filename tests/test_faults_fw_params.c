@@ -199,11 +199,11 @@ static void test_intact_but_wrong(void)
                  PARAM_BLOCK_EINVALID);
     CHECK_EQ_INT(model_error, MODEL_ERIG);
     CHECK(is_sentinel(&q));
-    /* The step matters: T = 0.12 s is no whole number of 0.7 ms steps. */
+    /* The step matters: T = 0.12 s is less than two 70 ms steps. */
     param_block_encode(&p, block);
-    CHECK_EQ_INT(param_block_decode(block, PARAM_BLOCK_SIZE, 7e-4, &q, &model_error),
+    CHECK_EQ_INT(param_block_decode(block, PARAM_BLOCK_SIZE, 0.07, &q, &model_error),
                  PARAM_BLOCK_EINVALID);
-    CHECK_EQ_INT(model_error, MODEL_EDT_DIVIDE);
+    CHECK_EQ_INT(model_error, MODEL_EDELAY_CAPACITY);
 }
 
 int main(void)

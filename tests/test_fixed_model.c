@@ -271,7 +271,7 @@ static void test_validation_shared(void)
 {
     model_params p;
     CHECK_EQ_INT(model_preset("poly5_ic2", &p), MODEL_OK);
-    CHECK_EQ_INT(model_q_init(&fixed, &p, 0.7e-3, MODEL_INTEGRATOR_RK4, 0.0f), MODEL_EDT_DIVIDE);
+    CHECK_EQ_INT(model_q_init(&fixed, &p, 0.07, MODEL_INTEGRATOR_RK4, 0.0f), MODEL_EDELAY_CAPACITY);
     CHECK_EQ_INT(model_q_init(&fixed, &p, -1.0, MODEL_INTEGRATOR_RK4, 0.0f), MODEL_EDT);
     CHECK_EQ_INT(model_q_init(&fixed, &p, DT_S, (model_integrator)7, 0.0f), MODEL_EINTEGRATOR);
     CHECK_EQ_INT(model_q_init(&fixed, &p, DT_S, MODEL_INTEGRATOR_RK4, NAN), MODEL_ENONFINITE);

@@ -85,6 +85,9 @@ static void test_equilibria_of_a_static_cubic(void)
 static void test_error_names(void)
 {
     for (int code = MODEL_OK; code >= MODEL_EPRESET; --code) {
+        if (code == -4) {
+            continue; /* retired (model.h) */
+        }
         const char *name = model_error_name(code);
         CHECK(strncmp(name, "MODEL_", 6) == 0 && strcmp(name, "MODEL_E?") != 0);
         CHECK(strlen(model_error_text(code)) > 5);
@@ -92,7 +95,8 @@ static void test_error_names(void)
             CHECK(strcmp(name, model_error_name(other)) != 0);
         }
     }
-    CHECK(strcmp(model_error_name(MODEL_EDT_DIVIDE), "MODEL_EDT_DIVIDE") == 0);
+    CHECK(strcmp(model_error_name(MODEL_EDELAY_CAPACITY), "MODEL_EDELAY_CAPACITY") == 0);
+    CHECK(strcmp(model_error_name(-4), "MODEL_E?") == 0);
     CHECK(strcmp(model_error_name(-99), "MODEL_E?") == 0);
 }
 

@@ -76,13 +76,25 @@ static void test_dt(void)
     CHECK_EQ_INT(model_params_validate(&p, INFINITY), MODEL_EDT);
 }
 
-/* T / dt must be an integer to 1e-9 relative: 1e-10 off passes, 1e-8 not. */
-static void test_dt_divides_T(void)
+/* Any T of at least two steps is valid; T / dt is split into whole steps
+ * and a fraction, which is exactly 0 within 1e-9 (relative) of an integer. */
+static void test_delay_split(void)
 {
-    model_params p = poly5();
-    CHECK_EQ_INT(model_params_validate(&p, 0.0003), MODEL_EDT_DIVIDE);
-    CHECK_EQ_INT(model_params_validate(&p, 0.001 * (1.0 + 1e-8)), MODEL_EDT_DIVIDE);
-    CHECK_EQ_INT(model_params_validate(&p, 0.001 * (1.0 + 1e-10)), MODEL_OK);
+    model_params p = poly5(); /* T = 0.11 s */
+    CHECK_EQ_INT(model_init(&state, &p, 0.0003, MODEL_INTEGRATOR_RK4, 0.5f), MODEL_OK);
+    CHECK_EQ_INT(state.k.delay_steps, 366);
+    CHECK_NEAR(state.k.delay_fraction, 2.0 / 3.0, 1e-6);
+    CHECK_EQ_INT(model_init(&state, &p, 0.001 * (1.0 + 1e-10), MODEL_INTEGRATOR_RK4, 0.5f),
+                 MODEL_OK);
+    CHECK_EQ_INT(state.k.delay_steps, 110);
+    CHECK(state.k.delay_fraction == 0.0f);
+    CHECK_EQ_INT(model_init(&state, &p, 0.001 * (1.0 + 1e-8), MODEL_INTEGRATOR_RK4, 0.5f),
+                 MODEL_OK);
+    CHECK_EQ_INT(state.k.delay_steps, 109);
+    CHECK_NEAR(state.k.delay_fraction, 1.0 - 110.0 * 1e-8, 1e-7);
+    CHECK_EQ_INT(model_params_validate(&p, 0.11 / 1.99), MODEL_EDELAY_CAPACITY);
+    CHECK_EQ_INT(model_params_validate(&p, 0.11 / 2.01), MODEL_OK);
+    CHECK_EQ_INT(model_params_validate(&p, 0.11 / 2.0), MODEL_OK);
 }
 
 static void test_delay_capacity(void)
@@ -92,6 +104,9 @@ static void test_delay_capacity(void)
     const double cap = (double)MODEL_DELAY_CAPACITY;
     CHECK_EQ_INT(model_params_validate(&p, 0.25 / (cap - 2.0)), MODEL_OK);
     CHECK_EQ_INT(model_params_validate(&p, 0.25 / (cap - 1.0)), MODEL_EDELAY_CAPACITY);
+    /* between samples the next older one is read too */
+    CHECK_EQ_INT(model_params_validate(&p, 0.25 / (cap - 2.5)), MODEL_OK);
+    CHECK_EQ_INT(model_params_validate(&p, 0.25 / (cap - 1.5)), MODEL_EDELAY_CAPACITY);
     p.T_s = 0.1;
     CHECK_EQ_INT(model_params_validate(&p, 0.1), MODEL_EDELAY_CAPACITY);
     CHECK_EQ_INT(model_params_validate(&p, 0.05), MODEL_OK);
@@ -175,7 +190,7 @@ int main(void)
     RUN_TEST(test_nonfinite);
     RUN_TEST(test_T_range);
     RUN_TEST(test_dt);
-    RUN_TEST(test_dt_divides_T);
+    RUN_TEST(test_delay_split);
     RUN_TEST(test_delay_capacity);
     RUN_TEST(test_order);
     RUN_TEST(test_form);

@@ -276,8 +276,7 @@ static void rk4_sens(const sens_ctx *c, model_state *s, real_t u, const sens_rin
                      double ts[4][IDENT_SENS_MAX])
 {
     const uint32_t n = s->k.delay_steps;
-    const model_delayed_rates p = {delay_line_at(&s->history, n), model_delayed_rate_midpoint(s, n),
-                                   delay_line_at(&s->history, n - 1u)};
+    const model_delayed_rates p = model_step_delayed_rates(s);
     double sp_start[IDENT_SENS_MAX], sp_half[IDENT_SENS_MAX], sp_end[IDENT_SENS_MAX];
     delayed_sens(hist, s->step, n, sp_start, sp_half, sp_end);
     double slope[3];

@@ -277,11 +277,13 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
     if (err != MODEL_OK) {
         return err;
     }
-    const double steps = floor(p->T_s / dt_s + 0.5);
-    if (steps + 2.0 > (double)MODEL_Q_DELAY_CAPACITY) {
+    double fraction;
+    model_delay_split(p->T_s, dt_s, &k->delay_steps, &fraction);
+    /* f < 1, so floor(f 2^31) fits; a fraction below 2^-31 reads as whole */
+    k->delay_fraction_q31 = (q31_t)floor(fraction * 2147483648.0);
+    if (k->delay_steps + (k->delay_fraction_q31 != 0 ? 1u : 0u) + 2u > MODEL_Q_DELAY_CAPACITY) {
         return MODEL_EDELAY_CAPACITY;
     }
-    k->delay_steps = (uint32_t)steps;
 
     const model_rig *r = &p->rig;
     bool ok = convert_aero(r, &k->aero);

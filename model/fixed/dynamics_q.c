@@ -1,8 +1,9 @@
 /*
  * State equations (43) and the two integrators in fixed point, with the
  * semantics of model/dynamics.c: history zero, x1 = x2 = 0 at release,
- * p = l_ref phidot pushed after each step, the delayed sample at age
- * n = T / dt, and RK4's half-step delayed rate from the four-point cubic.
+ * p = l_ref phidot pushed after each step, the delayed rate at age
+ * T / dt = n + f (linear between the samples of ages n and n + 1 when f is
+ * not 0), and, f = 0, RK4's half-step delayed rate from the four-point cubic.
  *
  * Every derivative is formed directly as an increment dt f(x) in the
  * format of its state (the constants carry dt, model_q_consts), so the
@@ -34,6 +35,23 @@ static void delay_line_push_q(model_q_delay_line *d, q31_t p_q31)
 static q31_t delay_line_at_q(const model_q_delay_line *d, uint32_t age)
 {
     return d->sample_q31[(d->newest - age) & (MODEL_Q_DELAY_CAPACITY - 1u)];
+}
+
+/* `fraction` (Q0.31, >= 0) of the way from the sample of age `age` to the
+ * older one of age + 1; the product fits 64 bits (|difference| < 2^32). */
+static q31_t delay_line_between_q(const model_q_delay_line *d, uint32_t age, q31_t fraction)
+{
+    const q63_t newer = delay_line_at_q(d, age);
+    const q63_t older = delay_line_at_q(d, age + 1u);
+    return q_sat(newer + q_round_shift((older - newer) * fraction, 31u));
+}
+
+/* The delayed rate model_delayed_rate reads: age + f. */
+static q31_t delayed_rate_q31(const model_q_state *s, uint32_t age)
+{
+    const q31_t f = s->k.delay_fraction_q31;
+    return f == 0 ? delay_line_at_q(&s->history, age)
+                  : delay_line_between_q(&s->history, age, f);
 }
 
 int model_q_start(model_q_state *s, const model_q_consts *k, model_integrator integrator,
@@ -130,7 +148,7 @@ static void evaluate_at(const model_q_consts *k, const model_q_x *x, model_q_eva
 static uint32_t step_euler(model_q_state *s, q31_t u_q24)
 {
     uint32_t flags = 0u;
-    const q31_t p_delayed_q31 = delay_line_at_q(&s->history, s->k.delay_steps);
+    const q31_t p_delayed_q31 = delayed_rate_q31(s, s->k.delay_steps);
     model_q_x dx;
     increment(&s->k, &s->x, p_delayed_q31, u_q24, &s->out, &dx);
     s->x = advance(&s->x, &dx, 0u, &flags);
@@ -150,15 +168,22 @@ static q31_t rk4_combine(q31_t x, q31_t k1, q31_t k2, q31_t k3, q31_t k4, uint32
 }
 
 /*
- * p(t + dt/2 - T), as model/dynamics.c: the rest value before the release,
- * the one-sided quadratic on the first interval after it (the rate has a
- * kink there), the centred four-point cubic further on. Weights in
- * sixteenths, summed exactly in 64 bits, rounded once.
+ * p(t + dt/2 - T), as model/dynamics.c: f = 0, the rest value before the
+ * release, the one-sided quadratic on the first interval after it (the
+ * rate has a kink there), the centred four-point cubic further on, weights
+ * in sixteenths, summed exactly in 64 bits, rounded once; f > 0, linear
+ * between the samples either side.
  */
 static q31_t delayed_rate_half_step_q31(const model_q_state *s)
 {
     const uint32_t n = s->k.delay_steps;
     const model_q_delay_line *h = &s->history;
+    const q31_t f = s->k.delay_fraction_q31;
+    const q31_t half = (q31_t)1 << 30;
+    if (f != 0) {
+        return f < half ? delay_line_between_q(h, n - 1u, f + half)
+                        : delay_line_between_q(h, n, f - half);
+    }
     if (s->step < n) {
         return 0;
     }
@@ -174,8 +199,8 @@ static q31_t delayed_rate_half_step_q31(const model_q_state *s)
 static uint32_t step_rk4(model_q_state *s, q31_t u_q24)
 {
     const uint32_t n = s->k.delay_steps;
-    const q31_t p_now = delay_line_at_q(&s->history, n);
-    const q31_t p_end = delay_line_at_q(&s->history, n - 1u);
+    const q31_t p_now = delayed_rate_q31(s, n);
+    const q31_t p_end = delayed_rate_q31(s, n - 1u);
     const q31_t p_half = delayed_rate_half_step_q31(s);
     uint32_t flags = 0u;
     model_q_x k1, k2, k3, k4;

@@ -213,7 +213,8 @@ typedef struct {
     q_scale dt_Q;          /* C_l Q2.29 -> phidot Q7.24: dt q s_w b_w / I_w */
     q_scale dt_inv_I;      /* torque Q7.24 -> phidot Q7.24: dt / I_w */
     bool effect_torque;    /* a TORQUE effect is non-zero: else model_q_effect_torque is 0 */
-    uint32_t delay_steps; /* n = round(T / dt) */
+    uint32_t delay_steps;     /* T / dt = n + f (model_delay_split) */
+    q31_t delay_fraction_q31; /* f in Q0.31 */
     model_q_effects effects;
 } model_q_consts;
 
