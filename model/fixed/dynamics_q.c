@@ -196,12 +196,18 @@ static q31_t delayed_rate_half_step_q31(const model_q_state *s)
     return q_sat(q_round_shift(sixteenths, 4u));
 }
 
-static uint32_t step_rk4(model_q_state *s, q31_t u_q24)
+model_q_delayed model_q_delayed_rates(const model_q_state *s)
 {
     const uint32_t n = s->k.delay_steps;
-    const q31_t p_now = delayed_rate_q31(s, n);
-    const q31_t p_end = delayed_rate_q31(s, n - 1u);
-    const q31_t p_half = delayed_rate_half_step_q31(s);
+    const model_q_delayed p = {delayed_rate_q31(s, n), delayed_rate_half_step_q31(s),
+                               delayed_rate_q31(s, n - 1u)};
+    return p;
+}
+
+static uint32_t step_rk4(model_q_state *s, q31_t u_q24)
+{
+    const model_q_delayed p = model_q_delayed_rates(s);
+    const q31_t p_now = p.start_q31, p_half = p.half_q31, p_end = p.end_q31;
     uint32_t flags = 0u;
     model_q_x k1, k2, k3, k4;
     model_q_eval ev;

@@ -256,6 +256,15 @@ int model_q_init(model_q_state *s, const model_params *p, double dt_s,
 int model_q_start(model_q_state *s, const model_q_consts *k, model_integrator integrator,
                   q31_t phi0_q28);
 
+/* p(t - T) in Q0.31 at the start, middle and end of the step model_q_step
+ * takes next, as its RK4 reads them (T between samples: linear). */
+typedef struct {
+    q31_t start_q31;
+    q31_t half_q31;
+    q31_t end_q31;
+} model_q_delayed;
+model_q_delayed model_q_delayed_rates(const model_q_state *s);
+
 /* Advance one step dt with servo torque u_q24 (N m, Q7.24) held over the
  * step; s->out is the evaluation at the new state. Integer only. */
 void model_q_step(model_q_state *s, q31_t u_q24);
