@@ -52,6 +52,7 @@ typedef struct {
     unsigned long long frames;
     unsigned long long dropped;
     unsigned long long crc_failures;
+    bool device_gone; /* the device closed or failed: nothing more to read */
     bool have_seq;
     uint32_t last_seq;
     bool have_reply;
@@ -97,12 +98,14 @@ static void usage(FILE *f)
             "the console's own commands:\n"
             "  load PARAMS_FILE  the file's set as param lines, each read back from the\n"
             "                    board's reply and compared bit for bit, then commit\n"
-            "  wait S            send nothing for S s (the capture goes on)\n"
+            "  wait S            send nothing for S s (the capture goes on); a device\n"
+            "                    that goes away meanwhile ends the console\n"
             "  quit              end (as does the end of the input, or Ctrl-C)\n"
             "\n"
             "Exit status: 0 every command answered ok (every load read back equal);\n"
-            "1 a command refused or unanswered, a read-back that differs, or the capture\n"
-            "could not be written; 2 bad usage or a device that cannot be opened.\n");
+            "1 a command refused or unanswered, a read-back that differs, a device or\n"
+            "script that cannot be opened, or a capture that could not be written;\n"
+            "2 bad usage.\n");
 }
 
 static double now_s(void)
@@ -158,7 +161,7 @@ static int open_device(const char *path)
 {
     const int fd = open(path, O_RDWR | O_NOCTTY | O_NONBLOCK);
     if (fd < 0) {
-        fprintf(stderr, "rollsim console: %s: %s\n", path, strerror(errno));
+        fprintf(stderr, "rollsim console: %s: cannot open: %s\n", path, strerror(errno));
         return -1;
     }
     struct termios tio;
@@ -272,6 +275,7 @@ static int receive(console *c)
         if (n <= 0) {
             fprintf(stderr, "rollsim console: %s: %s\n", "device",
                     n == 0 ? "closed" : strerror(errno));
+            c->device_gone = true;
             return -1;
         }
         capture_bytes(c, buf, (size_t)n);
@@ -556,7 +560,17 @@ static int run_line(console *c, const char *line, double timeout_s)
             fprintf(stderr, "wait: '%s' is not a time of 0..86400 s\n", line + 5);
             return 1;
         }
-        return pump(c, now_s() + s, false, false) < 0 ? -1 : 0;
+        if (pump(c, now_s() + s, false, false) >= 0) {
+            return 0;
+        }
+        if (!c->device_gone || interrupted) {
+            return -1;
+        }
+        /* A board that goes away while nothing is asked of it (an emulated
+         * board at the end of its log) ends the capture, not a command. */
+        where(c);
+        fprintf(stderr, "wait: the device went away; the capture ends there\n");
+        return 3;
     }
     console_reply r;
     return exchange(c, line, timeout_s, &r);
@@ -602,13 +616,16 @@ int cmd_console(int argc, char **argv)
         c.in_fd = open(o.script, O_RDONLY);
         c.in_name = o.script;
         if (c.in_fd < 0) {
-            fprintf(stderr, "rollsim console: %s: %s\n", o.script, strerror(errno));
-            return 2;
+            fprintf(stderr, "rollsim console: %s: cannot open: %s\n", o.script, strerror(errno));
+            return 1;
         }
     }
     c.fd = open_device(o.device);
     if (c.fd < 0) {
-        return 2;
+        if (o.script != NULL) {
+            close(c.in_fd);
+        }
+        return 1;
     }
     tlm_stream_init(&c.stream);
     if (o.capture != NULL) {
@@ -616,7 +633,10 @@ int cmd_console(int argc, char **argv)
         if (c.capture == NULL) {
             fprintf(stderr, "rollsim console: %s: %s\n", o.capture, strerror(errno));
             close(c.fd);
-            return 2;
+            if (o.script != NULL) {
+                close(c.in_fd);
+            }
+            return 1;
         }
         c.progress_on_tty = isatty(2) != 0;
     }

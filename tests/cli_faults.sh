@@ -41,7 +41,7 @@ same() { cmp -s "$1" "$2"; }
 printf 'not a capture\n' >"$T/garbage.bin"
 
 # --- one convention: bad option 2, missing file 1, the message's form ------
-for cmd in simulate demo decode identify trace synth compare; do
+for cmd in simulate demo decode identify trace synth compare console; do
     expect 2 "rollsim $cmd: " "$cmd --no-such-option" -- "$R" "$cmd" --no-such-option
 done
 expect 1 "rollsim simulate: $T/missing.txt: cannot open" "simulate, missing params" -- \
@@ -58,6 +58,12 @@ expect 1 "rollsim synth: $T/missing.txt: cannot open" "synth, missing params" --
     "$R" synth --params "$T/missing.txt" --phi0 0 --out-prefix "$T/s"
 expect 1 "rollsim compare: $T/missing.txt: cannot open" "compare, missing params" -- \
     "$R" compare --params "$T/missing.txt" --log "$T/run1.csv" --out "$T/cmp"
+expect 1 "rollsim console: $T/missing-tty: cannot open" "console, missing device" -- \
+    "$R" console "$T/missing-tty"
+expect 1 "rollsim console: $T/missing.txt: cannot open" "console, missing script" -- \
+    "$R" console /dev/null --script "$T/missing.txt"
+expect 1 "rollsim console: $T/garbage.bin: not a serial device" "console, not a terminal" -- \
+    "$R" console "$T/garbage.bin" </dev/null
 expect 1 "rollsim compare: $T/missing.csv: cannot open" "compare, missing log" -- \
     "$R" compare --params tests/data/poly5_ic2.params --log "$T/missing.csv" --out "$T/cmp"
 expect 1 "rollsim demo: $T/garbage.bin/out" "demo, a file where its directory should be" -- \

@@ -3,7 +3,7 @@
 # (fw_pty_board, real time, the wing a model): load a parameter file and
 # check, on the board's side, that the active set equals it bit for bit;
 # capture telemetry that decode and identify accept; refusals, bad input,
-# Ctrl-C.
+# Ctrl-C, a board that goes away during a wait.
 BUILD=${BUILD:-build/host}
 ROLLSIM=$BUILD/rollsim
 BOARD=$BUILD/fw_pty_board
@@ -114,14 +114,31 @@ stop_board
     [ "$(grep -v '^#' "$work/int.csv" | sed 1d | wc -l)" -ge 500 ]
 result $? "Ctrl-C ends an interactive capture cleanly: exit 0, the log kept and decodable"
 
+# A board that goes away during a wait (its pty closes): the console ends
+# there, exit 0, the capture kept; a command after it is not sent.
+printf 'status\nwait 30\nstatus\n' >"$work/gone.txt"
+start_board --seconds 1
+start=$(date +%s)
+"$ROLLSIM" console "$pty" --script "$work/gone.txt" --capture "$work/gone.bin" \
+    >"$work/gone.out" 2>"$work/gone.err"
+status=$?
+took=$(( $(date +%s) - start ))
+stop_board
+[ $status -eq 0 ] && [ $took -lt 20 ] &&
+    grep -q "^rollsim console: $work/gone.txt:2: wait: the device went away; the capture ends there$" \
+        "$work/gone.err" &&
+    [ "$(grep -c '^< ok status' "$work/gone.out")" -eq 1 ] &&
+    "$ROLLSIM" decode "$work/gone.bin" --out "$work/gone.csv" 2>/dev/null
+result $? "a board gone during a wait ends the console: exit 0 after ${took} s, capture decodable"
+
 "$ROLLSIM" console >/dev/null 2>&1
 result $(( $? == 2 ? 0 : 1 )) "no device: exit 2"
 "$ROLLSIM" console "$work/missing-tty" 2>"$work/missing.err"
-[ $? -eq 2 ] && grep -q "missing-tty: No such file" "$work/missing.err"
-result $? "a missing device: exit 2 and its name"
+[ $? -eq 1 ] && grep -q "^rollsim console: $work/missing-tty: cannot open: No such file" "$work/missing.err"
+result $? "a missing device: exit 1 (a failure, not a bad command line) and its name"
 "$ROLLSIM" console "$work/set.params" 2>"$work/notty.err"
-[ $? -eq 2 ] && grep -q "not a serial device" "$work/notty.err"
-result $? "a file that is not a terminal: exit 2, said so"
+[ $? -eq 1 ] && grep -q "not a serial device" "$work/notty.err"
+result $? "a file that is not a terminal: exit 1, said so"
 "$ROLLSIM" console /dev/null --timeout 0 >/dev/null 2>&1
 result $(( $? == 2 ? 0 : 1 )) "--timeout 0: exit 2"
 
