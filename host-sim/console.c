@@ -53,6 +53,7 @@ typedef struct {
     unsigned long long dropped;
     unsigned long long crc_failures;
     bool device_gone; /* the device closed or failed: nothing more to read */
+    bool synced;      /* a frame delimiter has been seen: frames start there */
     bool have_seq;
     uint32_t last_seq;
     bool have_reply;
@@ -280,6 +281,11 @@ static int receive(console *c)
         }
         capture_bytes(c, buf, (size_t)n);
         for (ssize_t i = 0; i < n; ++i) {
+            /* the line opened mid-frame: its tail is no CRC failure */
+            if (!c->synced) {
+                c->synced = buf[i] == 0u;
+                continue;
+            }
             tlm_frame_kind kind;
             tlm_record rec;
             tlm_reply reply;
