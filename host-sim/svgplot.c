@@ -2,7 +2,9 @@
  * SVG line plots: stacked panels sharing the x axis. Each panel gets a frame,
  * a grid at "nice" ticks (1, 2 or 5 times a power of ten) with labels, a
  * y label, and a legend beside it; the figure gets a title and the x label under the
- * bottom panel. Non-finite samples break a line rather than reaching the
+ * bottom panel. Tick labels of very small or very large values are in
+ * engineering notation (1.455e-9), and the left margin widens to the widest
+ * y label. Non-finite samples break a line rather than reaching the
  * file; long series are thinned to the minimum and maximum of each pixel
  * column, which draws the same picture with a bounded file size.
  */
@@ -15,7 +17,16 @@
 
 #include "atomic_file.h"
 
-#define MARGIN_LEFT 90.0
+#define MARGIN_LEFT 90.0 /* at least: the y label and tick labels of 6 characters */
+#define YLABEL_SPACE 40.0 /* left of the tick labels: the rotated y label */
+#define TICK_GAP 8.0
+/* Width of a character of the 13 px tick labels, generous for sans-serif
+ * digits (about 7.2 px), so that an estimate is an upper bound. */
+#define TICK_CHAR_WIDTH 7.8
+/* Plain decimals up to this many; beyond, or from ENGINEERING_FROM up,
+ * engineering notation. */
+#define MAX_PLAIN_DECIMALS 4
+#define ENGINEERING_FROM 1e5
 #define MARGIN_RIGHT 20.0
 #define LEGEND_GAP 14.0
 #define MARGIN_TOP 56.0
@@ -34,6 +45,8 @@ static const char *const palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e"
 
 typedef struct {
     double lo, hi, step; /* axis range, a whole number of steps */
+    int exponent;        /* of the labels' engineering notation; 0: plain */
+    int decimals;        /* of the labels (of the mantissa in engineering notation) */
 } axis;
 
 static void put_escaped(FILE *f, const char *s)
@@ -88,6 +101,16 @@ static axis make_axis(double lo, double hi)
     a.step = nice_step(hi - lo);
     a.lo = floor(lo / a.step + 1e-9) * a.step;
     a.hi = ceil(hi / a.step - 1e-9) * a.step;
+    /* as many decimals as the step needs; engineering notation when that
+     * is too many, or the values too large, for a label that fits */
+    const double largest = fmax(fabs(a.lo), fabs(a.hi));
+    const int plain = (int)ceil(-log10(a.step) - 1e-9);
+    a.exponent = 0;
+    if (plain > MAX_PLAIN_DECIMALS || largest >= ENGINEERING_FROM) {
+        a.exponent = 3 * (int)floor(log10(largest) / 3.0);
+    }
+    const int decimals = (int)ceil(-log10(a.step / pow(10.0, a.exponent)) - 1e-9);
+    a.decimals = decimals < 0 ? 0 : decimals;
     return a;
 }
 
@@ -104,27 +127,42 @@ static void data_range(const svg_series *s, int want_x, double *lo, double *hi)
     }
 }
 
-/* A tick value with as many decimals as the step needs, never "-0". */
-static void tick_label(double v, double step, char out[32])
+/* A tick value as its axis writes it (plain, or mantissa "e" exponent
+ * with the exponent a multiple of 3), zero as "0" unsigned. */
+static void tick_label(double v, const axis *a, char out[32])
 {
-    int decimals = (int)ceil(-log10(step) - 1e-9);
-    if (decimals < 0) {
-        decimals = 0;
-    }
-    if (fabs(v) < 0.5 * step) {
+    if (fabs(v) < 0.5 * a->step) {
         v = 0.0;
     }
-    snprintf(out, 32, "%.*f", decimals, v);
+    if (a->exponent == 0) {
+        snprintf(out, 32, "%.*f", a->decimals, v);
+    } else if (v == 0.0) {
+        snprintf(out, 32, "0");
+    } else {
+        snprintf(out, 32, "%.*fe%d", a->decimals, v / pow(10.0, a->exponent), a->exponent);
+    }
+}
+
+/* The longest tick label of an axis, characters. */
+static size_t widest_label(const axis *a)
+{
+    char label[32];
+    tick_label(a->lo, a, label);
+    const size_t lo = strlen(label);
+    tick_label(a->hi, a, label);
+    const size_t hi = strlen(label);
+    return lo > hi ? lo : hi;
 }
 
 typedef struct {
     axis x, y;
-    double top; /* pixel row of the panel's top edge */
+    double top;  /* pixel row of the panel's top edge */
+    double left; /* pixel column of its left edge (the figure's margin) */
 } frame;
 
 static double px(const frame *fr, double x)
 {
-    return MARGIN_LEFT + (x - fr->x.lo) / (fr->x.hi - fr->x.lo) * PLOT_WIDTH;
+    return fr->left + (x - fr->x.lo) / (fr->x.hi - fr->x.lo) * PLOT_WIDTH;
 }
 
 static double py(const frame *fr, double y)
@@ -149,20 +187,20 @@ static void draw_grid(FILE *f, const frame *fr, int x_labels, const char *ylabel
     }
     for (size_t i = 0; i < tick_count(&fr->y); ++i) {
         const double y = py(fr, fr->y.lo + (double)i * fr->y.step);
-        fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\"/>\n", MARGIN_LEFT, y,
-                MARGIN_LEFT + PLOT_WIDTH, y);
+        fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\"/>\n", fr->left, y,
+                fr->left + PLOT_WIDTH, y);
     }
     fprintf(f, "</g>\n<g class=\"ticks\" font-size=\"13\" fill=\"#222222\">\n");
     for (size_t i = 0; i < tick_count(&fr->y); ++i) {
         const double v = fr->y.lo + (double)i * fr->y.step;
-        tick_label(v, fr->y.step, label);
+        tick_label(v, &fr->y, label);
         fprintf(f, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"end\">%s</text>\n",
-                MARGIN_LEFT - 8.0, py(fr, v) + 4.5, label);
+                fr->left - TICK_GAP, py(fr, v) + 4.5, label);
     }
     if (x_labels) {
         for (size_t i = 0; i < tick_count(&fr->x); ++i) {
             const double v = fr->x.lo + (double)i * fr->x.step;
-            tick_label(v, fr->x.step, label);
+            tick_label(v, &fr->x, label);
             fprintf(f, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\">%s</text>\n",
                     px(fr, v), bottom + 20.0, label);
         }
@@ -171,7 +209,7 @@ static void draw_grid(FILE *f, const frame *fr, int x_labels, const char *ylabel
     fprintf(f,
             "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"none\" "
             "stroke=\"#444444\" stroke-width=\"1\"/>\n",
-            MARGIN_LEFT, fr->top, PLOT_WIDTH, PANEL_HEIGHT);
+            fr->left, fr->top, PLOT_WIDTH, PANEL_HEIGHT);
     const double mid = fr->top + 0.5 * PANEL_HEIGHT;
     fprintf(f,
             "<text x=\"22\" y=\"%.2f\" font-size=\"14\" text-anchor=\"middle\" "
@@ -254,20 +292,26 @@ typedef struct {
     double x, y, w, h; /* pixels; w == 0: no legend */
 } box;
 
+/* A series with no label, or an empty one, has no legend entry. */
+static int labelled(const svg_series *s)
+{
+    return s->label != NULL && s->label[0] != '\0';
+}
+
 static box legend_size(const svg_panel *panel)
 {
-    size_t labelled = 0, longest = 0;
+    size_t labelled_n = 0, longest = 0;
     for (size_t k = 0; k < panel->n_series; ++k) {
-        if (panel->series[k].label != NULL) {
-            ++labelled;
+        if (labelled(&panel->series[k])) {
+            ++labelled_n;
             const size_t len = strlen(panel->series[k].label);
             longest = len > longest ? len : longest;
         }
     }
     box b = {0.0, 0.0, 0.0, 0.0};
-    if (labelled > 0) {
+    if (labelled_n > 0) {
         b.w = 48.0 + 6.6 * (double)longest;
-        b.h = 8.0 + 20.0 * (double)labelled;
+        b.h = 8.0 + 20.0 * (double)labelled_n;
     }
     return b;
 }
@@ -276,19 +320,19 @@ static box legend_size(const svg_panel *panel)
 static box place_legend(const frame *fr, const svg_panel *panel)
 {
     box b = legend_size(panel);
-    b.x = MARGIN_LEFT + PLOT_WIDTH + LEGEND_GAP;
+    b.x = fr->left + PLOT_WIDTH + LEGEND_GAP;
     b.y = fr->top;
     return b;
 }
 
-/* The canvas width: the plot and the widest legend. */
-static double canvas_width(const svg_figure *fig)
+/* The canvas width: the left margin, the plot and the widest legend. */
+static double canvas_width(const svg_figure *fig, double left)
 {
     double widest = 0.0;
     for (size_t p = 0; p < fig->n_panels; ++p) {
         widest = fmax(widest, legend_size(&fig->panels[p]).w);
     }
-    return MARGIN_LEFT + PLOT_WIDTH + (widest > 0.0 ? LEGEND_GAP + widest : 0.0) + MARGIN_RIGHT;
+    return left + PLOT_WIDTH + (widest > 0.0 ? LEGEND_GAP + widest : 0.0) + MARGIN_RIGHT;
 }
 
 static void draw_legend(FILE *f, const box *b, const svg_panel *panel, const char **colors)
@@ -303,7 +347,7 @@ static void draw_legend(FILE *f, const box *b, const svg_panel *panel, const cha
     size_t row = 0;
     for (size_t k = 0; k < panel->n_series; ++k) {
         const svg_series *s = &panel->series[k];
-        if (s->label == NULL) {
+        if (!labelled(s)) {
             continue;
         }
         const double y = b->y + 18.0 + 20.0 * (double)row++;
@@ -344,9 +388,32 @@ static int valid(const svg_figure *fig)
     return 1;
 }
 
+/* The y axis of panel p. */
+static axis panel_axis(const svg_panel *panel)
+{
+    double y_lo = INFINITY, y_hi = -INFINITY;
+    for (size_t k = 0; k < panel->n_series; ++k) {
+        data_range(&panel->series[k], 0, &y_lo, &y_hi);
+    }
+    return make_axis(y_lo, y_hi);
+}
+
+/* The left margin: room for the y label and the widest y tick label. */
+static double left_margin(const svg_figure *fig)
+{
+    size_t widest = 0;
+    for (size_t p = 0; p < fig->n_panels; ++p) {
+        const axis y = panel_axis(&fig->panels[p]);
+        const size_t w = widest_label(&y);
+        widest = w > widest ? w : widest;
+    }
+    return fmax(MARGIN_LEFT, YLABEL_SPACE + TICK_CHAR_WIDTH * (double)widest + TICK_GAP);
+}
+
 static void write_figure(FILE *f, const svg_figure *fig)
 {
-    const double width = canvas_width(fig);
+    const double left = left_margin(fig);
+    const double width = canvas_width(fig, left);
     const double height = MARGIN_TOP + (double)fig->n_panels * PANEL_HEIGHT +
                           (double)(fig->n_panels - 1) * PANEL_GAP + MARGIN_BOTTOM;
     fprintf(f,
@@ -356,7 +423,7 @@ static void write_figure(FILE *f, const svg_figure *fig)
             "<rect width=\"100%%\" height=\"100%%\" fill=\"#ffffff\"/>\n",
             width, height, width, height);
     fprintf(f, "<text x=\"%.2f\" y=\"32\" font-size=\"18\" text-anchor=\"middle\">",
-            MARGIN_LEFT + 0.5 * PLOT_WIDTH);
+            left + 0.5 * PLOT_WIDTH);
     put_escaped(f, fig->title);
     fputs("</text>\n", f);
 
@@ -370,11 +437,8 @@ static void write_figure(FILE *f, const svg_figure *fig)
     size_t next_color = 0;
     for (size_t p = 0; p < fig->n_panels; ++p) {
         const svg_panel *panel = &fig->panels[p];
-        double y_lo = INFINITY, y_hi = -INFINITY;
-        for (size_t k = 0; k < panel->n_series; ++k) {
-            data_range(&panel->series[k], 0, &y_lo, &y_hi);
-        }
-        frame fr = {x, make_axis(y_lo, y_hi), MARGIN_TOP + (double)p * (PANEL_HEIGHT + PANEL_GAP)};
+        frame fr = {x, panel_axis(panel), MARGIN_TOP + (double)p * (PANEL_HEIGHT + PANEL_GAP),
+                    left};
         const box legend = place_legend(&fr, panel);
         const int bottom_panel = p + 1 == fig->n_panels;
         fprintf(f, "<g class=\"panel\">\n");
@@ -394,7 +458,7 @@ static void write_figure(FILE *f, const svg_figure *fig)
         fprintf(f, "</g>\n");
         if (bottom_panel) {
             fprintf(f, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"14\" text-anchor=\"middle\">",
-                    MARGIN_LEFT + 0.5 * PLOT_WIDTH, fr.top + PANEL_HEIGHT + 46.0);
+                    left + 0.5 * PLOT_WIDTH, fr.top + PANEL_HEIGHT + 46.0);
             put_escaped(f, fig->xlabel);
             fputs("</text>\n", f);
         }

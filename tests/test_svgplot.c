@@ -1,5 +1,7 @@
 /* SVG plots: well-formed markup, finite coordinates inside the canvas,
- * escaped text, nice tick labels, broken lines at NaN, bounded size. */
+ * escaped text, nice tick labels (engineering notation for tiny and huge
+ * values, inside the canvas, clear of the axis label), broken lines at NaN,
+ * bounded size, no empty legend entries. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <math.h>
@@ -262,6 +264,162 @@ static void test_rejects(void)
     CHECK_EQ_INT(errno, ENOENT);
 }
 
+/* The y tick labels of the ticks groups, bottom to top: each label's text
+ * and its anchor x (they end there: text-anchor="end"). */
+static size_t y_tick_labels(const char *s, char labels[][32], double *anchor, size_t max)
+{
+    size_t n = 0;
+    for (const char *g = strstr(s, "<g class=\"ticks\""); g != NULL;
+         g = strstr(g + 1, "<g class=\"ticks\"")) {
+        const char *end = strstr(g, "</g>");
+        for (const char *t = strstr(g, "<text "); t != NULL && t < end && n < max;
+             t = strstr(t + 1, "<text ")) {
+            const char *close = strchr(t, '>');
+            if (strstr(t, "text-anchor=\"end\"") == NULL || strstr(t, "text-anchor=\"end\"") > close) {
+                continue;
+            }
+            anchor[n] = strtod(strstr(t, " x=\"") + 4, NULL);
+            const size_t len = strcspn(close + 1, "<");
+            snprintf(labels[n], 32, "%.*s", (int)(len < 31 ? len : 31), close + 1);
+            ++n;
+        }
+    }
+    return n;
+}
+
+/* Engineering notation: "0", or a mantissa of magnitude in [1, 1000)
+ * followed by e and an exponent that is a multiple of 3. */
+static int engineering(const char *label)
+{
+    if (strcmp(label, "0") == 0) {
+        return 1;
+    }
+    const char *e = strchr(label, 'e');
+    char mantissa[32];
+    if (e == NULL || (size_t)(e - label) >= sizeof mantissa) {
+        return 0;
+    }
+    snprintf(mantissa, sizeof mantissa, "%.*s", (int)(e - label), label);
+    char *m_end;
+    const double m = strtod(mantissa, &m_end);
+    if (*m_end != '\0' || !(fabs(m) >= 1.0 && fabs(m) < 1000.0)) {
+        return 0;
+    }
+    char *end;
+    const long x = strtol(e + 1, &end, 10);
+    return *end == '\0' && x % 3 == 0 && x != 0;
+}
+
+/*
+ * The mse_vs_T case (values 1.455e-9 .. 1.49e-9, step 5e-12) and a huge
+ * one: every y label in engineering notation, reading back as a tick of
+ * the axis, distinct, and inside the canvas clear of the rotated y label
+ * (which ends at x = 30): 0.6 em (7.8 px at 13 px) a character bounds a
+ * sans-serif label's width.
+ */
+static void check_y_labels(const char *what, const double *y, size_t n, double step,
+                           size_t labels_expected)
+{
+    double x[8];
+    for (size_t i = 0; i < n; ++i) {
+        x[i] = 0.04 + 0.02 * (double)i;
+    }
+    const svg_series series[] = {{x, y, n, "equation-error MSE", NULL, 0}};
+    const svg_panel panel = {"mean squared C_l error (1)", series, 1, 1};
+    const svg_figure fig = {what, "T (s)", &panel, 1};
+    CHECK_EQ_INT(svg_write(path, &fig), 0);
+    size_t len;
+    char *s = slurp(path, &len);
+    if (!CHECK(s != NULL)) {
+        return;
+    }
+    CHECK(well_formed(s));
+    double w, h;
+    canvas_size(s, &w, &h);
+    size_t coords = 0;
+    CHECK(coordinates_inside(s, w, h, &coords));
+    char labels[32][32];
+    double anchor[32];
+    const size_t count = y_tick_labels(s, labels, anchor, 32);
+    CHECK_EQ_INT(count, labels_expected);
+    int not_engineering = 0, off_tick = 0, not_distinct = 0, overlaps = 0;
+    for (size_t i = 0; i < count; ++i) {
+        not_engineering += !engineering(labels[i]);
+        const double v = strtod(labels[i], NULL);
+        off_tick += fabs(v / step - floor(v / step + 0.5)) > 1e-6;
+        not_distinct += i > 0 && strcmp(labels[i], labels[i - 1]) == 0;
+        overlaps += anchor[i] - 7.8 * (double)strlen(labels[i]) < 30.0 || anchor[i] > w;
+    }
+    printf("  %s: %s .. %s\n", what, labels[0], labels[count - 1]);
+    CHECK_EQ_INT(not_engineering, 0);
+    CHECK_EQ_INT(off_tick, 0);
+    CHECK_EQ_INT(not_distinct, 0);
+    CHECK_EQ_INT(overlaps, 0);
+    free(s);
+}
+
+static void test_engineering_tick_labels(void)
+{
+    const double tiny[] = {1.4551e-9, 1.4602e-9, 1.4655e-9, 1.4703e-9, 1.4899e-9};
+    check_y_labels("tiny", tiny, 5, 5e-12, 8); /* 1.455e-9 .. 1.490e-9 */
+    const double huge[] = {1.02e6, 2.5e6, 4.96e6};
+    check_y_labels("huge", huge, 3, 5e5, 9); /* 1.0e6 .. 5.0e6 */
+    /* plain values stay plain: -0.003 .. 0.003 in steps of 0.001 */
+    const double small[] = {-0.0025, 0.001, 0.0025};
+    double x[3] = {0.0, 1.0, 2.0};
+    const svg_series series[] = {{x, small, 3, "residual", NULL, 0}};
+    const svg_panel panel = {"angle residual (rad)", series, 1, 0};
+    const svg_figure fig = {"plain", "time (s)", &panel, 1};
+    CHECK_EQ_INT(svg_write(path, &fig), 0);
+    size_t len;
+    char *s = slurp(path, &len);
+    if (!CHECK(s != NULL)) {
+        return;
+    }
+    char labels[32][32];
+    double anchor[32];
+    const size_t count = y_tick_labels(s, labels, anchor, 32);
+    CHECK_EQ_INT(count, 7);
+    CHECK(strcmp(labels[0], "-0.003") == 0 && strcmp(labels[3], "0.000") == 0 &&
+          strcmp(labels[6], "0.003") == 0);
+    for (size_t i = 0; i < count; ++i) {
+        CHECK(anchor[i] - 7.8 * (double)strlen(labels[i]) >= 30.0);
+    }
+    free(s);
+}
+
+/* A series labelled "" or NULL has no legend entry: two of four here. */
+static void test_no_empty_legend_entries(void)
+{
+    double x[2] = {0.0, 1.0}, a[2] = {0.0, 1.0}, b[2] = {1.0, 0.0};
+    const svg_series series[] = {{x, a, 2, "autocorrelation", NULL, 0},
+                                 {x, b, 2, "95 % band (white)", "#888888", 1},
+                                 {x, a, 2, "", "#888888", 1},
+                                 {x, b, 2, NULL, NULL, 0}};
+    const svg_panel panel = {"autocorrelation (1)", series, 4, 0};
+    const svg_figure fig = {"legend", "lag (s)", &panel, 1};
+    CHECK_EQ_INT(svg_write(path, &fig), 0);
+    size_t len;
+    char *s = slurp(path, &len);
+    if (!CHECK(s != NULL)) {
+        return;
+    }
+    const char *legend = strstr(s, "<g class=\"legend\"");
+    if (CHECK(legend != NULL)) {
+        const char *end = strstr(legend, "</g>");
+        size_t texts = 0, empty = 0;
+        for (const char *t = strstr(legend, "<text "); t != NULL && t < end;
+             t = strstr(t + 1, "<text ")) {
+            ++texts;
+            empty += strncmp(strchr(t, '>'), "></text>", 8) == 0;
+        }
+        CHECK_EQ_INT(texts, 2);
+        CHECK_EQ_INT(empty, 0);
+    }
+    CHECK_EQ_INT(occurrences(s, "<polyline"), 4);
+    free(s);
+}
+
 int main(void)
 {
     snprintf(path, sizeof path, "/tmp/test_svgplot.%ld.svg", (long)getpid());
@@ -269,6 +427,8 @@ int main(void)
     RUN_TEST(test_thinning_keeps_extremes);
     RUN_TEST(test_points_flat_and_empty);
     RUN_TEST(test_rejects);
+    RUN_TEST(test_engineering_tick_labels);
+    RUN_TEST(test_no_empty_legend_entries);
     unlink(path);
     return harness_finish("test_svgplot");
 }
