@@ -13,6 +13,7 @@ test_svgplot_SRCS := tests/test_svgplot.c host-sim/svgplot.c host-sim/atomic_fil
 TEST_SCRIPTS += tests/sim_cli.sh
 TEST_SCRIPTS += tests/cli_faults.sh
 TEST_SCRIPTS += tests/compare.sh
+TEST_SCRIPTS += tests/trace_outputs.sh
 
 TESTS += test_release_stats
 test_release_stats_SRCS := tests/test_release_stats.c host-sim/release_stats.c \

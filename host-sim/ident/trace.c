@@ -594,22 +594,32 @@ static int unexplained_peaks(trace_result *t, const trace_model *m)
     return status;
 }
 
-/* Baseline residual: whiteness and spectrum over all runs; C_l residual,
- * smoothed angle and rate, and the torque scale of the runs. */
-static int analyse_baseline(trace_result *t)
+/* Whiteness and spectrum of a residual over all runs. 0 or -1. */
+static int analyse_residual(const trace_result *t, double **rows, resid_whiteness *white,
+                            resid_spectrum *spectrum)
 {
     const size_t n_runs = t->n_fit + t->n_hold;
-    double *all = stack_rows(t, t->resid_before);
+    double *all = stack_rows(t, rows);
     size_t lens[IDENT_MAX_RUNS];
     for (size_t r = 0; r < n_runs; ++r) {
         lens[r] = t->runs[r].n;
     }
     int status = all == NULL ? -1 : 0;
     if (status == 0) {
-        resid_whiteness_of(all, total_samples(t), RESID_MAX_LAG, 20u, &t->white);
-        status = resid_spectrum_of((const double *const *)t->resid_before, lens, n_runs,
-                                   t->runs[0].dt, SPECTRUM_SEGMENT, SPECTRUM_MIN_HZ, &t->spectrum);
+        resid_whiteness_of(all, total_samples(t), RESID_MAX_LAG, 20u, white);
+        status = resid_spectrum_of((const double *const *)rows, lens, n_runs, t->runs[0].dt,
+                                   SPECTRUM_SEGMENT, SPECTRUM_MIN_HZ, spectrum);
     }
+    free(all);
+    return status;
+}
+
+/* Baseline residual: whiteness and spectrum over all runs; C_l residual,
+ * smoothed angle and rate, and the torque scale of the runs. */
+static int analyse_baseline(trace_result *t)
+{
+    const size_t n_runs = t->n_fit + t->n_hold;
+    int status = analyse_residual(t, t->resid_before, &t->white, &t->spectrum);
     const model_rig *rig = &t->before.rig;
     const double qsb = 0.5 * (double)rig->rho_kgpm3 * (double)rig->u_inf_mps *
                        (double)rig->u_inf_mps * (double)rig->s_w_m2 * (double)rig->b_w_m;
@@ -633,7 +643,6 @@ static int analyse_baseline(trace_result *t)
         eqerr_signals_free(&sig);
     }
     t->cl_resid_rms = count > 0u ? sqrt(sum / (double)count) : (double)NAN;
-    free(all);
     return status;
 }
 
@@ -745,6 +754,7 @@ static void free_result(trace_result *t, size_t n_runs)
     trace_rows_free(t->phi_s, n_runs);
     trace_rows_free(t->phidot_s, n_runs);
     resid_spectrum_free(&t->spectrum);
+    resid_spectrum_free(&t->spectrum_after);
     free(t->base);
 }
 
@@ -822,6 +832,8 @@ static int run_trace(trace_result *t, const ident_options *o)
                            t->resid_after);
         t->fit_after = trace_set_errors(runs, 0, t->n_fit, t->resid_after);
         t->hold_after = trace_set_errors(runs, t->n_fit, n_runs, t->resid_after);
+        /* for the plots of the residual before and after */
+        status = analyse_residual(t, t->resid_after, &t->white_after, &t->spectrum_after);
     } else {
         fprintf(stderr, CMD ": a refitted model could not be simulated (or out of memory)\n");
     }

@@ -76,6 +76,8 @@ typedef struct {
     double cl_resid_rms;
     resid_whiteness white;         /* of the baseline residual, all runs */
     resid_spectrum spectrum;
+    resid_whiteness white_after;   /* of the final model's residual (the plots) */
+    resid_spectrum spectrum_after;
     candidate_kind allowed[CANDIDATE_COUNT]; /* the candidates to try */
     size_t n_allowed;
     trace_candidate eval[TRACE_MAX_EVALS]; /* every candidate tried, in order */

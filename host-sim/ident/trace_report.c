@@ -205,8 +205,13 @@ static void report_model(FILE *f, const trace_result *t)
         const candidate_kind kind = t->kept.kind[k];
         fprintf(f, "- **%s** (%s):", candidate_get(kind)->name, candidate_get(kind)->what);
         for (size_t j = 0; j < candidate_value_count(kind); ++j) {
-            fprintf(f, " %s = %.5g +- %.2g%s", candidate_value_name(kind, j), value[j], se[j],
-                    j + 1u < candidate_value_count(kind) ? "," : "\n");
+            fprintf(f, " %s = %.5g", candidate_value_name(kind, j), value[j]);
+            if (isfinite(se[j])) {
+                fprintf(f, " +- %.2g", se[j]);
+            } else {
+                fprintf(f, " (held in the fit: no standard error)");
+            }
+            fputs(j + 1u < candidate_value_count(kind) ? "," : "\n", f);
         }
     }
     fprintf(f, "%sT = %.4f s (within the cost's noise: %.4f .. %.4f s)%s%s\n\n",
@@ -414,24 +419,30 @@ static int plot_run(const char *dir, const trace_result *t, size_t r)
     return err;
 }
 
+/* The angle residual of every run before (the baseline) and after tracing,
+ * each in a panel at its own scale (after is the smaller by the effect's
+ * size), and the baseline's equation-error C_l residual. */
 static int plot_residuals(const char *dir, const trace_result *t)
 {
     const size_t n_runs = t->n_fit + t->n_hold;
-    svg_series *angle = calloc(n_runs, sizeof *angle), *cl = calloc(n_runs, sizeof *cl);
+    svg_series *before = calloc(n_runs, sizeof *before), *after = calloc(n_runs, sizeof *after);
+    svg_series *cl = calloc(n_runs, sizeof *cl);
     double **x = calloc(n_runs, sizeof *x);
     char (*labels)[48] = calloc(n_runs, sizeof *labels);
-    int err = (angle == NULL || cl == NULL || x == NULL || labels == NULL) ? -1 : 0;
+    int err = (before == NULL || after == NULL || cl == NULL || x == NULL || labels == NULL) ? -1 : 0;
     for (size_t r = 0; err == 0 && r < n_runs; ++r) {
         x[r] = time_axis(&t->runs[r]);
         err = x[r] == NULL ? -1 : 0;
         snprintf(labels[r], sizeof labels[r], "run %zu%s", r + 1u, r < t->n_fit ? "" : " (held-out)");
-        angle[r] = (svg_series){x[r], t->resid_before[r], t->runs[r].n, labels[r], NULL, 0};
+        before[r] = (svg_series){x[r], t->resid_before[r], t->runs[r].n, labels[r], NULL, 0};
+        after[r] = (svg_series){x[r], t->resid_after[r], t->runs[r].n, labels[r], NULL, 0};
         cl[r] = (svg_series){x[r], t->cl_resid[r], t->runs[r].n, labels[r], NULL, 0};
     }
     if (err == 0) {
-        const svg_panel panels[] = {{"angle residual (rad)", angle, n_runs, 0},
-                                    {"C_l residual, eq. (40) (1)", cl, n_runs, 0}};
-        const svg_figure fig = {"Baseline residuals", "time (s)", panels, 2};
+        const svg_panel panels[] = {{"angle residual, baseline (rad)", before, n_runs, 0},
+                                    {"angle residual, after tracing (rad)", after, n_runs, 0},
+                                    {"C_l residual, eq. (40), baseline (1)", cl, n_runs, 0}};
+        const svg_figure fig = {"Residuals before and after tracing", "time (s)", panels, 3};
         char path[4200];
         snprintf(path, sizeof path, "%s/residual.svg", dir);
         err = svg_write(path, &fig);
@@ -440,7 +451,8 @@ static int plot_residuals(const char *dir, const trace_result *t)
         free(x[r]);
     }
     free(x);
-    free(angle);
+    free(before);
+    free(after);
     free(cl);
     free(labels);
     return err;
@@ -455,37 +467,53 @@ static int plot_acf(const char *dir, const trace_result *t)
         hi[k] = t->white.band;
         lo[k] = -t->white.band;
     }
-    const svg_series s[] = {{lag, t->white.acf, n, "autocorrelation", NULL, 0},
+    const svg_series s[] = {{lag, t->white.acf, n, "baseline residual", NULL, 0},
+                            {lag, t->white_after.acf, t->white_after.max_lag + 1u,
+                             "after tracing", NULL, 1},
                             {lag, hi, n, "95 % band (white)", "#888888", 1},
-                            {lag, lo, n, "", "#888888", 1}};
-    const svg_panel panel = {"autocorrelation (1)", s, 3, 0};
-    const svg_figure fig = {"Baseline residual: autocorrelation", "lag (s)", &panel, 1};
+                            {lag, lo, n, NULL, "#888888", 1}};
+    const svg_panel panel = {"autocorrelation (1)", s, 4, 0};
+    const svg_figure fig = {"Residual autocorrelation before and after tracing", "lag (s)",
+                            &panel, 1};
     char path[4200];
     snprintf(path, sizeof path, "%s/acf.svg", dir);
     return svg_write(path, &fig);
 }
 
+/* log10 of the PSD up to 100 Hz (the rig's dynamics and any forcing of
+ * interest) into a new array, *n its length; NULL when out of memory. */
+static double *log_psd(const resid_spectrum *s, size_t *n)
+{
+    *n = 0;
+    while (*n < s->n_freq && s->freq_hz[*n] <= 100.0) {
+        ++*n;
+    }
+    double *y = malloc((*n > 0u ? *n : 1u) * sizeof *y);
+    for (size_t k = 0; y != NULL && k < *n; ++k) {
+        y[k] = log10(fmax(s->psd[k], 1e-30));
+    }
+    return y;
+}
+
 static int plot_spectrum(const char *dir, const trace_result *t)
 {
-    /* Up to 100 Hz: the rig's dynamics and any forcing of interest. */
-    size_t n = 0;
-    while (n < t->spectrum.n_freq && t->spectrum.freq_hz[n] <= 100.0) {
-        ++n;
+    size_t n_before, n_after;
+    double *before = log_psd(&t->spectrum, &n_before);
+    double *after = log_psd(&t->spectrum_after, &n_after);
+    int err = -1;
+    if (before != NULL && after != NULL) {
+        const svg_series s[] = {
+            {t->spectrum.freq_hz, before, n_before, "baseline residual", NULL, 0},
+            {t->spectrum_after.freq_hz, after, n_after, "after tracing", NULL, 1}};
+        const svg_panel panel = {"log10 PSD (rad^2/Hz)", s, 2, 0};
+        const svg_figure fig = {"Residual spectrum before and after tracing (Welch, Hann)",
+                                "frequency (Hz)", &panel, 1};
+        char path[4200];
+        snprintf(path, sizeof path, "%s/spectrum.svg", dir);
+        err = svg_write(path, &fig);
     }
-    double *y = malloc(n * sizeof *y);
-    if (y == NULL) {
-        return -1;
-    }
-    for (size_t k = 0; k < n; ++k) {
-        y[k] = log10(fmax(t->spectrum.psd[k], 1e-30));
-    }
-    const svg_series s = {t->spectrum.freq_hz, y, n, "baseline residual", NULL, 0};
-    const svg_panel panel = {"log10 PSD (rad^2/Hz)", &s, 1, 0};
-    const svg_figure fig = {"Baseline residual spectrum (Welch, Hann)", "frequency (Hz)", &panel, 1};
-    char path[4200];
-    snprintf(path, sizeof path, "%s/spectrum.svg", dir);
-    const int err = svg_write(path, &fig);
-    free(y);
+    free(before);
+    free(after);
     return err;
 }
 
