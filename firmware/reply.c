@@ -203,10 +203,10 @@ void reply_text_counters(text_out *t, const reply_counter_values *v)
     }
 }
 
-bool reply_send(uint16_t *seq, const text_out *t, bool tick_writes_uart)
+static bool send_frame(uint16_t *seq, const char *text, size_t len, bool tick_writes_uart)
 {
     uint8_t wire[TLM_WIRE_MAX];
-    const size_t n = tlm_encode_reply((*seq)++, t->buf, t->len, wire);
+    const size_t n = tlm_encode_reply((*seq)++, text, len, wire);
     size_t queued;
     if (tick_writes_uart) {
         const uint32_t saved = hal_critical_enter_I();
@@ -216,4 +216,34 @@ bool reply_send(uint16_t *seq, const text_out *t, bool tick_writes_uart)
         queued = hal_uart_write_I(wire, n);
     }
     return queued == n;
+}
+
+bool reply_send(uint16_t *seq, const text_out *t, bool tick_writes_uart)
+{
+    static const char continued[] = TLM_REPLY_CONTINUED;
+    const size_t mark = sizeof continued - 1u;
+    bool all = true;
+    size_t at = 0u;
+    do {
+        char text[TLM_REPLY_TEXT_MAX];
+        const size_t lead = at == 0u ? 0u : mark;
+        memcpy(text, continued, lead);
+        size_t take = t->len - at;
+        if (take > TLM_REPLY_TEXT_MAX - lead) {
+            /* up to the last space that fits: the frames cut between words */
+            take = TLM_REPLY_TEXT_MAX - lead;
+            size_t cut = take;
+            while (cut > 0u && t->buf[at + cut] != ' ') {
+                --cut;
+            }
+            take = cut > 0u ? cut : take;
+        }
+        memcpy(text + lead, t->buf + at, take);
+        at += take;
+        while (at < t->len && t->buf[at] == ' ') {
+            ++at;
+        }
+        all = send_frame(seq, text, lead + take, tick_writes_uart) && all;
+    } while (at < t->len);
+    return all;
 }

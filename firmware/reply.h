@@ -91,7 +91,10 @@ typedef struct {
 void reply_text_counters(text_out *t, const reply_counter_values *v);
 
 /*
- * Frame t as reply *seq (then the next number) and queue it on the UART.
+ * Frame t as reply *seq (then the next number) and queue it on the UART;
+ * a text longer than TLM_REPLY_TEXT_MAX as several frames, cut between
+ * words, each after the first beginning with TLM_REPLY_CONTINUED (the
+ * longest status and counters replies take two).
  * Returns false when the UART had no room: the reply is lost, cut short
  * (the next frame's leading zero closes it). tick_writes_uart: the tick
  * writes telemetry frames itself (the FPU-less image), so the write is one

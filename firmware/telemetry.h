@@ -44,6 +44,9 @@
 
 #define TLM_TELEMETRY_PAYLOAD 72u
 #define TLM_REPLY_TEXT_MAX 200u
+/* A reply text longer than a frame goes out as several reply frames, cut
+ * between words; each after the first begins with this. */
+#define TLM_REPLY_CONTINUED "+ "
 #define TLM_REPLY_PAYLOAD_MAX (4u + TLM_REPLY_TEXT_MAX + 4u)
 #define TLM_PAYLOAD_MAX TLM_REPLY_PAYLOAD_MAX
 /* Both delimiters included. */

@@ -11,7 +11,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define TEXT_OUT_MAX 200u
+/* Two reply frames' worth: reply_send cuts a longer text into frames. */
+#define TEXT_OUT_MAX 400u
 
 typedef struct {
     char buf[TEXT_OUT_MAX];

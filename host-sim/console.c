@@ -203,13 +203,13 @@ static void progress(console *c, bool final)
 }
 
 /* A reply line on stdout, on a line of its own below the progress line. */
-static void show_reply(console *c)
+static void show_reply(console *c, const char *text, size_t len)
 {
     if (c->progress_shown) {
         fputc('\n', stderr);
         c->progress_shown = false;
     }
-    printf("< %s\n", c->reply_text);
+    printf("< %.*s\n", (int)len, text);
     fflush(stdout);
 }
 
@@ -224,11 +224,16 @@ static void take_frame(console *c, tlm_frame_kind kind, const tlm_record *rec,
         c->have_seq = true;
         c->last_seq = rec->seq;
     } else if (kind == TLM_FRAME_REPLY) {
+        const size_t mark = sizeof TLM_REPLY_CONTINUED - 1u;
+        show_reply(c, reply->text, reply->len);
+        /* the rest of a long reply: shown, but not the answer to the next line */
+        if (reply->len >= mark && memcmp(reply->text, TLM_REPLY_CONTINUED, mark) == 0) {
+            return;
+        }
         memcpy(c->reply_text, reply->text, reply->len);
         c->reply_text[reply->len] = '\0';
         c->reply_len = reply->len;
         c->have_reply = true;
-        show_reply(c);
     } else if (kind == TLM_FRAME_BAD_CRC) {
         c->crc_failures++;
     }

@@ -8,6 +8,7 @@
 #include "harness.h"
 #include "host/hal_fake.h"
 #include "param_keys.h"
+#include "param_store_text.h"
 #include "reply.h"
 #include "telemetry.h"
 #include "fw_plant.h"
@@ -332,8 +333,8 @@ static void test_app_replies_err(void)
     CHECK(starts(say("lookahead 0.3\n"), "err -4 range"));    /* beyond the ring */
     /* A set that fails validation is refused with the model's code and the
      * active set stays. */
-    CHECK(starts(say("param T_s 0.1105\n"), "ok param"));
-    CHECK(starts(say("commit\n"), "err -8 params: commit: model_params_validate -4"));
+    CHECK(starts(say("param T_s 0.0015\n"), "ok param")); /* under two ticks */
+    CHECK(starts(say("commit\n"), "err -8 params: commit: model_params_validate -5"));
     CHECK(starts(say("param T_s 0.3\n"), "ok param"));
     CHECK(starts(say("commit\n"), "err -8 params: commit: model_params_validate -2"));
     CHECK(starts(say("param T_s 0.04\n"), "ok param"));
@@ -348,7 +349,12 @@ static void test_app_replies_err(void)
     CHECK(starts(say("start\n"), "ok start"));
     CHECK(starts(say("commit\n"), "err -7 busy"));
     CHECK(starts(say("stop\n"), "ok stop"));
+    /* a T between two ticks (110.5 ms) is taken: the model reads between samples */
+    CHECK(starts(say("param T_s 0.1105\n"), "ok param"));
     CHECK(starts(say("commit\n"), "ok commit"));
+    CHECK(a.params[a.active_slot].T_s == 0.1105);
+    CHECK_EQ_INT(a.est.main.k.delay_steps, 110);
+    CHECK_NEAR(a.est.main.k.delay_fraction, 0.5, 1e-3);
     CHECK(starts(say("counters\n"), "ok counters"));
     CHECK_EQ_INT(a.main_cmd_errors, 20);
     CHECK_EQ_INT(hal_fake_critical_depth(), 0);
@@ -429,6 +435,111 @@ static void test_replies_echo(void)
     CHECK(starts(say("param order 12\n"), "err -4 range: param: value out of range | param order 12"));
 }
 
+/* The reply frames text goes out as (reply_send on the fake UART), each
+ * terminated, into frames[0 .. max); returns how many. */
+static size_t sent_frames(const text_out *t, char frames[][TLM_REPLY_TEXT_MAX + 1], size_t max)
+{
+    hal_fake_uart_tx_clear();
+    uint16_t seq = 0u;
+    CHECK(reply_send(&seq, t, false));
+    size_t len;
+    const uint8_t *tx = hal_fake_uart_tx(&len);
+    tlm_stream stream;
+    tlm_stream_init(&stream);
+    size_t n = 0u;
+    for (size_t i = 0u; i < len; ++i) {
+        tlm_frame_kind kind;
+        tlm_record rec;
+        tlm_reply reply;
+        uint64_t start;
+        if (tlm_stream_push(&stream, tx[i], &kind, &rec, &reply, &start) &&
+            kind == TLM_FRAME_REPLY && n < max) {
+            memcpy(frames[n], reply.text, reply.len);
+            frames[n++][reply.len] = '\0';
+        }
+    }
+    CHECK_EQ_INT(seq, n);
+    return n;
+}
+
+/* The frames of a long reply put back together: the first as it is, each
+ * further one after its "+ ", joined by the space the cut took. */
+static void check_split(const text_out *t, size_t frames_expected)
+{
+    char frames[4][TLM_REPLY_TEXT_MAX + 1];
+    const size_t n = sent_frames(t, frames, 4u);
+    CHECK_EQ_INT(n, frames_expected);
+    char joined[2 * TEXT_OUT_MAX];
+    size_t at = 0u;
+    for (size_t k = 0u; k < n; ++k) {
+        CHECK(strlen(frames[k]) <= TLM_REPLY_TEXT_MAX);
+        const bool continued = strncmp(frames[k], "+ ", 2u) == 0;
+        CHECK(continued == (k > 0u));
+        at += (size_t)snprintf(joined + at, sizeof joined - at, "%s%s", k > 0u ? " " : "",
+                               frames[k] + (continued ? 2u : 0u));
+    }
+    CHECK(at == t->len && memcmp(joined, t->buf, t->len) == 0);
+}
+
+/* A field " key=value" of the text. */
+static bool has_field(const text_out *t, const char *field)
+{
+    char text[TEXT_OUT_MAX + 1];
+    memcpy(text, t->buf, t->len);
+    text[t->len] = '\0';
+    return strstr(text, field) != NULL;
+}
+
+/* status and counters at the longest value of every field exceed one frame
+ * (200 bytes): they go out as two, cut between words, nothing lost; a
+ * typical status stays one frame. */
+static void test_longest_replies_split(void)
+{
+    reply_status_values v = {
+        .image_tag = " fixed=q31", .mode = SERVO_CHIRP, .armed = SERVO_CHIRP,
+        .faults = 0xffffffffu, .block_error = "version", .shadow_active = true,
+        .slot = 1u, .control_hz = UINT32_MAX, .has_lookahead = true,
+        .horizon_steps = UINT32_MAX, .stride = UINT32_MAX, .decimation = UINT32_MAX,
+        .phi_bits = 0xff7fffffu, .rate_bits = 0xff7fffffu, /* -3.40282347e+38 */
+        .has_reset = true, .reset_flags = HAL_RESET_WINDOW_WATCHDOG,
+    };
+    const param_store store = {.state = {HAL_FLASH_EPROTECT, HAL_FLASH_EPROTECT}};
+    const param_store_origin origin = {.sector = 0u, .seq = UINT32_MAX};
+    text_out t;
+    reply_text_status(&t, &v);
+    param_store_text_status(&t, &store, &origin);
+    CHECK(!t.truncated);
+    printf("  longest status: %zu bytes\n", t.len);
+    CHECK(t.len > TLM_REPLY_TEXT_MAX);
+    CHECK(has_field(&t, " phi=-3.40282347e+38 rate=-3.40282347e+38"));
+    CHECK(has_field(&t, " reset=window-watchdog params=A:4294967295"));
+    CHECK(has_field(&t, " store=write-protected,write-protected"));
+    check_split(&t, 2u);
+
+    const reply_counter_values c = {
+        .ticks = UINT32_MAX, .sent = UINT32_MAX, .dropped = UINT32_MAX,
+        .enc_jumps = UINT32_MAX, .releases = UINT32_MAX, .has_lookahead = true,
+        .lookahead_matured = UINT32_MAX, .shadow_faults = UINT32_MAX,
+        .overruns = UINT32_MAX, .cycles_max = UINT32_MAX, .cmd_ok = UINT32_MAX,
+        .cmd_errors = UINT32_MAX, .reply_drops = UINT32_MAX, .has_reset = true,
+        .restarts = UINT32_MAX,
+    };
+    reply_text_counters(&t, &c);
+    CHECK(!t.truncated);
+    printf("  longest counters: %zu bytes\n", t.len);
+    CHECK(t.len > TLM_REPLY_TEXT_MAX);
+    CHECK(has_field(&t, " restarts=4294967295"));
+    check_split(&t, 2u);
+
+    char frames[4][TLM_REPLY_TEXT_MAX + 1];
+    reply_status_values typical = {.image_tag = "", .has_lookahead = true, .has_reset = true,
+                                   .control_hz = 1000u, .horizon_steps = 50u, .stride = 5u,
+                                   .decimation = 1u};
+    reply_text_status(&t, &typical);
+    CHECK_EQ_INT(sent_frames(&t, frames, 4u), 1u);
+    CHECK(strncmp(frames[0], "ok status mode=off", 18u) == 0);
+}
+
 int main(void)
 {
     RUN_TEST(test_every_command_parses);
@@ -439,6 +550,7 @@ int main(void)
     RUN_TEST(test_line_buffer);
     RUN_TEST(test_app_replies_ok);
     RUN_TEST(test_status_floats_decimal);
+    RUN_TEST(test_longest_replies_split);
     RUN_TEST(test_replies_echo);
     RUN_TEST(test_app_replies_err);
     RUN_TEST(test_one_request_in_flight);
