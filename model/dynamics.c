@@ -209,7 +209,13 @@ void model_rk4_advance(const model_state *s, const model_x *x, const model_eval 
 /* Not inlined: its frame would otherwise be paid by every Euler step. */
 __attribute__((noinline)) static void step_rk4(model_state *s, real_t u_Nm)
 {
-    const model_delayed_rates p = model_step_delayed_rates(s);
+    const uint32_t n = s->k.delay_steps;
+    /* T on the grid: the plain reads, with no further test of the fraction */
+    const model_delayed_rates p =
+        s->k.delay_fraction == REAL_C(0.0)
+            ? (model_delayed_rates){delay_line_at(&s->history, n), midpoint_on_samples(s, n),
+                                    delay_line_at(&s->history, n - 1u)}
+            : model_step_delayed_rates(s);
     model_rk4_advance(s, &s->x, &s->out, s->k.dt, &p, u_Nm, &s->x);
 }
 
