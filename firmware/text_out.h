@@ -11,8 +11,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* Two reply frames' worth: reply_send cuts a longer text into frames. */
-#define TEXT_OUT_MAX 400u
+/* The longest reply (status with every field at its longest, 282 bytes:
+ * tests/test_fw_commands.c) with room; reply_send cuts a text longer than
+ * a frame into frames. */
+#define TEXT_OUT_MAX 300u
 
 typedef struct {
     char buf[TEXT_OUT_MAX];
