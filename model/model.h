@@ -37,8 +37,11 @@ enum model_error {
     MODEL_EDT = -3,             /* dt <= 0 or not finite */
     /* -4 is free: T / dt no longer has to be an integer (delay_line.h) */
     MODEL_EDELAY_CAPACITY = -5, /* ceil(T / dt) + 2 samples do not fit the delay
-                                   line, or T / dt < 2 (the RK4 half-step
-                                   needs two) */
+                                   line, or T / dt < 2: the vortex states
+                                   turn at pi / T, too fast for the step
+                                   below (RK4 is unstable from T = 1.1 dt
+                                   down), and the half-step stencil needs
+                                   two samples */
     MODEL_EORDER = -6,          /* N outside 1 .. MODEL_MAX_ORDER */
     MODEL_EFORM = -7,           /* unknown C_l structure */
     MODEL_ERIG = -8,            /* a rig constant outside its physical range */
