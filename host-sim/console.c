@@ -13,6 +13,7 @@
 #define _DEFAULT_SOURCE /* cfmakeraw, B921600 */
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdio.h>
@@ -54,6 +55,7 @@ typedef struct {
     unsigned long long crc_failures;
     bool device_gone; /* the device closed or failed: nothing more to read */
     bool synced;      /* a frame delimiter has been seen: frames start there */
+    bool heard;       /* a valid frame has come: the board's UART is up */
     bool have_seq;
     uint32_t last_seq;
     bool have_reply;
@@ -93,7 +95,8 @@ static void usage(FILE *f)
             "                  FILE, for rollsim decode: whole frames only, written\n"
             "                  atomically when the console ends (Ctrl-C included),\n"
             "                  with a progress line\n"
-            "  --timeout S     wait at most S s for each reply (default 2)\n"
+            "  --timeout S     wait at most S s for each reply (default 2), and for a\n"
+            "                  board just reset to be heard from before the first line\n"
             "\n"
             "Lines go to the board (docs/protocol.md) and its replies are printed;\n"
             "the console's own commands:\n"
@@ -216,6 +219,7 @@ static void show_reply(console *c, const char *text, size_t len)
 static void take_frame(console *c, tlm_frame_kind kind, const tlm_record *rec,
                        const tlm_reply *reply)
 {
+    c->heard = c->heard || kind == TLM_FRAME_RECORD || kind == TLM_FRAME_REPLY;
     if (kind == TLM_FRAME_RECORD) {
         c->frames++;
         if (c->have_seq && rec->seq > c->last_seq + 1u) {
@@ -659,6 +663,13 @@ int cmd_console(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
 
+    /* A board just reset drops what comes before its UART is set up: the
+     * first line waits until it has been heard from (at most the reply
+     * timeout; a board on the rig streams all the time). */
+    const double deadline = now_s() + o.timeout_s;
+    while (!c.heard && !interrupted && !c.device_gone && now_s() < deadline) {
+        (void)pump(&c, fmin(deadline, now_s() + 0.05), false, false);
+    }
     int failed = 0;
     for (;;) {
         const int got = next_line(&c);

@@ -55,9 +55,7 @@ start_board() {
         [ -n "$pty" ] && break
         sleep 0.1
     done
-    # the rig's board has long been running; this one just booted: let it
-    # set up its USART before the first command (docs/host-tools.md)
-    sleep 0.5
+    # a board just booted: the console waits to hear from it (docs/host-tools.md)
     [ -n "$pty" ]
 }
 stop_board() { kill "$qemu_pid" 2>/dev/null; wait "$qemu_pid" 2>/dev/null; qemu_pid=; }
