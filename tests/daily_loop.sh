@@ -25,21 +25,15 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/daily_loop.XXXXXX") || exit 1
 qemu_pid=
 trap '[ -n "$qemu_pid" ] && kill "$qemu_pid" 2>/dev/null; rm -rf "$work"' EXIT INT TERM
 
-passed=0
-total=0
+. "$top/tests/support/checks.sh"
 result() { # result STATUS DESCRIPTION: STATUS 0 passes
-    total=$((total + 1))
-    if [ "$1" -eq 0 ]; then
-        passed=$((passed + 1))
-        echo "  ok  : $2"
-    else
-        echo "  FAIL: $2"
-    fi
+    if [ "$1" -eq 0 ]; then ok; echo "  ok  : $2"; else bad "$2"; fi
 }
 show() { sed 's/^/    /' "$@" | head -n 20; }
-# fit_pct SUMMARY.json: the "all" fit, % (compare's summary)
-fit_pct() { sed -n 's/.*"all": {.*"fit_pct": \([-0-9.e+]*\).*/\1/p' "$1"; }
-at_least() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 >= b + 0 && a != "") }'; }
+# fit_pct SUMMARY.json: the fit over every log, % (compare's summary: one
+# log, so the second fit_pct after the run's)
+fit_pct() { json_num "$1" fit_pct 2; }
+at_least() { [ -n "$1" ] && ! less "$1" "$2"; }
 
 # start_board IMAGE [SEMIHOSTING-ARGS]: the image under QEMU, its USART on a
 # pty ($pty). Virtual time follows the instruction count (qemu-test.sh).
@@ -141,5 +135,5 @@ $R compare --params out/trace/params_after.txt --log out/run1.csv --out out/flig
 result $? "compare on the flight: fit $(fit_pct out/flight/summary.json) % (>= 99), plot written"
 [ -f out/flight/summary.json ] || show "$work/flight_compare.out"
 
-echo "daily_loop: $passed/$total tests ok"
-[ "$passed" -eq "$total" ]
+echo "daily_loop: $pass/$total tests ok"
+[ "$pass" -eq "$total" ]

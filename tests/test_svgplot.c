@@ -264,6 +264,16 @@ static void test_rejects(void)
     CHECK_EQ_INT(errno, ENOENT);
 }
 
+/* fig written and read back (to be freed), or NULL after a failed check. */
+static char *drawn(const svg_figure *fig)
+{
+    CHECK_EQ_INT(svg_write(path, fig), 0);
+    size_t len;
+    char *s = slurp(path, &len);
+    CHECK(s != NULL);
+    return s;
+}
+
 /* The y tick labels of the ticks groups, bottom to top: each label's text
  * and its anchor x (they end there: text-anchor="end"). */
 static size_t y_tick_labels(const char *s, char labels[][32], double *anchor, size_t max)
@@ -327,10 +337,8 @@ static void check_y_labels(const char *what, const double *y, size_t n, double s
     const svg_series series[] = {{x, y, n, "equation-error MSE", NULL, 0}};
     const svg_panel panel = {"mean squared C_l error (1)", series, 1, 1};
     const svg_figure fig = {what, "T (s)", &panel, 1};
-    CHECK_EQ_INT(svg_write(path, &fig), 0);
-    size_t len;
-    char *s = slurp(path, &len);
-    if (!CHECK(s != NULL)) {
+    char *s = drawn(&fig);
+    if (s == NULL) {
         return;
     }
     CHECK(well_formed(s));
@@ -370,10 +378,8 @@ static void test_engineering_tick_labels(void)
     const svg_series series[] = {{x, small, 3, "residual", NULL, 0}};
     const svg_panel panel = {"angle residual (rad)", series, 1, 0};
     const svg_figure fig = {"plain", "time (s)", &panel, 1};
-    CHECK_EQ_INT(svg_write(path, &fig), 0);
-    size_t len;
-    char *s = slurp(path, &len);
-    if (!CHECK(s != NULL)) {
+    char *s = drawn(&fig);
+    if (s == NULL) {
         return;
     }
     char labels[32][32];
@@ -398,10 +404,8 @@ static void test_no_empty_legend_entries(void)
                                  {x, b, 2, NULL, NULL, 0}};
     const svg_panel panel = {"autocorrelation (1)", series, 4, 0};
     const svg_figure fig = {"legend", "lag (s)", &panel, 1};
-    CHECK_EQ_INT(svg_write(path, &fig), 0);
-    size_t len;
-    char *s = slurp(path, &len);
-    if (!CHECK(s != NULL)) {
+    char *s = drawn(&fig);
+    if (s == NULL) {
         return;
     }
     const char *legend = strstr(s, "<g class=\"legend\"");

@@ -11,18 +11,15 @@ BUILD=${BUILD:-build/host}
 R="$BUILD/rollsim"
 T=$(mktemp -d /tmp/trace_outputs.XXXXXX)
 trap 'rm -rf "$T"' EXIT
-passed=0
-total=0
-check() { # check STATUS DESCRIPTION
-    total=$((total + 1))
-    if [ "$1" -eq 0 ]; then passed=$((passed + 1)); else echo "trace_outputs.sh: FAIL: $2" >&2; fi
-}
+. tests/support/checks.sh
+# result STATUS DESCRIPTION: STATUS 0 passes
+result() { if [ "$1" -eq 0 ]; then ok; else bad "trace_outputs.sh: $2"; fi; }
 
 "$R" synth --preset poly5_ic1 --effect coulomb_friction=0.05 --phi0 -1.12,1.02,-0.7 \
     --duration 1.5 --out-prefix "$T/rig" >/dev/null 2>&1 &&
     "$R" trace --log "$T/rig1.csv" --log "$T/rig2.csv" --holdout "$T/rig3.csv" --out "$T/tr" \
         --candidates coulomb_friction,quadratic_damping >"$T/trace.out" 2>&1
-check $? "trace runs: $(tail -n 1 "$T/trace.out")"
+result $? "trace runs: $(tail -n 1 "$T/trace.out")"
 D=$T/tr
 
 # --- report.md: the final model first ---------------------------------------
@@ -32,7 +29,7 @@ head -n 30 "$D/report.md" | awk '
     top && /^T = 0\.[0-9]+ s / { T = 1 }
     top && /^\| e[0-9] \(.*\) \| -?[0-9.e+-]+ \| [0-9.e+-]+ \|$/ { e++ }
     END { exit !(top && effect && T && e == 7) }'
-check $? "report.md opens with the final model: the effect with its standard error, T, e0..e6 each with one"
+result $? "report.md opens with the final model: the effect with its standard error, T, e0..e6 each with one"
 
 # --- summary.json: the standard errors --------------------------------------
 awk '
@@ -44,7 +41,7 @@ awk '
     /"se": \{"coulomb_Nm": [0-9.e-]+\}/ { kept_se = 1 }
     END { exit !(e == 7 && n_se == 7 && !bad_se && params && params_se && kept_se) }' \
     "$D/summary.json"
-check $? "summary.json: e_se, seven finite numbers beside e; effect_params_se and the kept effect's se"
+result $? "summary.json: e_se, seven finite numbers beside e; effect_params_se and the kept effect's se"
 
 # --- the residual plots: before and after, no empty legend entry ------------
 legend() { # legend FILE: the legend texts, one per line
@@ -53,18 +50,18 @@ legend() { # legend FILE: the legend texts, one per line
 }
 for f in residual acf spectrum mse_vs_T run1; do
     [ "$(legend "$D/$f.svg" | grep -c '^$')" -eq 0 ] && [ "$(legend "$D/$f.svg" | wc -l)" -gt 0 ]
-    check $? "$f.svg: a legend, no entry empty"
+    result $? "$f.svg: a legend, no entry empty"
 done
 grep -q '>angle residual, baseline (rad)</text>' "$D/residual.svg" &&
     grep -q '>angle residual, after tracing (rad)</text>' "$D/residual.svg" &&
     [ "$(grep -c '<g class="panel">' "$D/residual.svg")" -eq 3 ] &&
     [ "$(grep -c '<polyline' "$D/residual.svg")" -ge 9 ]
-check $? "residual.svg: a panel of the baseline residual and one after tracing (3 runs each), the C_l residual"
+result $? "residual.svg: a panel of the baseline residual and one after tracing (3 runs each), the C_l residual"
 for f in acf spectrum; do
     legend "$D/$f.svg" | grep -qx 'baseline residual' &&
         legend "$D/$f.svg" | grep -qx 'after tracing' &&
         [ "$(grep -c '<polyline' "$D/$f.svg")" -ge 2 ]
-    check $? "$f.svg: the baseline residual and the residual after tracing"
+    result $? "$f.svg: the baseline residual and the residual after tracing"
 done
 
 # --- mse_vs_T.svg: y tick labels that read as numbers and fit ---------------
@@ -80,7 +77,7 @@ awk '/<g class="ticks"/ { on = 1 } on && /text-anchor="end"/ {
          if (x - 7.8 * length(t) < 30) bad++ }
      on && /<\/g>/ { on = 0 }
      END { exit !(n >= 3 && bad == 0) }' "$D/mse_vs_T.svg"
-check $? "mse_vs_T.svg: $(grep -c 'text-anchor="end"' "$D/mse_vs_T.svg") y tick labels, each a number in at most 9 characters (engineering notation), clear of the y label"
+result $? "mse_vs_T.svg: $(grep -c 'text-anchor="end"' "$D/mse_vs_T.svg") y tick labels, each a number in at most 9 characters (engineering notation), clear of the y label"
 
-echo "trace_outputs.sh: $passed/$total tests ok"
-[ "$passed" -eq "$total" ]
+echo "trace_outputs.sh: $pass/$total tests ok"
+[ "$pass" -eq "$total" ]
