@@ -57,8 +57,8 @@ static inline real_t delay_line_at(const model_delay_line *d, uint32_t age)
  */
 static inline real_t delay_line_between(const model_delay_line *d, uint32_t age, real_t fraction)
 {
-    const real_t newer = delay_line_at(d, age);
-    return newer + fraction * (delay_line_at(d, age + 1u) - newer);
+    const real_t at_age = delay_line_at(d, age);
+    return at_age + fraction * (delay_line_at(d, age + 1u) - at_age);
 }
 
 #endif

@@ -151,9 +151,9 @@ expect_status 2 "needs a value" --params "$work/base.params" --log "$L" --out
 expect_status 2 "same log" --params "$work/base.params" --log "$L" --log "$work/../$(basename "$work")/fr1.csv" --out "$work/x"
 expect_status 1 "missing.csv" --params "$work/base.params" --log "$work/missing.csv" --out "$work/x"
 expect_status 1 "nope.params" --params "$work/nope.params" --log "$L" --out "$work/x"
-with odd_T "T_s = 0.1105"
-sed -i '/^T_s = 0.11$/d' "$work/odd_T.params"
-expect_status 1 "MODEL_E" --params "$work/odd_T.params" --log "$L" --out "$work/x"
+with short_T "T_s = 0.0004" # under two steps at any substep compare tries
+sed -i '/^T_s = 0.11$/d' "$work/short_T.params"
+expect_status 1 "MODEL_EDELAY_CAPACITY" --params "$work/short_T.params" --log "$L" --out "$work/x"
 : >"$work/afile"
 expect_status 1 "afile" --params "$work/base.params" --log "$L" --out "$work/afile"
 check "nothing written for refused runs" test ! -e "$work/x"

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "host/hal_fake.h"
+#include "text_out.h"
 
 int fw_plant_init(fw_plant *pl, const char *preset, uint32_t control_hz, uint32_t substeps,
                   float phi0, uint32_t hold_ticks)
@@ -45,8 +46,26 @@ void fw_plant_loop_tick(fw_plant *pl, app *a)
     fw_plant_step(pl);
 }
 
+/* The last reply's text into last (cap bytes, terminated): a reply that
+ * came as several frames joined back (reply.h), counted once. */
+static void take_reply(const tlm_reply *reply, char *last, size_t cap, size_t *replies)
+{
+    const size_t mark = sizeof TLM_REPLY_CONTINUED - 1u;
+    const bool continued =
+        reply->len >= mark && memcmp(reply->text, TLM_REPLY_CONTINUED, mark) == 0;
+    size_t at = continued ? strlen(last) : 0u;
+    if (continued && at + 1u < cap) {
+        last[at++] = ' ';
+    }
+    for (size_t i = continued ? mark : 0u; i < reply->len && at + 1u < cap; ++i) {
+        last[at++] = reply->text[i];
+    }
+    last[at] = '\0';
+    *replies += continued ? 0u : 1u;
+}
+
 static size_t decode_tx(tlm_record *out, size_t cap, size_t *replies, size_t *bad_frames,
-                        tlm_reply *last_reply)
+                        char *last_reply, size_t last_cap)
 {
     size_t len;
     const uint8_t *tx = hal_fake_uart_tx(&len);
@@ -67,8 +86,7 @@ static size_t decode_tx(tlm_record *out, size_t cap, size_t *replies, size_t *ba
             }
             n++;
         } else if (kind == TLM_FRAME_REPLY) {
-            r++;
-            *last_reply = reply;
+            take_reply(&reply, last_reply, last_cap, &r);
         } else {
             bad++;
         }
@@ -84,27 +102,22 @@ static size_t decode_tx(tlm_record *out, size_t cap, size_t *replies, size_t *ba
 
 size_t fw_decode_tx(tlm_record *out, size_t cap, size_t *replies, size_t *bad_frames)
 {
-    tlm_reply last = {0};
-    return decode_tx(out, cap, replies, bad_frames, &last);
+    char last[TEXT_OUT_MAX + 1] = "";
+    return decode_tx(out, cap, replies, bad_frames, last, sizeof last);
 }
 
 void fw_last_reply(char *text, size_t cap)
 {
-    tlm_reply last = {0};
     tlm_record none;
-    decode_tx(&none, 0u, NULL, NULL, &last);
-    const size_t n = last.len < cap - 1u ? last.len : cap - 1u;
-    for (size_t i = 0u; i < n; ++i) {
-        text[i] = last.text[i];
-    }
-    text[n] = '\0';
+    text[0] = '\0';
+    decode_tx(&none, 0u, NULL, NULL, text, cap);
 }
 
 typedef enum { MATCH_ALL, MATCH_START, MATCH_ANYWHERE } match_kind;
 
 static bool reply_matches(const char *want, match_kind kind)
 {
-    char reply[TLM_REPLY_TEXT_MAX + 1];
+    char reply[TEXT_OUT_MAX + 1];
     fw_last_reply(reply, sizeof reply);
     const bool ok = kind == MATCH_ALL     ? strcmp(reply, want) == 0
                     : kind == MATCH_START ? strncmp(reply, want, strlen(want)) == 0

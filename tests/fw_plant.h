@@ -49,7 +49,9 @@ void fw_plant_loop_tick(fw_plant *pl, app *a);
  * out[0..cap); returns how many. Replies go to *replies (may be NULL). */
 size_t fw_decode_tx(tlm_record *out, size_t cap, size_t *replies, size_t *bad_frames);
 
-/* The text of the last reply sent (terminated), "" if none. */
+/* The text of the last reply sent (terminated), "" if none; a reply sent
+ * as several frames (reply.h) joined back, and counted once by
+ * fw_decode_tx. */
 void fw_last_reply(char *text, size_t cap);
 
 /* The last reply is `want`, starts with it, or contains it; when not, the

@@ -451,8 +451,8 @@ static size_t sent_frames(const text_out *t, char frames[][TLM_REPLY_TEXT_MAX + 
         tlm_frame_kind kind;
         tlm_record rec;
         tlm_reply reply;
-        uint64_t start;
-        if (tlm_stream_push(&stream, tx[i], &kind, &rec, &reply, &start) &&
+        uint64_t frame_start;
+        if (tlm_stream_push(&stream, tx[i], &kind, &rec, &reply, &frame_start) &&
             kind == TLM_FRAME_REPLY && n < max) {
             memcpy(frames[n], reply.text, reply.len);
             frames[n++][reply.len] = '\0';
