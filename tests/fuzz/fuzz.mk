@@ -16,33 +16,15 @@ FUZZ_CFLAGS := -std=c11 -Wall -Wextra -Wno-unused-parameter -O1 -g -fno-math-err
 
 FUZZ_HOST_IO := host-sim/numtext.c host-sim/textlines.c host-sim/atomic_file.c
 
-ALL_FUZZ_TARGETS :=
-ifneq ($(wildcard host-sim/riglog.c),)
-ALL_FUZZ_TARGETS += riglog
+ALL_FUZZ_TARGETS := riglog paramfile telemetry decode commands console_reply
 fuzz_riglog_SRCS := tests/fuzz/fuzz_riglog.c host-sim/riglog.c $(FUZZ_HOST_IO)
-endif
-ifneq ($(wildcard host-sim/paramfile.c),)
-ALL_FUZZ_TARGETS += paramfile
 fuzz_paramfile_SRCS := tests/fuzz/fuzz_paramfile.c host-sim/paramfile.c $(FUZZ_HOST_IO) $(MODEL_SRCS)
-endif
-ifneq ($(wildcard firmware/telemetry.c),)
-ALL_FUZZ_TARGETS += telemetry
-fuzz_telemetry_SRCS := tests/fuzz/fuzz_telemetry.c firmware/telemetry.c firmware/cobs.c firmware/crc32.c
-endif
-ifneq ($(wildcard host-sim/decode.h),)
-ALL_FUZZ_TARGETS += decode
+fuzz_telemetry_SRCS := tests/fuzz/fuzz_telemetry.c $(FW_CODEC_SRCS)
 fuzz_decode_SRCS := tests/fuzz/fuzz_decode.c host-sim/decode.c host-sim/riglog.c $(FUZZ_HOST_IO) \
-    firmware/telemetry.c firmware/cobs.c firmware/crc32.c
-endif
-ifneq ($(wildcard firmware/commands.c firmware/app.c hal/host/hal_fake.c),)
-ALL_FUZZ_TARGETS += commands
+    $(FW_CODEC_SRCS)
 fuzz_commands_SRCS := tests/fuzz/fuzz_commands.c $(FW_APP_SRCS) $(HAL_HOST_SRCS) $(MODEL_SRCS) \
     tests/fw_plant.c
-endif
-ifneq ($(wildcard host-sim/console_reply.c),)
-ALL_FUZZ_TARGETS += console_reply
 fuzz_console_reply_SRCS := tests/fuzz/fuzz_console_reply.c host-sim/console_reply.c
-endif
 FUZZ_TARGETS := $(ALL_FUZZ_TARGETS)
 # The app-level command target counts hits per edge into thousands of
 # features; its corpus keeps one input per new edge instead.
@@ -57,7 +39,7 @@ $(foreach t,$(ALL_FUZZ_TARGETS),$(eval $(call fuzz_replay,$(t))))
 
 build/fuzz/obj/%.o: %.c
 	@mkdir -p $(@D)
-	$(FUZZ_CC) $(FUZZ_CFLAGS) $(INCLUDES) -c $< -o $@
+	$(FUZZ_CC) $(FUZZ_CFLAGS) $(call includes_of,$<) -c $< -o $@
 
 define fuzz_target
 build/fuzz/fuzz_$(1): $$(patsubst %.c,build/fuzz/obj/%.o,$$(fuzz_$(1)_SRCS) tests/fuzz/fuzz_abort.c)
