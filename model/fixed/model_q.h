@@ -213,7 +213,8 @@ typedef struct {
     q_scale dt_Q;          /* C_l Q2.29 -> phidot Q7.24: dt q s_w b_w / I_w */
     q_scale dt_inv_I;      /* torque Q7.24 -> phidot Q7.24: dt / I_w */
     bool effect_torque;    /* a TORQUE effect is non-zero: else model_q_effect_torque is 0 */
-    uint32_t delay_steps; /* n = round(T / dt) */
+    uint32_t delay_steps;     /* T / dt = n + f (model_delay_split) */
+    q31_t delay_fraction_q31; /* f in Q0.31 */
     model_q_effects effects;
 } model_q_consts;
 
@@ -254,6 +255,15 @@ int model_q_init(model_q_state *s, const model_params *p, double dt_s,
  */
 int model_q_start(model_q_state *s, const model_q_consts *k, model_integrator integrator,
                   q31_t phi0_q28);
+
+/* p(t - T) in Q0.31 at the start, middle and end of the step model_q_step
+ * takes next, as its RK4 reads them (T between samples: linear). */
+typedef struct {
+    q31_t start_q31;
+    q31_t half_q31;
+    q31_t end_q31;
+} model_q_delayed;
+model_q_delayed model_q_delayed_rates(const model_q_state *s);
 
 /* Advance one step dt with servo torque u_q24 (N m, Q7.24) held over the
  * step; s->out is the evaluation at the new state. Integer only. */
