@@ -439,6 +439,30 @@ static double on_grid(const problem *P, double T)
 }
 
 /*
+ * The profile at T from the best point b (P->J, r, g still b's), for the
+ * interval's edges where only the cost is wanted: the parameters moved by
+ * the linear prediction x, the residual simulated there, and the
+ * Gauss-Newton step from it taken in the model, with b's Jacobian:
+ * SSE - c^T G^-1 c, c = J^T r, G = J^T J. Exact to second order in the
+ * distance, one simulation per run.
+ */
+static double profile_predicted(problem *P, const profile_point *b, const double *x,
+                                const double *G, double T)
+{
+    double theta[LS_MAX_P], c[LS_MAX_P], dz[LS_MAX_P], unused[LS_MAX_P * LS_MAX_P];
+    for (size_t j = 0; j < P->n; ++j) {
+        theta[j] = b->theta[j] - x[j] * (T - b->T) * P->scale[j];
+    }
+    project(P->setup, P->ne, theta);
+    const double sse = evaluate(P, theta, T, P->r_try, NULL, NULL);
+    ls_gram(P->J, P->m, P->n, P->r_try, unused, c);
+    if (ls_spd_solve(G, P->n, c, dz) != LS_OK) {
+        return sse;
+    }
+    return fmax(sse - dot(c, dz, P->n), 0.0);
+}
+
+/*
  * Newton steps in T on the profile from best (P->r, J, g at best): the
  * Gauss-Newton model of the profile is SSE(T + d) = SSE - 2 d g'.r + d^2 |g'|^2
  * with g' the part of dsim/dT the other parameters cannot produce (the
@@ -461,19 +485,33 @@ static int newton_T(problem *P, profile_point *best, double *x, double *curv)
         const double d = dot(gp, P->r, P->m) / *curv;
         const double most = floor(T_STEP_MAX_S / P->h_T + 0.5);
         double steps = fmin(fmax(floor(d / P->h_T + 0.5), -most), most);
+        /* Judged against the prediction at best itself: best is the end
+         * of an iteration cap or of a stop on a small gain, so the
+         * prediction's own Gauss-Newton step gains there too. */
+        double G[LS_MAX_P * LS_MAX_P], c[LS_MAX_P], dz[LS_MAX_P];
+        ls_gram(P->J, P->m, P->n, P->r, G, c);
+        const double at_best =
+            ls_spd_solve(G, P->n, c, dz) == LS_OK ? best->sse - dot(c, dz, P->n) : best->sse;
         bool moved = false;
         while (!moved && steps != 0.0) {
             const double T = on_grid(P, best->T + steps * P->h_T);
             if (T == best->T) {
                 break;
             }
-            profile_point tried;
-            profile_at(P, best, x, T, T_REFIT_ITERATIONS, true, &tried);
-            if (tried.sse < best->sse) {
-                *best = tried;
-                keep(P, false);
-                moved = true;
-            } else {
+            /* A step the profile's prediction (one simulation per run)
+             * does not find lower is not worth a refit (several). */
+            if (profile_predicted(P, best, x, G, T) < at_best) {
+                profile_point tried;
+                profile_at(P, best, x, T, T_REFIT_ITERATIONS, true, &tried);
+                if (tried.sse < best->sse) {
+                    *best = tried;
+                    keep(P, false);
+                    moved = true;
+                } else {
+                    keep(P, true);
+                }
+            }
+            if (!moved) {
                 steps = steps / 2.0;
                 steps = steps > 0.0 ? floor(steps) : ceil(steps);
             }
@@ -486,30 +524,6 @@ static int newton_T(problem *P, profile_point *best, double *x, double *curv)
         }
     }
     return LS_OK;
-}
-
-/*
- * The profile at T from the best point b (P->J, r, g still b's), for the
- * interval's edges where only the cost is wanted: the parameters moved by
- * the linear prediction x, the residual simulated there, and the
- * Gauss-Newton step from it taken in the model, with b's Jacobian:
- * SSE - c^T G^-1 c, c = J^T r, G = J^T J. Exact to second order in the
- * distance, one simulation per run.
- */
-static double profile_predicted(problem *P, const profile_point *b, const double *x,
-                                const double *G, double T)
-{
-    double theta[LS_MAX_P], c[LS_MAX_P], dz[LS_MAX_P], unused[LS_MAX_P * LS_MAX_P];
-    for (size_t j = 0; j < P->n; ++j) {
-        theta[j] = b->theta[j] - x[j] * (T - b->T) * P->scale[j];
-    }
-    project(P->setup, P->ne, theta);
-    const double sse = evaluate(P, theta, T, P->r_try, NULL, NULL);
-    ls_gram(P->J, P->m, P->n, P->r_try, unused, c);
-    if (ls_spd_solve(G, P->n, c, dz) != LS_OK) {
-        return sse;
-    }
-    return fmax(sse - dot(c, dz, P->n), 0.0);
 }
 
 /*
