@@ -182,6 +182,95 @@ static void keep(problem *P, bool back)
     P->raw_valid = P->raw_valid && !back;
 }
 
+/* The simulated angles of run k (its samples from `at` on) at p into y, and
+ * with_J its sensitivities into P->sens (one RK4 step per sample, T on that
+ * grid: the Jacobian needs a few digits, not the residual's accuracy;
+ * Gauss-Newton with it still converges to the fine model's optimum, since
+ * the residual is noise there). reuse: the angles of the last trial are
+ * those of p. Returns 0 or the error of the simulation. */
+static int simulate_run(problem *P, const model_params *p, size_t k, size_t at, bool with_J,
+                        bool reuse, double *y)
+{
+    const ident_run *run = &P->runs[k];
+    const double T_coarse = fmax(run->dt * floor(p->T_s / run->dt + 0.5), 2.0 * run->dt);
+    int err = 0;
+    if (with_J) {
+        model_params coarse = *p;
+        coarse.T_s = T_coarse;
+        err = ident_simulate_sens(&coarse, P->release[k], run->u, run->n, run->dt, 1u, P->wrt,
+                                  P->n + 2u, y, P->sens);
+        ++P->sims;
+    }
+    if (err == 0 && reuse) {
+        memcpy(y, P->raw + at, run->n * sizeof *y);
+    } else if (err == 0 && (!with_J || P->substeps != 1u || T_coarse != p->T_s)) {
+        err = ident_simulate(p, P->release[k], run->u, run->n, run->dt, P->substeps, y);
+        ++P->sims;
+    }
+    if (!with_J) {
+        memcpy(P->raw + at, y, run->n * sizeof *y);
+    }
+    return err;
+}
+
+/* Run k's simulated angles in y into its residual with the release angle
+ * at its optimum along s (P->s from `at` on, taken from P->sens first when
+ * with_J, which also moves the kept angle); adds the run's squared errors
+ * to *sse, returns |s|^2. */
+static double release_residual(problem *P, size_t k, size_t at, bool with_J, int err, double *y,
+                               double *sse)
+{
+    const ident_run *run = &P->runs[k];
+    const size_t nw = P->n + 2u;
+    double *s = P->s + at;
+    double sr = 0.0, ss = 0.0;
+    for (size_t i = 0; i < run->n; ++i) {
+        y[i] = err == 0 ? run->phi[i] - y[i] : DIVERGED_ERROR_RAD;
+        if (with_J) {
+            s[i] = err == 0 ? P->sens[i * nw + P->n + 1u] : 0.0;
+        }
+        ss += s[i] * s[i];
+        sr += s[i] * y[i];
+    }
+    const double d = err == 0 && ss > 0.0 ? sr / ss : 0.0;
+    for (size_t i = 0; i < run->n; ++i) {
+        y[i] -= s[i] * d;
+        *sse += y[i] * y[i];
+    }
+    if (with_J) {
+        P->release[k] += d;
+    }
+    return ss;
+}
+
+/* Run k's rows of J and g (from `at` on) from P->sens, orthogonal to its
+ * release sensitivity s (|s|^2 = ss): the variable projection. */
+static void jacobian_rows(problem *P, size_t k, size_t at, int err, double ss, double *J,
+                          double *g)
+{
+    const size_t n = P->n, nw = n + 2u, len = P->runs[k].n;
+    const double *s = P->s + at;
+    double *Jk = J + at * n, *gk = g + at;
+    double along[LS_MAX_P + 1u] = {0};
+    for (size_t i = 0; i < len; ++i) {
+        for (size_t j = 0; j < n; ++j) {
+            Jk[i * n + j] = err == 0 ? P->sens[i * nw + j] * P->scale[j] : 0.0;
+            along[j] += s[i] * Jk[i * n + j];
+        }
+        gk[i] = err == 0 ? P->sens[i * nw + n] : 0.0;
+        along[n] += s[i] * gk[i];
+    }
+    for (size_t j = 0; ss > 0.0 && j <= n; ++j) {
+        along[j] /= ss;
+    }
+    for (size_t i = 0; ss > 0.0 && i < len; ++i) {
+        for (size_t j = 0; j < n; ++j) {
+            Jk[i * n + j] -= s[i] * along[j];
+        }
+        gk[i] -= s[i] * along[n];
+    }
+}
+
 /*
  * The residuals at theta and T into res (and the Jacobian into J and g when
  * J is not NULL); returns the sum of squares. The release angle of each run
@@ -198,79 +287,24 @@ static double evaluate(problem *P, const double *theta, double T, double *res, d
     model_params p;
     oe_params(P->setup, theta, &p);
     p.T_s = T;
-    const size_t nw = P->n + 2u;
+    const bool with_J = J != NULL;
     /* A Jacobian at the trial just accepted: its angles are simulated already. */
-    const bool reuse = J != NULL && P->raw_valid && T == P->raw_T &&
+    const bool reuse = with_J && P->raw_valid && T == P->raw_T &&
                        memcmp(theta, P->raw_theta, P->n * sizeof *theta) == 0;
     double sse = 0.0;
     size_t at = 0;
     P->diverged = false;
     for (size_t k = 0; k < P->n_runs; ++k) {
-        const ident_run *run = &P->runs[k];
-        double *y = res + at, *s = P->s + at;
-        int err = 0;
-        const double T_coarse = fmax(run->dt * floor(T / run->dt + 0.5), 2.0 * run->dt);
-        if (J != NULL) {
-            /* The sensitivities one RK4 step per sample, T on that grid: the
-             * Jacobian needs a few digits, not the residual's accuracy
-             * (Gauss-Newton with it still converges to the fine model's
-             * optimum, since the residual is noise there). */
-            model_params coarse = p;
-            coarse.T_s = T_coarse;
-            err = ident_simulate_sens(&coarse, P->release[k], run->u, run->n, run->dt, 1u, P->wrt,
-                                      nw, y, P->sens);
-            ++P->sims;
-        }
-        if (err == 0 && reuse) {
-            memcpy(y, P->raw + at, run->n * sizeof *y);
-        } else if (err == 0 && (J == NULL || P->substeps != 1u || T_coarse != T)) {
-            err = ident_simulate(&p, P->release[k], run->u, run->n, run->dt, P->substeps, y);
-            ++P->sims;
-        }
-        if (J == NULL) {
-            memcpy(P->raw + at, y, run->n * sizeof *y);
-        }
+        const int err = simulate_run(P, &p, k, at, with_J, reuse, res + at);
         P->diverged = P->diverged || err != 0;
-        double ss = 0.0, sr = 0.0;
-        for (size_t i = 0; i < run->n; ++i) {
-            y[i] = err == 0 ? run->phi[i] - y[i] : DIVERGED_ERROR_RAD;
-            if (J != NULL) {
-                s[i] = err == 0 ? P->sens[i * nw + P->n + 1u] : 0.0;
-            }
-            ss += s[i] * s[i];
-            sr += s[i] * y[i];
-        }
-        const double d = err == 0 && ss > 0.0 ? sr / ss : 0.0;
-        for (size_t i = 0; i < run->n; ++i) {
-            y[i] -= s[i] * d;
-            sse += y[i] * y[i];
-        }
-        if (J != NULL) {
-            P->release[k] += d;
+        const double ss = release_residual(P, k, at, with_J, err, res + at, &sse);
+        if (with_J) {
             P->raw_valid = false;
-            double *Jk = J + at * P->n, *gk = g + at;
-            double along[LS_MAX_P + 1u] = {0};
-            for (size_t i = 0; i < run->n; ++i) {
-                for (size_t j = 0; j < P->n; ++j) {
-                    Jk[i * P->n + j] = err == 0 ? P->sens[i * nw + j] * P->scale[j] : 0.0;
-                    along[j] += s[i] * Jk[i * P->n + j];
-                }
-                gk[i] = err == 0 ? P->sens[i * nw + P->n] : 0.0;
-                along[P->n] += s[i] * gk[i];
-            }
-            for (size_t j = 0; ss > 0.0 && j <= P->n; ++j) {
-                along[j] /= ss;
-            }
-            for (size_t i = 0; ss > 0.0 && i < run->n; ++i) {
-                for (size_t j = 0; j < P->n; ++j) {
-                    Jk[i * P->n + j] -= s[i] * along[j];
-                }
-                gk[i] -= s[i] * along[P->n];
-            }
+            jacobian_rows(P, k, at, err, ss, J, g);
         }
-        at += run->n;
+        at += P->runs[k].n;
     }
-    if (J == NULL) {
+    if (!with_J) {
         memcpy(P->raw_theta, theta, P->n * sizeof *theta);
         P->raw_T = T;
         P->raw_valid = true;
@@ -652,23 +686,17 @@ static int covariance(problem *P, double sse, bool with_T, oe_result *out)
     return err;
 }
 
-int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_result *out)
+/* P's parameter layout from setup: the e_i, then each candidate's free
+ * parameters (their theta index into out->candidate_at), then T and the
+ * release angle as sensitivities; theta at the start. Returns the count. */
+static size_t layout(problem *P, const oe_setup *setup, double *theta, oe_result *out)
 {
-    memset(out, 0, sizeof *out);
-    problem P;
-    memset(&P, 0, sizeof P);
-    P.setup = setup;
-    P.runs = runs;
-    P.n_runs = n_runs;
-    P.ne = eqerr_coeff_count(setup->start.form, setup->start.order);
-    size_t n = P.ne;
-    for (size_t j = 0; j < P.ne; ++j) {
-        P.wrt[j].kind = IDENT_SENS_E;
-        P.wrt[j].index = (unsigned)j;
-        P.scale[j] = setup->e_scale[j];
-    }
-    double theta[LS_MAX_P];
-    for (size_t j = 0; j < P.ne; ++j) {
+    P->ne = eqerr_coeff_count(setup->start.form, setup->start.order);
+    size_t n = P->ne;
+    for (size_t j = 0; j < P->ne; ++j) {
+        P->wrt[j].kind = IDENT_SENS_E;
+        P->wrt[j].index = (unsigned)j;
+        P->scale[j] = setup->e_scale[j];
         theta[j] = (double)setup->start.e[j];
     }
     for (size_t k = 0; k < setup->n_candidates; ++k) {
@@ -678,16 +706,108 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
             if (setup->candidate_held[k][j]) {
                 continue;
             }
-            P.wrt[n].kind = candidate_sens(setup->candidates[k], j);
-            P.wrt[n].index = 0u;
+            P->wrt[n].kind = candidate_sens(setup->candidates[k], j);
+            P->wrt[n].index = 0u;
             theta[n] = setup->candidate_start[k][j];
-            P.scale[n] = info->scale[j];
+            P->scale[n] = info->scale[j];
             ++n;
         }
     }
-    P.n = n;
-    P.wrt[n].kind = IDENT_SENS_T;
-    P.wrt[n + 1u].kind = IDENT_SENS_RELEASE;
+    P->n = n;
+    P->wrt[n].kind = IDENT_SENS_T;
+    P->wrt[n + 1u].kind = IDENT_SENS_RELEASE;
+    return n;
+}
+
+static void free_arrays(problem *P)
+{
+    double **const arrays[] = {&P->sens, &P->r, &P->r_try, &P->J, &P->g, &P->keep_r, &P->keep_J,
+                               &P->keep_g, &P->s, &P->raw, &P->keep_s, &P->release,
+                               &P->keep_release};
+    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; ++k) {
+        free(*arrays[k]);
+        *arrays[k] = NULL;
+    }
+}
+
+/* P's work arrays for runs of at most `longest` samples, every release
+ * angle at the measured one. LS_OK or LS_ENOMEM. */
+static int alloc_arrays(problem *P, size_t longest)
+{
+    const size_t m = P->m, n = P->n;
+    P->sens = malloc(longest * (n + 2u) * sizeof *P->sens);
+    P->r = malloc(m * sizeof *P->r);
+    P->r_try = malloc(m * sizeof *P->r_try);
+    P->J = malloc(m * n * sizeof *P->J);
+    P->g = malloc(m * sizeof *P->g);
+    P->keep_r = malloc(m * sizeof *P->keep_r);
+    P->keep_J = malloc(m * n * sizeof *P->keep_J);
+    P->keep_g = malloc(m * sizeof *P->keep_g);
+    P->s = calloc(m, sizeof *P->s);
+    P->raw = malloc(m * sizeof *P->raw);
+    P->keep_s = malloc(m * sizeof *P->keep_s);
+    P->release = malloc(P->n_runs * sizeof *P->release);
+    P->keep_release = malloc(P->n_runs * sizeof *P->keep_release);
+    if (P->sens == NULL || P->r == NULL || P->r_try == NULL || P->J == NULL || P->g == NULL ||
+        P->keep_r == NULL || P->keep_J == NULL || P->keep_g == NULL || P->s == NULL ||
+        P->raw == NULL || P->keep_s == NULL || P->release == NULL || P->keep_release == NULL) {
+        return LS_ENOMEM;
+    }
+    for (size_t k = 0; k < P->n_runs; ++k) {
+        P->release[k] = P->runs[k].phi[0] - (double)P->setup->start.effects.encoder_offset_rad;
+    }
+    return LS_OK;
+}
+
+/* The range of T on the simulation's grid (T >= 2 steps, model_init) and T
+ * to start from on it. LS_OK, or LS_ESHAPE when the range is empty. */
+static int T_range(problem *P, double *T)
+{
+    const oe_setup *setup = P->setup;
+    P->h_T = P->runs[0].dt / (double)setup->substeps;
+    P->T_lo = fmax(ceil(setup->T_min_s / P->h_T - 1e-9), 2.0) * P->h_T;
+    P->T_hi = fmin(floor(setup->T_max_s / P->h_T + 1e-9), floor(MODEL_T_MAX_S / P->h_T + 1e-9)) *
+              P->h_T;
+    *T = setup->start.T_s;
+    if (setup->fit_T) {
+        if (!(P->T_lo <= P->T_hi)) {
+            return LS_ESHAPE;
+        }
+        *T = on_grid(P, *T);
+    }
+    return LS_OK;
+}
+
+/* Levenberg-Marquardt at T, then T's profile when it is fitted, then the
+ * covariance, into out. Returns 0 or a negative enum ls_error. */
+static int fit(problem *P, double *theta, double *T, double *sse, oe_result *out)
+{
+    const oe_setup *setup = P->setup;
+    out->T_lo_s = out->T_hi_s = *T;
+    out->iterations = lm(P, theta, *T, setup->max_iterations, true, sse);
+    int err = isfinite(*sse) ? LS_OK : LS_ERANK;
+    /* A model that diverges has no profile in T worth the search; with no
+     * iterations asked for, the model is only evaluated, T as given. */
+    if (err == LS_OK && setup->fit_T && setup->max_iterations > 0 && !P->diverged) {
+        err = profile_T(P, theta, T, sse, out);
+    }
+    if (err == LS_OK) {
+        err = covariance(P, *sse, setup->fit_T, out);
+    }
+    return err;
+}
+
+int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_result *out)
+{
+    memset(out, 0, sizeof *out);
+    problem P;
+    memset(&P, 0, sizeof P);
+    P.setup = setup;
+    P.runs = runs;
+    P.n_runs = n_runs;
+    P.substeps = setup->substeps;
+    double theta[LS_MAX_P];
+    const size_t n = layout(&P, setup, theta, out);
     size_t longest = 0;
     for (size_t k = 0; k < n_runs; ++k) {
         P.m += runs[k].n;
@@ -696,54 +816,15 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
     if (n_runs == 0u || n + 1u > LS_MAX_P || P.m <= n + 1u + n_runs || setup->substeps == 0u) {
         return LS_ESHAPE;
     }
-    P.h_T = runs[0].dt / (double)setup->substeps;
-    P.substeps = setup->substeps;
-    /* The range on the simulation's grid, T >= 2 steps (model_init). */
-    P.T_lo = fmax(ceil(setup->T_min_s / P.h_T - 1e-9), 2.0) * P.h_T;
-    P.T_hi = fmin(floor(setup->T_max_s / P.h_T + 1e-9), floor(MODEL_T_MAX_S / P.h_T + 1e-9)) *
-             P.h_T;
-    double T = setup->start.T_s;
-    if (setup->fit_T) {
-        if (!(P.T_lo <= P.T_hi)) {
-            return LS_ESHAPE;
-        }
-        T = on_grid(&P, T);
+    double T;
+    if (T_range(&P, &T) != LS_OK) {
+        return LS_ESHAPE;
     }
     project(setup, P.ne, theta);
-    P.sens = malloc(longest * (n + 2u) * sizeof *P.sens);
-    P.r = malloc(P.m * sizeof *P.r);
-    P.r_try = malloc(P.m * sizeof *P.r_try);
-    P.J = malloc(P.m * n * sizeof *P.J);
-    P.g = malloc(P.m * sizeof *P.g);
-    P.keep_r = malloc(P.m * sizeof *P.keep_r);
-    P.keep_J = malloc(P.m * n * sizeof *P.keep_J);
-    P.keep_g = malloc(P.m * sizeof *P.keep_g);
-    P.s = calloc(P.m, sizeof *P.s);
-    P.raw = malloc(P.m * sizeof *P.raw);
-    P.keep_s = malloc(P.m * sizeof *P.keep_s);
-    P.release = malloc(n_runs * sizeof *P.release);
-    P.keep_release = malloc(n_runs * sizeof *P.keep_release);
-    int err = P.sens == NULL || P.r == NULL || P.r_try == NULL || P.J == NULL || P.g == NULL ||
-                      P.keep_r == NULL || P.keep_J == NULL || P.keep_g == NULL || P.s == NULL || P.raw == NULL ||
-                      P.keep_s == NULL || P.release == NULL || P.keep_release == NULL
-                  ? LS_ENOMEM
-                  : LS_OK;
-    for (size_t k = 0; err == LS_OK && k < n_runs; ++k) {
-        P.release[k] = runs[k].phi[0] - (double)setup->start.effects.encoder_offset_rad;
-    }
     double sse = 0.0;
-    out->T_lo_s = out->T_hi_s = T;
+    int err = alloc_arrays(&P, longest);
     if (err == LS_OK) {
-        out->iterations = lm(&P, theta, T, setup->max_iterations, true, &sse);
-        err = isfinite(sse) ? LS_OK : LS_ERANK;
-    }
-    /* A model that diverges has no profile in T worth the search; with no
-     * iterations asked for, the model is only evaluated, T as given. */
-    if (err == LS_OK && setup->fit_T && setup->max_iterations > 0 && !P.diverged) {
-        err = profile_T(&P, theta, &T, &sse, out);
-    }
-    if (err == LS_OK) {
-        err = covariance(&P, sse, setup->fit_T, out);
+        err = fit(&P, theta, &T, &sse, out);
     }
     out->n_theta = n;
     memcpy(out->theta, theta, n * sizeof *theta);
@@ -753,18 +834,6 @@ int oe_fit(const oe_setup *setup, const ident_run *runs, size_t n_runs, oe_resul
     out->T_s = T;
     oe_params(setup, theta, &out->params);
     out->params.T_s = T;
-    free(P.sens);
-    free(P.r);
-    free(P.r_try);
-    free(P.J);
-    free(P.g);
-    free(P.keep_r);
-    free(P.keep_J);
-    free(P.keep_g);
-    free(P.s);
-    free(P.raw);
-    free(P.keep_s);
-    free(P.release);
-    free(P.keep_release);
+    free_arrays(&P);
     return err;
 }
