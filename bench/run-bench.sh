@@ -77,11 +77,28 @@ if [ -x "$rollsim" ] && has_command identify && has_command trace && has_command
         --log "$work/log4.csv" --out "$work/fit.params" >"$work/identify.md" ||
         echo "ident: identify failed"
     t1=$(now)
-    "$rollsim" trace --log "$work/log1.csv" --log "$work/log2.csv" --log "$work/log3.csv" \
-        --holdout "$work/log4.csv" --out "$work/trace" >/dev/null || echo "ident: trace failed"
-    t2=$(now)
-    echo "ident: four 3 s logs at 1 kHz: identify $(elapsed "$t0" "$t1") s, trace" \
-        "(three fitted, one held out) $(elapsed "$t1" "$t2") s wall time"
+    echo "ident: four 3 s logs at 1 kHz: identify $(elapsed "$t0" "$t1") s wall time"
+    # trace (three fitted, one held out) on those logs, at the noise floor
+    # (no candidate tried), and with Coulomb friction added (every candidate
+    # fitted, cross-validated, stick-slip's trials): its CPU time on one
+    # core (the children's user + system time that `times` prints last) and
+    # the model steps it simulated, a figure no other load on the machine
+    # moves. Goal (issue 11): at most 2 s.
+    "$rollsim" synth --preset poly5_ic1 --phi0 -1.12,1.02,-0.7,-0.89 \
+        --effect coulomb_friction=0.02 --out-prefix "$work/coulomb" >/dev/null ||
+        echo "ident: synth failed"
+    for set in log coulomb; do
+        out=$( ("$rollsim" trace --log "$work/${set}1.csv" --log "$work/${set}2.csv" \
+            --log "$work/${set}3.csv" --holdout "$work/${set}4.csv" --out "$work/trace_$set" 2>&1 ||
+            echo "trace failed"; times) | tr '\n' ' ')
+        cpu=$(printf '%s\n' "$out" | awk '{ t = 0; for (i = NF - 1; i <= NF; ++i) {
+            split($i, a, "m"); t += a[1] * 60 + a[2] } printf "%.2f", t }')
+        steps=$(printf '%s\n' "$out" | sed -n 's/.*; \([0-9]*\) model steps simulated, \([0-9]*\) with.*/\1 (\2 with sensitivities)/p')
+        effect=$(printf '%s\n' "$out" | sed -n 's/.*: effect \([a-z_]*\).*/\1/p')
+        case $set in log) what="the logs above" ;; *) what="with Coulomb friction 0.02 N m" ;; esac
+        echo "ident: trace, $what: ${cpu} s CPU (goal <= 2 s on one core)," \
+            "${steps:-?} model steps, effect ${effect:-? (trace failed: $out)}"
+    done
     # T of those logs (poly5_ic1: 0.110 s): the sweep's, and the output-error
     # fit's with its interval and the RK4 steps per sample it simulated with.
     sweep_T=$(sed -n 's/.*at \*\*T = \([0-9.]*\) s\*\*.*/\1/p' "$work/identify.md" | head -n 1)

@@ -9,6 +9,14 @@
 
 #include "measurement.h"
 
+/* The process's tally (ident_sim_steps); the host tools run one thread. */
+static ident_sim_tally tally;
+
+ident_sim_tally ident_sim_steps(void)
+{
+    return tally;
+}
+
 int ident_simulate(const model_params *p, double phi0, const double *u, size_t n, double dt,
                    unsigned substeps, double *measured)
 {
@@ -35,6 +43,7 @@ int ident_simulate(const model_params *p, double phi0, const double *u, size_t n
             model_step(s, torque);
             y = model_measurement_push(meas, s->x.phi);
         }
+        tally.plain += substeps;
         measured[i] = (double)y;
         if (!isfinite(measured[i]) || fabs(measured[i]) > 100.0) {
             for (size_t j = i; j < n; ++j) {
@@ -425,6 +434,7 @@ int ident_simulate_sens(const model_params *p, double phi0, const double *u, siz
             y = model_measurement_push(meas, s->x.phi);
             ring_push(&angle, ts[2]);
         }
+        tally.sens += substeps;
         measured[i] = (double)y;
         measured_sens(&c, meas, &angle, step, sens + i * n_wrt);
         if (!isfinite(measured[i]) || fabs(measured[i]) > 100.0) {

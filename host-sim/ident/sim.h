@@ -63,4 +63,14 @@ int ident_simulate_sens(const model_params *p, double phi0, const double *u, siz
                         unsigned substeps, const ident_sens_param *wrt, size_t n_wrt,
                         double *measured, double *sens);
 
+/* Model steps taken by ident_simulate() and by ident_simulate_sens() since
+ * the process started: the cost of an identification in a figure that does
+ * not depend on the machine (make bench prints it for rollsim trace). */
+typedef struct {
+    unsigned long long plain;
+    unsigned long long sens;
+} ident_sim_tally;
+
+ident_sim_tally ident_sim_steps(void);
+
 #endif

@@ -28,6 +28,7 @@
 #include "commands.h"
 #include "ident/cli.h"
 #include "ident/logs.h"
+#include "ident/sim.h"
 #include "ident/trace.h"
 #include "ident/trace_select.h"
 
@@ -900,10 +901,12 @@ int cmd_trace(int argc, char **argv)
         }
     }
     if (status == 0) {
-        printf("%s: effect %s%s; held-out RMS %.3g -> %.3g rad, fit runs %.3g -> %.3g rad\n",
+        const ident_sim_tally steps = ident_sim_steps();
+        printf("%s: effect %s%s; held-out RMS %.3g -> %.3g rad, fit runs %.3g -> %.3g rad; "
+               "%llu model steps simulated, %llu with sensitivities\n",
                a.out, t->effect, t->partly_explained ? " (partly explained)" : "",
                t->hold_before.rms_rad, t->hold_after.rms_rad, t->fit_before.rms_rad,
-               t->fit_after.rms_rad);
+               t->fit_after.rms_rad, steps.plain + steps.sens, steps.sens);
     }
     free_result(t, n_runs);
     free(t);
