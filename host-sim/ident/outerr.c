@@ -496,6 +496,46 @@ static double profile_predicted(problem *P, const profile_point *b, const double
     return fmax(sse - dot(c, dz, P->n), 0.0);
 }
 
+/* The profile's prediction at best itself, with G = J^T J of best's
+ * Jacobian (P->J, r): best is the end of an iteration cap or of a stop on
+ * a small gain, so the prediction's own Gauss-Newton step gains there too,
+ * and a prediction elsewhere is judged against this one. */
+static double predicted_at_best(const problem *P, const profile_point *best, double *G)
+{
+    double c[LS_MAX_P], dz[LS_MAX_P];
+    ls_gram(P->J, P->m, P->n, P->r, G, c);
+    return ls_spd_solve(G, P->n, c, dz) == LS_OK ? best->sse - dot(c, dz, P->n) : best->sse;
+}
+
+/* Best moved by `steps` grid steps of T, halved until a refit there is
+ * lower; a step whose prediction (one simulation per run) is not below the
+ * prediction at best is halved without the refit (several). P->r, J, g at
+ * best on return. Returns whether best moved. */
+static bool line_search_T(problem *P, profile_point *best, const double *x, double steps)
+{
+    double G[LS_MAX_P * LS_MAX_P];
+    const double at_best = predicted_at_best(P, best, G);
+    while (steps != 0.0) {
+        const double T = on_grid(P, best->T + steps * P->h_T);
+        if (T == best->T) {
+            break;
+        }
+        if (profile_predicted(P, best, x, G, T) < at_best) {
+            profile_point tried;
+            profile_at(P, best, x, T, T_REFIT_ITERATIONS, true, &tried);
+            if (tried.sse < best->sse) {
+                *best = tried;
+                keep(P, false);
+                return true;
+            }
+            keep(P, true);
+        }
+        steps = steps / 2.0;
+        steps = steps > 0.0 ? floor(steps) : ceil(steps);
+    }
+    return false;
+}
+
 /*
  * Newton steps in T on the profile from best (P->r, J, g at best): the
  * Gauss-Newton model of the profile is SSE(T + d) = SSE - 2 d g'.r + d^2 |g'|^2
@@ -518,38 +558,8 @@ static int newton_T(problem *P, profile_point *best, double *x, double *curv)
         }
         const double d = dot(gp, P->r, P->m) / *curv;
         const double most = floor(T_STEP_MAX_S / P->h_T + 0.5);
-        double steps = fmin(fmax(floor(d / P->h_T + 0.5), -most), most);
-        /* Judged against the prediction at best itself: best is the end
-         * of an iteration cap or of a stop on a small gain, so the
-         * prediction's own Gauss-Newton step gains there too. */
-        double G[LS_MAX_P * LS_MAX_P], c[LS_MAX_P], dz[LS_MAX_P];
-        ls_gram(P->J, P->m, P->n, P->r, G, c);
-        const double at_best =
-            ls_spd_solve(G, P->n, c, dz) == LS_OK ? best->sse - dot(c, dz, P->n) : best->sse;
-        bool moved = false;
-        while (!moved && steps != 0.0) {
-            const double T = on_grid(P, best->T + steps * P->h_T);
-            if (T == best->T) {
-                break;
-            }
-            /* A step the profile's prediction (one simulation per run)
-             * does not find lower is not worth a refit (several). */
-            if (profile_predicted(P, best, x, G, T) < at_best) {
-                profile_point tried;
-                profile_at(P, best, x, T, T_REFIT_ITERATIONS, true, &tried);
-                if (tried.sse < best->sse) {
-                    *best = tried;
-                    keep(P, false);
-                    moved = true;
-                } else {
-                    keep(P, true);
-                }
-            }
-            if (!moved) {
-                steps = steps / 2.0;
-                steps = steps > 0.0 ? floor(steps) : ceil(steps);
-            }
-        }
+        const double steps = fmin(fmax(floor(d / P->h_T + 0.5), -most), most);
+        const bool moved = line_search_T(P, best, x, steps);
         keep(P, true);
         if (!moved) {
             err = split(P, P->g, x, gp);
