@@ -165,7 +165,7 @@ typedef struct {
     double *release;   /* each run's release angle, rad */
     double *keep_r, *keep_J, *keep_g, *keep_s, *keep_release; /* all at the best point of T's profile */
     int sims;
-    bool diverged;     /* a run of the last evaluation diverged */
+    bool diverged;     /* a run diverged at the last Jacobian's point */
     unsigned substeps; /* RK4 steps per sample of the residual */
 } problem;
 
@@ -279,10 +279,12 @@ static void jacobian_rows(problem *P, size_t k, size_t at, int err, double ss, d
  * projection: at every point it is at its optimum for that run, by a
  * Gauss-Newton step along its sensitivity s (one step is exact to second
  * order in a fraction of a count), and J and g are the parts orthogonal to
- * s. A Jacobian evaluation moves the kept angles and s; a trial uses them.
+ * s. A Jacobian evaluation moves the kept angles and s; a trial uses them,
+ * and stops at the run where the sum reaches `bound` (INFINITY: none): a
+ * trial of Levenberg-Marquardt that cannot be accepted needs no more runs.
  */
-static double evaluate(problem *P, const double *theta, double T, double *res, double *J,
-                       double *g)
+static double evaluate(problem *P, const double *theta, double T, double bound, double *res,
+                       double *J, double *g)
 {
     model_params p;
     oe_params(P->setup, theta, &p);
@@ -293,14 +295,19 @@ static double evaluate(problem *P, const double *theta, double T, double *res, d
                        memcmp(theta, P->raw_theta, P->n * sizeof *theta) == 0;
     double sse = 0.0;
     size_t at = 0;
-    P->diverged = false;
+    if (with_J) {
+        P->diverged = false;
+    }
     for (size_t k = 0; k < P->n_runs; ++k) {
         const int err = simulate_run(P, &p, k, at, with_J, reuse, res + at);
-        P->diverged = P->diverged || err != 0;
         const double ss = release_residual(P, k, at, with_J, err, res + at, &sse);
         if (with_J) {
+            P->diverged = P->diverged || err != 0;
             P->raw_valid = false;
             jacobian_rows(P, k, at, err, ss, J, g);
+        } else if (sse >= bound) {
+            P->raw_valid = false;
+            return sse;
         }
         at += P->runs[k].n;
     }
@@ -324,7 +331,7 @@ static int lm(problem *P, double *theta, double T, int max_it, bool final_J, dou
     double lambda = 1e-3;
     int it = 0;
     bool done = false;
-    *sse = evaluate(P, theta, T, P->r, P->J, P->g);
+    *sse = evaluate(P, theta, T, INFINITY, P->r, P->J, P->g);
     for (;;) {
         if (done || it >= max_it || !isfinite(*sse)) {
             break;
@@ -370,7 +377,7 @@ static int lm(problem *P, double *theta, double T, int max_it, bool final_J, dou
             if (clipped) {
                 continue;
             }
-            sse_new = evaluate(P, t, T, P->r_try, NULL, NULL);
+            sse_new = evaluate(P, t, T, *sse, P->r_try, NULL, NULL);
             if (sse_new < *sse) {
                 accepted = true;
             } else {
@@ -388,7 +395,7 @@ static int lm(problem *P, double *theta, double T, int max_it, bool final_J, dou
             *sse = sse_new;
             break;
         }
-        *sse = evaluate(P, theta, T, P->r, P->J, P->g);
+        *sse = evaluate(P, theta, T, INFINITY, P->r, P->J, P->g);
     }
     return it;
 }
@@ -488,7 +495,7 @@ static double profile_predicted(problem *P, const profile_point *b, const double
         theta[j] = b->theta[j] - x[j] * (T - b->T) * P->scale[j];
     }
     project(P->setup, P->ne, theta);
-    const double sse = evaluate(P, theta, T, P->r_try, NULL, NULL);
+    const double sse = evaluate(P, theta, T, INFINITY, P->r_try, NULL, NULL);
     ls_gram(P->J, P->m, P->n, P->r_try, unused, c);
     if (ls_spd_solve(G, P->n, c, dz) != LS_OK) {
         return sse;
