@@ -13,7 +13,6 @@
 #include "hal_critical.h"
 #include "hal_errors.h"
 #include "regs_core.h"
-#include "regs_rcc.h"
 
 /* Worst baud-rate error accepted, in parts per thousand. The receiver
  * tolerates 3.75 % at 16x oversampling (RM0090 table 143); 2.5 % here leaves
@@ -23,8 +22,7 @@
 
 typedef struct {
     usart_regs *usart;
-    uint32_t rcc_apb2_bit;
-    board_bus bus;
+    rcc_gate gate;
     uint32_t irq;
     uint32_t priority;
     board_pin tx;
@@ -33,14 +31,12 @@ typedef struct {
 
 static const uart_config config = {
     .usart = BOARD_UART,
-    .rcc_apb2_bit = BOARD_UART_RCC_BIT,
-    .bus = BOARD_UART_BUS,
+    .gate = BOARD_UART_GATE,
     .irq = BOARD_UART_IRQ,
     .priority = BOARD_PRIO_UART,
     .tx = BOARD_UART_PIN_TX,
     .rx = BOARD_UART_PIN_RX,
 };
-_Static_assert(BOARD_UART_BUS == BOARD_BUS_APB2, "USART1 enabled through APB2ENR");
 
 typedef struct {
     uint8_t tx[BOARD_UART_TX_RING];
@@ -55,7 +51,7 @@ typedef struct {
 
 static uart_state state;
 
-void USART1_IRQHandler(void);
+void BOARD_UART_HANDLER(void);
 
 static void memory_barrier(void)
 {
@@ -64,7 +60,7 @@ static void memory_barrier(void)
 
 int hal_uart_init(uint32_t baud)
 {
-    const uint32_t pclk = board_bus_hz(config.bus);
+    const uint32_t pclk = board_bus_hz(config.gate.bus);
     if (baud == 0u || baud > pclk / 16u) {
         return HAL_EINVAL;
     }
@@ -79,8 +75,7 @@ int hal_uart_init(uint32_t baud)
     state.rx_head = state.rx_tail = 0;
     state.rx_overflows = 0;
     state.rx_loss.pending = false;
-    RCC->APB2ENR |= config.rcc_apb2_bit;
-    (void)RCC->APB2ENR;
+    rcc_enable(config.gate);
     board_pin_alternate(config.tx, 0u);
     board_pin_alternate(config.rx, GPIO_PULL_UP);
     usart_regs *u = config.usart;
@@ -138,7 +133,7 @@ uint32_t hal_uart_rx_overflows(void)
     return state.rx_overflows;
 }
 
-void board_uart_receive_I(uint8_t byte)
+void board_uart_receive(uint8_t byte)
 {
     const uint32_t head = state.rx_head;
     if (head - state.rx_tail < BOARD_UART_RX_RING) {
@@ -147,7 +142,7 @@ void board_uart_receive_I(uint8_t byte)
         state.rx_head = head + 1u;
     } else {
         state.rx_overflows = state.rx_overflows + 1u;
-        uart_rx_loss_note_I(&state.rx_loss, head, HAL_UART_RX_OVERFLOW);
+        uart_rx_loss_note(&state.rx_loss, head, HAL_UART_RX_OVERFLOW);
     }
 }
 
@@ -156,7 +151,7 @@ bool board_uart_tx_idle_I(void)
     return state.tx_head == state.tx_tail && (config.usart->SR & USART_SR_TC) != 0u;
 }
 
-void USART1_IRQHandler(void)
+void BOARD_UART_HANDLER(void)
 {
     usart_regs *u = config.usart;
     const uint32_t sr = u->SR;
@@ -164,13 +159,13 @@ void USART1_IRQHandler(void)
         const uint8_t byte = (uint8_t)u->DR; /* SR then DR also clears ORE, FE, NF */
         if ((sr & (USART_SR_FE | USART_SR_NF)) != 0u) {
             /* A damaged byte is not stored: its line is discarded instead. */
-            uart_rx_loss_note_I(&state.rx_loss, state.rx_head,
+            uart_rx_loss_note(&state.rx_loss, state.rx_head,
                                 (sr & USART_SR_FE) != 0u ? HAL_UART_RX_FRAMING : HAL_UART_RX_NOISE);
         } else {
-            board_uart_receive_I(byte);
+            board_uart_receive(byte);
         }
         if ((sr & USART_SR_ORE) != 0u) {
-            uart_rx_loss_note_I(&state.rx_loss, state.rx_head, HAL_UART_RX_OVERFLOW);
+            uart_rx_loss_note(&state.rx_loss, state.rx_head, HAL_UART_RX_OVERFLOW);
         }
     }
     if ((u->CR1 & USART_CR1_TXEIE) == 0u) {
