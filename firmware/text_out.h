@@ -11,7 +11,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define TEXT_OUT_MAX 200u
+/* The longest reply (status with every field at its longest, 282 bytes:
+ * tests/test_fw_commands.c) with room; reply_send cuts a text longer than
+ * a frame into frames. */
+#define TEXT_OUT_MAX 300u
 
 typedef struct {
     char buf[TEXT_OUT_MAX];

@@ -13,6 +13,7 @@
 #define _DEFAULT_SOURCE /* cfmakeraw, B921600 */
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdio.h>
@@ -52,6 +53,9 @@ typedef struct {
     unsigned long long frames;
     unsigned long long dropped;
     unsigned long long crc_failures;
+    bool device_gone; /* the device closed or failed: nothing more to read */
+    bool synced;      /* a frame delimiter has been seen: frames start there */
+    bool heard;       /* a valid frame has come: the board's UART is up */
     bool have_seq;
     uint32_t last_seq;
     bool have_reply;
@@ -91,18 +95,21 @@ static void usage(FILE *f)
             "                  FILE, for rollsim decode: whole frames only, written\n"
             "                  atomically when the console ends (Ctrl-C included),\n"
             "                  with a progress line\n"
-            "  --timeout S     wait at most S s for each reply (default 2)\n"
+            "  --timeout S     wait at most S s for each reply (default 2), and for a\n"
+            "                  board just reset to be heard from before the first line\n"
             "\n"
             "Lines go to the board (docs/protocol.md) and its replies are printed;\n"
             "the console's own commands:\n"
             "  load PARAMS_FILE  the file's set as param lines, each read back from the\n"
             "                    board's reply and compared bit for bit, then commit\n"
-            "  wait S            send nothing for S s (the capture goes on)\n"
+            "  wait S            send nothing for S s (the capture goes on); a device\n"
+            "                    that goes away meanwhile ends the console\n"
             "  quit              end (as does the end of the input, or Ctrl-C)\n"
             "\n"
             "Exit status: 0 every command answered ok (every load read back equal);\n"
-            "1 a command refused or unanswered, a read-back that differs, or the capture\n"
-            "could not be written; 2 bad usage or a device that cannot be opened.\n");
+            "1 a command refused or unanswered, a read-back that differs, a device or\n"
+            "script that cannot be opened, or a capture that could not be written;\n"
+            "2 bad usage.\n");
 }
 
 static double now_s(void)
@@ -158,7 +165,7 @@ static int open_device(const char *path)
 {
     const int fd = open(path, O_RDWR | O_NOCTTY | O_NONBLOCK);
     if (fd < 0) {
-        fprintf(stderr, "rollsim console: %s: %s\n", path, strerror(errno));
+        fprintf(stderr, "rollsim console: %s: cannot open: %s\n", path, strerror(errno));
         return -1;
     }
     struct termios tio;
@@ -199,19 +206,20 @@ static void progress(console *c, bool final)
 }
 
 /* A reply line on stdout, on a line of its own below the progress line. */
-static void show_reply(console *c)
+static void show_reply(console *c, const char *text, size_t len)
 {
     if (c->progress_shown) {
         fputc('\n', stderr);
         c->progress_shown = false;
     }
-    printf("< %s\n", c->reply_text);
+    printf("< %.*s\n", (int)len, text);
     fflush(stdout);
 }
 
 static void take_frame(console *c, tlm_frame_kind kind, const tlm_record *rec,
                        const tlm_reply *reply)
 {
+    c->heard = c->heard || kind == TLM_FRAME_RECORD || kind == TLM_FRAME_REPLY;
     if (kind == TLM_FRAME_RECORD) {
         c->frames++;
         if (c->have_seq && rec->seq > c->last_seq + 1u) {
@@ -220,11 +228,16 @@ static void take_frame(console *c, tlm_frame_kind kind, const tlm_record *rec,
         c->have_seq = true;
         c->last_seq = rec->seq;
     } else if (kind == TLM_FRAME_REPLY) {
+        const size_t mark = sizeof TLM_REPLY_CONTINUED - 1u;
+        show_reply(c, reply->text, reply->len);
+        /* the rest of a long reply: shown, but not the answer to the next line */
+        if (reply->len >= mark && memcmp(reply->text, TLM_REPLY_CONTINUED, mark) == 0) {
+            return;
+        }
         memcpy(c->reply_text, reply->text, reply->len);
         c->reply_text[reply->len] = '\0';
         c->reply_len = reply->len;
         c->have_reply = true;
-        show_reply(c);
     } else if (kind == TLM_FRAME_BAD_CRC) {
         c->crc_failures++;
     }
@@ -272,10 +285,16 @@ static int receive(console *c)
         if (n <= 0) {
             fprintf(stderr, "rollsim console: %s: %s\n", "device",
                     n == 0 ? "closed" : strerror(errno));
+            c->device_gone = true;
             return -1;
         }
         capture_bytes(c, buf, (size_t)n);
         for (ssize_t i = 0; i < n; ++i) {
+            /* the line opened mid-frame: its tail is no CRC failure */
+            if (!c->synced) {
+                c->synced = buf[i] == 0u;
+                continue;
+            }
             tlm_frame_kind kind;
             tlm_record rec;
             tlm_reply reply;
@@ -556,7 +575,17 @@ static int run_line(console *c, const char *line, double timeout_s)
             fprintf(stderr, "wait: '%s' is not a time of 0..86400 s\n", line + 5);
             return 1;
         }
-        return pump(c, now_s() + s, false, false) < 0 ? -1 : 0;
+        if (pump(c, now_s() + s, false, false) >= 0) {
+            return 0;
+        }
+        if (!c->device_gone || interrupted) {
+            return -1;
+        }
+        /* A board that goes away while nothing is asked of it (an emulated
+         * board at the end of its log) ends the capture, not a command. */
+        where(c);
+        fprintf(stderr, "wait: the device went away; the capture ends there\n");
+        return 3;
     }
     console_reply r;
     return exchange(c, line, timeout_s, &r);
@@ -602,13 +631,16 @@ int cmd_console(int argc, char **argv)
         c.in_fd = open(o.script, O_RDONLY);
         c.in_name = o.script;
         if (c.in_fd < 0) {
-            fprintf(stderr, "rollsim console: %s: %s\n", o.script, strerror(errno));
-            return 2;
+            fprintf(stderr, "rollsim console: %s: cannot open: %s\n", o.script, strerror(errno));
+            return 1;
         }
     }
     c.fd = open_device(o.device);
     if (c.fd < 0) {
-        return 2;
+        if (o.script != NULL) {
+            close(c.in_fd);
+        }
+        return 1;
     }
     tlm_stream_init(&c.stream);
     if (o.capture != NULL) {
@@ -616,7 +648,10 @@ int cmd_console(int argc, char **argv)
         if (c.capture == NULL) {
             fprintf(stderr, "rollsim console: %s: %s\n", o.capture, strerror(errno));
             close(c.fd);
-            return 2;
+            if (o.script != NULL) {
+                close(c.in_fd);
+            }
+            return 1;
         }
         c.progress_on_tty = isatty(2) != 0;
     }
@@ -628,6 +663,13 @@ int cmd_console(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
 
+    /* A board just reset drops what comes before its UART is set up: the
+     * first line waits until it has been heard from (at most the reply
+     * timeout; a board on the rig streams all the time). */
+    const double deadline = now_s() + o.timeout_s;
+    while (!c.heard && !interrupted && !c.device_gone && now_s() < deadline) {
+        (void)pump(&c, fmin(deadline, now_s() + 0.05), false, false);
+    }
     int failed = 0;
     for (;;) {
         const int got = next_line(&c);

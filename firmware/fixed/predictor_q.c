@@ -30,18 +30,46 @@ void lookahead_q_capture_T(const model_q_state *est, q31_t u_q24, uint32_t horiz
     }
 }
 
-/* p at the middle of the step that starts at window index d (age a + s/2
- * older than its end), as model_delayed_rate_midpoint at age a. */
-static q31_t midpoint_rate(const lookahead_q_input *in, uint32_t age, uint32_t d)
+/* p at `age` in the window (p_q31[d] is age delay_steps + 1 - d). */
+static q31_t window_at(const lookahead_q_input *in, uint32_t n, uint32_t age)
 {
-    const q31_t *w = in->p_q31;
+    return in->p_q31[n + 1u - age];
+}
+
+/* `fraction` (Q0.31) of the way from age to age + 1, as the model's
+ * delay line reads T between samples. */
+static q31_t window_between(const lookahead_q_input *in, uint32_t n, uint32_t age, q31_t fraction)
+{
+    const q63_t newer = window_at(in, n, age);
+    const q63_t older = window_at(in, n, age + 1u);
+    return q_sat(newer + q_round_shift((older - newer) * fraction, 31u));
+}
+
+/* model_delayed_rate at age + f. */
+static q31_t delayed(const lookahead_q_input *in, uint32_t n, q31_t f, uint32_t age)
+{
+    return f == 0 ? window_at(in, n, age) : window_between(in, n, age, f);
+}
+
+/* model_delayed_rate_midpoint at age: half a step older than age - 1 (f
+ * = 0: the four-point cubic, the one-sided quadratic just after the
+ * history's start, zero before it; f > 0: linear). */
+static q31_t midpoint(const lookahead_q_input *in, uint32_t n, q31_t f, uint32_t age)
+{
+    const q31_t half = (q31_t)1 << 30;
+    if (f != 0) {
+        return f < half ? window_between(in, n, age - 1u, f + half)
+                        : window_between(in, n, age, f - half);
+    }
     if (in->step < age) {
         return 0;
     }
+    const q63_t p_age = window_at(in, n, age), p_next = window_at(in, n, age - 1u);
+    const q63_t p_after = window_at(in, n, age - 2u);
     if (in->step == age) {
-        return q_sat(q_round_shift(3 * (q63_t)w[d] + 6 * (q63_t)w[d + 1u] - w[d + 2u], 3u));
+        return q_sat(q_round_shift(3 * p_age + 6 * p_next - p_after, 3u));
     }
-    return q_sat(q_round_shift(9 * ((q63_t)w[d] + w[d + 1u]) - w[d - 1u] - w[d + 2u], 4u));
+    return q_sat(q_round_shift(9 * (p_age + p_next) - window_at(in, n, age + 1u) - p_after, 4u));
 }
 
 /* dx stride, saturated: stride dt f(y) from dt f(y). */
@@ -83,13 +111,14 @@ q31_t lookahead_q_run(const model_q_consts *k, const lookahead_q_input *in)
     model_q_x x = in->x;
     q31_t cl = in->cl_q29;
     model_q_eval ev;
-    for (uint32_t done = 0u; done < in->horizon_steps; done += s) {
-        /* window index of age n - done is done + 1 */
-        const uint32_t d = done + 1u;
-        const q31_t p_start = in->p_q31[d];
-        const q31_t p_end = in->p_q31[d + s];
+    const q31_t f = k->delay_fraction_q31;
+    /* Age of p(t + tau - T) at the start of each step, as model_lookahead. */
+    uint32_t age = n;
+    for (uint32_t done = 0u; done < in->horizon_steps; done += s, age -= s) {
+        const q31_t p_start = delayed(in, n, f, age);
+        const q31_t p_end = delayed(in, n, f, age - s);
         const q31_t p_half =
-            s % 2u == 0u ? in->p_q31[d + s / 2u] : midpoint_rate(in, n - done - s / 2u, d + s / 2u);
+            s % 2u == 0u ? delayed(in, n, f, age - s / 2u) : midpoint(in, n, f, age - s / 2u);
         if (done != 0u) {
             model_q_evaluate(k, x.phi_q28, x.phidot_q24, x.x1_q34, &ev);
             cl = ev.cl_q29;
