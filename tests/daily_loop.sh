@@ -6,9 +6,10 @@
 # the flash image (build/fw/roll.elf) takes the load; the replay image
 # (build/fw/roll-replay.elf, the same application with the encoder fed from
 # a rig log) is the rig that flies, its log a release the trace never saw.
-# Only what a test cannot do is replaced: line 1's `make` (make test has
-# built everything), `make flash` (QEMU starts the image) and /dev/ttyUSB0
-# (QEMU's pty); out/ is a fresh directory.
+# The lines are checked to stand in README.md verbatim and run from those
+# strings. Only what a test cannot do is replaced: line 1's `make` (make
+# test has built everything), `make flash` (QEMU starts the image) and
+# /dev/ttyUSB0 (QEMU's pty); out/ is a fresh directory.
 #
 # Skips, with a notice, when qemu-system-arm or arm-none-eabi-gcc is absent.
 # Prints "daily_loop: P/T tests ok"; exit status 0 when all pass.
@@ -54,37 +55,57 @@ start_board() {
 }
 stop_board() { kill "$qemu_pid" 2>/dev/null; wait "$qemu_pid" 2>/dev/null; qemu_pid=; }
 
+# The README's ten lines, as this test runs them: each must stand in
+# README.md's daily-loop code block verbatim (four spaces in), so that the
+# two cannot drift apart.
+line1='make host firmware && mkdir -p out && R=build/host/rollsim'
+line2='$R synth --preset poly5_ic1 --effect coulomb_friction=0.05 \'
+line3='    --phi0 -1.12,1.02,-0.7 --out-prefix out/rig      # or logs captured on the rig'
+line4='$R trace --log out/rig1.csv --log out/rig2.csv --holdout out/rig3.csv --out out/trace'
+line5='$R compare --params out/trace/params_after.txt --log out/rig3.csv --out out/compare'
+line6='make flash                                           # the image onto the board'
+line7="printf 'load out/trace/params_after.txt\\nwait 30\\n' >out/board.txt   # then release the wing"
+line8='$R console /dev/ttyUSB0 --script out/board.txt --capture out/flight.bin'
+line9='$R decode out/flight.bin --out out/run1.csv --from-release   # telemetry -> rig log'
+line10='$R compare --params out/trace/params_after.txt --log out/run1.csv --out out/flight'
+missing=
+for n in 1 2 3 4 5 6 7 8 9 10; do
+    eval "text=\$line$n"
+    grep -qxF "    $text" "$top/README.md" || missing="$missing $n"
+done
+[ -z "$missing" ]
+result $? "the ten lines run here are README.md's daily loop, verbatim${missing:+ (not in README.md: line$missing)}"
+# line 8 on QEMU's pty
+console_line() { printf '%s\n' "$line8" | sed "s|/dev/ttyUSB0|$pty|"; }
+
 cd "$work" || exit 1
-# README line 1, `make host firmware && mkdir -p out && R=build/host/rollsim`:
+# line 1 without its make (make test built everything), rollsim of this build
 mkdir -p out && R=$top/$HOST/rollsim
 
 # --- lines 2-5: synth, trace, compare on the held-out log --------------------
-$R synth --preset poly5_ic1 --effect coulomb_friction=0.05 \
-    --phi0 -1.12,1.02,-0.7 --out-prefix out/rig >"$work/synth.out" 2>&1
+eval "$line2
+$line3" >"$work/synth.out" 2>&1
 result $? "synth writes out/rig1.csv .. out/rig3.csv"
-$R trace --log out/rig1.csv --log out/rig2.csv --holdout out/rig3.csv --out out/trace \
-    >"$work/trace.out" 2>&1
+eval "$line4" >"$work/trace.out" 2>&1
 status=$?
 T_s=$(sed -n 's/^T_s = //p' out/trace/params_after.txt 2>/dev/null)
 result $status "trace fits the set out/trace/params_after.txt (T_s = $T_s s)"
 [ $status -eq 0 ] || show "$work/trace.out"
-$R compare --params out/trace/params_after.txt --log out/rig3.csv --out out/compare \
-    >"$work/compare.out" 2>&1 &&
+eval "$line5" >"$work/compare.out" 2>&1 &&
     at_least "$(fit_pct out/compare/summary.json)" 99
 result $? "compare on the held-out log: fit $(fit_pct out/compare/summary.json) % (>= 99)"
 
 # --- lines 6-8 on the flash image: load, read back, commit -------------------
-# line 6, `make flash`: the image starts under QEMU
+# line 6: the image starts under QEMU
 start_board build/fw/roll.elf
 result $? "the flash image boots under QEMU, its USART on $pty"
-printf 'load out/trace/params_after.txt\nwait 30\n' >out/board.txt   # then release the wing
-# line 8 with the pty for /dev/ttyUSB0; this board never flies (QEMU's TIM3
-# free-runs): once the set is in, it is switched off, which ends the wait
-$R console "$pty" --script out/board.txt --capture out/flight.bin \
-    >"$work/load.out" 2>"$work/load.err" &
+eval "$line7"
+# line 8: this board never flies (QEMU's TIM3 free-runs): once the set is
+# in, it is switched off, which ends the wait
+eval "$(console_line)" >"$work/load.out" 2>"$work/load.err" &
 console_pid=$!
 for _ in $(seq 1 300); do
-    grep -q '^load: ' "$work/load.out" && break
+    grep -qs '^load: ' "$work/load.out" && break
     sleep 0.1
 done
 stop_board
@@ -110,8 +131,7 @@ $R synth --preset poly5_ic1 --effect coulomb_friction=0.05 --phi0 0.9 --duration
     "$top/$HOST/replaylog" "$work/rig.rrpl" --from-log "$work/rig.csv" >/dev/null 2>&1 &&
     start_board build/fw/roll-replay.elf "arg=roll-replay,arg=$work/rig.rrpl"
 result $? "the replay board flies a held-out release (0.9 rad) under QEMU on $pty"
-$R console "$pty" --script out/board.txt --capture out/flight.bin \
-    >"$work/flight.out" 2>"$work/flight.err"
+eval "$(console_line)" >"$work/flight.out" 2>"$work/flight.err"
 status=$?
 stop_board
 [ $status -eq 0 ] &&
@@ -121,7 +141,7 @@ stop_board
     grep -q '^capture: [1-9][0-9]* frames, 0 dropped, 0 CRC failures$' "$work/flight.err"
 result $? "console loads, captures the flight, ends with the board: $(sed -n 's/^capture: //p' "$work/flight.err") (exit $status)"
 [ $status -eq 0 ] || show "$work/flight.err"
-$R decode out/flight.bin --out out/run1.csv --from-release >"$work/decode.out" 2>&1
+eval "$line9" >"$work/decode.out" 2>&1
 status=$?
 first=$(grep -v '^#' out/run1.csv 2>/dev/null | sed -n 2p | cut -d, -f1,2)
 rows=$(grep -v '^#' out/run1.csv 2>/dev/null | sed 1d | wc -l)
@@ -129,8 +149,7 @@ rows=$(grep -v '^#' out/run1.csv 2>/dev/null | sed 1d | wc -l)
 [ $status -eq 0 ] && [ "$first" = "0,2347" ] && [ "$rows" -ge 1495 ] && [ "$rows" -le 1505 ]
 result $? "decode --from-release: the flight from its release ($first: 0.9 rad), $rows rows of 1501"
 [ $status -eq 0 ] || show "$work/decode.out"
-$R compare --params out/trace/params_after.txt --log out/run1.csv --out out/flight \
-    >"$work/flight_compare.out" 2>&1 &&
+eval "$line10" >"$work/flight_compare.out" 2>&1 &&
     at_least "$(fit_pct out/flight/summary.json)" 99 && [ -f out/flight/run1.svg ]
 result $? "compare on the flight: fit $(fit_pct out/flight/summary.json) % (>= 99), plot written"
 [ -f out/flight/summary.json ] || show "$work/flight_compare.out"
