@@ -95,15 +95,16 @@ CROSS_SIZE := arm-none-eabi-size
 CROSS_CFLAGS := -std=c11 $(WARN) -O2 -g -ffp-contract=off -fno-math-errno \
     -ffunction-sections -fdata-sections -fstack-usage -MMD -MP
 
-# $(call cross_compile,OBJDIR,FLAGS,CHIP_INCLUDES): OBJDIR/X.o from X.c
-# with the shared flags, FLAGS (the core's -mcpu..., the image's defines)
-# and the include paths of X's layer; CHIP_INCLUDES (the core's, the
-# chip's and the board's headers, an emulator's) only in the layers that
-# may see a chip.
+# $(call cross_compile,OBJDIR,FLAGS,CHIP_INCLUDES[,MAKEFILES]): OBJDIR/X.o
+# from X.c with the shared flags, FLAGS (the core's -mcpu..., the image's
+# defines) and the include paths of X's layer; CHIP_INCLUDES (the core's,
+# the chip's and the board's headers, an emulator's) only in the layers
+# that may see a chip. MAKEFILES: where FLAGS are set, so that a change
+# there rebuilds the objects.
 CHIP_LAYERS := hal bench tests
 cross_includes_of = $(call includes_of,$(1)) $(if $(filter $(CHIP_LAYERS),$(call layer_of,$(1))),$(2))
 define cross_compile
-$(1)/%.o: %.c
+$(1)/%.o: %.c $(4)
 	@mkdir -p $$(@D)
 	$$(CROSS_CC) $$(CROSS_CFLAGS) $(2) $$(call cross_includes_of,$$<,$(3)) -c $$< -o $$@
 endef

@@ -1,4 +1,5 @@
-# The board image and its emulated twin (docs/firmware.md).
+# The board images, one rule for every board (boards/*/board.mk), the
+# emulator's images, and the targets that use them (docs/firmware.md).
 #
 #   make firmware    build/fw/roll.elf, .bin, .map (+ the replay image), no heap
 #   make size        flash and RAM of both images
@@ -47,7 +48,8 @@ fw_memory = -Xlinker --defsym=__board_flash_bytes=$($(1)_FLASH_BYTES) \
 # then $(call CHECK,BOARD), a shell command on $@. Images sharing an
 # OBJDIR share CFLAGS and INCLUDES.
 define fw_image
-$(call cross_compile,$(3),$($(1)_CPU) $(5),$(call chip_flags,$(1)) $(6))
+$(call cross_compile,$(3),$($(1)_CPU) $(5),$(call chip_flags,$(1)) $(6),boards/$(1)/board.mk \
+    firmware/firmware.mk)
 
 $(2): $(patsubst %.c,$(3)/%.o,$(4)) $($(1)_LDSCRIPT) $(STACK_DEPTH) $(8)
 	@mkdir -p $$(@D)
