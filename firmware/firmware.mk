@@ -1,4 +1,5 @@
-# The board image and its emulated twin (docs/firmware.md).
+# The board images, one rule for every board (boards/*/board.mk), the
+# emulator's images, and the targets that use them (docs/firmware.md).
 #
 #   make firmware    build/fw/roll.elf, .bin, .map (+ the replay image), no heap
 #   make size        flash and RAM of both images
@@ -47,7 +48,8 @@ fw_memory = -Xlinker --defsym=__board_flash_bytes=$($(1)_FLASH_BYTES) \
 # then $(call CHECK,BOARD), a shell command on $@. Images sharing an
 # OBJDIR share CFLAGS and INCLUDES.
 define fw_image
-$(call cross_compile,$(3),$($(1)_CPU) $(5),$(call chip_flags,$(1)) $(6))
+$(call cross_compile,$(3),$($(1)_CPU) $(5),$(call chip_flags,$(1)) $(6),boards/$(1)/board.mk \
+    firmware/firmware.mk)
 
 $(2): $(patsubst %.c,$(3)/%.o,$(4)) $($(1)_LDSCRIPT) $(STACK_DEPTH) $(8)
 	@mkdir -p $$(@D)
@@ -72,6 +74,15 @@ FW_REPLAY_SRCS := $(filter-out hal/stm32f4/encoder.c hal/cortex-m/halt.c,$($(FW_
     $(HAL_REPLAY_SRCS) $(fw_app_float_SRCS)
 $(eval $(call fw_image,$(FW_DEFAULT_BOARD),build/fw/roll-replay.elf,build/fw/replay-obj,\
     $(FW_REPLAY_SRCS),$(FW_REPLAY_CFLAGS),-Ihal/replay))
+
+# The M3 board's emulated twin (QEMU netduino2, the F205's timers at 1 GHz
+# too) on the fixed-point application, for qemu-test against
+# build/host/fw_replay_q (tools/tools.mk). No stack paint on the F2: the
+# high-water mark it reports means nothing.
+FW_M3_REPLAY_SRCS := $(filter-out hal/stm32f4/encoder.c hal/cortex-m/halt.c,$(netduino2-f205_SRCS)) \
+    hal/cortex-m/stack.c $(HAL_REPLAY_SRCS) $(fw_app_q_SRCS)
+$(eval $(call fw_image,netduino2-f205,build/fw-m3/roll-m3-replay.elf,build/fw-m3/replay-obj,\
+    $(FW_M3_REPLAY_SRCS),$(fw_app_q_CFLAGS) -DSTM32_EMULATED_TIMER_HZ=1000000000u,-Ihal/replay))
 
 # An image that fails on purpose (tests/fw_fault_probe.c): qemu-test checks
 # the fault handlers' exit status.
@@ -155,8 +166,10 @@ debug: $(FW_ELF)
 # cross compiler and QEMU installed it builds the images and runs; without
 # them the script prints a notice and a 0/0 tally.
 QEMU_TEST_DEPS := build/fw/roll.elf build/fw/roll-replay.elf build/fw/fault-probe.elf build/host/replaylog \
-    build/host/fw_replay build/host/tlm_compare build/host/rollsim
-QEMU_TEST := env QEMU_MACHINE=$($(FW_DEFAULT_BOARD)_QEMU_MACHINE) tests/qemu-test.sh
+    build/host/fw_replay build/host/tlm_compare build/host/rollsim build/fw-m3/roll-m3-replay.elf \
+    build/host/fw_replay_q
+QEMU_TEST := env QEMU_MACHINE=$($(FW_DEFAULT_BOARD)_QEMU_MACHINE) \
+    QEMU_MACHINE_M3=$(netduino2-f205_QEMU_MACHINE) tests/qemu-test.sh
 qemu-test: $(QEMU_TEST_DEPS)
 	@$(QEMU_TEST)
 

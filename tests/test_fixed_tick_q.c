@@ -8,7 +8,11 @@
  * - The integrator choice: fixed RK4 and fixed Euler at 1 ms against the
  *   converged solution (float64 RK4 at 0.1 ms).
  * - Every telemetry frame decodes with the host decoder to the values the
- *   tick had (positions fed, prediction, flags, sequence).
+ *   tick and the main loop had (positions fed, prediction, flags,
+ *   sequence); the 50 ms look-ahead's errors mature H ticks later within
+ *   the M4F's bounds.
+ * - The Q estimate (estimator_q.h) follows the model's release with the
+ *   M4F's bounds, and takes up a detected release from the model's a0.
  * - The hold law saturates; a fault latches the torque to zero; the
  *   commands (status, preset/commit, mode hold/start, reset) work.
  * - Stored parameters (param_store.h on the NOR fake): boot takes the
@@ -44,6 +48,7 @@ static int32_t fed[REST_TICKS + REF_STEPS];
  * time (running, no catch-up step owed). */
 static q31_t shadow_phi_q28[REST_TICKS + REF_STEPS];
 static bool shadow_live[REST_TICKS + REF_STEPS];
+static float lookahead[REST_TICKS + REF_STEPS];
 
 static int32_t counts_of(double phi)
 {
@@ -55,10 +60,12 @@ static double from_q(q31_t x, int frac)
     return ldexp((double)x, -frac);
 }
 
+/* One tick, and the main loop after it (the shadow, the frames). */
 static void tick_at(int32_t counts)
 {
     hal_fake_encoder_set_position(counts);
     app_q_control_tick(&a);
+    app_q_background(&a);
 }
 
 /* The app with the set of c (a preset and its effects) active. */
@@ -101,18 +108,18 @@ static release_run run_release(const fixed_ref_case *c, double phi0_nominal)
         fed[i] = pos;
         tick_at(pos);
         r.ticks = i + 1u;
-        shadow_live[i] = a.shadow_active && a.shadow_owed == 0u;
-        shadow_phi_q28[i] = a.shadow.x.phi_q28;
-        if (!a.shadow_active || a.shadow_owed != 0u) {
+        shadow_live[i] = a.shadow.active;
+        shadow_phi_q28[i] = a.shadow.model.x.phi_q28;
+        if (!a.shadow.active) {
             continue;
         }
-        const uint32_t s = a.shadow.step;
+        const uint32_t s = a.shadow.model.step;
         if (s == 0u || s > RELEASE_STEPS) {
             break;
         }
-        const double dphi = fabs(from_q(a.shadow.x.phi_q28, MODEL_Q_ANGLE_FRAC) - ref_phi[s - 1u]);
-        const double dr = fabs(from_q(a.shadow.out.xvb_r_q27, MODEL_Q_X_FRAC) - ref_xvb_r[s - 1u]);
-        const double dl = fabs(from_q(a.shadow.out.xvb_l_q27, MODEL_Q_X_FRAC) - ref_xvb_l[s - 1u]);
+        const double dphi = fabs(from_q(a.shadow.model.x.phi_q28, MODEL_Q_ANGLE_FRAC) - ref_phi[s - 1u]);
+        const double dr = fabs(from_q(a.shadow.model.out.xvb_r_q27, MODEL_Q_X_FRAC) - ref_xvb_r[s - 1u]);
+        const double dl = fabs(from_q(a.shadow.model.out.xvb_l_q27, MODEL_Q_X_FRAC) - ref_xvb_l[s - 1u]);
         r.phi = dphi > r.phi ? dphi : r.phi;
         r.xvb = dr > r.xvb ? dr : r.xvb;
         r.xvb = dl > r.xvb ? dl : r.xvb;
@@ -121,7 +128,7 @@ static release_run run_release(const fixed_ref_case *c, double phi0_nominal)
     }
     printf("%-10s phi0 %+.2f: shadow vs float64 max |dphi| %.3f counts, |dX_vb| %.3g, "
            "%u steps compared, release dated back %u steps, dating error %d\n",
-           c->preset, phi0_nominal, r.phi * COUNTS_PER_RAD, r.xvb, r.compared, a.release_lag,
+           c->preset, phi0_nominal, r.phi * COUNTS_PER_RAD, r.xvb, r.compared, a.shadow.release_lag,
            r.date_error);
     return r;
 }
@@ -140,7 +147,7 @@ static void check_prediction(release_run r)
     CHECK(r.xvb <= XVB_TOL);
     CHECK(r.date_error >= -1 && r.date_error <= 1);
     CHECK_EQ_INT(a.faults, 0u);
-    CHECK(!a.shadow_fault);
+    CHECK(!a.shadow.fault);
 }
 
 static void test_prediction_within_two_counts(void)
@@ -160,7 +167,7 @@ static void test_stick_slip_shadow_within_two_counts(void)
                               .effects = {[MODEL_EFFECT_ROW_coulomb_Nm] = 0.1,
                                           [MODEL_EFFECT_ROW_breakaway_Nm] = 0.4}};
     check_prediction(run_release(&c, -0.3));
-    CHECK(a.shadow.stuck && a.shadow.x.phidot_q24 == 0);
+    CHECK(a.shadow.model.stuck && a.shadow.model.x.phidot_q24 == 0);
 }
 
 /* Why RK4: both fixed-point integrators at the tick's 1 ms against the
@@ -211,7 +218,8 @@ static void test_telemetry_decodes(void)
     tlm_stream st;
     tlm_stream_init(&st);
     uint32_t records = 0u, bad = 0u, releases_seen = 0u, pos_wrong = 0u, phi_wrong = 0u,
-             pred_wrong = 0u, pred_checked = 0u;
+             pred_wrong = 0u, pred_checked = 0u, matured = 0u, ahead_wrong = 0u, ahead_n = 0u;
+    double ahead_worst = 0.0, ahead_sum = 0.0;
     for (size_t i = 0u; i < len; ++i) {
         tlm_frame_kind kind;
         tlm_record rec;
@@ -252,12 +260,29 @@ static void test_telemetry_decodes(void)
             }
         }
         if (rec.torque_Nm != 0.0f || rec.servo_mode != 0u || rec.period_us != 1000u ||
-            rec.lookahead != 0.0f || (rec.flags & TLM_FLAG_FAULT) != 0u) {
+            (rec.flags & TLM_FLAG_FAULT) != 0u) {
             bad++;
+        }
+        /* The look-ahead: each error matures H = 50 ticks after its
+         * prediction, measured minus predicted; from 100 ms after the
+         * release on, the M4F's bounds (tests/test_fw_predictor.c). */
+        lookahead[records] = rec.lookahead;
+        if ((rec.flags & TLM_FLAG_LOOKAHEAD_ERR) != 0u) {
+            matured++;
+            const double want =
+                records < 50u ? 1e9 : (double)rec.phi_meas - (double)lookahead[records - 50u];
+            if (fabs((double)rec.lookahead_err - want) > 1e-6) {
+                ahead_wrong++;
+            }
+            if (records >= REST_TICKS + 100u) {
+                ahead_worst = fmax(ahead_worst, fabs((double)rec.lookahead_err));
+                ahead_sum += (double)rec.lookahead_err * (double)rec.lookahead_err;
+                ahead_n++;
+            }
         }
         records++;
     }
-    CHECK_EQ_INT(records, a.counters.tlm_sent);
+    CHECK_EQ_INT(records, a.main_tlm_sent);
     CHECK_EQ_INT(records, run.ticks);
     CHECK_EQ_INT(bad, 0u);
     CHECK_EQ_INT(pos_wrong, 0u);
@@ -265,6 +290,103 @@ static void test_telemetry_decodes(void)
     CHECK_EQ_INT(releases_seen, 1u);
     CHECK(pred_checked > RELEASE_STEPS - 100u);
     CHECK_EQ_INT(pred_wrong, 0u);
+    const double ahead_rms = sqrt(ahead_sum / (double)ahead_n);
+    printf("  look-ahead 50 ms (stride 5): max |error| %.3g rad, rms %.3g rad, %u matured\n",
+           ahead_worst, ahead_rms, matured);
+    CHECK_EQ_INT(matured, records - 50u);
+    CHECK_EQ_INT(matured, a.main_lookahead_matured);
+    CHECK_EQ_INT(ahead_wrong, 0u);
+    CHECK(ahead_worst <= 1e-2);
+    CHECK(ahead_rms <= 2e-3);
+}
+
+/* ---- the estimate (estimator_q.h) ----------------------------------- */
+
+static estimator_q est;
+
+/* The estimator alone, free from its first tick, on the float64 model's
+ * release from -1.12 rad through the 16384-count encoder: the M4F's bounds
+ * (tests/test_fw_estimator.c): after 50 ms the rate's rms error under
+ * 0.05 rad/s (the model-free tracker lagged by up to 3.3 rad/s here), x1
+ * within 3e-5 of the model's (its peak is 4e-3). */
+static void test_estimate_follows_the_release(void)
+{
+    model_params p;
+    model_q_consts k;
+    tracker_q_gains g;
+    q_scale rad_per_count;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
+    CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &k), MODEL_OK);
+    CHECK_EQ_INT(tracker_q_gains_make(DT_S, 150.0, &g), 0);
+    CHECK(model_q_scale_make(1.0 / COUNTS_PER_RAD, 0, MODEL_Q_ANGLE_FRAC, &rad_per_count));
+    estimator_q_start_T(&est, &k, &g, 1000u);
+    CHECK_EQ_INT(fixed_ref_plant_start_f64(&poly5_ic1, DT_S, (double)-1.12f), 0);
+    double x[4];
+    double sq = 0.0, worst_x1 = 0.0, peak_x1 = 0.0;
+    int n = 0;
+    for (int i = 0; i < 3000; ++i) {
+        fixed_ref_plant_state_f64(x);
+        const q31_t meas = q_scale_apply(counts_of(x[2]), rad_per_count);
+        estimator_q_update_T(&est, true, meas, 0, i > 0);
+        if (i > 50) {
+            const double e = from_q(est.main.x.phidot_q24, MODEL_Q_RATE_FRAC) - x[3];
+            sq += e * e;
+            n++;
+            worst_x1 = fmax(worst_x1, fabs(from_q(est.main.x.x1_q34, MODEL_Q_VORTEX_FRAC) - x[0]));
+            peak_x1 = fmax(peak_x1, fabs(x[0]));
+        }
+        (void)fixed_ref_plant_step_f64(0.0);
+    }
+    const double rms = sqrt(sq / n);
+    printf("  Q estimate on the model's release: rms rate error %.3g rad/s, x1 error %.3g "
+           "(peak x1 %.3g)\n", rms, worst_x1, peak_x1);
+    CHECK(rms <= 0.05);
+    CHECK(worst_x1 <= 3e-5);
+    CHECK(peak_x1 > 1e-3);
+}
+
+/* The take-up at a detected release, held at -1.12 rad, found 9 counts
+ * further on: the rate sqrt(2 a0 moved) with a0 = Q C_l(phi0) of the
+ * float64 model, to the dating's Q8 steps (5e-4 relative); x2 = l_ref a0 tau^2 / 2. A
+ * move against a0 leaves the estimate as it was. */
+static void test_estimate_takes_up_a_release(void)
+{
+    model_params p;
+    model_q_consts k;
+    tracker_q_gains g;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
+    CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &k), MODEL_OK);
+    CHECK_EQ_INT(tracker_q_gains_make(DT_S, 150.0, &g), 0);
+    const double phi0 = (double)-1.12f, moved = 9.0 / COUNTS_PER_RAD;
+    q31_t phi0_q28, moved_q28;
+    CHECK(model_q_from_double(phi0, MODEL_Q_ANGLE_FRAC, &phi0_q28));
+    CHECK(model_q_from_double(moved, MODEL_Q_ANGLE_FRAC, &moved_q28));
+    double ev[6];
+    fixed_ref_evaluate_f64(&poly5_ic1, phi0, 0.0, 0.0, ev);
+    const double u_inf = (double)p.rig.u_inf_mps;
+    const double a0 = 0.5 * (double)p.rig.rho_kgpm3 * u_inf * u_inf * (double)p.rig.s_w_m2 *
+                      (double)p.rig.b_w_m / (double)p.rig.I_w_kgm2 * ev[5];
+    const double tau = sqrt(2.0 * moved / a0);
+    for (int sign = 1; sign >= -1; sign -= 2) {
+        estimator_q_start_T(&est, &k, &g, 1000u);
+        for (int i = 0; i < 100; ++i) {
+            estimator_q_update_T(&est, true, phi0_q28, 0, false);
+        }
+        const model_q_x before = est.main.x;
+        estimator_q_release_T(&est, phi0_q28, phi0_q28 + sign * moved_q28, 0);
+        if (sign < 0) {
+            CHECK(memcmp(&est.main.x, &before, sizeof before) == 0);
+            continue;
+        }
+        const double rate = from_q(est.main.x.phidot_q24, MODEL_Q_RATE_FRAC);
+        printf("  Q take-up: rate %.6g rad/s, expected %.6g; x2 %.3g\n", rate, a0 * tau,
+               from_q(est.main.x.x2_q34, MODEL_Q_VORTEX_FRAC));
+        CHECK(a0 > 100.0);
+        CHECK_NEAR(rate, a0 * tau, 5e-4 * a0 * tau);
+        CHECK_EQ_INT(est.main.x.phi_q28, phi0_q28 + moved_q28);
+        const double x2 = 0.5 * (double)p.rig.l_ref_s * a0 * tau * tau;
+        CHECK_NEAR(from_q(est.main.x.x2_q34, MODEL_Q_VORTEX_FRAC), x2, 1e-3 * x2);
+    }
 }
 
 /* The law's terms one at a time against the rig's constants (I_w, the
@@ -384,7 +506,7 @@ static hold_run run_hold_q(const fixed_ref_case *plant, double phi0, const char 
             r.final_error += (phi - set) / 200.0;
         }
     }
-    CHECK_EQ_INT(a.mode, SERVO_HOLD);
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_HOLD);
     return r;
 }
 
@@ -441,7 +563,7 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
     last_reply(text, sizeof text);
     CHECK(strcmp(text, "ok mode") == 0);
     send_line("start\n");
-    CHECK_EQ_INT(a.mode, SERVO_HOLD);
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_HOLD);
     /* The first tick of the hold, 0.02 rad below the setpoint at rest,
      * x1 = 0: 3 I w^2 e less the model's moment q s b C_l(0) (float64) */
     CHECK(hal_fake_servo_enabled());
@@ -467,7 +589,7 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
     CHECK_EQ_INT(a.faults, APP_FAULT_LIMIT);
     CHECK(!hal_fake_servo_enabled());
     CHECK_EQ_INT(hal_fake_servo_duty(), 0);
-    CHECK_EQ_INT(a.mode, SERVO_OFF);
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_OFF);
     /* back inside: still latched; start refused */
     for (int32_t pos = 3700; pos > 0; pos -= 100) {
         tick_at(pos);
@@ -483,8 +605,37 @@ static void test_hold_runs_and_fault_latches_torque_zero(void)
     send_line("reset\n");
     CHECK_EQ_INT(a.faults, 0u);
     send_line("start\n");
-    CHECK_EQ_INT(a.mode, SERVO_HOLD);
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_HOLD);
     CHECK(hal_fake_servo_enabled());
+}
+
+/* A set identified on X_vbr in [15, 16] (the wing at rest at 0 has
+ * X_vbr near 1): with the servo off the frames only flag it; once the
+ * hold runs on it, APP_FAULT_ENVELOPE latches and the servo is off. */
+static void test_envelope_latches_while_running(void)
+{
+    fresh_app(&poly5_ic1);
+    model_params p;
+    CHECK_EQ_INT(model_preset("poly5_ic1", &p), MODEL_OK);
+    p.has_envelope = true;
+    p.envelope_r = (model_range){15.0f, 16.0f};
+    p.envelope_l = (model_range){-16.0f, 16.0f};
+    CHECK_EQ_INT(model_q_consts_make(&p, DT_S, &a.consts[0]), MODEL_OK);
+    tick_at(0);
+    send_line("reset\n"); /* the estimate restarts on the set */
+    uint32_t flagged = 0u;
+    for (uint32_t i = 0u; i < 10u; ++i) {
+        tick_at(0);
+        flagged += (a.est.main.out.flags & MODEL_FLAG_ENVELOPE_R) != 0u;
+    }
+    CHECK_EQ_INT(flagged, 10u);
+    CHECK_EQ_INT(a.faults, 0u);
+    send_line("mode hold 0 30\n");
+    send_line("start\n");
+    tick_at(0);
+    CHECK_EQ_INT(a.faults, APP_FAULT_ENVELOPE);
+    CHECK(!hal_fake_servo_enabled());
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_OFF);
 }
 
 static void test_encoder_fault_latches(void)
@@ -500,7 +651,7 @@ static void test_encoder_fault_latches(void)
     }
     CHECK((a.faults & APP_FAULT_ENCODER) != 0u);
     CHECK(!hal_fake_servo_enabled());
-    CHECK_EQ_INT(a.mode, SERVO_OFF);
+    CHECK_EQ_INT(a.servo.cmd.mode, SERVO_OFF);
 }
 
 /* The constants that differ between presets. */
@@ -536,15 +687,19 @@ static void test_preset_commit_and_release_command(void)
     CHECK(strncmp(text, "err -8 ", 7) == 0);
     CHECK_EQ_INT(a.active_slot, 1u);
     send_line("release\n");
-    CHECK(a.shadow_active);
-    CHECK_EQ_INT(a.shadow.x.phi_q28, q_scale_apply(-2920, a.cfg.rad_per_count));
-    CHECK(same_consts(&a.shadow.k, &k));
+    CHECK(a.shadow.active);
+    CHECK_EQ_INT(a.shadow.model.x.phi_q28, q_scale_apply(-2920, a.cfg.rad_per_count));
+    CHECK(same_consts(&a.shadow.model.k, &k));
     send_line("mode chirp 1 1 2 1\n");
     last_reply(text, sizeof text);
-    CHECK(strncmp(text, "err -1 ", 7) == 0);
+    CHECK(strcmp(text, "ok mode") == 0);
     send_line("lookahead 0.05\n");
     last_reply(text, sizeof text);
-    CHECK(strncmp(text, "err -1 ", 7) == 0);
+    CHECK(strcmp(text, "ok lookahead") == 0);
+    /* beyond the M3's ten RK4 steps a run */
+    send_line("lookahead 0.05 1\n");
+    last_reply(text, sizeof text);
+    CHECK(strncmp(text, "err -4 ", 7) == 0);
 }
 
 /* ---- stored parameters ------------------------------------------------ */
@@ -739,7 +894,7 @@ static void test_tick_resyncs_after_the_erase(void)
     CHECK_EQ_INT(a.faults, 0u);
     CHECK_EQ_INT(a.enc.position, 2000);
     CHECK_EQ_INT(a.counters.enc_jumps, 0u);
-    CHECK_NEAR((double)a.track.phi_q28 / (double)(1 << 28), 2000.0 / COUNTS_PER_RAD, PHI_TOL);
+    CHECK_NEAR((double)a.est.main.x.phi_q28 / (double)(1 << 28), 2000.0 / COUNTS_PER_RAD, PHI_TOL);
     flash_fake_reset();
 }
 
@@ -749,10 +904,13 @@ int main(void)
     RUN_TEST(test_stick_slip_shadow_within_two_counts);
     RUN_TEST(test_integrator_choice);
     RUN_TEST(test_telemetry_decodes);
+    RUN_TEST(test_estimate_follows_the_release);
+    RUN_TEST(test_estimate_takes_up_a_release);
     RUN_TEST(test_hold_law_terms_and_limit);
     RUN_TEST(test_hold_closed_loop);
     RUN_TEST(test_hold_with_model_error);
     RUN_TEST(test_hold_runs_and_fault_latches_torque_zero);
+    RUN_TEST(test_envelope_latches_while_running);
     RUN_TEST(test_encoder_fault_latches);
     RUN_TEST(test_preset_commit_and_release_command);
     RUN_TEST(test_boots_on_the_saved_set);

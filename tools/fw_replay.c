@@ -21,12 +21,37 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "app.h"
 #include "atomic_file.h"
 #include "host/flash_fake.h"
 #include "host/hal_fake.h"
 #include "numtext.h"
 #include "riglog.h"
+
+/* Built twice: on the M4F's application, and with FW_REPLAY_Q on the
+ * FPU-less image's (fw_replay_q, tools/tools.mk). */
+#ifdef FW_REPLAY_Q
+#include "fixed/app_q.h"
+typedef app_q replay_app;
+typedef app_q_config replay_config;
+static void replay_app_start(replay_app *a, replay_config *c)
+{
+    (void)app_q_config_default(c);
+    (void)app_q_init(a, c);
+}
+#define replay_app_tick app_q_control_tick
+#define replay_app_background app_q_background
+#else
+#include "app.h"
+typedef app replay_app;
+typedef app_config replay_config;
+static void replay_app_start(replay_app *a, replay_config *c)
+{
+    *c = app_config_default();
+    app_init(a, c);
+}
+#define replay_app_tick app_control_tick
+#define replay_app_background app_background
+#endif
 
 #define MAX_SCRIPT 1024u
 #define MAX_SCRIPT_LINE 128u
@@ -36,7 +61,7 @@ typedef struct {
     char line[MAX_SCRIPT_LINE + 1u]; /* with its '\n' */
 } scripted;
 
-static app the_app;
+static replay_app the_app;
 static scripted script[MAX_SCRIPT];
 
 static void usage(FILE *f)
@@ -174,8 +199,8 @@ int main(int argc, char **argv)
      * image does not load with zeros): the twin's too, so that both boot
      * alike and their status replies compare equal. */
     flash_fake_fill(0x00u);
-    const app_config cfg = app_config_default();
-    app_init(&the_app, &cfg);
+    replay_config cfg;
+    replay_app_start(&the_app, &cfg);
     const double hz = (double)cfg.control_hz;
     if (fabs(log.sample_hz - hz) > 1e-6 * hz) {
         fprintf(stderr, "fw_replay: %s: sampled at %g Hz, the firmware ticks at %g Hz\n",
@@ -183,13 +208,13 @@ int main(int argc, char **argv)
         riglog_free(&log);
         return 1;
     }
-    if (log.encoder_cpr != 0 && log.encoder_cpr != (long)the_app.cfg.counts_per_rev) {
+    if (log.encoder_cpr != 0 && log.encoder_cpr != (long)cfg.counts_per_rev) {
         fprintf(stderr, "fw_replay: %s: encoder_cpr=%ld, the firmware counts %lu per rev\n",
-                log_path, log.encoder_cpr, (unsigned long)the_app.cfg.counts_per_rev);
+                log_path, log.encoder_cpr, (unsigned long)cfg.counts_per_rev);
         riglog_free(&log);
         return 1;
     }
-    const double counts_per_rad = (double)the_app.cfg.counts_per_rev / (2.0 * 3.14159265358979);
+    const double counts_per_rad = (double)cfg.counts_per_rev / (2.0 * 3.14159265358979);
     /* enc_counts logs convert back exactly; phi_rad logs are quantised
      * here as the encoder would. */
     int32_t *counts = malloc((log.n > 0u ? log.n : 1u) * sizeof *counts);
@@ -214,12 +239,12 @@ int main(int argc, char **argv)
         const double t = k < hold_ticks ? -1.0 : log.t_s[sample] - log.t_s[0];
         while (next < n_script && k >= hold_ticks && script[next].t_s <= t + 0.5 / hz) {
             hal_fake_uart_inject_str(script[next].line);
-            app_background(&the_app);
+            replay_app_background(&the_app);
             next++;
         }
         hal_fake_encoder_set_position(counts[sample]);
-        app_control_tick(&the_app);
-        app_background(&the_app);
+        replay_app_tick(&the_app);
+        replay_app_background(&the_app);
     }
     free(counts);
     riglog_free(&log);

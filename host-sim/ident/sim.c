@@ -9,6 +9,14 @@
 
 #include "measurement.h"
 
+/* The process's tally (ident_sim_steps); the host tools run one thread. */
+static ident_sim_tally tally;
+
+ident_sim_tally ident_sim_steps(void)
+{
+    return tally;
+}
+
 int ident_simulate(const model_params *p, double phi0, const double *u, size_t n, double dt,
                    unsigned substeps, double *measured)
 {
@@ -35,6 +43,7 @@ int ident_simulate(const model_params *p, double phi0, const double *u, size_t n
             model_step(s, torque);
             y = model_measurement_push(meas, s->x.phi);
         }
+        tally.plain += substeps;
         measured[i] = (double)y;
         if (!isfinite(measured[i]) || fabs(measured[i]) > 100.0) {
             for (size_t j = i; j < n; ++j) {
@@ -276,8 +285,7 @@ static void rk4_sens(const sens_ctx *c, model_state *s, real_t u, const sens_rin
                      double ts[4][IDENT_SENS_MAX])
 {
     const uint32_t n = s->k.delay_steps;
-    const model_delayed_rates p = {delay_line_at(&s->history, n), model_delayed_rate_midpoint(s, n),
-                                   delay_line_at(&s->history, n - 1u)};
+    const model_delayed_rates p = model_step_delayed_rates(s);
     double sp_start[IDENT_SENS_MAX], sp_half[IDENT_SENS_MAX], sp_end[IDENT_SENS_MAX];
     delayed_sens(hist, s->step, n, sp_start, sp_half, sp_end);
     double slope[3];
@@ -425,6 +433,7 @@ int ident_simulate_sens(const model_params *p, double phi0, const double *u, siz
             y = model_measurement_push(meas, s->x.phi);
             ring_push(&angle, ts[2]);
         }
+        tally.sens += substeps;
         measured[i] = (double)y;
         measured_sens(&c, meas, &angle, step, sens + i * n_wrt);
         if (!isfinite(measured[i]) || fabs(measured[i]) > 100.0) {
