@@ -284,6 +284,7 @@ int model_q_consts_make(const model_params *p, double dt_s, model_q_consts *k)
     if (k->delay_steps + (k->delay_fraction_q31 != 0 ? 1u : 0u) + 2u > MODEL_Q_DELAY_CAPACITY) {
         return MODEL_EDELAY_CAPACITY;
     }
+    k->geometry = NULL;
 
     const model_rig *r = &p->rig;
     bool ok = convert_aero(r, &k->aero);
