@@ -33,6 +33,12 @@
 
 #define CMD "rollsim trace"
 #define CANDIDATE_ITERATIONS 12
+/* The model of a step refitted from its candidate's fit, T free: at most
+ * this many fits of as many iterations, until a fit gains less than
+ * POLISH_GAIN_MIN of the SSE (polish() says why). */
+#define POLISH_ROUNDS 3
+#define POLISH_ITERATIONS 30
+#define POLISH_GAIN_MIN 1e-3
 /* Iterations of the fit of each trial of a held parameter (T held). */
 #define TRIAL_ITERATIONS 3
 /* Step of the signature (sensitivity) of a candidate, relative to its scale. */
@@ -365,7 +371,44 @@ static int settle_model(const trace_result *t, trace_model *m)
     return err;
 }
 
-/* c becomes part of m: every effect at its value in c's fit. */
+/*
+ * m refitted until it stops improving, T free, into t->polished[its effect
+ * count] (m->oe then points there). A candidate's fit stops after
+ * CANDIDATE_ITERATIONS from the equation-error start, which is enough to
+ * judge it but not to place T: with the e_i still moving, the profile of T
+ * is taken on a cost that is not yet minimized over them, and lands where
+ * they happened to stop (chirp_delay of the truth suite: 0.090 s for a true
+ * 0.112 s, while a refit from there goes to 0.1125 s at a lower cost; the
+ * cost refitted at each T is least at 0.112 s). A refit is kept only when
+ * it lowers the cost.
+ */
+static int polish(trace_result *t, trace_model *m)
+{
+    oe_result *fit = &t->polished[m->effects.n];
+    oe_result *trial = malloc(sizeof *trial);
+    if (trial == NULL) {
+        return -1;
+    }
+    for (int round = 0; round < POLISH_ROUNDS; ++round) {
+        oe_setup setup;
+        trace_oe_setup(t, &m->params, &m->effects, POLISH_ITERATIONS, &setup);
+        const double sse = m->oe->sse;
+        if (oe_fit(&setup, t->runs, t->n_fit, trial) != 0 || !(trial->sse < sse)) {
+            break;
+        }
+        *fit = *trial;
+        m->oe = fit;
+        m->params = fit->params;
+        trace_fitted_effects(fit, &m->effects);
+        if (sse - fit->sse < POLISH_GAIN_MIN * sse) {
+            break;
+        }
+    }
+    free(trial);
+    return 0;
+}
+
+/* c becomes part of m: every effect at its value in c's fit, polished. */
 static int keep(trace_result *t, trace_model *m, size_t eval)
 {
     const trace_candidate *c = &t->eval[eval];
@@ -373,7 +416,7 @@ static int keep(trace_result *t, trace_model *m, size_t eval)
     m->effects = c->fx;
     m->params = c->oe.params;
     m->oe = &c->oe;
-    return settle_model(t, m);
+    return polish(t, m) != 0 ? -1 : settle_model(t, m);
 }
 
 /* kind, or one that sets the same model field, is kept already. */
@@ -801,20 +844,32 @@ static int run_trace(trace_result *t, const ident_options *o)
     t->hold_before = trace_set_errors(runs, t->n_fit, n_runs, t->resid_before);
     const double floor = TRACE_FLOOR_FACTOR * t->noise_floor_rad;
     t->at_floor = t->fit_before.rms_rad <= floor && t->hold_before.rms_rad <= floor;
-    if (analyse_baseline(t) != 0) {
-        fprintf(stderr, CMD ": out of memory in the residual analysis\n");
-        return -1;
-    }
     trace_model m;
     memset(&m, 0, sizeof m);
     m.params = t->before;
     m.oe = &t->base->oe;
     m.sim = trace_rows(runs, n_runs);
     m.res = trace_rows(runs, n_runs);
-    int status = m.sim == NULL || m.res == NULL || settle_model(t, &m) != 0 ||
-                         select_effects(t, &m) != 0
+    int status = m.sim == NULL || m.res == NULL ? -1 : 0;
+    if (status == 0 && !t->at_floor) {
+        /* The baseline polished too: every candidate is judged against it,
+         * and a gain the baseline's own e_i could have made is not the
+         * candidate's. */
+        status = polish(t, &m) != 0 ||
+                         trace_simulate_set(&m.params, runs, 0, n_runs, t->base->substeps,
+                                            t->sim_before, t->resid_before) != 0
                      ? -1
                      : 0;
+        t->before = m.params;
+        t->fit_before = trace_set_errors(runs, 0, t->n_fit, t->resid_before);
+        t->hold_before = trace_set_errors(runs, t->n_fit, n_runs, t->resid_before);
+    }
+    if (status == 0 && analyse_baseline(t) != 0) {
+        fprintf(stderr, CMD ": out of memory in the residual analysis\n");
+        status = -1;
+    } else if (status == 0) {
+        status = settle_model(t, &m) != 0 || select_effects(t, &m) != 0 ? -1 : 0;
+    }
     if (status == 0) {
         decide(t, &m);
         /* The outputs show the final model's simulation. */

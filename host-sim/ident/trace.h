@@ -83,6 +83,7 @@ typedef struct {
     trace_effects kept;            /* the final model's effects, in the order kept */
     size_t kept_eval[OE_MAX_CANDIDATES]; /* eval index that kept each */
     const oe_result *model_oe;     /* the final model's fit */
+    oe_result polished[OE_MAX_CANDIDATES + 1u]; /* each step's model refitted (trace.c) */
     const char *effect;            /* summary "effect": the first kept, none, unexplained */
     bool at_floor;                 /* the baseline is within TRACE_FLOOR_FACTOR floors */
     bool partly_explained;
