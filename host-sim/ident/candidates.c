@@ -141,14 +141,16 @@ static void stick_from_regressors(const double *coef, double *theta)
     theta[1] = coef[0];
 }
 
-/* Both parameters are held in the output-error fit (the simulated angle's
- * sensitivity to the running friction of a wing that sticks is not among
- * those the fit has) and found by trials from the equation-error start:
- * T_c at 1 to 2.5 times the start (the pure-sign regressor of eq. 40 sees
- * the stuck intervals as friction at rest and comes out low: 0.014 N m for
- * a true 0.03), the breakaway from equal to T_c (the wing sticks only where
- * the torque at rest is within it) to three times it. The e_i and T are
- * then fitted with the best trial held. */
+/* The running torque T_c is fitted by output error (ident/sim.c's
+ * sensitivities hold a stuck wing's angle; the instants of sticking and
+ * breaking away, which move with it, are left out); the breakaway is held,
+ * its cost a staircase without a useful derivative (trace.c's scan_held).
+ * Both start from trials: without a smooth Coulomb fit of the same step,
+ * from the equation-error start, T_c at 1 to 2.5 times it (the pure-sign
+ * regressor of eq. 40 sees the stuck intervals as friction at rest and
+ * comes out low: 0.014 N m for a true 0.03), the breakaway from equal to
+ * T_c (the wing sticks only where the torque at rest is within it) to three
+ * times it; then the breakaway is scanned in the fitted model. */
 #define STICK_SCALES 4u
 #define STICK_RATIOS 4u
 
@@ -221,9 +223,12 @@ static const candidate_info library[CANDIDATE_COUNT] = {
         .plausibility = PLAUSIBLE_TORQUE_SHARE, .plausible = TORQUE_SHARE_MAX,
         .n_regressors = 1u, .apply = stick_apply, .project = stick_project,
         .unit_torque = stick_unit,
-        .from_regressors = stick_from_regressors, .held = {true, true},
+        .from_regressors = stick_from_regressors, .held = {false, true},
         .n_trials = STICK_SCALES * STICK_RATIOS,
         .trial = stick_trial,
+        /* The running torque the smooth Coulomb's; the breakaway scanned
+         * from it to four times it (the trials' ratios reach three). */
+        .overlap_start = {1.0, 2.0},
     },
 };
 

@@ -17,8 +17,9 @@
  *               torque effect): the angle the wing had, given theta,
  *   values      the reported quantities and standard errors (NULL: theta).
  * A parameter the simulated angle has no useful derivative for (the
- * breakaway torque: sticking is an event) is `held` in the output-error fit
- * and found by simulating the start at each of n_trials values (`trial`).
+ * breakaway torque: sticking is an event) is `held` in the output-error fit,
+ * started from n_trials values (`trial`) or from an overlapping candidate
+ * (`overlap_start`), and scanned by simulation (trace.c).
  */
 #ifndef HOST_SIM_IDENT_CANDIDATES_H
 #define HOST_SIM_IDENT_CANDIDATES_H
@@ -72,6 +73,11 @@ typedef struct {
     bool held[CANDIDATE_MAX_PARAMS];
     size_t n_trials;
     void (*trial)(size_t k, double *theta);  /* the held parameters of trial k */
+    /* When a candidate of the same step that sets the same model field was
+     * fitted (smooth Coulomb for stick-slip), the start instead: each
+     * parameter this multiple of that one's value, then scanned from half
+     * to twice it (0: always the trials). */
+    double overlap_start[CANDIDATE_MAX_PARAMS];
 } candidate_info;
 
 const candidate_info *candidate_get(candidate_kind kind);

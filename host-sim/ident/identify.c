@@ -6,7 +6,6 @@
  * the condition number, the simulation step check and the output-error
  * refinement.
  */
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,80 +30,123 @@ static void usage(FILE *f)
             "encoder resolution, C_l averaged over 0.05 s, output-error refinement on.\n");
 }
 
-int cmd_identify(int argc, char **argv)
-{
+typedef struct {
     const char *logs[IDENT_MAX_RUNS];
-    size_t n_logs = 0;
-    const char *out = NULL, *sweep_csv = NULL;
+    size_t n_logs;
+    const char *out, *sweep_csv;
     ident_options o;
-    ident_options_default(&o);
-    for (int i = 1; i < argc; ++i) {
-        const char *a = argv[i];
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            usage(stdout);
-            return 0;
+} identify_args;
+
+/* One option with its value v into a; 0 or -1 (printed). */
+static int parse_option(const char *opt, const char *v, identify_args *a)
+{
+    double num;
+    if (strcmp(opt, "--log") == 0) {
+        if (a->n_logs == IDENT_MAX_RUNS) {
+            fprintf(stderr, CMD ": at most %u logs\n", IDENT_MAX_RUNS);
+            return -1;
         }
-        if (strcmp(a, "--no-refine") == 0) {
-            o.refine = false;
+        a->logs[a->n_logs++] = v;
+    } else if (strcmp(opt, "--out") == 0) {
+        a->out = v;
+    } else if (strcmp(opt, "--sweep-csv") == 0) {
+        a->sweep_csv = v;
+    } else if (strcmp(opt, "--structure") == 0) {
+        if (ident_parse_structure(v, &a->o) != 0) {
+            fprintf(stderr, CMD ": unknown structure '%s' (linear, poly1..poly%u, static1..static%u)\n",
+                    v, MODEL_MAX_ORDER, MODEL_MAX_ORDER);
+            return -1;
+        }
+    } else if (strcmp(opt, "--t-grid") == 0) {
+        if (ident_parse_grid(v, &a->o) != 0) {
+            fprintf(stderr, CMD ": --t-grid wants MIN:STEP:MAX in s, 0 < MIN <= MAX <= %g, not '%s'\n",
+                    MODEL_T_MAX_S, v);
+            return -1;
+        }
+    } else if (strcmp(opt, "--sg-half") == 0) {
+        if (cli_number(CMD, opt, v, &num) != 0 || !(num >= 3.0 && num <= 200.0)) {
+            fprintf(stderr, CMD ": --sg-half wants 3 .. 200 samples\n");
+            return -1;
+        }
+        a->o.sg_half = (size_t)num;
+    } else { /* --cl-window: cli_value let no other name through */
+        if (cli_number(CMD, opt, v, &num) != 0 || !(num >= 0.0 && num <= 1.0)) {
+            fprintf(stderr, CMD ": --cl-window wants 0 .. 1 s\n");
+            return -1;
+        }
+        a->o.cl_window_s = num;
+    }
+    return 0;
+}
+
+/* The command line into a: 0, 1 (--help shown) or -1 (bad usage, printed). */
+static int parse_args(int argc, char **argv, identify_args *a)
+{
+    for (int i = 1; i < argc; ++i) {
+        const char *opt = argv[i];
+        if (strcmp(opt, "--help") == 0 || strcmp(opt, "-h") == 0) {
+            usage(stdout);
+            return 1;
+        }
+        if (strcmp(opt, "--no-refine") == 0) {
+            a->o.refine = false;
             continue;
         }
         const char *v = cli_value(CMD, "--log, --out, --sweep-csv, --structure, --t-grid, --sg-half, "
                                        "--cl-window", argc, argv, &i);
-        double num;
-        if (v == NULL) {
-            return 2;
-        }
-        if (strcmp(a, "--log") == 0) {
-            if (n_logs == IDENT_MAX_RUNS) {
-                fprintf(stderr, CMD ": at most %u logs\n", IDENT_MAX_RUNS);
-                return 2;
-            }
-            logs[n_logs++] = v;
-        } else if (strcmp(a, "--out") == 0) {
-            out = v;
-        } else if (strcmp(a, "--sweep-csv") == 0) {
-            sweep_csv = v;
-        } else if (strcmp(a, "--structure") == 0) {
-            if (ident_parse_structure(v, &o) != 0) {
-                fprintf(stderr, CMD ": unknown structure '%s' (linear, poly1..poly%u, static1..static%u)\n",
-                        v, MODEL_MAX_ORDER, MODEL_MAX_ORDER);
-                return 2;
-            }
-        } else if (strcmp(a, "--t-grid") == 0) {
-            if (ident_parse_grid(v, &o) != 0) {
-                fprintf(stderr, CMD ": --t-grid wants MIN:STEP:MAX in s, 0 < MIN <= MAX <= %g, not '%s'\n",
-                        MODEL_T_MAX_S, v);
-                return 2;
-            }
-        } else if (strcmp(a, "--sg-half") == 0) {
-            if (cli_number(CMD, a, v, &num) != 0 || !(num >= 3.0 && num <= 200.0)) {
-                fprintf(stderr, CMD ": --sg-half wants 3 .. 200 samples\n");
-                return 2;
-            }
-            o.sg_half = (size_t)num;
-        } else { /* --cl-window: cli_value let no other name through */
-            if (cli_number(CMD, a, v, &num) != 0 || !(num >= 0.0 && num <= 1.0)) {
-                fprintf(stderr, CMD ": --cl-window wants 0 .. 1 s\n");
-                return 2;
-            }
-            o.cl_window_s = num;
+        if (v == NULL || parse_option(opt, v, a) != 0) {
+            return -1;
         }
     }
-    if (n_logs == 0u || out == NULL) {
+    if (a->n_logs == 0u || a->out == NULL) {
         fprintf(stderr, CMD ": --log and --out are required\n");
         usage(stderr);
-        return 2;
+        return -1;
     }
-    const char *outputs[] = {out, sweep_csv};
-    if (atomic_check_inputs_distinct("identify", logs, n_logs) != 0 ||
-        atomic_check_distinct("identify", logs, n_logs, outputs, 2) != 0) {
-        return 2;
+    const char *outputs[] = {a->out, a->sweep_csv};
+    if (atomic_check_inputs_distinct("identify", a->logs, a->n_logs) != 0 ||
+        atomic_check_distinct("identify", a->logs, a->n_logs, outputs, 2) != 0) {
+        return -1;
     }
-    /* With the parameter file on standard output, the report goes to stderr. */
-    FILE *report = strcmp(out, "-") == 0 ? stderr : stdout;
+    return 0;
+}
+
+/* The report (on stderr when the parameter file goes to stdout), the
+ * parameter file and the sweep CSV; 0 or -1 (printed). */
+static int write_outputs(const identify_args *a, const ident_fit_result *res,
+                         const ident_run *runs)
+{
+    const bool params_on_stdout = strcmp(a->out, "-") == 0;
+    report_identification(params_on_stdout ? stderr : stdout, res, runs, a->n_logs);
+    char comment[512];
+    snprintf(comment, sizeof comment,
+             "identified by rollsim identify from %zu log(s); %s",
+             a->n_logs, res->refined ? "T and the e_i refined by output error"
+                                     : "T by the equation-error sweep, e_i by equation error");
+    char perr[PARAMFILE_ERR_LEN];
+    if (paramfile_write(a->out, &res->final, comment, perr) != 0) {
+        fprintf(stderr, CMD ": %s\n", perr);
+        return -1;
+    }
+    if (a->sweep_csv != NULL && report_sweep_csv(a->sweep_csv, res) != 0) {
+        fprintf(stderr, CMD ": cannot write %s\n", a->sweep_csv);
+        return -1;
+    }
+    return 0;
+}
+
+int cmd_identify(int argc, char **argv)
+{
+    identify_args a;
+    memset(&a, 0, sizeof a);
+    ident_options_default(&a.o);
+    const int parsed = parse_args(argc, argv, &a);
+    if (parsed != 0) {
+        return parsed > 0 ? 0 : 2;
+    }
     riglog rl[IDENT_MAX_RUNS];
     ident_run runs[IDENT_MAX_RUNS];
-    if (ident_load_runs("identify", logs, n_logs, rl, runs) != 0) {
+    if (ident_load_runs("identify", a.logs, a.n_logs, rl, runs) != 0) {
         return 1;
     }
     model_rig rig;
@@ -112,28 +154,14 @@ int cmd_identify(int argc, char **argv)
     ident_fit_result *res = malloc(sizeof *res);
     char err[IDENT_ERR_LEN];
     int status = 0;
-    if (res == NULL || ident_fit(runs, n_logs, &rig, &o, res, err) != 0) {
+    if (res == NULL || ident_fit(runs, a.n_logs, &rig, &a.o, res, err) != 0) {
         fprintf(stderr, CMD ": %s\n", res == NULL ? "out of memory" : err);
         status = 1;
     }
-    if (status == 0) {
-        report_identification(report, res, runs, n_logs);
-        char comment[512];
-        snprintf(comment, sizeof comment,
-                 "identified by rollsim identify from %zu log(s); T by the equation-error sweep,\n"
-                 "e_i %s",
-                 n_logs, res->refined ? "refined by output error" : "by equation error");
-        char perr[PARAMFILE_ERR_LEN];
-        if (paramfile_write(out, &res->final, comment, perr) != 0) {
-            fprintf(stderr, CMD ": %s\n", perr);
-            status = 1;
-        }
-    }
-    if (status == 0 && sweep_csv != NULL && report_sweep_csv(sweep_csv, res) != 0) {
-        fprintf(stderr, CMD ": cannot write %s\n", sweep_csv);
+    if (status == 0 && write_outputs(&a, res, runs) != 0) {
         status = 1;
     }
     free(res);
-    ident_free_runs(rl, n_logs);
+    ident_free_runs(rl, a.n_logs);
     return status;
 }

@@ -41,6 +41,11 @@
 #define POLISH_GAIN_MIN 1e-3
 /* Iterations of the fit of each trial of a held parameter (T held). */
 #define TRIAL_ITERATIONS 3
+/* The scan of a held parameter (scan_held): points (odd: the middle one is
+ * the value scanned around), and the relative SSE difference within which
+ * two points tie (the lower value kept). */
+#define SCAN_POINTS 49u
+#define SCAN_TIE 1e-9
 /* Step of the signature (sensitivity) of a candidate, relative to its scale. */
 #define SIGNATURE_STEP 0.01
 /* Step of the e_i sensitivities of the peak projection, relative to their scale. */
@@ -262,8 +267,79 @@ static double delta_bic(const trace_result *t, const trace_model *m, double **re
     return n_eff * log(sse1 / sse0) + (double)k * log(n_eff);
 }
 
+/* SSE over the fit runs of p simulated (release angles fitted), or HUGE_VAL. */
+static double simulated_sse(const trace_result *t, const model_params *p, double **sim,
+                            double **res)
+{
+    if (trace_simulate_set(p, t->runs, 0, t->n_fit, t->base->substeps, sim, res) != 0) {
+        return HUGE_VAL;
+    }
+    return sum_squares(res, t->runs, 0, t->n_fit);
+}
+
+/*
+ * Held parameter j of an effect at theta, in the model p (its e_i and T
+ * fitted), scanned by simulation alone from half to twice its value in
+ * SCAN_POINTS geometric steps, to the least value of least SSE. The cost of
+ * a breakaway is a staircase, not a slope: its value decides at which rate
+ * reversal each run sticks, so the cost is constant between those
+ * thresholds and jumps at them (the truth suite's stick_high: every fit run
+ * sticks where it should only for a breakaway in 0.058 .. 0.066 N m, true
+ * 0.06; the trials' ratios 1.5 and 2 to the running torque, 0.038 and 0.051
+ * N m, both miss it, and no derivative leads there). Within the least step
+ * the data cannot tell the values apart, and a breakaway above the running
+ * torque is claimed only as far as they demand: the middle of a wide step
+ * (0.056 N m for a true 0.03 = T_c in stick_delay) is not a finding.
+ */
+static void scan_held(const trace_result *t, const model_params *p, candidate_kind kind,
+                      double *theta, size_t j, double **sim, double **res)
+{
+    double best = HUGE_VAL, best_value = theta[j];
+    for (size_t i = 0; i < SCAN_POINTS; ++i) {
+        double trial[CANDIDATE_MAX_PARAMS];
+        memcpy(trial, theta, sizeof trial);
+        trial[j] *= 0.5 * pow(4.0, (double)i / (double)(SCAN_POINTS - 1u));
+        candidate_project(kind, trial);
+        model_params q = *p;
+        candidate_apply(kind, trial, t->stiction_band_radps, &q.effects);
+        const double sse = simulated_sse(t, &q, sim, res);
+        if (sse < best * (1.0 - SCAN_TIE)) {
+            best = sse;
+            best_value = trial[j];
+        }
+    }
+    theta[j] = best_value;
+    candidate_project(kind, theta);
+}
+
+/* The held parameters of the last effect of fx scanned in the model p fitted
+ * with them (scan_held), the last first and again at the end (the
+ * breakaway's staircase moves with the running torque). Returns true when
+ * one moved; -1 out of memory. */
+static int scan_all_held(const trace_result *t, const model_params *p, trace_effects *fx)
+{
+    const size_t k = fx->n - 1u;
+    const candidate_info *info = candidate_get(fx->kind[k]);
+    double **sim = trace_rows(t->runs, t->n_fit), **res = trace_rows(t->runs, t->n_fit);
+    double theta[CANDIDATE_MAX_PARAMS];
+    memcpy(theta, fx->theta[k], sizeof theta);
+    for (size_t pass = 0; sim != NULL && res != NULL && pass <= info->n_params; ++pass) {
+        const size_t j = info->n_params - 1u - (pass < info->n_params ? pass : 0u);
+        if (info->held[j]) {
+            scan_held(t, p, fx->kind[k], theta, j, sim, res);
+        }
+    }
+    const int status = sim == NULL || res == NULL ? -1
+                       : memcmp(theta, fx->theta[k], sizeof theta) != 0 ? 1
+                                                                         : 0;
+    memcpy(fx->theta[k], theta, sizeof theta);
+    trace_rows_free(sim, t->n_fit);
+    trace_rows_free(res, t->n_fit);
+    return status;
+}
+
 /* The held parameters of the last effect of fx: the trial whose model,
- * its e_i and T refitted in a few steps, fits the fit runs best (they have
+ * its e_i refitted in a few steps, fits the fit runs best (they have
  * no useful derivative; the e_i of the start still hold what the effect
  * should explain, so a trial is judged after they adapt). */
 static int choose_trial(const trace_result *t, const model_params *start, trace_effects *fx)
@@ -294,6 +370,31 @@ static int choose_trial(const trace_result *t, const model_params *start, trace_
     return status;
 }
 
+/*
+ * A candidate of the same step as c, fitted by output error without held
+ * parameters, that sets the same model field as c, or NULL: the start of
+ * a candidate with held parameters. Stick-slip from the equation-error start
+ * is poor: the pure-sign regressor of eq. (40) sees the stuck intervals as
+ * friction at rest and comes out low, the more the longer the wing sticks
+ * (0.0025 N m for a true running torque of 0.025 N m with a breakaway of
+ * 0.06 N m, stick_high of the truth suite: beyond the reach of its trials),
+ * and the e_i and T of that start lock in once sticking events depend on
+ * them. The smooth Coulomb torque of the same step, fitted with a
+ * derivative, meets the same running torque while the wing slides (0.0254
+ * N m there), its e_i and T fitted with it.
+ */
+static const trace_candidate *overlapping(const trace_result *t, const trace_candidate *c)
+{
+    for (size_t e = 0; e < t->n_eval; ++e) {
+        const trace_candidate *o = &t->eval[e];
+        if (o != c && o->step == c->step && o->fitted && !o->at_bound &&
+            candidate_get(o->kind)->n_trials == 0u && candidate_overlaps(o->kind, c->kind)) {
+            return o;
+        }
+    }
+    return NULL;
+}
+
 /* Fit m with candidate c added, from the equation-error start. */
 static int fit_candidate(trace_result *t, const trace_model *m, trace_candidate *c)
 {
@@ -305,7 +406,19 @@ static int fit_candidate(trace_result *t, const trace_model *m, trace_candidate 
         return -1;
     }
     fx.kind[fx.n++] = c->kind;
-    if (candidate_get(c->kind)->n_trials > 0u && choose_trial(t, &start, &fx) != 0) {
+    const candidate_info *info = candidate_get(c->kind);
+    const trace_candidate *o = info->overlap_start[0] > 0.0 ? overlapping(t, c) : NULL;
+    if (o != NULL) {
+        /* Its parameters from o's value, scanned in o's fitted model. */
+        start = o->oe.params;
+        for (size_t j = 0; j < info->n_params; ++j) {
+            fx.theta[fx.n - 1u][j] = info->overlap_start[j] * o->value[0];
+        }
+        if (scan_all_held(t, &start, &fx) < 0) {
+            c->why = "out of memory";
+            return -1;
+        }
+    } else if (candidate_get(c->kind)->n_trials > 0u && choose_trial(t, &start, &fx) != 0) {
         c->why = "out of memory";
         return -1;
     }
@@ -313,6 +426,27 @@ static int fit_candidate(trace_result *t, const trace_model *m, trace_candidate 
     oe_setup setup;
     trace_oe_setup(t, &start, &fx, CANDIDATE_ITERATIONS, &setup);
     int err = oe_fit(&setup, t->runs, t->n_fit, &c->oe);
+    const bool held = candidate_get(c->kind)->n_trials > 0u;
+    double unscanned[CANDIDATE_MAX_PARAMS];
+    memcpy(unscanned, fx.theta[fx.n - 1u], sizeof unscanned);
+    const int scanned = err == 0 && held ? scan_all_held(t, &c->oe.params, &fx) : 0;
+    if (scanned < 0) {
+        c->why = "out of memory";
+        return -1;
+    }
+    if (scanned > 0) {
+        /* Refitted at the scanned values, kept when better. */
+        oe_result *again = malloc(sizeof *again);
+        model_params p = c->oe.params;
+        candidate_apply(c->kind, fx.theta[fx.n - 1u], t->stiction_band_radps, &p.effects);
+        trace_oe_setup(t, &p, &fx, CANDIDATE_ITERATIONS, &setup);
+        if (again != NULL && oe_fit(&setup, t->runs, t->n_fit, again) == 0 && again->sse < c->oe.sse) {
+            c->oe = *again;
+        } else {
+            memcpy(fx.theta[fx.n - 1u], unscanned, sizeof unscanned);
+        }
+        free(again);
+    }
     if (err == 0 && c->oe.sse > m->oe->sse) {
         /* The model with the candidate contains m (size zero); a refit that
          * ended worse than m is replaced by it. */
@@ -327,6 +461,9 @@ static int fit_candidate(trace_result *t, const trace_model *m, trace_candidate 
     return err;
 }
 
+static void judge_fitted(const trace_result *t, const trace_model *m, trace_candidate *c,
+                         double **sim, double **res);
+
 /* Add candidate c to m, refit, judge it on every run (not yet cross-validated). */
 static void evaluate_candidate(trace_result *t, trace_model *m, trace_candidate *c, double **sim,
                                double **res)
@@ -340,6 +477,14 @@ static void evaluate_candidate(trace_result *t, trace_model *m, trace_candidate 
         c->why = c->why != NULL ? c->why : "the refitted model cannot simulate every run";
         return;
     }
+    judge_fitted(t, m, c, sim, res);
+}
+
+/* c's numbers from its fit (the model simulated on every run into sim, res). */
+static void judge_fitted(const trace_result *t, const trace_model *m, trace_candidate *c,
+                         double **sim, double **res)
+{
+    const size_t n_runs = t->n_fit + t->n_hold;
     candidate_result(c);
     c->fit = trace_set_errors(t->runs, 0, t->n_fit, res);
     c->hold = trace_set_errors(t->runs, t->n_fit, n_runs, res);
@@ -372,40 +517,56 @@ static int settle_model(const trace_result *t, trace_model *m)
 }
 
 /*
- * m refitted until it stops improving, T free, into t->polished[its effect
- * count] (m->oe then points there). A candidate's fit stops after
+ * The model params with effects fx, fitted by fit, refitted until it stops
+ * improving, T free: fit, params and fx's free parameters replaced when a
+ * refit lowers the cost. Returns 1 when one did, 0 when not, -1 out of
+ * memory. A candidate's fit stops after
  * CANDIDATE_ITERATIONS from the equation-error start, which is enough to
  * judge it but not to place T: with the e_i still moving, the profile of T
  * is taken on a cost that is not yet minimized over them, and lands where
  * they happened to stop (chirp_delay of the truth suite: 0.090 s for a true
  * 0.112 s, while a refit from there goes to 0.1125 s at a lower cost; the
- * cost refitted at each T is least at 0.112 s). A refit is kept only when
- * it lowers the cost.
+ * cost refitted at each T is least at 0.112 s), and a stick-slip whose held
+ * breakaway was just scanned to its value still has the e_i and T of the
+ * breakaway before.
  */
-static int polish(trace_result *t, trace_model *m)
+static int refit_converged(const trace_result *t, model_params *params, trace_effects *fx,
+                           oe_result *fit)
 {
-    oe_result *fit = &t->polished[m->effects.n];
     oe_result *trial = malloc(sizeof *trial);
     if (trial == NULL) {
         return -1;
     }
+    int improved = 0;
     for (int round = 0; round < POLISH_ROUNDS; ++round) {
         oe_setup setup;
-        trace_oe_setup(t, &m->params, &m->effects, POLISH_ITERATIONS, &setup);
-        const double sse = m->oe->sse;
+        trace_oe_setup(t, params, fx, POLISH_ITERATIONS, &setup);
+        const double sse = fit->sse;
         if (oe_fit(&setup, t->runs, t->n_fit, trial) != 0 || !(trial->sse < sse)) {
             break;
         }
         *fit = *trial;
-        m->oe = fit;
-        m->params = fit->params;
-        trace_fitted_effects(fit, &m->effects);
+        *params = fit->params;
+        trace_fitted_effects(fit, fx);
+        improved = 1;
         if (sse - fit->sse < POLISH_GAIN_MIN * sse) {
             break;
         }
     }
     free(trial);
-    return 0;
+    return improved;
+}
+
+/* m polished into t->polished[its effect count]; 0 or -1. */
+static int polish(trace_result *t, trace_model *m)
+{
+    oe_result *fit = &t->polished[m->effects.n];
+    if (fit != m->oe) {
+        *fit = *m->oe;
+    }
+    const int improved = refit_converged(t, &m->params, &m->effects, fit);
+    m->oe = improved > 0 ? fit : m->oe;
+    return improved < 0 ? -1 : 0;
 }
 
 /* c becomes part of m: every effect at its value in c's fit, polished. */
@@ -430,8 +591,9 @@ static bool is_kept(const trace_model *m, candidate_kind kind)
     return false;
 }
 
-/* One step: try every candidate not kept, cross-validate the screened ones
- * in order of held-out gain until one passes. Returns its eval index or -1. */
+/* One step: try every candidate not kept, refit the screened ones to
+ * convergence, cross-validate them in order of held-out gain until one
+ * passes. Returns its eval index, -1 when none does, -2 out of memory. */
 static int step(trace_result *t, trace_model *m, double **sim, double **res)
 {
     const size_t first = t->n_eval;
@@ -445,6 +607,22 @@ static int step(trace_result *t, trace_model *m, double **sim, double **res)
         c->step = m->effects.n;
         evaluate_candidate(t, m, c, sim, res);
         screened[t->n_eval++] = select_screen(t, c);
+    }
+    /* The screened ones ranked and cross-validated at their converged fit. */
+    for (size_t e = first; e < t->n_eval; ++e) {
+        trace_candidate *c = &t->eval[e];
+        const int improved = screened[e] ? refit_converged(t, &c->oe.params, &c->fx, &c->oe) : 0;
+        if (improved < 0) {
+            return -2;
+        }
+        if (improved > 0) {
+            c->fitted = trace_simulate_set(&c->oe.params, t->runs, 0, t->n_fit + t->n_hold,
+                                           t->base->substeps, sim, res) == 0;
+            if (c->fitted) {
+                judge_fitted(t, m, c, sim, res);
+            }
+            screened[e] = select_screen(t, c);
+        }
     }
     select_ambiguity(t, t->eval + first, t->n_eval - first, screened + first);
     for (;;) {
@@ -479,6 +657,7 @@ static int select_effects(trace_result *t, trace_model *m)
            !model_at_floor(t, m)) {
         const int chosen = step(t, m, sim, res);
         if (chosen < 0) {
+            status = chosen == -2 ? -1 : 0;
             break;
         }
         status = keep(t, m, (size_t)chosen);
