@@ -27,17 +27,10 @@ TEST_EXTRA_DEPS += $(foreach v,$(VARIANTS),$(call TRUTH_TOOLS,$(v)))
 
 # The gate runs once, on the plain build (trace under ASan is covered by
 # tests/ident.sh; the suite would not fit in the time): the cases marked
-# gate in tests/truth/cases.txt must pass (today: every single library
-# effect on a free release but stick_high and quad_large, buffet_12, 13
-# no-effect sets) and no no-effect set marked gate or fdr may name an effect.
-# Expected to pass once trace's selection rule and its T are fixed (issue
-# 11), marked later there: stick_high, quad_large (T 19.5 ms off), every
-# servo-excited case (T on the grid's edge, 0.05 s), the five pairs,
-# sting_25, detent_6, eccentricity (a library effect named), prbs_detent_3,
-# chirp_motor_lag (trace fails), the peaks of coulomb_sting and
-# quad_tunnel, tunnel_7, chirp_sting_40, sting_tunnel, prbs_motor_lag
-# (T off), none_chirp_1, none_prbs_1, none_pulses_2. Promote a case by
-# writing gate in its line of cases.txt.
+# gate in tests/truth/cases.txt must pass (13 with effects, the 20
+# no-effect sets) and no no-effect set marked gate or fdr may name an
+# effect. docs/trace-suite.md says why each case marked later does not pass
+# yet; promote a case by writing gate in its line of cases.txt.
 TEST_EXTRA_DEPS += $(call TRUTH_TOOLS,host) build/host/rollsim
 TEST_EXTRA_RUNS += "env BUILD=build/host tests/truth/suite.sh --gate"
 
