@@ -418,7 +418,7 @@ static int fit_candidate(trace_result *t, const trace_model *m, trace_candidate 
             c->why = "out of memory";
             return -1;
         }
-    } else if (candidate_get(c->kind)->n_trials > 0u && choose_trial(t, &start, &fx) != 0) {
+    } else if (info->n_trials > 0u && choose_trial(t, &start, &fx) != 0) {
         c->why = "out of memory";
         return -1;
     }
@@ -426,10 +426,12 @@ static int fit_candidate(trace_result *t, const trace_model *m, trace_candidate 
     oe_setup setup;
     trace_oe_setup(t, &start, &fx, CANDIDATE_ITERATIONS, &setup);
     int err = oe_fit(&setup, t->runs, t->n_fit, &c->oe);
-    const bool held = candidate_get(c->kind)->n_trials > 0u;
+    if (err == 0) {
+        trace_fitted_effects(&c->oe, &fx);
+    }
     double unscanned[CANDIDATE_MAX_PARAMS];
     memcpy(unscanned, fx.theta[fx.n - 1u], sizeof unscanned);
-    const int scanned = err == 0 && held ? scan_all_held(t, &c->oe.params, &fx) : 0;
+    const int scanned = err == 0 && info->n_trials > 0u ? scan_all_held(t, &c->oe.params, &fx) : 0;
     if (scanned < 0) {
         c->why = "out of memory";
         return -1;
