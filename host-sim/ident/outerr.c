@@ -738,13 +738,19 @@ static size_t layout(problem *P, const oe_setup *setup, double *theta, oe_result
 
 static void free_arrays(problem *P)
 {
-    double **const arrays[] = {&P->sens, &P->r, &P->r_try, &P->J, &P->g, &P->keep_r, &P->keep_J,
-                               &P->keep_g, &P->s, &P->raw, &P->keep_s, &P->release,
-                               &P->keep_release};
-    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; ++k) {
-        free(*arrays[k]);
-        *arrays[k] = NULL;
-    }
+    free(P->sens);
+    free(P->r);
+    free(P->r_try);
+    free(P->J);
+    free(P->g);
+    free(P->keep_r);
+    free(P->keep_J);
+    free(P->keep_g);
+    free(P->s);
+    free(P->raw);
+    free(P->keep_s);
+    free(P->release);
+    free(P->keep_release);
 }
 
 /* P's work arrays for runs of at most `longest` samples, every release
