@@ -122,10 +122,13 @@ grep -q '^capture: [1-9][0-9]* frames, 0 dropped, 0 CRC failures$' "$work/load.e
 result $? "its capture: $(sed -n 's/^capture: //p' "$work/load.err"), a clean stream"
 
 # --- lines 8-10 on the rig: the replay image flies a release it never saw ----
-# The truth of line 2 released from 0.9 rad, 1.5 s, after 0.5 s held still.
+# The truth of line 2 released from 0.9 rad, 1.5 s, after 5 s held still:
+# the load and its commit must end before the release (a commit restarts
+# the estimate), and QEMU runs the idle board ahead of real time while a
+# loaded machine slows the console.
 $R synth --preset poly5_ic1 --effect coulomb_friction=0.05 --phi0 0.9 --duration 1.5 \
     --out-prefix "$work/held" >/dev/null 2>&1 &&
-    awk -F, -v rest=500 '/^#/ || /^t_s/ { print; next }
+    awk -F, -v rest=5000 '/^#/ || /^t_s/ { print; next }
         !held { for (i = 0; i < rest; i++) printf "%.3f,%s,0\n", i / 1000, $2; held = 1 }
         { printf "%.3f,%s,%s\n", $1 + rest / 1000, $2, $3 }' "$work/held1.csv" >"$work/rig.csv" &&
     "$top/$HOST/replaylog" "$work/rig.rrpl" --from-log "$work/rig.csv" >/dev/null 2>&1 &&
