@@ -137,30 +137,18 @@ static void queue_record(app *a, int32_t position, float phi_meas, const predict
     }
     tick_record *r = tick_ring_claim_T(&a->ring);
     if (r == NULL) {
-        a->gap_ticks++;
-        if (a->torque_prev_Nm != 0.0f ||
-            (o->events & (TICK_EVENT_RELEASE | TICK_EVENT_RESTART)) != 0u) {
-            a->gap_driven = true;
-        }
+        tick_loss_note_T(&a->loss,
+                         a->torque_prev_Nm != 0.0f ||
+                             (o->events & (TICK_EVENT_RELEASE | TICK_EVENT_RESTART)) != 0u,
+                         send);
         if (send) {
             a->counters.tlm_dropped++;
-            a->tlm_drop_pending = true;
         }
         return;
     }
     uint32_t flags = o->flags;
     uint32_t events = o->events | (send ? TICK_EVENT_SEND : 0u);
-    if (send && a->tlm_drop_pending) {
-        flags |= TLM_FLAG_TLM_DROPPED;
-        a->tlm_drop_pending = false;
-    }
-    uint32_t lost = 0u;
-    if (a->gap_ticks != 0u) {
-        events |= TICK_EVENT_GAP | (a->gap_driven ? 0u : TICK_EVENT_GAP_FREE);
-        lost = a->gap_ticks;
-        a->gap_ticks = 0u;
-        a->gap_driven = false;
-    }
+    const uint32_t lost = tick_loss_report_T(&a->loss, send, &flags, &events);
     const model_state *est = &a->est.main;
     tlm_record *t = &r->tlm;
     t->servo_mode = (uint8_t)a->servo.cmd.mode;

@@ -116,9 +116,7 @@ typedef struct app {
     uint32_t decimation;
     uint16_t period_us;     /* the telemetry's control period field */
     bool model_ready;       /* the active set passed estimator_prepare */
-    bool tlm_drop_pending;  /* a frame was lost to the ring since the last queued */
-    uint32_t gap_ticks;     /* records lost since the last queued (0: none) */
-    bool gap_driven;        /* one of them had torque, a release or a restart */
+    tick_loss loss;         /* records the ring could not take */
     uint32_t faults;
     app_counters counters;
     encoder enc;

@@ -47,10 +47,6 @@ typedef struct {
     uint32_t params_slot; /* the active parameter set: app.params[params_slot] */
     uint32_t lost_ticks;  /* GAP: records lost just before this one */
     uint32_t events;    /* TICK_EVENT_* */
-    /* The FPU-less image's (firmware/fixed/app_q.h) u_prev and phi0, in
-     * its formats (Q7.24 N m, Q3.28 rad); the float image does not use them. */
-    int32_t u_prev_q24;
-    int32_t phi0_q28;
 } tick_record;
 
 typedef struct {
@@ -58,6 +54,48 @@ typedef struct {
     _Atomic uint32_t head; /* records published (tick) */
     _Atomic uint32_t tail; /* records consumed (main) */
 } tick_ring;
+
+/* What the ring lost since the tick last queued a record: the next record
+ * queued says so (tick_loss_report_T). Written by the tick only. */
+typedef struct {
+    uint32_t gap_ticks; /* records lost since the last queued (0: none) */
+    bool gap_driven;    /* one of them had torque, a release or a restart */
+    bool drop_pending;  /* one of them was a frame to send */
+} tick_loss;
+
+/* A record the ring could not take (tick_ring_claim_T gave NULL): DRIVEN
+ * when it had torque, a release or a restart, SEND when it was a frame.
+ * Context: tick. */
+static inline void tick_loss_note_T(tick_loss *l, bool driven, bool send)
+{
+    l->gap_ticks++;
+    if (driven) {
+        l->gap_driven = true;
+    }
+    if (send) {
+        l->drop_pending = true;
+    }
+}
+
+/* The record being queued carries the loss and clears it: a frame sent
+ * (SEND) gets TLM_FLAG_TLM_DROPPED in *flags when a frame was lost, and
+ * *events gets TICK_EVENT_GAP (and _GAP_FREE when no lost tick was
+ * driven). Returns the ticks lost (the record's lost_ticks). Context: tick. */
+static inline uint32_t tick_loss_report_T(tick_loss *l, bool send, uint32_t *flags,
+                                          uint32_t *events)
+{
+    if (send && l->drop_pending) {
+        *flags |= TLM_FLAG_TLM_DROPPED;
+        l->drop_pending = false;
+    }
+    const uint32_t lost = l->gap_ticks;
+    if (lost != 0u) {
+        *events |= TICK_EVENT_GAP | (l->gap_driven ? 0u : TICK_EVENT_GAP_FREE);
+        l->gap_ticks = 0u;
+        l->gap_driven = false;
+    }
+    return lost;
+}
 
 /* Empty. Context: any, while neither side runs. */
 void tick_ring_init(tick_ring *r);

@@ -144,9 +144,7 @@ typedef struct {
     uint32_t tick;
     uint32_t tlm_seq;
     uint32_t decimation;
-    bool tlm_drop_pending;    /* a frame was lost to the ring since the last queued */
-    uint32_t gap_ticks;       /* records lost since the last queued (0: none) */
-    bool gap_driven;          /* one of them had torque, a release or a restart */
+    tick_loss loss;           /* records the ring could not take */
     uint32_t faults;
     app_q_counters counters;
 
